@@ -1,0 +1,45 @@
+# ilc-servo: repetitive segmented-training neural-network control (ILC) for
+# uncalibrated visual servoing. Top level: it only wires the parts together;
+# each part owns its own CMakeLists.txt.
+cmake_minimum_required(VERSION 3.25)
+project(ilc_servo VERSION 0.1.0 DESCRIPTION "Segmented-training ILC neural-network controller" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# A bare-metal toolchain (CMAKE_SYSTEM_NAME Generic) builds only the core and
+# the firmware example: there is no OS for the HAL, the simulator or the tools.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(ILC_HOSTED OFF)
+else()
+  set(ILC_HOSTED ON)
+endif()
+
+option(ILC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(ILC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(ILC_BUILD_HAL "Build hal/ (CAN frames, bus backends, CANopen dictionary)" ${ILC_HOSTED})
+option(ILC_BUILD_SIM "Build sim/ (simulated arm, drives and camera)" ${ILC_HOSTED})
+option(ILC_BUILD_TOOLS "Build tools/ (demo, trainer, benchmarks)" ${ILC_HOSTED})
+option(ILC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+include(IlcCompileOptions)
+
+add_subdirectory(core)
+foreach(part hal sim tools)
+  string(TOUPPER ${part} PART)
+  if(ILC_BUILD_${PART} AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    add_subdirectory(${part})
+  endif()
+endforeach()
+
+if(ILC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(IlcInstall)

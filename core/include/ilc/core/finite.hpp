@@ -1,0 +1,33 @@
+// Finite-value checks. Written with comparisons rather than std::isfinite so
+// that they keep working if a user compiles with -ffinite-math-only by mistake
+// (which would make std::isfinite always true); the build also refuses
+// -ffast-math, this is belt and braces.
+#pragma once
+
+#include <limits>
+
+#include "ilc/core/types.hpp"
+
+namespace ilc {
+
+template <typename S>
+constexpr bool is_finite(S v) noexcept {
+  // NaN fails both comparisons; +-Inf fails one of them.
+  return v >= -std::numeric_limits<S>::max() && v <= std::numeric_limits<S>::max();
+}
+
+template <typename Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      if (!is_finite(m(i, j))) return false;
+  return true;
+}
+
+// A bound may be infinite (meaning "unbounded on that side") but never NaN.
+template <typename S>
+constexpr bool is_not_nan(S v) noexcept {
+  return v == v;
+}
+
+}  // namespace ilc

@@ -1,0 +1,11 @@
+// Umbrella header for core/.
+#pragma once
+
+#include "ilc/core/broyden_controller.hpp"
+#include "ilc/core/constant_kernel.hpp"
+#include "ilc/core/deadzone.hpp"
+#include "ilc/core/first_order_kernel.hpp"
+#include "ilc/core/gaussian_rbf_basis.hpp"
+#include "ilc/core/ilc_controller.hpp"
+#include "ilc/core/taylor_basis.hpp"
+#include "ilc/core/visual_servo.hpp"

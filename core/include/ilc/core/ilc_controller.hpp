@@ -1,0 +1,295 @@
+// The repetitive segmented-training ILC neural-network controller.
+//
+//   IlcController<S, N, M, K, Basis, Kernel>
+//     S      float or double
+//     N      state/feature dimension n       (visual servoing: 8 image coordinates)
+//     M      input dimension m                (6 joint velocities)
+//     K      maximum samples per trajectory   (5 s at 20 ms: 251)
+//     Basis  phi(t,x) policy, e.g. TaylorBasis<S,N> (L = N+1) or GaussianRbfBasis
+//     Kernel learning-kernel policy, ConstantKernel<S> (paper) or FirstOrderKernel<S>
+//
+// Configuration ("model", set before training, validated): parameters
+// (ilc_params.hpp), the desired trajectory x_d(k), per-row parameter bounds,
+// initial row weights. State ("data"): the local-network table, the kernels'
+// per-element state, the segmented-training bookkeeping and the trial cursor.
+//
+// Per trial:   begin_trial();  for k = 0, 1, ...: step(k, x(k), out) until
+//              out.trial_finished;  end_trial(summary).
+// step() is the per-sample path: fixed work, no allocation, no I/O, no
+// virtual calls, no exceptions. It computes, for sample k of trial i:
+//   e        = x_d(k) - x
+//   if ||e|| > eps_M: the trial stops here (segment cut), u = 0, nothing learned
+//   e_delta  = deadzone(e)                                     eq. (4)
+//   phi      = Basis(x_d(k), x)
+//   row k   <- bounded laws (18)-(20) with e_delta, phi, u(k-1,i)
+//   v        = xdot_d_hat(k+1, i-1) + F(0) e_delta             one-step-ahead (section 5)
+//           or xdot_d_hat(k, i)                                 plain (9)
+//   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e + K2 e)        eq. (6)/(24)
+// and at the segment's last sample learns and returns u = 0 (trial finished).
+// Every rejected call returns a Status and leaves all state bit-for-bit
+// unchanged.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "ilc/core/deadzone.hpp"
+#include "ilc/core/desired_trajectory.hpp"
+#include "ilc/core/ilc_params.hpp"
+#include "ilc/core/learning_laws.hpp"
+#include "ilc/core/least_norm_solver.hpp"
+#include "ilc/core/local_network_table.hpp"
+#include "ilc/core/parameter_bounds.hpp"
+#include "ilc/core/projection.hpp"
+#include "ilc/core/segmented_training.hpp"
+#include "ilc/core/state_hash.hpp"
+#include "ilc/core/status.hpp"
+#include "ilc/core/training_events.hpp"
+
+namespace ilc {
+
+template <typename S, int M>
+struct IlcStepOutput {
+  Vec<S, M> command = Vec<S, M>::Zero();  // u(k): joint-velocity set-point for [k, k+1)
+  S error_norm = S(0);                    // ||e(k)||
+  bool trial_finished = false;            // no further step() in this trial
+  bool stopped = false;                   // finished because ||e|| > eps_M (segment cut at k)
+};
+
+template <typename S, int N, int M, int K, typename Basis, typename Kernel>
+  requires ControllerScalar<S> && std::is_same_v<typename Basis::Scalar, S> &&
+           std::is_same_v<typename Kernel::Scalar, S> && (Basis::kStateDim == N)
+class IlcController {
+ public:
+  static constexpr int kN = N;
+  static constexpr int kM = M;
+  static constexpr int kL = Basis::kLength;
+  static constexpr int kK = K;
+  using Scalar = S;
+  using Layout = LocalNetworkLayout<N, M, kL>;
+  using Params = IlcParams<S, N, Kernel>;
+  using BasisParams = typename Basis::Params;
+  using Row = RowWeights<S, N, M, kL>;
+  using Table = LocalNetworkTable<S, N, M, kL, K, Kernel::kStatePerElement>;
+  using Bounds = ParameterBounds<S, N, M, kL, K>;
+  using Trajectory = DesiredTrajectory<S, N, K>;
+  using StepOutput = IlcStepOutput<S, M>;
+  using Summary = TrialSummary<S>;
+  using Training = SegmentedTraining<S>;
+  static constexpr int kWeights = Layout::kWeights;
+
+  IlcController() noexcept { training_.reset(K, K - 1); }
+
+  // --- configuration (only between trials) --------------------------------
+
+  // Validates and applies parameters; resets the segmented training (segment
+  // = initial_segment_end) but keeps the table. Rejected -> nothing changes.
+  Status configure(const Params& p, const BasisParams& bp = BasisParams{}) noexcept {
+    if (training_.phase() != Training::Phase::kIdle) return Status::kOutOfOrder;
+    const Status s = p.validate(K);
+    if (!ok(s)) return s;
+    if (!Basis::valid(bp)) return Status::kInvalidParameter;
+    params_ = p;
+    basis_ = bp;
+    const int len = p.length == 0 ? K : p.length;
+    training_.reset(len, p.initial_segment_end == -1 ? len - 1 : p.initial_segment_end);
+    u_prev_.setZero();
+    return Status::kOk;
+  }
+
+  Status set_desired(int k, const Vec<S, N>& x_d) noexcept {
+    if (training_.phase() != Training::Phase::kIdle) return Status::kOutOfOrder;
+    return trajectory_.set(k, x_d);
+  }
+
+  // Sets row k's bounds and projects the row's current weights into them.
+  Status set_row_bounds(int k, const Row& lower, const Row& upper) noexcept {
+    if (training_.phase() != Training::Phase::kIdle) return Status::kOutOfOrder;
+    const Status s = bounds_.set(k, lower, upper);
+    if (!ok(s)) return s;
+    S* w = table_.row(k);
+    for (int e = 0; e < kWeights; ++e) w[e] = project(w[e], bounds_.lower(k)[e], bounds_.upper(k)[e]);
+    return Status::kOk;
+  }
+
+  // Sets row k's weights (must be finite and inside the row's bounds) and
+  // clears its kernel state.
+  Status set_row_weights(int k, const Row& w) noexcept {
+    if (training_.phase() != Training::Phase::kIdle) return Status::kOutOfOrder;
+    if (k < 0 || k >= K) return Status::kSampleOutOfRange;
+    std::array<S, kWeights> flat{};
+    w.to_flat(flat.data());
+    for (int e = 0; e < kWeights; ++e)
+      if (!is_finite(flat[static_cast<std::size_t>(e)])) return Status::kNonFiniteInput;
+    if (!bounds_.contains(k, flat.data())) return Status::kOutsideBounds;
+    S* row = table_.row(k);
+    for (int e = 0; e < kWeights; ++e) row[e] = flat[static_cast<std::size_t>(e)];
+    S* st = table_.kernel_state(k);
+    for (int e = 0; e < kWeights * Kernel::kStatePerElement; ++e) st[e] = S(0);
+    return Status::kOk;
+  }
+
+  // --- trials ---------------------------------------------------------------
+
+  Status begin_trial() noexcept {
+    if (training_.phase() != Training::Phase::kIdle) return Status::kOutOfOrder;
+    if (!trajectory_.complete(training_.length())) return Status::kNotReady;
+    training_.begin_trial();
+    u_prev_.setZero();
+    return Status::kOk;
+  }
+
+  // The per-sample step. See the file comment.
+  Status step(int k, const Vec<S, N>& x, StepOutput& out) noexcept {
+    if (training_.phase() == Training::Phase::kIdle) return Status::kOutOfOrder;
+    if (k < 0 || k >= training_.length()) return Status::kSampleOutOfRange;
+    if (k > training_.segment_end()) return Status::kSampleOutsideSegment;
+    if (training_.phase() != Training::Phase::kInTrial || k != training_.next_sample()) return Status::kOutOfOrder;
+    if (!all_finite(x)) return Status::kNonFiniteInput;
+
+    const Vec<S, N> xd = trajectory_.at(k);
+    const Vec<S, N> e = xd - x;
+    const S norm = e.norm();
+    StepOutput o;
+    o.error_norm = norm;
+
+    if (norm > params_.eps_m) {  // left Omega_M: stop, cut, learn nothing here
+      training_.record_cut(k, norm);
+      o.trial_finished = true;
+      o.stopped = true;
+      out = o;
+      return Status::kOk;
+    }
+
+    const Vec<S, N> ed = deadzone_error<S, N>(e, params_.eps_f);
+    Vec<S, kL> phi;
+    Basis::evaluate(basis_, xd, x, phi);
+
+    // New row k (and kernel state) computed aside; committed only on success.
+    std::array<S, Table::kRowScalars> row{};
+    {
+      const S* cur = table_.row(k);
+      for (int i = 0; i < Table::kRowScalars; ++i) row[static_cast<std::size_t>(i)] = cur[i];
+      apply_learning_laws<Kernel, N, M, kL>(params_.gains, ed, phi, u_prev_, bounds_.lower(k), bounds_.upper(k),
+                                             row.data(), row.data() + kWeights);
+    }
+
+    const bool last = k == training_.segment_end();
+    if (!last) {
+      const Eigen::Map<const Vec<S, N>> xdh_new(row.data() + Layout::kVelocityOffset);
+      const Eigen::Map<const Mat<S, N, kL>> wf_new(row.data() + Layout::kWfOffset);
+      Vec<S, N> v;
+      if (params_.one_step_ahead) {
+        v = table_.xdot_d_hat(k + 1) + Kernel::f0(params_.gains.velocity) * ed;
+      } else {
+        v = xdh_new;
+      }
+      v -= wf_new * phi;
+      for (int j = 0; j < N; ++j) v(j) += (params_.k1(j) + params_.k2) * e(j);
+
+      Mat<S, N, M> G;
+      for (int l = 0; l < N; ++l) {
+        const Eigen::Map<const Mat<S, kL, M>> wl(row.data() + Layout::wl_offset(l));
+        G.row(l).noalias() = phi.transpose() * wl;
+      }
+      Vec<S, M> u;
+      const Status s = least_norm_solve<S, N, M>(G, v, params_.solver_damping, u);
+      if (!ok(s)) return s;  // nothing committed
+      o.command = u;
+    }
+
+    S* dst = table_.row(k);
+    for (int i = 0; i < Table::kRowScalars; ++i) dst[i] = row[static_cast<std::size_t>(i)];
+    u_prev_ = o.command;
+    training_.record_sample(k, norm, params_.eps_d);
+    o.trial_finished = last;
+    out = o;
+    return Status::kOk;
+  }
+
+  // Closes the trial (also an unfinished one: then it is reported aborted and
+  // the segment is left as it was), applies the segment cut or extension and,
+  // on extension, the generalisation policy to the new rows. Bounded work,
+  // O(K * row size), at the trial boundary only.
+  Status end_trial(Summary& summary) noexcept {
+    if (training_.phase() == Training::Phase::kIdle) return Status::kOutOfOrder;
+    summary = training_.end_trial();
+    if (summary.events & kEventSegmentExtended) generalise(summary.segment_end_before);
+    u_prev_.setZero();
+    return Status::kOk;
+  }
+
+  // --- read access ------------------------------------------------------------
+
+  const Params& params() const noexcept { return params_; }
+  const Table& table() const noexcept { return table_; }
+  const Bounds& bounds() const noexcept { return bounds_; }
+  const Trajectory& desired() const noexcept { return trajectory_; }
+  const Training& training() const noexcept { return training_; }
+  int length() const noexcept { return training_.length(); }
+  int segment_end() const noexcept { return training_.segment_end(); }
+  Row row(int k) const { return table_.weights(k); }
+
+  // G_hat(k) at state x (for inspection and tests).
+  Mat<S, N, M> input_matrix_estimate(int k, const Vec<S, N>& x) const noexcept {
+    Vec<S, kL> phi;
+    Basis::evaluate(basis_, trajectory_.at(k), x, phi);
+    Mat<S, N, M> G;
+    for (int l = 0; l < N; ++l) G.row(l).noalias() = phi.transpose() * table_.W_l(k, l);
+    return G;
+  }
+
+  // Hash of the learned table (weights and kernel state).
+  std::uint64_t table_hash() const noexcept { return fnv1a64(table_.bytes(), Table::size_bytes()); }
+  // Hash of everything that changes while training (table, training state, u(k-1)).
+  std::uint64_t state_hash() const noexcept {
+    std::uint64_t h = table_hash();
+    const int words[] = {training_.segment_end(), training_.trials(), training_.next_sample(),
+                         static_cast<int>(training_.phase()), training_.trajectory_complete() ? 1 : 0};
+    h = fnv1a64(words, sizeof(words), h);
+    return fnv1a64(u_prev_.data(), sizeof(S) * M, h);
+  }
+
+  // Hash of the configuration tables (bounds and desired trajectory).
+  std::uint64_t model_hash() const noexcept { return trajectory_.hash(bounds_.hash()); }
+
+  static constexpr std::size_t table_bytes() noexcept { return Table::kBytes; }
+  static constexpr std::size_t bounds_bytes() noexcept { return Bounds::kBytes; }
+  static constexpr std::size_t trajectory_bytes() noexcept { return Trajectory::kBytes; }
+
+ private:
+  void generalise(int trained_end) noexcept {
+    if (params_.generalisation == Generalisation::kNone) return;
+    const int first = trained_end - params_.generalisation_window + 1 < 0 ? 0
+                                                                          : trained_end - params_.generalisation_window + 1;
+    Vec<S, N> mean = Vec<S, N>::Zero();
+    for (int r = first; r <= trained_end; ++r) mean += table_.xdot_d_hat(r);
+    mean /= S(trained_end - first + 1);
+    const S* src = table_.row(trained_end);
+    for (int r = trained_end + 1; r < training_.length(); ++r) {
+      S* dst = table_.row(r);
+      const S* lo = bounds_.lower(r);
+      const S* hi = bounds_.upper(r);
+      for (int j = 0; j < N; ++j) {
+        const int e = Layout::kVelocityOffset + j;
+        dst[e] = project(mean(j), lo[e], hi[e]);
+      }
+      if (params_.generalisation == Generalisation::kAverageVelocityAndWeights) {
+        for (int e = Layout::kWfOffset; e < kWeights; ++e) dst[e] = project(src[e], lo[e], hi[e]);
+      }
+      S* st = table_.kernel_state(r);
+      for (int e = 0; e < kWeights * Kernel::kStatePerElement; ++e) st[e] = S(0);
+    }
+  }
+
+  Params params_{};
+  BasisParams basis_{};
+  Table table_{};
+  Bounds bounds_{};
+  Trajectory trajectory_{};
+  Training training_{};
+  Vec<S, M> u_prev_ = Vec<S, M>::Zero();
+};
+
+}  // namespace ilc

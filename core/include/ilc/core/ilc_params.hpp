@@ -1,0 +1,70 @@
+// Parameters of the ILC neural-network controller (configuration, not state).
+// Defaults are the paper's visual-servoing values (section 5) where the paper
+// gives one: K2 = 3, F = 10, F_J = 2, eps_M = 3e-4, eps_D = 3e-5,
+// eps_f = 5e-7, one-step-ahead on, generalising initialisation on.
+#pragma once
+
+#include "ilc/core/finite.hpp"
+#include "ilc/core/learning_laws.hpp"
+#include "ilc/core/least_norm_solver.hpp"
+#include "ilc/core/status.hpp"
+
+namespace ilc {
+
+// How the rows of a new part of the segment are initialised when a trained
+// segment is extended (paper section 5: "generalisation" as in CMAC).
+enum class Generalisation : unsigned char {
+  kNone,                       // new rows keep whatever they held
+  kAverageVelocity,            // paper: xdot_d_hat := mean over the last `window` trained rows
+  kAverageVelocityAndWeights,  // also W_f, W_l := those of the last trained row (beyond the paper)
+};
+
+template <typename S, int N, typename Kernel>
+struct IlcParams {
+  Vec<S, N> eps_f = Vec<S, N>::Constant(S(5e-7));  // deadzone widths, eq. (4)
+  S eps_m = S(3e-4);                               // permitted region Omega_M
+  S eps_d = S(3e-5);                               // desired region Omega_D
+  Vec<S, N> k1 = Vec<S, N>::Zero();                // diagonal K_1 of (6)
+  S k2 = S(3);                                     // K_2 of (6)/(24)
+  LearningGains<Kernel> gains{};                   // F, F_f, F_l (kernel parameters)
+  bool one_step_ahead = true;                      // section 5 modification of (9)
+  Generalisation generalisation = Generalisation::kAverageVelocity;
+  int generalisation_window = 6;                   // rows averaged (paper: t = 1.2 .. 1.3 s)
+  int length = 0;                                  // samples in the trajectory (0: use K)
+  int initial_segment_end = -1;                    // first segment end (-1: length - 1)
+  S solver_damping = default_solver_damping<S>();  // see least_norm_solver.hpp
+
+  IlcParams() {
+    set_constant_gains(S(10), S(0), S(2));
+  }
+
+  // Convenience for kernels whose Params has a `gain` field.
+  void set_constant_gains(S f, S f_f, S f_l) {
+    gains.velocity.gain = f;
+    gains.f_weights.gain = f_f;
+    gains.g_weights.gain = f_l;
+  }
+
+  // Check everything; `max_length` is the table's K.
+  Status validate(int max_length) const noexcept {
+    for (int j = 0; j < N; ++j) {
+      if (!is_finite(eps_f(j)) || !(eps_f(j) > S(0))) return Status::kInvalidParameter;
+      if (!is_finite(k1(j)) || k1(j) < S(0)) return Status::kInvalidParameter;
+    }
+    if (!is_finite(eps_m) || !is_finite(eps_d) || !(eps_d > S(0)) || !(eps_m > eps_d)) return Status::kInvalidParameter;
+    // Omega_D must be larger than the deadzone (section 4): eps_D > ||eps_f||.
+    if (!(eps_d > eps_f.norm())) return Status::kInvalidParameter;
+    if (!is_finite(k2) || k2 < S(0)) return Status::kInvalidParameter;
+    if (!Kernel::valid(gains.velocity) || !Kernel::valid(gains.f_weights) || !Kernel::valid(gains.g_weights))
+      return Status::kInvalidParameter;
+    if (generalisation_window < 1) return Status::kInvalidParameter;
+    const int len = length == 0 ? max_length : length;
+    if (len < 2 || len > max_length) return Status::kInvalidParameter;
+    if (initial_segment_end != -1 && (initial_segment_end < 1 || initial_segment_end > len - 1))
+      return Status::kInvalidParameter;
+    if (!is_finite(solver_damping) || solver_damping < S(0)) return Status::kInvalidParameter;
+    return Status::kOk;
+  }
+};
+
+}  // namespace ilc

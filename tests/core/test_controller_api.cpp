@@ -1,0 +1,235 @@
+// Bad input never corrupts state: every rejected call returns a Status and
+// leaves the table, the model and the training state bit-for-bit unchanged.
+#include <cmath>
+
+#include "test_support.hpp"
+
+using namespace ilc_test;
+using C = PlantController<>;
+
+namespace {
+
+struct Fingerprint {
+  std::uint64_t state, model;
+  int segment_end, trials, next;
+  bool operator==(const Fingerprint&) const = default;
+};
+
+Fingerprint fingerprint(const C& c) {
+  return {c.state_hash(), c.model_hash(), c.segment_end(), c.training().trials(), c.training().next_sample()};
+}
+
+class ControllerRejects : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    c = std::make_unique<C>();
+    setup_on_plant(*c, plant, plant_params<C>());
+    run_trial(*c, plant);  // some learned state, so "unchanged" means something
+    ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+    x = plant.desired(0.0);
+    ASSERT_EQ(c->step(0, x, out), ilc::Status::kOk);  // mid-trial, next sample 1
+    before = fingerprint(*c);
+  }
+  void expect_unchanged() { EXPECT_EQ(fingerprint(*c), before); }
+
+  SyntheticPlant plant{2.0};
+  std::unique_ptr<C> c;
+  Eigen::Vector2d x;
+  C::StepOutput out;
+  Fingerprint before{};
+};
+
+}  // namespace
+
+TEST_F(ControllerRejects, NaNMeasurement) {
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(NAN, 0.0), out), ilc::Status::kNonFiniteInput);
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejects, InfMeasurement) {
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(0.0, -INFINITY), out), ilc::Status::kNonFiniteInput);
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejects, SampleIndexOutOfRange) {
+  EXPECT_EQ(c->step(-1, x, out), ilc::Status::kSampleOutOfRange);
+  EXPECT_EQ(c->step(kTestSamples, x, out), ilc::Status::kSampleOutOfRange);
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejects, SkippedOrRepeatedSample) {
+  EXPECT_EQ(c->step(0, x, out), ilc::Status::kOutOfOrder);  // repeated
+  EXPECT_EQ(c->step(2, x, out), ilc::Status::kOutOfOrder);  // skipped
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejects, CallsOutOfOrderBetweenTrials) {
+  EXPECT_EQ(c->begin_trial(), ilc::Status::kOutOfOrder);  // already in a trial
+  C::Params p = plant_params<C>();
+  EXPECT_EQ(c->configure(p), ilc::Status::kOutOfOrder);  // configuration only between trials
+  EXPECT_EQ(c->set_desired(3, x), ilc::Status::kOutOfOrder);
+  EXPECT_EQ(c->set_row_weights(3, C::Row{}), ilc::Status::kOutOfOrder);
+  expect_unchanged();
+  C::Summary s;
+  ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);  // aborted trial
+  EXPECT_TRUE(s.events & ilc::kEventTrialAborted);
+  const Fingerprint idle = fingerprint(*c);
+  EXPECT_EQ(c->step(0, x, out), ilc::Status::kOutOfOrder);  // no trial
+  EXPECT_EQ(c->end_trial(s), ilc::Status::kOutOfOrder);
+  EXPECT_EQ(fingerprint(*c), idle);
+}
+
+TEST_F(ControllerRejects, StepAfterTheTrialFinished) {
+  C::Summary s;
+  ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
+  // a fresh trial, run to its end
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  Eigen::Vector2d xs = plant.desired(0.0);
+  int k = 0;
+  for (;; ++k) {
+    ASSERT_EQ(c->step(k, xs, out), ilc::Status::kOk);
+    if (out.trial_finished) break;
+    xs = plant.advance(k * kTau, xs, out.command, kTau);
+  }
+  const Fingerprint done = fingerprint(*c);
+  EXPECT_NE(c->step(k + 1, xs, out), ilc::Status::kOk);
+  EXPECT_EQ(fingerprint(*c), done);
+}
+
+TEST_F(ControllerRejects, SampleOutsideTheSegment) {
+  C::Summary s;
+  ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
+  C::Params p = plant_params<C>();
+  p.initial_segment_end = 10;
+  ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  Eigen::Vector2d xs = plant.desired(0.0);
+  for (int k = 0; k <= 10; ++k) {
+    ASSERT_EQ(c->step(k, xs, out), ilc::Status::kOk);
+    xs = plant.advance(k * kTau, xs, out.command, kTau);
+  }
+  EXPECT_TRUE(out.trial_finished);
+  const Fingerprint f = fingerprint(*c);
+  EXPECT_EQ(c->step(11, xs, out), ilc::Status::kSampleOutsideSegment);
+  EXPECT_EQ(fingerprint(*c), f);
+}
+
+class ControllerRejectsConfig : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    c = std::make_unique<C>();
+    setup_on_plant(*c, plant, plant_params<C>());
+    run_trial(*c, plant);
+    before = fingerprint(*c);
+    params_before = c->params();
+  }
+  void expect_unchanged() {
+    EXPECT_EQ(fingerprint(*c), before);
+    EXPECT_EQ(c->params().eps_m, params_before.eps_m);
+    EXPECT_EQ(c->params().eps_f, params_before.eps_f);
+    EXPECT_EQ(c->params().gains.velocity.gain, params_before.gains.velocity.gain);
+  }
+  SyntheticPlant plant{2.0};
+  std::unique_ptr<C> c;
+  Fingerprint before{};
+  C::Params params_before;
+};
+
+TEST_F(ControllerRejectsConfig, NonFiniteOrOutOfRangeParameters) {
+  auto expect_rejected = [&](auto mutate) {
+    C::Params p = plant_params<C>();
+    mutate(p);
+    EXPECT_EQ(c->configure(p), ilc::Status::kInvalidParameter);
+    expect_unchanged();
+  };
+  expect_rejected([](C::Params& p) { p.eps_m = NAN; });
+  expect_rejected([](C::Params& p) { p.eps_d = INFINITY; });
+  expect_rejected([](C::Params& p) { p.eps_f(1) = 0.0; });
+  expect_rejected([](C::Params& p) { p.eps_f(0) = NAN; });
+  expect_rejected([](C::Params& p) { p.eps_d = 2 * p.eps_m; });             // Omega_D must lie inside Omega_M
+  expect_rejected([](C::Params& p) { p.eps_d = 0.5 * p.eps_f.norm(); });    // and be larger than the deadzone
+  expect_rejected([](C::Params& p) { p.k2 = -1.0; });
+  expect_rejected([](C::Params& p) { p.k1(0) = NAN; });
+  expect_rejected([](C::Params& p) { p.gains.velocity.gain = NAN; });
+  expect_rejected([](C::Params& p) { p.gains.g_weights.gain = -2.0; });
+  expect_rejected([](C::Params& p) { p.generalisation_window = 0; });
+  expect_rejected([](C::Params& p) { p.length = kTestSamples + 1; });
+  expect_rejected([](C::Params& p) { p.length = 1; });
+  expect_rejected([](C::Params& p) { p.initial_segment_end = kTestSamples; });
+  expect_rejected([](C::Params& p) { p.solver_damping = -1.0; });
+}
+
+TEST_F(ControllerRejectsConfig, InvertedOrNaNBounds) {
+  C::Row lo = C::Row::constant(-1.0), hi = C::Row::constant(1.0);
+  lo.W_l[1](2, 1) = 2.0;  // min > max in one element
+  EXPECT_EQ(c->set_row_bounds(5, lo, hi), ilc::Status::kBoundsInverted);
+  lo = C::Row::constant(-1.0);
+  hi.W_f(0, 0) = NAN;
+  EXPECT_EQ(c->set_row_bounds(5, lo, hi), ilc::Status::kBoundsInverted);
+  EXPECT_EQ(c->set_row_bounds(kTestSamples, lo, C::Row::constant(1.0)), ilc::Status::kSampleOutOfRange);
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejectsConfig, WeightsOutsideBoundsOrNonFinite) {
+  C::Row w = c->row(7);
+  w.W_l[0](0, 0) = 1e9;  // far outside the +-50 % bound
+  EXPECT_EQ(c->set_row_weights(7, w), ilc::Status::kOutsideBounds);
+  w = c->row(7);
+  w.xdot_d_hat(0) = NAN;
+  EXPECT_EQ(c->set_row_weights(7, w), ilc::Status::kNonFiniteInput);
+  EXPECT_EQ(c->set_row_weights(-1, c->row(0)), ilc::Status::kSampleOutOfRange);
+  expect_unchanged();
+}
+
+TEST_F(ControllerRejectsConfig, NonFiniteDesiredTrajectory) {
+  EXPECT_EQ(c->set_desired(3, Eigen::Vector2d(NAN, 1.0)), ilc::Status::kNonFiniteInput);
+  EXPECT_EQ(c->set_desired(kTestSamples, Eigen::Vector2d(0.0, 1.0)), ilc::Status::kSampleOutOfRange);
+  expect_unchanged();
+}
+
+TEST(ControllerModel, BeginTrialNeedsTheWholeDesiredTrajectory) {
+  auto c = std::make_unique<C>();
+  ASSERT_EQ(c->configure(plant_params<C>()), ilc::Status::kOk);
+  for (int k = 0; k < kTestSamples - 1; ++k) ASSERT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+  EXPECT_EQ(c->begin_trial(), ilc::Status::kNotReady);
+  ASSERT_EQ(c->set_desired(kTestSamples - 1, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+  EXPECT_EQ(c->begin_trial(), ilc::Status::kOk);
+}
+
+TEST(ControllerModel, SettingBoundsProjectsTheCurrentWeights) {
+  auto c = std::make_unique<C>();
+  C::Row w = C::Row::constant(5.0);
+  ASSERT_EQ(c->set_row_weights(2, w), ilc::Status::kOk);
+  ASSERT_EQ(c->set_row_bounds(2, C::Row::constant(-1.0), C::Row::constant(1.0)), ilc::Status::kOk);
+  EXPECT_EQ(c->row(2).W_l[1](3 - 1, 1), 1.0);
+  EXPECT_EQ(c->row(2).xdot_d_hat(0), 1.0);
+}
+
+// The one-step-ahead control at sample k uses row k+1 from the previous trial
+// (section 5); the plain form uses row k of this trial.
+TEST(ControllerLaw, OneStepAheadUsesTheNextRowOfThePreviousTrial) {
+  for (bool ahead : {true, false}) {
+    auto c = std::make_unique<C>();
+    C::Params p = plant_params<C>();
+    p.one_step_ahead = ahead;
+    p.k2 = 0.0;
+    p.gains.f_weights.gain = 0.0;
+    p.gains.g_weights.gain = 0.0;
+    ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+    for (int k = 0; k < kTestSamples; ++k) {
+      ASSERT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+      C::Row w;
+      w.xdot_d_hat << k, -k;  // row k's velocity estimate is (k, -k)
+      w.W_l[0](0, 0) = 1.0;   // G_hat = I
+      w.W_l[1](0, 1) = 1.0;
+      ASSERT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+    }
+    ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+    C::StepOutput o;
+    ASSERT_EQ(c->step(0, Eigen::Vector2d(0, 0), o), ilc::Status::kOk);
+    ASSERT_EQ(c->step(1, Eigen::Vector2d(0, 0), o), ilc::Status::kOk);  // e = 0
+    const double expect = ahead ? 2.0 : 1.0;
+    EXPECT_NEAR(o.command(0), expect, 1e-12);
+    EXPECT_NEAR(o.command(1), -expect, 1e-12);
+  }
+}

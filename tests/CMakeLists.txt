@@ -1,9 +1,18 @@
-# Each test area owns its subdirectory; an area that does not exist yet is skipped
-# at configure time (not at run time).
+# Each test area owns its subdirectory. An area is added when its directory
+# exists and the part it tests is built (hal/sim/tools tests need those parts).
 find_package(GTest REQUIRED)
 include(GoogleTest)
+set(_ilc_area_needs_hal hal hil)
+set(_ilc_area_needs_sim sim experiment)
 foreach(area core hal sim experiment install cross firmware hil timing)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
-    add_subdirectory(${area})
+  if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
+    continue()
   endif()
+  if(area IN_LIST _ilc_area_needs_hal AND NOT ILC_BUILD_HAL)
+    continue()
+  endif()
+  if(area IN_LIST _ilc_area_needs_sim AND NOT ILC_BUILD_SIM)
+    continue()
+  endif()
+  add_subdirectory(${area})
 endforeach()

@@ -1,0 +1,5 @@
+if(ILC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(ilc-bench-step bench_step.cpp)
+  target_link_libraries(ilc-bench-step PRIVATE ilc::core ilc_warnings benchmark::benchmark)
+endif()

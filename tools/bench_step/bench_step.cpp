@@ -1,0 +1,156 @@
+// ns per step() for the paper's sizes (n = 8, m = 6, L = 9, K = 251), float
+// and double, ILC-NN and Broyden in the same run. Run through tools/bench,
+// which writes Google Benchmark JSON to out/bench/.
+//
+// The measurements fed to the controllers are the desired trajectory plus a
+// small fixed perturbation (inside Omega_M, so no trial is cut): step() does
+// the same work whatever the data (no data-dependent loops), so this measures
+// the per-sample cost a real loop pays. Trial boundaries (begin/end_trial)
+// are excluded from the timing.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <benchmark/benchmark.h>
+
+#include "ilc/core/visual_servo.hpp"
+
+namespace {
+
+constexpr int N = ilc::vs::kFeatures;
+constexpr int M = ilc::vs::kJoints;
+constexpr int K = ilc::vs::kSamples;
+
+template <typename S>
+Eigen::Matrix<S, N, 1> desired(int k) {
+  Eigen::Matrix<S, N, 1> x;
+  for (int j = 0; j < N; ++j) x(j) = S(1e-3 * std::sin(0.01 * k + j) + 2e-4 * j);
+  return x;
+}
+
+template <typename S>
+Eigen::Matrix<S, N, M> jacobian(int k) {
+  Eigen::Matrix<S, N, M> J;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < M; ++c) J(r, c) = S(5e-3 * std::cos(0.3 * r + 0.7 * c + 0.002 * k) + (r == c ? 4e-3 : 0.0));
+  return J;
+}
+
+template <typename S>
+Eigen::Matrix<S, N, 1> measurement(int k) {
+  Eigen::Matrix<S, N, 1> x = desired<S>(k);
+  for (int j = 0; j < N; ++j) x(j) += S(2e-5 * std::sin(0.37 * k + 1.3 * j));
+  return x;
+}
+
+template <typename S>
+void BM_IlcStep(benchmark::State& state) {
+  using C = ilc::vs::IlcNn<S>;
+  auto c = std::make_unique<C>();
+  typename C::Params p;
+  p.eps_m = S(1);  // never cut: a full trial every time
+  if (c->configure(p) != ilc::Status::kOk) state.SkipWithError("configure failed");
+  for (int k = 0; k < K; ++k) {
+    c->set_desired(k, desired<S>(k));
+    const auto J = jacobian<S>(k);
+    typename C::Row lo = C::Row::constant(-INFINITY), hi = C::Row::constant(INFINITY), w;
+    for (int l = 0; l < N; ++l)
+      for (int m = 0; m < M; ++m) {
+        lo.W_l[l](0, m) = J(l, m) - S(0.5) * std::abs(J(l, m));
+        hi.W_l[l](0, m) = J(l, m) + S(0.5) * std::abs(J(l, m));
+        w.W_l[l](0, m) = lo.W_l[l](0, m);
+      }
+    c->set_row_bounds(k, lo, hi);
+    c->set_row_weights(k, w);
+  }
+  std::array<Eigen::Matrix<S, N, 1>, K> xs;
+  for (int k = 0; k < K; ++k) xs[k] = measurement<S>(k);
+  typename C::StepOutput out;
+  typename C::Summary summary;
+  int k = 0;
+  c->begin_trial();
+  for (auto _ : state) {
+    if (c->step(k, xs[k], out) != ilc::Status::kOk) {
+      state.SkipWithError("step failed");
+      break;
+    }
+    benchmark::DoNotOptimize(out.command.data());
+    if (out.trial_finished) {
+      state.PauseTiming();
+      c->end_trial(summary);
+      c->begin_trial();
+      k = 0;
+      state.ResumeTiming();
+    } else {
+      ++k;
+    }
+  }
+  state.counters["table_bytes"] = static_cast<double>(C::table_bytes());
+  state.counters["controller_bytes"] = static_cast<double>(sizeof(C));
+}
+
+template <typename S>
+void BM_BroydenStep(benchmark::State& state) {
+  using B = ilc::vs::Broyden<S>;
+  auto b = std::make_unique<B>();
+  typename B::Params p;
+  p.eps_m = S(1);
+  if (b->configure(p) != ilc::Status::kOk) state.SkipWithError("configure failed");
+  for (int k = 0; k < K; ++k) {
+    b->set_desired(k, desired<S>(k));
+    const auto J = jacobian<S>(k);
+    b->set_bounds(k, J - S(0.5) * J.cwiseAbs(), J + S(0.5) * J.cwiseAbs());
+  }
+  const auto J0 = jacobian<S>(0);
+  b->set_jacobian(J0 - S(0.5) * J0.cwiseAbs());
+  std::array<Eigen::Matrix<S, N, 1>, K> xs;
+  std::array<Eigen::Matrix<S, M, 1>, K> qs;
+  for (int k = 0; k < K; ++k) {
+    xs[k] = measurement<S>(k);
+    for (int j = 0; j < M; ++j) qs[k](j) = S(0.01 * k * (j + 1));
+  }
+  typename B::StepOutput out;
+  typename B::Summary summary;
+  int k = 0;
+  b->begin_trial();
+  for (auto _ : state) {
+    if (b->step(k, xs[k], qs[k], out) != ilc::Status::kOk) {
+      state.SkipWithError("step failed");
+      break;
+    }
+    benchmark::DoNotOptimize(out.command.data());
+    if (out.trial_finished) {
+      state.PauseTiming();
+      b->end_trial(summary);
+      b->begin_trial();
+      k = 0;
+      state.ResumeTiming();
+    } else {
+      ++k;
+    }
+  }
+}
+
+BENCHMARK_TEMPLATE(BM_IlcStep, float);
+BENCHMARK_TEMPLATE(BM_IlcStep, double);
+BENCHMARK_TEMPLATE(BM_BroydenStep, float);
+BENCHMARK_TEMPLATE(BM_BroydenStep, double);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using Cf = ilc::vs::IlcNn<float>;
+  using Cd = ilc::vs::IlcNn<double>;
+  std::printf("table sizes for n=8 m=6 L=9 K=251 (%d learned scalars per row):\n", Cd::kWeights);
+  std::printf("  float : table %zu B, bounds %zu B, desired %zu B, whole controller %zu B\n", Cf::table_bytes(),
+              Cf::bounds_bytes(), Cf::trajectory_bytes(), sizeof(Cf));
+  std::printf("  double: table %zu B, bounds %zu B, desired %zu B, whole controller %zu B\n", Cd::table_bytes(),
+              Cd::bounds_bytes(), Cd::trajectory_bytes(), sizeof(Cd));
+  std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::Broyden<float>),
+              sizeof(ilc::vs::Broyden<double>));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

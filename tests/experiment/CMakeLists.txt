@@ -1,0 +1,17 @@
+# The paper's experiment: configuration handling, the qualitative claims
+# (regression), and the output files a user reads (CSV headers, SVG plots).
+if(NOT TARGET ilc_experiment)
+  return()
+endif()
+add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp)
+target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME experiment_outputs_csv_and_plots
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py
+          --demo $<TARGET_FILE:ilc-demo> --plot ${PROJECT_SOURCE_DIR}/tools/plot-demo
+          --config ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf
+          --work ${CMAKE_CURRENT_BINARY_DIR}/outputs)
+set_tests_properties(experiment_outputs_csv_and_plots PROPERTIES LABELS "experiment" TIMEOUT 300)

@@ -1,0 +1,246 @@
+#include "experiment_runner.hpp"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "ilc/core/broyden_controller.hpp"
+#include "ilc/core/constant_kernel.hpp"
+#include "ilc/core/first_order_kernel.hpp"
+#include "ilc/core/ilc_controller.hpp"
+#include "ilc/core/taylor_basis.hpp"
+
+namespace ilc::experiment {
+namespace {
+
+constexpr int kN = 8;
+constexpr int kM = 6;
+constexpr int kMaxSamples = 251;
+
+template <typename Kernel>
+using Ilc = ilc::IlcController<double, kN, kM, kMaxSamples, ilc::TaylorBasis<double, kN>, Kernel>;
+using Broyden = ilc::BroydenController<double, kN, kM, kMaxSamples>;
+
+void check(ilc::Status s, const char* what) {
+  if (s != ilc::Status::kOk) throw std::runtime_error(std::string(what) + ": " + ilc::to_string(s));
+}
+
+template <typename Kernel>
+typename Kernel::Params kernel_params(const IlcSettings& s, double gain) {
+  typename Kernel::Params p{};
+  p.gain = gain;
+  if constexpr (requires { p.zero; }) p.zero = s.kernel_zero;
+  return p;
+}
+
+}  // namespace
+
+ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const sim::Demonstration& demonstration,
+                                   const sim::ImageFeatureModel& model)
+    : config_(config), demo_(demonstration), model_(model) {
+  if (demo_.samples() < 2 || demo_.samples() > static_cast<std::size_t>(kMaxSamples))
+    throw std::invalid_argument("demonstration must have 2.." + std::to_string(kMaxSamples) + " samples");
+}
+
+SampleError ExperimentRunner::measure(int k, const PlantSample& s) const {
+  SampleError e;
+  const auto uk = static_cast<std::size_t>(k);
+  e.t = demo_.time(uk);
+  e.cartesian = model_.corners_in_world(s.joints).col(0) - demo_.point1(uk);
+  e.image_norm = (demo_.x_d(uk) - s.features).norm();
+  return e;
+}
+
+void ExperimentRunner::finish(TrialResult& r) const {
+  r.samples_tracked = static_cast<int>(r.samples.size());
+  double sq = 0;
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const SampleError& e = r.samples[i];
+    const double mm = 1000.0 * e.cartesian.norm();
+    sq += mm * mm;
+    r.max_mm = std::max(r.max_mm, mm);
+    r.max_feature_err = std::max(r.max_feature_err, e.image_norm);
+    const bool is_cut = r.cut_at >= 0 && static_cast<int>(i) == r.cut_at;
+    if (!is_cut && e.image_norm > config_.ilc.eps_m) r.left_permitted_region = true;
+  }
+  r.rms_mm = r.samples.empty() ? 0 : std::sqrt(sq / static_cast<double>(r.samples.size()));
+}
+
+template <typename Kernel>
+MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& progress) const {
+  using C = Ilc<Kernel>;
+  auto c = std::make_unique<C>();
+  const int K = static_cast<int>(demo_.samples());
+  const IlcSettings& s = config_.ilc;
+  typename C::Params p;
+  p.eps_f.setConstant(s.eps_f);
+  p.eps_m = s.eps_m;
+  p.eps_d = s.eps_d;
+  p.k2 = s.k2;
+  p.gains.velocity = kernel_params<Kernel>(s, s.f);
+  p.gains.f_weights = kernel_params<Kernel>(s, 0.0);  // f = 0 in visual servoing (21)
+  p.gains.g_weights = kernel_params<Kernel>(s, s.f_j);
+  p.one_step_ahead = s.one_step_ahead;
+  p.generalisation = s.generalisation == GeneralisationChoice::kNone ? ilc::Generalisation::kNone
+                     : s.generalisation == GeneralisationChoice::kAverageVelocity
+                         ? ilc::Generalisation::kAverageVelocity
+                         : ilc::Generalisation::kAverageVelocityAndWeights;
+  p.generalisation_window = s.generalisation_window;
+  p.length = K;
+  check(c->configure(p), "ILC configure");
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < K; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    check(c->set_desired(k, demo_.x_d(uk)), "ILC set_desired");
+    // Bounds (23) on the Jacobian rows (constant term of the Taylor basis);
+    // J' and xdot_d_hat unbounded, as in the paper.
+    const auto& J = demo_.jacobian(uk);
+    typename C::Row lo = C::Row::constant(-inf), hi = C::Row::constant(inf), w;
+    for (int l = 0; l < kN; ++l)
+      for (int m = 0; m < kM; ++m) {
+        lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
+        hi.W_l[l](0, m) = J(l, m) + config_.bound_fraction * std::abs(J(l, m));
+        w.W_l[l](0, m) = lo.W_l[l](0, m);  // initial weights: the minimum bound
+      }
+    check(c->set_row_bounds(k, lo, hi), "ILC set_row_bounds");
+    check(c->set_row_weights(k, w), "ILC set_row_weights");
+  }
+
+  MethodRun run;
+  for (int i = 0; i < config_.trials; ++i) {
+    TrialResult r;
+    r.method = "ilc";
+    r.trial = i + 1;
+    r.segment_end = c->segment_end();
+    r.segment_end_s = demo_.time(static_cast<std::size_t>(r.segment_end));
+    check(c->begin_trial(), "ILC begin_trial");
+    if (!plant.reset_trial(i)) {
+      r.aborted = true;
+      r.abort_reason = "plant reset failed";
+    }
+    typename C::StepOutput out;
+    for (int k = 0; !r.aborted; ++k) {
+      const PlantSample ps = plant.sample();
+      if (!ps.ok) {
+        r.aborted = true;
+        r.abort_reason = "no measurement at sample " + std::to_string(k);
+        break;
+      }
+      r.samples.push_back(measure(k, ps));
+      const ilc::Status st = c->step(k, ps.features, out);
+      if (st != ilc::Status::kOk) {
+        r.aborted = true;
+        r.abort_reason = std::string("controller: ") + ilc::to_string(st) + " at sample " + std::to_string(k);
+        break;
+      }
+      if (out.trial_finished) break;
+      if (!plant.apply(out.command)) {
+        r.aborted = true;
+        r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
+      }
+    }
+    plant.stop();
+    typename C::Summary sum;
+    check(c->end_trial(sum), "ILC end_trial");
+    r.events = sum.events;
+    r.cut_at = sum.cut_at;
+    r.all_in_desired_region = sum.all_in_desired_region && sum.segment_end_before == K - 1;
+    finish(r);
+    if (r.all_in_desired_region && run.first_trial_all_in_omega_d < 0) run.first_trial_all_in_omega_d = r.trial;
+    if (progress) progress(r);
+    run.trials.push_back(std::move(r));
+  }
+  return run;
+}
+
+MethodRun ExperimentRunner::run_ilc(TrialPlant& plant, const ProgressFn& progress) const {
+  if (config_.ilc.kernel == KernelChoice::kFirstOrder)
+    return run_ilc_with<ilc::FirstOrderKernel<double>>(plant, progress);
+  return run_ilc_with<ilc::ConstantKernel<double>>(plant, progress);
+}
+
+MethodRun ExperimentRunner::run_broyden(TrialPlant& plant, const ProgressFn& progress) const {
+  auto b = std::make_unique<Broyden>();
+  const int K = static_cast<int>(demo_.samples());
+  Broyden::Params p;
+  p.s = config_.broyden.s;
+  p.gain = config_.broyden.k;
+  p.tau = demo_.time(1) - demo_.time(0);
+  p.eps_m = config_.ilc.eps_m;
+  p.length = K;
+  check(b->configure(p), "Broyden configure");
+  for (int k = 0; k < K; ++k) {
+    const auto uk = static_cast<std::size_t>(k);
+    check(b->set_desired(k, demo_.x_d(uk)), "Broyden set_desired");
+    const auto& J = demo_.jacobian(uk);
+    check(b->set_bounds(k, J - config_.bound_fraction * J.cwiseAbs(), J + config_.bound_fraction * J.cwiseAbs()),
+          "Broyden set_bounds");
+  }
+  const auto& J0 = demo_.jacobian(0);
+  check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");
+
+  MethodRun run;
+  for (int i = 0; i < config_.trials; ++i) {
+    TrialResult r;
+    r.method = "broyden";
+    r.trial = i + 1;
+    r.segment_end = K - 1;
+    r.segment_end_s = demo_.time(static_cast<std::size_t>(K - 1));
+    check(b->begin_trial(), "Broyden begin_trial");
+    if (!plant.reset_trial(i)) {
+      r.aborted = true;
+      r.abort_reason = "plant reset failed";
+    }
+    Broyden::StepOutput out;
+    for (int k = 0; !r.aborted; ++k) {
+      const PlantSample ps = plant.sample();
+      if (!ps.ok) {
+        r.aborted = true;
+        r.abort_reason = "no measurement at sample " + std::to_string(k);
+        break;
+      }
+      r.samples.push_back(measure(k, ps));
+      const ilc::Status st = b->step(k, ps.features, ps.joints, out);
+      if (st != ilc::Status::kOk) {
+        r.aborted = true;
+        r.abort_reason = std::string("controller: ") + ilc::to_string(st) + " at sample " + std::to_string(k);
+        break;
+      }
+      if (out.trial_finished) break;
+      if (!plant.apply(out.command)) {
+        r.aborted = true;
+        r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
+      }
+    }
+    plant.stop();
+    Broyden::Summary sum;
+    check(b->end_trial(sum), "Broyden end_trial");
+    finish(r);
+    bool all_in = !r.aborted && r.samples_tracked == K;
+    for (const auto& e : r.samples) all_in = all_in && e.image_norm <= config_.ilc.eps_d;
+    r.all_in_desired_region = all_in;
+    if (all_in && run.first_trial_all_in_omega_d < 0) run.first_trial_all_in_omega_d = r.trial;
+    if (progress) progress(r);
+    run.trials.push_back(std::move(r));
+  }
+  return run;
+}
+
+MethodRun ExperimentRunner::run(const std::string& method, TrialPlant& plant, const ProgressFn& progress) const {
+  if (method == "ilc") return run_ilc(plant, progress);
+  if (method == "broyden") return run_broyden(plant, progress);
+  throw std::invalid_argument("unknown method " + method);
+}
+
+std::vector<int> trials_to_trace(const MethodRun& run) {
+  std::vector<int> t;
+  for (std::size_t i = 0; i < run.trials.size(); ++i) {
+    const bool first = i == 0;
+    const bool last = i + 1 == run.trials.size();
+    const bool new_segment = i > 0 && run.trials[i].segment_end != run.trials[i - 1].segment_end;
+    if (first || last || new_segment) t.push_back(run.trials[i].trial);
+  }
+  return t;
+}
+
+}  // namespace ilc::experiment

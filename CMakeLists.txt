@@ -37,6 +37,11 @@ foreach(part hal sim tools)
   endif()
 endforeach()
 
+# The bare-metal firmware example (QEMU mps2-an386, Cortex-M4F) is built by the cortex-m4 preset.
+if(NOT ILC_HOSTED AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tools/firmware/CMakeLists.txt")
+  add_subdirectory(tools/firmware)
+endif()
+
 if(ILC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,6 +1,25 @@
 # Each test area owns its subdirectory. An area is added when its directory
 # exists and the part it tests is built (hal/sim/tools tests need those parts).
-find_package(GTest REQUIRED)
+# GoogleTest: the installed package serves native builds. A cross build (the aarch64 preset)
+# cannot link the build machine's x86-64 libgtest, and its toolchain file searches the target
+# tree only, so there GoogleTest is built for the target from Debian's sources (package
+# googletest, /usr/src/googletest).
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  set(ILC_GOOGLETEST_SOURCE_DIR "/usr/src/googletest" CACHE PATH
+      "GoogleTest sources, built when no GTest package for the target is found")
+  if(NOT EXISTS "${ILC_GOOGLETEST_SOURCE_DIR}/CMakeLists.txt")
+    message(FATAL_ERROR "No GTest package for ${CMAKE_SYSTEM_PROCESSOR} and no GoogleTest sources in "
+                        "${ILC_GOOGLETEST_SOURCE_DIR} (install googletest or set ILC_GOOGLETEST_SOURCE_DIR)")
+  endif()
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  add_subdirectory("${ILC_GOOGLETEST_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/_deps/googletest" EXCLUDE_FROM_ALL SYSTEM)
+  foreach(lib gtest gtest_main gmock gmock_main)
+    if(NOT TARGET GTest::${lib})  # GoogleTest >= 1.11 defines these aliases itself
+      add_library(GTest::${lib} ALIAS ${lib})
+    endif()
+  endforeach()
+endif()
 include(GoogleTest)
 set(_ilc_area_needs_hal hal hil)
 set(_ilc_area_needs_sim sim experiment)

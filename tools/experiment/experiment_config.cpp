@@ -122,6 +122,20 @@ const std::map<std::string, Key>& keys() {
       {"ilc.generalisation_window", {"rows averaged at the end of the trained segment",
                                      [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.ilc.generalisation_window = int(x); return e; },
                                      [](const ExperimentConfig& c) { return std::to_string(c.ilc.generalisation_window); }}},
+      {"ilc.solver_damping", {"relative damping of the least-norm solve (see least_norm_solver.hpp)",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.solver_damping); },
+                              [](const ExperimentConfig& c) { return num(c.ilc.solver_damping); }}},
+      {"ilc.velocity_bound", {"bounds (18) on xdot_d_hat: finite-difference velocity +- this x max|velocity| (-1: unbounded, paper)",
+                              [](ExperimentConfig& c, const std::string& v) {
+                                double d = 0;
+                                auto e = parse_double(v, -1, 100, d);
+                                if (e.empty()) c.ilc.velocity_bound = d < 0 ? -1.0 : d;
+                                return e;
+                              },
+                              [](const ExperimentConfig& c) { return num(c.ilc.velocity_bound); }}},
+      {"broyden.solver_damping", {"relative damping of Broyden's least-norm solve",
+                                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.broyden.solver_damping); },
+                                  [](const ExperimentConfig& c) { return num(c.broyden.solver_damping); }}},
       {"ilc.kernel", {"learning kernel: constant (paper) or first-order",
                       [](ExperimentConfig& c, const std::string& v) {
                         if (v == "constant") c.ilc.kernel = KernelChoice::kConstant;

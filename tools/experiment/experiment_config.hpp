@@ -27,6 +27,11 @@ struct IlcSettings {
   bool one_step_ahead = true;
   GeneralisationChoice generalisation = GeneralisationChoice::kAverageVelocity;
   int generalisation_window = 6;  // rows averaged: t = 1.2 .. 1.3 s in the paper
+  double solver_damping = 16 * 2.220446049250313e-16;  // relative damping of the least-norm solve
+  // Bounded identification (18) of xdot_d_hat: per sample, the recorded
+  // demonstration's finite-difference velocity +- this fraction of each
+  // component's largest |velocity|; negative = unbounded (the paper's choice).
+  double velocity_bound = -1.0;
   KernelChoice kernel = KernelChoice::kConstant;
   double kernel_zero = 0.0;  // a of the first-order kernel
 };
@@ -34,6 +39,7 @@ struct IlcSettings {
 struct BroydenSettings {
   double s = 0.01;
   double k = 13.0;
+  double solver_damping = 16 * 2.220446049250313e-16;
 };
 
 struct ExperimentConfig {

@@ -86,9 +86,12 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
                          ? ilc::Generalisation::kAverageVelocity
                          : ilc::Generalisation::kAverageVelocityAndWeights;
   p.generalisation_window = s.generalisation_window;
+  p.solver_damping = s.solver_damping;
   p.length = K;
   check(c->configure(p), "ILC configure");
   const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Matrix<double, kN, 1> vmax = Eigen::Matrix<double, kN, 1>::Zero();
+  for (int k = 0; k < K; ++k) vmax = vmax.cwiseMax(demo_.xdot_d(static_cast<std::size_t>(k)).cwiseAbs());
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     check(c->set_desired(k, demo_.x_d(uk)), "ILC set_desired");
@@ -96,6 +99,14 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
     // J' and xdot_d_hat unbounded, as in the paper.
     const auto& J = demo_.jacobian(uk);
     typename C::Row lo = C::Row::constant(-inf), hi = C::Row::constant(inf), w;
+    if (s.velocity_bound >= 0) {  // bounded identification (18) of the desired velocity
+      for (int h = 0; h < kN; ++h) {
+        const double v = demo_.xdot_d(uk)(h);
+        lo.xdot_d_hat(h) = v - s.velocity_bound * vmax(h);
+        hi.xdot_d_hat(h) = v + s.velocity_bound * vmax(h);
+        w.xdot_d_hat(h) = std::min(std::max(0.0, lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
+      }
+    }
     for (int l = 0; l < kN; ++l)
       for (int m = 0; m < kM; ++m) {
         lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
@@ -168,6 +179,7 @@ MethodRun ExperimentRunner::run_broyden(TrialPlant& plant, const ProgressFn& pro
   p.tau = demo_.time(1) - demo_.time(0);
   p.eps_m = config_.ilc.eps_m;
   p.length = K;
+  p.solver_damping = config_.broyden.solver_damping;
   check(b->configure(p), "Broyden configure");
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);

@@ -1,0 +1,71 @@
+// Static pinhole camera (no lens distortion) that observes the cube face.
+//
+// Camera frame: z along the optical axis (forward), x to the right of the
+// image, y down. Image coordinates are metres on the sensor plane:
+// u = f X / Z, v = f Y / Z, origin at the principal point, which is the sensor
+// centre. Pixel coordinates (for display) put (0, 0) at the top-left corner of
+// the sensor and (width_px, height_px) at the bottom-right corner:
+// px = width_px / 2 + u / pixel_pitch, py = height_px / 2 + v / pixel_pitch.
+#pragma once
+
+#include "ilc/sim/types.hpp"
+
+namespace ilc::sim {
+
+struct CameraParameters {
+  // Extrinsics: where the camera is, the world point on its optical axis and
+  // the world direction that appears "up" in the image.
+  Vector3 position = Vector3(2.9, 0.35, 0.55);
+  Vector3 look_at = Vector3(0.75, -0.165, 0.15);
+  Vector3 up = Vector3(0.0, 0.0, 1.0);
+  // Intrinsics: 16 mm lens on a 1/2" sensor, 640 x 480 pixels of 10 um.
+  double focal_length = 0.016;  // [m]
+  double pixel_pitch = 10e-6;   // [m / pixel], square pixels
+  int width_px = 640;
+  int height_px = 480;
+};
+
+// Features projected for one pose of the cube.
+struct FeatureFrame {
+  FeatureVector image = FeatureVector::Zero();  // [u1 v1 ... u4 v4] in metres; NaN for a point not in front
+  Eigen::Matrix<double, kFeaturePoints, 1> depth = Eigen::Matrix<double, kFeaturePoints, 1>::Zero();  // Z [m]
+  bool in_front = false;       // every point has depth > focal length
+  bool inside_sensor = false;  // in_front and every point lies on the sensor
+  // The points, taken in order 1-2-3-4, wind counter-clockwise about the
+  // normal that points toward the camera: the cube face (corners ordered about
+  // its outward normal, see held_cube.hpp) shows its front, not its back.
+  bool facing_camera = false;
+};
+
+class PinholeCamera {
+ public:
+  // Throws std::invalid_argument for non-finite or non-positive intrinsics,
+  // look_at == position, or an up vector parallel to the optical axis.
+  explicit PinholeCamera(const CameraParameters& parameters);
+
+  const CameraParameters& parameters() const { return parameters_; }
+
+  // Rotation taking world-frame vectors to camera-frame vectors.
+  const Eigen::Matrix3d& rotation_world_to_camera() const { return r_cw_; }
+  Vector3 to_camera_frame(const Vector3& world_point) const;
+
+  // Half sizes of the sensor [m] (the image coordinates run over +-these).
+  double half_width() const;
+  double half_height() const;
+
+  // Projects the 4 world points (columns) to the feature vector.
+  FeatureFrame project(const CornerMatrix& world_points) const;
+
+  // True if every (u, v) pair lies on the sensor shrunk by margin_px on each side.
+  bool inside_sensor(const FeatureVector& image, double margin_px = 0.0) const;
+
+  // Metres on the sensor -> pixels (see the header comment) and back.
+  FeatureVector to_pixels(const FeatureVector& image) const;
+  FeatureVector from_pixels(const FeatureVector& pixels) const;
+
+ private:
+  CameraParameters parameters_;
+  Eigen::Matrix3d r_cw_;
+};
+
+}  // namespace ilc::sim

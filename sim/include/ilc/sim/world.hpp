@@ -1,0 +1,96 @@
+// The simulated experiment of the paper's Section 5, one sample at a time:
+// a PUMA 560 holding a cube in front of a static 16 mm camera, velocity-driven
+// joints, and the teacher's recorded demonstration with its ground truth.
+//
+//   World w(config);                 // validates, records the demonstration, resets trial 0
+//   w.reset_trial(i);                // start of trial i (same start every time, optional seeded perturbation)
+//   for (k = 0; k < K - 1; ++k) {
+//     FeatureVector x = w.camera_features();      // what the camera reports at sample k
+//     JointVector u = controller(x, k);
+//     w.apply_joint_velocity(u);                  // hold u for tau, capture frame k+1
+//   }
+//   w.point1_cartesian_error(k);                  // ground truth vs. the demonstration at sample k
+//
+// The world never ends on its own: sample_index() may exceed K-1, only the
+// ground-truth comparisons need k < K. Deterministic: the same config (and seed)
+// and the same calls give bit-identical results.
+#pragma once
+
+#include <cstdint>
+
+#include "ilc/sim/camera_sampler.hpp"
+#include "ilc/sim/demonstration.hpp"
+#include "ilc/sim/image_feature_model.hpp"
+#include "ilc/sim/joint_drives.hpp"
+#include "ilc/sim/world_config.hpp"
+
+namespace ilc::sim {
+
+// Noise streams are keyed by purpose so the noise and the reset perturbation
+// of a trial are independent of each other.
+inline constexpr std::uint64_t kNoiseStream = 0x6e6f697365ULL;          // "noise"
+inline constexpr std::uint64_t kResetStream = 0x7265736574ULL;          // "reset"
+
+class World {
+ public:
+  // Throws ConfigError if the configuration is invalid (see validate()).
+  explicit World(const WorldConfig& config);
+
+  const WorldConfig& config() const { return config_; }
+  const Demonstration& demonstration() const { return demonstration_; }
+  const ImageFeatureModel& model() const { return model_; }
+
+  // Starts trial `trial_index`: arm at rest at the (perturbed) demonstration
+  // start, sample index 0, camera frame 0 captured with the trial's noise stream.
+  void reset_trial(std::uint64_t trial_index);
+  std::uint64_t trial_index() const { return trial_; }
+
+  std::uint64_t sample_index() const { return sample_; }  // samples since the reset
+  double time() const { return time_; }                    // seconds since the reset
+
+  // The camera's report at the current sample (noise and latency included).
+  const FeatureVector& camera_features() const { return camera_.reported().image; }
+  const CameraMeasurement& camera_measurement() const { return camera_.reported(); }
+  // All four features are on the sensor and the face is turned toward the camera.
+  bool features_visible() const { return camera_.reported().inside_sensor && camera_.reported().facing_camera; }
+
+  // Noise-free, latency-free projection of the current pose (ground truth).
+  const FeatureFrame& true_features() const { return truth_; }
+
+  // Holds the velocity set-point u [rad/s] for one sample (tau) or for dt
+  // seconds, then captures the next camera frame. Throws std::invalid_argument
+  // (state unchanged) for a non-finite u or dt <= 0 / non-finite dt.
+  DriveStepReport apply_joint_velocity(const JointVector& u);
+  DriveStepReport apply_joint_velocity(const JointVector& u, double dt);
+
+  const JointVector& joint_positions() const { return drives_.positions(); }
+  const JointVector& joint_velocities() const { return drives_.velocities(); }
+
+  // Cube corners of the current pose, world frame [m].
+  const CornerMatrix& cube_corners() const { return corners_; }
+
+  // Ground truth: current corner position minus the demonstration's at sample
+  // k, world frame [m]. Throw std::out_of_range for k >= K.
+  Vector3 point1_cartesian_error(std::size_t k) const;
+  CornerMatrix cartesian_errors(std::size_t k) const;
+
+  // True image Jacobian at the current joint angles (for oracle controllers
+  // and diagnostics; the learning controllers get only the demonstration bounds).
+  ImageJacobian true_image_jacobian() const { return model_.jacobian(drives_.positions()); }
+
+ private:
+  void refresh_pose();
+
+  WorldConfig config_;
+  ImageFeatureModel model_;
+  Demonstration demonstration_;
+  JointDrives drives_;
+  CameraSampler camera_;
+  std::uint64_t trial_ = 0;
+  std::uint64_t sample_ = 0;
+  double time_ = 0.0;
+  CornerMatrix corners_ = CornerMatrix::Zero();
+  FeatureFrame truth_{};
+};
+
+}  // namespace ilc::sim

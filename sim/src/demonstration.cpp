@@ -1,0 +1,166 @@
+#include "ilc/sim/demonstration.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "ilc/sim/jacobian_bounds.hpp"
+
+namespace ilc::sim {
+
+namespace {
+
+void check_spec(const DemonstrationSpec& spec) {
+  if (!spec.start_joints.allFinite()) throw std::invalid_argument("demonstration: start_joints are not finite");
+  for (std::size_t i = 0; i < spec.submovements.size(); ++i) {
+    const Submovement& s = spec.submovements[i];
+    const std::string which = "demonstration: sub-movement " + std::to_string(i);
+    if (!std::isfinite(s.start)) throw std::invalid_argument(which + " start is not finite");
+    if (!std::isfinite(s.duration) || !(s.duration > 0.0)) {
+      throw std::invalid_argument(which + " duration must be finite and > 0");
+    }
+    if (!s.displacement.allFinite()) throw std::invalid_argument(which + " displacement is not finite");
+  }
+}
+
+JointMotion evaluate_checked(const DemonstrationSpec& spec, double t) {
+  JointMotion m;
+  m.theta = spec.start_joints;
+  for (const Submovement& s : spec.submovements) {
+    const double r = (t - s.start) / s.duration;
+    if (r <= 0.0) continue;
+    if (r >= 1.0) {
+      m.theta += s.displacement;
+      continue;
+    }
+    const double r2 = r * r;
+    const double r3 = r2 * r;
+    const double pos = r3 * (10.0 - 15.0 * r + 6.0 * r2);
+    const double vel = 30.0 * r2 * (1.0 - 2.0 * r + r2) / s.duration;  // 30 r^2 (1-r)^2 / T
+    m.theta += pos * s.displacement;
+    m.theta_dot += vel * s.displacement;
+  }
+  return m;
+}
+
+}  // namespace
+
+DemonstrationSpec demonstration_preset(DemonstrationPreset preset) {
+  DemonstrationSpec spec;
+  // Start pose: elbow up, forearm tilted down, wrist bent so the flange +z
+  // axis (and the feature face) points roughly along world +x, toward the camera.
+  spec.start_joints << 0.0, 1.0, -3.17, 0.0, 0.6, 0.0;
+  auto sub = [](double start, double duration, double j1, double j2, double j3, double j4, double j5, double j6) {
+    Submovement s;
+    s.start = start;
+    s.duration = duration;
+    s.displacement << j1, j2, j3, j4, j5, j6;
+    return s;
+  };
+  spec.submovements = {
+      sub(0.00, 1.60, 0.30, 0.35, -0.20, 0.30, -0.15, 0.15),
+      sub(1.00, 1.80, -0.65, -0.50, 0.25, -0.80, 0.20, -0.25),
+      sub(2.30, 1.60, 0.15, 0.20, 0.25, 0.00, -0.35, 0.00),
+      sub(3.40, 1.60, 0.15, 0.00, -0.25, 0.20, 0.25, 0.10),
+  };
+  if (preset == DemonstrationPreset::kSmallSlow) {
+    for (Submovement& s : spec.submovements) s.displacement /= 3.0;
+  } else if (preset != DemonstrationPreset::kSweepAndLift) {
+    throw std::invalid_argument("demonstration: unknown preset");
+  }
+  return spec;
+}
+
+JointMotion evaluate_demonstration(const DemonstrationSpec& spec, double t) {
+  check_spec(spec);
+  if (!std::isfinite(t)) throw std::invalid_argument("demonstration: time is not finite");
+  return evaluate_checked(spec, t);
+}
+
+Demonstration Demonstration::record(const DemonstrationSpec& spec, const ImageFeatureModel& model, double tau,
+                                    int samples, double jacobian_bound_fraction) {
+  check_spec(spec);
+  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("demonstration: tau must be finite and > 0");
+  if (samples < 2) throw std::invalid_argument("demonstration: need at least 2 samples");
+  Demonstration d;
+  d.spec_ = spec;
+  d.tau_ = tau;
+  d.bound_fraction_ = jacobian_bound_fraction;
+  const auto n = static_cast<std::size_t>(samples);
+  d.x_d_.resize(n);
+  d.xdot_d_.resize(n);
+  d.theta_d_.resize(n);
+  d.theta_dot_d_.resize(n);
+  d.corners_.resize(n);
+  d.jacobian_.resize(n);
+  d.jacobian_min_.resize(n);
+  d.jacobian_max_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string at = "demonstration sample " + std::to_string(k) + ": ";
+    const JointMotion m = evaluate_checked(spec, static_cast<double>(k) * tau);
+    if (!model.arm().within_limits(m.theta)) throw std::invalid_argument(at + "joint angles outside the joint limits");
+    const FeatureFrame f = model.features(m.theta);
+    if (!f.in_front) throw std::invalid_argument(at + "a feature point is not in front of the camera");
+    d.theta_d_[k] = m.theta;
+    d.theta_dot_d_[k] = m.theta_dot;
+    d.corners_[k] = model.corners_in_world(m.theta);
+    d.x_d_[k] = f.image;
+    d.jacobian_[k] = model.jacobian(m.theta);
+    const JacobianBounds b = jacobian_bounds(d.jacobian_[k], jacobian_bound_fraction);
+    d.jacobian_min_[k] = b.lower;
+    d.jacobian_max_[k] = b.upper;
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) d.xdot_d_[k] = (d.x_d_[k + 1] - d.x_d_[k]) / tau;
+  d.xdot_d_[n - 1] = d.xdot_d_[n - 2];
+  return d;
+}
+
+void Demonstration::check(std::size_t k) const {
+  if (k >= x_d_.size()) {
+    throw std::out_of_range("demonstration: sample " + std::to_string(k) + " outside 0.." +
+                            std::to_string(x_d_.size() - 1));
+  }
+}
+
+double Demonstration::time(std::size_t k) const {
+  check(k);
+  return static_cast<double>(k) * tau_;
+}
+const FeatureVector& Demonstration::x_d(std::size_t k) const {
+  check(k);
+  return x_d_[k];
+}
+const FeatureVector& Demonstration::xdot_d(std::size_t k) const {
+  check(k);
+  return xdot_d_[k];
+}
+const JointVector& Demonstration::theta_d(std::size_t k) const {
+  check(k);
+  return theta_d_[k];
+}
+const JointVector& Demonstration::theta_dot_d(std::size_t k) const {
+  check(k);
+  return theta_dot_d_[k];
+}
+const CornerMatrix& Demonstration::corners(std::size_t k) const {
+  check(k);
+  return corners_[k];
+}
+Vector3 Demonstration::point1(std::size_t k) const {
+  check(k);
+  return corners_[k].col(0);
+}
+const ImageJacobian& Demonstration::jacobian(std::size_t k) const {
+  check(k);
+  return jacobian_[k];
+}
+const ImageJacobian& Demonstration::jacobian_min(std::size_t k) const {
+  check(k);
+  return jacobian_min_[k];
+}
+const ImageJacobian& Demonstration::jacobian_max(std::size_t k) const {
+  check(k);
+  return jacobian_max_[k];
+}
+
+}  // namespace ilc::sim

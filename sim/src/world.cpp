@@ -1,0 +1,59 @@
+#include "ilc/sim/world.hpp"
+
+namespace ilc::sim {
+
+namespace {
+
+// Validates before any member is built, so a bad config fails with a
+// ConfigError rather than with whatever the first component throws.
+const WorldConfig& validated(const WorldConfig& config) {
+  validate(config);
+  return config;
+}
+
+}  // namespace
+
+World::World(const WorldConfig& config)
+    : config_(validated(config)),
+      model_(ArmKinematics(config_.arm), HeldCube(config_.cube), PinholeCamera(config_.camera)),
+      demonstration_(Demonstration::record(config_.demonstration, model_, config_.tau, config_.samples,
+                                           config_.jacobian_bound_fraction)),
+      drives_(config_.drives, config_.arm.limits),
+      camera_(config_.sampling, config_.camera.pixel_pitch) {
+  reset_trial(0);
+}
+
+void World::reset_trial(std::uint64_t trial_index) {
+  const JointVector start = perturbed_start(config_.reset, model_, demonstration_.theta_d(0),
+                                            Xoshiro256StarStar::for_stream(config_.seed, trial_index, kResetStream));
+  drives_.reset(start);
+  trial_ = trial_index;
+  sample_ = 0;
+  time_ = 0.0;
+  refresh_pose();
+  camera_.reset(truth_, Xoshiro256StarStar::for_stream(config_.seed, trial_index, kNoiseStream));
+}
+
+DriveStepReport World::apply_joint_velocity(const JointVector& u) { return apply_joint_velocity(u, config_.tau); }
+
+DriveStepReport World::apply_joint_velocity(const JointVector& u, double dt) {
+  const DriveStepReport report = drives_.step(u, dt);  // throws before changing anything on bad input
+  ++sample_;
+  time_ += dt;
+  refresh_pose();
+  camera_.capture(truth_);
+  return report;
+}
+
+void World::refresh_pose() {
+  corners_ = model_.corners_in_world(drives_.positions());
+  truth_ = model_.camera().project(corners_);
+}
+
+Vector3 World::point1_cartesian_error(std::size_t k) const {
+  return corners_.col(0) - demonstration_.point1(k);
+}
+
+CornerMatrix World::cartesian_errors(std::size_t k) const { return corners_ - demonstration_.corners(k); }
+
+}  // namespace ilc::sim

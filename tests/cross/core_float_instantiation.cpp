@@ -1,0 +1,20 @@
+// Explicit float instantiations of every controller configuration core/ offers, compiled for
+// the bare-metal Cortex-M4F target by cross_core_headers_cortex_m4: every member function is
+// instantiated (not only those a particular program calls), so a construct that does not build
+// for arm-none-eabi (no exceptions, no RTTI, 32-bit size_t/int, single-precision FPU) or that
+// references the heap shows up here. The test also runs nm on this object.
+#include "ilc/core/ilc.hpp"
+
+namespace ilc {
+
+// The paper's visual-servoing configuration (n = 8, m = 6, L = 9, K = 251).
+template class IlcController<float, 8, 6, 251, TaylorBasis<float, 8>, ConstantKernel<float>>;
+// First-order kernel (one state scalar per element).
+template class IlcController<float, 8, 6, 32, TaylorBasis<float, 8>, FirstOrderKernel<float>>;
+// Gaussian RBF basis and a wide input matrix (n < m: the other branch of the least-norm solver).
+template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4>, ConstantKernel<float>>;
+template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4, false>, FirstOrderKernel<float>>;
+// The dynamic-Broyden baseline.
+template class BroydenController<float, 8, 6, 251>;
+
+}  // namespace ilc

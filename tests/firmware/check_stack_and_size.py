@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""firmware_stack_and_size: for each image,
+  - the static worst-case stack bound (tools/firmware/scripts/stack_report.py, from GCC's
+    -fstack-usage/-fcallgraph-info output plus library disassembly) must exist (no recursion,
+    no unbounded frame, every indirect call resolved) and fit the reserved stack;
+  - the stack high-water mark measured on QEMU must not exceed that bound (else the analysis
+    missed a path);
+and report the controller step()'s own worst-case stack and the image's section sizes
+(text/data/bss/stack, arm-none-eabi-size -A)."""
+
+import argparse
+import importlib.util
+import json
+import pathlib
+import subprocess
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import firmware_output  # noqa: E402
+
+# Reset_Handler calls these in sequence, each with SP at the top of the stack; the static
+# constructors and the print sink are the only indirect-call targets.
+PROGRAM_ROOTS = ["^ilc_firmware_init$", "^main$", "^ilc_firmware_exit$"]
+# A fault can happen at any depth: its report needs the exception frame (8 core + 18 FP
+# words, lazy FP stacking reserves them) plus the handler's own stack, on top of the deepest
+# program path.
+FAULT_ROOT = "^ilc_firmware_fault$"
+EXCEPTION_FRAME_BYTES = 104
+STEP_ROOT = "IlcController.*4stepE"
+INDIRECT = "_GLOBAL__sub_I_|print_line"
+PAINT_MARGIN = 64  # words the startup code leaves unpainted below its own frame
+
+
+def short_name(label):
+    """'ilc::Status ilc::IlcController<S, N>::step(int, ...) [with ...]' -> 'ilc::IlcController::step'."""
+    out, depth = [], 0
+    for ch in label.split("(")[0] if not label.startswith("_") else label:
+        if ch == "<":
+            depth += 1
+        elif ch == ">":
+            depth -= 1
+        elif depth == 0:
+            out.append(ch)
+    return "".join(out).split(" ")[-1]
+
+
+def sections(size_tool, elf):
+    out = subprocess.run([size_tool, "-A", "-d", str(elf)], check=True, capture_output=True, text=True).stdout
+    result = {}
+    for line in out.splitlines():
+        fields = line.split()
+        if len(fields) == 3 and fields[0].startswith("."):
+            result[fields[0]] = int(fields[1])
+    return result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--runner", required=True)
+    ap.add_argument("--stack-report", required=True)
+    ap.add_argument("--build-dir", required=True, type=pathlib.Path)
+    ap.add_argument("--profile", action="append", required=True)
+    ap.add_argument("--size", default="arm-none-eabi-size")
+    ap.add_argument("--objdump", default="arm-none-eabi-objdump")
+    ap.add_argument("--timeout", type=float, default=120.0)
+    args = ap.parse_args()
+    spec = importlib.util.spec_from_file_location("run_qemu", args.runner)
+    runner = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(runner)
+
+    failures = 0
+    for profile in args.profile:
+        name = f"ilc_firmware_{profile}"
+        elf = args.build_dir / f"{name}.elf"
+        cmd = [sys.executable, args.stack_report, "--elf", str(elf), "--objdump", args.objdump,
+               "--ci-dir", str(args.build_dir / "CMakeFiles" / f"{name}.dir"),
+               "--ci-dir", str(args.build_dir / "CMakeFiles" / "ilc_firmware_board.dir"),
+               "--indirect", INDIRECT, "--json"]
+        for root in PROGRAM_ROOTS + [FAULT_ROOT, STEP_ROOT]:
+            cmd += ["--root", root]
+        report = subprocess.run(cmd, capture_output=True, text=True)
+        if report.returncode != 0:
+            print(f"FAIL {profile}: stack analysis failed: {report.stderr}")
+            failures += 1
+            continue
+        bounds = json.loads(report.stdout)
+        step = [v for k, v in bounds.items() if "::step(" in k]
+        fault = [v["bytes"] for k, v in bounds.items() if "ilc_firmware_fault" in k]
+        program = max(v["bytes"] for k, v in bounds.items() if "::step(" not in k and "ilc_firmware_fault" not in k)
+
+        status, out, err = runner.run(elf, args.timeout)
+        try:
+            r = firmware_output.parse(out, expect_diagnostics=True) if status == 0 else None
+        except ValueError as e:
+            r = None
+            err += str(e)
+        if r is None:
+            print(f"FAIL {profile}: run failed (status {status}): {err}")
+            failures += 1
+            continue
+        sec = sections(args.size, elf)
+        text = sum(sec.get(s, 0) for s in (".isr_vector", ".text", ".rodata", ".ARM.extab", ".ARM.exidx",
+                                           ".preinit_array", ".init_array"))
+        print(f"{profile}: text {text} B, data {sec.get('.data', 0)} B, bss {sec.get('.bss', 0)} B "
+              f"(controller {r['controller_bytes']} B), stack {sec.get('.stack', 0)} B; "
+              f"RAM total {sec.get('.data', 0) + sec.get('.bss', 0) + sec.get('.stack', 0)} B")
+        if len(step) != 1:
+            print(f"FAIL {profile}: expected one controller step() in the image, found {len(step)}")
+            failures += 1
+            continue
+        step_path = " > ".join(f"{short_name(n)} {f}" for n, f in step[0]["path"])
+        print(f"{profile}: step() worst-case stack {step[0]['bytes']} B ({step_path})")
+        worst = program + EXCEPTION_FRAME_BYTES + fault[0]
+        print(f"{profile}: whole-program static bound {program} B, measured peak {r['stack_peak']} B, "
+              f"with a fault report on top {worst} B, reserved {r['stack_size']} B")
+        if worst > r["stack_size"]:
+            print(f"FAIL {profile}: the static bound (with a fault report) exceeds the reserved stack")
+            failures += 1
+        if r["stack_peak"] > program + PAINT_MARGIN:
+            print(f"FAIL {profile}: measured peak above the static bound: the analysis missed a path")
+            failures += 1
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,93 @@
+"""The firmware experiment's output format, shared by the tests/firmware checks.
+
+A run prints (firmware_experiment.cpp):
+  ilc-firmware profile=<p> n=8 m=6 L=9 K=<K> trials=<T> scalar=float
+  trial=<i> tracked=<n> segment_end=<k> events=0x<hh> rms=<float> max=<float>     (T lines)
+  table_bytes=<b> table_fnv1a64=0x<16 hex> state_fnv1a64=0x<16 hex>
+  result=ok complete_at_trial=<i> first_rms=<float> last_rms=<float>
+and the firmware alone adds diagnostics starting with '#':
+  # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b>
+where <float> is 0x<8 hex digits of the IEEE-754 bits>(<d.ddddde+XX>).
+"""
+
+import re
+import struct
+
+FLOAT = r"0x([0-9a-f]{8})\(([-0-9.e+a-z]+)\)"
+HEADER_RE = re.compile(r"^ilc-firmware profile=(\w+) n=8 m=6 L=9 K=(\d+) trials=(\d+) scalar=float$")
+TRIAL_RE = re.compile(r"^trial=(\d+) tracked=(\d+) segment_end=(\d+) events=0x([0-9a-f]{2}) "
+                      rf"rms={FLOAT} max={FLOAT}$")
+HASH_RE = re.compile(r"^table_bytes=(\d+) table_fnv1a64=0x[0-9a-f]{16} state_fnv1a64=0x[0-9a-f]{16}$")
+RESULT_RE = re.compile(rf"^result=ok complete_at_trial=(\d+) first_rms={FLOAT} last_rms={FLOAT}$")
+STACK_RE = re.compile(r"^# stack_peak_bytes=(\d+) stack_size_bytes=(\d+) controller_bytes=(\d+)$")
+
+WEIGHTS_PER_ROW = 8 + 8 * 9 + 8 * 9 * 6  # n + nL + nLm, constant kernel (no kernel state)
+
+
+def bits_to_float(hex_bits):
+    return struct.unpack("<f", struct.pack("<I", int(hex_bits, 16)))[0]
+
+
+def check_float(hex_bits, decimal, what):
+    """The decimal rendering must agree with the exact bits to its 6 significant digits."""
+    value = bits_to_float(hex_bits)
+    shown = float(decimal)
+    if not (abs(value - shown) <= 1e-5 * abs(value) + 1e-45):
+        raise ValueError(f"{what}: 0x{hex_bits} is {value!r} but prints as {decimal}")
+    return value
+
+
+def parse(text, expect_diagnostics):
+    """Validates a complete output; returns a dict of the parsed figures. Raises ValueError."""
+    lines = text.splitlines()
+    diagnostics = [l for l in lines if l.startswith("#")]
+    body = [l for l in lines if not l.startswith("#")]
+    if not body:
+        raise ValueError("no output")
+    m = HEADER_RE.match(body[0])
+    if not m:
+        raise ValueError(f"bad header line: {body[0]!r}")
+    result = {"profile": m.group(1), "K": int(m.group(2)), "trials": int(m.group(3)), "rms": []}
+    trials = result["trials"]
+    if len(body) != 1 + trials + 2:
+        raise ValueError(f"expected {1 + trials + 2} lines besides diagnostics, got {len(body)}")
+    for i in range(trials):
+        line = body[1 + i]
+        t = TRIAL_RE.match(line)
+        if not t:
+            raise ValueError(f"bad trial line: {line!r}")
+        if int(t.group(1)) != i + 1:
+            raise ValueError(f"trial lines out of order at {line!r}")
+        tracked, segment_end = int(t.group(2)), int(t.group(3))
+        if not (1 <= tracked <= result["K"] and segment_end < result["K"]):
+            raise ValueError(f"trial figures out of range: {line!r}")
+        result["rms"].append(check_float(t.group(5), t.group(6), f"trial {i + 1} rms"))
+        check_float(t.group(7), t.group(8), f"trial {i + 1} max")
+    h = HASH_RE.match(body[1 + trials])
+    if not h:
+        raise ValueError(f"bad hash line: {body[1 + trials]!r}")
+    if int(h.group(1)) != result["K"] * WEIGHTS_PER_ROW * 4:
+        raise ValueError(f"table_bytes {h.group(1)} != K * {WEIGHTS_PER_ROW} * 4")
+    r = RESULT_RE.match(body[2 + trials])
+    if not r:
+        raise ValueError(f"bad or failing result line: {body[2 + trials]!r}")
+    result["complete_at_trial"] = int(r.group(1))
+    first = check_float(r.group(2), r.group(3), "first_rms")
+    last = check_float(r.group(4), r.group(5), "last_rms")
+    if first != result["rms"][0] or last != result["rms"][-1]:
+        raise ValueError("first_rms/last_rms differ from the trial lines")
+    if expect_diagnostics:
+        if len(diagnostics) != 1 or not STACK_RE.match(diagnostics[0]):
+            raise ValueError(f"expected one stack diagnostic line, got {diagnostics!r}")
+        s = STACK_RE.match(diagnostics[0])
+        result["stack_peak"], result["stack_size"], result["controller_bytes"] = map(int, s.groups())
+        if not 0 < result["stack_peak"] < result["stack_size"]:
+            raise ValueError(f"stack peak {result['stack_peak']} not within the stack {result['stack_size']}")
+    elif diagnostics:
+        raise ValueError(f"unexpected diagnostic lines: {diagnostics!r}")
+    return result
+
+
+def comparable_lines(text):
+    """The lines both the firmware and the host twin print (diagnostics removed)."""
+    return [l for l in text.splitlines() if not l.startswith("#")]

@@ -1,0 +1,218 @@
+// The world as a whole: configuration validation, trial reset, the
+// per-sample interface, ground truth and bit-identical determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "ilc/sim/world.hpp"
+#include "sim_test_support.hpp"
+
+namespace ilc::sim {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// Expects validate() and World() to throw a ConfigError whose message contains `needle`.
+void expect_config_error(const std::function<void(WorldConfig&)>& edit, const std::string& needle) {
+  WorldConfig c;
+  edit(c);
+  try {
+    validate(c);
+    ADD_FAILURE() << "no ConfigError; expected one mentioning '" << needle << "'";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
+  }
+  EXPECT_THROW(World{c}, ConfigError);
+}
+
+TEST(WorldConfig, DefaultsAreValid) { EXPECT_NO_THROW(validate(WorldConfig{})); }
+
+TEST(WorldConfig, RejectsInvalidFields) {
+  expect_config_error([](WorldConfig& c) { c.tau = 0.0; }, "tau");
+  expect_config_error([](WorldConfig& c) { c.tau = kNan; }, "tau");
+  expect_config_error([](WorldConfig& c) { c.samples = 1; }, "samples");
+  expect_config_error([](WorldConfig& c) { c.jacobian_bound_fraction = 1.0; }, "jacobian_bound_fraction");
+  expect_config_error([](WorldConfig& c) { c.view_margin_px = -1.0; }, "view_margin_px");
+  expect_config_error([](WorldConfig& c) { c.arm.limits.lower(0) = 5.0; }, "arm");
+  expect_config_error([](WorldConfig& c) { c.cube.edge = -0.1; }, "cube");
+  expect_config_error([](WorldConfig& c) { c.camera.focal_length = 0.0; }, "camera");
+  expect_config_error([](WorldConfig& c) { c.camera.look_at = c.camera.position; }, "camera");
+  expect_config_error([](WorldConfig& c) { c.camera.pixel_pitch = kNan; }, "camera");
+  expect_config_error([](WorldConfig& c) { c.sampling.noise_px = -0.5; }, "sampling");
+  expect_config_error([](WorldConfig& c) { c.sampling.latency_frames = 99; }, "latency_frames");
+  expect_config_error([](WorldConfig& c) { c.drives.velocity_limit(4) = 0.0; }, "velocity_limit");
+  expect_config_error([](WorldConfig& c) { c.drives.acceleration_limit(1) = kNan; }, "acceleration_limit");
+  expect_config_error([](WorldConfig& c) { c.drives.lag_time_constant = -1.0; }, "lag_time_constant");
+  expect_config_error([](WorldConfig& c) { c.reset.joint_perturbation = -0.1; }, "joint_perturbation");
+  expect_config_error([](WorldConfig& c) { c.reset.image_deadzone = kNan; }, "image_deadzone");
+  expect_config_error([](WorldConfig& c) { c.demonstration.submovements[0].duration = -1.0; }, "duration");
+}
+
+TEST(WorldConfig, RejectsUnexecutableDemonstrations) {
+  // Camera moved so close that the motion does not fit on the sensor.
+  expect_config_error([](WorldConfig& c) { c.camera.position = Vector3(1.4, -0.1, 0.1); }, "leaves the camera view");
+  // Drives too slow for the teacher's motion.
+  expect_config_error([](WorldConfig& c) { c.drives.velocity_limit(0) = 0.2; }, "exceeds drives.velocity_limit");
+  // A pose outside the joint limits.
+  expect_config_error([](WorldConfig& c) { c.demonstration.submovements[0].displacement(4) = 3.0; },
+                      "outside the joint limits");
+  // Camera behind the robot: the points are in view, but it sees the back of the feature face.
+  expect_config_error(
+      [](WorldConfig& c) {
+        c.camera.position = Vector3(-2.6, -0.15, 0.3);
+        c.camera.look_at = Vector3(0.75, -0.15, 0.1);
+      },
+      "turns the feature face away");
+  // Camera turned away from the robot.
+  expect_config_error(
+      [](WorldConfig& c) { c.camera.look_at = c.camera.position + (c.camera.position - c.camera.look_at); },
+      "not in front of the camera");
+}
+
+TEST(World, TrialStartsAtTheDemonstrationStart) {
+  World w{WorldConfig{}};
+  const Demonstration& d = w.demonstration();
+  for (std::uint64_t trial : {0u, 1u, 17u}) {
+    w.reset_trial(trial);
+    EXPECT_EQ(w.trial_index(), trial);
+    EXPECT_EQ(w.sample_index(), 0u);
+    EXPECT_EQ(w.time(), 0.0);
+    EXPECT_EQ(w.joint_positions(), d.theta_d(0));
+    EXPECT_EQ(w.joint_velocities(), JointVector::Zero());
+    EXPECT_EQ(w.camera_features(), d.x_d(0));
+    EXPECT_TRUE(w.features_visible());
+    EXPECT_EQ(w.point1_cartesian_error(0), Vector3::Zero());
+    EXPECT_EQ(w.cartesian_errors(0), CornerMatrix::Zero());
+    w.apply_joint_velocity(JointVector::Constant(0.1));
+  }
+}
+
+TEST(World, StepAdvancesOneSampleAndReportsGroundTruth) {
+  World w{WorldConfig{}};
+  const Demonstration& d = w.demonstration();
+  w.apply_joint_velocity(d.theta_dot_d(0));
+  EXPECT_EQ(w.sample_index(), 1u);
+  EXPECT_DOUBLE_EQ(w.time(), 0.02);
+  // Following the teacher's joint angles exactly (rate = secant slope) reproduces the demonstration.
+  for (std::size_t k = 1; k + 1 < d.samples(); ++k) {
+    const JointVector secant = (d.theta_d(k + 1) - w.joint_positions()) / d.tau();
+    w.apply_joint_velocity(secant);
+  }
+  const std::size_t last = d.samples() - 1;
+  EXPECT_LT(w.point1_cartesian_error(last).norm(), 1e-12);
+  EXPECT_LT((w.camera_features() - d.x_d(last)).norm(), 1e-14);
+  // Moving the joints moves the cube: ground truth sees the Cartesian offset.
+  JointVector u = JointVector::Zero();
+  u(0) = 0.5;  // waist: ~0.01 rad in one sample, ~8 mm at the cube
+  w.apply_joint_velocity(u);
+  const double err_mm = 1e3 * w.point1_cartesian_error(last).norm();
+  EXPECT_GT(err_mm, 4.0);
+  EXPECT_LT(err_mm, 12.0);
+  EXPECT_EQ(w.cartesian_errors(last).col(0), w.point1_cartesian_error(last));
+  EXPECT_THROW(static_cast<void>(w.point1_cartesian_error(d.samples())), std::out_of_range);
+}
+
+TEST(World, BadSetPointThrowsAndLeavesStateIntact) {
+  WorldConfig c;
+  c.sampling.noise_px = 0.2;
+  World w(c);
+  w.apply_joint_velocity(JointVector::Constant(0.05));
+  const JointVector q = w.joint_positions();
+  const FeatureVector x = w.camera_features();
+  const std::uint64_t k = w.sample_index();
+  JointVector bad = JointVector::Zero();
+  bad(3) = kNan;
+  EXPECT_THROW(w.apply_joint_velocity(bad), std::invalid_argument);
+  EXPECT_THROW(w.apply_joint_velocity(JointVector::Zero(), -1.0), std::invalid_argument);
+  EXPECT_EQ(w.joint_positions(), q);
+  EXPECT_EQ(w.camera_features(), x);
+  EXPECT_EQ(w.sample_index(), k);
+  // The noise stream did not advance either: the next frame equals that of an untouched twin.
+  World twin(c);
+  twin.apply_joint_velocity(JointVector::Constant(0.05));
+  w.apply_joint_velocity(JointVector::Zero());
+  twin.apply_joint_velocity(JointVector::Zero());
+  EXPECT_EQ(w.camera_features(), twin.camera_features());
+}
+
+TEST(World, PerturbedResetStaysInsideTheDeadzone) {
+  WorldConfig c;
+  c.reset.joint_perturbation = 0.01;
+  c.reset.image_deadzone = 5e-7;
+  World w(c);
+  const Demonstration& d = w.demonstration();
+  w.reset_trial(3);
+  const JointVector start3 = w.joint_positions();
+  for (std::uint64_t trial = 0; trial < 20; ++trial) {
+    w.reset_trial(trial);
+    const FeatureVector e = w.true_features().image - d.x_d(0);
+    EXPECT_LE(e.cwiseAbs().maxCoeff(), 5e-7) << "trial " << trial;
+    EXPECT_GT(e.cwiseAbs().maxCoeff(), 0.0) << "trial " << trial;  // it was perturbed
+    EXPECT_LE((w.joint_positions() - d.theta_d(0)).cwiseAbs().maxCoeff(), 0.01);
+    EXPECT_EQ(w.joint_velocities(), JointVector::Zero());
+    if (trial != 3) {
+      EXPECT_NE(w.joint_positions(), start3);
+    }
+  }
+  w.reset_trial(3);
+  EXPECT_EQ(w.joint_positions(), start3);  // a trial's start does not depend on history
+
+  // Without an image bound the joint offsets use the full range.
+  c.reset.image_deadzone = 0.0;
+  World free(c);
+  double largest = 0.0;
+  for (std::uint64_t trial = 0; trial < 20; ++trial) {
+    free.reset_trial(trial);
+    largest = std::max(largest, (free.joint_positions() - d.theta_d(0)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(largest, 0.005);
+  EXPECT_LE(largest, 0.01);
+}
+
+// Runs two trials of an image-feedback controller with every optional effect on
+// and hashes everything the world reports.
+std::uint64_t run_and_hash(const WorldConfig& c) {
+  test::Fnv1a h;
+  World w(c);
+  const Demonstration& d = w.demonstration();
+  for (std::size_t k = 0; k < d.samples(); ++k) {
+    h.add(d.x_d(k));
+    h.add(d.jacobian_min(k));
+  }
+  for (std::uint64_t trial = 0; trial < 2; ++trial) {
+    w.reset_trial(trial);
+    for (std::size_t k = 0; k + 1 < d.samples(); ++k) {
+      const FeatureVector e = d.x_d(k) - w.camera_features();
+      const JointVector u = d.jacobian_max(k).completeOrthogonalDecomposition().solve(d.xdot_d(k) + 3.0 * e);
+      const DriveStepReport r = w.apply_joint_velocity(u);
+      h.add(r.applied_setpoint);
+      h.add(w.camera_features());
+      h.add(w.joint_positions());
+      h.add(w.joint_velocities());
+      h.add(w.point1_cartesian_error(k + 1));
+    }
+  }
+  return h.value();
+}
+
+TEST(World, BitIdenticalForSameConfigAndSeed) {
+  WorldConfig c;
+  c.sampling.noise_px = 0.2;
+  c.sampling.latency_frames = 1;
+  c.drives.lag_time_constant = 0.02;
+  c.drives.acceleration_limit = JointVector::Constant(15.0);
+  c.reset.joint_perturbation = 0.002;
+  c.seed = 1234;
+  const std::uint64_t a = run_and_hash(c);
+  const std::uint64_t b = run_and_hash(c);
+  EXPECT_EQ(a, b);
+  c.seed = 1235;
+  EXPECT_NE(run_and_hash(c), a);  // the seed matters
+  std::printf("[ measured ] output hash 0x%016llx (seed 1234)\n", static_cast<unsigned long long>(a));
+}
+
+}  // namespace
+}  // namespace ilc::sim

@@ -1,0 +1,153 @@
+# Bare-metal firmware example: the visual-servoing ILC controller on QEMU's mps2-an386 board
+# (Cortex-M4F), printing over semihosting. See docs/firmware.md.
+#
+# Two ways to build it, both with a bare-metal toolchain file:
+#   - as part of the whole project:  cmake --preset cortex-m4 && cmake --build --preset cortex-m4
+#     (the top-level CMakeLists.txt adds this directory when ILC_HOSTED is OFF);
+#   - on its own (what tests/firmware does, and what a copied example does):
+#       cmake -S tools/firmware -B build/fw -G Ninja \
+#             --toolchain toolchain/arm-none-eabi-cortex-m4.cmake -DCMAKE_BUILD_TYPE=Release
+#     Inside the ilc-servo tree it takes core/ and the compile settings from ../..; copied
+#     elsewhere it uses an installed ilc-servo (find_package(ilc)), or set ILC_SOURCE_DIR.
+#
+# Images (in the build directory):
+#   ilc_firmware_small.elf  K = 26 samples; RAM region limited to 192 KB, so the link proves
+#                           the table fits a typical Cortex-M4 part
+#   ilc_firmware_paper.elf  the paper's n=8, m=6, L=9, K=251; needs the board's 4 MB SSRAM
+#   ilc_firmware_fault_probe.elf  crashes on purpose (tests/firmware checks fault reporting)
+# Run: qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none
+#        -semihosting-config enable=on,target=native -kernel ilc_firmware_paper.elf
+cmake_minimum_required(VERSION 3.25)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(ilc_firmware VERSION 0.1.0 DESCRIPTION "ilc-servo bare-metal firmware example" LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+
+  get_filename_component(_ilc_tree "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+  set(ILC_SOURCE_DIR "${_ilc_tree}" CACHE PATH "ilc-servo source tree providing core/ and cmake/")
+  if(EXISTS "${ILC_SOURCE_DIR}/core/CMakeLists.txt" AND EXISTS "${ILC_SOURCE_DIR}/cmake/IlcCompileOptions.cmake")
+    # The same targets and settings as the full project: ilc::core, ilc_eigen_config (the one
+    # place the EIGEN_* defines and -ffp-contract=off are chosen) and ilc_warnings.
+    find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+    include("${ILC_SOURCE_DIR}/cmake/IlcCompileOptions.cmake")
+    add_subdirectory("${ILC_SOURCE_DIR}/core" "${CMAKE_CURRENT_BINARY_DIR}/ilc_core")
+  else()
+    find_package(ilc 0.1 CONFIG REQUIRED)  # an installed ilc-servo: ilc::core, ilc::eigen_config
+    add_library(ilc_warnings INTERFACE)
+    target_compile_options(ilc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  endif()
+endif()
+
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(FATAL_ERROR "tools/firmware builds bare-metal images only: configure it with "
+                      "toolchain/arm-none-eabi-cortex-m4.cmake (got system '${CMAKE_SYSTEM_NAME}', "
+                      "compiler '${CMAKE_CXX_COMPILER_ID}')")
+endif()
+if(NOT CMAKE_CXX_FLAGS MATCHES "-mcpu=cortex-m4")
+  # The linker script and startup code are for the mps2-an386 board, a Cortex-M4F.
+  message(STATUS "tools/firmware: the images target the Cortex-M4F board mps2-an386; "
+                 "skipped for flags '${CMAKE_CXX_FLAGS}'")
+  return()
+endif()
+
+# No heap on the target, enforced at link time: every allocation entry point is wrapped to an
+# undefined symbol, so any reference to one (from our code, Eigen, libstdc++ or newlib) fails
+# the link with "undefined reference to `__wrap_malloc'" (or _Znwj, ...). newlib's _sbrk
+# comes from libgloss (nosys/rdimon), which is deliberately not linked, and the linker script
+# defines no heap region. tests/firmware proves the guard fires with probes/heap_probe.cpp.
+set(_ilc_heap_symbols
+  malloc free calloc realloc reallocf memalign valloc pvalloc aligned_alloc posix_memalign
+  _malloc_r _free_r _calloc_r _realloc_r _memalign_r
+  _sbrk _sbrk_r sbrk
+  _Znwj _Znaj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t _ZnwjSt11align_val_t _ZnajSt11align_val_t
+  _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj _ZdlPvSt11align_val_t _ZdaPvSt11align_val_t
+  __cxa_allocate_exception __cxa_throw)
+set(ILC_FIRMWARE_NO_HEAP_LINK_OPTIONS "")
+foreach(sym IN LISTS _ilc_heap_symbols)
+  list(APPEND ILC_FIRMWARE_NO_HEAP_LINK_OPTIONS "LINKER:--wrap=${sym}")
+endforeach()
+
+set(_fw "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Board support and semihosting, shared by every image.
+add_library(ilc_firmware_board OBJECT
+  "${_fw}/src/startup_mps2_an386.cpp"
+  "${_fw}/src/semihosting.cpp"
+  "${_fw}/src/assert_handler.cpp")
+target_include_directories(ilc_firmware_board PUBLIC "${_fw}/src")
+target_compile_features(ilc_firmware_board PUBLIC cxx_std_20)
+target_compile_options(ilc_firmware_board PRIVATE -fstack-usage -fcallgraph-info=su)
+target_link_libraries(ilc_firmware_board PRIVATE ilc_warnings)
+
+# ilc_firmware_add_image(<name> SOURCES ... [DEFINITIONS ...] ROM_LENGTH <len> RAM_LENGTH <len>
+#                        STACK_SIZE <bytes>)
+# Links <name>.elf for mps2-an386 with its own linker script (memory lengths as given), the
+# no-heap link options, a map file, and -fstack-usage / -fcallgraph-info outputs (.su/.ci next
+# to the objects) for scripts/stack_report.py.
+function(ilc_firmware_add_image name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "EXCLUDE_FROM_ALL" "ROM_LENGTH;RAM_LENGTH;STACK_SIZE" "SOURCES;DEFINITIONS")
+  set(ILC_FW_ROM_ORIGIN 0x00000000)
+  set(ILC_FW_ROM_LENGTH ${arg_ROM_LENGTH})
+  set(ILC_FW_RAM_ORIGIN 0x20000000)
+  set(ILC_FW_RAM_LENGTH ${arg_RAM_LENGTH})
+  set(ILC_FW_STACK_SIZE ${arg_STACK_SIZE})
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}.ld")
+  configure_file("${_fw}/linker/mps2_an386.ld.in" "${script}" @ONLY)
+
+  set(exclude "")
+  if(arg_EXCLUDE_FROM_ALL)
+    set(exclude EXCLUDE_FROM_ALL)
+  endif()
+  add_executable(${name} ${exclude} ${arg_SOURCES} $<TARGET_OBJECTS:ilc_firmware_board>)
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS "${script}")
+  target_include_directories(${name} PRIVATE "${_fw}/src")
+  target_compile_definitions(${name} PRIVATE ${arg_DEFINITIONS})
+  target_compile_options(${name} PRIVATE -fstack-usage -fcallgraph-info=su)
+  target_link_libraries(${name} PRIVATE ilc::core ilc_warnings)
+  target_link_options(${name} PRIVATE
+    -nostartfiles --specs=nano.specs
+    "-T${script}"
+    "LINKER:--gc-sections"
+    "LINKER:-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map"
+    "LINKER:--print-memory-usage"
+    "LINKER:--no-warn-rwx-segments"
+    ${ILC_FIRMWARE_NO_HEAP_LINK_OPTIONS})
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND arm-none-eabi-size -A -x "$<TARGET_FILE:${name}>" > "${CMAKE_CURRENT_BINARY_DIR}/${name}.sections.txt"
+    COMMAND arm-none-eabi-size "$<TARGET_FILE:${name}>"
+    VERBATIM)
+endfunction()
+
+set(_experiment "${_fw}/src/firmware_experiment.cpp" "${_fw}/src/firmware_main.cpp")
+
+# (a) A table a Cortex-M4 with 192 KB of RAM can hold (K = 26), linked against a 192 KB RAM
+#     region and a 512 KB ROM region: the link fails if it does not fit.
+ilc_firmware_add_image(ilc_firmware_small
+  SOURCES ${_experiment}
+  DEFINITIONS ILC_FIRMWARE_PROFILE=SmallProfile
+  ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 16384)
+
+# (b) The paper's sizes, n=8, m=6, L=9, K=251: 1.5 MB of controller state in the board's
+#     4 MB SSRAM2&3.
+ilc_firmware_add_image(ilc_firmware_paper
+  SOURCES ${_experiment}
+  DEFINITIONS ILC_FIRMWARE_PROFILE=PaperProfile
+  ROM_LENGTH 4M RAM_LENGTH 4M STACK_SIZE 16384)
+
+# Crashes on purpose: proves a fault ends the QEMU run with a failing status.
+ilc_firmware_add_image(ilc_firmware_fault_probe
+  SOURCES "${_fw}/probes/fault_probe.cpp"
+  ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 4096)
+
+# Uses the heap on purpose: linking it must fail (built only by tests/firmware on request).
+ilc_firmware_add_image(ilc_firmware_heap_probe EXCLUDE_FROM_ALL
+  SOURCES "${_fw}/probes/heap_probe.cpp"
+  ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 4096)
+# ... and its object file alone, which the symbol check must flag.
+add_library(ilc_firmware_heap_probe_object OBJECT "${_fw}/probes/heap_probe.cpp")

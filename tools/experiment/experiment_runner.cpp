@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "ilc/core/broyden_controller.hpp"
 #include "ilc/core/constant_kernel.hpp"
@@ -49,6 +50,39 @@ SampleError ExperimentRunner::measure(int k, const PlantSample& s) const {
   e.cartesian = model_.corners_in_world(s.joints).col(0) - demo_.point1(uk);
   e.image_norm = (demo_.x_d(uk) - s.features).norm();
   return e;
+}
+
+// One trial's sample loop, shared by both methods: measure, record, step the
+// controller, apply its command, until the controller finishes the trial or
+// something fails (then the trial is marked aborted with the reason).
+template <typename StepFn>
+void ExperimentRunner::run_samples(TrialPlant& plant, int trial, TrialResult& r, StepFn&& step) const {
+  if (!plant.reset_trial(trial)) {
+    r.aborted = true;
+    r.abort_reason = "plant reset failed";
+  }
+  Joints u = Joints::Zero();
+  for (int k = 0; !r.aborted; ++k) {
+    const PlantSample ps = plant.sample();
+    if (!ps.ok) {
+      r.aborted = true;
+      r.abort_reason = "no measurement at sample " + std::to_string(k);
+      break;
+    }
+    r.samples.push_back(measure(k, ps));
+    const auto [st, finished] = step(k, ps, u);
+    if (st != ilc::Status::kOk) {
+      r.aborted = true;
+      r.abort_reason = std::string("controller: ") + ilc::to_string(st) + " at sample " + std::to_string(k);
+      break;
+    }
+    if (finished) break;
+    if (!plant.apply(u)) {
+      r.aborted = true;
+      r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
+    }
+  }
+  plant.stop();
 }
 
 void ExperimentRunner::finish(TrialResult& r) const {
@@ -125,32 +159,12 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
     r.segment_end = c->segment_end();
     r.segment_end_s = demo_.time(static_cast<std::size_t>(r.segment_end));
     check(c->begin_trial(), "ILC begin_trial");
-    if (!plant.reset_trial(i)) {
-      r.aborted = true;
-      r.abort_reason = "plant reset failed";
-    }
     typename C::StepOutput out;
-    for (int k = 0; !r.aborted; ++k) {
-      const PlantSample ps = plant.sample();
-      if (!ps.ok) {
-        r.aborted = true;
-        r.abort_reason = "no measurement at sample " + std::to_string(k);
-        break;
-      }
-      r.samples.push_back(measure(k, ps));
+    run_samples(plant, i, r, [&](int k, const PlantSample& ps, Joints& u) {
       const ilc::Status st = c->step(k, ps.features, out);
-      if (st != ilc::Status::kOk) {
-        r.aborted = true;
-        r.abort_reason = std::string("controller: ") + ilc::to_string(st) + " at sample " + std::to_string(k);
-        break;
-      }
-      if (out.trial_finished) break;
-      if (!plant.apply(out.command)) {
-        r.aborted = true;
-        r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
-      }
-    }
-    plant.stop();
+      u = out.command;
+      return std::pair{st, out.trial_finished};
+    });
     typename C::Summary sum;
     check(c->end_trial(sum), "ILC end_trial");
     r.events = sum.events;
@@ -199,32 +213,12 @@ MethodRun ExperimentRunner::run_broyden(TrialPlant& plant, const ProgressFn& pro
     r.segment_end = K - 1;
     r.segment_end_s = demo_.time(static_cast<std::size_t>(K - 1));
     check(b->begin_trial(), "Broyden begin_trial");
-    if (!plant.reset_trial(i)) {
-      r.aborted = true;
-      r.abort_reason = "plant reset failed";
-    }
     Broyden::StepOutput out;
-    for (int k = 0; !r.aborted; ++k) {
-      const PlantSample ps = plant.sample();
-      if (!ps.ok) {
-        r.aborted = true;
-        r.abort_reason = "no measurement at sample " + std::to_string(k);
-        break;
-      }
-      r.samples.push_back(measure(k, ps));
+    run_samples(plant, i, r, [&](int k, const PlantSample& ps, Joints& u) {
       const ilc::Status st = b->step(k, ps.features, ps.joints, out);
-      if (st != ilc::Status::kOk) {
-        r.aborted = true;
-        r.abort_reason = std::string("controller: ") + ilc::to_string(st) + " at sample " + std::to_string(k);
-        break;
-      }
-      if (out.trial_finished) break;
-      if (!plant.apply(out.command)) {
-        r.aborted = true;
-        r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
-      }
-    }
-    plant.stop();
+      u = out.command;
+      return std::pair{st, out.trial_finished};
+    });
     Broyden::Summary sum;
     check(b->end_trial(sum), "Broyden end_trial");
     finish(r);

@@ -62,6 +62,8 @@ class ExperimentRunner {
  private:
   template <typename Kernel>
   MethodRun run_ilc_with(TrialPlant& plant, const ProgressFn& progress) const;
+  template <typename StepFn>
+  void run_samples(TrialPlant& plant, int trial, TrialResult& r, StepFn&& step) const;
   SampleError measure(int k, const PlantSample& s) const;
   void finish(TrialResult& r) const;
 

@@ -1,0 +1,50 @@
+// The bus interface every backend implements (LoopbackBus, SocketCanBus). This is
+// the only virtual dispatch on the frame path: one call per frame.
+#pragma once
+
+#include <string_view>
+
+#include "ilc/hal/bus_statistics.hpp"
+#include "ilc/hal/can_frame.hpp"
+#include "ilc/hal/error_frame.hpp"
+#include "ilc/hal/status.hpp"
+#include "ilc/hal/time.hpp"
+
+namespace ilc::hal {
+
+struct ReceivedFrame {
+  CanFrame frame;
+  MonotonicTime timestamp;  // arrival on the loop's monotonic clock
+};
+
+class CanBus {
+ public:
+  CanBus() = default;
+  CanBus(const CanBus&) = delete;
+  CanBus& operator=(const CanBus&) = delete;
+  virtual ~CanBus() = default;
+
+  // Queues one frame for transmission. Ok, or: LinkDown, BusOff, NoBuffers (the
+  // send deadline passed while the queue stayed full), FdNotSupported, InvalidFrame
+  // (error frames cannot be sent), NotOpen, IoError. Never permanently fatal: the
+  // same object can be used again after any of them.
+  [[nodiscard]] virtual Status send(const CanFrame& frame) = 0;
+
+  // Waits up to `timeout` for one frame (0 = do not wait).
+  //   Ok          a data/remote frame is in `out`;
+  //   ErrorFrame  an error frame is in `out` (counted, controller state updated);
+  //   BusOff      a bus-off error frame is in `out`;
+  //   WouldBlock  timeout 0 and nothing queued;  Timeout  nothing within timeout;
+  //   LinkDown, InvalidFrame (a malformed read was discarded), NotOpen, IoError.
+  // `out` is only written when the status is Ok, ErrorFrame or BusOff.
+  [[nodiscard]] virtual Status receive(ReceivedFrame& out, Duration timeout) = 0;
+
+  [[nodiscard]] virtual BusStatistics statistics() const = 0;
+  // Controller state as learned from error frames (ErrorActive until told otherwise).
+  [[nodiscard]] virtual ControllerState controller_state() const = 0;
+  // True when this bus accepts CAN FD frames right now.
+  [[nodiscard]] virtual bool fd_enabled() const = 0;
+  [[nodiscard]] virtual std::string_view name() const = 0;
+};
+
+}  // namespace ilc::hal

@@ -1,0 +1,34 @@
+// The kernel acceptance filters for what each node role consumes, so a node's
+// socket (or LoopbackBus endpoint) only wakes for its own traffic.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "ilc/hal/can_filter.hpp"
+
+namespace ilc::hal {
+
+enum class NodeRole : std::uint8_t { Drive, Camera, World, Master };
+
+// Fixed-capacity list (no allocation).
+struct FilterList {
+  std::array<CanFilter, 16> items{};
+  std::size_t count = 0;
+  [[nodiscard]] std::span<const CanFilter> view() const { return {items.data(), count}; }
+  void add(CanFilter f) {
+    if (count < items.size()) items[count++] = f;
+  }
+};
+
+// Drive n:  NMT, SYNC, its RPDO1 (0x200+n), the master heartbeat.
+// Camera:   NMT, SYNC, the master heartbeat.
+// World:    NMT, SYNC, trial control (0x211), the master heartbeat.
+// Master:   drive TPDO1s, camera TPDO1..4 (and the FD frame), trial status, every
+//           heartbeat (0x700-0x77F) and every EMCY (0x081-0x0FF).
+// `node` is only used for Drive.
+[[nodiscard]] FilterList consumed_filters(NodeRole role, std::uint8_t node = 0);
+
+}  // namespace ilc::hal

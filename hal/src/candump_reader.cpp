@@ -1,0 +1,201 @@
+#include "ilc/hal/candump_reader.hpp"
+
+#include <cstring>
+
+namespace ilc::hal {
+namespace {
+
+constexpr std::size_t kReaderLineLimit = 4096;
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// Parses "<seconds>.<6|9 digits>" between the parentheses.
+bool parse_timestamp(std::string_view s, RealtimeTime& out) {
+  const std::size_t dot = s.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot > 12) return false;
+  const std::string_view secs = s.substr(0, dot);
+  const std::string_view frac = s.substr(dot + 1);
+  if (frac.size() != 6 && frac.size() != 9) return false;
+  std::int64_t seconds = 0;
+  for (char c : secs) {
+    if (!is_digit(c)) return false;
+    seconds = seconds * 10 + (c - '0');
+  }
+  std::int64_t fraction = 0;
+  for (char c : frac) {
+    if (!is_digit(c)) return false;
+    fraction = fraction * 10 + (c - '0');
+  }
+  if (frac.size() == 6) fraction *= 1000;
+  out = RealtimeTime::from_ns(seconds * 1000000000 + fraction);
+  return true;
+}
+
+// Hex bytes with optional '.' separators (as lib.c accepts). Returns the byte
+// count, or -1 (bad digit / odd count) or -2 (more than max bytes).
+int parse_hex_bytes(std::string_view s, std::uint8_t* out, std::size_t max) {
+  std::size_t n = 0;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    if (s[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (i + 1 >= s.size()) return -1;
+    const int hi = hex_value(s[i]);
+    const int lo = hex_value(s[i + 1]);
+    if (hi < 0 || lo < 0) return -1;
+    if (n == max) return -2;
+    out[n++] = static_cast<std::uint8_t>(hi << 4 | lo);
+    i += 2;
+  }
+  return static_cast<int>(n);
+}
+
+Result<CanFrame, CandumpError> parse_frame_text(std::string_view s) {
+  const std::size_t hash = s.find('#');
+  if (hash == std::string_view::npos) return CandumpError::BadSeparator;
+  if (hash != 3 && hash != 8) return CandumpError::BadId;
+  std::uint32_t word = 0;
+  for (std::size_t i = 0; i < hash; ++i) {
+    const int v = hex_value(s[i]);
+    if (v < 0) return CandumpError::BadId;
+    word = word << 4 | static_cast<std::uint32_t>(v);
+  }
+  std::string_view rest = s.substr(hash + 1);
+  std::uint8_t data[kMaxFdLength];
+
+  if (hash == 8 && (word & 0x20000000U) != 0) {  // error frame
+    if (word & 0xC0000000U) return CandumpError::BadId;
+    const int n = parse_hex_bytes(rest, data, kMaxClassicLength);
+    if (n == -2) return CandumpError::BadErrorFrame;
+    if (n < 0) return CandumpError::BadData;
+    auto f = CanFrame::error(word & kMaxExtendedId, std::span<const std::uint8_t>(data, static_cast<std::size_t>(n)));
+    if (!f.ok()) return CandumpError::BadErrorFrame;
+    return f.value();
+  }
+  const IdFormat format = hash == 8 ? IdFormat::Extended : IdFormat::Standard;
+  if (format == IdFormat::Standard ? word > kMaxStandardId : word > kMaxExtendedId) return CandumpError::BadId;
+
+  if (!rest.empty() && (rest[0] == 'R' || rest[0] == 'r')) {
+    std::uint8_t dlc = 0;
+    if (rest.size() == 2) {
+      const int v = hex_value(rest[1]);
+      if (v < 0 || v > 8) return CandumpError::BadRemote;
+      dlc = static_cast<std::uint8_t>(v);
+    } else if (rest.size() > 2) {
+      return CandumpError::BadRemote;
+    }
+    auto f = CanFrame::remote(word, dlc, format);
+    if (!f.ok()) return CandumpError::BadRemote;
+    return f.value();
+  }
+  if (!rest.empty() && rest[0] == '#') {  // CAN FD
+    if (rest.size() < 2) return CandumpError::BadData;
+    const int flags = hex_value(rest[1]);
+    if (flags < 0) return CandumpError::BadData;
+    const int n = parse_hex_bytes(rest.substr(2), data, kMaxFdLength);
+    if (n == -2) return CandumpError::TooLong;
+    if (n < 0) return CandumpError::BadData;
+    if (!is_valid_fd_length(static_cast<std::size_t>(n))) return CandumpError::BadFdLength;
+    // Bit 2 (FDF) only marks the frame as FD, which '##' already says.
+    auto f = CanFrame::fd(word, std::span<const std::uint8_t>(data, static_cast<std::size_t>(n)), format,
+                          FdFlags{(flags & 1) != 0, (flags & 2) != 0});
+    if (!f.ok()) return CandumpError::BadFdLength;
+    return f.value();
+  }
+  const int n = parse_hex_bytes(rest, data, kMaxClassicLength);
+  if (n == -2) return CandumpError::TooLong;
+  if (n < 0) return CandumpError::BadData;
+  auto f = CanFrame::classic(word, std::span<const std::uint8_t>(data, static_cast<std::size_t>(n)), format);
+  if (!f.ok()) return CandumpError::TooLong;
+  return f.value();
+}
+
+}  // namespace
+
+std::string_view to_string(CandumpError e) {
+  switch (e) {
+    case CandumpError::Ok: return "ok";
+    case CandumpError::NotARecord: return "line does not start with '('";
+    case CandumpError::BadTimestamp: return "bad timestamp (expected (<seconds>.<6 or 9 digits>))";
+    case CandumpError::BadInterface: return "bad interface name (1..15 characters)";
+    case CandumpError::BadSeparator: return "bad field separator (expected single spaces and '#')";
+    case CandumpError::BadId: return "bad CAN id (3 hex digits <= 7FF, or 8 hex digits)";
+    case CandumpError::BadData: return "bad data (hex byte pairs expected)";
+    case CandumpError::TooLong: return "too many data bytes for the frame kind";
+    case CandumpError::BadFdLength: return "CAN FD length not one of 0..8,12,16,20,24,32,48,64";
+    case CandumpError::BadRemote: return "bad remote request (R or R0..R8)";
+    case CandumpError::BadErrorFrame: return "bad error frame (at most 8 data bytes)";
+    case CandumpError::TrailingGarbage: return "unexpected text after the frame";
+    case CandumpError::LineTooLong: return "line too long";
+  }
+  return "unknown";
+}
+
+Result<CandumpRecord, CandumpError> parse_candump_line(std::string_view line) {
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  if (line.empty() || line[0] != '(') return CandumpError::NotARecord;
+  if (line.size() > kReaderLineLimit) return CandumpError::LineTooLong;
+  const std::size_t close = line.find(')');
+  if (close == std::string_view::npos) return CandumpError::BadTimestamp;
+  CandumpRecord record;
+  if (!parse_timestamp(line.substr(1, close - 1), record.timestamp)) return CandumpError::BadTimestamp;
+
+  std::string_view rest = line.substr(close + 1);
+  if (rest.size() < 2 || rest[0] != ' ' || rest[1] == ' ') return CandumpError::BadSeparator;
+  rest.remove_prefix(1);
+  const std::size_t space = rest.find(' ');
+  if (space == std::string_view::npos) return CandumpError::BadSeparator;
+  const std::string_view iface = rest.substr(0, space);
+  if (iface.empty() || iface.size() > 15) return CandumpError::BadInterface;
+  std::memcpy(record.interface.data(), iface.data(), iface.size());
+  rest.remove_prefix(space + 1);
+
+  std::string_view frame_text = rest;
+  const std::size_t tail = rest.find(' ');
+  if (tail != std::string_view::npos) {
+    frame_text = rest.substr(0, tail);
+    const std::string_view extra = rest.substr(tail);
+    if (extra != " T" && extra != " R") return CandumpError::TrailingGarbage;
+  }
+  if (frame_text.empty()) return CandumpError::BadSeparator;
+  auto frame = parse_frame_text(frame_text);
+  if (!frame.ok()) return frame.status();
+  record.frame = frame.value();
+  return record;
+}
+
+std::string CandumpReader::Step::describe() const {
+  std::string s = "line " + std::to_string(line) + ": ";
+  switch (outcome) {
+    case Outcome::Record: return s + "record";
+    case Outcome::EndOfInput: return s + "end of input";
+    case Outcome::Malformed: return s + std::string(to_string(error));
+  }
+  return s;
+}
+
+CandumpReader::Step CandumpReader::next(CandumpRecord& record) {
+  while (std::getline(in_, buffer_)) {
+    ++line_;
+    if (buffer_.empty() || buffer_[0] != '(') {
+      ++skipped_;
+      continue;
+    }
+    auto parsed = parse_candump_line(buffer_);
+    if (!parsed.ok()) return Step{Outcome::Malformed, line_, parsed.status()};
+    record = parsed.value();
+    return Step{Outcome::Record, line_, CandumpError::Ok};
+  }
+  return Step{Outcome::EndOfInput, line_, CandumpError::Ok};
+}
+
+}  // namespace ilc::hal

@@ -1,0 +1,40 @@
+#include "ilc/hal/node_filters.hpp"
+
+#include "ilc/hal/dictionary.hpp"
+
+namespace ilc::hal {
+
+FilterList consumed_filters(NodeRole role, std::uint8_t node) {
+  FilterList list;
+  switch (role) {
+    case NodeRole::Drive:
+      list.add(CanFilter::standard(dict::kCobNmt));
+      list.add(CanFilter::standard(dict::kCobSync));
+      list.add(CanFilter::standard(dict::drive_setpoint_cob(node)));
+      list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+      break;
+    case NodeRole::Camera:
+      list.add(CanFilter::standard(dict::kCobNmt));
+      list.add(CanFilter::standard(dict::kCobSync));
+      list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+      break;
+    case NodeRole::World:
+      list.add(CanFilter::standard(dict::kCobNmt));
+      list.add(CanFilter::standard(dict::kCobSync));
+      list.add(CanFilter::standard(dict::kCobTrialControl));
+      list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+      break;
+    case NodeRole::Master:
+      for (std::uint8_t d = dict::kFirstDriveNode; d <= dict::kLastDriveNode; ++d) {
+        list.add(CanFilter::standard(dict::drive_feedback_cob(d)));
+      }
+      for (std::size_t p = 0; p < dict::kCameraPointCount; ++p) list.add(CanFilter::standard(dict::camera_point_cob(p)));
+      list.add(CanFilter::standard(dict::kCobTrialStatus));
+      list.add(CanFilter::standard(dict::kCobHeartbeatBase, 0x780));  // 0x700..0x77F
+      list.add(CanFilter::standard(dict::kCobEmcyBase, 0x780));       // 0x080..0x0FF (SYNC included, harmless)
+      break;
+  }
+  return list;
+}
+
+}  // namespace ilc::hal

@@ -1,0 +1,325 @@
+// candump log writer and reader: exact can-utils text, round trips, malformed
+// lines, and cross-checks against can-utils' own parsers where installed.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "ilc/hal/candump_format.hpp"
+#include "ilc/hal/candump_reader.hpp"
+#include "ilc/hal/deterministic_rng.hpp"
+
+using namespace ilc::hal;
+
+namespace {
+
+const RealtimeTime kStamp = RealtimeTime::from_ns(1436509052249713000);
+
+std::string line_for(const CanFrame& f, RealtimeTime t = kStamp, std::string_view iface = "vcan0") {
+  std::array<char, kMaxCandumpLineLength> buf{};
+  const std::size_t n = format_candump_line(buf, t, iface, f);
+  return std::string(buf.data(), n);
+}
+
+template <std::size_t N>
+CanFrame classic(std::uint32_t id, const std::array<std::uint8_t, N>& d, IdFormat fmt = IdFormat::Standard) {
+  return CanFrame::classic(id, d, fmt).value();
+}
+
+// Random but seeded frames of every kind.
+std::vector<CanFrame> random_frames(std::uint64_t seed, std::size_t count) {
+  DeterministicRng rng(seed);
+  std::vector<CanFrame> out;
+  constexpr std::array<std::size_t, 16> fd_lengths{0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64};
+  for (std::size_t i = 0; i < count; ++i) {
+    std::array<std::uint8_t, 64> data{};
+    for (auto& b : data) b = static_cast<std::uint8_t>(rng.next());
+    const bool ext = rng.below(3) == 0;
+    const std::uint32_t id = ext ? rng.below(kMaxExtendedId + 1) : rng.below(kMaxStandardId + 1);
+    const IdFormat fmt = ext ? IdFormat::Extended : IdFormat::Standard;
+    switch (rng.below(4)) {
+      case 0: out.push_back(CanFrame::classic(id, std::span(data.data(), rng.below(9)), fmt).value()); break;
+      case 1: out.push_back(CanFrame::remote(id, static_cast<std::uint8_t>(rng.below(9)), fmt).value()); break;
+      case 2:
+        out.push_back(CanFrame::fd(id, std::span(data.data(), fd_lengths[rng.below(16)]), fmt,
+                                   FdFlags{rng.below(2) == 1, rng.below(2) == 1})
+                          .value());
+        break;
+      default: out.push_back(CanFrame::error(rng.below(0x400), std::span(data.data(), 8)).value()); break;
+    }
+  }
+  return out;
+}
+
+std::string temp_path(const char* name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir ? dir : "/tmp") + "/ilc_hal_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::string run(const std::string& command) {
+  std::string out;
+  FILE* p = ::popen(command.c_str(), "r");
+  if (p == nullptr) return out;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) out += buf.data();
+  ::pclose(p);
+  return out;
+}
+
+}  // namespace
+
+TEST(CandumpFormat, ExactCanUtilsText) {
+  EXPECT_EQ(line_for(classic<4>(0x123, {0xDE, 0xAD, 0xBE, 0xEF})), "(1436509052.249713) vcan0 123#DEADBEEF\n");
+  EXPECT_EQ(line_for(classic<1>(0x1234ABCD, {0x11}, IdFormat::Extended)), "(1436509052.249713) vcan0 1234ABCD#11\n");
+  EXPECT_EQ(line_for(classic<1>(0xAB, {0x11}, IdFormat::Extended)), "(1436509052.249713) vcan0 000000AB#11\n");
+  EXPECT_EQ(line_for(CanFrame::classic(0x1, {}).value()), "(1436509052.249713) vcan0 001#\n");
+  EXPECT_EQ(line_for(CanFrame::remote(0x123, 0).value()), "(1436509052.249713) vcan0 123#R\n");
+  EXPECT_EQ(line_for(CanFrame::remote(0x123, 4).value()), "(1436509052.249713) vcan0 123#R4\n");
+  EXPECT_EQ(line_for(CanFrame::remote(0x12345, 8, IdFormat::Extended).value()),
+            "(1436509052.249713) vcan0 00012345#R8\n");
+  const std::array<std::uint8_t, 4> d{0xDE, 0xAD, 0xBE, 0xEF};
+  EXPECT_EQ(line_for(CanFrame::fd(0x123, d, IdFormat::Standard, FdFlags{true, false}).value()),
+            "(1436509052.249713) vcan0 123##1DEADBEEF\n");
+  EXPECT_EQ(line_for(CanFrame::fd(0x123, d, IdFormat::Standard, FdFlags{true, true}).value()),
+            "(1436509052.249713) vcan0 123##3DEADBEEF\n");
+  EXPECT_EQ(line_for(CanFrame::fd(0x123, {}).value()), "(1436509052.249713) vcan0 123##0\n");
+  const std::array<std::uint8_t, 8> e{0, 4, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(line_for(CanFrame::error(0x4, e).value()), "(1436509052.249713) vcan0 20000004#0004000000000000\n");
+  // Seconds padded to 10 digits, microseconds truncated (candump prints tv_usec).
+  EXPECT_EQ(line_for(CanFrame::classic(0x7FF, {}).value(), RealtimeTime::from_ns(1000002999), "can0"),
+            "(0000000001.000002) can0 7FF#\n");
+  std::array<char, kMaxCandumpLineLength> buf{};
+  EXPECT_EQ(format_candump_frame(buf, classic<2>(0x80, {0x01, 0xFF})), 8U);
+  EXPECT_STREQ(buf.data(), "080#01FF");
+}
+
+TEST(CandumpFormat, RefusesWhatCannotBeWritten) {
+  const CanFrame f = CanFrame::classic(0x1, {}).value();
+  std::array<char, 10> tiny{};
+  EXPECT_EQ(format_candump_line(tiny, kStamp, "vcan0", f), 0U);
+  std::array<char, kMaxCandumpLineLength> buf{};
+  EXPECT_EQ(format_candump_line(buf, kStamp, "", f), 0U);
+  EXPECT_EQ(format_candump_line(buf, kStamp, "a_very_long_ifname", f), 0U);
+  EXPECT_EQ(format_candump_line(buf, kStamp, "vc an0", f), 0U);
+  EXPECT_EQ(format_candump_line(buf, RealtimeTime::from_ns(-1), "vcan0", f), 0U);
+  CandumpWriter bad_name(stdout, "a_very_long_ifname");
+  EXPECT_FALSE(bad_name.write(kStamp, f));
+  EXPECT_EQ(bad_name.lines_written(), 0U);
+  // The longest possible line fits the advertised maximum.
+  std::array<std::uint8_t, 64> big{};
+  const CanFrame longest = CanFrame::fd(0x1FFFFFFF, big, IdFormat::Extended).value();
+  EXPECT_GT(format_candump_line(buf, RealtimeTime::from_ns(INT64_MAX), "abcdefghijklmno", longest), 0U);
+}
+
+TEST(CandumpLog, WriterReaderRoundTrip) {
+  const auto frames = random_frames(2024, 3000);
+  const std::string path = temp_path("roundtrip.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  CandumpWriter writer(out, "vcan0");
+  std::vector<RealtimeTime> stamps;
+  RealtimeTime t = kStamp;
+  for (const CanFrame& f : frames) {
+    t += Duration::microseconds(137);
+    stamps.push_back(t);
+    ASSERT_TRUE(writer.write(t, f));
+  }
+  std::fclose(out);
+  EXPECT_EQ(writer.lines_written(), frames.size());
+
+  std::ifstream in(path);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto step = reader.next(rec);
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    EXPECT_EQ(step.line, i + 1);
+    ASSERT_EQ(rec.frame, frames[i]) << i;
+    EXPECT_EQ(rec.timestamp, stamps[i]);
+    EXPECT_EQ(rec.interface_name(), "vcan0");
+  }
+  EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
+  std::remove(path.c_str());
+}
+
+TEST(CandumpLog, ReaderAcceptsCanUtilsVariants) {
+  std::istringstream in(
+      "# a comment line, skipped like canplayer does\n"
+      "\n"
+      "(1436509052.249713123) can1 123#deadbeef\n"  // 9 decimals, lower case
+      "(1436509052.249713) vcan0 123#DE.AD.BE.EF\n"  // separators
+      "(1436509052.249713) vcan0 123##5DEADBEEF\n"   // FDF flag set by newer kernels
+      "(1436509052.249713) vcan0 123#r\n"
+      "(1436509052.249713) vcan0 123#11 R\n"         // candump -x direction marker
+      "(1436509052.249713) vcan0 20000040#0000000000000000 T\n");
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  auto step = reader.next(rec);
+  ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+  EXPECT_EQ(step.line, 3U);
+  EXPECT_EQ(reader.lines_skipped(), 2U);
+  EXPECT_EQ(rec.timestamp.ns_since_epoch(), 1436509052249713123);
+  EXPECT_EQ(rec.interface_name(), "can1");
+  EXPECT_EQ(rec.frame, classic<4>(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
+  ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+  EXPECT_EQ(rec.frame, classic<4>(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
+  ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+  EXPECT_TRUE(rec.frame.is_fd());
+  EXPECT_TRUE(rec.frame.fd_flags().bit_rate_switch);
+  EXPECT_FALSE(rec.frame.fd_flags().error_state_indicator);
+  ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+  EXPECT_TRUE(rec.frame.is_remote());
+  ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+  EXPECT_EQ(rec.frame, classic<1>(0x123, {0x11}));
+  ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+  EXPECT_TRUE(rec.frame.is_error());
+  EXPECT_EQ(rec.frame.id(), 0x40U);
+  EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
+}
+
+TEST(CandumpLog, MalformedLinesReportLineAndReason) {
+  struct Case {
+    const char* line;
+    CandumpError error;
+  };
+  const std::array<Case, 22> cases{{
+      {"(1436509052.2497) vcan0 123#11", CandumpError::BadTimestamp},      // 4 decimals
+      {"(1436509052.2497131) vcan0 123#11", CandumpError::BadTimestamp},   // 7 decimals
+      {"(1436509052) vcan0 123#11", CandumpError::BadTimestamp},
+      {"(14365x9052.249713) vcan0 123#11", CandumpError::BadTimestamp},
+      {"(1436509052.249713 vcan0 123#11", CandumpError::BadTimestamp},
+      {"(1436509052.249713)vcan0 123#11", CandumpError::BadSeparator},
+      {"(1436509052.249713)  vcan0 123#11", CandumpError::BadSeparator},
+      {"(1436509052.249713) vcan0", CandumpError::BadSeparator},
+      {"(1436509052.249713) abcdefghijklmnop 123#11", CandumpError::BadInterface},
+      {"(1436509052.249713) vcan0 12#11", CandumpError::BadId},
+      {"(1436509052.249713) vcan0 800#11", CandumpError::BadId},
+      {"(1436509052.249713) vcan0 12G#11", CandumpError::BadId},
+      {"(1436509052.249713) vcan0 A0000000#11", CandumpError::BadId},
+      {"(1436509052.249713) vcan0 123-11", CandumpError::BadSeparator},
+      {"(1436509052.249713) vcan0 123#1", CandumpError::BadData},
+      {"(1436509052.249713) vcan0 123#1G", CandumpError::BadData},
+      {"(1436509052.249713) vcan0 123#112233445566778899", CandumpError::TooLong},
+      {"(1436509052.249713) vcan0 123##10011223344556677889900", CandumpError::BadFdLength},  // 11 bytes
+      {"(1436509052.249713) vcan0 123##X00", CandumpError::BadData},
+      {"(1436509052.249713) vcan0 123#R9", CandumpError::BadRemote},
+      {"(1436509052.249713) vcan0 20000004#000400000000000000", CandumpError::BadErrorFrame},
+      {"(1436509052.249713) vcan0 123#11 extra", CandumpError::TrailingGarbage},
+  }};
+  std::string text = "; header\n";
+  for (const Case& c : cases) text += std::string(c.line) + "\n(1436509052.249713) vcan0 7FF#AA\n";
+  std::istringstream in(text);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  std::size_t expected_line = 2;
+  for (const Case& c : cases) {
+    const auto bad = reader.next(rec);
+    ASSERT_EQ(bad.outcome, CandumpReader::Outcome::Malformed) << c.line;
+    EXPECT_EQ(bad.error, c.error) << c.line << " -> " << to_string(bad.error);
+    EXPECT_EQ(bad.line, expected_line);
+    EXPECT_NE(bad.describe().find("line " + std::to_string(expected_line) + ": "), std::string::npos);
+    // Reading continues after a malformed line.
+    const auto good = reader.next(rec);
+    ASSERT_EQ(good.outcome, CandumpReader::Outcome::Record) << good.describe();
+    EXPECT_EQ(good.line, expected_line + 1);
+    EXPECT_EQ(rec.frame.id(), 0x7FFU);
+    expected_line += 2;
+  }
+  EXPECT_EQ(parse_candump_line("not a record").status(), CandumpError::NotARecord);
+  EXPECT_EQ(parse_candump_line(std::string(5000, '(')).status(), CandumpError::LineTooLong);
+}
+
+#ifdef ILC_LOG2LONG
+// can-utils' log2long runs the reference parser (lib.c parse_canframe) over our
+// output; its long format must show the same ids, lengths and bytes.
+TEST(CandumpCanUtils, Log2longParsesWriterOutput) {
+  const auto frames = random_frames(77, 400);
+  const std::string path = temp_path("log2long.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  CandumpWriter writer(out, "vcan0");
+  for (const CanFrame& f : frames) ASSERT_TRUE(writer.write(kStamp, f));
+  std::fclose(out);
+  std::istringstream lines(run(std::string(ILC_LOG2LONG) + " < " + path));
+  std::remove(path.c_str());
+  std::string line;
+  std::size_t i = 0;
+  while (std::getline(lines, line)) {
+    ASSERT_LT(i, frames.size());
+    const CanFrame& f = frames[i++];
+    std::istringstream tok(line);
+    std::string stamp, iface, id, len;
+    tok >> stamp >> iface >> id >> len;
+    EXPECT_EQ(stamp, "(1436509052.249713)");
+    EXPECT_EQ(iface, "vcan0");
+    std::array<char, 16> expect_id{};
+    if (f.is_error()) {
+      std::snprintf(expect_id.data(), expect_id.size(), "%08X", 0x20000000U | f.id());
+    } else {
+      std::snprintf(expect_id.data(), expect_id.size(), f.is_extended() ? "%08X" : "%03X", f.id());
+    }
+    EXPECT_EQ(id, expect_id.data()) << line;
+    if (f.is_remote()) {
+      EXPECT_NE(line.find("remote request"), std::string::npos) << line;
+      continue;
+    }
+    const std::size_t n = f.size();
+    // log2long prints classic lengths as "[4]" and FD lengths as "[04]".
+    std::array<char, 8> plain{};
+    std::array<char, 8> padded{};
+    std::snprintf(plain.data(), plain.size(), "[%zu]", n);
+    std::snprintf(padded.data(), padded.size(), "[%02zu]", n);
+    EXPECT_TRUE(len == plain.data() || len == padded.data()) << line;
+    for (std::size_t k = 0; k < n; ++k) {
+      std::string byte;
+      tok >> byte;
+      EXPECT_EQ(std::strtoul(byte.c_str(), nullptr, 16), f[k]) << line;
+    }
+  }
+  EXPECT_EQ(i, frames.size());
+}
+#endif
+
+#if defined(ILC_LOG2ASC) && defined(ILC_ASC2LOG)
+// Through can-utils and back: our log -> log2asc -> asc2log -> our reader. The
+// second half is a log written by can-utils itself (with its " R" markers).
+TEST(CandumpCanUtils, AscRoundTripThroughCanUtils) {
+  std::vector<CanFrame> frames;
+  for (const CanFrame& f : random_frames(5, 300)) {
+    if (!f.is_error() && !f.is_fd()) frames.push_back(f);  // ASC keeps neither error details nor all FD flags
+  }
+  const std::string log = temp_path("asc_in.log");
+  const std::string asc = temp_path("asc.asc");
+  FILE* out = std::fopen(log.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  CandumpWriter writer(out, "vcan0");
+  RealtimeTime t = kStamp;
+  for (const CanFrame& f : frames) {
+    t += Duration::milliseconds(10);
+    ASSERT_TRUE(writer.write(t, f));
+  }
+  std::fclose(out);
+  run(std::string(ILC_LOG2ASC) + " -I " + log + " -O " + asc + " vcan0 2>/dev/null");
+  std::istringstream back(run(std::string(ILC_ASC2LOG) + " -I " + asc + " 2>/dev/null"));
+  std::remove(log.c_str());
+  std::remove(asc.c_str());
+  CandumpReader reader(back);
+  CandumpRecord rec;
+  RealtimeTime first;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto step = reader.next(rec);
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    EXPECT_EQ(rec.frame, frames[i]) << i;
+    if (i == 0) first = rec.timestamp;
+    EXPECT_EQ((rec.timestamp - first).count_ns() / 1000, static_cast<std::int64_t>(i) * 10000);  // 10 ms steps kept
+  }
+  EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
+}
+#endif

@@ -1,0 +1,484 @@
+// Every dictionary codec: encode/decode round trips at the range boundaries and
+// every decoder rejection (wrong id, DLC, format, range, reserved bits, SYNC counter).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "ilc/hal/camera_codec.hpp"
+#include "ilc/hal/camera_feature_assembler.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/hal/drive_feedback_codec.hpp"
+#include "ilc/hal/drive_setpoint_codec.hpp"
+#include "ilc/hal/emcy_codec.hpp"
+#include "ilc/hal/heartbeat_codec.hpp"
+#include "ilc/hal/message_id.hpp"
+#include "ilc/hal/nmt_codec.hpp"
+#include "ilc/hal/node_filters.hpp"
+#include "ilc/hal/sync_codec.hpp"
+#include "ilc/hal/trial_codec.hpp"
+
+using namespace ilc::hal;
+namespace d = ilc::hal::dict;
+
+namespace {
+
+SyncCounter sc(std::uint8_t v) { return SyncCounter::from_raw(v).value(); }
+
+CanFrame with_byte(CanFrame f, std::size_t i, std::uint8_t v) {
+  f.mutable_data()[i] = v;
+  return f;
+}
+CanFrame with_id(const CanFrame& f, std::uint32_t id) {
+  return CanFrame::classic(id, f.data()).value();
+}
+CanFrame with_length(const CanFrame& f, std::size_t n) {
+  std::vector<std::uint8_t> data(f.data().begin(), f.data().end());
+  data.resize(n, 0);
+  return CanFrame::classic(f.id(), data).value();
+}
+CanFrame as_extended(const CanFrame& f) { return CanFrame::classic(f.id(), f.data(), IdFormat::Extended).value(); }
+CanFrame as_fd(const CanFrame& f) { return CanFrame::fd(f.id(), f.data()).value(); }
+CanFrame as_remote(const CanFrame& f) { return CanFrame::remote(f.id(), static_cast<std::uint8_t>(f.size())).value(); }
+
+// Checks the three format rejections every classic decoder shares.
+template <typename Decode>
+void expect_format_rejections(const CanFrame& good, Decode decode) {
+  EXPECT_EQ(decode(as_extended(good)), CodecStatus::WrongFormat);
+  EXPECT_EQ(decode(as_remote(good)), CodecStatus::WrongFormat);
+  if (is_valid_fd_length(good.size())) {
+    EXPECT_EQ(decode(as_fd(good)), CodecStatus::WrongFormat);
+  }
+  EXPECT_EQ(decode(CanFrame::error(0x40, good.data()).value()), CodecStatus::WrongFormat);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ dictionary invariants
+
+TEST(Dictionary, CobIdsAreUniqueAndNeverCollideWithSync) {
+  std::vector<std::uint32_t> ids{d::kCobNmt, d::kCobSync, d::kCobTrialControl, d::kCobTrialStatus};
+  for (std::uint8_t n : d::kAllNodes) {
+    ids.push_back(d::emcy_cob(n));
+    ids.push_back(d::heartbeat_cob(n));
+    EXPECT_NE(d::emcy_cob(n), d::kCobSync);
+  }
+  for (std::uint8_t n = d::kFirstDriveNode; n <= d::kLastDriveNode; ++n) {
+    ids.push_back(d::drive_setpoint_cob(n));
+    ids.push_back(d::drive_feedback_cob(n));
+  }
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) ids.push_back(d::camera_point_cob(p));
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end());
+  for (std::uint32_t id : ids) EXPECT_LE(id, kMaxStandardId);
+  EXPECT_EQ(d::camera_point_cob(0), 0x190);
+  EXPECT_EQ(d::camera_point_cob(3), 0x490);
+  EXPECT_EQ(d::heartbeat_cob(d::kMasterNode), 0x77F);
+}
+
+// ------------------------------------------------------------------ SYNC
+
+TEST(SyncCodec, RoundTripAllCounters) {
+  SyncCounter c;
+  for (int i = 0; i < 240; ++i, ++c) {
+    const CanFrame f = encode_sync(c);
+    EXPECT_EQ(f.id(), d::kCobSync);
+    ASSERT_EQ(f.size(), 1U);
+    auto back = decode_sync(f);
+    ASSERT_TRUE(back.ok());
+    EXPECT_EQ(back.value(), c);
+  }
+}
+
+TEST(SyncCodec, Rejections) {
+  const CanFrame good = encode_sync(sc(7));
+  EXPECT_EQ(decode_sync(with_id(good, 0x81)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_sync(with_length(good, 0)).status(), CodecStatus::WrongLength);  // SYNC without counter
+  EXPECT_EQ(decode_sync(with_length(good, 2)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_sync(with_byte(good, 0, 0)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_sync(with_byte(good, 0, 241)).status(), CodecStatus::OutOfRange);
+  expect_format_rejections(good, [](const CanFrame& f) { return decode_sync(f).status(); });
+}
+
+// ------------------------------------------------------------------ NMT
+
+TEST(NmtCodec, RoundTrip) {
+  for (auto cmd : {d::NmtCommand::Start, d::NmtCommand::Stop, d::NmtCommand::EnterPreOperational,
+                   d::NmtCommand::ResetNode, d::NmtCommand::ResetCommunication}) {
+    for (std::uint8_t node : {std::uint8_t{0}, std::uint8_t{1}, std::uint8_t{127}}) {
+      auto f = encode_nmt({cmd, node});
+      ASSERT_TRUE(f.ok());
+      EXPECT_EQ(f.value().id(), 0U);
+      auto back = decode_nmt(f.value());
+      ASSERT_TRUE(back.ok());
+      EXPECT_EQ(back.value(), (NmtMessage{cmd, node}));
+    }
+  }
+  EXPECT_TRUE(nmt_addresses({d::NmtCommand::Start, 0}, 5));
+  EXPECT_TRUE(nmt_addresses({d::NmtCommand::Start, 5}, 5));
+  EXPECT_FALSE(nmt_addresses({d::NmtCommand::Start, 4}, 5));
+}
+
+TEST(NmtCodec, Rejections) {
+  EXPECT_EQ(encode_nmt({d::NmtCommand::Start, 128}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_nmt({static_cast<d::NmtCommand>(3), 1}).status(), CodecStatus::OutOfRange);
+  const CanFrame good = encode_nmt({d::NmtCommand::Start, 1}).value();
+  EXPECT_EQ(decode_nmt(with_id(good, 0x001)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_nmt(with_length(good, 1)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_nmt(with_length(good, 3)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_nmt(with_byte(good, 0, 3)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_nmt(with_byte(good, 1, 128)).status(), CodecStatus::OutOfRange);
+  expect_format_rejections(good, [](const CanFrame& f) { return decode_nmt(f).status(); });
+}
+
+// ------------------------------------------------------------------ heartbeat
+
+TEST(HeartbeatCodec, RoundTrip) {
+  for (auto st : {d::NmtState::BootUp, d::NmtState::Stopped, d::NmtState::Operational, d::NmtState::PreOperational}) {
+    for (std::uint8_t node : {std::uint8_t{1}, d::kCameraNode, d::kMasterNode}) {
+      auto f = encode_heartbeat({node, st});
+      ASSERT_TRUE(f.ok());
+      EXPECT_EQ(f.value().id(), 0x700U + node);
+      auto back = decode_heartbeat(f.value());
+      ASSERT_TRUE(back.ok());
+      EXPECT_EQ(back.value(), (Heartbeat{node, st}));
+    }
+  }
+}
+
+TEST(HeartbeatCodec, Rejections) {
+  EXPECT_EQ(encode_heartbeat({0, d::NmtState::Operational}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_heartbeat({128, d::NmtState::Operational}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_heartbeat({1, static_cast<d::NmtState>(6)}).status(), CodecStatus::OutOfRange);
+  const CanFrame good = encode_heartbeat({3, d::NmtState::Operational}).value();
+  EXPECT_EQ(decode_heartbeat(with_id(good, 0x700)).status(), CodecStatus::WrongId);  // node 0
+  EXPECT_EQ(decode_heartbeat(with_id(good, 0x183)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_heartbeat(with_length(good, 0)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_heartbeat(with_length(good, 2)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 0x85)).status(), CodecStatus::OutOfRange);  // toggle bit
+  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 1)).status(), CodecStatus::OutOfRange);
+  expect_format_rejections(good, [](const CanFrame& f) { return decode_heartbeat(f).status(); });
+}
+
+// ------------------------------------------------------------------ EMCY
+
+TEST(EmcyCodec, RoundTripEveryDictionaryCode) {
+  for (std::uint16_t code : {d::emcy_code::kErrorReset, d::emcy_code::kCanOverrun, d::emcy_code::kCanErrorPassive,
+                             d::emcy_code::kHeartbeatLost, d::emcy_code::kBusOffRecovered, d::emcy_code::kRpdoTimeout,
+                             std::uint16_t{0xFFFF}}) {
+    const Emcy e{6, code, d::error_register::kGeneric | d::error_register::kCommunication, {1, 2, 3, 4, 0xFF}};
+    auto f = encode_emcy(e);
+    ASSERT_TRUE(f.ok());
+    EXPECT_EQ(f.value().id(), 0x86U);
+    EXPECT_EQ(f.value().size(), 8U);
+    EXPECT_EQ(f.value()[0], code & 0xFF);  // little-endian
+    EXPECT_EQ(f.value()[1], code >> 8);
+    auto back = decode_emcy(f.value());
+    ASSERT_TRUE(back.ok());
+    EXPECT_EQ(back.value(), e);
+  }
+}
+
+TEST(EmcyCodec, Rejections) {
+  EXPECT_EQ(encode_emcy(Emcy{0, 0x8110, 0x11, {}}).status(), CodecStatus::InvalidNode);
+  const CanFrame good = encode_emcy(Emcy{1, 0x8110, 0x11, {}}).value();
+  EXPECT_EQ(decode_emcy(with_id(good, 0x080)).status(), CodecStatus::WrongId);  // that is SYNC
+  EXPECT_EQ(decode_emcy(with_id(good, 0x100)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_emcy(with_length(good, 7)).status(), CodecStatus::WrongLength);
+  expect_format_rejections(good, [](const CanFrame& f) { return decode_emcy(f).status(); });
+}
+
+// ------------------------------------------------------------------ drive set-point
+
+TEST(DriveSetpointCodec, RoundTripBoundaries) {
+  const std::array<double, 9> values{0.0, 1e-6, -1e-6, 1.234567, -3.5, d::kTargetVelocityMax, -d::kTargetVelocityMax,
+                                     31.9999994, -0.0000004};
+  for (std::uint8_t drive = d::kFirstDriveNode; drive <= d::kLastDriveNode; ++drive) {
+    for (double v : values) {
+      const DriveSetpoint sp{v, sc(240), DriveControl{true, false, true, true}};
+      auto f = encode_drive_setpoint(drive, sp);
+      ASSERT_TRUE(f.ok()) << v;
+      EXPECT_EQ(f.value().id(), 0x200U + drive);
+      EXPECT_EQ(f.value().size(), 6U);
+      auto back = decode_drive_setpoint(f.value(), drive, sc(240));
+      ASSERT_TRUE(back.ok());
+      EXPECT_NEAR(back.value().target_velocity, v, d::kTargetVelocityResolution / 2 + 1e-15);
+      EXPECT_EQ(back.value().sync, sc(240));
+      EXPECT_EQ(back.value().control, sp.control);
+    }
+  }
+  // Raw encoding is exact: 1.5 rad/s = 1'500'000 LSB, little-endian.
+  auto f = encode_drive_setpoint(1, {1.5, sc(1), {}}).value();
+  EXPECT_EQ(f[0], 0x60);
+  EXPECT_EQ(f[1], 0xE3);
+  EXPECT_EQ(f[2], 0x16);
+  EXPECT_EQ(f[3], 0x00);
+  EXPECT_EQ(f[4], 1);
+  EXPECT_EQ(f[5], 0);
+  EXPECT_EQ((DriveControl{true, true, true, true}.to_byte()), 0x87);
+}
+
+TEST(DriveSetpointCodec, EncodeRejectsRatherThanSaturates) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(encode_drive_setpoint(1, {nan, sc(1), {}}).status(), CodecStatus::NotFinite);
+  EXPECT_EQ(encode_drive_setpoint(1, {-inf, sc(1), {}}).status(), CodecStatus::NotFinite);
+  EXPECT_EQ(encode_drive_setpoint(1, {32.0000006, sc(1), {}}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_drive_setpoint(1, {-1e300, sc(1), {}}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_drive_setpoint(0, {0.0, sc(1), {}}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_drive_setpoint(7, {0.0, sc(1), {}}).status(), CodecStatus::InvalidNode);
+}
+
+TEST(DriveSetpointCodec, DecodeRejections) {
+  const CanFrame good = encode_drive_setpoint(2, {1.0, sc(9), {true, false, false, false}}).value();
+  auto dec = [](const CanFrame& f) { return decode_drive_setpoint(f, 2, sc(9)).status(); };
+  EXPECT_EQ(dec(good), CodecStatus::Ok);
+  EXPECT_EQ(decode_drive_setpoint(good, 3, sc(9)).status(), CodecStatus::WrongId);  // another drive's RPDO
+  EXPECT_EQ(dec(with_id(good, 0x182)), CodecStatus::WrongId);
+  EXPECT_EQ(dec(with_length(good, 5)), CodecStatus::WrongLength);
+  EXPECT_EQ(dec(with_length(good, 8)), CodecStatus::WrongLength);
+  // 32'000'001 LSB = 0x01E84801
+  CanFrame over = good;
+  for (auto [i, b] : std::array<std::pair<int, std::uint8_t>, 4>{{{0, 0x01}, {1, 0x48}, {2, 0xE8}, {3, 0x01}}}) {
+    over = with_byte(over, static_cast<std::size_t>(i), b);
+  }
+  EXPECT_EQ(dec(over), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 4, 0)), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 4, 241)), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 5, 0x08)), CodecStatus::ReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(good, 5, 0x40)), CodecStatus::ReservedBitsSet);
+  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(10)).status(), CodecStatus::WrongSyncCounter);
+  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(8)).status(), CodecStatus::WrongSyncCounter);
+  EXPECT_EQ(decode_drive_setpoint(good, 0, sc(9)).status(), CodecStatus::InvalidNode);
+  expect_format_rejections(good, dec);
+}
+
+// ------------------------------------------------------------------ drive feedback
+
+TEST(DriveFeedbackCodec, RoundTripBoundaries) {
+  const std::array<std::pair<double, double>, 6> values{{{0.0, 0.0},
+                                                          {d::kPositionMax, d::kVelocityActualMax},
+                                                          {-d::kPositionMax, -d::kVelocityActualMax},
+                                                          {3.14159265, -0.001},
+                                                          {-1e-6, 0.0005},
+                                                          {12.3456784, 31.9994}}};
+  for (auto [q, qd] : values) {
+    const DriveFeedback fb{q, qd, d::statusword::kOperationEnabled | d::statusword::kWarning, sc(1)};
+    auto f = encode_drive_feedback(6, fb);
+    ASSERT_TRUE(f.ok()) << q << " " << qd;
+    EXPECT_EQ(f.value().id(), 0x186U);
+    auto back = decode_drive_feedback(f.value(), 6, sc(1));
+    ASSERT_TRUE(back.ok());
+    EXPECT_NEAR(back.value().position, q, d::kPositionResolution / 2 + 1e-12);
+    EXPECT_NEAR(back.value().velocity, qd, d::kVelocityActualResolution / 2 + 1e-12);
+    EXPECT_EQ(back.value().statusword, fb.statusword);
+    EXPECT_EQ(back.value().sync, sc(1));
+  }
+}
+
+TEST(DriveFeedbackCodec, Rejections) {
+  EXPECT_EQ(encode_drive_feedback(1, {100.0000006, 0, 0, sc(1)}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_drive_feedback(1, {0, 32.0006, 0, sc(1)}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_drive_feedback(1, {0, std::nan(""), 0, sc(1)}).status(), CodecStatus::NotFinite);
+  EXPECT_EQ(encode_drive_feedback(9, {0, 0, 0, sc(1)}).status(), CodecStatus::InvalidNode);
+  const CanFrame good = encode_drive_feedback(4, {1.0, -2.0, 0x27, sc(200)}).value();
+  auto dec = [](const CanFrame& f) { return decode_drive_feedback(f, 4, sc(200)).status(); };
+  EXPECT_EQ(dec(good), CodecStatus::Ok);
+  EXPECT_EQ(decode_drive_feedback(good, 5, sc(200)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(dec(with_id(good, 0x204)), CodecStatus::WrongId);
+  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::WrongLength);
+  // position raw 0x7FFFFFFF > 100e6
+  EXPECT_EQ(dec(with_byte(with_byte(with_byte(with_byte(good, 0, 0xFF), 1, 0xFF), 2, 0xFF), 3, 0x7F)),
+            CodecStatus::OutOfRange);
+  // velocity raw -32768
+  EXPECT_EQ(dec(with_byte(with_byte(good, 4, 0x00), 5, 0x80)), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 7, 0)), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_drive_feedback(good, 4, sc(199)).status(), CodecStatus::WrongSyncCounter);
+  expect_format_rejections(good, dec);
+}
+
+// ------------------------------------------------------------------ camera
+
+TEST(CameraCodec, ClassicRoundTripBoundaries) {
+  const std::array<double, 6> values{0.0, d::kImageCoordinateMax, -d::kImageCoordinateMax, 1e-9, -7.9999996e-3,
+                                     2.5e-3};
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+    for (double u : values) {
+      const ImagePoint pt{u, -u * 0.5, p % 2 == 0};
+      auto f = encode_camera_point(p, pt, sc(77));
+      ASSERT_TRUE(f.ok());
+      EXPECT_EQ(f.value().id(), d::camera_point_cob(p));
+      EXPECT_EQ(f.value().size(), 8U);
+      auto back = decode_camera_point(f.value(), p, sc(77));
+      ASSERT_TRUE(back.ok());
+      EXPECT_NEAR(back.value().u, pt.u, d::kImageCoordinateResolution / 2 + 1e-18);
+      EXPECT_NEAR(back.value().v, pt.v, d::kImageCoordinateResolution / 2 + 1e-18);
+      EXPECT_EQ(back.value().valid, pt.valid);
+    }
+  }
+  // i24 little-endian two's complement: -1 nm = FF FF FF
+  auto f = encode_camera_point(0, {-1e-9, 1e-9, true}, sc(5)).value();
+  EXPECT_EQ(f[0], 0xFF);
+  EXPECT_EQ(f[1], 0xFF);
+  EXPECT_EQ(f[2], 0xFF);
+  EXPECT_EQ(f[3], 0x01);
+  EXPECT_EQ(f[6], 5);
+  EXPECT_EQ(f[7], 0x80);
+}
+
+TEST(CameraCodec, ClassicRejections) {
+  EXPECT_EQ(encode_camera_point(4, {}, sc(1)).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_camera_point(0, {8.388608e-3, 0, true}, sc(1)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_camera_point(0, {0, std::nan(""), true}, sc(1)).status(), CodecStatus::NotFinite);
+  const CanFrame good = encode_camera_point(2, {1e-3, -2e-3, true}, sc(30)).value();
+  auto dec = [](const CanFrame& f) { return decode_camera_point(f, 2, sc(30)).status(); };
+  EXPECT_EQ(dec(good), CodecStatus::Ok);
+  EXPECT_EQ(decode_camera_point(good, 1, sc(30)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(dec(with_id(good, 0x391)), CodecStatus::WrongId);
+  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::WrongLength);
+  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 0, 0x00), 1, 0x00), 2, 0x80)), CodecStatus::OutOfRange);  // -2^23
+  EXPECT_EQ(dec(with_byte(good, 6, 0)), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 7, 0x81)), CodecStatus::OutOfRange);  // claims point 1 in TPDO3
+  EXPECT_EQ(dec(with_byte(good, 7, 0x86)), CodecStatus::ReservedBitsSet);
+  EXPECT_EQ(decode_camera_point(good, 2, sc(31)).status(), CodecStatus::WrongSyncCounter);
+  EXPECT_EQ(decode_camera_point(good, 5, sc(30)).status(), CodecStatus::InvalidNode);
+  expect_format_rejections(good, dec);
+}
+
+TEST(CameraCodec, FdRoundTripAndRejections) {
+  CameraFeatures in;
+  in.sync = sc(240);
+  in.points = {ImagePoint{d::kImageCoordinateMax, -d::kImageCoordinateMax, true}, ImagePoint{1e-3, 2e-3, false},
+               ImagePoint{-3e-3, 4e-9, true}, ImagePoint{0, 0, true}};
+  auto f = encode_camera_features_fd(in, true);
+  ASSERT_TRUE(f.ok());
+  EXPECT_TRUE(f.value().is_fd());
+  EXPECT_TRUE(f.value().fd_flags().bit_rate_switch);
+  EXPECT_EQ(f.value().size(), 32U);
+  EXPECT_EQ(f.value().id(), 0x190U);
+  auto back = decode_camera_features_fd(f.value(), sc(240));
+  ASSERT_TRUE(back.ok());
+  for (std::size_t p = 0; p < 4; ++p) {
+    EXPECT_NEAR(back.value().points[p].u, in.points[p].u, 0.5e-9 + 1e-18);
+    EXPECT_NEAR(back.value().points[p].v, in.points[p].v, 0.5e-9 + 1e-18);
+    EXPECT_EQ(back.value().points[p].valid, in.points[p].valid);
+  }
+  EXPECT_EQ(f.value()[25], 0x0D);
+  const CanFrame good = f.value();
+  auto dec = [](const CanFrame& fr) { return decode_camera_features_fd(fr, sc(240)).status(); };
+  EXPECT_EQ(dec(CanFrame::classic(0x190, std::span(good.data().data(), 8)).value()), CodecStatus::WrongFormat);
+  EXPECT_EQ(dec(CanFrame::fd(0x191, good.data()).value()), CodecStatus::WrongId);
+  EXPECT_EQ(dec(CanFrame::fd(0x190, std::span(good.data().data(), 24)).value()), CodecStatus::WrongLength);
+  EXPECT_EQ(dec(with_byte(good, 24, 0)), CodecStatus::OutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 25, 0x1F)), CodecStatus::ReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(good, 31, 1)), CodecStatus::ReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 9, 0), 10, 0), 11, 0x80)), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_camera_features_fd(good, sc(1)).status(), CodecStatus::WrongSyncCounter);
+  in.points[3].u = 1.0;
+  EXPECT_EQ(encode_camera_features_fd(in).status(), CodecStatus::OutOfRange);
+}
+
+TEST(CameraFeatureAssembler, CollectsFourPointsOfOneSync) {
+  CameraFeatureAssembler a;
+  a.begin(sc(12));
+  for (std::size_t p : {std::size_t{2}, std::size_t{0}, std::size_t{3}}) {
+    EXPECT_EQ(a.accept(encode_camera_point(p, {1e-3 * static_cast<double>(p), 0, true}, sc(12)).value()), CodecStatus::Ok);
+  }
+  EXPECT_FALSE(a.complete());
+  EXPECT_EQ(a.received_mask(), 0x0D);
+  EXPECT_EQ(a.accept(encode_camera_point(1, {}, sc(11)).value()), CodecStatus::WrongSyncCounter);  // stale
+  EXPECT_EQ(a.accept(encode_camera_point(2, {}, sc(12)).value()), CodecStatus::OutOfRange);         // duplicate
+  EXPECT_EQ(a.accept(encode_sync(sc(12))), CodecStatus::WrongId);
+  EXPECT_FALSE(a.complete());
+  EXPECT_EQ(a.accept(encode_camera_point(1, {5e-4, -5e-4, false}, sc(12)).value()), CodecStatus::Ok);
+  ASSERT_TRUE(a.complete());
+  EXPECT_NEAR(a.features().points[2].u, 2e-3, 1e-12);
+  EXPECT_NEAR(a.features().points[1].v, -5e-4, 1e-12);
+  EXPECT_FALSE(a.features().points[1].valid);
+  a.begin(sc(13));
+  EXPECT_FALSE(a.complete());
+  CameraFeatures all;
+  all.sync = sc(13);
+  EXPECT_EQ(a.accept_fd(encode_camera_features_fd(all).value()), CodecStatus::Ok);
+  EXPECT_TRUE(a.complete());
+}
+
+// ------------------------------------------------------------------ trial control / status
+
+TEST(TrialCodec, RoundTripAndRejections) {
+  for (auto cmd : {d::TrialCommand::ResetWorld, d::TrialCommand::StartTrial, d::TrialCommand::StopTrial}) {
+    for (std::uint16_t trial : {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{65535}}) {
+      auto f = encode_trial_control({trial, cmd});
+      ASSERT_TRUE(f.ok());
+      EXPECT_EQ(f.value().id(), 0x211U);
+      EXPECT_EQ(decode_trial_control(f.value()).value(), (TrialControl{trial, cmd}));
+    }
+  }
+  for (auto st : {d::TrialState::Idle, d::TrialState::Resetting, d::TrialState::Ready, d::TrialState::Running}) {
+    auto f = encode_trial_status({300, st});
+    ASSERT_TRUE(f.ok());
+    EXPECT_EQ(f.value().id(), 0x191U);
+    EXPECT_EQ(decode_trial_status(f.value()).value(), (TrialStatus{300, st}));
+  }
+  EXPECT_EQ(encode_trial_control({1, static_cast<d::TrialCommand>(0)}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_trial_status({1, static_cast<d::TrialState>(4)}).status(), CodecStatus::OutOfRange);
+  const CanFrame ctl = encode_trial_control({7, d::TrialCommand::ResetWorld}).value();
+  EXPECT_EQ(decode_trial_control(with_id(ctl, 0x210)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_trial_control(with_length(ctl, 2)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 4)).status(), CodecStatus::OutOfRange);
+  expect_format_rejections(ctl, [](const CanFrame& f) { return decode_trial_control(f).status(); });
+  const CanFrame st = encode_trial_status({7, d::TrialState::Ready}).value();
+  EXPECT_EQ(decode_trial_status(with_id(st, 0x211)).status(), CodecStatus::WrongId);
+  EXPECT_EQ(decode_trial_status(with_length(st, 4)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_trial_status(with_byte(st, 2, 9)).status(), CodecStatus::OutOfRange);
+  expect_format_rejections(st, [](const CanFrame& f) { return decode_trial_status(f).status(); });
+}
+
+// ------------------------------------------------------------------ identification and filters
+
+TEST(MessageId, IdentifiesEveryDictionaryMessage) {
+  EXPECT_EQ(identify(encode_sync(sc(1))).kind, MessageKind::Sync);
+  EXPECT_EQ(identify(encode_nmt({d::NmtCommand::Start, 0}).value()).kind, MessageKind::Nmt);
+  EXPECT_EQ(identify(encode_heartbeat({d::kMasterNode, d::NmtState::Operational}).value()),
+            (MessageId{MessageKind::Heartbeat, d::kMasterNode, 0}));
+  EXPECT_EQ(identify(encode_emcy({3, 0x8130, 0x11, {}}).value()), (MessageId{MessageKind::Emcy, 3, 0}));
+  EXPECT_EQ(identify(encode_drive_setpoint(5, {}).value()), (MessageId{MessageKind::DriveSetpoint, 5, 0}));
+  EXPECT_EQ(identify(encode_drive_feedback(5, {}).value()), (MessageId{MessageKind::DriveFeedback, 5, 0}));
+  EXPECT_EQ(identify(encode_camera_point(3, {}, sc(1)).value()), (MessageId{MessageKind::CameraPoint, d::kCameraNode, 3}));
+  EXPECT_EQ(identify(encode_camera_features_fd({}).value()).kind, MessageKind::CameraFeaturesFd);
+  EXPECT_EQ(identify(encode_trial_control({}).value()).kind, MessageKind::TrialControl);
+  EXPECT_EQ(identify(encode_trial_status({}).value()).kind, MessageKind::TrialStatus);
+  EXPECT_EQ(identify(CanFrame::classic(0x207, {}).value()).kind, MessageKind::Unknown);  // no drive 7
+  EXPECT_EQ(identify(CanFrame::classic(0x181, {}, IdFormat::Extended).value()).kind, MessageKind::Unknown);
+  EXPECT_EQ(identify(CanFrame::remote(0x701, 1).value()).kind, MessageKind::Unknown);
+  EXPECT_EQ(identify(CanFrame::fd(0x181, {}).value()).kind, MessageKind::Unknown);
+}
+
+TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
+  const auto drive3 = consumed_filters(NodeRole::Drive, 3);
+  EXPECT_TRUE(passes_filters(drive3.view(), encode_drive_setpoint(3, {}).value()));
+  EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_setpoint(4, {}).value()));
+  EXPECT_TRUE(passes_filters(drive3.view(), encode_sync(sc(1))));
+  EXPECT_TRUE(passes_filters(drive3.view(), encode_nmt({d::NmtCommand::Stop, 3}).value()));
+  EXPECT_TRUE(passes_filters(drive3.view(), encode_heartbeat({d::kMasterNode, d::NmtState::Operational}).value()));
+  EXPECT_FALSE(passes_filters(drive3.view(), encode_heartbeat({1, d::NmtState::Operational}).value()));
+  EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_feedback(3, {}).value()));
+  const auto master = consumed_filters(NodeRole::Master);
+  for (std::uint8_t n = 1; n <= 6; ++n) EXPECT_TRUE(passes_filters(master.view(), encode_drive_feedback(n, {}).value()));
+  for (std::size_t p = 0; p < 4; ++p) EXPECT_TRUE(passes_filters(master.view(), encode_camera_point(p, {}, sc(1)).value()));
+  EXPECT_TRUE(passes_filters(master.view(), encode_camera_features_fd({}).value()));
+  EXPECT_TRUE(passes_filters(master.view(), encode_trial_status({}).value()));
+  EXPECT_TRUE(passes_filters(master.view(), encode_emcy({6, 0x8250, 1, {}}).value()));
+  EXPECT_TRUE(passes_filters(master.view(), encode_heartbeat({d::kCameraNode, d::NmtState::Operational}).value()));
+  EXPECT_FALSE(passes_filters(master.view(), encode_drive_setpoint(1, {}).value()));
+  EXPECT_FALSE(passes_filters(master.view(), encode_trial_control({}).value()));
+  const auto world = consumed_filters(NodeRole::World);
+  EXPECT_TRUE(passes_filters(world.view(), encode_trial_control({}).value()));
+  EXPECT_FALSE(passes_filters(world.view(), encode_trial_status({}).value()));
+  const auto camera = consumed_filters(NodeRole::Camera);
+  EXPECT_TRUE(passes_filters(camera.view(), encode_sync(sc(3))));
+  EXPECT_FALSE(passes_filters(camera.view(), encode_camera_point(0, {}, sc(1)).value()));
+}

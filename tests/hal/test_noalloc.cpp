@@ -1,0 +1,110 @@
+// The frame path must not allocate: every global operator new in this binary is
+// counted, and a steady-state cycle of the experiment's traffic over a LoopbackBus
+// (with fault injection), the codecs, the heartbeat monitor and candump formatting
+// must leave the count unchanged. The first test proves the counter works.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "ilc/hal/camera_codec.hpp"
+#include "ilc/hal/camera_feature_assembler.hpp"
+#include "ilc/hal/candump_format.hpp"
+#include "ilc/hal/candump_reader.hpp"
+#include "ilc/hal/drive_feedback_codec.hpp"
+#include "ilc/hal/drive_setpoint_codec.hpp"
+#include "ilc/hal/heartbeat_codec.hpp"
+#include "ilc/hal/heartbeat_monitor.hpp"
+#include "ilc/hal/loopback_bus.hpp"
+#include "ilc/hal/message_id.hpp"
+#include "ilc/hal/sync_codec.hpp"
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace ilc::hal;
+namespace d = ilc::hal::dict;
+
+TEST(NoAlloc, CounterSeesAllocations) {
+  const std::size_t before = g_allocations.load();
+  auto v = std::make_unique<std::vector<int>>(100);
+  EXPECT_GE(g_allocations.load(), before + 2);
+}
+
+TEST(NoAlloc, SteadyStateControlCycle) {
+  LoopbackMediumOptions mo;
+  mo.manual_clock = true;
+  auto medium = LoopbackMedium::create(mo);
+  LoopbackBus master(medium, "master");
+  std::vector<std::unique_ptr<LoopbackBus>> drives;
+  for (int i = 0; i < 6; ++i) drives.push_back(std::make_unique<LoopbackBus>(medium, "drive"));
+  LoopbackBus camera(medium, "camera");
+  LoopbackFaults faults;
+  faults.drop_ppm = 20000;
+  faults.corrupt_ppm = 20000;
+  faults.duplicate_ppm = 20000;
+  faults.delay_ppm = 20000;
+  faults.delay = Duration::milliseconds(5);
+  medium->set_faults(faults);
+  HeartbeatMonitor monitor;
+  for (std::uint8_t n = 1; n <= 6; ++n) ASSERT_EQ(monitor.watch(n, d::kHeartbeatTimeout, medium->now()), CodecStatus::Ok);
+  CameraFeatureAssembler assembler;
+  std::array<char, kMaxCandumpLineLength> line{};
+
+  SyncCounter sync;
+  std::size_t decoded = 0;
+  const std::size_t before = g_allocations.load();
+  for (int cycle = 0; cycle < 2000; ++cycle) {
+    ASSERT_EQ(master.send(encode_sync(sync)), Status::Ok);
+    for (std::uint8_t n = 1; n <= 6; ++n) {
+      auto& bus = *drives[n - 1];
+      ReceivedFrame rx;
+      while (bus.receive(rx, Duration::zero()) == Status::Ok) {
+      }
+      (void)bus.send(encode_drive_feedback(n, {0.001 * cycle, 0.5, d::statusword::kOperationEnabled, sync}).value());
+      if (cycle % 3 == 0) (void)bus.send(encode_heartbeat({n, d::NmtState::Operational}).value());
+    }
+    for (std::size_t p = 0; p < 4; ++p) {
+      (void)camera.send(encode_camera_point(p, {1e-3, -1e-3, true}, sync).value());
+    }
+    assembler.begin(sync);
+    ReceivedFrame rx;
+    while (master.receive(rx, Duration::zero()) == Status::Ok) {
+      const MessageId id = identify(rx.frame);
+      if (id.kind == MessageKind::DriveFeedback) decoded += decode_drive_feedback(rx.frame, id.node, sync).ok();
+      if (id.kind == MessageKind::CameraPoint) decoded += assembler.accept(rx.frame) == CodecStatus::Ok;
+      if (id.kind == MessageKind::Heartbeat) monitor.on_frame(rx);
+      decoded += format_candump_line(line, RealtimeTime::from_ns(1), "vcan0", rx.frame) > 0;
+      decoded += parse_candump_line(std::string_view(line.data())).ok();
+    }
+    (void)monitor.update(medium->now());
+    for (std::uint8_t n = 1; n <= 6; ++n) {
+      (void)master.send(encode_drive_setpoint(n, {0.1, sync, {true, false, false, false}}).value());
+    }
+    medium->advance(d::kControlPeriod);
+    ++sync;
+  }
+  EXPECT_EQ(g_allocations.load(), before) << "the frame path allocated";
+  EXPECT_GT(decoded, 2000U * 10);
+}

@@ -9,8 +9,11 @@ target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# In a cross build (aarch64 under qemu-user) the demo runs through the emulator.
+string(JOIN " " _ilc_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
 add_test(NAME experiment_outputs_csv_and_plots
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py
+          --emulator "${_ilc_emulator}"
           --demo $<TARGET_FILE:ilc-demo> --plot ${PROJECT_SOURCE_DIR}/tools/plot-demo
           --config ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf
           --work ${CMAKE_CURRENT_BINARY_DIR}/outputs)

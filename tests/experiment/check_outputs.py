@@ -26,17 +26,19 @@ def main():
     ap.add_argument("--plot", required=True)
     ap.add_argument("--config", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--emulator", default="", help="command prefix for a cross-built demo (e.g. qemu-aarch64 -L ...)")
     a = ap.parse_args()
+    demo = a.emulator.split() + [a.demo]
     shutil.rmtree(a.work, ignore_errors=True)
     trials = 8
-    out = subprocess.run([a.demo, "--config", a.config, "--trials", str(trials), "--out", a.work],
+    out = subprocess.run(demo + ["--config", a.config, "--trials", str(trials), "--out", a.work],
                          capture_output=True, text=True)
     if out.returncode != 0:
         fail("ilc-demo failed: " + out.stderr)
     if "ratio of final RMS" not in out.stdout or out.stdout.count("trial ") < 2 * trials:
         fail("ilc-demo did not print progress lines and the summary")
     # a bad option is refused before anything runs
-    bad = subprocess.run([a.demo, "--set", "ilc.f=-3", "--out", a.work + "/bad"], capture_output=True, text=True)
+    bad = subprocess.run(demo + ["--set", "ilc.f=-3", "--out", a.work + "/bad"], capture_output=True, text=True)
     if bad.returncode == 0 or "ilc.f" not in bad.stderr or os.path.exists(a.work + "/bad"):
         fail("ilc-demo accepted ilc.f=-3")
 

@@ -14,7 +14,7 @@ namespace ilc {
 // How the rows of a new part of the segment are initialised when a trained
 // segment is extended (paper section 5: "generalisation" as in CMAC).
 enum class Generalisation : unsigned char {
-  kNone,                       // new rows keep whatever they held
+  kNone,                       // rows past the trained end keep their values
   kAverageVelocity,            // paper: xdot_d_hat := mean over the last `window` trained rows
   kAverageVelocityAndWeights,  // also W_f, W_l := those of the last trained row (beyond the paper)
 };

@@ -1,0 +1,215 @@
+// ilc-step-cost: the instruction count of single step() calls of the
+// paper-sized controllers, for samples spread along a trial, measured
+// exactly by valgrind's callgrind (tools/timing/step_cost_report.py runs it):
+//
+//   valgrind --tool=callgrind --collect-atstart=no ... ilc-step-cost
+//
+// Every measured call is bracketed by CALLGRIND_TOGGLE_COLLECT, and followed
+// by CALLGRIND_DUMP_STATS_AT("<label>"), so each dump holds exactly the
+// instructions of that one call (the dump also zeroes the counters). Outside
+// valgrind the client requests are a few no-op instructions and the program
+// just runs the plan and checks every step returned kOk.
+//
+// The plan (labels "<controller> k=<k> kind=<kind>"):
+//   ILC-NN float and double, measurements x = x_d + delta, open loop:
+//     trial 0        a whole trial, not measured (warms the table, resolves
+//                    lazy bindings, fills caches: none of which callgrind
+//                    counts anyway, but the table is no longer all zero)
+//     trial 1        k = 0 (kind first), 18 samples spread over the trial with
+//                    |delta_j| < eps_f (kind inside: learning signal zero) or
+//                    eps_f < |delta_j|, ||delta|| < eps_M (kind outside), and
+//                    the segment's last sample k = 250 (kind last: learns,
+//                    no solve, u = 0)
+//     trial 2        a normal sample, then ||delta|| > eps_M at k = 120
+//                    (kind cut: the trial stops, nothing learned)
+//   Broyden float and double: k = 0 (kind first: no secant update yet),
+//     normal samples, the last sample (kind last: no solve).
+#include <cinttypes>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include <valgrind/callgrind.h>
+
+#include "ilc/core/visual_servo.hpp"
+#include "ilc/timing/paper_controller_setup.hpp"
+#include "ilc/timing/synthetic_servo_plant.hpp"
+
+namespace {
+
+using ilc::Status;
+
+enum class Band { kInside, kOutside, kCut };
+
+// delta(k): a fixed pattern per band, all basic arithmetic.
+template <typename S>
+ilc::Vec<S, 8> perturbation(int k, Band band, S eps_f, S eps_m) {
+  ilc::Vec<S, 8> d;
+  for (int j = 0; j < 8; ++j) {
+    const S sign = ((k + j) % 2 == 0) ? S(1) : S(-1);
+    const S frac = S(3 + (k * 5 + j * 3) % 6) / S(10);  // 0.3 .. 0.8
+    switch (band) {
+      case Band::kInside: d(j) = sign * frac * eps_f; break;                       // |d_j| < eps_f
+      case Band::kOutside: d(j) = sign * (S(2) + frac) * S(5) * eps_f; break;      // 11.5..14 eps_f, ||d|| < eps_M / 2
+      case Band::kCut: d(j) = sign * eps_m; break;                                 // ||d|| = sqrt(8) eps_M
+    }
+  }
+  return d;
+}
+
+int failures = 0;
+
+template <typename S>
+const char* scalar_name() {
+  return sizeof(S) == 4 ? "float" : "double";
+}
+
+template <typename S>
+void run_ilc() {
+  using C = ilc::vs::IlcNn<S>;
+  using Plant = ilc::timing::SyntheticServoPlant<S>;
+  auto plant = std::make_unique<Plant>();
+  auto c = std::make_unique<C>();
+  const typename C::Params p = ilc::timing::scenario_ilc_params<C>();
+  if (!ok(ilc::timing::setup_ilc_on_plant(*c, *plant, p))) {
+    std::fprintf(stderr, "ilc-step-cost: setting up the %s controller failed\n", scalar_name<S>());
+    ++failures;
+    return;
+  }
+  const S eps_f = p.eps_f(0);
+  const S eps_m = p.eps_m;
+  typename C::StepOutput out;
+  typename C::Summary summary;
+  char label[96];
+
+  auto band_of = [](int k) { return (k / 3) % 2 == 0 ? Band::kInside : Band::kOutside; };
+  auto step = [&](int k, Band band, bool measure, const char* kind) {
+    const typename Plant::Features x = plant->desired(k) + perturbation<S>(k, band, eps_f, eps_m);
+    Status s;
+    if (measure) {
+      CALLGRIND_TOGGLE_COLLECT;
+      s = c->step(k, x, out);
+      CALLGRIND_TOGGLE_COLLECT;
+      std::snprintf(label, sizeof label, "ilc-%s k=%d kind=%s", scalar_name<S>(), k, kind);
+      CALLGRIND_DUMP_STATS_AT(label);
+      std::printf("sample %s\n", label);
+    } else {
+      s = c->step(k, x, out);
+    }
+    if (!ok(s)) {
+      std::fprintf(stderr, "ilc-step-cost: ilc-%s step(%d) returned '%s'\n", scalar_name<S>(), k, ilc::to_string(s));
+      ++failures;
+    }
+    return s;
+  };
+
+  // trial 0: warm-up, whole trial
+  c->begin_trial();
+  for (int k = 0; k < c->length(); ++k) {
+    if (!ok(step(k, band_of(k), false, ""))) break;
+    if (out.trial_finished) break;
+  }
+  c->end_trial(summary);
+
+  // trial 1: first, 18 spread samples, last
+  const int spread[] = {1, 13, 27, 40, 54, 67, 81, 94, 108, 121, 135, 148, 162, 175, 189, 202, 229, 249};
+  c->begin_trial();
+  std::size_t next = 0;
+  for (int k = 0; k < c->length(); ++k) {
+    const bool last = k == c->segment_end();
+    const bool measure = k == 0 || last || (next < std::size(spread) && spread[next] == k);
+    if (measure && k != 0 && !last) ++next;
+    const Band band = band_of(k);
+    const char* kind = k == 0 ? "first" : last ? "last" : band == Band::kInside ? "inside" : "outside";
+    if (!ok(step(k, band, measure, kind))) break;
+    if (out.trial_finished) break;
+  }
+  c->end_trial(summary);
+  if (next != std::size(spread) || !out.trial_finished || out.stopped) {
+    std::fprintf(stderr, "ilc-step-cost: ilc-%s trial 1 did not run as planned (%zu samples, finished %d)\n",
+                 scalar_name<S>(), next, out.trial_finished ? 1 : 0);
+    ++failures;
+  }
+
+  // trial 2: a normal sample, then the cut at k = 120
+  c->begin_trial();
+  for (int k = 0; k <= 120; ++k) {
+    const Band band = k == 120 ? Band::kCut : band_of(k);
+    const bool measure = k == 60 || k == 120;
+    const char* kind = k == 120 ? "cut" : band == Band::kInside ? "inside" : "outside";
+    if (!ok(step(k, band, measure, kind))) break;
+    if (out.trial_finished) break;
+  }
+  if (!out.stopped) {
+    std::fprintf(stderr, "ilc-step-cost: ilc-%s trial 2 was not cut at k = 120\n", scalar_name<S>());
+    ++failures;
+  }
+  c->end_trial(summary);
+}
+
+template <typename S>
+void run_broyden() {
+  using B = ilc::vs::Broyden<S>;
+  using Plant = ilc::timing::SyntheticServoPlant<S>;
+  auto plant = std::make_unique<Plant>();
+  auto b = std::make_unique<B>();
+  const auto p = ilc::timing::scenario_broyden_params<S>();
+  if (!ok(ilc::timing::setup_broyden_on_plant<S>(*b, *plant, p))) {
+    std::fprintf(stderr, "ilc-step-cost: setting up Broyden %s failed\n", scalar_name<S>());
+    ++failures;
+    return;
+  }
+  const S eps_f = S(2) / S(100000);
+  typename B::StepOutput out;
+  typename B::Summary summary;
+  char label[96];
+  const int spread[] = {0, 1, 13, 27, 54, 81, 108, 135, 162, 189, 229, 249, 250};
+  for (int trial = 0; trial < 2; ++trial) {  // trial 0 warms up, trial 1 is measured
+    b->begin_trial();
+    typename Plant::Joints q = Plant::Joints::Zero();
+    std::size_t next = 0;
+    for (int k = 0; k < b->length(); ++k) {
+      const Band band = (k / 3) % 2 == 0 ? Band::kInside : Band::kOutside;
+      const typename Plant::Features x = plant->desired(k) + perturbation<S>(k, band, eps_f, S(1));
+      const bool measure = trial == 1 && next < std::size(spread) && spread[next] == k;
+      Status s;
+      if (measure) {
+        ++next;
+        CALLGRIND_TOGGLE_COLLECT;
+        s = b->step(k, x, q, out);
+        CALLGRIND_TOGGLE_COLLECT;
+        const char* kind = k == 0 ? "first" : k == b->length() - 1 ? "last" : "normal";
+        std::snprintf(label, sizeof label, "broyden-%s k=%d kind=%s", scalar_name<S>(), k, kind);
+        CALLGRIND_DUMP_STATS_AT(label);
+        std::printf("sample %s\n", label);
+      } else {
+        s = b->step(k, x, q, out);
+      }
+      if (!ok(s)) {
+        std::fprintf(stderr, "ilc-step-cost: broyden-%s step(%d) returned '%s'\n", scalar_name<S>(), k,
+                     ilc::to_string(s));
+        ++failures;
+        break;
+      }
+      if (out.trial_finished) break;
+      q += Plant::tau() * out.command;
+    }
+    b->end_trial(summary);
+  }
+}
+
+}  // namespace
+
+int main() {
+  std::printf("ilc-step-cost: %s\n", RUNNING_ON_VALGRIND ? "under valgrind (one callgrind dump per sample)"
+                                                          : "not under valgrind (plan only, no counts)");
+  run_ilc<float>();
+  run_ilc<double>();
+  run_broyden<float>();
+  run_broyden<double>();
+  if (failures) {
+    std::fprintf(stderr, "ilc-step-cost: %d failure(s)\n", failures);
+    return 1;
+  }
+  return 0;
+}

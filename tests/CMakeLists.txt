@@ -21,6 +21,20 @@ if(NOT GTest_FOUND)
   endforeach()
 endif()
 include(GoogleTest)
+# No-heap test binaries: tests/support/allocation_counter.cpp replaces every
+# global operator new/delete form and wraps the malloc family at link time;
+# built WITHOUT NDEBUG because Eigen's EIGEN_RUNTIME_NO_MALLOC guard is an
+# eigen_assert (the tests also prove that the guard fires).
+function(ilc_no_heap_test name)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/allocation_counter.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
+  target_link_libraries(${name} PRIVATE ilc::eigen_config ilc_warnings GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(${name} PRIVATE -UNDEBUG)
+  target_link_options(${name} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
+                      -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)
+endfunction()
+
 set(_ilc_area_needs_hal hal hil)
 set(_ilc_area_needs_sim sim experiment)
 foreach(area core hal sim experiment install cross firmware hil timing)

@@ -4,8 +4,8 @@
 //     (and a test that shows the guard does fire);
 //  2. counting replacements of every global operator new / delete form, and
 //     link-time wraps of malloc/calloc/realloc/free/aligned_alloc/
-//     posix_memalign: all must read zero across full trials of both
-//     controllers.
+//     posix_memalign (tests/support/allocation_counter.cpp): all must read
+//     zero across full trials of both controllers.
 #ifdef NDEBUG
 #error "test_no_heap must be built without NDEBUG (Eigen's guard is an eigen_assert)"
 #endif
@@ -13,141 +13,15 @@
 #error "test_no_heap needs EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
 #include <Eigen/Dense>
 
+#include "allocation_counter.hpp"
 #include "test_support.hpp"
 
-namespace {
-std::atomic<long> g_news{0};
-std::atomic<long> g_mallocs{0};
-std::atomic<bool> g_counting{false};
-void count_new() {
-  if (g_counting.load()) g_news.fetch_add(1);
-}
-void count_malloc() {
-  if (g_counting.load()) g_mallocs.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t);
-void* __real_calloc(std::size_t, std::size_t);
-void* __real_realloc(void*, std::size_t);
-void __real_free(void*);
-void* __real_aligned_alloc(std::size_t, std::size_t);
-int __real_posix_memalign(void**, std::size_t, std::size_t);
-void* __wrap_malloc(std::size_t n) {
-  count_malloc();
-  return __real_malloc(n);
-}
-void* __wrap_calloc(std::size_t a, std::size_t b) {
-  count_malloc();
-  return __real_calloc(a, b);
-}
-void* __wrap_realloc(void* p, std::size_t n) {
-  count_malloc();
-  return __real_realloc(p, n);
-}
-void __wrap_free(void* p) {
-  if (p) count_malloc();
-  __real_free(p);
-}
-void* __wrap_aligned_alloc(std::size_t a, std::size_t n) {
-  count_malloc();
-  return __real_aligned_alloc(a, n);
-}
-int __wrap_posix_memalign(void** p, std::size_t a, std::size_t n) {
-  count_malloc();
-  return __real_posix_memalign(p, a, n);
-}
-}
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc, our delete is free
-
-void* operator new(std::size_t n) {
-  count_new();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  count_new();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  count_new();
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  count_new();
-  return std::malloc(n ? n : 1);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  count_new();
-  void* p = nullptr;
-  if (posix_memalign(&p, static_cast<std::size_t>(a), n ? n : 1) == 0) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  count_new();
-  void* p = nullptr;
-  if (posix_memalign(&p, static_cast<std::size_t>(a), n ? n : 1) == 0) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  if (p) count_new();
-  std::free(p);
-}
-
 using namespace ilc_test;
-
-namespace {
-// The RAII bracket: counting on, Eigen's malloc forbidden.
-struct NoHeapScope {
-  NoHeapScope() {
-    g_news = 0;
-    g_mallocs = 0;
-    Eigen::internal::set_is_malloc_allowed(false);
-    g_counting = true;
-  }
-  ~NoHeapScope() {
-    g_counting = false;
-    Eigen::internal::set_is_malloc_allowed(true);
-  }
-};
-}  // namespace
+using alloc_test::NoHeapScope;
 
 TEST(NoHeapGuards, EigenGuardFires) {
   EXPECT_DEATH(
@@ -160,23 +34,16 @@ TEST(NoHeapGuards, EigenGuardFires) {
 }
 
 TEST(NoHeapGuards, CountersSeeAllocations) {
-  long news, mallocs;
-  {
-    g_news = 0;
-    g_mallocs = 0;
-    g_counting = true;
-    // volatile sinks keep the compiler from eliding the pair (it may for new-expressions)
-    static void* volatile sink;
-    sink = ::operator new(24);
-    ::operator delete(sink);
-    sink = std::malloc(16);
-    std::free(sink);
-    g_counting = false;
-    news = g_news;
-    mallocs = g_mallocs;
-  }
-  EXPECT_EQ(news, 2);  // new + delete
-  EXPECT_GE(mallocs, 2);  // malloc + free (plus the ones behind new/delete)
+  // volatile sinks keep the compiler from eliding the pair (it may for new-expressions)
+  static void* volatile sink;
+  alloc_test::start_counting();
+  sink = ::operator new(24);
+  ::operator delete(sink);
+  sink = std::malloc(16);
+  std::free(sink);
+  alloc_test::stop_counting();
+  EXPECT_EQ(alloc_test::news(), 2);     // new + delete
+  EXPECT_GE(alloc_test::mallocs(), 2);  // malloc + free (plus the ones behind new/delete)
 }
 
 TEST(NoHeap, IlcControllerFullTrials) {
@@ -204,8 +71,8 @@ TEST(NoHeap, IlcControllerFullTrials) {
       ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
       if (s.events != ilc::kEventNone) ++trials_with_events;
     }
-    news = g_news;
-    mallocs = g_mallocs;
+    news = alloc_test::news();
+    mallocs = alloc_test::mallocs();
   }
   EXPECT_GT(trials_with_events, 0);
   EXPECT_EQ(news, 0);
@@ -242,8 +109,8 @@ TEST(NoHeap, BroydenFullTrials) {
       B::Summary s;
       ASSERT_EQ(b->end_trial(s), ilc::Status::kOk);
     }
-    news = g_news;
-    mallocs = g_mallocs;
+    news = alloc_test::news();
+    mallocs = alloc_test::mallocs();
   }
   EXPECT_EQ(news, 0);
   EXPECT_EQ(mallocs, 0);

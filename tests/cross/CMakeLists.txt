@@ -25,8 +25,8 @@ foreach(cpu cortex_m4 cortex_m7)
   add_test(NAME cross_core_headers_${cpu}
     COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/core_headers_${cpu}"
             -DCXX=arm-none-eabi-g++ -DNM=arm-none-eabi-nm "-DEIGEN_INCLUDE_DIR=${EIGEN3_INCLUDE_DIR}"
-            "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/core_float_instantiation.cpp"
+            -DHEADER_DIR=ilc/core "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/core_float_instantiation.cpp"
             "-DCPU_FLAGS=${cpu_flags}"
-            -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_core_headers.cmake")
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_bare_metal_headers.cmake")
   set_tests_properties(cross_core_headers_${cpu} PROPERTIES LABELS "cross" TIMEOUT 600)
 endforeach()

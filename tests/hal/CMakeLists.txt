@@ -63,5 +63,6 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 # Counts operator new across a steady-state control cycle (must stay zero).
-ilc_hal_test(test_hal_noalloc test_noalloc.cpp)
+ilc_no_heap_test(test_hal_noalloc test_noalloc.cpp)
+target_link_libraries(test_hal_noalloc PRIVATE ilc::hal)
 add_test(NAME hal_noalloc COMMAND test_hal_noalloc)

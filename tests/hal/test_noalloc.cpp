@@ -1,8 +1,10 @@
-// The frame path must not allocate: every global operator new in this binary is
-// counted, and a steady-state cycle of the experiment's traffic over a LoopbackBus
+// The frame path must not allocate: every global operator new and every
+// malloc-family call in this binary is counted (tests/support/allocation_counter), and a steady-state cycle of the experiment's traffic over a LoopbackBus
 // (with fault injection), the codecs, the heartbeat monitor and candump formatting
 // must leave the count unchanged. The first test proves the counter works.
 #include <gtest/gtest.h>
+
+#include "allocation_counter.hpp"
 
 #include <array>
 #include <atomic>
@@ -23,33 +25,14 @@
 #include "ilc/hal/message_id.hpp"
 #include "ilc/hal/sync_codec.hpp"
 
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace ilc::hal;
 namespace d = ilc::hal::dict;
 
 TEST(NoAlloc, CounterSeesAllocations) {
-  const std::size_t before = g_allocations.load();
+  alloc_test::start_counting();
   auto v = std::make_unique<std::vector<int>>(100);
-  EXPECT_GE(g_allocations.load(), before + 2);
+  alloc_test::stop_counting();
+  EXPECT_GE(alloc_test::news(), 2);
 }
 
 TEST(NoAlloc, SteadyStateControlCycle) {
@@ -74,7 +57,7 @@ TEST(NoAlloc, SteadyStateControlCycle) {
 
   SyncCounter sync;
   std::size_t decoded = 0;
-  const std::size_t before = g_allocations.load();
+  alloc_test::start_counting();
   for (int cycle = 0; cycle < 2000; ++cycle) {
     ASSERT_EQ(master.send(encode_sync(sync)), Status::Ok);
     for (std::uint8_t n = 1; n <= 6; ++n) {
@@ -105,6 +88,8 @@ TEST(NoAlloc, SteadyStateControlCycle) {
     medium->advance(d::kControlPeriod);
     ++sync;
   }
-  EXPECT_EQ(g_allocations.load(), before) << "the frame path allocated";
+  alloc_test::stop_counting();
+  EXPECT_EQ(alloc_test::news(), 0) << "the frame path allocated";
+  EXPECT_EQ(alloc_test::mallocs(), 0) << "the frame path called malloc";
   EXPECT_GT(decoded, 2000U * 10);
 }

@@ -36,9 +36,10 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME timing_loop_headers_cortex_m4
       COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/loop_headers_cortex_m4"
               "-DCXX=${ILC_ARM_NONE_EABI_GXX}" "-DNM=${ILC_ARM_NONE_EABI_NM}" "-DEIGEN_INCLUDE_DIR=${EIGEN3_INCLUDE_DIR}"
-              "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/loop_cortex_m_instantiation.cpp"
+              -DHEADER_DIR=ilc/loop "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/loop_cortex_m_instantiation.cpp"
+              -DREQUIRED_SYMBOL=fw_run_clock_trial
               "-DCPU_FLAGS=-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"
-              -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_loop_headers.cmake")
+              -P "${PROJECT_SOURCE_DIR}/tests/cross/compile_bare_metal_headers.cmake")
     set_tests_properties(timing_loop_headers_cortex_m4 PROPERTIES LABELS "cross" TIMEOUT 600)
   else()
     message(STATUS "tests/timing: arm-none-eabi-g++ not found (gcc-arm-none-eabi): timing_loop_headers_cortex_m4 not registered")
@@ -60,13 +61,9 @@ target_include_directories(test_timing_determinism PRIVATE ${PROJECT_SOURCE_DIR}
 
 # The no-heap proof must be built WITHOUT NDEBUG (Eigen's guard is an eigen_assert);
 # malloc & co. are wrapped at link time so that every call is counted.
-add_executable(test_timing_no_heap test_loop_no_heap.cpp allocation_counter.cpp)
-target_link_libraries(test_timing_no_heap PRIVATE ilc::timing ilc_warnings GTest::gtest_main)
+ilc_no_heap_test(test_timing_no_heap test_loop_no_heap.cpp)
+target_link_libraries(test_timing_no_heap PRIVATE ilc::timing)
 target_include_directories(test_timing_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(test_timing_no_heap PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(test_timing_no_heap PRIVATE -UNDEBUG)
-target_link_options(test_timing_no_heap PRIVATE
-  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free -Wl,--wrap=aligned_alloc -Wl,--wrap=posix_memalign)
 gtest_discover_tests(test_timing_no_heap PROPERTIES LABELS "timing" DISCOVERY_TIMEOUT 120)
 
 # Determinism across builds. add_test with a target name prefixes the cross

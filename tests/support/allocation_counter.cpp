@@ -1,5 +1,5 @@
-// Global allocation counting for test_timing_no_heap (see allocation_counter.hpp),
-// in the manner of tests/core/test_no_heap.cpp.
+// Global allocation counting for the no-heap tests (see allocation_counter.hpp
+// and ilc_no_heap_test in tests/CMakeLists.txt).
 #include "allocation_counter.hpp"
 
 #include <atomic>

@@ -1,21 +1,37 @@
 // ilc-demo: the paper's experiment (section 5), ILC-NN against dynamic
 // Broyden on the simulated arm and camera. tools/demo builds and runs it.
+//
+// By default the controller reaches the simulated cell through the CAN
+// dictionary, exactly as ilc-train does over SocketCAN: the BusPlant and the
+// simulated drive/camera/world nodes on an in-process loopback bus, one thread,
+// deterministic (train::InProcessCell). --plant direct calls the simulator
+// directly instead (no bus, no quantisation by the codec).
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "experiment_config.hpp"
+#include "experiment_options.hpp"
 #include "experiment_runner.hpp"
+#include "experiment_session.hpp"
 #include "ilc/sim/world.hpp"
-#include "results_writer.hpp"
 #include "sim_plant.hpp"
+#ifdef ILC_DEMO_HAS_BUS
+#include "in_process_cell.hpp"
+#endif
 
 namespace ie = ilc::experiment;
 
 namespace {
+
+#ifdef ILC_DEMO_HAS_BUS
+constexpr bool kHasBus = true;
+#else
+constexpr bool kHasBus = false;
+#endif
 
 void usage(const ie::ExperimentConfig& defaults) {
   std::printf(
@@ -24,18 +40,15 @@ void usage(const ie::ExperimentConfig& defaults) {
       "through an uncalibrated 16 mm camera, with ILC-NN (segmented training) and with the\n"
       "dynamic Broyden baseline, and writes the results to the output directory.\n\n"
       "options:\n"
-      "  --config FILE     read settings from FILE ('key = value' lines, '#' comments)\n"
-      "  --set KEY=VALUE   override one setting (repeatable; applied after --config)\n"
-      "  --trials N        shortcut for --set trials=N\n"
-      "  --out DIR         shortcut for --set out_dir=DIR\n"
-      "  --noise-px X      shortcut for --set sim.noise_px=X\n"
-      "  --latency N       shortcut for --set sim.latency_frames=N\n"
-      "  --seed N          shortcut for --set sim.seed=N\n"
-      "  --methods LIST    shortcut for --set methods=LIST (ilc,broyden)\n"
+      "%s"
+      "  --plant bus|direct  bus: through the CAN dictionary to simulated drive/camera nodes on an\n"
+      "                    in-process loopback bus (default; what ilc-train does over SocketCAN);\n"
+      "                    direct: the simulator called in-process, no bus\n"
+      "  --log FILE        with --plant bus: candump -L format log of all bus traffic\n"
       "  --quiet           no per-trial progress lines\n"
       "  --help            this text\n\n"
       "settings (defaults = the paper's values):\n%s",
-      ie::describe(defaults).c_str());
+      ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
 
 int fail(const std::string& msg) {
@@ -47,89 +60,78 @@ int fail(const std::string& msg) {
 
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
-  std::vector<std::pair<std::string, std::string>> overrides;
-  std::string config_file;
+  ie::ExperimentOptions options;
   bool quiet = false;
+  bool over_bus = kHasBus;
+  std::string log_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(std::string(name) + " needs a value");
-      return argv[++i];
-    };
     try {
       if (a == "--help" || a == "-h") {
         usage(cfg);
         return 0;
-      } else if (a == "--config") {
-        config_file = value("--config");
-      } else if (a == "--set") {
-        const std::string kv = value("--set");
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos) return fail("--set expects KEY=VALUE, got '" + kv + "'");
-        overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      } else if (a == "--trials") {
-        overrides.emplace_back("trials", value("--trials"));
-      } else if (a == "--out") {
-        overrides.emplace_back("out_dir", value("--out"));
-      } else if (a == "--noise-px") {
-        overrides.emplace_back("sim.noise_px", value("--noise-px"));
-      } else if (a == "--latency") {
-        overrides.emplace_back("sim.latency_frames", value("--latency"));
-      } else if (a == "--seed") {
-        overrides.emplace_back("sim.seed", value("--seed"));
-      } else if (a == "--methods") {
-        overrides.emplace_back("methods", value("--methods"));
       } else if (a == "--quiet") {
         quiet = true;
-      } else {
+      } else if (a == "--plant") {
+        if (i + 1 >= argc) return fail("--plant needs a value (bus or direct)");
+        const std::string p = argv[++i];
+        if (p == "direct") {
+          over_bus = false;
+        } else if (p == "bus") {
+          if (!kHasBus) return fail("--plant bus: this build has no hal/ (configure with ILC_BUILD_HAL=ON)");
+          over_bus = true;
+        } else {
+          return fail("--plant expects bus or direct, got '" + p + "'");
+        }
+      } else if (a == "--log") {
+        if (i + 1 >= argc) return fail("--log needs a value");
+        log_path = argv[++i];
+      } else if (!options.consume(argc, argv, i)) {
         return fail("unknown option '" + a + "' (see --help)");
       }
     } catch (const std::exception& e) {
       return fail(e.what());
     }
   }
-  if (!config_file.empty()) {
-    const std::string e = ie::load_config_file(cfg, config_file);
-    if (!e.empty()) return fail(e);
-  }
-  for (const auto& [k, v] : overrides) {
-    const std::string e = ie::apply_setting(cfg, k, v);
-    if (!e.empty()) return fail(e);
-  }
-  if (const std::string e = ie::validate(cfg); !e.empty()) return fail(e);
+  if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
+  if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
 
-  ilc::sim::WorldConfig wc;
-  wc.sampling.noise_px = cfg.noise_px;
-  wc.sampling.latency_frames = cfg.latency_frames;
-  wc.drives.lag_time_constant = cfg.drive_lag_s;
-  wc.seed = cfg.seed;
-  wc.jacobian_bound_fraction = cfg.bound_fraction;
   try {
-    ilc::sim::World world(wc);
-    std::filesystem::create_directories(cfg.out_dir);
+    const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+    ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
     ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-    ie::SimPlant plant(world);
+    std::string plant_error;
+    auto on_trial = [&](const ie::TrialResult& r) {
+      if (!quiet) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
+      if (r.aborted && !plant_error.empty()) std::printf("        bus: %s\n", plant_error.c_str());
+      std::fflush(stdout);
+    };
     std::vector<ie::NamedRun> runs;
-    for (const auto& m : cfg.methods) {
-      ie::NamedRun nr{m, runner.run(m, plant, [&](const ie::TrialResult& r) {
-                         if (!quiet) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
-                         std::fflush(stdout);
-                       })};
-      for (int t : ie::trials_to_trace(nr.run))
-        ie::write_errors_csv(cfg.out_dir + "/errors_" + m + "_" + std::to_string(t) + ".csv",
-                             nr.run.trials[static_cast<std::size_t>(t - 1)]);
-      runs.push_back(std::move(nr));
+    if (over_bus) {
+#ifdef ILC_DEMO_HAS_BUS
+      std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
+      if (!log_path.empty()) {
+        log.reset(std::fopen(log_path.c_str(), "w"));
+        if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno));
+      }
+      ilc::train::InProcessCellOptions co;
+      co.log = log.get();
+      ilc::train::InProcessCell cell(wc, co);
+      ilc::train::BusPlant& plant = cell.plant();
+      if (!plant.start_network()) return fail("in-process bus: " + plant.last_error());
+      runs = ie::run_methods(runner, plant, cfg, [&](const ie::TrialResult& r) {
+        plant_error = plant.last_error();
+        on_trial(r);
+        plant.clear_error();
+      });
+      plant.stop_network();
+      cell.flush_log();
+#endif
+    } else {
+      ie::SimPlant plant(world);
+      runs = ie::run_methods(runner, plant, cfg, on_trial);
     }
-    ie::write_trials_csv(cfg.out_dir + "/trials.csv", runs);
-    ie::write_demonstration_csv(cfg.out_dir + "/demonstration.csv", world.demonstration(),
-                                world.config().camera.pixel_pitch);
-    const std::string summary = ie::summary_table(runs, cfg);
-    {
-      std::FILE* f = std::fopen((cfg.out_dir + "/summary.txt").c_str(), "w");
-      if (!f) return fail("cannot write " + cfg.out_dir + "/summary.txt");
-      std::fputs(summary.c_str(), f);
-      std::fclose(f);
-    }
+    const std::string summary = ie::write_outputs(cfg, runs, world);
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", summary.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str());
   } catch (const std::exception& e) {

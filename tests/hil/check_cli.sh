@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# ilc-sim and ilc-train refuse bad input with a clear message and the
+# documented exit status, before touching any bus or file.
+# Usage: check_cli.sh BIN_DIR WORK [EMULATOR...]
+set -uo pipefail
+bin=$1 work=$2
+shift 2
+emu=("$@")
+sim=$bin/tools/sim_node/ilc-sim train=$bin/tools/train/ilc-train check=$bin/tools/train/ilc-log-check
+rm -rf "$work"; mkdir -p "$work"
+fails=0
+expect() {  # expect STATUS PATTERN CMD...
+  local want=$1 pattern=$2; shift 2
+  local out rc
+  out=$(${emu[@]+"${emu[@]}"} "$@" 2>&1); rc=$?
+  if [ "$rc" -ne "$want" ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: '$*' -> exit $rc (want $want), output: $out"
+    fails=$((fails + 1))
+  fi
+}
+expect 0 "usage: ilc-sim" "$sim" --help
+expect 0 "usage: ilc-train" "$train" --help
+expect 2 "is required" "$sim"
+expect 2 "unknown option '--bogus'" "$sim" --can vcan0 --bogus
+expect 2 "ilc.f" "$sim" --can vcan0 --set ilc.f=-3
+expect 2 "needs a value" "$sim" --can
+expect 2 "milliseconds" "$sim" --can vcan0 --rpdo-timeout-ms 0
+expect 2 "exactly one of" "$train"
+expect 2 "exactly one of" "$train" --can vcan0 --loopback
+expect 2 "whole number" "$train" --loopback --period -1
+expect 2 "whole number" "$train" --loopback --period 20ms
+expect 2 "sim.noise_px" "$train" --loopback --noise-px -1 --out "$work/never"
+expect 2 "needs --loopback" "$train" --can vcan0 --sim-timing x.csv
+expect 2 "cannot read" "$check" "$work/missing.log"
+expect 2 "no log given" "$check"
+[ ! -e "$work/never" ] || { echo "FAIL: a refused run created its output directory"; fails=$((fails + 1)); }
+# Without SocketCAN in this kernel (or without the interface) the error says what to do.
+if ! ip link show vcan0 > /dev/null 2>&1; then
+  expect 3 "cannot open" "$sim" --can vcan0 --quiet
+  expect 3 "cannot open" "$train" --can vcan0 --quiet --out "$work/never2"
+fi
+echo "$fails failure(s)"
+[ "$fails" -eq 0 ]

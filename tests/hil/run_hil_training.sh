@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# HIL test: the controller (ilc-train) and the simulated cell (ilc-sim) as two
+# processes on a real SocketCAN vcan0 - on this host if its kernel has vcan,
+# else inside the QEMU VM of tools/vcan-vm (tools/with-vcan decides, and never
+# skips). Then, on the host:
+#   1. candump's capture of the bus passes ilc-log-check: every SYNC answered
+#      by the six drives and the camera, six set-points for the right SYNC,
+#      heartbeats from every node and the controller, nothing malformed, no EMCY;
+#      so does ilc-train's own log;
+#   2. ilc-train's trials.csv (and every errors_*.csv) is identical, value for
+#      value, to the in-process loopback run of ilc-demo with the same config.
+#
+# Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS [with-vcan options...]
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+with_vcan=$1 work=$2 bin=$3 conf=$4 trials=$5
+shift 5
+demo=$bin/tools/experiment/ilc-demo
+sim=$bin/tools/sim_node/ilc-sim
+train=$bin/tools/train/ilc-train
+check=$bin/tools/train/ilc-log-check
+for p in "$demo" "$sim" "$train" "$check"; do [ -x "$p" ] || { echo "FAIL: $p not built"; exit 1; }; done
+
+rm -rf "$work"
+mkdir -p "$work"
+cp "$here/hil_inside.sh" "$conf" "$work/"
+conf_copy=$work/$(basename "$conf")
+run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet)
+
+echo "== loopback reference (in-process, ilc-demo)"
+t0=$(date +%s%N)
+"$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet \
+  --out "$work/loopback" --log "$work/loopback.log" > "$work/loopback.out"
+"$check" --quiet --max-heartbeat-gap 150 "$work/loopback.log"
+
+echo "== vcan: ilc-sim + ilc-train as two processes"
+t1=$(date +%s%N)
+rc=0
+"$with_vcan" --iface vcan0 --share "$work" "$@" -- \
+  bash "$work/hil_inside.sh" "$work" "$sim" "$train" "$conf_copy" "${run_args[@]}" || rc=$?
+t2=$(date +%s%N)
+cat "$work/where" 2>/dev/null || true
+if [ "$rc" -ne 0 ]; then
+  echo "FAIL: the vcan run exited with $rc"
+  echo "--- ilc-train:"; tail -20 "$work/train.out" 2>/dev/null || true
+  echo "--- ilc-sim:"; tail -20 "$work/sim.out" 2>/dev/null || true
+  exit 1
+fi
+tail -3 "$work/train.out"
+tail -1 "$work/sim.out"
+
+echo "== checking candump's capture of vcan0"
+if grep -q DROPCOUNT "$work/vcan.log"; then
+  echo "FAIL: candump dropped frames, the capture is incomplete:"; grep DROPCOUNT "$work/vcan.log" | tail -3
+  exit 1
+fi
+"$check" --max-heartbeat-gap 150 "$work/vcan.log"
+echo "== checking ilc-train's own log"
+"$check" --quiet --max-heartbeat-gap 150 "$work/train.log"
+
+echo "== a cell with another configuration is refused"
+if [ "$(cat "$work/mismatch.rc" 2>/dev/null)" != 1 ] || ! grep -q "same --config" "$work/mismatch.out"; then
+  echo "FAIL: ilc-train did not notice ilc-sim running another configuration:"; cat "$work/mismatch.out"; exit 1
+fi
+grep "differs from this configuration" "$work/mismatch.out"
+
+echo "== comparing with the loopback run"
+status=0
+for f in "$work"/loopback/trials.csv "$work"/loopback/errors_*.csv "$work"/loopback/summary.txt; do
+  name=$(basename "$f")
+  if ! cmp -s "$f" "$work/vcan/$name"; then
+    echo "FAIL: $name differs between loopback and vcan:"
+    diff "$f" "$work/vcan/$name" | head -10
+    status=1
+  fi
+done
+[ -s "$work/vcan/trials.csv" ] || { echo "FAIL: no trials.csv from the vcan run"; status=1; }
+rows=$(($(wc -l < "$work/vcan/trials.csv") - 1))
+[ "$rows" -eq $((2 * trials)) ] || { echo "FAIL: $rows trial rows, expected $((2 * trials))"; status=1; }
+if [ "$status" -eq 0 ]; then
+  echo "trials.csv, errors_*.csv, summary.txt identical ($rows trial rows)"
+fi
+echo "times: loopback $(((t1 - t0) / 1000000)) ms, vcan run (incl. a VM boot if any) $(((t2 - t1) / 1000000)) ms"
+exit "$status"

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# ilc-train --loopback (the simulated nodes on a second thread, real time, the
+# two sides woken by the bus like two processes) must produce the same trial
+# table as ilc-demo's single-threaded in-process bus: the cycle does not depend
+# on timing. Also runs it at a 20 ms period (absolute deadlines) for one trial.
+#
+# Usage: run_threaded_loopback.sh BIN_DIR CONFIG WORK [EMULATOR...]
+# (a cross build passes its CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu)
+set -euo pipefail
+bin=$1 conf=$2 work=$3
+shift 3
+emu=("$@")
+rm -rf "$work"
+mkdir -p "$work"
+run=(--config "$conf" --trials 3 --methods ilc,broyden --quiet)
+${emu[@]+"${emu[@]}"} "$bin/tools/experiment/ilc-demo" "${run[@]}" --out "$work/in_process" > /dev/null
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback "${run[@]}" --out "$work/threads" --log "$work/threads.log" > "$work/threads.out"
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --quiet --max-heartbeat-gap 150 "$work/threads.log"
+for f in "$work"/in_process/*.csv "$work/in_process/summary.txt"; do
+  cmp "$f" "$work/threads/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs"; exit 1; }
+done
+echo "lockstep over the threaded loopback bus: identical results"
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback --config "$conf" --trials 1 --methods broyden --period 20 --quiet \
+  --out "$work/threads20" --log "$work/threads20.log" > "$work/threads20.out"
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --quiet --max-heartbeat-gap 150 "$work/threads20.log"
+${emu[@]+"${emu[@]}"} "$bin/tools/experiment/ilc-demo" --config "$conf" --trials 1 --methods broyden --quiet --out "$work/in_process1" > /dev/null
+cmp "$work/in_process1/trials.csv" "$work/threads20/trials.csv" || { echo "FAIL: 20 ms run differs"; exit 1; }
+echo "20 ms period over the threaded loopback bus: identical results"

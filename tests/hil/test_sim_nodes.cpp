@@ -1,0 +1,290 @@
+// The simulated cell's nodes (tools/sim_node) seen from a test master on an
+// in-process loopback bus with a manual clock: boot-up and heartbeats, NMT,
+// the SYNC cycle (answers, set-points taking effect at the next SYNC, stale
+// set-points), trial control, and the failure reactions (RPDO timeout, master
+// heartbeat lost, fault reset).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "bus_clock.hpp"
+#include "ilc/hal/camera_codec.hpp"
+#include "ilc/hal/drive_feedback_codec.hpp"
+#include "ilc/hal/drive_setpoint_codec.hpp"
+#include "ilc/hal/emcy_codec.hpp"
+#include "ilc/hal/heartbeat_codec.hpp"
+#include "ilc/hal/loopback_bus.hpp"
+#include "ilc/hal/message_id.hpp"
+#include "ilc/hal/nmt_codec.hpp"
+#include "ilc/hal/sync_codec.hpp"
+#include "ilc/hal/trial_codec.hpp"
+#include "ilc/sim/world.hpp"
+#include "sim_nodes.hpp"
+
+namespace hal = ilc::hal;
+namespace dict = ilc::hal::dict;
+namespace sn = ilc::sim_node;
+using hal::Duration;
+
+namespace {
+
+class Cell : public ::testing::Test {
+ protected:
+  explicit Cell(sn::SimNodesOptions options = {})
+      : medium_(hal::LoopbackMedium::create({.manual_clock = true})),
+        clock_(medium_),
+        master_(medium_, "master"),
+        node_bus_(medium_, "sim"),
+        world_(ilc::sim::WorldConfig{}),
+        nodes_(world_, node_bus_, clock_, options) {
+    EXPECT_EQ(node_bus_.set_filters(sn::cell_filters()), hal::Status::Ok);
+  }
+
+  // Sends as the master and lets the nodes react; returns what they sent.
+  std::vector<hal::CanFrame> exchange(const hal::CanFrame& f) {
+    EXPECT_EQ(master_.send(f), hal::Status::Ok);
+    return run();
+  }
+  std::vector<hal::CanFrame> run() {
+    nodes_.service();
+    std::vector<hal::CanFrame> out;
+    hal::ReceivedFrame rx;
+    while (master_.receive(rx, Duration::zero()) == hal::Status::Ok) out.push_back(rx.frame);
+    return out;
+  }
+  std::vector<hal::CanFrame> advance(Duration d) {
+    medium_->advance(d);
+    return run();
+  }
+  static std::vector<hal::CanFrame> of_kind(const std::vector<hal::CanFrame>& fs, hal::MessageKind k) {
+    std::vector<hal::CanFrame> r;
+    for (const auto& f : fs)
+      if (hal::identify(f).kind == k) r.push_back(f);
+    return r;
+  }
+  std::vector<hal::CanFrame> nmt(dict::NmtCommand c, std::uint8_t node = 0) {
+    return exchange(hal::encode_nmt({c, node}).value());
+  }
+  std::vector<hal::CanFrame> sync(hal::SyncCounter c) { return exchange(hal::encode_sync(c)); }
+  std::vector<hal::CanFrame> trial(std::uint16_t i, dict::TrialCommand c) {
+    return exchange(hal::encode_trial_control({i, c}).value());
+  }
+  void setpoints(double v, hal::SyncCounter c, hal::DriveControl control = {.enable = true}) {
+    for (std::uint8_t d = 1; d <= 6; ++d)
+      ASSERT_EQ(master_.send(hal::encode_drive_setpoint(d, {v, c, control}).value()), hal::Status::Ok);
+    (void)run();
+  }
+  std::vector<hal::CanFrame> master_heartbeat() {
+    return exchange(hal::encode_heartbeat({dict::kMasterNode, dict::NmtState::Operational}).value());
+  }
+  // Boot-up consumed, nodes operational, trial 0 running.
+  void operational_trial() {
+    (void)run();
+    (void)nmt(dict::NmtCommand::Start);
+    (void)trial(0, dict::TrialCommand::ResetWorld);
+    (void)trial(0, dict::TrialCommand::StartTrial);
+  }
+  double feedback_position(const std::vector<hal::CanFrame>& fs, std::uint8_t drive, hal::SyncCounter c) {
+    for (const auto& f : of_kind(fs, hal::MessageKind::DriveFeedback))
+      if (hal::identify(f).node == drive) return hal::decode_drive_feedback(f, drive, c).value().position;
+    ADD_FAILURE() << "no feedback of drive " << int(drive);
+    return 0;
+  }
+  std::vector<std::uint16_t> emcy_codes(const std::vector<hal::CanFrame>& fs) {
+    std::vector<std::uint16_t> codes;
+    for (const auto& f : of_kind(fs, hal::MessageKind::Emcy)) codes.push_back(hal::decode_emcy(f).value().code);
+    return codes;
+  }
+
+  std::shared_ptr<hal::LoopbackMedium> medium_;
+  sn::ManualBusClock clock_;
+  hal::LoopbackBus master_;
+  hal::LoopbackBus node_bus_;
+  ilc::sim::World world_;
+  sn::SimNodes nodes_;
+};
+
+}  // namespace
+
+TEST_F(Cell, BootsWithBootUpThenHeartbeatsEvery50ms) {
+  const auto boot = of_kind(run(), hal::MessageKind::Heartbeat);
+  ASSERT_EQ(boot.size(), 8u);  // 6 drives, camera, world
+  for (const auto& f : boot) EXPECT_EQ(hal::decode_heartbeat(f).value().state, dict::NmtState::BootUp);
+  EXPECT_TRUE(of_kind(advance(Duration::milliseconds(49)), hal::MessageKind::Heartbeat).empty());
+  const auto hb = of_kind(advance(Duration::milliseconds(1)), hal::MessageKind::Heartbeat);
+  ASSERT_EQ(hb.size(), 8u);
+  for (const auto& f : hb) EXPECT_EQ(hal::decode_heartbeat(f).value().state, dict::NmtState::PreOperational);
+}
+
+TEST_F(Cell, AnswersSyncOnlyWhenOperationalWithThatCounter) {
+  (void)run();
+  hal::SyncCounter c;
+  EXPECT_TRUE(sync(c).empty()) << "pre-operational nodes must not send PDOs";
+  (void)nmt(dict::NmtCommand::Start);
+  c = c.next();
+  const auto replies = sync(c);
+  EXPECT_EQ(of_kind(replies, hal::MessageKind::DriveFeedback).size(), 6u);
+  const auto cam = of_kind(replies, hal::MessageKind::CameraPoint);
+  ASSERT_EQ(cam.size(), 4u);
+  for (std::size_t p = 0; p < 4; ++p) {
+    const auto pt = hal::decode_camera_point(cam[p], p, c);
+    ASSERT_TRUE(pt.ok()) << hal::to_string(pt.status());
+    EXPECT_TRUE(pt.value().valid);
+    EXPECT_NEAR(pt.value().u, world_.camera_features()(2 * p), 1e-9);
+  }
+  (void)nmt(dict::NmtCommand::Stop, 3);  // drive 3 only
+  EXPECT_EQ(of_kind(sync(c.next()), hal::MessageKind::DriveFeedback).size(), 5u);
+}
+
+TEST_F(Cell, SetpointTakesEffectAtTheNextSyncForExactlyOnePeriod) {
+  operational_trial();
+  hal::SyncCounter c;
+  const auto s0 = sync(c);
+  const double q0 = feedback_position(s0, 1, c);
+  setpoints(0.5, c);
+  EXPECT_EQ(world_.sample_index(), 0u) << "the world must not move before the next SYNC";
+  const auto s1 = sync(c.next());
+  EXPECT_EQ(world_.sample_index(), 1u);
+  EXPECT_NEAR(feedback_position(s1, 1, c.next()) - q0, 0.5 * world_.config().tau, 2e-6);
+  // No new set-point: the drive holds the last one for the next period.
+  const auto s2 = sync(c.next().next());
+  EXPECT_NEAR(feedback_position(s2, 1, c.next().next()) - q0, 2 * 0.5 * world_.config().tau, 2e-6);
+}
+
+TEST_F(Cell, RejectsSetpointsComputedForAnotherSync) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(0.5, c.next());  // claims the next SYNC: stale / early
+  EXPECT_EQ(nodes_.drive(0).counters().setpoints_stale, 1u);
+  EXPECT_EQ(nodes_.drive(0).counters().setpoints_accepted, 0u);
+  (void)sync(c.next());
+  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0);
+}
+
+TEST_F(Cell, FirstSyncOfATrialReportsSampleZeroAndResetIsIdempotent) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(1.0, c);
+  (void)sync(c.next());
+  EXPECT_EQ(world_.sample_index(), 1u);
+  const auto ack = of_kind(trial(7, dict::TrialCommand::ResetWorld), hal::MessageKind::TrialStatus);
+  ASSERT_EQ(ack.size(), 1u);
+  EXPECT_EQ(hal::decode_trial_status(ack[0]).value(), (hal::TrialStatus{7, dict::TrialState::Ready}));
+  EXPECT_EQ(world_.sample_index(), 0u);
+  EXPECT_EQ(world_.trial_index(), 7u);
+  // StartTrial for a trial that was not reset is refused (the answer shows the real state)
+  const auto refused = of_kind(trial(8, dict::TrialCommand::StartTrial), hal::MessageKind::TrialStatus);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(hal::decode_trial_status(refused[0]).value(), (hal::TrialStatus{7, dict::TrialState::Ready}));
+  (void)trial(7, dict::TrialCommand::StartTrial);
+  (void)sync(c.next().next());
+  EXPECT_EQ(world_.sample_index(), 0u) << "first SYNC after the reset must report sample 0";
+}
+
+TEST_F(Cell, RpdoTimeoutStopsTheDriveWithEmcy8250UntilFaultReset) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(0.5, c);
+  (void)sync(c.next());
+  EXPECT_TRUE(emcy_codes(advance(dict::kRpdoTimeout - Duration::milliseconds(1))).empty());
+  const auto codes = emcy_codes(advance(Duration::milliseconds(2)));
+  ASSERT_EQ(codes.size(), 6u);
+  for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kRpdoTimeout);
+  EXPECT_TRUE(nodes_.drive(0).faulted());
+  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0);
+  const auto fb = of_kind(sync(c.next().next()), hal::MessageKind::DriveFeedback);
+  ASSERT_EQ(fb.size(), 6u);
+  EXPECT_NE(hal::decode_drive_feedback(fb[0], 1, c.next().next()).value().statusword & dict::statusword::kFault, 0);
+  // A fault reset (rising edge) clears it and is reported with EMCY 0x0000.
+  setpoints(0.5, c.next().next(), {.enable = true, .fault_reset = true});
+  const auto after = sync(c.next().next().next());
+  const auto reset_codes = emcy_codes(after);
+  ASSERT_EQ(reset_codes.size(), 6u);
+  EXPECT_EQ(reset_codes[0], dict::emcy_code::kErrorReset);
+  EXPECT_FALSE(nodes_.drive(0).faulted());
+  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.5);
+}
+
+TEST_F(Cell, HaltedDrivesDoNotTimeOut) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(0.0, c, {.enable = true, .halt = true});
+  (void)sync(c.next());
+  EXPECT_TRUE(emcy_codes(advance(Duration::seconds(1))).empty());
+}
+
+TEST_F(Cell, LostMasterHeartbeatStopsOperationalDrivesWithEmcy8130) {
+  operational_trial();
+  (void)master_heartbeat();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(0.5, c, {.enable = true, .halt = true});  // halted: no RPDO timeout in the way
+  (void)sync(c.next());
+  (void)advance(Duration::milliseconds(100));
+  (void)master_heartbeat();
+  EXPECT_TRUE(emcy_codes(advance(dict::kHeartbeatTimeout)).empty());
+  const auto codes = emcy_codes(advance(Duration::milliseconds(1)));
+  ASSERT_EQ(codes.size(), 6u);
+  for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kHeartbeatLost);
+  EXPECT_EQ(nodes_.counters().master_lost, 1u);
+  EXPECT_TRUE(nodes_.drive(5).faulted());
+}
+
+TEST_F(Cell, PreOperationalNodesIgnoreTheMastersDisappearance) {
+  operational_trial();
+  (void)master_heartbeat();
+  (void)nmt(dict::NmtCommand::EnterPreOperational);
+  EXPECT_TRUE(emcy_codes(advance(Duration::seconds(1))).empty());
+}
+
+TEST_F(Cell, ResetNodeRebootsWithBootUpAndResetCommunicationKeepsTheWorld) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  setpoints(1.0, c);
+  (void)sync(c.next());
+  ASSERT_EQ(world_.sample_index(), 1u);
+  auto boot = of_kind(nmt(dict::NmtCommand::ResetCommunication), hal::MessageKind::Heartbeat);
+  EXPECT_EQ(boot.size(), 8u);
+  EXPECT_EQ(world_.sample_index(), 1u);
+  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0) << "not operational any more";
+  boot = of_kind(nmt(dict::NmtCommand::ResetNode, dict::kWorldNode), hal::MessageKind::Heartbeat);
+  ASSERT_EQ(boot.size(), 1u);
+  EXPECT_EQ(hal::identify(boot[0]).node, dict::kWorldNode);
+  EXPECT_EQ(hal::decode_heartbeat(boot[0]).value().state, dict::NmtState::BootUp);
+  EXPECT_EQ(world_.sample_index(), 0u);
+}
+
+TEST_F(Cell, MalformedFramesAreCountedAndChangeNothing) {
+  operational_trial();
+  hal::SyncCounter c;
+  (void)sync(c);
+  const std::uint8_t bad_dlc[3] = {1, 2, 3};
+  EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::drive_setpoint_cob(2), bad_dlc).value()).empty());
+  const std::uint8_t bad_sync[1] = {0};  // counter 0 does not exist
+  EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::kCobSync, bad_sync).value()).empty());
+  EXPECT_EQ(nodes_.drive(1).counters().setpoints_malformed, 1u);
+  EXPECT_EQ(nodes_.counters().frames_malformed, 1u);
+  EXPECT_EQ(world_.sample_index(), 0u);
+}
+
+class FdCameraCell : public Cell {
+ protected:
+  FdCameraCell() : Cell({.camera_fd = true}) {}
+};
+
+TEST_F(FdCameraCell, SendsAllFourPointsInOneFdFrame) {
+  operational_trial();
+  hal::SyncCounter c;
+  const auto replies = sync(c);
+  const auto fd = of_kind(replies, hal::MessageKind::CameraFeaturesFd);
+  ASSERT_EQ(fd.size(), 1u);
+  EXPECT_TRUE(of_kind(replies, hal::MessageKind::CameraPoint).empty());
+  const auto f = hal::decode_camera_features_fd(fd[0], c);
+  ASSERT_TRUE(f.ok());
+  EXPECT_NEAR(f.value().points[3].v, world_.camera_features()(7), 1e-9);
+}

@@ -1,0 +1,188 @@
+// ilc-cycle-report: latency and jitter histograms from the timing CSVs of
+// ilc-train --timing / ilc-sim --timing (every column named *_us), written as
+// text, CSV and JSON. tools/hil-bench runs it over its measured variants.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "latency_stats.hpp"
+
+namespace {
+
+struct Input {
+  std::string label;
+  std::string path;
+  std::vector<std::string> metrics;  // column names in file order
+  std::map<std::string, ilc::train::Distribution> stats;
+};
+
+void usage() {
+  std::printf(
+      "usage: ilc-cycle-report --out DIR [--title TEXT] [--note TEXT]... LABEL=FILE...\n"
+      "Reads timing CSVs (ilc-train --timing, ilc-sim --timing, ilc-train --sim-timing) and writes\n"
+      "DIR/latency.txt, DIR/latency.csv and DIR/latency.json: for every column named *_us, the count,\n"
+      "min, p50, p90, p99, p99.9, max, mean and a 1-2-5 histogram in microseconds.\n");
+}
+
+int error(const std::string& m) {
+  std::fprintf(stderr, "ilc-cycle-report: %s\n", m.c_str());
+  return 2;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// Empty string or the reason.
+std::string read_input(Input& in) {
+  std::ifstream f(in.path);
+  if (!f) return "cannot read " + in.path;
+  std::string line;
+  if (!std::getline(f, line)) return in.path + ": empty file";
+  const std::vector<std::string> header = split(line);
+  std::vector<int> columns;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& h = header[c];
+    if (h.size() > 3 && h.compare(h.size() - 3, 3, "_us") == 0) {
+      columns.push_back(static_cast<int>(c));
+      in.metrics.push_back(h);
+    }
+  }
+  if (columns.empty()) return in.path + ": no *_us column in the header";
+  std::vector<std::vector<double>> values(columns.size());
+  for (std::size_t row = 2; std::getline(f, line); ++row) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size())
+      return in.path + ":" + std::to_string(row) + ": " + std::to_string(cells.size()) + " cells, header has " +
+             std::to_string(header.size());
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const std::string& cell = cells[static_cast<std::size_t>(columns[k])];
+      if (cell.empty()) continue;  // not applicable to this row
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (*end != '\0') return in.path + ":" + std::to_string(row) + ": not a number: '" + cell + "'";
+      values[k].push_back(v);
+    }
+  }
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    in.stats[in.metrics[k]] = ilc::train::distribution_of(std::move(values[k]));
+  return "";
+}
+
+// RFC 4180: a field with a comma, quote or newline is quoted, quotes doubled.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out_dir, title = "cycle timing";
+  std::vector<std::string> notes;
+  std::vector<Input> inputs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    } else if (a == "--out" || a == "--title" || a == "--note") {
+      if (i + 1 >= argc) return error(a + " needs a value");
+      (a == "--out" ? out_dir : a == "--title" ? title : notes.emplace_back()) = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      return error("unknown option '" + a + "' (see --help)");
+    } else {
+      const auto eq = a.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == a.size()) return error("expected LABEL=FILE, got '" + a + "'");
+      inputs.push_back({a.substr(0, eq), a.substr(eq + 1), {}, {}});
+    }
+  }
+  if (out_dir.empty()) return error("--out DIR is required");
+  if (inputs.empty()) return error("no LABEL=FILE input given");
+  for (Input& in : inputs)
+    if (std::string e = read_input(in); !e.empty()) return error(e);
+
+  const std::string txt_path = out_dir + "/latency.txt", csv_path = out_dir + "/latency.csv",
+                    json_path = out_dir + "/latency.json";
+  std::ofstream txt(txt_path), csv(csv_path), json(json_path);
+  if (!txt || !csv || !json) return error("cannot write to " + out_dir);
+  char b[512];
+  txt << title << "\n";
+  for (const std::string& n : notes) txt << n << "\n";
+  txt << "\n";
+  csv << "variant,metric,count,min_us,p50_us,p90_us,p99_us,p999_us,max_us,mean_us\n";
+  json << "{\n  \"title\": \"" << json_escape(title) << "\",\n  \"notes\": [";
+  for (std::size_t i = 0; i < notes.size(); ++i) json << (i ? ", " : "") << "\"" << json_escape(notes[i]) << "\"";
+  json << "],\n  \"histogram_upper_edges_us\": [";
+  for (std::size_t i = 0; i < ilc::train::kHistogramEdgesUs.size(); ++i)
+    json << (i ? ", " : "") << ilc::train::kHistogramEdgesUs[i];
+  json << "],\n  \"variants\": [\n";
+  for (std::size_t v = 0; v < inputs.size(); ++v) {
+    const Input& in = inputs[v];
+    txt << "== " << in.label << "  (" << in.path << ")\n";
+    std::snprintf(b, sizeof b, "  %-26s %7s %10s %10s %10s %10s %10s\n", "metric [us]", "count", "p50", "p90", "p99",
+                  "p99.9", "max");
+    txt << b;
+    json << "    {\"label\": \"" << json_escape(in.label) << "\", \"file\": \"" << json_escape(in.path)
+         << "\", \"metrics\": {";
+    for (std::size_t m = 0; m < in.metrics.size(); ++m) {
+      const ilc::train::Distribution& d = in.stats.at(in.metrics[m]);
+      std::snprintf(b, sizeof b, "  %-26s %7zu %10.1f %10.1f %10.1f %10.1f %10.1f\n", in.metrics[m].c_str(), d.count,
+                    d.p50, d.p90, d.p99, d.p999, d.max);
+      txt << b;
+      std::snprintf(b, sizeof b, "%zu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", d.count, d.min, d.p50, d.p90, d.p99, d.p999,
+                    d.max, d.mean);
+      csv << csv_field(in.label) << "," << in.metrics[m] << "," << b << "\n";
+      std::snprintf(b, sizeof b,
+                    "\"count\": %zu, \"min\": %.3f, \"p50\": %.3f, \"p90\": %.3f, \"p99\": %.3f, \"p999\": %.3f, "
+                    "\"max\": %.3f, \"mean\": %.3f",
+                    d.count, d.min, d.p50, d.p90, d.p99, d.p999, d.max, d.mean);
+      json << (m ? ", " : "") << "\"" << json_escape(in.metrics[m]) << "\": {" << b << ", \"histogram\": [";
+      for (std::size_t h = 0; h < d.histogram.size(); ++h) json << (h ? ", " : "") << d.histogram[h];
+      json << "]}";
+    }
+    json << "}}" << (v + 1 < inputs.size() ? "," : "") << "\n";
+    for (const std::string& m : in.metrics) {
+      const ilc::train::Distribution& d = in.stats.at(m);
+      if (d.count == 0) continue;
+      txt << "  histogram " << m << ":\n" << ilc::train::histogram_text(d, "    ");
+    }
+    txt << "\n";
+  }
+  json << "  ]\n}\n";
+  txt.close();
+  csv.close();
+  json.close();
+  if (!txt || !csv || !json) return error("writing the report in " + out_dir + " failed");
+  std::printf("%s, %s, %s\n", txt_path.c_str(), csv_path.c_str(), json_path.c_str());
+  return 0;
+}

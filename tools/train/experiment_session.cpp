@@ -1,0 +1,45 @@
+#include "experiment_session.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+namespace ilc::experiment {
+
+sim::WorldConfig world_config_for(const ExperimentConfig& cfg) {
+  sim::WorldConfig wc;
+  wc.sampling.noise_px = cfg.noise_px;
+  wc.sampling.latency_frames = cfg.latency_frames;
+  wc.drives.lag_time_constant = cfg.drive_lag_s;
+  wc.seed = cfg.seed;
+  wc.jacobian_bound_fraction = cfg.bound_fraction;
+  return wc;
+}
+
+std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,
+                                  const std::function<void(const TrialResult&)>& on_trial) {
+  std::vector<NamedRun> runs;
+  for (const auto& m : cfg.methods) runs.push_back({m, runner.run(m, plant, on_trial)});
+  return runs;
+}
+
+std::string write_outputs(const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
+                          const sim::World& reference) {
+  std::filesystem::create_directories(cfg.out_dir);
+  for (const NamedRun& nr : runs)
+    for (int t : trials_to_trace(nr.run))
+      write_errors_csv(cfg.out_dir + "/errors_" + nr.method + "_" + std::to_string(t) + ".csv",
+                       nr.run.trials[static_cast<std::size_t>(t - 1)]);
+  write_trials_csv(cfg.out_dir + "/trials.csv", runs);
+  write_demonstration_csv(cfg.out_dir + "/demonstration.csv", reference.demonstration(),
+                          reference.config().camera.pixel_pitch);
+  const std::string summary = summary_table(runs, cfg);
+  const std::string path = cfg.out_dir + "/summary.txt";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  const bool ok = std::fputs(summary.c_str(), f) >= 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path);
+  return summary;
+}
+
+}  // namespace ilc::experiment

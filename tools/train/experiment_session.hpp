@@ -1,0 +1,30 @@
+// What ilc-demo and ilc-train share around the ExperimentRunner: the simulated
+// world's configuration taken from the experiment's, running the configured
+// methods with progress lines, and writing the result files (trials.csv,
+// errors_<method>_<trial>.csv, demonstration.csv, summary.txt) under out_dir.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "experiment_config.hpp"
+#include "experiment_runner.hpp"
+#include "ilc/sim/world.hpp"
+#include "ilc/sim/world_config.hpp"
+#include "results_writer.hpp"
+
+namespace ilc::experiment {
+
+// The WorldConfig fields the experiment sets (noise, latency, drive lag, seed, bounds).
+sim::WorldConfig world_config_for(const ExperimentConfig& cfg);
+
+// Runs every method of cfg.methods on the plant; `on_trial` sees each finished trial.
+std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,
+                                  const std::function<void(const TrialResult&)>& on_trial);
+
+// Writes every result file and returns the summary table. Throws std::runtime_error.
+std::string write_outputs(const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
+                          const sim::World& reference);
+
+}  // namespace ilc::experiment

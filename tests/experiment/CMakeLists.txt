@@ -8,6 +8,14 @@ target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest:
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
+# The same claims over the in-process loopback bus (what tools/demo runs).
+if(TARGET ilc_bus_plant)
+  add_executable(test_experiment_bus test_experiment_claims_bus.cpp)
+  target_link_libraries(test_experiment_bus PRIVATE ilc_bus_plant ilc_experiment_app ilc_warnings GTest::gtest_main)
+  target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+endif()
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # In a cross build (aarch64 under qemu-user) the demo runs through the emulator.
 string(JOIN " " _ilc_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})

@@ -1,9 +1,13 @@
-// The paper's qualitative claims on our scenario (regression test; the full
-// 25-trial experiment takes well under a second):
+// The paper's qualitative claims on our scenario, on the exact in-process
+// plant (SimPlant; the full 25-trial experiment takes well under a second).
+// tools/demo runs over the loopback bus instead: test_experiment_claims_bus.cpp
+// checks what holds there. See docs/experiment.md for which claims hold where.
 //  - ILC-NN never leaves Omega_M during training (every trial), its segments
-//    are cut and extended, and in the end it tracks the whole 5 s;
+//    are cut and extended;
 //  - Broyden improves over the first trials and then stops improving;
-//  - at the last trial ILC-NN's RMS is at least 10x below Broyden's.
+//  - with improved.conf, on this exact plant only, ILC-NN tracks the whole
+//    5 s and ends at least 10x below Broyden (a tuned point: the codec's 1e-9 m
+//    rounding is enough to lose it, docs/experiment.md).
 #include <algorithm>
 #include <cstdio>
 
@@ -37,7 +41,7 @@ Runs run(const std::string& conf, int trials) {
 
 }  // namespace
 
-TEST(ExperimentClaims, ImprovedConfigurationMeetsThePapersClaims) {
+TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadlineOnTheExactPlant) {
   const Runs r = run("improved.conf", 25);
   ASSERT_EQ(r.ilc.trials.size(), 25u);
   int cuts = 0, extensions = 0;

@@ -5,10 +5,13 @@ whose CFSR has UNDEFINSTR set and whose PC is the faulting instruction's address
 Proves a crashing firmware fails the tests instead of hanging or passing."""
 
 import argparse
-import importlib.util
+import pathlib
 import re
 import subprocess
 import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import firmware_output  # noqa: E402
 
 FAULT_EXIT_STATUS = 70
 FAULT_RE = re.compile(r"^# FAULT exception=(\d+) hfsr=0x([0-9a-f]{8}) cfsr=0x([0-9a-f]{8}) .* pc=0x([0-9a-f]{8}) ", re.M)
@@ -22,9 +25,7 @@ def main():
     ap.add_argument("--nm", default="arm-none-eabi-nm")
     ap.add_argument("--timeout", type=float, default=60.0)
     args = ap.parse_args()
-    spec = importlib.util.spec_from_file_location("run_qemu", args.runner)
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
+    runner = firmware_output.load_runner(args.runner)
 
     status, out, err = runner.run(args.image, args.timeout)
     m = FAULT_RE.search(out)

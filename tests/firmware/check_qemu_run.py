@@ -4,20 +4,12 @@ and prints the documented output format (firmware_output.py), including a succes
 The run time is printed for information only (not checked: timings are noisy here)."""
 
 import argparse
-import importlib.util
 import pathlib
 import sys
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import firmware_output  # noqa: E402
-
-
-def load_runner(path):
-    spec = importlib.util.spec_from_file_location("run_qemu", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def main():
@@ -27,7 +19,7 @@ def main():
     ap.add_argument("--profile", action="append", required=True, help="small, paper, ...")
     ap.add_argument("--timeout", type=float, default=120.0)
     args = ap.parse_args()
-    runner = load_runner(args.runner)
+    runner = firmware_output.load_runner(args.runner)
 
     failures = 0
     for profile in args.profile:

@@ -9,7 +9,6 @@ and report the controller step()'s own worst-case stack and the image's section 
 (text/data/bss/stack, arm-none-eabi-size -A)."""
 
 import argparse
-import importlib.util
 import json
 import pathlib
 import subprocess
@@ -64,9 +63,7 @@ def main():
     ap.add_argument("--objdump", default="arm-none-eabi-objdump")
     ap.add_argument("--timeout", type=float, default=120.0)
     args = ap.parse_args()
-    spec = importlib.util.spec_from_file_location("run_qemu", args.runner)
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
+    runner = firmware_output.load_runner(args.runner)
 
     failures = 0
     for profile in args.profile:

@@ -7,7 +7,6 @@ On a mismatch the first differing line is shown with the difference in units in 
 place of each float field."""
 
 import argparse
-import importlib.util
 import pathlib
 import re
 import subprocess
@@ -35,9 +34,7 @@ def main():
     ap.add_argument("--profile", action="append", required=True)
     ap.add_argument("--timeout", type=float, default=120.0)
     args = ap.parse_args()
-    spec = importlib.util.spec_from_file_location("run_qemu", args.runner)
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
+    runner = firmware_output.load_runner(args.runner)
 
     failures = 0
     for profile in args.profile:

@@ -10,6 +10,7 @@ and the firmware alone adds diagnostics starting with '#':
 where <float> is 0x<8 hex digits of the IEEE-754 bits>(<d.ddddde+XX>).
 """
 
+import importlib.util
 import re
 import struct
 
@@ -91,3 +92,11 @@ def parse(text, expect_diagnostics):
 def comparable_lines(text):
     """The lines both the firmware and the host twin print (diagnostics removed)."""
     return [l for l in text.splitlines() if not l.startswith("#")]
+
+
+def load_runner(path):
+    """Import tools/firmware/scripts/run_qemu.py (given by path) as a module."""
+    spec = importlib.util.spec_from_file_location("run_qemu", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -57,13 +57,9 @@ int fail(const std::string& msg, int code = 2) {
   return code;
 }
 
+// Milliseconds in 1..60000 (timeouts and periods of the nodes).
 hal::Duration parse_ms(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || v < 1 || v > 60'000)
-    throw std::invalid_argument(option + " expects milliseconds in 1..60000, got '" + text + "'");
-  return hal::Duration::milliseconds(v);
+  return hal::Duration::milliseconds(ie::parse_whole_number(option, text, 1, 60'000, "milliseconds"));
 }
 
 }  // namespace

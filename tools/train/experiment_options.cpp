@@ -1,8 +1,20 @@
 #include "experiment_options.hpp"
 
+#include <cerrno>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace ilc::experiment {
+
+long parse_whole_number(const std::string& option, const std::string& text, long lo, long hi, const char* what) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
+    throw std::invalid_argument(option + " expects " + what + " in " + std::to_string(lo) + ".." +
+                                std::to_string(hi) + ", got '" + text + "'");
+  return v;
+}
 
 bool ExperimentOptions::consume(int argc, char** argv, int& i) {
   const std::string a = argv[i];

@@ -15,6 +15,12 @@
 
 namespace ilc::experiment {
 
+// A program option's whole-number value in lo..hi; throws std::invalid_argument
+// naming the option and what it expects (`what`, e.g. "milliseconds")
+// otherwise. Shared by ilc-sim and ilc-train.
+long parse_whole_number(const std::string& option, const std::string& text, long lo, long hi,
+                        const char* what = "a whole number");
+
 class ExperimentOptions {
  public:
   // If argv[i] is an experiment option, consumes it and its value (advancing i)

@@ -109,16 +109,6 @@ int fail(const std::string& msg, int code = 2) {
   return code;
 }
 
-long parse_count(const std::string& option, const std::string& text, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
-    throw std::invalid_argument(option + " expects a whole number in " + std::to_string(lo) + ".." +
-                                std::to_string(hi) + ", got '" + text + "'");
-  return v;
-}
-
 void print_counters(const ilc::train::BusPlantCounters& c, const hal::BusStatistics& s) {
   std::printf(
       "bus: %llu SYNCs, %llu complete cycles, %llu reply timeouts, %llu stale and %llu duplicate replies, "
@@ -157,11 +147,11 @@ int main(int argc, char** argv) {
       } else if (a == "--loopback") {
         loopback = true;
       } else if (a == "--period") {
-        po.period = hal::Duration::milliseconds(parse_count(a, value(), 0, 10'000));
+        po.period = hal::Duration::milliseconds(ie::parse_whole_number(a, value(), 0, 10'000));
       } else if (a == "--reply-timeout") {
-        po.reply_timeout = hal::Duration::milliseconds(parse_count(a, value(), 1, 60'000));
+        po.reply_timeout = hal::Duration::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
       } else if (a == "--bringup-timeout") {
-        po.bringup_timeout = hal::Duration::seconds(parse_count(a, value(), 1, 3600));
+        po.bringup_timeout = hal::Duration::seconds(ie::parse_whole_number(a, value(), 1, 3600));
       } else if (a == "--log") {
         log_path = value();
       } else if (a == "--timing") {

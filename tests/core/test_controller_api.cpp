@@ -157,6 +157,9 @@ TEST_F(ControllerRejectsConfig, NonFiniteOrOutOfRangeParameters) {
   expect_rejected([](C::Params& p) { p.length = 1; });
   expect_rejected([](C::Params& p) { p.initial_segment_end = kTestSamples; });
   expect_rejected([](C::Params& p) { p.solver_damping = -1.0; });
+  expect_rejected([](C::Params& p) { p.innovation_pole = -0.1; });
+  expect_rejected([](C::Params& p) { p.innovation_pole = 1.0; });  // b = 1 would learn only differences
+  expect_rejected([](C::Params& p) { p.innovation_pole = NAN; });
 }
 
 TEST_F(ControllerRejectsConfig, InvertedOrNaNBounds) {
@@ -231,5 +234,41 @@ TEST(ControllerLaw, OneStepAheadUsesTheNextRowOfThePreviousTrial) {
     const double expect = ahead ? 2.0 : 1.0;
     EXPECT_NEAR(o.command(0), expect, 1e-12);
     EXPECT_NEAR(o.command(1), -expect, 1e-12);
+  }
+}
+
+// Innovation learning: row k learns from e_delta(k) - b e_delta(k-1), with
+// e_delta(-1) = 0 at the start of every trial; b = 0 is the paper's law.
+TEST(ControllerLaw, InnovationPoleSubtractsThePreviousSamplesError) {
+  for (double b : {0.0, 0.6}) {
+    auto c = std::make_unique<C>();
+    C::Params p = plant_params<C>();
+    p.innovation_pole = b;
+    p.eps_f.setConstant(1e-9);
+    p.eps_m = 10.0;
+    p.gains.velocity.gain = 2.0;
+    p.gains.f_weights.gain = 0.0;
+    p.gains.g_weights.gain = 0.0;
+    ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+    for (int k = 0; k < kTestSamples; ++k) {
+      ASSERT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+      C::Row w;
+      w.W_l[0](0, 0) = 1.0;  // G_hat = I
+      w.W_l[1](0, 1) = 1.0;
+      ASSERT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+    }
+    for (int trial = 0; trial < 2; ++trial) {  // e_delta(k-1) is forgotten between trials
+      const double before0 = c->row(0).xdot_d_hat(0), before1 = c->row(1).xdot_d_hat(0);
+      ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+      C::StepOutput o;
+      // x = x_d - e: e(0) = (0.5, 0), e(1) = (0.2, 0)
+      ASSERT_EQ(c->step(0, Eigen::Vector2d(-0.5, 0), o), ilc::Status::kOk);
+      ASSERT_EQ(c->step(1, Eigen::Vector2d(-0.2, 0), o), ilc::Status::kOk);
+      const double ed0 = 0.5 - 1e-9, ed1 = 0.2 - 1e-9;
+      EXPECT_NEAR(c->row(0).xdot_d_hat(0) - before0, 2.0 * ed0, 1e-12) << "b=" << b;
+      EXPECT_NEAR(c->row(1).xdot_d_hat(0) - before1, 2.0 * (ed1 - b * ed0), 1e-12) << "b=" << b;
+      C::Summary s;
+      ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);  // aborted mid-trial on purpose
+    }
   }
 }

@@ -40,6 +40,28 @@ TEST(Convergence, EverySampleConvergesIntoTheDeadzone) {
   EXPECT_LE(last, 1.2 * p.eps_f(0));  // and the error ends inside the deadzone
 }
 
+// With innovation learning (b = 0.5) every sample still converges into the
+// deadzone: the learning input is a different signal, not a weaker law.
+TEST(Convergence, InnovationLearningConvergesIntoTheDeadzone) {
+  SyntheticPlant plant{2.0};
+  using C = PlantController<>;
+  auto c = std::make_unique<C>();
+  auto p = plant_params<C>();
+  p.eps_m = 10.0;
+  p.innovation_pole = 0.5;
+  setup_on_plant(*c, plant, p);
+  double first = 0, last = 0;
+  for (int i = 0; i < 150; ++i) {
+    const TrialRecord r = run_trial(*c, plant);
+    ASSERT_EQ(r.summary.cut_at, -1);
+    if (i == 0) first = max_component(r);
+    last = max_component(r);
+  }
+  std::printf("innovation pole 0.5: trial 1 max|e_j| = %.3e, trial 150 %.3e\n", first, last);
+  EXPECT_GT(first, 1e-2);
+  EXPECT_LE(last, 1.2 * p.eps_f(0));
+}
+
 // The W_f path is exercised: f != 0 and F_f > 0 make W_f move away from zero.
 TEST(Convergence, FWeightsAreLearnedWhenFIsNonZero) {
   SyntheticPlant plant{2.0};

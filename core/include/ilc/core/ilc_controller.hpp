@@ -21,7 +21,8 @@
 //   if ||e|| > eps_M: the trial stops here (segment cut), u = 0, nothing learned
 //   e_delta  = deadzone(e)                                     eq. (4)
 //   phi      = Basis(x_d(k), x)
-//   row k   <- bounded laws (18)-(20) with e_delta, phi, u(k-1,i)
+//   eps      = e_delta - b e_delta(k-1)                         innovation (b = 0: paper)
+//   row k   <- bounded laws (18)-(20) with eps, phi, u(k-1,i)
 //   v        = xdot_d_hat(k+1, i-1) + F(0) e_delta             one-step-ahead (section 5)
 //           or xdot_d_hat(k, i)                                 plain (9)
 //   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e + K2 e)        eq. (6)/(24)
@@ -95,6 +96,7 @@ class IlcController {
     const int len = p.length == 0 ? K : p.length;
     training_.reset(len, p.initial_segment_end == -1 ? len - 1 : p.initial_segment_end);
     u_prev_.setZero();
+    ed_prev_.setZero();
     return Status::kOk;
   }
 
@@ -137,6 +139,7 @@ class IlcController {
     if (!trajectory_.complete(training_.length())) return Status::kNotReady;
     training_.begin_trial();
     u_prev_.setZero();
+    ed_prev_.setZero();
     return Status::kOk;
   }
 
@@ -171,7 +174,8 @@ class IlcController {
     {
       const S* cur = table_.row(k);
       for (int i = 0; i < Table::kRowScalars; ++i) row[static_cast<std::size_t>(i)] = cur[i];
-      apply_learning_laws<Kernel, N, M, kL>(params_.gains, ed, phi, u_prev_, bounds_.lower(k), bounds_.upper(k),
+      const Vec<S, N> innovation = ed - params_.innovation_pole * ed_prev_;
+      apply_learning_laws<Kernel, N, M, kL>(params_.gains, innovation, phi, u_prev_, bounds_.lower(k), bounds_.upper(k),
                                              row.data(), row.data() + kWeights);
     }
 
@@ -202,6 +206,7 @@ class IlcController {
     S* dst = table_.row(k);
     for (int i = 0; i < Table::kRowScalars; ++i) dst[i] = row[static_cast<std::size_t>(i)];
     u_prev_ = o.command;
+    ed_prev_ = ed;
     training_.record_sample(k, norm, params_.eps_d);
     o.trial_finished = last;
     out = o;
@@ -217,6 +222,7 @@ class IlcController {
     summary = training_.end_trial();
     if (summary.events & kEventSegmentExtended) generalise(summary.segment_end_before);
     u_prev_.setZero();
+    ed_prev_.setZero();
     return Status::kOk;
   }
 
@@ -242,13 +248,15 @@ class IlcController {
 
   // Hash of the learned table (weights and kernel state).
   std::uint64_t table_hash() const noexcept { return fnv1a64(table_.bytes(), Table::size_bytes()); }
-  // Hash of everything that changes while training (table, training state, u(k-1)).
+  // Hash of everything that changes while training (table, training state,
+  // u(k-1), e_delta(k-1)).
   std::uint64_t state_hash() const noexcept {
     std::uint64_t h = table_hash();
     const int words[] = {training_.segment_end(), training_.trials(), training_.next_sample(),
                          static_cast<int>(training_.phase()), training_.trajectory_complete() ? 1 : 0};
     h = fnv1a64(words, sizeof(words), h);
-    return fnv1a64(u_prev_.data(), sizeof(S) * M, h);
+    h = fnv1a64(u_prev_.data(), sizeof(S) * M, h);
+    return fnv1a64(ed_prev_.data(), sizeof(S) * N, h);
   }
 
   // Hash of the configuration tables (bounds and desired trajectory).
@@ -290,6 +298,7 @@ class IlcController {
   Trajectory trajectory_{};
   Training training_{};
   Vec<S, M> u_prev_ = Vec<S, M>::Zero();
+  Vec<S, N> ed_prev_ = Vec<S, N>::Zero();  // e_delta(k-1, i) for the innovation
 };
 
 }  // namespace ilc

@@ -33,6 +33,19 @@ struct IlcParams {
   int length = 0;                                  // samples in the trajectory (0: use K)
   int initial_segment_end = -1;                    // first segment end (-1: length - 1)
   S solver_damping = default_solver_damping<S>();  // see least_norm_solver.hpp
+  // Innovation learning (beyond the paper; 0 = the paper's laws). The laws
+  // (9)/(11)/(13) learn from
+  //   eps(k, i) = e_delta(k, i) - innovation_pole * e_delta(k-1, i)
+  // instead of e_delta(k, i) (e_delta(-1, i) = 0). With a pole b of the
+  // nominal closed loop, e(k) ~ b e(k-1) + (what row k's feed-forward got
+  // wrong), so eps is the part of the error that row k is responsible for;
+  // the part inherited from earlier samples, which the feedback removes on its
+  // own, is not learned again at every later row. That takes most of the
+  // cross-talk between rows out of the trial-to-trial iteration (a D-type
+  // flavour of ILC, mentioned in the paper's section 3) and makes convergence
+  // monotonic where plain P-type learning first converges and then diverges
+  // (docs/experiment.md). 0 <= innovation_pole < 1.
+  S innovation_pole = S(0);
 
   IlcParams() {
     set_constant_gains(S(10), S(0), S(2));
@@ -63,6 +76,8 @@ struct IlcParams {
     if (initial_segment_end != -1 && (initial_segment_end < 1 || initial_segment_end > len - 1))
       return Status::kInvalidParameter;
     if (!is_finite(solver_damping) || solver_damping < S(0)) return Status::kInvalidParameter;
+    if (!is_finite(innovation_pole) || innovation_pole < S(0) || !(innovation_pole < S(1)))
+      return Status::kInvalidParameter;
     return Status::kOk;
   }
 };

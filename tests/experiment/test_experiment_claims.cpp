@@ -1,13 +1,14 @@
 // The paper's qualitative claims on our scenario, on the exact in-process
 // plant (SimPlant; the full 25-trial experiment takes well under a second).
 // tools/demo runs over the loopback bus instead: test_experiment_claims_bus.cpp
-// checks what holds there. See docs/experiment.md for which claims hold where.
-//  - ILC-NN never leaves Omega_M during training (every trial), its segments
-//    are cut and extended;
+// checks the same there. See docs/experiment.md for the figures.
+//  - ILC-NN never leaves Omega_M during training (every trial);
+//  - with the paper's parameters its segments are cut and extended, but the
+//    whole 5 s is not trained within 25 trials on our scenario;
 //  - Broyden improves over the first trials and then stops improving;
-//  - with improved.conf, on this exact plant only, ILC-NN tracks the whole
-//    5 s and ends at least 10x below Broyden (a tuned point: the codec's 1e-9 m
-//    rounding is enough to lose it, docs/experiment.md).
+//  - with improved.conf (innovation learning, F = 25) ILC-NN tracks the whole
+//    5 s, gets all of it inside Omega_D, and ends at least 10x below Broyden;
+//  - and that is not a tuned point: the neighbouring gains do too.
 #include <algorithm>
 #include <cstdio>
 
@@ -41,25 +42,66 @@ Runs run(const std::string& conf, int trials) {
 
 }  // namespace
 
-TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadlineOnTheExactPlant) {
+TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadline) {
   const Runs r = run("improved.conf", 25);
   ASSERT_EQ(r.ilc.trials.size(), 25u);
-  int cuts = 0, extensions = 0;
   for (const auto& t : r.ilc.trials) {
     EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
     EXPECT_FALSE(t.aborted) << t.abort_reason;
-    if (t.cut_at >= 0) ++cuts;
-    if (t.events & ilc::kEventSegmentExtended) ++extensions;
   }
-  EXPECT_GE(cuts, 1);
-  EXPECT_GE(extensions, 1);
   const auto& last = r.ilc.trials.back();
   EXPECT_EQ(last.samples_tracked, 251);  // the whole 5 s
   EXPECT_GT(r.ilc.first_trial_all_in_omega_d, 0);
+  EXPECT_TRUE(last.all_in_desired_region);
   const double ratio = r.broyden.trials.back().rms_mm / last.rms_mm;
-  std::printf("final RMS: ILC-NN %.3f mm, Broyden %.3f mm, ratio %.1f; whole 5 s in Omega_D at trial %d\n",
-              last.rms_mm, r.broyden.trials.back().rms_mm, ratio, r.ilc.first_trial_all_in_omega_d);
+  std::printf("final RMS: ILC-NN %.3f mm (max %.3f mm), Broyden %.3f mm, ratio %.1f; whole 5 s in Omega_D at trial %d\n",
+              last.rms_mm, last.max_mm, r.broyden.trials.back().rms_mm, ratio, r.ilc.first_trial_all_in_omega_d);
   EXPECT_GE(ratio, 10.0);
+}
+
+// The headline holds over a neighbourhood of improved.conf's two changes
+// (measured 12-23x), so it is a property of the method, not of one setting.
+TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
+  for (double pole : {0.5, 0.6})
+    for (double f : {20.0, 25.0}) {
+      ie::ExperimentConfig cfg;
+      ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
+      cfg.ilc.innovation_pole = pole;
+      cfg.ilc.f = f;
+      ilc::sim::World world(ilc::sim::WorldConfig{});
+      ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+      ie::SimPlant plant(world);
+      const ie::MethodRun ilc = runner.run_ilc(plant);
+      const ie::MethodRun bro = runner.run_broyden(plant);
+      const auto& last = ilc.trials.back();
+      const double ratio = bro.trials.back().rms_mm / last.rms_mm;
+      std::printf("innovation pole %.1f, F %.0f: ILC-NN %.3f mm over %d samples, ratio %.1f\n", pole, f, last.rms_mm,
+                  last.samples_tracked, ratio);
+      for (const auto& t : ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+      EXPECT_EQ(last.samples_tracked, 251);
+      EXPECT_GE(ratio, 10.0) << "pole " << pole << ", F " << f;
+    }
+}
+
+// Innovation learning is what makes the difference: the same configuration
+// with the paper's law (pole 0) converges and then drifts away again (measured
+// 0.70 mm at trial 13, 0.78 mm at trial 25, and 6.4x over the bus), while with
+// pole 0.6 the error keeps falling (0.32 mm).
+TEST(ExperimentClaims, InnovationLearningHalvesTheFinalError) {
+  auto final_rms = [](double pole) {
+    ie::ExperimentConfig cfg;
+    EXPECT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
+    cfg.ilc.innovation_pole = pole;
+    ilc::sim::World world(ilc::sim::WorldConfig{});
+    ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+    ie::SimPlant plant(world);
+    const ie::MethodRun ilc = runner.run_ilc(plant);
+    for (const auto& t : ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+    return ilc.trials.back().rms_mm;
+  };
+  const double paper_law = final_rms(0.0), innovation = final_rms(0.6);
+  std::printf("trial 25 RMS, F = 25: pole 0 (paper law) %.3f mm, pole 0.6 %.3f mm\n", paper_law, innovation);
+  EXPECT_GT(paper_law, 2.0 * innovation);
 }
 
 TEST(ExperimentClaims, BroydenImprovesAtFirstThenPlateaus) {
@@ -81,10 +123,22 @@ TEST(ExperimentClaims, BroydenImprovesAtFirstThenPlateaus) {
   EXPECT_GT(lo, 5.0);  // and stays far from the ILC-NN's accuracy (paper: a ~9 mm plateau)
 }
 
-TEST(ExperimentClaims, PaperConfigurationTrainsWithinThePermittedRegion) {
+TEST(ExperimentClaims, PaperConfigurationTrainsSegmentBySegmentWithinThePermittedRegion) {
   const Runs r = run("paper.conf", 25);
-  for (const auto& t : r.ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
-  EXPECT_GE(r.ilc.trials.back().segment_end, r.ilc.trials.front().cut_at);  // segments grew
+  int cuts = 0, extensions = 0;
+  for (const auto& t : r.ilc.trials) {
+    EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+    if (t.cut_at >= 0) ++cuts;
+    if (t.events & ilc::kEventSegmentExtended) ++extensions;
+  }
+  EXPECT_GE(r.ilc.trials.front().cut_at, 0);  // poor initial weights: the first trial is cut
+  EXPECT_GE(cuts, 2);
+  EXPECT_GE(extensions, 2);
+  EXPECT_GT(r.ilc.trials.back().segment_end, r.ilc.trials.front().cut_at);  // segments grew
+  // On our scenario the paper's parameters do not train the whole 5 s in 25
+  // trials (docs/experiment.md); if that changes, the docs must change too.
+  std::printf("paper.conf, trial 25: segment end %.2f s\n", r.ilc.trials.back().segment_end_s);
+  EXPECT_LT(r.ilc.trials.back().samples_tracked, 251);
 }
 
 TEST(ExperimentClaims, RunsAreDeterministic) {

@@ -1,12 +1,13 @@
 // What holds over the bus, the way tools/demo runs the experiment: the
 // in-process loopback cell (simulated drive, camera and world nodes behind the
-// CAN dictionary's fixed-point codecs), paper parameters, 25 trials.
-//  - bounded training: ILC-NN never leaves Omega_M except at the cut samples;
-//  - segmented training: the first trial is cut, later segments grow;
-//  - Broyden improves over the first trials and then plateaus;
-//  - ILC-NN ends below Broyden (measured 3.9x over its tracked 3.08 s). The
-//    paper's 10x over the whole 5 s is NOT reached here (docs/experiment.md);
-//    this test asserts the weaker claim that does hold, at 2x.
+// CAN dictionary's fixed-point codecs), 25 trials.
+//  - improved.conf (tools/demo's default, out/demo): ILC-NN never leaves
+//    Omega_M, tracks the whole 5 s, gets all of it inside Omega_D and ends at
+//    least 10x below Broyden (measured 22.8x);
+//  - paper.conf (side by side, out/demo/paper): bounded training, the first
+//    trial is cut and segments grow, Broyden improves and then plateaus;
+//    ILC-NN ends below Broyden over the part it tracks (measured 8.1x over
+//    2.66 s), but does not train the whole 5 s in 25 trials.
 #include <algorithm>
 #include <cstdio>
 
@@ -18,17 +19,50 @@
 
 namespace ie = ilc::experiment;
 
-TEST(ExperimentClaimsOverTheBus, PaperConfiguration) {
+namespace {
+
+struct Runs {
+  ie::MethodRun ilc, bro;
+};
+
+Runs run_over_the_bus(const char* conf) {
   ie::ExperimentConfig cfg;
-  ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/paper.conf"), "");
+  EXPECT_EQ(ie::load_config_file(cfg, std::string(ILC_SOURCE_DIR "/tools/experiment/") + conf), "");
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
   ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::train::InProcessCell cell(wc);
-  ASSERT_TRUE(cell.plant().start_network()) << cell.plant().last_error();
-  const ie::MethodRun ilc = runner.run_ilc(cell.plant());
-  const ie::MethodRun bro = runner.run_broyden(cell.plant());
+  EXPECT_TRUE(cell.plant().start_network()) << cell.plant().last_error();
+  Runs r;
+  r.ilc = runner.run_ilc(cell.plant());
+  r.bro = runner.run_broyden(cell.plant());
   cell.plant().stop_network();
+  return r;
+}
+
+}  // namespace
+
+TEST(ExperimentClaimsOverTheBus, ImprovedConfigurationMeetsTheHeadline) {
+  const Runs r = run_over_the_bus("improved.conf");
+  ASSERT_EQ(r.ilc.trials.size(), 25u);
+  for (const auto& t : r.ilc.trials) {
+    EXPECT_FALSE(t.aborted) << t.abort_reason;
+    EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+  }
+  const auto& last = r.ilc.trials.back();
+  EXPECT_EQ(last.samples_tracked, 251);
+  EXPECT_TRUE(last.all_in_desired_region);
+  const double ratio = r.bro.trials.back().rms_mm / last.rms_mm;
+  std::printf("over the bus, improved.conf, trial 25: ILC-NN %.3f mm (max %.3f mm), Broyden %.3f mm, ratio %.1f; "
+              "whole 5 s in Omega_D at trial %d\n",
+              last.rms_mm, last.max_mm, r.bro.trials.back().rms_mm, ratio, r.ilc.first_trial_all_in_omega_d);
+  EXPECT_GE(ratio, 10.0);
+}
+
+TEST(ExperimentClaimsOverTheBus, PaperConfiguration) {
+  const Runs r = run_over_the_bus("paper.conf");
+  const ie::MethodRun& ilc = r.ilc;
+  const ie::MethodRun& bro = r.bro;
   ASSERT_EQ(ilc.trials.size(), 25u);
   ASSERT_EQ(bro.trials.size(), 25u);
 
@@ -45,6 +79,8 @@ TEST(ExperimentClaimsOverTheBus, PaperConfiguration) {
     lo = std::min(lo, bro.trials[i].rms_mm);
     hi = std::max(hi, bro.trials[i].rms_mm);
   }
+  std::printf("Broyden over the bus: trial 1 %.2f mm, best of 1-10 %.2f mm, trials 16-25 in [%.2f, %.2f] mm\n",
+              bro.trials[0].rms_mm, best_early, lo, hi);
   EXPECT_LT(best_early, bro.trials[0].rms_mm);
   EXPECT_LT(hi / lo, 1.2);
 

@@ -59,8 +59,8 @@ TEST_F(ScenarioFigures, ImageAndCartesianExtent) {
               1e3 * (phi - plo).y(), 1e3 * (phi - plo).z());
   EXPECT_GT(range.maxCoeff(), 2e-3);  // several mm on the sensor
   EXPECT_GT((phi - plo).maxCoeff(), 0.3);
-  EXPECT_GT(zmin, 2.0);
-  EXPECT_LT(zmax, 3.0);
+  EXPECT_GT(zmin, 1.5);  // the camera stands about 1.7 m from the motion
+  EXPECT_LT(zmax, 2.0);
 }
 
 TEST_F(ScenarioFigures, ImageErrorToCartesianErrorScale) {

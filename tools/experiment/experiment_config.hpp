@@ -28,6 +28,7 @@ struct IlcSettings {
   GeneralisationChoice generalisation = GeneralisationChoice::kAverageVelocity;
   int generalisation_window = 6;  // rows averaged: t = 1.2 .. 1.3 s in the paper
   double solver_damping = 16 * 2.220446049250313e-16;  // relative damping of the least-norm solve
+  double innovation_pole = 0.0;  // innovation learning, 0 = the paper's laws (ilc_params.hpp)
   // Bounded identification (18) of xdot_d_hat: per sample, the recorded
   // demonstration's finite-difference velocity +- this fraction of each
   // component's largest |velocity|; negative = unbounded (the paper's choice).

@@ -121,6 +121,7 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
                          : ilc::Generalisation::kAverageVelocityAndWeights;
   p.generalisation_window = s.generalisation_window;
   p.solver_damping = s.solver_damping;
+  p.innovation_pole = s.innovation_pole;
   p.length = K;
   check(c->configure(p), "ILC configure");
   const double inf = std::numeric_limits<double>::infinity();

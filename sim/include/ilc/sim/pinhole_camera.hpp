@@ -15,7 +15,7 @@ namespace ilc::sim {
 struct CameraParameters {
   // Extrinsics: where the camera is, the world point on its optical axis and
   // the world direction that appears "up" in the image.
-  Vector3 position = Vector3(2.9, 0.35, 0.55);
+  Vector3 position = Vector3(2.3625, 0.22125, 0.45);  // 1.68 m from look_at
   Vector3 look_at = Vector3(0.75, -0.165, 0.15);
   Vector3 up = Vector3(0.0, 0.0, 1.0);
   // Intrinsics: 16 mm lens on a 1/2" sensor, 640 x 480 pixels of 10 um.

@@ -1,6 +1,6 @@
 // Every parameter of the simulated experiment, with the defaults that
 // reproduce the paper's setting (tau = 20 ms, K = 251, 16 mm camera about
-// 2.5 m in front of the cube, ideal drives, no noise, no latency).
+// 1.7 m in front of the cube, ideal drives, no noise, no latency).
 #pragma once
 
 #include <cstdint>

@@ -272,3 +272,61 @@ TEST(ControllerLaw, InnovationPoleSubtractsThePreviousSamplesError) {
     }
   }
 }
+
+namespace {
+
+// A controller with G_hat = I on every row except row 1, where G_hat = 0, and
+// no damping: step(1) must fail with kRankDeficient. All gains are chosen so
+// that e_delta(0) != 0 leaves a trace only in e_delta(k-1).
+std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1) {
+  auto c = std::make_unique<C>();
+  C::Params p = plant_params<C>();
+  p.innovation_pole = pole;
+  p.eps_f.setConstant(1e-9);
+  p.eps_m = 10.0;
+  p.k2 = 0.0;
+  p.solver_damping = 0.0;
+  p.gains.velocity.gain = 0.0;
+  p.gains.f_weights.gain = 0.0;
+  p.gains.g_weights.gain = 0.0;
+  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
+  for (int k = 0; k < kTestSamples; ++k) {
+    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+    C::Row w;
+    if (!(singular_row_1 && k == 1)) {
+      w.W_l[0](0, 0) = 1.0;
+      w.W_l[1](0, 1) = 1.0;
+    }
+    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+  }
+  return c;
+}
+
+}  // namespace
+
+// A rejected step() leaves e_delta(k-1) as it was: it is committed with the row,
+// after the least-norm solve has succeeded.
+TEST(ControllerRejectsInnovation, RankDeficientStepLeavesThePreviousErrorUnchanged) {
+  auto c = innovation_controller(0.6, true);
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  C::StepOutput o;
+  ASSERT_EQ(c->step(0, Eigen::Vector2d(-0.5, 0.25), o), ilc::Status::kOk);  // e_delta(0) != 0
+  const Fingerprint before = fingerprint(*c);
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(-0.1, 0.3), o), ilc::Status::kRankDeficient);
+  EXPECT_EQ(fingerprint(*c), before);
+}
+
+// state_hash covers e_delta(k-1): two controllers that differ only there hash
+// differently (with zero gains and k2 = 0 the table and the command do not
+// depend on the error).
+TEST(ControllerModel, StateHashCoversThePreviousError) {
+  auto a = innovation_controller(0.6, false), b = innovation_controller(0.6, false);
+  ASSERT_EQ(a->begin_trial(), ilc::Status::kOk);
+  ASSERT_EQ(b->begin_trial(), ilc::Status::kOk);
+  C::StepOutput oa, ob;
+  ASSERT_EQ(a->step(0, Eigen::Vector2d(-0.5, 0.0), oa), ilc::Status::kOk);
+  ASSERT_EQ(b->step(0, Eigen::Vector2d(-0.2, 0.0), ob), ilc::Status::kOk);
+  EXPECT_EQ(oa.command, ob.command);
+  EXPECT_EQ(a->table_hash(), b->table_hash());
+  EXPECT_NE(a->state_hash(), b->state_hash());
+}

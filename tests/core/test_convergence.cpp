@@ -41,7 +41,9 @@ TEST(Convergence, EverySampleConvergesIntoTheDeadzone) {
 }
 
 // With innovation learning (b = 0.5) every sample still converges into the
-// deadzone: the learning input is a different signal, not a weaker law.
+// deadzone: the learning input is a different signal, and Lemma 1's end point
+// is kept. (A "still converges" check: it passes with b = 0 too; the tests in
+// test_controller_api.cpp and tests/experiment show that b changes the law.)
 TEST(Convergence, InnovationLearningConvergesIntoTheDeadzone) {
   SyntheticPlant plant{2.0};
   using C = PlantController<>;

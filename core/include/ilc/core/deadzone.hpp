@@ -4,7 +4,9 @@
 //   phi_j       = eps_fj * sat(e_j / eps_fj),   sat(y) = clamp(y, -1, 1).
 //
 // Inside the band |e_j| <= eps_fj the learning signal is zero; outside it is
-// the excess over the band, e_j - sign(e_j) eps_fj. The band absorbs the
+// the excess over the band, e_j - sign(e_j) eps_fj. (With innovation learning,
+// IlcParams::innovation_pole > 0, the learning signal combines the deadzone
+// errors of samples k and k-1; see ilc_params.hpp.) The band absorbs the
 // modelling error and the weak initial-reset error (|e_j(0,i)| < eps_fj).
 #pragma once
 

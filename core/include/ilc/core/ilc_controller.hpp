@@ -174,6 +174,8 @@ class IlcController {
     {
       const S* cur = table_.row(k);
       for (int i = 0; i < Table::kRowScalars; ++i) row[static_cast<std::size_t>(i)] = cur[i];
+      // Both errors are deadzone errors, so once every sample is inside the
+      // band nothing is learned any more, as in the paper (see ilc_params.hpp).
       const Vec<S, N> innovation = ed - params_.innovation_pole * ed_prev_;
       apply_learning_laws<Kernel, N, M, kL>(params_.gains, innovation, phi, u_prev_, bounds_.lower(k), bounds_.upper(k),
                                              row.data(), row.data() + kWeights);

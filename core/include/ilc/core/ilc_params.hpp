@@ -36,15 +36,21 @@ struct IlcParams {
   // Innovation learning (beyond the paper; 0 = the paper's laws). The laws
   // (9)/(11)/(13) learn from
   //   eps(k, i) = e_delta(k, i) - innovation_pole * e_delta(k-1, i)
-  // instead of e_delta(k, i) (e_delta(-1, i) = 0). With a pole b of the
-  // nominal closed loop, e(k) ~ b e(k-1) + (what row k's feed-forward got
-  // wrong), so eps is the part of the error that row k is responsible for;
-  // the part inherited from earlier samples, which the feedback removes on its
-  // own, is not learned again at every later row. That takes most of the
-  // cross-talk between rows out of the trial-to-trial iteration (a D-type
-  // flavour of ILC, mentioned in the paper's section 3) and makes convergence
-  // monotonic where plain P-type learning first converges and then diverges
-  // (docs/experiment.md). 0 <= innovation_pole < 1.
+  // instead of e_delta(k, i) (e_delta(-1, i) = 0 at every trial's start).
+  // With a pole b of the nominal closed loop, e(k) ~ b e(k-1) + (what row k's
+  // feed-forward got wrong), so eps is the part of the error that row k is
+  // responsible for; the part inherited from earlier samples, which the
+  // feedback removes on its own, is not learned again at every later row.
+  // That takes most of the cross-talk between rows out of the trial-to-trial
+  // iteration (a D-type flavour of ILC; the paper's section 3 mentions D-type
+  // learning). On the visual-servoing experiment it turns "converges, then
+  // drifts away" into a fall to a far lower error (docs/experiment.md).
+  // Deadzone: both terms are deadzone errors (4), so when every sample is
+  // inside the band nothing is learned, as in the paper. Transiently, with
+  // b > 0, a row whose own error is inside the band but whose predecessor's
+  // is not learns -b e_delta(k-1): it gives back the part it was credited for.
+  // (Zeroing eps there instead was measured to be less robust:
+  // docs/experiment.md.) 0 <= innovation_pole < 1.
   S innovation_pole = S(0);
 
   IlcParams() {

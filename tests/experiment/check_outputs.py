@@ -80,7 +80,19 @@ def main():
             fail(f"{name}: no data drawn")
         if "Fig." not in texts:
             fail(f"{name}: no title")
-    print(f"ok: trials.csv ({len(rows)} rows), {len(errs)} error files, {len(expected)} plots checked")
+    # A second run into the same directory leaves nothing of the first: no
+    # traced trial or plot of the earlier run survives to be drawn again.
+    for stale in ("errors_ilc_99.csv", "fig8_new_segment.svg"):
+        with open(os.path.join(a.work, stale), "w") as f:
+            f.write("stale\n")
+    again = subprocess.run(demo + ["--config", a.config, "--trials", "2", "--quiet", "--out", a.work],
+                           capture_output=True, text=True)
+    if again.returncode != 0:
+        fail("second ilc-demo run failed: " + again.stderr)
+    left = sorted(n for n in os.listdir(a.work) if n.startswith("errors_") or n.startswith("fig"))
+    if left != ["errors_broyden_1.csv", "errors_broyden_2.csv", "errors_ilc_1.csv", "errors_ilc_2.csv"]:
+        fail("files left from the earlier run: " + str(left))
+    print(f"ok: trials.csv ({len(rows)} rows), {len(errs)} error files, {len(expected)} plots checked, stale files removed")
 
 
 if __name__ == "__main__":

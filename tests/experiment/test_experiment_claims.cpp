@@ -60,7 +60,7 @@ TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadline) {
 }
 
 // The headline holds over a neighbourhood of improved.conf's two changes
-// (measured 12-23x), so it is a property of the method, not of one setting.
+// (measured 12.1-24.8x), so it is a property of the method, not of one setting.
 TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
   for (double pole : {0.5, 0.6})
     for (double f : {20.0, 25.0}) {
@@ -83,10 +83,29 @@ TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
     }
 }
 
+// And it keeps its lead: over 60 trials, from trial 15 on, every trial tracks
+// the whole 5 s at least 10x below Broyden (measured: 19.2-24.8x; the RMS
+// bottoms at 0.32 mm near trial 25 and wanders up to 0.43 mm by trial 50, the
+// image error staying about 3e-6).
+TEST(ExperimentClaims, ImprovedConfigurationKeepsItsLeadOver60Trials) {
+  const Runs r = run("improved.conf", 60);
+  ASSERT_EQ(r.ilc.trials.size(), 60u);
+  double worst = 1e9;
+  for (std::size_t i = 0; i < r.ilc.trials.size(); ++i) {
+    const auto& t = r.ilc.trials[i];
+    EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+    if (t.trial < 15) continue;
+    EXPECT_EQ(t.samples_tracked, 251) << "trial " << t.trial;
+    worst = std::min(worst, r.broyden.trials[i].rms_mm / t.rms_mm);
+  }
+  std::printf("trials 15-60: lowest Broyden / ILC-NN ratio %.1f\n", worst);
+  EXPECT_GE(worst, 10.0);
+}
+
 // Innovation learning is what makes the difference: the same configuration
 // with the paper's law (pole 0) converges and then drifts away again (measured
 // 0.70 mm at trial 13, 0.78 mm at trial 25, and 6.4x over the bus), while with
-// pole 0.6 the error keeps falling (0.32 mm).
+// pole 0.6 it falls to 0.32 mm.
 TEST(ExperimentClaims, InnovationLearningHalvesTheFinalError) {
   auto final_rms = [](double pole) {
     ie::ExperimentConfig cfg;

@@ -3,7 +3,7 @@
 // CAN dictionary's fixed-point codecs), 25 trials.
 //  - improved.conf (tools/demo's default, out/demo): ILC-NN never leaves
 //    Omega_M, tracks the whole 5 s, gets all of it inside Omega_D and ends at
-//    least 10x below Broyden (measured 22.8x);
+//    least 10x below Broyden (measured 21.7x);
 //  - paper.conf (side by side, out/demo/paper): bounded training, the first
 //    trial is cut and segments grow, Broyden improves and then plateaus;
 //    ILC-NN ends below Broyden over the part it tracks (measured 8.1x over

@@ -125,7 +125,7 @@ const std::map<std::string, Key>& keys() {
       {"ilc.solver_damping", {"relative damping of the least-norm solve (see least_norm_solver.hpp)",
                               [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.solver_damping); },
                               [](const ExperimentConfig& c) { return num(c.ilc.solver_damping); }}},
-      {"ilc.innovation_pole", {"innovation learning: the laws learn from e_delta(k) - b e_delta(k-1); 0 <= b < 1 (0: paper)",
+      {"ilc.innovation_pole", {"innovation learning: the laws learn from e_delta(k) - b e_delta(k-1); 0 <= b <= 0.999 (0: paper)",
                                [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 0.999, c.ilc.innovation_pole); },
                                [](const ExperimentConfig& c) { return num(c.ilc.innovation_pole); }}},
       {"ilc.velocity_bound", {"bounds (18) on xdot_d_hat: finite-difference velocity +- this x max|velocity| (-1: unbounded, paper)",

@@ -26,6 +26,14 @@ std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& pl
 std::string write_outputs(const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
                           const sim::World& reference) {
   std::filesystem::create_directories(cfg.out_dir);
+  // Remove what an earlier run left here (its traced trials and its plots), so
+  // the directory describes this run only: plot-demo draws every errors_*.csv.
+  for (const auto& entry : std::filesystem::directory_iterator(cfg.out_dir)) {
+    const std::string name = entry.path().filename().string();
+    const bool traced = name.rfind("errors_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv";
+    const bool plot = name.rfind("fig", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".svg";
+    if (entry.is_regular_file() && (traced || plot)) std::filesystem::remove(entry.path());
+  }
   for (const NamedRun& nr : runs)
     for (int t : trials_to_trace(nr.run))
       write_errors_csv(cfg.out_dir + "/errors_" + nr.method + "_" + std::to_string(t) + ".csv",

@@ -6,8 +6,9 @@
 //  - with the paper's parameters its segments are cut and extended, but the
 //    whole 5 s is not trained within 25 trials on our scenario;
 //  - Broyden improves over the first trials and then stops improving;
-//  - with improved.conf (innovation learning, F = 25) ILC-NN tracks the whole
-//    5 s, gets all of it inside Omega_D, and ends at least 10x below Broyden;
+//  - with improved.conf (innovation learning, F = 22) ILC-NN is cut, trains and
+//    extends its segments, tracks the whole 5 s, gets all of it inside Omega_D,
+//    and ends at least 10x below Broyden;
 //  - and that is not a tuned point: the neighbouring gains do too.
 #include <algorithm>
 #include <cstdio>
@@ -45,10 +46,16 @@ Runs run(const std::string& conf, int trials) {
 TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadline) {
   const Runs r = run("improved.conf", 25);
   ASSERT_EQ(r.ilc.trials.size(), 25u);
+  int cuts = 0, extensions = 0;
   for (const auto& t : r.ilc.trials) {
     EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
     EXPECT_FALSE(t.aborted) << t.abort_reason;
+    if (t.cut_at >= 0) ++cuts;
+    if (t.events & ilc::kEventSegmentExtended) ++extensions;
   }
+  EXPECT_GE(r.ilc.trials.front().cut_at, 0);  // segmented training: the first trial is cut,
+  EXPECT_GE(cuts, 2);                         // (measured: at 3.12 s and 3.80 s)
+  EXPECT_GE(extensions, 2);                   // and the segment is extended step by step
   const auto& last = r.ilc.trials.back();
   EXPECT_EQ(last.samples_tracked, 251);  // the whole 5 s
   EXPECT_GT(r.ilc.first_trial_all_in_omega_d, 0);
@@ -63,7 +70,7 @@ TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadline) {
 // (measured 12.1-24.8x), so it is a property of the method, not of one setting.
 TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
   for (double pole : {0.5, 0.6})
-    for (double f : {20.0, 25.0}) {
+    for (double f : {20.0, 22.0, 25.0}) {
       ie::ExperimentConfig cfg;
       ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
       cfg.ilc.innovation_pole = pole;
@@ -83,10 +90,9 @@ TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
     }
 }
 
-// And it keeps its lead: over 60 trials, from trial 15 on, every trial tracks
-// the whole 5 s at least 10x below Broyden (measured: 19.2-24.8x; the RMS
-// bottoms at 0.32 mm near trial 25 and wanders up to 0.43 mm by trial 50, the
-// image error staying about 3e-6).
+// And it keeps its lead: over 60 trials, from trial 25 on, every trial tracks
+// the whole 5 s at least 10x below Broyden (measured: at least 17.9x; the RMS
+// stays within 0.34-0.45 mm, the image error about 3e-6).
 TEST(ExperimentClaims, ImprovedConfigurationKeepsItsLeadOver60Trials) {
   const Runs r = run("improved.conf", 60);
   ASSERT_EQ(r.ilc.trials.size(), 60u);
@@ -94,18 +100,18 @@ TEST(ExperimentClaims, ImprovedConfigurationKeepsItsLeadOver60Trials) {
   for (std::size_t i = 0; i < r.ilc.trials.size(); ++i) {
     const auto& t = r.ilc.trials[i];
     EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
-    if (t.trial < 15) continue;
+    if (t.trial < 25) continue;
     EXPECT_EQ(t.samples_tracked, 251) << "trial " << t.trial;
     worst = std::min(worst, r.broyden.trials[i].rms_mm / t.rms_mm);
   }
-  std::printf("trials 15-60: lowest Broyden / ILC-NN ratio %.1f\n", worst);
+  std::printf("trials 25-60: lowest Broyden / ILC-NN ratio %.1f\n", worst);
   EXPECT_GE(worst, 10.0);
 }
 
 // Innovation learning is what makes the difference: the same configuration
 // with the paper's law (pole 0) converges and then drifts away again (measured
-// 0.70 mm at trial 13, 0.78 mm at trial 25, and 6.4x over the bus), while with
-// pole 0.6 it falls to 0.32 mm.
+// 0.77 mm at trial 10, 1.32 mm at trial 25; 5.4x over the bus), while with
+// pole 0.6 it falls to 0.45 mm.
 TEST(ExperimentClaims, InnovationLearningHalvesTheFinalError) {
   auto final_rms = [](double pole) {
     ie::ExperimentConfig cfg;
@@ -119,7 +125,7 @@ TEST(ExperimentClaims, InnovationLearningHalvesTheFinalError) {
     return ilc.trials.back().rms_mm;
   };
   const double paper_law = final_rms(0.0), innovation = final_rms(0.6);
-  std::printf("trial 25 RMS, F = 25: pole 0 (paper law) %.3f mm, pole 0.6 %.3f mm\n", paper_law, innovation);
+  std::printf("trial 25 RMS, F = 22: pole 0 (paper law) %.3f mm, pole 0.6 %.3f mm\n", paper_law, innovation);
   EXPECT_GT(paper_law, 2.0 * innovation);
 }
 

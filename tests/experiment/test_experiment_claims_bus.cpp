@@ -2,8 +2,9 @@
 // in-process loopback cell (simulated drive, camera and world nodes behind the
 // CAN dictionary's fixed-point codecs), 25 trials.
 //  - improved.conf (tools/demo's default, out/demo): ILC-NN never leaves
-//    Omega_M, tracks the whole 5 s, gets all of it inside Omega_D and ends at
-//    least 10x below Broyden (measured 21.7x);
+//    Omega_M, its first trial is cut and its segment extended step by step,
+//    it tracks the whole 5 s, gets all of it inside Omega_D and ends at least
+//    10x below Broyden (measured 17.9x);
 //  - paper.conf (side by side, out/demo/paper): bounded training, the first
 //    trial is cut and segments grow, Broyden improves and then plateaus;
 //    ILC-NN ends below Broyden over the part it tracks (measured 8.1x over
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "experiment_runner.hpp"
+#include "ilc/core/training_events.hpp"
 #include "experiment_session.hpp"
 #include "in_process_cell.hpp"
 
@@ -45,10 +47,14 @@ Runs run_over_the_bus(const char* conf) {
 TEST(ExperimentClaimsOverTheBus, ImprovedConfigurationMeetsTheHeadline) {
   const Runs r = run_over_the_bus("improved.conf");
   ASSERT_EQ(r.ilc.trials.size(), 25u);
+  int extensions = 0;
   for (const auto& t : r.ilc.trials) {
     EXPECT_FALSE(t.aborted) << t.abort_reason;
     EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+    if (t.events & ilc::kEventSegmentExtended) ++extensions;
   }
+  EXPECT_GE(r.ilc.trials.front().cut_at, 0);
+  EXPECT_GE(extensions, 2);
   const auto& last = r.ilc.trials.back();
   EXPECT_EQ(last.samples_tracked, 251);
   EXPECT_TRUE(last.all_in_desired_region);

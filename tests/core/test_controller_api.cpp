@@ -237,48 +237,14 @@ TEST(ControllerLaw, OneStepAheadUsesTheNextRowOfThePreviousTrial) {
   }
 }
 
-// Innovation learning: row k learns from e_delta(k) - b e_delta(k-1), with
-// e_delta(-1) = 0 at the start of every trial; b = 0 is the paper's law.
-TEST(ControllerLaw, InnovationPoleSubtractsThePreviousSamplesError) {
-  for (double b : {0.0, 0.6}) {
-    auto c = std::make_unique<C>();
-    C::Params p = plant_params<C>();
-    p.innovation_pole = b;
-    p.eps_f.setConstant(1e-9);
-    p.eps_m = 10.0;
-    p.gains.velocity.gain = 2.0;
-    p.gains.f_weights.gain = 0.0;
-    p.gains.g_weights.gain = 0.0;
-    ASSERT_EQ(c->configure(p), ilc::Status::kOk);
-    for (int k = 0; k < kTestSamples; ++k) {
-      ASSERT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-      C::Row w;
-      w.W_l[0](0, 0) = 1.0;  // G_hat = I
-      w.W_l[1](0, 1) = 1.0;
-      ASSERT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-    }
-    for (int trial = 0; trial < 2; ++trial) {  // e_delta(k-1) is forgotten between trials
-      const double before0 = c->row(0).xdot_d_hat(0), before1 = c->row(1).xdot_d_hat(0);
-      ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
-      C::StepOutput o;
-      // x = x_d - e: e(0) = (0.5, 0), e(1) = (0.2, 0)
-      ASSERT_EQ(c->step(0, Eigen::Vector2d(-0.5, 0), o), ilc::Status::kOk);
-      ASSERT_EQ(c->step(1, Eigen::Vector2d(-0.2, 0), o), ilc::Status::kOk);
-      const double ed0 = 0.5 - 1e-9, ed1 = 0.2 - 1e-9;
-      EXPECT_NEAR(c->row(0).xdot_d_hat(0) - before0, 2.0 * ed0, 1e-12) << "b=" << b;
-      EXPECT_NEAR(c->row(1).xdot_d_hat(0) - before1, 2.0 * (ed1 - b * ed0), 1e-12) << "b=" << b;
-      C::Summary s;
-      ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);  // aborted mid-trial on purpose
-    }
-  }
-}
-
 namespace {
 
-// A controller with G_hat = I on every row except row 1, where G_hat = 0, and
-// no damping: step(1) must fail with kRankDeficient. All gains are chosen so
-// that e_delta(0) != 0 leaves a trace only in e_delta(k-1).
-std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1) {
+// A controller with x_d = 0 and G_hat = I on every row (on row 1, with
+// singular_row_1, G_hat = 0: with no damping step(1) fails with
+// kRankDeficient). k2 = 0 and only the velocity law may learn (gain
+// velocity_gain), so with velocity_gain = 0 an error leaves a trace only in
+// e_delta(k-1).
+std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1, double velocity_gain = 0.0) {
   auto c = std::make_unique<C>();
   C::Params p = plant_params<C>();
   p.innovation_pole = pole;
@@ -286,7 +252,7 @@ std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1) {
   p.eps_m = 10.0;
   p.k2 = 0.0;
   p.solver_damping = 0.0;
-  p.gains.velocity.gain = 0.0;
+  p.gains.velocity.gain = velocity_gain;
   p.gains.f_weights.gain = 0.0;
   p.gains.g_weights.gain = 0.0;
   EXPECT_EQ(c->configure(p), ilc::Status::kOk);
@@ -303,6 +269,27 @@ std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1) {
 }
 
 }  // namespace
+
+// Innovation learning: row k learns from e_delta(k) - b e_delta(k-1), with
+// e_delta(-1) = 0 at the start of every trial; b = 0 is the paper's law.
+TEST(ControllerLaw, InnovationPoleSubtractsThePreviousSamplesError) {
+  for (double b : {0.0, 0.6}) {
+    auto c = innovation_controller(b, false, 2.0);
+    for (int trial = 0; trial < 2; ++trial) {  // e_delta(k-1) is forgotten between trials
+      const double before0 = c->row(0).xdot_d_hat(0), before1 = c->row(1).xdot_d_hat(0);
+      ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+      C::StepOutput o;
+      // x = x_d - e: e(0) = (0.5, 0), e(1) = (0.2, 0)
+      ASSERT_EQ(c->step(0, Eigen::Vector2d(-0.5, 0), o), ilc::Status::kOk);
+      ASSERT_EQ(c->step(1, Eigen::Vector2d(-0.2, 0), o), ilc::Status::kOk);
+      const double ed0 = 0.5 - 1e-9, ed1 = 0.2 - 1e-9;
+      EXPECT_NEAR(c->row(0).xdot_d_hat(0) - before0, 2.0 * ed0, 1e-12) << "b=" << b;
+      EXPECT_NEAR(c->row(1).xdot_d_hat(0) - before1, 2.0 * (ed1 - b * ed0), 1e-12) << "b=" << b;
+      C::Summary s;
+      ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);  // aborted mid-trial on purpose
+    }
+  }
+}
 
 // A rejected step() leaves e_delta(k-1) as it was: it is committed with the row,
 // after the least-norm solve has succeeded.

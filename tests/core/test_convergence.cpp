@@ -2,6 +2,7 @@
 // synthetic repetitive plant (n = 2, m = 2, f != 0, time-varying f and G).
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "test_support.hpp"
 
@@ -15,6 +16,24 @@ double max_component(const TrialRecord& r) {
   return m;
 }
 
+// Runs 150 trials with no cuts (eps_m = 10: the single-segment Lemma) and
+// returns max |e_j| of the first and of the last trial.
+std::pair<double, double> run_without_cuts(PlantController<>::Params p) {
+  SyntheticPlant plant{2.0};
+  auto c = std::make_unique<PlantController<>>();
+  p.eps_m = 10.0;
+  setup_on_plant(*c, plant, p);
+  double first = 0, last = 0;
+  for (int i = 0; i < 150; ++i) {
+    const TrialRecord r = run_trial(*c, plant);
+    EXPECT_EQ(r.summary.cut_at, -1);
+    if (i == 0) first = max_component(r);
+    last = max_component(r);
+    if (i % 25 == 0 || i == 149) std::printf("trial %3d max|e_j| = %.3e\n", i, last);
+  }
+  return {first, last};
+}
+
 }  // namespace
 
 // Lemma 1: with a permitted region wide enough that no cut happens, every
@@ -22,20 +41,8 @@ double max_component(const TrialRecord& r) {
 // sampled loop settles at the band's edge, not strictly inside it, so we
 // accept |e_j| <= 1.2 eps_fj after 150 trials (measured: printed below).
 TEST(Convergence, EverySampleConvergesIntoTheDeadzone) {
-  SyntheticPlant plant{2.0};
-  using C = PlantController<>;
-  auto c = std::make_unique<C>();
-  auto p = plant_params<C>();
-  p.eps_m = 10.0;  // no cuts: this is the single-segment Lemma
-  setup_on_plant(*c, plant, p);
-  double first = 0, last = 0;
-  for (int i = 0; i < 150; ++i) {
-    const TrialRecord r = run_trial(*c, plant);
-    ASSERT_EQ(r.summary.cut_at, -1);
-    if (i == 0) first = max_component(r);
-    last = max_component(r);
-    if (i % 25 == 0 || i == 149) std::printf("trial %3d max|e_j| = %.3e\n", i, last);
-  }
+  const auto p = plant_params<PlantController<>>();
+  const auto [first, last] = run_without_cuts(p);
   EXPECT_GT(first, 1e-2);             // the initial weights are poor
   EXPECT_LE(last, 1.2 * p.eps_f(0));  // and the error ends inside the deadzone
 }
@@ -45,21 +52,9 @@ TEST(Convergence, EverySampleConvergesIntoTheDeadzone) {
 // is kept. (A "still converges" check: it passes with b = 0 too; the tests in
 // test_controller_api.cpp and tests/experiment show that b changes the law.)
 TEST(Convergence, InnovationLearningConvergesIntoTheDeadzone) {
-  SyntheticPlant plant{2.0};
-  using C = PlantController<>;
-  auto c = std::make_unique<C>();
-  auto p = plant_params<C>();
-  p.eps_m = 10.0;
+  auto p = plant_params<PlantController<>>();
   p.innovation_pole = 0.5;
-  setup_on_plant(*c, plant, p);
-  double first = 0, last = 0;
-  for (int i = 0; i < 150; ++i) {
-    const TrialRecord r = run_trial(*c, plant);
-    ASSERT_EQ(r.summary.cut_at, -1);
-    if (i == 0) first = max_component(r);
-    last = max_component(r);
-  }
-  std::printf("innovation pole 0.5: trial 1 max|e_j| = %.3e, trial 150 %.3e\n", first, last);
+  const auto [first, last] = run_without_cuts(p);
   EXPECT_GT(first, 1e-2);
   EXPECT_LE(last, 1.2 * p.eps_f(0));
 }

@@ -12,6 +12,7 @@
 //  - and that is not a tuned point: the neighbouring gains do too.
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -28,10 +29,13 @@ struct Runs {
   ie::MethodRun ilc, broyden;
 };
 
-Runs run(const std::string& conf, int trials) {
+// Runs both methods on the exact plant with tools/experiment/<conf>, after
+// `adjust` (if given) has changed the configuration.
+Runs run(const std::string& conf, int trials, const std::function<void(ie::ExperimentConfig&)>& adjust = {}) {
   ie::ExperimentConfig cfg;
   EXPECT_EQ(ie::load_config_file(cfg, std::string(ILC_SOURCE_DIR "/tools/experiment/") + conf), "");
   cfg.trials = trials;
+  if (adjust) adjust(cfg);
   ilc::sim::World world(ilc::sim::WorldConfig{});
   ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
   ie::SimPlant plant(world);
@@ -71,20 +75,15 @@ TEST(ExperimentClaims, ImprovedConfigurationMeetsTheHeadline) {
 TEST(ExperimentClaims, ImprovedConfigurationIsNotATunedPoint) {
   for (double pole : {0.5, 0.6})
     for (double f : {20.0, 22.0, 25.0}) {
-      ie::ExperimentConfig cfg;
-      ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
-      cfg.ilc.innovation_pole = pole;
-      cfg.ilc.f = f;
-      ilc::sim::World world(ilc::sim::WorldConfig{});
-      ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-      ie::SimPlant plant(world);
-      const ie::MethodRun ilc = runner.run_ilc(plant);
-      const ie::MethodRun bro = runner.run_broyden(plant);
-      const auto& last = ilc.trials.back();
-      const double ratio = bro.trials.back().rms_mm / last.rms_mm;
+      const Runs r = run("improved.conf", 25, [&](ie::ExperimentConfig& c) {
+        c.ilc.innovation_pole = pole;
+        c.ilc.f = f;
+      });
+      const auto& last = r.ilc.trials.back();
+      const double ratio = r.broyden.trials.back().rms_mm / last.rms_mm;
       std::printf("innovation pole %.1f, F %.0f: ILC-NN %.3f mm over %d samples, ratio %.1f\n", pole, f, last.rms_mm,
                   last.samples_tracked, ratio);
-      for (const auto& t : ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+      for (const auto& t : r.ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
       EXPECT_EQ(last.samples_tracked, 251);
       EXPECT_GE(ratio, 10.0) << "pole " << pole << ", F " << f;
     }
@@ -114,15 +113,9 @@ TEST(ExperimentClaims, ImprovedConfigurationKeepsItsLeadOver60Trials) {
 // pole 0.6 it falls to 0.45 mm.
 TEST(ExperimentClaims, InnovationLearningHalvesTheFinalError) {
   auto final_rms = [](double pole) {
-    ie::ExperimentConfig cfg;
-    EXPECT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
-    cfg.ilc.innovation_pole = pole;
-    ilc::sim::World world(ilc::sim::WorldConfig{});
-    ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-    ie::SimPlant plant(world);
-    const ie::MethodRun ilc = runner.run_ilc(plant);
-    for (const auto& t : ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
-    return ilc.trials.back().rms_mm;
+    const Runs r = run("improved.conf", 25, [&](ie::ExperimentConfig& c) { c.ilc.innovation_pole = pole; });
+    for (const auto& t : r.ilc.trials) EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+    return r.ilc.trials.back().rms_mm;
   };
   const double paper_law = final_rms(0.0), innovation = final_rms(0.6);
   std::printf("trial 25 RMS, F = 22: pole 0 (paper law) %.3f mm, pole 0.6 %.3f mm\n", paper_law, innovation);

@@ -16,11 +16,12 @@ double max_component(const TrialRecord& r) {
   return m;
 }
 
-// Runs 150 trials with no cuts (eps_m = 10: the single-segment Lemma) and
-// returns max |e_j| of the first and of the last trial.
-std::pair<double, double> run_without_cuts(PlantController<>::Params p) {
+// Runs 150 trials of controller C with no cuts (eps_m = 10: the
+// single-segment Lemma) and returns max |e_j| of the first and the last trial.
+template <typename C = PlantController<>>
+std::pair<double, double> run_without_cuts(typename C::Params p) {
   SyntheticPlant plant{2.0};
-  auto c = std::make_unique<PlantController<>>();
+  auto c = std::make_unique<C>();
   p.eps_m = 10.0;
   setup_on_plant(*c, plant, p);
   double first = 0, last = 0;
@@ -75,17 +76,12 @@ TEST(Convergence, FWeightsAreLearnedWhenFIsNonZero) {
 
 // The first-order kernel converges as well.
 TEST(Convergence, FirstOrderKernelConverges) {
-  SyntheticPlant plant{2.0};
   using C = PlantController<ilc::FirstOrderKernel<double>>;
-  auto c = std::make_unique<C>();
   auto p = plant_params<C>();
-  p.eps_m = 10.0;
   p.gains.velocity.zero = 0.3;
   p.gains.f_weights.zero = 0.3;
   p.gains.g_weights.zero = 0.3;
-  setup_on_plant(*c, plant, p);
-  double last = 0;
-  for (int i = 0; i < 150; ++i) last = max_component(run_trial(*c, plant));
+  const double last = run_without_cuts<C>(p).second;
   std::printf("first-order kernel: max|e_j| after 150 trials = %.3e\n", last);
   EXPECT_LE(last, 1.2 * p.eps_f(0));
 }

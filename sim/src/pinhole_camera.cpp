@@ -3,8 +3,24 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <cstdio>
 
 namespace ilc::sim {
+
+CameraParameters camera_at_distance(const CameraParameters& parameters, double distance) {
+  if (!std::isfinite(distance) || !(distance > kMinCameraDistance)) {
+    char b[96];
+    std::snprintf(b, sizeof b, "camera: distance from look_at must be finite and > %g m", kMinCameraDistance);
+    throw std::invalid_argument(b);
+  }
+  const Vector3 away = parameters.position - parameters.look_at;
+  if (!away.allFinite() || !(away.norm() > 1e-9)) {
+    throw std::invalid_argument("camera: look_at must differ from position (no optical axis to move along)");
+  }
+  CameraParameters moved = parameters;
+  moved.position = parameters.look_at + distance * away.normalized();
+  return moved;
+}
 
 PinholeCamera::PinholeCamera(const CameraParameters& parameters) : parameters_(parameters) {
   const CameraParameters& p = parameters_;

@@ -129,5 +129,30 @@ TEST(PinholeCamera, RejectsBadParameters) {
   EXPECT_THROW(PinholeCamera{p}, std::invalid_argument);
 }
 
+TEST(PinholeCamera, MovesAlongItsOpticalAxis) {
+  const CameraParameters p;
+  const double built_in = (p.position - p.look_at).norm();
+  EXPECT_NEAR(built_in, 1.685, 1e-3);
+  for (double distance : {0.9, 1.2, 2.25, 4.0}) {
+    const CameraParameters q = camera_at_distance(p, distance);
+    EXPECT_NEAR((q.position - q.look_at).norm(), distance, 1e-12);
+    EXPECT_LT(((q.position - q.look_at).normalized() - (p.position - p.look_at).normalized()).norm(), 1e-15);
+    EXPECT_EQ(q.look_at, p.look_at);
+    EXPECT_EQ(q.up, p.up);
+    EXPECT_EQ(q.focal_length, p.focal_length);
+    EXPECT_EQ(q.pixel_pitch, p.pixel_pitch);
+    // The look-at point stays at the image centre.
+    CornerMatrix pts;
+    for (int i = 0; i < kFeaturePoints; ++i) pts.col(i) = q.look_at;
+    EXPECT_LT(PinholeCamera(q).project(pts).image.cwiseAbs().maxCoeff(), 1e-15);
+  }
+  for (double bad : {0.0, 0.3, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(camera_at_distance(p, bad), std::invalid_argument) << bad;
+  }
+  CameraParameters degenerate = p;
+  degenerate.look_at = degenerate.position;
+  EXPECT_THROW(camera_at_distance(degenerate, 1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ilc::sim

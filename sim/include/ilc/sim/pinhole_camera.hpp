@@ -25,6 +25,18 @@ struct CameraParameters {
   int height_px = 480;
 };
 
+// Closest camera distance camera_at_distance() accepts [m]: the 0.1 m cube
+// moving some 0.4 m could not stay in a 16 mm camera's view closer than this.
+inline constexpr double kMinCameraDistance = 0.3;
+
+// The camera moved along its optical axis to `distance` metres from its
+// look-at point: position = look_at + distance * unit(position - look_at);
+// look_at, up and the intrinsics are kept. Throws std::invalid_argument for a
+// distance that is not finite or not > kMinCameraDistance, and for
+// position == look_at. (The built-in camera is used as it is, not through this
+// function: a recomputed position could differ in the last bit.)
+CameraParameters camera_at_distance(const CameraParameters& parameters, double distance);
+
 // Features projected for one pose of the cube.
 struct FeatureFrame {
   FeatureVector image = FeatureVector::Zero();  // [u1 v1 ... u4 v4] in metres; NaN for a point not in front

@@ -12,6 +12,7 @@ add_library(ilc_sim
   src/camera_sampler.cpp
   src/demonstration.cpp
   src/trial_reset.cpp
+  src/demonstration_check.cpp
   src/world_config.cpp
   src/world.cpp)
 add_library(ilc::sim ALIAS ilc_sim)

@@ -37,8 +37,10 @@ JointMotion evaluate_checked(const DemonstrationSpec& spec, double t) {
     const double r3 = r2 * r;
     const double pos = r3 * (10.0 - 15.0 * r + 6.0 * r2);
     const double vel = 30.0 * r2 * (1.0 - 2.0 * r + r2) / s.duration;  // 30 r^2 (1-r)^2 / T
+    const double acc = 60.0 * r * (1.0 - 3.0 * r + 2.0 * r2) / (s.duration * s.duration);  // 60 r (1-r)(1-2r) / T^2
     m.theta += pos * s.displacement;
     m.theta_dot += vel * s.displacement;
+    m.theta_ddot += acc * s.displacement;
   }
   return m;
 }
@@ -78,34 +80,57 @@ JointMotion evaluate_demonstration(const DemonstrationSpec& spec, double t) {
 }
 
 Demonstration Demonstration::record(const DemonstrationSpec& spec, const ImageFeatureModel& model, double tau,
-                                    int samples, double jacobian_bound_fraction) {
+                                    int samples, double jacobian_bound_fraction, int recording_latency_frames) {
   check_spec(spec);
   if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("demonstration: tau must be finite and > 0");
   if (samples < 2) throw std::invalid_argument("demonstration: need at least 2 samples");
+  if (recording_latency_frames < 0 || recording_latency_frames >= samples) {
+    throw std::invalid_argument("demonstration: recording latency must be in 0..samples-1 frames");
+  }
   Demonstration d;
   d.spec_ = spec;
   d.tau_ = tau;
   d.bound_fraction_ = jacobian_bound_fraction;
+  d.recording_latency_ = recording_latency_frames;
   const auto n = static_cast<std::size_t>(samples);
   d.x_d_.resize(n);
   d.xdot_d_.resize(n);
   d.theta_d_.resize(n);
   d.theta_dot_d_.resize(n);
+  d.theta_ddot_d_.resize(n);
   d.corners_.resize(n);
   d.jacobian_.resize(n);
   d.jacobian_min_.resize(n);
   d.jacobian_max_.resize(n);
+  // The teacher's pose, image and Jacobian at every sample (ground truth).
+  std::vector<FeatureVector> image(n);
+  std::vector<ImageJacobian> jacobian(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::string at = "demonstration sample " + std::to_string(k) + ": ";
     const JointMotion m = evaluate_checked(spec, static_cast<double>(k) * tau);
-    if (!model.arm().within_limits(m.theta)) throw std::invalid_argument(at + "joint angles outside the joint limits");
+    for (int j = 0; j < kJoints; ++j) {
+      const JointLimits& lim = model.arm().parameters().limits;
+      if (!(m.theta(j) >= lim.lower(j) && m.theta(j) <= lim.upper(j))) {
+        throw std::invalid_argument(at + "joint " + std::to_string(j + 1) + " outside its joint limits");
+      }
+    }
     const FeatureFrame f = model.features(m.theta);
     if (!f.in_front) throw std::invalid_argument(at + "a feature point is not in front of the camera");
     d.theta_d_[k] = m.theta;
     d.theta_dot_d_[k] = m.theta_dot;
+    d.theta_ddot_d_[k] = m.theta_ddot;
     d.corners_[k] = model.corners_in_world(m.theta);
-    d.x_d_[k] = f.image;
-    d.jacobian_[k] = model.jacobian(m.theta);
+    image[k] = f.image;
+    jacobian[k] = model.jacobian(m.theta);
+  }
+  // What the camera recorded: at sample k the frame of sample k - L (the
+  // trial's first frame before that, as CameraSampler reports it), and the
+  // Jacobian and bounds (23) of that same pose. For L = 0 this is the identity.
+  const auto latency = static_cast<std::size_t>(recording_latency_frames);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t seen = k >= latency ? k - latency : 0;
+    d.x_d_[k] = image[seen];
+    d.jacobian_[k] = jacobian[seen];
     const JacobianBounds b = jacobian_bounds(d.jacobian_[k], jacobian_bound_fraction);
     d.jacobian_min_[k] = b.lower;
     d.jacobian_max_[k] = b.upper;
@@ -141,6 +166,10 @@ const JointVector& Demonstration::theta_d(std::size_t k) const {
 const JointVector& Demonstration::theta_dot_d(std::size_t k) const {
   check(k);
   return theta_dot_d_[k];
+}
+const JointVector& Demonstration::theta_ddot_d(std::size_t k) const {
+  check(k);
+  return theta_ddot_d_[k];
 }
 const CornerMatrix& Demonstration::corners(std::size_t k) const {
   check(k);

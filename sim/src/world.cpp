@@ -1,5 +1,7 @@
 #include "ilc/sim/world.hpp"
 
+#include <stdexcept>
+
 namespace ilc::sim {
 
 namespace {
@@ -17,7 +19,7 @@ World::World(const WorldConfig& config)
     : config_(validated(config)),
       model_(ArmKinematics(config_.arm), HeldCube(config_.cube), PinholeCamera(config_.camera)),
       demonstration_(Demonstration::record(config_.demonstration, model_, config_.tau, config_.samples,
-                                           config_.jacobian_bound_fraction)),
+                                           config_.jacobian_bound_fraction, recording_latency_frames(config_))),
       drives_(config_.drives, config_.arm.limits),
       camera_(config_.sampling, config_.camera.pixel_pitch) {
   reset_trial(0);
@@ -27,6 +29,7 @@ void World::reset_trial(std::uint64_t trial_index) {
   const JointVector start = perturbed_start(config_.reset, model_, demonstration_.theta_d(0),
                                             Xoshiro256StarStar::for_stream(config_.seed, trial_index, kResetStream));
   drives_.reset(start);
+  pending_setpoint_.setZero();  // the drives latched nothing before the trial: they stand still
   trial_ = trial_index;
   sample_ = 0;
   time_ = 0.0;
@@ -37,6 +40,16 @@ void World::reset_trial(std::uint64_t trial_index) {
 DriveStepReport World::apply_joint_velocity(const JointVector& u) { return apply_joint_velocity(u, config_.tau); }
 
 DriveStepReport World::apply_joint_velocity(const JointVector& u, double dt) {
+  if (config_.transport == Transport::kIdeal) return advance(u, dt);
+  // CANopen: u is latched now and acts over the next period; the one latched
+  // at the previous call acts over this one.
+  if (!u.allFinite()) throw std::invalid_argument("drives: velocity set-point is not finite");
+  const DriveStepReport report = advance(pending_setpoint_, dt);  // throws (state unchanged) for a bad dt
+  pending_setpoint_ = u;
+  return report;
+}
+
+DriveStepReport World::advance(const JointVector& u, double dt) {
   const DriveStepReport report = drives_.step(u, dt);  // throws before changing anything on bad input
   ++sample_;
   time_ += dt;

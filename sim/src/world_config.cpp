@@ -1,8 +1,10 @@
 #include "ilc/sim/world_config.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
+#include "ilc/sim/demonstration_check.hpp"
 #include "ilc/sim/image_feature_model.hpp"
 
 namespace ilc::sim {
@@ -16,13 +18,19 @@ auto build_or_config_error(const char* field, Build build) {
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& e) {
-    throw ConfigError(std::string(field) + ": " + e.what());
+    const std::string prefix = std::string(field) + ": ";
+    const std::string what = e.what();
+    throw ConfigError(what.rfind(prefix, 0) == 0 ? what : prefix + what);
   }
 }
 
 }  // namespace
 
-void validate(const WorldConfig& c) {
+int recording_latency_frames(const WorldConfig& c) {
+  return c.demonstration_latency == DemonstrationLatency::kCamera ? c.sampling.latency_frames : 0;
+}
+
+void validate_fields(const WorldConfig& c) {
   if (!std::isfinite(c.tau) || !(c.tau > 0.0)) throw ConfigError("tau must be finite and > 0 [s]");
   if (c.samples < 2) throw ConfigError("samples (K) must be >= 2");
   if (!std::isfinite(c.jacobian_bound_fraction) || c.jacobian_bound_fraction < 0.0 ||
@@ -32,39 +40,37 @@ void validate(const WorldConfig& c) {
   if (!std::isfinite(c.view_margin_px) || c.view_margin_px < 0.0) {
     throw ConfigError("view_margin_px must be finite and >= 0");
   }
-  const ArmKinematics arm = build_or_config_error("arm", [&] { return ArmKinematics(c.arm); });
-  const HeldCube cube = build_or_config_error("cube", [&] { return HeldCube(c.cube); });
-  const PinholeCamera camera = build_or_config_error("camera", [&] { return PinholeCamera(c.camera); });
+  if (c.transport != Transport::kIdeal && c.transport != Transport::kCanOpen) {
+    throw ConfigError("transport is not one of ideal, canopen");
+  }
+  if (c.demonstration_latency != DemonstrationLatency::kCamera && c.demonstration_latency != DemonstrationLatency::kNone) {
+    throw ConfigError("demonstration_latency is not one of camera, none");
+  }
+  build_or_config_error("arm", [&] { return ArmKinematics(c.arm); });
+  build_or_config_error("cube", [&] { return HeldCube(c.cube); });
+  build_or_config_error("camera", [&] { return PinholeCamera(c.camera); });
   build_or_config_error("sampling", [&] { return CameraSampler(c.sampling, c.camera.pixel_pitch); });
   build_or_config_error("drives", [&] { return JointDrives(c.drives, c.arm.limits); });
   build_or_config_error("reset", [&] {
     check_trial_reset_parameters(c.reset);
     return 0;
   });
-  const ImageFeatureModel model(arm, cube, camera);
-  const Demonstration demo = build_or_config_error(
-      "demonstration", [&] { return Demonstration::record(c.demonstration, model, c.tau, c.samples, c.jacobian_bound_fraction); });
-  for (std::size_t k = 0; k < demo.samples(); ++k) {
-    if (!camera.inside_sensor(demo.x_d(k), c.view_margin_px)) {
-      const FeatureVector px = camera.to_pixels(demo.x_d(k));
-      std::string where;
-      for (int i = 0; i < kFeaturePoints; ++i) {
-        where += " (" + std::to_string(px(2 * i)) + ", " + std::to_string(px(2 * i + 1)) + ")";
-      }
-      throw ConfigError("demonstration leaves the camera view (margin " + std::to_string(c.view_margin_px) +
-                        " px) at sample " + std::to_string(k) + "; feature pixels" + where);
-    }
-    if (!camera.project(demo.corners(k)).facing_camera) {
-      throw ConfigError("demonstration turns the feature face away from the camera at sample " + std::to_string(k));
-    }
-    for (int j = 0; j < kJoints; ++j) {
-      if (std::fabs(demo.theta_dot_d(k)(j)) > c.drives.velocity_limit(j)) {
-        throw ConfigError("demonstration joint " + std::to_string(j + 1) + " speed " +
-                          std::to_string(demo.theta_dot_d(k)(j)) + " rad/s at sample " + std::to_string(k) +
-                          " exceeds drives.velocity_limit " + std::to_string(c.drives.velocity_limit(j)));
-      }
-    }
+  if (recording_latency_frames(c) >= c.samples) {
+    throw ConfigError("sampling.latency_frames must be below samples (K) to record the demonstration through the camera");
   }
+  // The spec itself (finite numbers, durations > 0); the motion is judged by validate().
+  build_or_config_error("demonstration", [&] { return evaluate_demonstration(c.demonstration, 0.0); });
+}
+
+void validate(const WorldConfig& c) {
+  validate_fields(c);
+  if (const std::optional<DemonstrationProblem> p = find_demonstration_problem(c)) throw ConfigError(p->message);
+  // Every pose passed; recording also computes the Jacobians and bounds (23).
+  const ImageFeatureModel model(ArmKinematics(c.arm), HeldCube(c.cube), PinholeCamera(c.camera));
+  build_or_config_error("demonstration", [&] {
+    return Demonstration::record(c.demonstration, model, c.tau, c.samples, c.jacobian_bound_fraction,
+                                 recording_latency_frames(c));
+  });
 }
 
 }  // namespace ilc::sim

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
@@ -164,6 +165,115 @@ TEST(DemonstrationPresets, EvaluateRejectsMalformedSpec) {
   EXPECT_NEAR(mid.theta_dot(2), 1.875 * 0.4 / 2.0, 1e-15);
   EXPECT_EQ(evaluate_demonstration(one, 0.5).theta(2), 0.0);
   EXPECT_EQ(evaluate_demonstration(one, 3.5).theta(2), 0.4);
+}
+
+TEST_F(DemonstrationTest, AccelerationIsTheDerivativeOfTheRate) {
+  const std::size_t n = demo().samples();
+  const double tau = demo().tau();
+  EXPECT_EQ(demo().theta_ddot_d(0), JointVector::Zero());  // the first sub-movement starts at t = 0
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const JointVector cd = (demo().theta_dot_d(k + 1) - demo().theta_dot_d(k - 1)) / (2.0 * tau);
+    EXPECT_LT((cd - demo().theta_ddot_d(k)).cwiseAbs().maxCoeff(), 0.05) << k;
+  }
+  // Minimum-jerk profile: zero acceleration at mid-time, peak 5.7735 D / T^2 at r = 0.5 -+ sqrt(3)/6.
+  DemonstrationSpec one;
+  Submovement m;
+  m.start = 1.0;
+  m.duration = 2.0;
+  m.displacement(1) = 0.4;
+  one.submovements.push_back(m);
+  EXPECT_NEAR(evaluate_demonstration(one, 2.0).theta_ddot(1), 0.0, 1e-15);
+  const double r = 0.5 - std::sqrt(3.0) / 6.0;
+  EXPECT_NEAR(evaluate_demonstration(one, 1.0 + 2.0 * r).theta_ddot(1), 10.0 * std::sqrt(3.0) / 3.0 * 0.4 / 4.0, 1e-12);
+  EXPECT_EQ(evaluate_demonstration(one, 3.5).theta_ddot(1), 0.0);
+}
+
+// Recording through a camera of latency L: x_d and the Jacobian rows at the
+// seen pose max(0, k-L), the ground truth at k.
+TEST_F(DemonstrationTest, RecordingLatencyShiftsTheImageNotTheGroundTruth) {
+  const Demonstration& d0 = demo();
+  const Demonstration same = Demonstration::record(config_.demonstration, world_.model(), config_.tau, config_.samples,
+                                                   config_.jacobian_bound_fraction, 0);
+  const Demonstration d2 = Demonstration::record(config_.demonstration, world_.model(), config_.tau, config_.samples,
+                                                 config_.jacobian_bound_fraction, 2);
+  EXPECT_EQ(d0.recording_latency_frames(), 0);
+  EXPECT_EQ(d2.recording_latency_frames(), 2);
+  for (std::size_t k = 0; k < d0.samples(); ++k) {
+    const std::size_t seen = k >= 2 ? k - 2 : 0;
+    ASSERT_EQ(same.x_d(k), d0.x_d(k)) << k;  // latency 0 is the old recording bit for bit
+    ASSERT_EQ(same.jacobian_min(k), d0.jacobian_min(k)) << k;
+    ASSERT_EQ(d2.x_d(k), d0.x_d(seen)) << k;
+    ASSERT_EQ(d2.jacobian(k), d0.jacobian(seen)) << k;
+    ASSERT_EQ(d2.jacobian_min(k), d0.jacobian_min(seen)) << k;
+    ASSERT_EQ(d2.jacobian_max(k), d0.jacobian_max(seen)) << k;
+    ASSERT_EQ(d2.theta_d(k), d0.theta_d(k)) << k;
+    ASSERT_EQ(d2.theta_dot_d(k), d0.theta_dot_d(k)) << k;
+    ASSERT_EQ(d2.corners(k), d0.corners(k)) << k;
+    ASSERT_EQ(d2.point1(k), d0.point1(k)) << k;
+    if (k + 1 < d0.samples()) ASSERT_EQ(d2.xdot_d(k), (d2.x_d(k + 1) - d2.x_d(k)) / d2.tau()) << k;
+  }
+  EXPECT_NE(d2.x_d(100), d0.x_d(100));  // the teacher moves at t = 2 s: the shift shows
+  EXPECT_THROW(Demonstration::record(config_.demonstration, world_.model(), config_.tau, config_.samples,
+                                     config_.jacobian_bound_fraction, -1),
+               std::invalid_argument);
+  EXPECT_THROW(Demonstration::record(config_.demonstration, world_.model(), config_.tau, 5,
+                                     config_.jacobian_bound_fraction, 5),
+               std::invalid_argument);
+}
+
+// sim.demonstration_latency in the world: camera (default) records with the
+// camera's latency, none without; at latency 0 both are today's recording.
+TEST(DemonstrationLatency, WorldRecordsThroughItsCameraUnlessToldOtherwise) {
+  const World plain{WorldConfig{}};
+  WorldConfig c;
+  c.demonstration_latency = DemonstrationLatency::kNone;
+  const World none0(c);
+  c.sampling.latency_frames = 2;
+  const World none2(c);
+  c.demonstration_latency = DemonstrationLatency::kCamera;
+  const World camera2(c);
+  EXPECT_EQ(recording_latency_frames(c), 2);
+  EXPECT_EQ(camera2.demonstration().recording_latency_frames(), 2);
+  EXPECT_EQ(none2.demonstration().recording_latency_frames(), 0);
+  for (std::size_t k = 0; k < plain.demonstration().samples(); ++k) {
+    ASSERT_EQ(none0.demonstration().x_d(k), plain.demonstration().x_d(k));
+    ASSERT_EQ(none2.demonstration().x_d(k), plain.demonstration().x_d(k));
+    ASSERT_EQ(camera2.demonstration().x_d(k), plain.demonstration().x_d(k >= 2 ? k - 2 : 0));
+    ASSERT_EQ(camera2.demonstration().point1(k), plain.demonstration().point1(k));
+  }
+}
+
+// An arm that moves exactly like the teacher (secant rates) in a world whose
+// camera lags 2 frames reports x(k) = x_d(k) with the camera-recorded
+// demonstration: the image error is the tracking error. With
+// demonstration_latency = none the same motion shows an image error of two
+// frames of motion, although the arm is where the teacher was.
+TEST(DemonstrationLatency, TeacherLikeMotionHasNoImageErrorWhenRecordedThroughTheCamera) {
+  auto max_image_error = [](DemonstrationLatency mode, double& max_cartesian) {
+    WorldConfig c;
+    c.sampling.latency_frames = 2;
+    c.demonstration_latency = mode;
+    World w(c);
+    const Demonstration& d = w.demonstration();
+    double e = 0.0;
+    max_cartesian = 0.0;
+    for (std::size_t k = 0; k + 1 < d.samples(); ++k) {
+      e = std::max(e, (w.camera_features() - d.x_d(k)).norm());
+      max_cartesian = std::max(max_cartesian, w.point1_cartesian_error(k).norm());
+      w.apply_joint_velocity((d.theta_d(k + 1) - w.joint_positions()) / d.tau());
+    }
+    return e;
+  };
+  double cart_camera = 0.0, cart_none = 0.0;
+  const double camera = max_image_error(DemonstrationLatency::kCamera, cart_camera);
+  const double none = max_image_error(DemonstrationLatency::kNone, cart_none);
+  std::printf("[ measured ] teacher-like motion, camera latency 2: max image error %.3g m (camera recording), "
+              "%.3g m (none); point-1 error %.3g / %.3g m\n",
+              camera, none, cart_camera, cart_none);
+  EXPECT_LT(camera, 1e-14);
+  EXPECT_GT(none, 1e-5);
+  EXPECT_LT(cart_camera, 1e-12);  // the ground truth is the teacher at k in both
+  EXPECT_LT(cart_none, 1e-12);
 }
 
 }  // namespace

@@ -13,7 +13,9 @@ namespace ilc::sim {
 namespace {
 
 struct TrackingResult {
-  double max_image_error = 0.0;     // ||x_d(k) - x(k)|| (8-vector, metres on sensor), true features
+  // ||h(teacher at k) - h(arm at k)|| (8-vector, metres on sensor), true features of both: with camera
+  // latency x_d(k) is the teacher's image of an earlier sample, so it is not the comparison here.
+  double max_image_error = 0.0;
   double max_point1_error = 0.0;    // [m]
   bool saturated = false;
   bool stopped = false;
@@ -32,7 +34,8 @@ TrackingResult track_with_oracle(const WorldConfig& c) {
     r.saturated = r.saturated || s.any_velocity_saturated();
     r.stopped = r.stopped || s.any_position_stopped();
     r.lost_view = r.lost_view || !w.features_visible();
-    r.max_image_error = std::max(r.max_image_error, (d.x_d(k + 1) - w.true_features().image).norm());
+    const FeatureVector teacher = w.model().camera().project(d.corners(k + 1)).image;
+    r.max_image_error = std::max(r.max_image_error, (teacher - w.true_features().image).norm());
     r.max_point1_error = std::max(r.max_point1_error, w.point1_cartesian_error(k + 1).norm());
   }
   return r;
@@ -53,22 +56,26 @@ TEST(OracleTracking, TrueJacobianTracksTheDemonstration) {
 TEST(OracleTracking, StaysInsidePermittedRegionWithLatencyLagAndNoise) {
   // The harder settings are still trackable by feedback alone, inside eps_M.
   WorldConfig c;
-  c.sampling.latency_frames = 1;
+  c.sampling.latency_frames = 1;  // the demonstration recorded through this camera, as it is by default
   const TrackingResult lat = track_with_oracle(c);
+  c.demonstration_latency = DemonstrationLatency::kNone;
+  const TrackingResult lat_none = track_with_oracle(c);
   c = WorldConfig{};
   c.drives.lag_time_constant = 0.03;
   const TrackingResult lag = track_with_oracle(c);
   c = WorldConfig{};
   c.sampling.noise_px = 0.1;
   const TrackingResult noisy = track_with_oracle(c);
-  std::printf("[ measured ] oracle max image error: latency 1 frame %.3g, lag 30 ms %.3g, noise 0.1 px %.3g (m); "
-              "point-1 error %.2f / %.2f / %.2f mm\n",
-              lat.max_image_error, lag.max_image_error, noisy.max_image_error, 1e3 * lat.max_point1_error,
-              1e3 * lag.max_point1_error, 1e3 * noisy.max_point1_error);
+  std::printf("[ measured ] oracle max image error: latency 1 frame %.3g (x_d exact at k: %.3g), lag 30 ms %.3g, "
+              "noise 0.1 px %.3g (m); point-1 error %.2f (%.2f) / %.2f / %.2f mm\n",
+              lat.max_image_error, lat_none.max_image_error, lag.max_image_error, noisy.max_image_error,
+              1e3 * lat.max_point1_error, 1e3 * lat_none.max_point1_error, 1e3 * lag.max_point1_error,
+              1e3 * noisy.max_point1_error);
   EXPECT_LT(lat.max_image_error, 3e-4);
+  EXPECT_LT(lat_none.max_image_error, 3e-4);
   EXPECT_LT(lag.max_image_error, 3e-4);
   EXPECT_LT(noisy.max_image_error, 3e-5);
-  EXPECT_FALSE(lat.lost_view || lag.lost_view || noisy.lost_view);
+  EXPECT_FALSE(lat.lost_view || lat_none.lost_view || lag.lost_view || noisy.lost_view);
 }
 
 }  // namespace

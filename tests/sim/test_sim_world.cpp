@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 
+#include "ilc/sim/demonstration_check.hpp"
 #include "ilc/sim/world.hpp"
 #include "sim_test_support.hpp"
 
@@ -51,25 +54,87 @@ TEST(WorldConfig, RejectsInvalidFields) {
   expect_config_error([](WorldConfig& c) { c.demonstration.submovements[0].duration = -1.0; }, "duration");
 }
 
-TEST(WorldConfig, RejectsUnexecutableDemonstrations) {
+// Expects validate() to refuse an unexecutable demonstration for `fault` at
+// joint `joint` (-1: none), with a message naming the sample and the reason,
+// and find_demonstration_problem() to report the same.
+void expect_fault(const std::function<void(WorldConfig&)>& edit, DemonstrationFault fault, int joint,
+                  const std::string& needle) {
+  WorldConfig c;
+  edit(c);
+  const std::optional<DemonstrationProblem> p = find_demonstration_problem(c);
+  ASSERT_TRUE(p.has_value()) << "expected " << describe(fault);
+  EXPECT_EQ(p->fault, fault) << p->message;
+  EXPECT_EQ(p->joint, joint) << p->message;
+  const std::string sample = "demonstration sample " + std::to_string(p->sample) + " (t = ";
+  EXPECT_EQ(p->message.rfind(sample, 0), 0u) << p->message;
+  EXPECT_NE(p->message.find(std::string("): ") + describe(fault) + ": "), std::string::npos) << p->message;
+  EXPECT_NE(p->message.find(needle), std::string::npos) << p->message;
+  if (joint >= 0) {
+    EXPECT_NE(p->message.find("joint " + std::to_string(joint + 1) + " "), std::string::npos) << p->message;
+  }
+  expect_config_error(edit, p->message);
+  // The sample reported is the first bad one: the samples before it pass.
+  WorldConfig shorter = c;
+  shorter.samples = static_cast<int>(p->sample);
+  if (shorter.samples >= 2) EXPECT_FALSE(find_demonstration_problem(shorter).has_value()) << p->message;
+}
+
+TEST(WorldConfig, RejectsUnexecutableDemonstrationsNamingTheReason) {
+  EXPECT_FALSE(find_demonstration_problem(WorldConfig{}).has_value());
+  // A pose outside the joint limits: joint 5 starts at 0.6 rad and reaches 0.65 rad near 2.8 s.
+  expect_fault([](WorldConfig& c) { c.arm.limits.upper(4) = 0.62; }, DemonstrationFault::kJointLimit, 4,
+               "outside its limits [-1.74533, 0.62] rad");
+  // Camera turned away from the robot: the cube is behind it.
+  expect_fault([](WorldConfig& c) { c.camera.look_at = c.camera.position + (c.camera.position - c.camera.look_at); },
+               DemonstrationFault::kNotInFront, -1, "along the optical axis");
   // Camera moved so close that the motion does not fit on the sensor.
-  expect_config_error([](WorldConfig& c) { c.camera.position = Vector3(1.4, -0.1, 0.1); }, "leaves the camera view");
-  // Drives too slow for the teacher's motion.
-  expect_config_error([](WorldConfig& c) { c.drives.velocity_limit(0) = 0.2; }, "exceeds drives.velocity_limit");
-  // A pose outside the joint limits.
-  expect_config_error([](WorldConfig& c) { c.demonstration.submovements[0].displacement(4) = 3.0; },
-                      "outside the joint limits");
+  expect_fault([](WorldConfig& c) { c.camera.position = Vector3(1.4, -0.1, 0.1); },
+               DemonstrationFault::kOffSensorMargin, -1, "closer than 20 px to the edge of the 640 x 480 px sensor");
   // Camera behind the robot: the points are in view, but it sees the back of the feature face.
-  expect_config_error(
+  expect_fault(
       [](WorldConfig& c) {
         c.camera.position = Vector3(-2.6, -0.15, 0.3);
         c.camera.look_at = Vector3(0.75, -0.15, 0.1);
       },
-      "turns the feature face away");
-  // Camera turned away from the robot.
-  expect_config_error(
-      [](WorldConfig& c) { c.camera.look_at = c.camera.position + (c.camera.position - c.camera.look_at); },
-      "not in front of the camera");
+      DemonstrationFault::kFaceTurnedAway, -1, "back of the feature face");
+  // Drives too slow for the teacher's motion.
+  expect_fault([](WorldConfig& c) { c.drives.velocity_limit(0) = 0.2; }, DemonstrationFault::kTooFastVelocity, 0,
+               "exceeds the drives' velocity limit 0.2 rad/s");
+  // Drives that cannot accelerate like the teacher (joint 3 only).
+  expect_fault([](WorldConfig& c) { c.drives.acceleration_limit(2) = 0.3; },
+               DemonstrationFault::kTooFastAcceleration, 2, "beyond the drives' acceleration limit 0.3 rad/s^2");
+}
+
+TEST(WorldConfig, ProblemValuesAreTheTeachersAtTheReportedSample) {
+  WorldConfig c;
+  c.drives.acceleration_limit(2) = 0.3;
+  const DemonstrationProblem a = find_demonstration_problem(c).value();
+  const JointMotion m = evaluate_demonstration(c.demonstration, static_cast<double>(a.sample) * c.tau);
+  EXPECT_EQ(a.value, m.theta_ddot(2));
+  EXPECT_EQ(a.limit, 0.3);
+  EXPECT_GT(std::fabs(a.value), 0.3);
+  c = WorldConfig{};
+  c.drives.velocity_limit(3) = 0.5;
+  const DemonstrationProblem v = find_demonstration_problem(c).value();
+  EXPECT_EQ(v.fault, DemonstrationFault::kTooFastVelocity);
+  EXPECT_EQ(v.joint, 3);
+  EXPECT_EQ(v.value, evaluate_demonstration(c.demonstration, static_cast<double>(v.sample) * c.tau).theta_dot(3));
+  // The preset's own peaks, for choosing drive limits (sampled at the K samples).
+  World w{WorldConfig{}};
+  JointVector vmax = JointVector::Zero(), amax = JointVector::Zero();
+  for (std::size_t k = 0; k < w.demonstration().samples(); ++k) {
+    vmax = vmax.cwiseMax(w.demonstration().theta_dot_d(k).cwiseAbs());
+    amax = amax.cwiseMax(w.demonstration().theta_ddot_d(k).cwiseAbs());
+  }
+  std::printf("[ measured ] preset peak joint rates [rad/s]: %.3f %.3f %.3f %.3f %.3f %.3f; accelerations [rad/s^2]: "
+              "%.3f %.3f %.3f %.3f %.3f %.3f\n",
+              vmax(0), vmax(1), vmax(2), vmax(3), vmax(4), vmax(5), amax(0), amax(1), amax(2), amax(3), amax(4),
+              amax(5));
+  // The limits are exactly the preset's peaks: still executable ("above" the limit is refused).
+  c = WorldConfig{};
+  c.drives.acceleration_limit = amax;
+  c.drives.velocity_limit = vmax;
+  EXPECT_FALSE(find_demonstration_problem(c).has_value());
 }
 
 TEST(World, TrialStartsAtTheDemonstrationStart) {
@@ -212,6 +277,102 @@ TEST(World, BitIdenticalForSameConfigAndSeed) {
   c.seed = 1235;
   EXPECT_NE(run_and_hash(c), a);  // the seed matters
   std::printf("[ measured ] output hash 0x%016llx (seed 1234)\n", static_cast<unsigned long long>(a));
+}
+
+// transport = canopen, by hand: the set-point handed over at sample k acts
+// over [k+1, k+2]; the drives stand still over the first period of a trial.
+TEST(WorldTransport, CanOpenDelaysActuationByExactlyOneSample) {
+  WorldConfig c;
+  c.transport = Transport::kCanOpen;
+  World w(c);
+  const JointVector start = w.joint_positions();
+  const FeatureVector x0 = w.camera_features();
+  JointVector u1 = JointVector::Zero(), u2 = JointVector::Zero();
+  u1(0) = 0.5;
+  u2(1) = -0.25;
+  // Sample 0 -> 1: u1 is latched, the arm still holds the zero of the reset.
+  DriveStepReport r = w.apply_joint_velocity(u1);
+  EXPECT_EQ(w.sample_index(), 1u);
+  EXPECT_EQ(w.joint_positions(), start);
+  EXPECT_EQ(w.joint_velocities(), JointVector::Zero());
+  EXPECT_EQ(w.camera_features(), x0);
+  EXPECT_EQ(r.applied_setpoint, JointVector::Zero());
+  EXPECT_EQ(w.pending_setpoint(), u1);
+  // Sample 1 -> 2: u1 acts for one period (ideal drives: exactly u1 * tau).
+  r = w.apply_joint_velocity(u2);
+  EXPECT_EQ(r.applied_setpoint, u1);
+  JointVector expect = start;
+  expect(0) += 0.5 * c.tau;
+  EXPECT_EQ(w.joint_positions(), expect);
+  EXPECT_EQ(w.joint_velocities(), u1);
+  EXPECT_EQ(w.pending_setpoint(), u2);
+  // Sample 2 -> 3: u2 acts.
+  r = w.apply_joint_velocity(JointVector::Zero());
+  EXPECT_EQ(r.applied_setpoint, u2);
+  expect(1) += -0.25 * c.tau;
+  EXPECT_EQ(w.joint_positions(), expect);
+  // A reset clears the queue: the next period is at rest again.
+  w.apply_joint_velocity(u1);
+  w.reset_trial(1);
+  EXPECT_EQ(w.pending_setpoint(), JointVector::Zero());
+  w.apply_joint_velocity(u2);
+  EXPECT_EQ(w.joint_positions(), start);
+  // The ideal transport holds u at once and never queues.
+  World ideal{WorldConfig{}};
+  ideal.apply_joint_velocity(u1);
+  EXPECT_EQ(ideal.joint_positions(), start + u1 * c.tau);
+  EXPECT_EQ(ideal.pending_setpoint(), JointVector::Zero());
+}
+
+// The canopen world fed u(0), u(1), ... is the ideal world fed 0, u(0), u(1), ...
+// bit for bit, with every optional effect on (noise, latency, lag, acceleration
+// limits, perturbed starts, saturating set-points), over two trials.
+TEST(WorldTransport, CanOpenEqualsTheIdealWorldOneSampleLater) {
+  WorldConfig c;
+  c.sampling.noise_px = 0.2;
+  c.sampling.latency_frames = 1;
+  c.drives.lag_time_constant = 0.02;
+  c.drives.acceleration_limit = JointVector::Constant(15.0);
+  c.reset.joint_perturbation = 0.002;
+  WorldConfig cc = c;
+  cc.transport = Transport::kCanOpen;
+  World ideal(c), canopen(cc);
+  const Demonstration& d = ideal.demonstration();
+  for (std::uint64_t trial : {0u, 3u}) {
+    ideal.reset_trial(trial);
+    canopen.reset_trial(trial);
+    JointVector previous = JointVector::Zero();
+    for (std::size_t k = 0; k + 1 < d.samples(); ++k) {
+      ASSERT_EQ(canopen.camera_features(), ideal.camera_features()) << "trial " << trial << " sample " << k;
+      ASSERT_EQ(canopen.joint_positions(), ideal.joint_positions()) << "trial " << trial << " sample " << k;
+      ASSERT_EQ(canopen.joint_velocities(), ideal.joint_velocities()) << "trial " << trial << " sample " << k;
+      // A feedback law on the canopen world's own measurement, with saturating spikes.
+      JointVector u = d.jacobian_max(k).completeOrthogonalDecomposition().solve(
+          d.xdot_d(k) + 3.0 * (d.x_d(k) - canopen.camera_features()));
+      if (k % 50 == 7) u(2) = 5.0;
+      const DriveStepReport rc = canopen.apply_joint_velocity(u);
+      const DriveStepReport ri = ideal.apply_joint_velocity(previous);
+      ASSERT_EQ(rc.applied_setpoint, ri.applied_setpoint) << "sample " << k;
+      ASSERT_EQ(rc.velocity_saturated, ri.velocity_saturated) << "sample " << k;
+      previous = u;
+    }
+  }
+}
+
+TEST(WorldTransport, BadInputLeavesTheQueueIntact) {
+  WorldConfig c;
+  c.transport = Transport::kCanOpen;
+  World w(c);
+  JointVector u = JointVector::Constant(0.1);
+  w.apply_joint_velocity(u);
+  JointVector bad = JointVector::Zero();
+  bad(5) = kNan;
+  EXPECT_THROW(w.apply_joint_velocity(bad), std::invalid_argument);
+  EXPECT_THROW(w.apply_joint_velocity(JointVector::Zero(), 0.0), std::invalid_argument);
+  EXPECT_EQ(w.pending_setpoint(), u);
+  EXPECT_EQ(w.sample_index(), 1u);
+  w.apply_joint_velocity(JointVector::Zero());
+  EXPECT_EQ(w.joint_velocities(), u);
 }
 
 }  // namespace

@@ -14,6 +14,23 @@
 // The world never ends on its own: sample_index() may exceed K-1, only the
 // ground-truth comparisons need k < K. Deterministic: the same config (and seed)
 // and the same calls give bit-identical results.
+//
+// Transport (WorldConfig::transport): when does a set-point act?
+//   ideal    apply_joint_velocity(u) at sample k holds u over [k, k+1]: the
+//            controller computes u from the measurement of k and the plant
+//            moves with it at once (the paper's discrete-time model).
+//   canopen  a CANopen cell in cyclic synchronous mode. At SYNC k the drives
+//            sample their positions and the camera its frame (the TPDOs report
+//            the state at SYNC k), and the drives latch the set-point received
+//            during the previous cycle. The set-point computed from sample k
+//            is received after SYNC k, latched at SYNC k+1 and acts over
+//            [k+1, k+2]: one period of actuation delay. Here it is one queued
+//            set-point: apply_joint_velocity(u) at sample k moves the arm over
+//            [k, k+1] with the set-point of the previous call and keeps u for
+//            the next one; reset_trial() clears the queue to zero (the drives
+//            stand still over [0, 1]). The bus nodes (tools/sim_node) call
+//            the same World at each SYNC, so the in-process plant and the bus
+//            give the same trials (docs/can.md, "The control cycle").
 #pragma once
 
 #include <cstdint>
@@ -57,11 +74,17 @@ class World {
   // Noise-free, latency-free projection of the current pose (ground truth).
   const FeatureFrame& true_features() const { return truth_; }
 
-  // Holds the velocity set-point u [rad/s] for one sample (tau) or for dt
-  // seconds, then captures the next camera frame. Throws std::invalid_argument
-  // (state unchanged) for a non-finite u or dt <= 0 / non-finite dt.
+  // Hands the velocity set-point u [rad/s] to the drives for one sample (tau)
+  // or for dt seconds, then captures the next camera frame. With the ideal
+  // transport the drives hold u over this period; with canopen they hold the
+  // set-point of the previous call (zero after a reset) and u acts over the
+  // next one. The report describes the set-point that acted. Throws
+  // std::invalid_argument (state unchanged) for a non-finite u or dt <= 0 /
+  // non-finite dt.
   DriveStepReport apply_joint_velocity(const JointVector& u);
   DriveStepReport apply_joint_velocity(const JointVector& u, double dt);
+  // canopen: the set-point latched for the next period (zero with ideal transport).
+  const JointVector& pending_setpoint() const { return pending_setpoint_; }
 
   const JointVector& joint_positions() const { return drives_.positions(); }
   const JointVector& joint_velocities() const { return drives_.velocities(); }
@@ -79,6 +102,7 @@ class World {
   ImageJacobian true_image_jacobian() const { return model_.jacobian(drives_.positions()); }
 
  private:
+  DriveStepReport advance(const JointVector& u, double dt);
   void refresh_pose();
 
   WorldConfig config_;
@@ -86,6 +110,7 @@ class World {
   Demonstration demonstration_;
   JointDrives drives_;
   CameraSampler camera_;
+  JointVector pending_setpoint_ = JointVector::Zero();
   std::uint64_t trial_ = 0;
   std::uint64_t sample_ = 0;
   double time_ = 0.0;

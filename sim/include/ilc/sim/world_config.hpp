@@ -17,6 +17,19 @@
 
 namespace ilc::sim {
 
+// How a set-point reaches the drives (world.hpp, "Transport").
+enum class Transport {
+  kIdeal,    // u computed from sample k acts over [k, k+1] (the controller and the plant in lockstep)
+  kCanOpen,  // CANopen cyclic synchronous: u computed from sample k acts over [k+1, k+2]
+};
+
+// What the desired trajectory x_d is when the camera has latency
+// (demonstration.hpp, "Recording latency").
+enum class DemonstrationLatency {
+  kCamera,  // recorded through the same camera: x_d(k) is the teacher's image of sample k - latency_frames
+  kNone,    // x_d(k) is the teacher's image of sample k whatever the latency
+};
+
 struct WorldConfig {
   double tau = 0.02;  // sample period [s] (camera frame rate and control period)
   int samples = 251;  // K: demonstration samples, t = 0, tau, ..., (K-1) tau
@@ -32,7 +45,13 @@ struct WorldConfig {
   double view_margin_px = 20.0;
   TrialResetParameters reset{};
   std::uint64_t seed = 1;  // noise and reset-perturbation streams
+  Transport transport = Transport::kIdeal;
+  DemonstrationLatency demonstration_latency = DemonstrationLatency::kCamera;  // no effect at latency 0
 };
+
+// The camera latency the demonstration is recorded with under this
+// configuration: sampling.latency_frames for kCamera, 0 for kNone.
+int recording_latency_frames(const WorldConfig& config);
 
 // Thrown for an invalid configuration; what() names the offending field.
 class ConfigError : public std::invalid_argument {
@@ -40,10 +59,17 @@ class ConfigError : public std::invalid_argument {
   explicit ConfigError(const std::string& what) : std::invalid_argument("WorldConfig: " + what) {}
 };
 
-// Checks every field and that the demonstration is executable: inside the joint
-// limits, in front of the camera with the feature face turned toward it, on the
-// sensor with view_margin_px to spare, and no faster than the drives' velocity
-// limits. Throws ConfigError.
+// Checks every field except whether the demonstration is executable: numbers
+// finite and in range, components constructible, the demonstration spec well
+// formed. Throws ConfigError naming the field.
+void validate_fields(const WorldConfig& config);
+
+// validate_fields(), then that the demonstration is executable
+// (demonstration_check.hpp: inside the joint limits, in front of the camera,
+// on the sensor with view_margin_px to spare, the feature face turned toward
+// the camera, within the drives' velocity and acceleration limits). Throws
+// ConfigError; for an unexecutable demonstration the message names the
+// sample, the reason and, where there is one, the joint.
 void validate(const WorldConfig& config);
 
 }  // namespace ilc::sim

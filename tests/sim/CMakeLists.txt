@@ -8,6 +8,7 @@ set(_ilc_sim_tests
   joint_drives
   camera_sampler
   demonstration
+  teacher_csv
   world
   oracle_tracking
   scenario_figures)

@@ -14,6 +14,7 @@ add_library(ilc_sim
   src/trial_reset.cpp
   src/demonstration_check.cpp
   src/teacher_csv.cpp
+  src/random_teacher.cpp
   src/world_config.cpp
   src/world.cpp)
 add_library(ilc::sim ALIAS ilc_sim)

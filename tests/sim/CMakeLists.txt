@@ -9,6 +9,7 @@ set(_ilc_sim_tests
   camera_sampler
   demonstration
   teacher_csv
+  random_teacher
   world
   oracle_tracking
   scenario_figures)

@@ -41,6 +41,20 @@ def main():
     bad = subprocess.run(demo + ["--set", "ilc.f=-3", "--out", a.work + "/bad"], capture_output=True, text=True)
     if bad.returncode == 0 or "ilc.f" not in bad.stderr or os.path.exists(a.work + "/bad"):
         fail("ilc-demo accepted ilc.f=-3")
+    # so are a malformed teacher file (its line and column named) and a teacher
+    # the drives cannot follow (the sample, the joint and the reason named)
+    os.makedirs(a.work, exist_ok=True)
+    teachers = {"bad_cell.csv": "start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,1.6,0.3,x,0,0,0,0\n",
+                "too_fast.csv": "start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,0.5,1.2,0,0,0,0,0\n"}
+    for name, text in teachers.items():
+        with open(os.path.join(a.work, name), "w") as f:
+            f.write(text)
+    for name, needle in (("bad_cell.csv", "bad_cell.csv:2: column 4 (d2): 'x' is not a number"),
+                         ("too_fast.csv", "too fast for the drives: joint 1 speed")):
+        bad = subprocess.run(demo + ["--set", "sim.demonstration=" + os.path.join(a.work, name), "--out", a.work + "/bad"],
+                             capture_output=True, text=True)
+        if bad.returncode != 2 or needle not in bad.stderr or os.path.exists(a.work + "/bad"):
+            fail(f"ilc-demo with {name}: exit {bad.returncode}, stderr {bad.stderr!r}")
 
     with open(os.path.join(a.work, "trials.csv")) as f:
         lines = f.read().splitlines()

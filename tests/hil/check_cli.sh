@@ -31,6 +31,14 @@ expect 2 "whole number" "$train" --loopback --period -1
 expect 2 "whole number" "$train" --loopback --period 20ms
 expect 2 "sim.noise_px" "$train" --loopback --noise-px -1 --out "$work/never"
 expect 2 "needs --loopback" "$train" --can vcan0 --sim-timing x.csv
+# A teacher file that does not parse, or a teacher the drives cannot follow, is refused before the bus is touched.
+printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,1.6,0.3,0.35\n' > "$work/short_row.csv"
+printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,0.5,1.2,0,0,0,0,0\n' > "$work/too_fast.csv"
+expect 2 "short_row.csv:2: 4 cells, expected 8" "$sim" --can vcan0 --set sim.demonstration="$work/short_row.csv"
+expect 2 "short_row.csv:2: 4 cells, expected 8" "$train" --loopback --set sim.demonstration="$work/short_row.csv" --out "$work/never"
+expect 2 "too fast for the drives: joint 1 speed" "$sim" --can vcan0 --set sim.demonstration="$work/too_fast.csv"
+expect 2 "too fast for the drives: joint 1 speed" "$train" --loopback --set sim.demonstration="$work/too_fast.csv" --out "$work/never"
+expect 2 "too fast for the drives: acceleration" "$train" --loopback --set sim.drive_accel_limit=1 --out "$work/never"
 expect 2 "cannot read" "$check" "$work/missing.log"
 expect 2 "no log given" "$check"
 [ ! -e "$work/never" ] || { echo "FAIL: a refused run created its output directory"; fails=$((fails + 1)); }

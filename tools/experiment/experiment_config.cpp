@@ -8,6 +8,9 @@
 #include <map>
 #include <sstream>
 
+#include "ilc/sim/pinhole_camera.hpp"
+#include "ilc/sim/teacher_csv.hpp"
+
 namespace ilc::experiment {
 namespace {
 
@@ -168,6 +171,86 @@ const std::map<std::string, Key>& keys() {
       {"sim.drive_lag_s", {"first-order lag of the joint drives [s] (0 = ideal)",
                            [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.drive_lag_s); },
                            [](const ExperimentConfig& c) { return num(c.drive_lag_s); }}},
+      {"sim.demonstration", {"the teacher's motion: a CSV file 'start_s,duration_s,d1,d2,d3,d4,d5,d6', one minimum-jerk "
+                             "sub-movement per row [s, s, rad x 6]; a relative path is relative to the current "
+                             "directory; empty = the built-in preset",
+                             [](ExperimentConfig& c, const std::string& v) {
+                               if (v.empty()) {
+                                 c.demonstration_file.clear();
+                                 c.demonstration_rows.clear();
+                                 return std::string{};
+                               }
+                               try {
+                                 c.demonstration_rows = sim::read_teacher_csv(v);
+                               } catch (const std::exception& e) {
+                                 return std::string(e.what());
+                               }
+                               c.demonstration_file = v;
+                               return std::string{};
+                             },
+                             [](const ExperimentConfig& c) { return c.demonstration_file; }}},
+      {"sim.start_joints", {"the teacher's (and every trial's) start pose, six joint angles a,b,c,d,e,f [rad]",
+                            [](ExperimentConfig& c, const std::string& v) {
+                              std::vector<std::string> items;
+                              std::stringstream ss(v);
+                              std::string item;
+                              while (std::getline(ss, item, ',')) items.push_back(trim(item));
+                              if (!v.empty() && v.back() == ',') items.emplace_back();
+                              if (items.size() != 6)
+                                return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
+                              sim::JointVector q;
+                              for (int j = 0; j < 6; ++j) {
+                                double d = 0;
+                                const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
+                                if (!e.empty()) return "joint " + std::to_string(j + 1) + ": " + e;
+                                q(j) = d;
+                              }
+                              c.start_joints = q;
+                              return std::string{};
+                            },
+                            [](const ExperimentConfig& c) {
+                              std::string s = num(c.start_joints(0));
+                              for (int j = 1; j < 6; ++j) {
+                                s += ',';
+                                s += num(c.start_joints(j));
+                              }
+                              return s;
+                            }}},
+      {"sim.camera_distance", {"camera distance from its look-at point along its optical axis [m], > 0.3; "
+                               "0 = the built-in camera (1.685 m) as it is",
+                               [](ExperimentConfig& c, const std::string& v) {
+                                 double d = 0;
+                                 auto e = parse_double(v, 0, 1000, d);
+                                 if (!e.empty()) return e;
+                                 if (d != 0.0 && !(d > sim::kMinCameraDistance))
+                                   return "'" + v + "' must be 0 (the built-in camera) or > " + num(sim::kMinCameraDistance) + " m";
+                                 c.camera_distance = d;
+                                 return std::string{};
+                               },
+                               [](const ExperimentConfig& c) { return num(c.camera_distance); }}},
+      {"sim.drive_accel_limit", {"acceleration limit of every joint drive [rad/s^2] (0 = none, ideal)",
+                                 [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.drive_accel_limit); },
+                                 [](const ExperimentConfig& c) { return num(c.drive_accel_limit); }}},
+      {"sim.transport", {"when a set-point acts: ideal (over [k, k+1], the paper's model) or canopen (cyclic synchronous "
+                         "CANopen: the set-point computed from sample k acts over [k+1, k+2])",
+                         [](ExperimentConfig& c, const std::string& v) {
+                           if (v == "ideal") c.transport = sim::Transport::kIdeal;
+                           else if (v == "canopen") c.transport = sim::Transport::kCanOpen;
+                           else return "'" + v + "' is not one of ideal, canopen";
+                           return std::string{};
+                         },
+                         [](const ExperimentConfig& c) { return std::string(c.transport == sim::Transport::kIdeal ? "ideal" : "canopen"); }}},
+      {"sim.demonstration_latency", {"with sim.latency_frames = L > 0: camera (x_d(k) recorded through the same camera, the "
+                                     "teacher's image of sample k-L) or none (x_d(k) exact at k)",
+                                     [](ExperimentConfig& c, const std::string& v) {
+                                       if (v == "camera") c.demonstration_latency = sim::DemonstrationLatency::kCamera;
+                                       else if (v == "none") c.demonstration_latency = sim::DemonstrationLatency::kNone;
+                                       else return "'" + v + "' is not one of camera, none";
+                                       return std::string{};
+                                     },
+                                     [](const ExperimentConfig& c) {
+                                       return std::string(c.demonstration_latency == sim::DemonstrationLatency::kCamera ? "camera" : "none");
+                                     }}},
       {"bounds.fraction", {"half-width of the Jacobian bounds (23), relative",
                            [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 10, c.bound_fraction); },
                            [](const ExperimentConfig& c) { return num(c.bound_fraction); }}},

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "ilc/sim/demonstration.hpp"
+#include "ilc/sim/world_config.hpp"
+
 namespace ilc::experiment {
 
 enum class KernelChoice { kConstant, kFirstOrder };
@@ -54,6 +57,14 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;
   double bound_fraction = 0.5;  // eq. (23)
   double drive_lag_s = 0.0;
+  // the scenario (docs/experiment.md, "Scenarios"); the defaults are the built-in one
+  std::string demonstration_file;                     // sim.demonstration; empty = the preset
+  std::vector<sim::Submovement> demonstration_rows;   // the file's rows, read when the key is set
+  sim::JointVector start_joints = sim::demonstration_preset(sim::DemonstrationPreset::kSweepAndLift).start_joints;
+  double camera_distance = 0.0;    // [m] from the look-at point; 0 = the built-in camera as it is
+  double drive_accel_limit = 0.0;  // [rad/s^2], every joint; 0 = no limit
+  sim::Transport transport = sim::Transport::kIdeal;
+  sim::DemonstrationLatency demonstration_latency = sim::DemonstrationLatency::kCamera;
   std::string out_dir = "out/demo";
 };
 

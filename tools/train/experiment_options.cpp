@@ -1,5 +1,7 @@
 #include "experiment_options.hpp"
 
+#include "experiment_session.hpp"
+
 #include <cerrno>
 #include <cstdlib>
 #include <stdexcept>
@@ -45,7 +47,7 @@ bool ExperimentOptions::consume(int argc, char** argv, int& i) {
   return false;
 }
 
-std::string ExperimentOptions::build(ExperimentConfig& cfg) const {
+std::string ExperimentOptions::build_settings(ExperimentConfig& cfg) const {
   if (!config_file_.empty()) {
     if (std::string e = load_config_file(cfg, config_file_); !e.empty()) return e;
   }
@@ -53,6 +55,11 @@ std::string ExperimentOptions::build(ExperimentConfig& cfg) const {
     if (std::string e = apply_setting(cfg, k, v); !e.empty()) return e;
   }
   return validate(cfg);
+}
+
+std::string ExperimentOptions::build(ExperimentConfig& cfg) const {
+  if (std::string e = build_settings(cfg); !e.empty()) return e;
+  return check_world(cfg);
 }
 
 const char* ExperimentOptions::help() {

@@ -27,8 +27,11 @@ class ExperimentOptions {
   // and returns true. Throws std::invalid_argument for a missing value or a
   // --set without '='.
   bool consume(int argc, char** argv, int& i);
-  // Empty string on success, else the reason (file:line, key, cross-field check).
+  // Empty string on success, else the reason (file:line, key, cross-field
+  // check, or why the world's demonstration cannot be executed: check_world()).
   [[nodiscard]] std::string build(ExperimentConfig& cfg) const;
+  // The settings only, without check_world() (ilc-scenario, which replaces the demonstration).
+  [[nodiscard]] std::string build_settings(ExperimentConfig& cfg) const;
   // The option lines for --help.
   [[nodiscard]] static const char* help();
 

@@ -13,7 +13,25 @@ sim::WorldConfig world_config_for(const ExperimentConfig& cfg) {
   wc.drives.lag_time_constant = cfg.drive_lag_s;
   wc.seed = cfg.seed;
   wc.jacobian_bound_fraction = cfg.bound_fraction;
+  // The scenario. Each default leaves the built-in value untouched (not
+  // recomputed), so the default world is today's bit for bit.
+  wc.demonstration.start_joints = cfg.start_joints;
+  if (!cfg.demonstration_file.empty()) wc.demonstration.submovements = cfg.demonstration_rows;
+  if (cfg.camera_distance != 0.0) wc.camera = sim::camera_at_distance(wc.camera, cfg.camera_distance);
+  if (cfg.drive_accel_limit != 0.0) wc.drives.acceleration_limit.setConstant(cfg.drive_accel_limit);
+  wc.transport = cfg.transport;
+  wc.demonstration_latency = cfg.demonstration_latency;
   return wc;
+}
+
+std::string check_world(const ExperimentConfig& cfg) {
+  try {
+    sim::validate(world_config_for(cfg));
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    return cfg.demonstration_file.empty() ? what : "sim.demonstration = " + cfg.demonstration_file + ": " + what;
+  }
+  return {};
 }
 
 std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,

@@ -16,8 +16,17 @@
 
 namespace ilc::experiment {
 
-// The WorldConfig fields the experiment sets (noise, latency, drive lag, seed, bounds).
+// The WorldConfig fields the experiment sets (noise, latency, drive lag, seed,
+// bounds, and the scenario: demonstration, start pose, camera distance, drive
+// acceleration limit, transport, demonstration latency). Throws
+// std::invalid_argument only for values the settings' own checks refuse.
 sim::WorldConfig world_config_for(const ExperimentConfig& cfg);
+
+// Whether the world of cfg can be built and its demonstration executed
+// (sim::validate): empty, or the reason (the sample and why: joint limit, off
+// the sensor margin, face turned away, too fast for the drives, ...), with the
+// teacher file named if there is one.
+std::string check_world(const ExperimentConfig& cfg);
 
 // Runs every method of cfg.methods on the plant; `on_trial` sees each finished trial.
 std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,

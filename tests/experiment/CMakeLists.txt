@@ -28,3 +28,9 @@ add_test(NAME experiment_outputs_csv_and_plots
           --config ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf
           --work ${CMAKE_CURRENT_BINARY_DIR}/outputs)
 set_tests_properties(experiment_outputs_csv_and_plots PROPERTIES LABELS "experiment" TIMEOUT 300)
+
+# ilc-scenario: deterministic, prefix-stable suites of valid teachers that ilc-demo runs.
+add_test(NAME experiment_scenario_suites
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario.sh $<TARGET_FILE:ilc-scenario> $<TARGET_FILE:ilc-demo>
+          ${CMAKE_CURRENT_BINARY_DIR}/scenario ${CMAKE_CROSSCOMPILING_EMULATOR})
+set_tests_properties(experiment_scenario_suites PROPERTIES LABELS "experiment" TIMEOUT 120)

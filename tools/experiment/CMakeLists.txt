@@ -18,3 +18,7 @@ if(TARGET ilc_hal AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../train/CMakeLists.tx
   target_link_libraries(ilc-demo PRIVATE ilc_bus_plant)
   target_compile_definitions(ilc-demo PRIVATE ILC_DEMO_HAS_BUS=1)
 endif()
+
+# ilc-scenario: a suite of random valid teachers as sim.demonstration files (sim/random_teacher.hpp).
+add_executable(ilc-scenario scenario_main.cpp)
+target_link_libraries(ilc-scenario PRIVATE ilc_experiment ilc_experiment_app ilc_warnings)

@@ -14,7 +14,10 @@
 //   3. the TPDOs answering SYNC(s) report the state at its end: every drive's
 //      feedback (position, velocity, statusword) and the camera's features.
 // So sample k+1 is measured after u(k) was applied for tau: the in-process
-// experiment's order, with the bus between controller and plant.
+// experiment's order, with the bus between controller and plant. With
+// sim.transport = canopen the World itself holds the handed-over set-point for
+// the next period (world.hpp), so u(k) acts over [k+1, k+2] on the bus exactly
+// as on the direct plant; the nodes do the same in both cases.
 #pragma once
 
 #include <atomic>

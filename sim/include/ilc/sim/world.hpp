@@ -7,7 +7,7 @@
 //   for (k = 0; k < K - 1; ++k) {
 //     FeatureVector x = w.camera_features();      // what the camera reports at sample k
 //     JointVector u = controller(x, k);
-//     w.apply_joint_velocity(u);                  // hold u for tau, capture frame k+1
+//     w.apply_joint_velocity(u);                  // hold u for tau (ideal transport), capture frame k+1
 //   }
 //   w.point1_cartesian_error(k);                  // ground truth vs. the demonstration at sample k
 //

@@ -210,7 +210,9 @@ TEST_F(DemonstrationTest, RecordingLatencyShiftsTheImageNotTheGroundTruth) {
     ASSERT_EQ(d2.theta_dot_d(k), d0.theta_dot_d(k)) << k;
     ASSERT_EQ(d2.corners(k), d0.corners(k)) << k;
     ASSERT_EQ(d2.point1(k), d0.point1(k)) << k;
-    if (k + 1 < d0.samples()) ASSERT_EQ(d2.xdot_d(k), (d2.x_d(k + 1) - d2.x_d(k)) / d2.tau()) << k;
+    if (k + 1 < d0.samples()) {
+      ASSERT_EQ(d2.xdot_d(k), (d2.x_d(k + 1) - d2.x_d(k)) / d2.tau()) << k;
+    }
   }
   EXPECT_NE(d2.x_d(100), d0.x_d(100));  // the teacher moves at t = 2 s: the shift shows
   EXPECT_THROW(Demonstration::record(config_.demonstration, world_.model(), config_.tau, config_.samples,

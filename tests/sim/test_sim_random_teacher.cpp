@@ -81,7 +81,9 @@ TEST(RandomTeacher, EveryReturnedTeacherValidatesAndDiscardsAreCounted) {
     c.demonstration = v.teachers[i];
     EXPECT_NO_THROW(validate(c)) << "teacher " << i;
     EXPECT_TRUE(same(v.teachers[i], g.candidate(v.candidate_index[i])));
-    if (i > 0) EXPECT_GT(v.candidate_index[i], v.candidate_index[i - 1]);
+    if (i > 0) {
+      EXPECT_GT(v.candidate_index[i], v.candidate_index[i - 1]);
+    }
   }
   // Each discarded candidate fails for the reason it was counted under: replay them all.
   std::array<std::uint64_t, kDemonstrationFaultCount> replay{};

@@ -76,7 +76,9 @@ void expect_fault(const std::function<void(WorldConfig&)>& edit, DemonstrationFa
   // The sample reported is the first bad one: the samples before it pass.
   WorldConfig shorter = c;
   shorter.samples = static_cast<int>(p->sample);
-  if (shorter.samples >= 2) EXPECT_FALSE(find_demonstration_problem(shorter).has_value()) << p->message;
+  if (shorter.samples >= 2) {
+    EXPECT_FALSE(find_demonstration_problem(shorter).has_value()) << p->message;
+  }
 }
 
 TEST(WorldConfig, RejectsUnexecutableDemonstrationsNamingTheReason) {

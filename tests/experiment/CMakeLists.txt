@@ -3,14 +3,16 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
-add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp)
-target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp)
+target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_experiment_app ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
 # The same claims over the in-process loopback bus (what tools/demo runs).
 if(TARGET ilc_bus_plant)
-  add_executable(test_experiment_bus test_experiment_claims_bus.cpp)
+  add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp)
+  # quantizing_sim_plant.hpp: the direct plant with the dictionary's rounding (shared with tests/hil)
+  target_include_directories(test_experiment_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/hil)
   target_link_libraries(test_experiment_bus PRIVATE ilc_bus_plant ilc_experiment_app ilc_warnings GTest::gtest_main)
   target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
@@ -26,3 +28,9 @@ add_test(NAME experiment_outputs_csv_and_plots
           --config ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf
           --work ${CMAKE_CURRENT_BINARY_DIR}/outputs)
 set_tests_properties(experiment_outputs_csv_and_plots PROPERTIES LABELS "experiment" TIMEOUT 300)
+
+# ilc-scenario: deterministic, prefix-stable suites of valid teachers that ilc-demo runs.
+add_test(NAME experiment_scenario_suites
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario.sh $<TARGET_FILE:ilc-scenario> $<TARGET_FILE:ilc-demo>
+          ${CMAKE_CURRENT_BINARY_DIR}/scenario ${CMAKE_CROSSCOMPILING_EMULATOR})
+set_tests_properties(experiment_scenario_suites PROPERTIES LABELS "experiment" TIMEOUT 120)

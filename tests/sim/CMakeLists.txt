@@ -8,6 +8,8 @@ set(_ilc_sim_tests
   joint_drives
   camera_sampler
   demonstration
+  teacher_csv
+  random_teacher
   world
   oracle_tracking
   scenario_figures)

@@ -18,10 +18,18 @@ struct SyntheticPlant {
   static constexpr double kPi = 3.14159265358979323846;
 
   double period;  // trajectory length in seconds (for the time variation)
+  // true: f fades in from 0 at t = 0, so the plant rests at x_d(0) until the
+  // first command acts (like a robot standing still at the demonstration's
+  // start; with a loop delay the first samples cannot be corrected).
+  bool starts_at_rest = false;
 
   static V f(double t, const V& x, double T) {
     return V(0.20 * std::cos(2 * kPi * t / T) - 0.30 * x(0),
              0.10 * std::sin(2 * kPi * t / T) - 0.20 * x(1) + 0.10 * x(0) * x(1));
+  }
+  V drift(double t, const V& x) const {
+    const V v = f(t, x, period);
+    return starts_at_rest ? V(0.5 * (1 - std::cos(2 * kPi * t / period)) * v) : v;
   }
   static G g(double t, const V& x, double T) {
     G m;
@@ -29,7 +37,7 @@ struct SyntheticPlant {
         -0.1 + 0.1 * std::cos(kPi * t / T), 0.8 + 0.1 * std::sin(x(0));
     return m;
   }
-  V rhs(double t, const V& x, const U& u) const { return f(t, x, period) + g(t, x, period) * u; }
+  V rhs(double t, const V& x, const U& u) const { return drift(t, x) + g(t, x, period) * u; }
 
   // Advance x over [t, t + tau] with u held; `sub` RK4 substeps.
   V advance(double t, const V& x, const U& u, double tau, int sub = 8) const {

@@ -10,12 +10,6 @@ using namespace ilc_test;
 
 namespace {
 
-double max_component(const TrialRecord& r) {
-  double m = 0;
-  for (const auto& e : r.errors) m = std::max(m, e.cwiseAbs().maxCoeff());
-  return m;
-}
-
 // Runs 150 trials of controller C with no cuts (eps_m = 10: the
 // single-segment Lemma) and returns max |e_j| of the first and the last trial.
 template <typename C = PlantController<>>

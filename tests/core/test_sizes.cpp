@@ -18,9 +18,13 @@ void check_formula() {
   EXPECT_EQ(sizeof(typename C::Bounds), K * 2 * weights * sizeof(S));
   EXPECT_EQ(sizeof(typename C::Trajectory), (K * N * sizeof(S) + K + alignof(S) - 1) / alignof(S) * alignof(S));
   EXPECT_EQ(C::table_bytes(), sizeof(typename C::Table));
-  // The controller is its tables plus a small fixed part (parameters,
-  // training bookkeeping, u(k-1)).
-  const std::size_t tables = sizeof(typename C::Table) + sizeof(typename C::Bounds) + sizeof(typename C::Trajectory);
+  // The controller is its tables, the per-row schedule count and the
+  // sample history, plus a small fixed part (parameters, training
+  // bookkeeping, u(k-1), e_delta(k-1)).
+  EXPECT_EQ(C::per_row_state_bytes(), K * sizeof(std::uint16_t));
+  EXPECT_EQ(C::history_bytes(), (ilc::kMaxLearningLead + 2) * (M + L + N) * sizeof(S));
+  const std::size_t tables = sizeof(typename C::Table) + sizeof(typename C::Bounds) + sizeof(typename C::Trajectory) +
+                             C::per_row_state_bytes() + C::history_bytes();
   EXPECT_GE(sizeof(C), tables);
   EXPECT_LE(sizeof(C), tables + 512);
 }

@@ -4,7 +4,9 @@
 // true input matrix along the desired trajectory (paper eq. (23)).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -82,6 +84,55 @@ TrialRecord run_trial(C& c, const SyntheticPlant& plant) {
   }
   EXPECT_EQ(c.end_trial(rec.summary), ilc::Status::kOk);
   return rec;
+}
+
+// A cell with loop delay and measurement noise around the synthetic plant:
+// the command of sample k acts `delay` samples later (held over one period,
+// zero before the trial's first commands arrive), and the controller sees
+// x + noise, noise uniform in [-noise, +noise] per component from a fixed
+// linear congruential sequence (the same on every platform). The harness
+// records the true, noise-free error.
+struct DelayedNoisyCell {
+  int delay = 0;
+  double noise = 0.0;
+  std::uint64_t seed = 1;
+
+  double next_noise(std::uint64_t& s) const {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    const double u = static_cast<double>(s >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+    return noise * (2.0 * u - 1.0);
+  }
+};
+
+template <typename C>
+TrialRecord run_trial(C& c, const SyntheticPlant& plant, const DelayedNoisyCell& cell, int trial_index) {
+  TrialRecord rec;
+  EXPECT_EQ(c.begin_trial(), ilc::Status::kOk);
+  Eigen::Vector2d x = plant.desired(0.0);
+  std::vector<Eigen::Vector2d> pending(static_cast<std::size_t>(cell.delay) + 1, Eigen::Vector2d::Zero());
+  std::uint64_t s = cell.seed * 1000003ull + static_cast<std::uint64_t>(trial_index);
+  for (int k = 0; k < c.length(); ++k) {
+    const double t = k * kTau;
+    const Eigen::Vector2d e = plant.desired(t) - x;
+    rec.errors.push_back(e);
+    rec.error_norms.push_back(e.norm());
+    const Eigen::Vector2d measured = x + Eigen::Vector2d(cell.next_noise(s), cell.next_noise(s));
+    typename C::StepOutput out;
+    const ilc::Status st = c.step(k, measured, out);
+    EXPECT_EQ(st, ilc::Status::kOk) << "k=" << k;
+    if (st != ilc::Status::kOk || out.trial_finished) break;
+    for (int j = 0; j < cell.delay; ++j) pending[static_cast<std::size_t>(j)] = pending[static_cast<std::size_t>(j) + 1];
+    pending[static_cast<std::size_t>(cell.delay)] = out.command;
+    x = plant.advance(t, x, pending[0], kTau);
+  }
+  EXPECT_EQ(c.end_trial(rec.summary), ilc::Status::kOk);
+  return rec;
+}
+
+inline double max_component(const TrialRecord& r) {
+  double m = 0;
+  for (const auto& e : r.errors) m = std::max(m, e.cwiseAbs().maxCoeff());
+  return m;
 }
 
 }  // namespace ilc_test

@@ -107,18 +107,20 @@ const std::map<std::string, Key>& keys() {
       {"ilc.one_step_ahead", {"one-step-ahead modification of section 5 (true/false)",
                               [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.one_step_ahead); },
                               [](const ExperimentConfig& c) { return std::string(c.ilc.one_step_ahead ? "true" : "false"); }}},
-      {"ilc.generalisation", {"initialisation of new segment rows: none, velocity (paper), velocity+weights",
+      {"ilc.generalisation", {"initialisation of new segment rows: none, velocity (paper), velocity+weights, desired-velocity-offset",
                               [](ExperimentConfig& c, const std::string& v) {
                                 if (v == "none") c.ilc.generalisation = GeneralisationChoice::kNone;
                                 else if (v == "velocity") c.ilc.generalisation = GeneralisationChoice::kAverageVelocity;
                                 else if (v == "velocity+weights") c.ilc.generalisation = GeneralisationChoice::kAverageVelocityAndWeights;
-                                else return "'" + v + "' is not one of none, velocity, velocity+weights";
+                                else if (v == "desired-velocity-offset") c.ilc.generalisation = GeneralisationChoice::kDesiredVelocityOffset;
+                                else return "'" + v + "' is not one of none, velocity, velocity+weights, desired-velocity-offset";
                                 return std::string{};
                               },
                               [](const ExperimentConfig& c) {
                                 switch (c.ilc.generalisation) {
                                   case GeneralisationChoice::kNone: return std::string("none");
                                   case GeneralisationChoice::kAverageVelocity: return std::string("velocity");
+                                  case GeneralisationChoice::kDesiredVelocityOffset: return std::string("desired-velocity-offset");
                                   default: return std::string("velocity+weights");
                                 }
                               }}},
@@ -131,6 +133,45 @@ const std::map<std::string, Key>& keys() {
       {"ilc.innovation_pole", {"innovation learning: the laws learn from e_delta(k) - b e_delta(k-1); 0 <= b <= 0.999 (0: paper)",
                                [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 0.999, c.ilc.innovation_pole); },
                                [](const ExperimentConfig& c) { return num(c.ilc.innovation_pole); }}},
+      {"ilc.learning_lead", {"delay-aware learning: row k-d learns from e(k); d = the loop delay in samples, 0..6 (0: paper)",
+                             [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 6, x); if (e.empty()) c.ilc.learning_lead = int(x); return e; },
+                             [](const ExperimentConfig& c) { return std::to_string(c.ilc.learning_lead); }}},
+      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0) or closed-loop (the error change the controller's own corrections do not explain)",
+                               [](ExperimentConfig& c, const std::string& v) {
+                                 if (v == "innovation") c.ilc.learning_signal = LearningSignalChoice::kInnovationPole;
+                                 else if (v == "closed-loop") c.ilc.learning_signal = LearningSignalChoice::kClosedLoop;
+                                 else return "'" + v + "' is not one of innovation, closed-loop";
+                                 return std::string{};
+                               },
+                               [](const ExperimentConfig& c) { return std::string(c.ilc.learning_signal == LearningSignalChoice::kClosedLoop ? "closed-loop" : "innovation"); }}},
+      {"ilc.predict_in_flight", {"correction terms act on the error minus the corrections still in flight (needs ilc.learning_lead > 0) (true/false)",
+                                 [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.predict_in_flight); },
+                                 [](const ExperimentConfig& c) { return std::string(c.ilc.predict_in_flight ? "true" : "false"); }}},
+      {"ilc.correction_damping", {"relative damping of a separate solve for the correction terms (guard for weakly seen directions); -1: one solve (paper)",
+                                  [](ExperimentConfig& c, const std::string& v) {
+                                    double d = 0;
+                                    auto e = parse_double(v, -1, 1, d);
+                                    if (e.empty()) c.ilc.correction_damping = d < 0 ? -1.0 : d;
+                                    return e;
+                                  },
+                                  [](const ExperimentConfig& c) { return num(c.ilc.correction_damping); }}},
+      {"ilc.gain_decay", {"decreasing gains: each row's learning gains x max(floor, 1/(1 + decay n)), n = trials it learned in (0: paper)",
+                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.gain_decay); },
+                          [](const ExperimentConfig& c) { return num(c.ilc.gain_decay); }}},
+      {"ilc.gain_floor", {"lower limit of the decreasing-gain factor, 0..1",
+                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.gain_floor); },
+                          [](const ExperimentConfig& c) { return num(c.ilc.gain_floor); }}},
+      {"ilc.correction_decay", {"the one-step-ahead correction term x 1/(1 + decay n) per row (0: paper)",
+                                [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.correction_decay); },
+                                [](const ExperimentConfig& c) { return num(c.ilc.correction_decay); }}},
+      {"ilc.velocity_prior", {"initial xdot_d_hat: zero (paper) or desired (the desired trajectory's own velocity per row)",
+                              [](ExperimentConfig& c, const std::string& v) {
+                                if (v == "zero") c.ilc.velocity_prior = VelocityPrior::kZero;
+                                else if (v == "desired") c.ilc.velocity_prior = VelocityPrior::kDesired;
+                                else return "'" + v + "' is not one of zero, desired";
+                                return std::string{};
+                              },
+                              [](const ExperimentConfig& c) { return std::string(c.ilc.velocity_prior == VelocityPrior::kDesired ? "desired" : "zero"); }}},
       {"ilc.velocity_bound", {"bounds (18) on xdot_d_hat: finite-difference velocity +- this x max|velocity| (-1: unbounded, paper)",
                               [](ExperimentConfig& c, const std::string& v) {
                                 double d = 0;

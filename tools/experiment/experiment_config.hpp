@@ -17,7 +17,9 @@
 namespace ilc::experiment {
 
 enum class KernelChoice { kConstant, kFirstOrder };
-enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights };
+enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights, kDesiredVelocityOffset };
+enum class LearningSignalChoice { kInnovationPole, kClosedLoop };
+enum class VelocityPrior { kZero, kDesired };
 
 struct IlcSettings {
   double k2 = 3.0;          // K2 in (24)
@@ -32,6 +34,17 @@ struct IlcSettings {
   int generalisation_window = 6;  // rows averaged: t = 1.2 .. 1.3 s in the paper
   double solver_damping = 16 * 2.220446049250313e-16;  // relative damping of the least-norm solve
   double innovation_pole = 0.0;  // innovation learning, 0 = the paper's laws (ilc_params.hpp)
+  // Options for a real cell (ilc_params.hpp; the defaults are the paper's law).
+  int learning_lead = 0;
+  LearningSignalChoice learning_signal = LearningSignalChoice::kInnovationPole;
+  bool predict_in_flight = false;
+  double correction_damping = -1.0;
+  double gain_decay = 0.0;
+  double gain_floor = 0.0;
+  double correction_decay = 0.0;
+  // Initial xdot_d_hat: zero (the paper) or the desired trajectory's own
+  // velocity for each row (IlcController::desired_velocity).
+  VelocityPrior velocity_prior = VelocityPrior::kZero;
   // Bounded identification (18) of xdot_d_hat: per sample, the recorded
   // demonstration's finite-difference velocity +- this fraction of each
   // component's largest |velocity|; negative = unbounded (the paper's choice).

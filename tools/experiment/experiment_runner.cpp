@@ -43,12 +43,23 @@ ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const sim::De
     throw std::invalid_argument("demonstration must have 2.." + std::to_string(kMaxSamples) + " samples");
 }
 
-SampleError ExperimentRunner::measure(int k, const PlantSample& s) const {
+// The image error of sample k, and the Cartesian error of the pose the camera
+// saw at sample k. When the demonstration was recorded through the camera
+// (sim.demonstration_latency = camera, the default), x_d(k) shows the
+// teacher's pose at sample k - L and the camera's frame of sample k shows the
+// robot's pose at k - L, so those two poses are compared: the teacher's last L
+// poses were never recorded, and the robot's last L poses are never seen.
+// Without latency, or with an exact recording (none), the poses at k.
+SampleError ExperimentRunner::measure(int k, const std::vector<Joints>& joints, const Features& features) const {
   SampleError e;
   const auto uk = static_cast<std::size_t>(k);
+  const int seen = config_.demonstration_latency == sim::DemonstrationLatency::kCamera
+                       ? std::max(0, k - config_.latency_frames)
+                       : k;
+  const auto us = static_cast<std::size_t>(seen);
   e.t = demo_.time(uk);
-  e.cartesian = model_.corners_in_world(s.joints).col(0) - demo_.point1(uk);
-  e.image_norm = (demo_.x_d(uk) - s.features).norm();
+  e.cartesian = model_.corners_in_world(joints[us]).col(0) - demo_.point1(us);
+  e.image_norm = (demo_.x_d(uk) - features).norm();
   return e;
 }
 
@@ -62,6 +73,8 @@ void ExperimentRunner::run_samples(TrialPlant& plant, int trial, TrialResult& r,
     r.abort_reason = "plant reset failed";
   }
   Joints u = Joints::Zero();
+  std::vector<Joints> joints;  // this trial's joint positions, for the Cartesian ground truth
+  joints.reserve(demo_.samples());
   for (int k = 0; !r.aborted; ++k) {
     const PlantSample ps = plant.sample();
     if (!ps.ok) {
@@ -69,7 +82,8 @@ void ExperimentRunner::run_samples(TrialPlant& plant, int trial, TrialResult& r,
       r.abort_reason = "no measurement at sample " + std::to_string(k);
       break;
     }
-    r.samples.push_back(measure(k, ps));
+    joints.push_back(ps.joints);
+    r.samples.push_back(measure(k, joints, ps.features));
     const auto [st, finished] = step(k, ps, u);
     if (st != ilc::Status::kOk) {
       r.aborted = true;
@@ -115,21 +129,34 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
   p.gains.f_weights = kernel_params<Kernel>(s, 0.0);  // f = 0 in visual servoing (21)
   p.gains.g_weights = kernel_params<Kernel>(s, s.f_j);
   p.one_step_ahead = s.one_step_ahead;
-  p.generalisation = s.generalisation == GeneralisationChoice::kNone ? ilc::Generalisation::kNone
-                     : s.generalisation == GeneralisationChoice::kAverageVelocity
-                         ? ilc::Generalisation::kAverageVelocity
-                         : ilc::Generalisation::kAverageVelocityAndWeights;
+  switch (s.generalisation) {
+    case GeneralisationChoice::kNone: p.generalisation = ilc::Generalisation::kNone; break;
+    case GeneralisationChoice::kAverageVelocity: p.generalisation = ilc::Generalisation::kAverageVelocity; break;
+    case GeneralisationChoice::kAverageVelocityAndWeights:
+      p.generalisation = ilc::Generalisation::kAverageVelocityAndWeights;
+      break;
+    case GeneralisationChoice::kDesiredVelocityOffset: p.generalisation = ilc::Generalisation::kDesiredVelocityOffset; break;
+  }
   p.generalisation_window = s.generalisation_window;
   p.solver_damping = s.solver_damping;
   p.innovation_pole = s.innovation_pole;
+  p.sample_period = demo_.time(1) - demo_.time(0);
+  p.learning_lead = s.learning_lead;
+  p.learning_signal = s.learning_signal == LearningSignalChoice::kClosedLoop ? ilc::LearningSignal::kClosedLoop
+                                                                            : ilc::LearningSignal::kInnovationPole;
+  p.predict_in_flight = s.predict_in_flight;
+  p.correction_damping = s.correction_damping;
+  p.gain_decay = s.gain_decay;
+  p.gain_floor = s.gain_floor;
+  p.correction_decay = s.correction_decay;
   p.length = K;
   check(c->configure(p), "ILC configure");
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Matrix<double, kN, 1> vmax = Eigen::Matrix<double, kN, 1>::Zero();
   for (int k = 0; k < K; ++k) vmax = vmax.cwiseMax(demo_.xdot_d(static_cast<std::size_t>(k)).cwiseAbs());
+  for (int k = 0; k < K; ++k) check(c->set_desired(k, demo_.x_d(static_cast<std::size_t>(k))), "ILC set_desired");
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    check(c->set_desired(k, demo_.x_d(uk)), "ILC set_desired");
     // Bounds (23) on the Jacobian rows (constant term of the Taylor basis);
     // J' and xdot_d_hat unbounded, as in the paper.
     const auto& J = demo_.jacobian(uk);
@@ -141,6 +168,10 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
         hi.xdot_d_hat(h) = v + s.velocity_bound * vmax(h);
         w.xdot_d_hat(h) = std::min(std::max(0.0, lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
       }
+    }
+    if (s.velocity_prior == VelocityPrior::kDesired) {  // the desired trajectory's own velocity, inside (18)
+      const auto v = c->desired_velocity(k);
+      for (int h = 0; h < kN; ++h) w.xdot_d_hat(h) = std::min(std::max(v(h), lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
     }
     for (int l = 0; l < kN; ++l)
       for (int m = 0; m < kM; ++m) {

@@ -64,7 +64,7 @@ class ExperimentRunner {
   MethodRun run_ilc_with(TrialPlant& plant, const ProgressFn& progress) const;
   template <typename StepFn>
   void run_samples(TrialPlant& plant, int trial, TrialResult& r, StepFn&& step) const;
-  SampleError measure(int k, const PlantSample& s) const;
+  SampleError measure(int k, const std::vector<Joints>& joints, const Features& features) const;
   void finish(TrialResult& r) const;
 
   ExperimentConfig config_;

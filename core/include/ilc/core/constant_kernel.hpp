@@ -32,6 +32,8 @@ struct ConstantKernel {
   // `state` points at kStatePerElement scalars (none here).
   static constexpr S increment(const Params& p, S y, const S* /*state*/) noexcept { return p.gain * y; }
   static constexpr void advance(S* /*state*/, S /*y*/) noexcept {}
+  // The same kernel with its gain multiplied by f (learning_gain_schedule.hpp).
+  static constexpr Params scaled(const Params& p, S f) noexcept { return Params{p.gain * f}; }
 };
 
 }  // namespace ilc

@@ -38,6 +38,8 @@ struct FirstOrderKernel {
     return p.gain * (y - p.zero * state[0]);
   }
   static constexpr void advance(S* state, S y) noexcept { state[0] = y; }
+  // The same kernel with its gain multiplied by f (the zero a is kept).
+  static constexpr Params scaled(const Params& p, S f) noexcept { return Params{p.gain * f, p.zero}; }
 };
 
 }  // namespace ilc

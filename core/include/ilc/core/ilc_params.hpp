@@ -17,7 +17,33 @@ enum class Generalisation : unsigned char {
   kNone,                       // rows past the trained end keep their values
   kAverageVelocity,            // paper: xdot_d_hat := mean over the last `window` trained rows
   kAverageVelocityAndWeights,  // also W_f, W_l := those of the last trained row (beyond the paper)
+  // Beyond the paper: xdot_d_hat(r) := v_d(r) + mean over the window of
+  // (xdot_d_hat - v_d), where v_d(r) is the desired trajectory's own velocity
+  // for row r (IlcController::desired_velocity). The new rows keep the shape
+  // of the demonstration's velocity ahead and carry over only the correction
+  // learned at the end of the trained part. Needs sample_period > 0.
+  kDesiredVelocityOffset,
 };
+
+// What the laws (9)/(11)/(13) learn from at sample k (d = learning_lead).
+enum class LearningSignal : unsigned char {
+  // eps = e_delta(k) - innovation_pole * e_delta(k-1); innovation_pole = 0 is
+  // the paper's law.
+  kInnovationPole,
+  // eps = e_delta(k) - e_delta(k-1) + tau * w(k-1-d), w = G_hat u_c the
+  // nominal image velocity of the correction part of the command (the K e and
+  // one-step-ahead F(0) e_delta terms) issued at sample k-1-d, the first
+  // command whose effect reaches e(k). It is the part of the error change that
+  // the controller's own corrections do not explain, i.e. what the row's
+  // feed-forward got wrong; with a scalar loop e(k) ~ (1 - tau K) e(k-1) + ...
+  // it is the innovation with pole b = 1 - tau K, but it needs no pole to be
+  // chosen and follows any correction gain, damping or delay. Needs
+  // sample_period > 0.
+  kClosedLoop,
+};
+
+// Largest learning lead d (samples); the controller keeps d + 2 samples of history.
+inline constexpr int kMaxLearningLead = 6;
 
 template <typename S, int N, typename Kernel>
 struct IlcParams {
@@ -53,6 +79,44 @@ struct IlcParams {
   // docs/experiment.md.) 0 <= innovation_pole < 1.
   S innovation_pole = S(0);
 
+  // --- options for a real cell (beyond the paper; the defaults are the paper's law bit for bit) ---
+  // tau [s], the sample period. Needed by LearningSignal::kClosedLoop,
+  // predict_in_flight and Generalisation::kDesiredVelocityOffset; 0 = unknown.
+  S sample_period = S(0);
+  // Delay-aware learning (the ILC lead). With a loop delay of d samples
+  // (camera latency plus the CANopen cycle: the set-point computed at sample k
+  // acts from the next SYNC, the camera reports an older frame) the command of
+  // sample k first shows in the error at k + 1 + d. Row k - d then learns at
+  // sample k, from e(k), with its own phi(k-d) and u(k-d-1): each row is paired
+  // with the error its own command caused. 0 <= learning_lead <= kMaxLearningLead.
+  int learning_lead = 0;
+  LearningSignal learning_signal = LearningSignal::kInnovationPole;
+  // The correction terms act on the error predicted d samples ahead,
+  //   e_p(k) = e(k) - tau * sum_{j=1..d} w(k-j),
+  // i.e. minus the corrections already commanded but not yet visible (a Smith
+  // predictor for the correction part; the feed-forward needs none because it
+  // is learned with the lead). Without it the correction loop sees d extra
+  // samples of delay. Needs learning_lead > 0 and sample_period > 0.
+  bool predict_in_flight = false;
+  // The guard for the directions the camera barely sees. < 0: the whole
+  // command is one least-norm solve (6)/(24), as in the paper. >= 0: the
+  // correction terms are solved separately with this relative damping (see
+  // least_norm_solver.hpp): u = G^+ v_ff + G_damped^+ (K e + F(0) e_delta).
+  // Damped least squares attenuates directions whose singular value lies far
+  // below the mean, where G_hat^+ turns image noise into large joint
+  // velocities; the learned feed-forward keeps the undamped inverse. The
+  // floor: a direction with singular value sigma is corrected with gain
+  // sigma^2 / (sigma^2 + lambda), lambda = correction_damping * trace(G^T G) / m.
+  S correction_damping = S(-1);
+  // Decreasing gains (learning_gain_schedule.hpp): the laws' gains are scaled
+  // per row by max(gain_floor, 1 / (1 + gain_decay * n)), n = trials the row has
+  // learned in; the one-step-ahead F(0) e_delta term by 1 / (1 + correction_decay * n)
+  // (strong correction where the feed-forward is new, weak where it has been
+  // learned, so that measurement noise is not fed back at full gain).
+  S gain_decay = S(0);
+  S gain_floor = S(0);
+  S correction_decay = S(0);
+
   IlcParams() {
     set_constant_gains(S(10), S(0), S(2));
   }
@@ -83,6 +147,22 @@ struct IlcParams {
       return Status::kInvalidParameter;
     if (!is_finite(solver_damping) || solver_damping < S(0)) return Status::kInvalidParameter;
     if (!is_finite(innovation_pole) || innovation_pole < S(0) || !(innovation_pole < S(1)))
+      return Status::kInvalidParameter;
+    if (!is_finite(sample_period) || sample_period < S(0)) return Status::kInvalidParameter;
+    if (learning_lead < 0 || learning_lead > kMaxLearningLead || learning_lead > len - 2) return Status::kInvalidParameter;
+    if (learning_signal != LearningSignal::kInnovationPole && learning_signal != LearningSignal::kClosedLoop)
+      return Status::kInvalidParameter;
+    if (generalisation != Generalisation::kNone && generalisation != Generalisation::kAverageVelocity &&
+        generalisation != Generalisation::kAverageVelocityAndWeights &&
+        generalisation != Generalisation::kDesiredVelocityOffset)
+      return Status::kInvalidParameter;
+    const bool needs_tau = learning_signal == LearningSignal::kClosedLoop || predict_in_flight ||
+                           generalisation == Generalisation::kDesiredVelocityOffset;
+    if (needs_tau && !(sample_period > S(0))) return Status::kInvalidParameter;
+    if (predict_in_flight && learning_lead < 1) return Status::kInvalidParameter;
+    if (!is_finite(correction_damping)) return Status::kInvalidParameter;  // < 0 means off
+    if (!is_finite(gain_decay) || gain_decay < S(0) || !is_finite(gain_floor) || gain_floor < S(0) ||
+        gain_floor > S(1) || !is_finite(correction_decay) || correction_decay < S(0))
       return Status::kInvalidParameter;
     return Status::kOk;
   }

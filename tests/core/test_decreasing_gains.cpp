@@ -1,0 +1,143 @@
+// Decreasing gains (learning_gain_schedule.hpp, IlcParams::gain_decay,
+// gain_floor, correction_decay): per row, the laws' gains are scaled by
+// max(floor, 1 / (1 + decay n)) and the one-step-ahead term by
+// 1 / (1 + correction_decay n), n = trials the row has learned in.
+#include <cmath>
+#include <numeric>
+
+#include "test_support.hpp"
+
+using namespace ilc_test;
+using C = PlantController<>;
+
+TEST(DecreasingGains, FactorHandValues) {
+  EXPECT_EQ(ilc::decreasing_gain_factor(0.0, 0.0, 7), 1.0);  // off: the paper's constant kernels
+  EXPECT_EQ(ilc::decreasing_gain_factor(0.5, 0.0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(0.5, 0.0, 2), 0.5);
+  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(1.0, 0.0, 3), 0.25);
+  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(1.0, 0.4, 3), 0.4);  // the floor
+}
+
+namespace {
+
+// x_d = 0, G_hat = I, only the velocity law (F = 2), k2 = 0, plain control.
+std::unique_ptr<C> schedule_controller(double decay, double correction_decay) {
+  auto c = std::make_unique<C>();
+  C::Params p = plant_params<C>();
+  p.gain_decay = decay;
+  p.correction_decay = correction_decay;
+  p.eps_f.setConstant(1e-9);
+  p.eps_m = 10.0;
+  p.k2 = 0.0;
+  p.solver_damping = 0.0;
+  p.gains.velocity.gain = 2.0;
+  p.gains.f_weights.gain = 0.0;
+  p.gains.g_weights.gain = 0.0;
+  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
+  for (int k = 0; k < kTestSamples; ++k) {
+    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+    C::Row w;
+    w.W_l[0](0, 0) = 1.0;
+    w.W_l[1](0, 1) = 1.0;
+    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+  }
+  return c;
+}
+
+// One (aborted) trial of two samples with errors e0, e1.
+void two_samples(C& c, double e0, double e1) {
+  ASSERT_EQ(c.begin_trial(), ilc::Status::kOk);
+  C::StepOutput o;
+  ASSERT_EQ(c.step(0, Eigen::Vector2d(-e0, 0), o), ilc::Status::kOk);
+  ASSERT_EQ(c.step(1, Eigen::Vector2d(-e1, 0), o), ilc::Status::kOk);
+  C::Summary s;
+  ASSERT_EQ(c.end_trial(s), ilc::Status::kOk);
+}
+
+}  // namespace
+
+// Trial i (0-based) learns F / (1 + decay i) e_delta; the count is per row.
+TEST(DecreasingGains, EachTrialLearnsWithTheRowsScheduledGain) {
+  auto c = schedule_controller(1.0, 0.0);
+  double expect = 0;
+  for (int i = 0; i < 4; ++i) {
+    two_samples(*c, 0.1, 0.2);
+    expect += 2.0 / (1.0 + i) * (0.2 - 1e-9);
+    EXPECT_NEAR(c->row(1).xdot_d_hat(0), expect, 1e-12) << "after trial " << i;
+    EXPECT_EQ(c->trials_learned(1), i + 1);
+    EXPECT_EQ(c->trials_learned(2), 0);  // rows that did not learn keep their count
+  }
+  // A row set anew learns at full gain again.
+  ASSERT_EQ(c->set_row_weights(1, c->row(1)), ilc::Status::kOk);
+  EXPECT_EQ(c->trials_learned(1), 0);
+}
+
+// The one-step-ahead term F(0) e_delta(k) of row k+1 is scaled by
+// 1 / (1 + correction_decay n(k+1)).
+TEST(DecreasingGains, CorrectionDecayScalesTheOneStepAheadTerm) {
+  auto c = schedule_controller(0.0, 3.0);
+  C::Params p = c->params();
+  p.one_step_ahead = true;
+  ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+  for (int i = 0; i < 2; ++i) {
+    const double before = c->row(1).xdot_d_hat(0);
+    ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+    C::StepOutput o;
+    ASSERT_EQ(c->step(0, Eigen::Vector2d(-0.1, 0), o), ilc::Status::kOk);
+    // u(0) = xdot_d_hat(1) + F(0)/(1 + 3 n(1)) e_delta(0); n(1) = i
+    EXPECT_NEAR(o.command(0), before + 2.0 / (1.0 + 3.0 * i) * (0.1 - 1e-9), 1e-12) << i;
+    ASSERT_EQ(c->step(1, Eigen::Vector2d(-0.2, 0), o), ilc::Status::kOk);
+    C::Summary s;
+    ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
+  }
+}
+
+TEST(DecreasingGainsRejects, BadScheduleParameters) {
+  auto c = std::make_unique<C>();
+  const std::uint64_t before = c->state_hash();
+  const double bad[][3] = {{-1, 0, 0}, {NAN, 0, 0}, {INFINITY, 0, 0}, {1, -0.1, 0}, {1, 1.5, 0}, {1, NAN, 0},
+                           {0, 0, -2}, {0, 0, NAN}};
+  for (const auto& b : bad) {
+    C::Params p = plant_params<C>();
+    p.gain_decay = b[0];
+    p.gain_floor = b[1];
+    p.correction_decay = b[2];
+    EXPECT_EQ(c->configure(p), ilc::Status::kInvalidParameter) << b[0] << " " << b[1] << " " << b[2];
+    EXPECT_EQ(c->state_hash(), before);
+  }
+}
+
+namespace {
+
+// 150 trials on the synthetic plant with measurement noise of 1e-3; the
+// mean over the last 20 trials of max |e_j| (true, noise-free error).
+double noisy_floor(double decay, double correction_decay) {
+  SyntheticPlant plant{2.0};
+  auto c = std::make_unique<C>();
+  C::Params p = plant_params<C>();
+  p.eps_m = 10.0;
+  p.gain_decay = decay;
+  p.correction_decay = correction_decay;
+  setup_on_plant(*c, plant, p);
+  const DelayedNoisyCell cell{0, 1e-3, 7};
+  std::vector<double> last;
+  for (int i = 0; i < 150; ++i) {
+    const TrialRecord r = run_trial(*c, plant, cell, i);
+    if (i >= 130) last.push_back(max_component(r));
+  }
+  return std::accumulate(last.begin(), last.end(), 0.0) / static_cast<double>(last.size());
+}
+
+}  // namespace
+
+// With a constant gain every trial learns its noise and the error settles
+// at a floor; decreasing gains average the noise out over the trials, and
+// weakening the correction where the feed-forward is learned feeds back less
+// of it (measured: 1.36e-3, 7.7e-4, 4.5e-4 in the probe runs).
+TEST(DecreasingGains, LowerTheNoiseFloor) {
+  const double constant = noisy_floor(0.0, 0.0), decaying = noisy_floor(0.5, 0.0), both = noisy_floor(0.5, 1.0);
+  std::printf("noise 1e-3: mean max|e_j| over trials 130-149: constant %.3e, gain decay %.3e, + correction decay %.3e\n",
+              constant, decaying, both);
+  EXPECT_LT(decaying, 0.8 * constant);
+  EXPECT_LT(both, 0.8 * decaying);
+}

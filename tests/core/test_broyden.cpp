@@ -112,3 +112,75 @@ TEST(Broyden, RejectsBadInputWithoutChangingState) {
   EXPECT_EQ(b->configure(p), ilc::Status::kInvalidParameter);
   EXPECT_EQ(b->state_hash(), h2);
 }
+
+// --- A call that returns kOk leaves finite state -------------------------------
+
+namespace {
+constexpr int K2 = 2;  // two samples: sample 1 is the last, where no solve follows the update
+using B2 = ilc::BroydenController<double, N, M, K2>;
+
+std::unique_ptr<B2> make_two_samples() {
+  auto b = std::make_unique<B2>();
+  EXPECT_EQ(b->configure(B2::Params{}), ilc::Status::kOk);
+  for (int k = 0; k < K2; ++k) EXPECT_EQ(b->set_desired(k, Eigen::Vector3d::Zero()), ilc::Status::kOk);
+  return b;
+}
+}  // namespace
+
+TEST(Broyden, HugeJointPositionsAreRejectedNotTurnedIntoNaN) {
+  auto b = make_two_samples();
+  ASSERT_EQ(b->set_jacobian(B2::Jacobian::Constant(0.1)), ilc::Status::kOk);
+  ASSERT_EQ(b->begin_trial(), ilc::Status::kOk);
+  B2::StepOutput o;
+  // q = -1e308 then +1e308: q - q_prev overflowed and step(1) returned kOk with J = NaN
+  EXPECT_EQ(b->step(0, Eigen::Vector3d::Zero(), Eigen::Vector2d::Constant(-1e308), o), ilc::Status::kOutOfRange);
+  ASSERT_EQ(b->step(0, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), o), ilc::Status::kOk);
+  const auto h = b->state_hash();
+  EXPECT_EQ(b->step(1, Eigen::Vector3d::Zero(), Eigen::Vector2d::Constant(1e308), o), ilc::Status::kOutOfRange);
+  EXPECT_EQ(b->step(1, Eigen::Vector3d::Constant(1e200), Eigen::Vector2d::Zero(), o), ilc::Status::kOutOfRange);
+  EXPECT_EQ(b->state_hash(), h);
+  EXPECT_TRUE(b->jacobian().allFinite());
+}
+
+TEST(Broyden, LastSampleDoesNotCommitANonFiniteEstimate) {
+  auto b = make_two_samples();
+  B2::Params p;
+  p.s = 1e-300;  // accepted: finite and > 0
+  ASSERT_EQ(b->configure(p), ilc::Status::kOk);
+  ASSERT_EQ(b->set_jacobian(B2::Jacobian::Constant(0.1)), ilc::Status::kOk);
+  ASSERT_EQ(b->begin_trial(), ilc::Status::kOk);
+  B2::StepOutput o;
+  ASSERT_EQ(b->step(0, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), o), ilc::Status::kOk);
+  const auto h = b->state_hash();
+  // dx / (dq^T dq + s) = 1e150 / 2e-300 overflows; sample 1 is the last, so no
+  // solve rejected it and step(1) returned kOk with J = NaN
+  EXPECT_EQ(b->step(1, Eigen::Vector3d(1e150, 0, 0), Eigen::Vector2d(1e-150, 0), o), ilc::Status::kOverflow);
+  EXPECT_EQ(b->state_hash(), h);
+  EXPECT_TRUE(b->jacobian().allFinite());
+  ASSERT_EQ(b->step(1, Eigen::Vector3d(1e-3, 0, 0), Eigen::Vector2d(1e-2, 0), o), ilc::Status::kOk);
+  EXPECT_TRUE(o.trial_finished);
+  EXPECT_TRUE(b->jacobian().allFinite());
+  B2::Summary s;
+  ASSERT_EQ(b->end_trial(s), ilc::Status::kOk);
+  ASSERT_EQ(b->begin_trial(), ilc::Status::kOk);  // the next trial's step(0) works
+  EXPECT_EQ(b->step(0, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), o), ilc::Status::kOk);
+}
+
+TEST(Broyden, InfiniteBoundsOnTheWrongSideAreRejected) {
+  auto b = make_two_samples();
+  const auto h = b->state_hash();
+  EXPECT_EQ(b->set_bounds(0, B2::Jacobian::Constant(-INFINITY), B2::Jacobian::Constant(-INFINITY)),
+            ilc::Status::kBoundsInverted);
+  EXPECT_EQ(b->set_bounds(0, B2::Jacobian::Constant(INFINITY), B2::Jacobian::Constant(INFINITY)),
+            ilc::Status::kBoundsInverted);
+  EXPECT_EQ(b->set_bounds(1, B2::Jacobian::Constant(0), B2::Jacobian::Constant(-INFINITY)), ilc::Status::kBoundsInverted);
+  EXPECT_EQ(b->state_hash(), h);
+  // sample 0 keeps its unbounded box: the estimate stays finite
+  ASSERT_EQ(b->set_jacobian(B2::Jacobian::Constant(0.1)), ilc::Status::kOk);
+  ASSERT_EQ(b->begin_trial(), ilc::Status::kOk);
+  B2::StepOutput o;
+  EXPECT_EQ(b->step(0, Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(), o), ilc::Status::kOk);
+  EXPECT_TRUE(b->jacobian().allFinite());
+  EXPECT_EQ(b->set_bounds(0, B2::Jacobian::Constant(-INFINITY), B2::Jacobian::Constant(INFINITY)),
+            ilc::Status::kOutOfOrder);
+}

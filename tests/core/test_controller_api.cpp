@@ -317,3 +317,145 @@ TEST(ControllerModel, StateHashCoversThePreviousError) {
   EXPECT_EQ(a->table_hash(), b->table_hash());
   EXPECT_NE(a->state_hash(), b->state_hash());
 }
+
+// --- A call that returns kOk leaves finite state -------------------------------
+// (regressions of an outside bad-input run: these calls returned kOk and left
+// non-finite weights before the bounds rule, the magnitude limit and the
+// commit check of the last sample existed)
+
+namespace {
+
+bool table_finite(const C& c) {
+  const auto* p = reinterpret_cast<const double*>(c.table().bytes());
+  const std::size_t n = C::Table::size_bytes() / sizeof(double);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(p[i])) return false;
+  return true;
+}
+
+// x_d = 0, G_hat = I on every row, two samples (so sample 1 is the segment's last).
+std::unique_ptr<C> two_sample_controller(double eps_m, double velocity_gain) {
+  auto c = std::make_unique<C>();
+  C::Params p = plant_params<C>();
+  p.length = 2;
+  p.eps_m = eps_m;
+  p.gains.velocity.gain = velocity_gain;
+  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+    C::Row w;
+    w.W_l[0](0, 0) = 1.0;
+    w.W_l[1](0, 1) = 1.0;
+    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_F(ControllerRejectsConfig, InfiniteBoundsOnTheWrongSideAreRejected) {
+  const double inf = INFINITY;
+  // lower = upper = -Inf used to return kOk and project row 7 to -Inf.
+  EXPECT_EQ(c->set_row_bounds(7, C::Row::constant(-inf), C::Row::constant(-inf)), ilc::Status::kBoundsInverted);
+  EXPECT_EQ(c->set_row_bounds(7, C::Row::constant(inf), C::Row::constant(inf)), ilc::Status::kBoundsInverted);
+  EXPECT_EQ(c->set_row_bounds(7, C::Row::constant(inf), C::Row::constant(-inf)), ilc::Status::kBoundsInverted);
+  C::Row lo = C::Row::constant(-1.0), hi = C::Row::constant(1.0);
+  lo.W_f(1, 0) = inf;  // one element's lower bound +Inf
+  EXPECT_EQ(c->set_row_bounds(7, lo, hi), ilc::Status::kBoundsInverted);
+  lo = C::Row::constant(-1.0);
+  hi.xdot_d_hat(1) = -inf;  // one element's upper bound -Inf
+  EXPECT_EQ(c->set_row_bounds(7, lo, hi), ilc::Status::kBoundsInverted);
+  expect_unchanged();
+  EXPECT_TRUE(table_finite(*c));
+}
+
+TEST(ControllerBounds, UnboundedAndHalfBoundedRowsAreAcceptedAndProjectFinite) {
+  auto c = std::make_unique<C>();
+  ASSERT_EQ(c->set_row_weights(2, C::Row::constant(5.0)), ilc::Status::kOk);
+  // (-Inf, +Inf): unbounded, the weights stay as they are
+  ASSERT_EQ(c->set_row_bounds(2, C::Row::constant(-INFINITY), C::Row::constant(INFINITY)), ilc::Status::kOk);
+  EXPECT_EQ(c->row(2).xdot_d_hat(0), 5.0);
+  // (-Inf, 1]: projected onto the finite side
+  ASSERT_EQ(c->set_row_bounds(2, C::Row::constant(-INFINITY), C::Row::constant(1.0)), ilc::Status::kOk);
+  EXPECT_EQ(c->row(2).W_l[0](0, 0), 1.0);
+  // [3, +Inf)
+  ASSERT_EQ(c->set_row_bounds(2, C::Row::constant(3.0), C::Row::constant(INFINITY)), ilc::Status::kOk);
+  EXPECT_EQ(c->row(2).W_f(0, 0), 3.0);
+  // a point box
+  ASSERT_EQ(c->set_row_bounds(2, C::Row::constant(-2.0), C::Row::constant(-2.0)), ilc::Status::kOk);
+  EXPECT_EQ(c->row(2).xdot_d_hat(1), -2.0);
+  EXPECT_TRUE(table_finite(*c));
+}
+
+// The last sample of a segment learns its row without a solve after it; the
+// row must still be checked before it is committed.
+TEST(ControllerOverflow, LastSampleOfTheSegmentDoesNotCommitANonFiniteRow) {
+  auto c = two_sample_controller(1e300, 1e300);  // F = 1e300: F e overflows for |e| > ~1.8e8
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  C::StepOutput out;
+  ASSERT_EQ(c->step(0, Eigen::Vector2d(0, 0), out), ilc::Status::kOk);  // e = 0: nothing learned
+  const std::uint64_t state = c->state_hash();
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(-1e10, 0), out), ilc::Status::kOverflow);
+  EXPECT_EQ(c->state_hash(), state);
+  EXPECT_TRUE(table_finite(*c));
+  // the same sample with a sane measurement goes through
+  ASSERT_EQ(c->step(1, Eigen::Vector2d(-1e-3, 0), out), ilc::Status::kOk);
+  EXPECT_TRUE(out.trial_finished);
+  EXPECT_TRUE(table_finite(*c));
+}
+
+TEST(ControllerOverflow, MeasurementsBeyondTheMagnitudeLimitAreRejected) {
+  auto c = two_sample_controller(1e300, 10.0);
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  C::StepOutput out;
+  ASSERT_EQ(c->step(0, Eigen::Vector2d(0, 0), out), ilc::Status::kOk);
+  const std::uint64_t state = c->state_hash();
+  // the outside run's example (eps_M = 1e300 accepted, x = (-1.3e154, 0) at the last sample)
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(-1.3e154, 0), out), ilc::Status::kOutOfRange);
+  // ||e|| of a finite measurement around 1e200 used to overflow to +Inf and stop the trial with kOk
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(1e200, 1e200), out), ilc::Status::kOutOfRange);
+  EXPECT_EQ(c->step(1, Eigen::Vector2d(0, -std::numeric_limits<double>::max()), out), ilc::Status::kOutOfRange);
+  EXPECT_EQ(c->state_hash(), state);
+  // at the limit the norm is finite and exact
+  ASSERT_EQ(c->step(1, Eigen::Vector2d(ilc::magnitude_limit<double>(), 0), out), ilc::Status::kOk);
+  EXPECT_EQ(out.error_norm, ilc::magnitude_limit<double>());
+  EXPECT_TRUE(table_finite(*c));
+}
+
+TEST_F(ControllerRejectsConfig, DesiredValuesBeyondTheMagnitudeLimitAreRejected) {
+  EXPECT_EQ(c->set_desired(3, Eigen::Vector2d(2e150, 0.0)), ilc::Status::kOutOfRange);
+  EXPECT_EQ(c->set_desired(3, Eigen::Vector2d(0.0, -1e300)), ilc::Status::kOutOfRange);
+  expect_unchanged();
+}
+
+// end_trial's generalisation averages xdot_d_hat over the last trained rows:
+// rows near the largest double used to sum to +Inf.
+TEST(ControllerGeneralisation, MeanOfHugeVelocityEstimatesStaysFinite) {
+  auto c = std::make_unique<C>();
+  C::Params p = plant_params<C>();
+  p.length = 6;
+  p.initial_segment_end = 3;
+  p.generalisation_window = 3;
+  p.k2 = 0.0;
+  p.solver_damping = 0.0;
+  ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+  const double big = 0.9 * std::numeric_limits<double>::max();
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+    C::Row w;
+    w.xdot_d_hat << big, -big;
+    w.W_l[0](0, 0) = 1.0;
+    w.W_l[1](0, 1) = 1.0;
+    ASSERT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+  }
+  ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+  C::StepOutput out;
+  for (int k = 0; k <= 3; ++k) ASSERT_EQ(c->step(k, Eigen::Vector2d(0, 0), out), ilc::Status::kOk) << k;  // e = 0
+  ASSERT_TRUE(out.trial_finished);
+  C::Summary s;
+  ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
+  ASSERT_TRUE(s.events & ilc::kEventSegmentExtended);
+  EXPECT_TRUE(table_finite(*c));
+  EXPECT_DOUBLE_EQ(c->row(5).xdot_d_hat(0), big);  // the mean of three equal rows
+  EXPECT_DOUBLE_EQ(c->row(5).xdot_d_hat(1), -big);
+}

@@ -21,6 +21,11 @@
 //   position form theta(k+1) = theta(k) + J^+(K e) would have loop gain
 //   |1 - 13| > 1 and diverge; 13 is also the ILC's F + K2 = 10 + 3.
 // The estimate J is carried from the end of one trial into the next.
+// Finite state: x, q and x_d must be within magnitude_limit.hpp's limit (else
+// kOutOfRange), so dq, dx, e and their norms are finite; bounds follow
+// projection.hpp's valid_bounds; and the updated J is checked finite before it
+// is committed, at every sample including the last, where no solve checks it
+// (else kOverflow: a huge J times dq).
 #pragma once
 
 #include <array>
@@ -30,6 +35,7 @@
 #include "ilc/core/desired_trajectory.hpp"
 #include "ilc/core/broyden_params.hpp"
 #include "ilc/core/least_norm_solver.hpp"
+#include "ilc/core/magnitude_limit.hpp"
 #include "ilc/core/projection.hpp"
 #include "ilc/core/state_hash.hpp"
 #include "ilc/core/status.hpp"
@@ -89,7 +95,7 @@ class BroydenController {
     if (k < 0 || k >= K) return Status::kSampleOutOfRange;
     for (int c = 0; c < M; ++c)
       for (int r = 0; r < N; ++r)
-        if (!is_not_nan(lo(r, c)) || !is_not_nan(hi(r, c)) || lo(r, c) > hi(r, c)) return Status::kBoundsInverted;
+        if (!valid_bounds(lo(r, c), hi(r, c))) return Status::kBoundsInverted;
     jmin_[static_cast<std::size_t>(k)] = lo;
     jmax_[static_cast<std::size_t>(k)] = hi;
     return Status::kOk;
@@ -124,6 +130,7 @@ class BroydenController {
     if (k < 0 || k >= length_) return Status::kSampleOutOfRange;
     if (k != next_) return Status::kOutOfOrder;
     if (!all_finite(x) || !all_finite(q)) return Status::kNonFiniteInput;
+    if (!all_within_magnitude_limit(x) || !all_within_magnitude_limit(q)) return Status::kOutOfRange;
 
     Jacobian J = J_;
     if (k > 0) {
@@ -137,6 +144,7 @@ class BroydenController {
     const Jacobian& hi = jmax_[static_cast<std::size_t>(k)];
     for (int c = 0; c < M; ++c)
       for (int r = 0; r < N; ++r) J(r, c) = project(J(r, c), lo(r, c), hi(r, c));
+    if (!all_finite_fixed_work(J.data(), N * M)) return Status::kOverflow;  // nothing committed
 
     const Vec<S, N> xd = trajectory_.at(k);
     const Vec<S, N> e = xd - x;

@@ -1,6 +1,7 @@
 // The desired trajectory x_d(k), k = 0..length-1 (the demonstration), as a
 // fixed K x n table. sizeof == K * n * sizeof(S) + K (the "row set" flags),
-// rounded up to a multiple of alignof(S).
+// rounded up to a multiple of alignof(S). Values must be finite and within
+// magnitude_limit.hpp's limit.
 #pragma once
 
 #include <array>
@@ -8,6 +9,7 @@
 #include <cstdint>
 
 #include "ilc/core/finite.hpp"
+#include "ilc/core/magnitude_limit.hpp"
 #include "ilc/core/state_hash.hpp"
 #include "ilc/core/status.hpp"
 
@@ -26,6 +28,7 @@ class DesiredTrajectory {
   Status set(int k, const Vec<S, N>& x) noexcept {
     if (k < 0 || k >= K) return Status::kSampleOutOfRange;
     if (!all_finite(x)) return Status::kNonFiniteInput;
+    if (!all_within_magnitude_limit(x)) return Status::kOutOfRange;
     for (int j = 0; j < N; ++j) data_[index(k, j)] = x(j);
     set_[static_cast<std::size_t>(k)] = 1;
     return Status::kOk;

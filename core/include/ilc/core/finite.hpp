@@ -24,6 +24,15 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
   return true;
 }
 
+// The same for n scalars at p, with the same work whatever the values (no
+// early exit): for the per-sample path, which checks every row it commits.
+template <typename S>
+constexpr bool all_finite_fixed_work(const S* p, int n) noexcept {
+  bool ok = true;
+  for (int i = 0; i < n; ++i) ok = ok & is_finite(p[i]);
+  return ok;
+}
+
 // A bound may be infinite (meaning "unbounded on that side") but never NaN.
 template <typename S>
 constexpr bool is_not_nan(S v) noexcept {

@@ -7,5 +7,6 @@
 #include "ilc/core/first_order_kernel.hpp"
 #include "ilc/core/gaussian_rbf_basis.hpp"
 #include "ilc/core/ilc_controller.hpp"
+#include "ilc/core/magnitude_limit.hpp"
 #include "ilc/core/taylor_basis.hpp"
 #include "ilc/core/visual_servo.hpp"

@@ -28,7 +28,12 @@
 //   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e + K2 e)        eq. (6)/(24)
 // and at the segment's last sample learns and returns u = 0 (trial finished).
 // Every rejected call returns a Status and leaves all state bit-for-bit
-// unchanged.
+// unchanged; every call that returns kOk leaves finite state and finite
+// outputs. For that: x and x_d must be within magnitude_limit.hpp's limit
+// (else kOutOfRange), so e and ||e|| are finite; bounds follow
+// parameter_bounds.hpp's rule, so projections are finite; and every row a step
+// commits, the last sample's included, is checked finite first (else kOverflow:
+// huge gains or weights).
 #pragma once
 
 #include <array>
@@ -41,6 +46,7 @@
 #include "ilc/core/learning_laws.hpp"
 #include "ilc/core/least_norm_solver.hpp"
 #include "ilc/core/local_network_table.hpp"
+#include "ilc/core/magnitude_limit.hpp"
 #include "ilc/core/parameter_bounds.hpp"
 #include "ilc/core/projection.hpp"
 #include "ilc/core/segmented_training.hpp"
@@ -150,6 +156,7 @@ class IlcController {
     if (k > training_.segment_end()) return Status::kSampleOutsideSegment;
     if (training_.phase() != Training::Phase::kInTrial || k != training_.next_sample()) return Status::kOutOfOrder;
     if (!all_finite(x)) return Status::kNonFiniteInput;
+    if (!all_within_magnitude_limit(x)) return Status::kOutOfRange;
 
     const Vec<S, N> xd = trajectory_.at(k);
     const Vec<S, N> e = xd - x;
@@ -205,6 +212,7 @@ class IlcController {
       o.command = u;
     }
 
+    if (!all_finite_fixed_work(row.data(), Table::kRowScalars)) return Status::kOverflow;  // nothing committed
     S* dst = table_.row(k);
     for (int i = 0; i < Table::kRowScalars; ++i) dst[i] = row[static_cast<std::size_t>(i)];
     u_prev_ = o.command;
@@ -275,7 +283,18 @@ class IlcController {
                                                                           : trained_end - params_.generalisation_window + 1;
     Vec<S, N> mean = Vec<S, N>::Zero();
     for (int r = first; r <= trained_end; ++r) mean += table_.xdot_d_hat(r);
-    mean /= S(trained_end - first + 1);
+    const S count = S(trained_end - first + 1);
+    mean /= count;
+    // The sum of finite rows can overflow where their mean does not: then
+    // divide first (only then, so that ordinary results keep their bits) and
+    // saturate a last rounding overflow to the largest finite value.
+    for (int j = 0; j < N; ++j) {
+      if (is_finite(mean(j))) continue;
+      S m = S(0);
+      for (int r = first; r <= trained_end; ++r) m += table_.xdot_d_hat(r)(j) / count;
+      const S big = std::numeric_limits<S>::max();
+      mean(j) = m > big ? big : (m < -big ? -big : m);
+    }
     const S* src = table_.row(trained_end);
     for (int r = trained_end + 1; r < training_.length(); ++r) {
       S* dst = table_.row(r);

@@ -4,9 +4,16 @@
 //
 //   sizeof(ParameterBounds) == K * 2 * kWeights * sizeof(S)   (lower, upper)
 //
-// A bound may be -Inf/+Inf (that side unbounded: the paper leaves xdot_d_hat
-// and the first-order Jacobian terms unbounded) but never NaN, and
-// lower <= upper elementwise.
+// The rule for each element e (projection.hpp, valid_bounds):
+//   lower[e] is finite or -Inf, upper[e] is finite or +Inf, neither is NaN,
+//   and lower[e] <= upper[e].
+// -Inf/+Inf leave that side unbounded: (-Inf, +Inf) is what the experiment uses
+// for xdot_d_hat and W_f, as the paper leaves them unbounded. Rejected
+// (Status::kBoundsInverted, nothing changes): lower > upper, NaN, lower = +Inf,
+// upper = -Inf, hence also lower == upper == +Inf or -Inf. Such a "bound"
+// would project every weight onto an infinity; with the rule, the projection
+// of a finite weight is always finite, so set_row_bounds and the bounded laws
+// never make a weight non-finite by projecting.
 #pragma once
 
 #include <array>
@@ -16,6 +23,7 @@
 
 #include "ilc/core/finite.hpp"
 #include "ilc/core/local_network_layout.hpp"
+#include "ilc/core/projection.hpp"
 #include "ilc/core/row_weights.hpp"
 #include "ilc/core/state_hash.hpp"
 #include "ilc/core/status.hpp"
@@ -43,7 +51,7 @@ class ParameterBounds {
   // Check a pair of bound rows (flat layout) without storing them.
   static Status check(const S* lo, const S* hi) noexcept {
     for (int e = 0; e < kWeights; ++e) {
-      if (!is_not_nan(lo[e]) || !is_not_nan(hi[e]) || lo[e] > hi[e]) return Status::kBoundsInverted;
+      if (!valid_bounds(lo[e], hi[e])) return Status::kBoundsInverted;
     }
     return Status::kOk;
   }

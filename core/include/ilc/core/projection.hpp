@@ -12,9 +12,24 @@
 // whose step would overshoot a bound lands on it, so the estimate never leaves
 // its bounds, which is what the segmented-training argument needs (bounded
 // weights => bounded u). The work is the same for every input (two compares).
+//
+// A box is valid when valid_bounds(lo, hi): lo is finite or -Inf, hi is finite
+// or +Inf, neither is NaN, lo <= hi. Then the projection of a finite value is
+// finite: below a finite lo it lands on lo, above a finite hi on hi, and an
+// infinite side never clamps. (-Inf, +Inf) means unbounded. lo = +Inf or
+// hi = -Inf (also lo == hi == +-Inf) would turn every value into an infinity
+// and is no bound: the controllers reject it (parameter_bounds.hpp).
 #pragma once
 
+#include <limits>
+
 namespace ilc {
+
+template <typename S>
+constexpr bool valid_bounds(S lo, S hi) noexcept {
+  // NaN fails every comparison, so NaN on either side is rejected too.
+  return lo < std::numeric_limits<S>::infinity() && hi > -std::numeric_limits<S>::infinity() && lo <= hi;
+}
 
 template <typename S>
 constexpr S project_step(S w, S dw, S lo, S hi) noexcept {

@@ -1,6 +1,9 @@
 #include "ilc/hal/candump_format.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 namespace ilc::hal {
@@ -103,13 +106,71 @@ CandumpWriter::CandumpWriter(std::FILE* stream, std::string_view interface) : st
   }
 }
 
+CandumpWriter::~CandumpWriter() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  // Only when something is buffered: after flush() the caller may have closed the stream.
+  if (used_ > 0) (void)flush_locked();  // a failure is counted in lost_; nobody is left to ask
+}
+
 bool CandumpWriter::write(RealtimeTime timestamp, const CanFrame& frame) {
   char line[kMaxCandumpLineLength];
   const std::size_t n = format_candump_line(line, timestamp, std::string_view(interface_, interface_length_), frame);
-  if (n == 0 || stream_ == nullptr) return false;
-  if (std::fwrite(line, 1, n, stream_) != n) return false;
-  ++lines_;
-  return true;
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (n == 0 || stream_ == nullptr) {
+    ++lost_;
+    return false;
+  }
+  bool ok = true;
+  if (used_ + n > buffer_.size()) ok = flush_locked();
+  std::memcpy(buffer_.data() + used_, line, n);
+  used_ += n;
+  ++buffered_lines_;
+  return ok;
+}
+
+bool CandumpWriter::flush() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return flush_locked();
+}
+
+bool CandumpWriter::flush_locked() {
+  if (stream_ == nullptr) return used_ == 0;
+  bool ok = true;
+  if (used_ > 0) {
+    const int fd = ::fileno(stream_);
+    if (fd >= 0) {
+      // Whatever stdio holds goes first (the caller may have written a header).
+      ok = std::fflush(stream_) == 0;
+      std::size_t done = 0;
+      while (ok && done < used_) {
+        const ssize_t w = ::write(fd, buffer_.data() + done, used_ - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) ok = false;
+        else done += static_cast<std::size_t>(w);
+      }
+    } else {  // a memory stream (open_memstream, fmemopen): no descriptor
+      ok = std::fwrite(buffer_.data(), 1, used_, stream_) == used_;
+    }
+  }
+  ok = std::fflush(stream_) == 0 && ok && std::ferror(stream_) == 0;
+  if (ok) {
+    lines_ += buffered_lines_;
+  } else {
+    lost_ += buffered_lines_;
+  }
+  used_ = 0;
+  buffered_lines_ = 0;
+  return ok;
+}
+
+std::size_t CandumpWriter::lines_written() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return lines_;
+}
+
+std::size_t CandumpWriter::lines_lost() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return lost_;
 }
 
 }  // namespace ilc::hal

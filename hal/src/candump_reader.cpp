@@ -1,6 +1,7 @@
 #include "ilc/hal/candump_reader.hpp"
 
 #include <cstring>
+#include <limits>
 
 namespace ilc::hal {
 namespace {
@@ -16,26 +17,34 @@ int hex_value(char c) {
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
+// The latest time a RealtimeTime (int64 ns since the epoch) holds with any
+// fraction: 9223372035.999999999 s (year 2262).
+constexpr std::int64_t kMaxTimestampSeconds = std::numeric_limits<std::int64_t>::max() / 1000000000 - 1;
+
 // Parses "<seconds>.<6|9 digits>" between the parentheses.
-bool parse_timestamp(std::string_view s, RealtimeTime& out) {
+CandumpError parse_timestamp(std::string_view s, RealtimeTime& out) {
   const std::size_t dot = s.find('.');
-  if (dot == std::string_view::npos || dot == 0 || dot > 12) return false;
+  if (dot == std::string_view::npos || dot == 0) return CandumpError::BadTimestamp;
   const std::string_view secs = s.substr(0, dot);
   const std::string_view frac = s.substr(dot + 1);
-  if (frac.size() != 6 && frac.size() != 9) return false;
+  if (frac.size() != 6 && frac.size() != 9) return CandumpError::BadTimestamp;
   std::int64_t seconds = 0;
+  bool too_late = false;
   for (char c : secs) {
-    if (!is_digit(c)) return false;
-    seconds = seconds * 10 + (c - '0');
+    if (!is_digit(c)) return CandumpError::BadTimestamp;
+    // Stop accumulating once past the limit: seconds * 10 must never overflow.
+    if (!too_late) seconds = seconds * 10 + (c - '0');
+    too_late = too_late || seconds > kMaxTimestampSeconds;
   }
   std::int64_t fraction = 0;
   for (char c : frac) {
-    if (!is_digit(c)) return false;
+    if (!is_digit(c)) return CandumpError::BadTimestamp;
     fraction = fraction * 10 + (c - '0');
   }
+  if (too_late) return CandumpError::TimestampOutOfRange;
   if (frac.size() == 6) fraction *= 1000;
   out = RealtimeTime::from_ns(seconds * 1000000000 + fraction);
-  return true;
+  return CandumpError::Ok;
 }
 
 // Hex bytes with optional '.' separators (as lib.c accepts). Returns the byte
@@ -126,7 +135,7 @@ std::string_view to_string(CandumpError e) {
     case CandumpError::Ok: return "ok";
     case CandumpError::NotARecord: return "line does not start with '('";
     case CandumpError::BadTimestamp: return "bad timestamp (expected (<seconds>.<6 or 9 digits>))";
-    case CandumpError::BadInterface: return "bad interface name (1..15 characters)";
+    case CandumpError::BadInterface: return "bad interface name (1..15 printable characters)";
     case CandumpError::BadSeparator: return "bad field separator (expected single spaces and '#')";
     case CandumpError::BadId: return "bad CAN id (3 hex digits <= 7FF, or 8 hex digits)";
     case CandumpError::BadData: return "bad data (hex byte pairs expected)";
@@ -136,6 +145,8 @@ std::string_view to_string(CandumpError e) {
     case CandumpError::BadErrorFrame: return "bad error frame (at most 8 data bytes)";
     case CandumpError::TrailingGarbage: return "unexpected text after the frame";
     case CandumpError::LineTooLong: return "line too long";
+    case CandumpError::TimestampOutOfRange:
+      return "timestamp out of range (at most 9223372035.999999999 s, the int64 nanosecond limit)";
   }
   return "unknown";
 }
@@ -147,7 +158,8 @@ Result<CandumpRecord, CandumpError> parse_candump_line(std::string_view line) {
   const std::size_t close = line.find(')');
   if (close == std::string_view::npos) return CandumpError::BadTimestamp;
   CandumpRecord record;
-  if (!parse_timestamp(line.substr(1, close - 1), record.timestamp)) return CandumpError::BadTimestamp;
+  if (const CandumpError e = parse_timestamp(line.substr(1, close - 1), record.timestamp); e != CandumpError::Ok)
+    return e;
 
   std::string_view rest = line.substr(close + 1);
   if (rest.size() < 2 || rest[0] != ' ' || rest[1] == ' ') return CandumpError::BadSeparator;
@@ -156,6 +168,10 @@ Result<CandumpRecord, CandumpError> parse_candump_line(std::string_view line) {
   if (space == std::string_view::npos) return CandumpError::BadSeparator;
   const std::string_view iface = rest.substr(0, space);
   if (iface.empty() || iface.size() > 15) return CandumpError::BadInterface;
+  // A NUL or control character would cut or garble the name where it is used
+  // (interface_name() stops at a NUL); no kernel interface name has one.
+  for (char c : iface)
+    if (static_cast<unsigned char>(c) < 0x21 || c == 0x7F) return CandumpError::BadInterface;
   std::memcpy(record.interface.data(), iface.data(), iface.size());
   rest.remove_prefix(space + 1);
 

@@ -19,6 +19,7 @@ add_test(NAME hal_codec COMMAND test_hal_codec)
 add_test(NAME hal_candump COMMAND test_hal_candump)
 add_test(NAME hal_loopback COMMAND test_hal_loopback)
 add_test(NAME hal_monitor COMMAND test_hal_monitor)
+set_tests_properties(hal_frame hal_codec hal_candump hal_loopback hal_monitor PROPERTIES LABELS "hal")
 
 # can-utils' own parser (log2long) must accept what CandumpWriter produces.
 find_program(ILC_LOG2LONG log2long)
@@ -37,7 +38,7 @@ if(ILC_HAL_HAS_SOCKETCAN)
   ilc_hal_test(test_hal_socketcan test_socketcan.cpp)
   if(EXISTS ${PROJECT_SOURCE_DIR}/tools/with-vcan)
     add_test(NAME hal_socketcan_vcan COMMAND ${PROJECT_SOURCE_DIR}/tools/with-vcan -- $<TARGET_FILE:test_hal_socketcan>)
-    set_tests_properties(hal_socketcan_vcan PROPERTIES LABELS "vm;hil" TIMEOUT 600)
+    set_tests_properties(hal_socketcan_vcan PROPERTIES LABELS "hal;vm;hil" TIMEOUT 600)
   endif()
 endif()
 
@@ -60,9 +61,11 @@ if(Python3_Interpreter_FOUND)
            --workdir ${CMAKE_CURRENT_BINARY_DIR}/dbc_cpp_to_dbc)
   add_test(NAME hal_dbc_dbc_to_cpp COMMAND ${_ilc_py} dbc-to-cpp ${_ilc_dbc_args} ${_ilc_golden}
            --workdir ${CMAKE_CURRENT_BINARY_DIR}/dbc_dbc_to_cpp)
+  set_tests_properties(hal_dbc_structure hal_dbc_cpp_to_dbc hal_dbc_dbc_to_cpp PROPERTIES LABELS "hal")
 endif()
 
 # Counts operator new across a steady-state control cycle (must stay zero).
 ilc_no_heap_test(test_hal_noalloc test_noalloc.cpp)
 target_link_libraries(test_hal_noalloc PRIVATE ilc::hal)
 add_test(NAME hal_noalloc COMMAND test_hal_noalloc)
+set_tests_properties(hal_noalloc PROPERTIES LABELS "hal")

@@ -222,6 +222,10 @@ int encode(std::uint64_t seed, int rounds, const char* log_path, const char* val
       ++index;
     }
   }
+  if (!writer.flush()) {
+    std::fprintf(stderr, "hal_dbc_golden: cannot write %s\n", log_path);
+    return 2;
+  }
   std::fclose(log);
   std::fclose(values);
   const std::size_t per_round = 39;  // messages per round, see encode_round()

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -118,6 +119,61 @@ TEST(CandumpFormat, RefusesWhatCannotBeWritten) {
   EXPECT_GT(format_candump_line(buf, RealtimeTime::from_ns(INT64_MAX), "abcdefghijklmno", longest), 0U);
 }
 
+// The file only ever grows by whole records: a process killed at any moment
+// (the --log of ilc-demo/ilc-train used to end mid-record on SIGTERM, stdio
+// flushing its buffer wherever it filled) leaves a log the reader accepts.
+TEST(CandumpLog, WriterHandsTheFileWholeRecordsOnly) {
+  const std::string path = temp_path("whole_records.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  CandumpWriter writer(out, "vcan0");
+  const auto frames = random_frames(11, 5000);  // several buffers' worth
+  std::size_t checks = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ASSERT_TRUE(writer.write(kStamp, frames[i]));
+    if (i % 25 != 0) continue;
+    // what a reader (or a kill -9) would find in the file right now
+    std::ifstream now(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(now)), std::istreambuf_iterator<char>());
+    if (!text.empty()) {
+      ASSERT_EQ(text.back(), '\n') << "the file ends mid-record after " << text.size() << " bytes";
+      ++checks;
+    }
+  }
+  EXPECT_GT(checks, 0U);  // the buffer did go out while writing
+  EXPECT_LT(writer.lines_written(), frames.size());  // ... and still holds the latest lines
+  ASSERT_TRUE(writer.flush());
+  EXPECT_EQ(writer.lines_written(), frames.size());
+  EXPECT_EQ(writer.lines_lost(), 0U);
+  std::fclose(out);
+  std::ifstream in(path);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  std::size_t n = 0;
+  for (auto step = reader.next(rec); step.outcome != CandumpReader::Outcome::EndOfInput; step = reader.next(rec)) {
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    ++n;
+  }
+  EXPECT_EQ(n, frames.size());
+  std::remove(path.c_str());
+}
+
+// A full device: the failure is reported (write/flush false, lines counted as
+// lost), never silent.
+TEST(CandumpLog, WriterReportsAFullDevice) {
+  FILE* full = std::fopen("/dev/full", "w");
+  ASSERT_NE(full, nullptr) << "/dev/full";
+  {
+    CandumpWriter writer(full, "vcan0");
+    const auto frames = random_frames(3, 10);
+    for (const CanFrame& f : frames) EXPECT_TRUE(writer.write(kStamp, f));  // buffered
+    EXPECT_FALSE(writer.flush());
+    EXPECT_EQ(writer.lines_written(), 0U);
+    EXPECT_EQ(writer.lines_lost(), frames.size());
+  }
+  std::fclose(full);
+}
+
 TEST(CandumpLog, WriterReaderRoundTrip) {
   const auto frames = random_frames(2024, 3000);
   const std::string path = temp_path("roundtrip.log");
@@ -131,6 +187,7 @@ TEST(CandumpLog, WriterReaderRoundTrip) {
     stamps.push_back(t);
     ASSERT_TRUE(writer.write(t, f));
   }
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   EXPECT_EQ(writer.lines_written(), frames.size());
 
@@ -182,6 +239,44 @@ TEST(CandumpLog, ReaderAcceptsCanUtilsVariants) {
   EXPECT_TRUE(rec.frame.is_error());
   EXPECT_EQ(rec.frame.id(), 0x40U);
   EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
+}
+
+// Seconds beyond what int64 nanoseconds hold used to overflow (UB) from 11
+// digits on, and a release build returned a wrapped time.
+TEST(CandumpLog, TimestampsBeyondTheInt64RangeAreRejected) {
+  for (const char* line : {"(99999999999.000000) vcan0 123#00", "(9223372036.000000) vcan0 123#00",
+                           "(999999999999.000000000) vcan0 123#00",
+                           "(123456789012345678901234567890.000000) vcan0 123#00"}) {
+    auto r = parse_candump_line(line);
+    ASSERT_FALSE(r.ok()) << line;
+    EXPECT_EQ(r.status(), CandumpError::TimestampOutOfRange) << line;
+  }
+  EXPECT_NE(to_string(CandumpError::TimestampOutOfRange).find("9223372035"), std::string_view::npos);
+  // the latest representable second, and leading zeros, are fine
+  auto last = parse_candump_line("(9223372035.999999999) vcan0 123#00");
+  ASSERT_TRUE(last.ok());
+  EXPECT_EQ(last.value().timestamp.ns_since_epoch(), 9223372035999999999);
+  auto padded = parse_candump_line("(0000000000001.500000) vcan0 123#00");
+  ASSERT_TRUE(padded.ok());
+  EXPECT_EQ(padded.value().timestamp.ns_since_epoch(), 1500000000);
+  std::istringstream in("(99999999999.000000) vcan0 123#00\n(1.000000) vcan0 123#00\n");
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  const auto step = reader.next(rec);
+  EXPECT_EQ(step.outcome, CandumpReader::Outcome::Malformed);
+  EXPECT_NE(step.describe().find("line 1: timestamp out of range"), std::string::npos) << step.describe();
+  EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+}
+
+// A NUL in the interface name used to be accepted, and interface_name() then
+// returned only the part before it.
+TEST(CandumpLog, InterfaceNamesWithNulOrControlCharactersAreRejected) {
+  for (const std::string& line : {std::string("(1.000000) vc\0an0 123#00", 24), std::string("(1.000000) vc\tan0 123#00"),
+                                 std::string("(1.000000) vcan0\x7f 123#00")}) {
+    auto r = parse_candump_line(line);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status(), CandumpError::BadInterface);
+  }
 }
 
 TEST(CandumpLog, MalformedLinesReportLineAndReason) {
@@ -246,6 +341,7 @@ TEST(CandumpCanUtils, Log2longParsesWriterOutput) {
   ASSERT_NE(out, nullptr);
   CandumpWriter writer(out, "vcan0");
   for (const CanFrame& f : frames) ASSERT_TRUE(writer.write(kStamp, f));
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   std::istringstream lines(run(std::string(ILC_LOG2LONG) + " < " + path));
   std::remove(path.c_str());
@@ -305,6 +401,7 @@ TEST(CandumpCanUtils, AscRoundTripThroughCanUtils) {
     t += Duration::milliseconds(10);
     ASSERT_TRUE(writer.write(t, f));
   }
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   run(std::string(ILC_LOG2ASC) + " -I " + log + " -O " + asc + " vcan0 2>/dev/null");
   std::istringstream back(run(std::string(ILC_ASC2LOG) + " -I " + asc + " 2>/dev/null"));

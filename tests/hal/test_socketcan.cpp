@@ -570,6 +570,7 @@ TEST_F(SocketCan, CanplayerReplaysWhatWeWrite) {
       t += Duration::milliseconds(1);
       ASSERT_TRUE(writer.write(t, f));
     }
+    ASSERT_TRUE(writer.flush());
     std::fclose(out);
   }
   ASSERT_EQ(sh("canplayer -I " + path), 0) << "canplayer rejected our log";

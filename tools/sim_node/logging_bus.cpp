@@ -2,12 +2,13 @@
 
 namespace ilc::sim_node {
 
-LoggingBus::LoggingBus(hal::CanBus& inner, const BusClock& clock, std::FILE* stream, std::string interface)
-    : inner_(inner), clock_(clock), stream_(stream), writer_(stream, interface) {}
+LoggingBus::LoggingBus(hal::CanBus& inner, const BusClock& clock, hal::CandumpWriter* writer)
+    : inner_(inner), clock_(clock), writer_(writer) {}
 
 void LoggingBus::log(hal::MonotonicTime t, const hal::CanFrame& frame) {
-  if (stream_ == nullptr) return;
-  if (!writer_.write(clock_.wall_time(t), frame)) ++failures_;
+  // A line that cannot be written is counted by the writer (lines_lost()) and
+  // reported by the program at the end: a log with gaps is reported, not hidden.
+  if (writer_ != nullptr) (void)writer_->write(clock_.wall_time(t), frame);
 }
 
 hal::Status LoggingBus::send(const hal::CanFrame& frame) {

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "experiment_options.hpp"
@@ -127,7 +128,9 @@ int main(int argc, char** argv) {
     if (so.camera_fd && !socket_bus.fd_enabled())
       return fail("--camera-fd needs a CAN FD interface (MTU 72); " + iface + " is classic", 2);
     sn::SystemBusClock clock;
-    sn::LoggingBus bus(socket_bus, clock, log.get(), iface);
+    std::optional<hal::CandumpWriter> log_writer;  // whole records only (hal/candump_format.hpp)
+    if (log) log_writer.emplace(log.get(), iface);
+    sn::LoggingBus bus(socket_bus, clock, log_writer ? &*log_writer : nullptr);
     sn::SimNodes nodes(world, bus, clock, so);
 
     struct sigaction sa {};
@@ -143,6 +146,10 @@ int main(int argc, char** argv) {
     nodes.run(g_stop);
 
     const sn::SimNodesCounters& c = nodes.counters();
+    if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0)) {
+      return fail("cannot write the log " + log_path + ": " + std::to_string(log_writer->lines_lost()) +
+                  " lines could not be written", 4);
+    }
     if (!timing_path.empty()) sn::write_sync_responses_csv(timing_path, nodes.timing());
     if (!quiet) {
       std::printf(

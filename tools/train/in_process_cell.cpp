@@ -48,8 +48,14 @@ void InProcessCell::flush_log() {
   for (;;) {
     const hal::Status s = tap_->receive(rx, hal::Duration::zero());
     if (s != hal::Status::Ok && s != hal::Status::ErrorFrame && s != hal::Status::BusOff) break;
-    (void)writer_->write(clock_.wall_time(rx.timestamp), rx.frame);
+    (void)writer_->write(clock_.wall_time(rx.timestamp), rx.frame);  // a failure is counted (lines_lost)
   }
+}
+
+bool InProcessCell::finish_log() {
+  if (!writer_) return true;
+  flush_log();
+  return writer_->flush() && writer_->lines_lost() == 0;
 }
 
 void InProcessCell::Peer::service() {

@@ -54,9 +54,15 @@ class InProcessCell {
   // The nodes' endpoint (fault injection in tests).
   hal::LoopbackBus& node_bus() { return node_bus_; }
   hal::LoopbackBus& master_bus() { return master_bus_; }
-  // Writes what the tap has seen so far (also done on every service and at destruction).
+  // Hands what the tap has seen so far to the log writer (also done on every
+  // service and at destruction); the writer writes whole records when its
+  // buffer fills.
   void flush_log();
+  // flush_log(), then writes everything to the stream: true if every line of
+  // the run reached it (none lost to a full disk, ...).
+  [[nodiscard]] bool finish_log();
   [[nodiscard]] std::size_t log_lines() const { return writer_ ? writer_->lines_written() : 0; }
+  [[nodiscard]] std::size_t log_lines_lost() const { return writer_ ? writer_->lines_lost() : 0; }
 
  private:
   class Peer final : public BusPeer {

@@ -229,8 +229,12 @@ int main(int argc, char** argv) {
         return fail("cannot open a second socket on " + iface + ": " + std::string(hal::to_string(s)), 3);
       heartbeat_raw = &*heartbeat_socket;
     }
-    ilc::sim_node::LoggingBus bus(*raw, clock, log.get(), iface);
-    ilc::sim_node::LoggingBus heartbeat_bus(*heartbeat_raw, clock, log.get(), iface);
+    // One writer for both threads' buses: it orders their lines and writes whole records only.
+    std::optional<hal::CandumpWriter> log_writer;
+    if (log) log_writer.emplace(log.get(), iface);
+    hal::CandumpWriter* writer = log_writer ? &*log_writer : nullptr;
+    ilc::sim_node::LoggingBus bus(*raw, clock, writer);
+    ilc::sim_node::LoggingBus heartbeat_bus(*heartbeat_raw, clock, writer);
     po.send_heartbeat = false;  // the heartbeat thread below does
     ilc::train::BusPlant plant(bus, clock, po);
     ConfigCheckingPlant checked(plant, probe);
@@ -266,7 +270,8 @@ int main(int argc, char** argv) {
     std::printf("\n%s\n", summary.c_str());
     print_counters(plant.counters(), bus.statistics());
     if (heartbeat.failures() > 0) std::printf("heartbeat: %llu sends failed\n", (unsigned long long)heartbeat.failures());
-    if (bus.write_failures() + heartbeat_bus.write_failures() > 0) std::printf("log: %zu lines could not be written\n", bus.write_failures() + heartbeat_bus.write_failures());
+    if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
+      std::printf("log: %zu lines could not be written\n", log_writer->lines_lost());
     std::printf("results: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", cfg.out_dir.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str());
     if (checked.mismatches() > 0)

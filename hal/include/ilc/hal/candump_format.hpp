@@ -11,8 +11,10 @@
 // Formatting never allocates: the caller passes the buffer.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdio>
+#include <mutex>
 #include <span>
 #include <string_view>
 
@@ -34,21 +36,53 @@ std::size_t format_candump_frame(std::span<char> out, const CanFrame& frame);
 std::size_t format_candump_line(std::span<char> out, RealtimeTime timestamp, std::string_view interface,
                                 const CanFrame& frame);
 
-// Appends lines to a stdio stream (a FILE* so nothing allocates per frame).
+// Appends lines to a stdio stream, whole records only.
+//
+// Lines are collected in a fixed buffer (kBufferBytes, no allocation) and
+// handed to the stream in chunks of whole lines, each followed by fflush; for
+// a stream with a file descriptor (fileno >= 0) the chunk goes out with
+// write(2) directly, after fflush of anything stdio still holds, so the file
+// only ever grows by whole records. A process killed at any moment (SIGKILL,
+// a crash, a power cut aside) leaves a log that ends after a complete line: at
+// most the buffered lines are missing, never half of one. (stdio's own buffer
+// would be flushed whenever it fills, at any byte, and leave half a record.)
+// One writer may be shared by threads (a mutex orders the lines). Call flush()
+// - or destroy the writer - before the stream is closed.
 class CandumpWriter {
  public:
+  static constexpr std::size_t kBufferBytes = 16384;
+
   // `interface` must be a valid name (1..15 characters, no whitespace), else
   // every write() fails.
   CandumpWriter(std::FILE* stream, std::string_view interface);
-  // False if the line could not be formatted or written.
+  ~CandumpWriter();  // flushes what is buffered (errors then only in lines_lost())
+  CandumpWriter(const CandumpWriter&) = delete;
+  CandumpWriter& operator=(const CandumpWriter&) = delete;
+
+  // Buffers one line, writing the buffer out first when the line does not fit.
+  // False if the line could not be formatted, or writing the buffer failed
+  // (those lines are lost and counted).
   bool write(RealtimeTime timestamp, const CanFrame& frame);
-  [[nodiscard]] std::size_t lines_written() const { return lines_; }
+  // Writes the buffered lines to the stream and flushes it. False on any error
+  // since the last flush (a short write, or the stream's error indicator).
+  bool flush();
+  // Lines that reached the stream (flushed).
+  [[nodiscard]] std::size_t lines_written() const;
+  // Lines that could not be formatted or written (full disk, closed pipe, ...).
+  [[nodiscard]] std::size_t lines_lost() const;
 
  private:
+  bool flush_locked();
+
+  mutable std::mutex mutex_;
   std::FILE* stream_;
   char interface_[16] = {};
   std::size_t interface_length_ = 0;
-  std::size_t lines_ = 0;
+  std::array<char, kBufferBytes> buffer_{};
+  std::size_t used_ = 0;          // bytes in buffer_
+  std::size_t buffered_lines_ = 0;
+  std::size_t lines_ = 0;         // flushed
+  std::size_t lost_ = 0;
 };
 
 }  // namespace ilc::hal

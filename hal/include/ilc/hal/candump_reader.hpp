@@ -7,7 +7,9 @@
 // the FDF flag (4) in the FD flags nibble as newer kernels report it, and a trailing
 // " T" / " R" direction marker (candump -x).
 // Rejected with a reason: anything else, including ids that do not fit 11 bits,
-// odd hex digits, > 8 classic bytes, FD lengths that are not valid FD lengths.
+// odd hex digits, > 8 classic bytes, FD lengths that are not valid FD lengths,
+// and times a RealtimeTime cannot hold (more than 9223372035.999999999 s: the
+// seconds may have any number of digits, but must not overflow int64 ns).
 #pragma once
 
 #include <array>
@@ -27,7 +29,7 @@ enum class CandumpError : std::uint8_t {
   Ok,
   NotARecord,        // does not start with '(' (the reader skips these; parse_candump_line reports them)
   BadTimestamp,      // not "(<seconds>.<6 or 9 digits>)"
-  BadInterface,      // missing, or longer than 15 characters
+  BadInterface,      // missing, longer than 15 characters, or with a NUL/control character
   BadSeparator,      // no single space between fields, or no '#'
   BadId,             // not 3 or 8 hex digits, or out of range
   BadData,           // non-hex or odd number of digits
@@ -37,6 +39,7 @@ enum class CandumpError : std::uint8_t {
   BadErrorFrame,     // error frame with more than 8 bytes
   TrailingGarbage,   // extra text after the frame (other than " T" / " R")
   LineTooLong,       // longer than the reader's line limit
+  TimestampOutOfRange,  // seconds beyond what a RealtimeTime holds (> 9223372035, year 2262)
 };
 [[nodiscard]] std::string_view to_string(CandumpError e);
 

@@ -73,3 +73,42 @@ TEST(ExperimentConfig, FileErrorsNameTheLine) {
   EXPECT_NE(ie::load_config_file(c, path).find(":1: expected 'key = value'"), std::string::npos);
   EXPECT_NE(ie::load_config_file(c, path + ".missing").find("cannot open"), std::string::npos);
 }
+
+// Regressions of an outside bad-input run.
+TEST(ExperimentConfig, AConfigPathThatIsADirectoryIsAnError) {
+  ie::ExperimentConfig c;
+  const std::string e = ie::load_config_file(c, testing::TempDir());
+  EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
+}
+
+TEST(ExperimentConfig, SubnormalAndOverflowingNumbersSayWhatTheyAre) {
+  ie::ExperimentConfig c;
+  const std::string before = ie::describe(c);
+  const std::string under = ie::apply_setting(c, "ilc.eps_f", "1e-310");
+  EXPECT_EQ(under.find("is not a number"), std::string::npos) << under;
+  EXPECT_NE(under.find("below the smallest normal double"), std::string::npos) << under;
+  EXPECT_NE(under.find("allowed: [1e-15, 1]"), std::string::npos) << under;
+  const std::string over = ie::apply_setting(c, "ilc.f", "1e999");
+  EXPECT_NE(over.find("overflows a double"), std::string::npos) << over;
+  EXPECT_NE(ie::apply_setting(c, "ilc.solver_damping", "1e-320"), "");  // in [0, 1], but subnormal
+  EXPECT_EQ(ie::describe(c), before);
+}
+
+TEST(ExperimentConfig, EmbeddedNulCharactersAreRejected) {
+  ie::ExperimentConfig c;
+  const std::string before = ie::describe(c);
+  const std::string e = ie::apply_setting(c, "ilc.f", std::string("10\0garbage", 10));
+  EXPECT_NE(e.find("NUL"), std::string::npos) << e;
+  EXPECT_NE(ie::apply_setting(c, "out_dir", std::string("out\0/etc", 8)), "");
+  EXPECT_NE(ie::apply_setting(c, std::string("trials\0x", 8), "3"), "");
+  EXPECT_EQ(ie::describe(c), before);
+  const std::string path = testing::TempDir() + "/nul.conf";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "trials = 3\n" << std::string("ilc.f = 10\0 # hidden\n", 21);
+  }
+  const std::string fe = ie::load_config_file(c, path);
+  EXPECT_NE(fe.find(":2:"), std::string::npos) << fe;
+  EXPECT_NE(fe.find("NUL"), std::string::npos) << fe;
+  EXPECT_EQ(c.trials, 25);
+}

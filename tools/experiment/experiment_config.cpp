@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -23,10 +24,17 @@ std::string parse_double(const std::string& v, double lo, double hi, double& out
   char* end = nullptr;
   errno = 0;
   const double d = std::strtod(v.c_str(), &end);
-  if (*end != '\0' || errno == ERANGE) return "'" + v + "' is not a number";
+  if (*end != '\0') return "'" + v + "' is not a number";
+  std::ostringstream o;
+  if (errno == ERANGE) {  // a number, but not one a double holds: say which way
+    o << "'" << v << "' "
+      << (std::fabs(d) > 1 ? "overflows a double (beyond 1.8e308)"
+                           : "underflows: it is below the smallest normal double, 2.2e-308")
+      << "; allowed: [" << lo << ", " << hi << "]";
+    return o.str();
+  }
   if (!std::isfinite(d)) return "'" + v + "' is not finite";
   if (d < lo || d > hi) {
-    std::ostringstream o;
     o << "'" << v << "' is outside [" << lo << ", " << hi << "]";
     return o.str();
   }
@@ -181,6 +189,9 @@ const std::map<std::string, Key>& keys() {
 }  // namespace
 
 std::string apply_setting(ExperimentConfig& cfg, const std::string& key, const std::string& value) {
+  // A NUL would silently cut the text where C functions (strtod, fopen) read it.
+  if (key.find('\0') != std::string::npos) return "a key contains a NUL character";
+  if (value.find('\0') != std::string::npos) return trim(key) + ": the value contains a NUL character";
   const auto it = keys().find(trim(key));
   if (it == keys().end()) return "unknown key '" + trim(key) + "'";
   ExperimentConfig copy = cfg;  // nothing changes on error
@@ -191,6 +202,8 @@ std::string apply_setting(ExperimentConfig& cfg, const std::string& key, const s
 }
 
 std::string load_config_file(ExperimentConfig& cfg, const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return path + ": is a directory, not a configuration file";
   std::ifstream in(path);
   if (!in) return path + ": cannot open";
   ExperimentConfig copy = cfg;
@@ -207,6 +220,7 @@ std::string load_config_file(ExperimentConfig& cfg, const std::string& path) {
     const std::string e = apply_setting(copy, line.substr(0, eq), line.substr(eq + 1));
     if (!e.empty()) return path + ":" + std::to_string(n) + ": " + e;
   }
+  if (in.bad()) return path + ": read error after line " + std::to_string(n);
   cfg = copy;
   return {};
 }

@@ -3,7 +3,7 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
-add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp)
+add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_output_directory.cpp)
 target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
@@ -26,3 +26,12 @@ add_test(NAME experiment_outputs_csv_and_plots
           --config ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf
           --work ${CMAKE_CURRENT_BINARY_DIR}/outputs)
 set_tests_properties(experiment_outputs_csv_and_plots PROPERTIES LABELS "experiment" TIMEOUT 300)
+
+# Results and logs are safe: a full file system, a log on /dev/full, two runs on
+# one directory, SIGTERM mid-run, a directory as --config (check_run_safety.sh).
+if(TARGET ilc-log-check AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME experiment_run_safety
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_safety.sh $<TARGET_FILE:ilc-demo> $<TARGET_FILE:ilc-log-check>
+            ${CMAKE_CURRENT_BINARY_DIR}/run_safety)
+  set_tests_properties(experiment_run_safety PROPERTIES LABELS "experiment" TIMEOUT 300)
+endif()

@@ -31,6 +31,8 @@ expect 2 "whole number" "$train" --loopback --period -1
 expect 2 "whole number" "$train" --loopback --period 20ms
 expect 2 "sim.noise_px" "$train" --loopback --noise-px -1 --out "$work/never"
 expect 2 "needs --loopback" "$train" --can vcan0 --sim-timing x.csv
+expect 2 "is a directory" "$train" --loopback --config "$work" --out "$work/never"
+expect 2 "is a directory" "$sim" --can vcan0 --config "$work"
 expect 2 "cannot read" "$check" "$work/missing.log"
 expect 2 "no log given" "$check"
 [ ! -e "$work/never" ] || { echo "FAIL: a refused run created its output directory"; fails=$((fails + 1)); }

@@ -17,6 +17,7 @@
 #include "experiment_options.hpp"
 #include "experiment_runner.hpp"
 #include "experiment_session.hpp"
+#include "stop_signal.hpp"
 #include "ilc/sim/world.hpp"
 #include "sim_plant.hpp"
 #ifdef ILC_DEMO_HAS_BUS
@@ -44,16 +45,25 @@ void usage(const ie::ExperimentConfig& defaults) {
       "  --plant bus|direct  bus: through the CAN dictionary to simulated drive/camera nodes on an\n"
       "                    in-process loopback bus (default; what ilc-train does over SocketCAN);\n"
       "                    direct: the simulator called in-process, no bus\n"
-      "  --log FILE        with --plant bus: candump -L format log of all bus traffic\n"
+      "  --log FILE        with --plant bus: candump -L format log of all bus traffic (whole\n"
+      "                    records only, also when the run is interrupted)\n"
       "  --quiet           no per-trial progress lines\n"
       "  --help            this text\n\n"
+      "The output directory is locked while a run uses it (a second run on it is refused), and\n"
+      "its result files are replaced only by a complete new set (written aside, then renamed).\n"
+      "SIGINT/SIGTERM stop the run cleanly: the trial in progress is aborted, the log is\n"
+      "completed, the results are not written (the directory keeps what it had).\n\n"
+      "exit status: 0 done, 2 bad option or configuration (or the run failed), 4 the results or\n"
+      "the log could not be written or the output directory is in use, 128+N stopped by signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
       ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
 
-int fail(const std::string& msg) {
+constexpr int kExitOutput = 4;
+
+int fail(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "ilc-demo: %s\n", msg.c_str());
-  return 2;
+  return code;
 }
 
 }  // namespace
@@ -96,44 +106,75 @@ int main(int argc, char** argv) {
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
 
+  // Locked from here to the end: a second run on the same directory is refused now.
+  std::unique_ptr<ie::OutputDirectory> out;
+  try {
+    out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
+  } catch (const ie::OutputError& e) {
+    return fail(e.what(), kExitOutput);
+  }
+  ilc::train::install_stop_handlers();
+
   try {
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
     ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+    runner.set_stop_flag(&ilc::train::stop_flag());
     std::string plant_error;
+    int complete_trials = 0;
     auto on_trial = [&](const ie::TrialResult& r) {
+      if (!r.aborted) ++complete_trials;
       if (!quiet) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
       if (r.aborted && !plant_error.empty()) std::printf("        bus: %s\n", plant_error.c_str());
       std::fflush(stdout);
     };
     std::vector<ie::NamedRun> runs;
+    std::string log_error;
     if (over_bus) {
 #ifdef ILC_DEMO_HAS_BUS
-      std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
+      std::FILE* log = nullptr;
       if (!log_path.empty()) {
-        log.reset(std::fopen(log_path.c_str(), "w"));
-        if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno));
+        log = std::fopen(log_path.c_str(), "w");
+        if (log == nullptr) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
       }
-      ilc::train::InProcessCellOptions co;
-      co.log = log.get();
-      ilc::train::InProcessCell cell(wc, co);
-      ilc::train::BusPlant& plant = cell.plant();
-      if (!plant.start_network()) return fail("in-process bus: " + plant.last_error());
-      runs = ie::run_methods(runner, plant, cfg, [&](const ie::TrialResult& r) {
-        plant_error = plant.last_error();
-        on_trial(r);
-        plant.clear_error();
-      });
-      plant.stop_network();
-      cell.flush_log();
+      {
+        ilc::train::InProcessCellOptions co;
+        co.log = log;
+        ilc::train::InProcessCell cell(wc, co);
+        ilc::train::BusPlant& plant = cell.plant();
+        if (!plant.start_network()) return fail("in-process bus: " + plant.last_error());
+        runs = ie::run_methods(runner, plant, cfg, [&](const ie::TrialResult& r) {
+          plant_error = plant.last_error();
+          on_trial(r);
+          plant.clear_error();
+        });
+        plant.stop_network();
+        if (!cell.finish_log())
+          log_error = std::to_string(cell.log_lines_lost()) + " of " +
+                      std::to_string(cell.log_lines() + cell.log_lines_lost()) + " lines could not be written";
+      }  // the cell, and with it the log's writer, ends before the stream is closed
+      if (log != nullptr && std::fclose(log) != 0 && log_error.empty())
+        log_error = std::string("close: ") + std::strerror(errno);
 #endif
     } else {
       ie::SimPlant plant(world);
       runs = ie::run_methods(runner, plant, cfg, on_trial);
     }
-    const std::string summary = ie::write_outputs(cfg, runs, world);
+    if (!log_error.empty()) std::fprintf(stderr, "ilc-demo: cannot write the log %s: %s\n", log_path.c_str(), log_error.c_str());
+    if (ilc::train::stop_signal() != 0) {
+      std::fprintf(stderr,
+                   "ilc-demo: stopped by %s: the trial in progress was aborted and the drives stopped; %d trial(s) "
+                   "were complete; their results are not written (%s keeps what it had)%s\n",
+                   ilc::train::stop_signal_name(), complete_trials, cfg.out_dir.c_str(),
+                   log_path.empty() || !log_error.empty() ? "" : ("; the log " + log_path + " is complete").c_str());
+      return 128 + ilc::train::stop_signal();
+    }
+    const std::string summary = ie::write_outputs(*out, cfg, runs, world);
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", summary.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str());
+    if (!log_error.empty()) return kExitOutput;  // the results are complete, the log is not
+  } catch (const ie::OutputError& e) {
+    return fail(e.what(), kExitOutput);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -77,6 +77,11 @@ void ExperimentRunner::run_samples(TrialPlant& plant, int trial, TrialResult& r,
       break;
     }
     if (finished) break;
+    if (stop_requested()) {  // before u is applied: plant.stop() then ends this cycle, as at a trial's end
+      r.aborted = true;
+      r.abort_reason = "interrupted at sample " + std::to_string(k);
+      break;
+    }
     if (!plant.apply(u)) {
       r.aborted = true;
       r.abort_reason = "plant rejected the command at sample " + std::to_string(k);
@@ -153,7 +158,7 @@ MethodRun ExperimentRunner::run_ilc_with(TrialPlant& plant, const ProgressFn& pr
   }
 
   MethodRun run;
-  for (int i = 0; i < config_.trials; ++i) {
+  for (int i = 0; i < config_.trials && !stop_requested(); ++i) {
     TrialResult r;
     r.method = "ilc";
     r.trial = i + 1;
@@ -207,7 +212,7 @@ MethodRun ExperimentRunner::run_broyden(TrialPlant& plant, const ProgressFn& pro
   check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");
 
   MethodRun run;
-  for (int i = 0; i < config_.trials; ++i) {
+  for (int i = 0; i < config_.trials && !stop_requested(); ++i) {
     TrialResult r;
     r.method = "broyden";
     r.trial = i + 1;

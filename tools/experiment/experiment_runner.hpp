@@ -7,6 +7,7 @@
 // truth for reporting only; the controllers never see it).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -59,6 +60,13 @@ class ExperimentRunner {
   MethodRun run_broyden(TrialPlant& plant, const ProgressFn& progress = {}) const;
   MethodRun run(const std::string& method, TrialPlant& plant, const ProgressFn& progress = {}) const;
 
+  // A flag (set by a SIGINT/SIGTERM handler) checked after every step, before
+  // its command is applied: once it is set the running trial ends as aborted
+  // ("interrupted"), the plant is stopped as at any trial's end, and no further
+  // trial starts.
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
+  [[nodiscard]] bool stop_requested() const { return stop_ != nullptr && stop_->load(); }
+
  private:
   template <typename Kernel>
   MethodRun run_ilc_with(TrialPlant& plant, const ProgressFn& progress) const;
@@ -70,6 +78,7 @@ class ExperimentRunner {
   ExperimentConfig config_;
   const sim::Demonstration& demo_;
   const sim::ImageFeatureModel& model_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 // Trials whose per-sample errors are written out (paper Figs. 7-9): the first,

@@ -1,20 +1,12 @@
 #include "results_writer.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 #include "ilc/core/training_events.hpp"
 
 namespace ilc::experiment {
 namespace {
-
-std::ofstream open(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  return f;
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -35,40 +27,40 @@ std::string events_text(const TrialResult& r, double tau) {
 
 }  // namespace
 
-void write_trials_csv(const std::string& path, const std::vector<NamedRun>& runs) {
-  auto f = open(path);
-  f << kTrialsHeader << "\n";
+std::string trials_csv(const std::vector<NamedRun>& runs) {
+  std::string f = std::string(kTrialsHeader) + "\n";
   for (const auto& nr : runs)
     for (const auto& t : nr.run.trials) {
       char line[256];
       std::snprintf(line, sizeof line, "%s,%d,%.2f,%d,%.6f,%.6f,%.9e,%d\n", t.method.c_str(), t.trial, t.segment_end_s,
                     t.samples_tracked, t.rms_mm, t.max_mm, t.max_feature_err, t.left_permitted_region ? 1 : 0);
-      f << line;
+      f += line;
     }
+  return f;
 }
 
-void write_errors_csv(const std::string& path, const TrialResult& trial) {
-  auto f = open(path);
-  f << kErrorsHeader << "\n";
+std::string errors_csv(const TrialResult& trial) {
+  std::string f = std::string(kErrorsHeader) + "\n";
   for (const auto& e : trial.samples) {
     char line[192];
     std::snprintf(line, sizeof line, "%.2f,%.6f,%.6f,%.6f,%.9e\n", e.t, 1000 * e.cartesian(0), 1000 * e.cartesian(1),
                   1000 * e.cartesian(2), e.image_norm);
-    f << line;
+    f += line;
   }
+  return f;
 }
 
-void write_demonstration_csv(const std::string& path, const sim::Demonstration& demo, double pixel_pitch_m) {
-  auto f = open(path);
-  f << "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n";
+std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch_m) {
+  std::string f = "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n";
   for (std::size_t k = 0; k < demo.samples(); ++k) {
     char line[256];
     const auto& x = demo.x_d(k);
     std::snprintf(line, sizeof line, "%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", demo.time(k),
                   x(0) / pixel_pitch_m, x(1) / pixel_pitch_m, x(2) / pixel_pitch_m, x(3) / pixel_pitch_m,
                   x(4) / pixel_pitch_m, x(5) / pixel_pitch_m, x(6) / pixel_pitch_m, x(7) / pixel_pitch_m);
-    f << line;
+    f += line;
   }
+  return f;
 }
 
 std::string progress_line(const TrialResult& r, int trials) {

@@ -1,5 +1,6 @@
-// Writes the experiment's results under out_dir (stable names and headers;
-// later tools and users read them):
+// The text of the experiment's result files (stable names and headers; later
+// tools and users read them). Writing them is OutputDirectory's job
+// (output_directory.hpp: checked writes, replaced whole):
 //   trials.csv                 one row per method and trial
 //   errors_<method>_<trial>.csv per-sample errors of the traced trials
 //   demonstration.csv          the desired feature trajectories (pixels), for Fig. 5
@@ -22,10 +23,9 @@ struct NamedRun {
   MethodRun run;
 };
 
-// Throws std::runtime_error when a file cannot be written.
-void write_trials_csv(const std::string& path, const std::vector<NamedRun>& runs);
-void write_errors_csv(const std::string& path, const TrialResult& trial);
-void write_demonstration_csv(const std::string& path, const sim::Demonstration& demo, double pixel_pitch_m);
+std::string trials_csv(const std::vector<NamedRun>& runs);
+std::string errors_csv(const TrialResult& trial);
+std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch_m);
 std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentConfig& config);
 std::string progress_line(const TrialResult& r, int trials);
 

@@ -17,7 +17,8 @@ void write_sync_responses_csv(const std::string& path, const std::vector<SyncRes
       std::fprintf(f, "%u,0,\n", static_cast<unsigned>(r.counter));
     }
   }
-  const bool ok = std::fflush(f) == 0;
+  // ferror: a write that failed earlier (full disk) leaves nothing for fflush to report.
+  const bool ok = std::fflush(f) == 0 && std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path);
 }
 

@@ -9,7 +9,7 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
-add_library(ilc_experiment_app STATIC experiment_options.cpp experiment_session.cpp)
+add_library(ilc_experiment_app STATIC experiment_options.cpp experiment_session.cpp stop_signal.cpp)
 target_include_directories(ilc_experiment_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ilc_experiment_app PUBLIC ilc_experiment PRIVATE ilc_warnings)
 

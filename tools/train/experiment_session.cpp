@@ -1,8 +1,6 @@
 #include "experiment_session.hpp"
 
-#include <cstdio>
-#include <filesystem>
-#include <stdexcept>
+#include <string>
 
 namespace ilc::experiment {
 
@@ -19,34 +17,32 @@ sim::WorldConfig world_config_for(const ExperimentConfig& cfg) {
 std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,
                                   const std::function<void(const TrialResult&)>& on_trial) {
   std::vector<NamedRun> runs;
-  for (const auto& m : cfg.methods) runs.push_back({m, runner.run(m, plant, on_trial)});
+  for (const auto& m : cfg.methods) {
+    if (runner.stop_requested()) break;
+    runs.push_back({m, runner.run(m, plant, on_trial)});
+  }
   return runs;
 }
 
-std::string write_outputs(const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
+std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
                           const sim::World& reference) {
-  std::filesystem::create_directories(cfg.out_dir);
-  // Remove what an earlier run left here (its traced trials and its plots), so
-  // the directory describes this run only: plot-demo draws every errors_*.csv.
-  for (const auto& entry : std::filesystem::directory_iterator(cfg.out_dir)) {
-    const std::string name = entry.path().filename().string();
-    const bool traced = name.rfind("errors_", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv";
-    const bool plot = name.rfind("fig", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".svg";
-    if (entry.is_regular_file() && (traced || plot)) std::filesystem::remove(entry.path());
-  }
   for (const NamedRun& nr : runs)
     for (int t : trials_to_trace(nr.run))
-      write_errors_csv(cfg.out_dir + "/errors_" + nr.method + "_" + std::to_string(t) + ".csv",
-                       nr.run.trials[static_cast<std::size_t>(t - 1)]);
-  write_trials_csv(cfg.out_dir + "/trials.csv", runs);
-  write_demonstration_csv(cfg.out_dir + "/demonstration.csv", reference.demonstration(),
-                          reference.config().camera.pixel_pitch);
+      out.add("errors_" + nr.method + "_" + std::to_string(t) + ".csv",
+              errors_csv(nr.run.trials[static_cast<std::size_t>(t - 1)]));
+  out.add("trials.csv", trials_csv(runs));
+  out.add("demonstration.csv", demonstration_csv(reference.demonstration(), reference.config().camera.pixel_pitch));
   const std::string summary = summary_table(runs, cfg);
-  const std::string path = cfg.out_dir + "/summary.txt";
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write " + path);
-  const bool ok = std::fputs(summary.c_str(), f) >= 0;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path);
+  out.add("summary.txt", summary);
+  // What an earlier run left that this one does not replace: its other traced
+  // trials and its plots (plot-demo draws every errors_*.csv).
+  out.commit([](const std::string& name) {
+    auto ends_with = [&](const char* tail) {
+      const std::size_t n = std::char_traits<char>::length(tail);
+      return name.size() > n && name.compare(name.size() - n, n, tail) == 0;
+    };
+    return (name.rfind("errors_", 0) == 0 && ends_with(".csv")) || (name.rfind("fig", 0) == 0 && ends_with(".svg"));
+  });
   return summary;
 }
 

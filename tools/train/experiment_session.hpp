@@ -12,6 +12,7 @@
 #include "experiment_runner.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_config.hpp"
+#include "output_directory.hpp"
 #include "results_writer.hpp"
 
 namespace ilc::experiment {
@@ -23,8 +24,12 @@ sim::WorldConfig world_config_for(const ExperimentConfig& cfg);
 std::vector<NamedRun> run_methods(const ExperimentRunner& runner, TrialPlant& plant, const ExperimentConfig& cfg,
                                   const std::function<void(const TrialResult&)>& on_trial);
 
-// Writes every result file and returns the summary table. Throws std::runtime_error.
-std::string write_outputs(const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
+// Writes every result file into `out` (cfg.out_dir, locked since the run
+// began) and returns the summary table. The files of an earlier run are
+// replaced only once the whole new set is written; then its other traced
+// trials (errors_*.csv) and its plots (fig*.svg) are removed, so the directory
+// describes this run only. Throws OutputError (output_directory.hpp).
+std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
                           const sim::World& reference);
 
 }  // namespace ilc::experiment

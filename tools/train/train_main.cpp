@@ -23,6 +23,7 @@
 #include "ilc/hal/node_filters.hpp"
 #include "ilc/hal/socketcan_bus.hpp"
 #include "logging_bus.hpp"
+#include "stop_signal.hpp"
 #include "threaded_sim.hpp"
 
 namespace ie = ilc::experiment;
@@ -53,9 +54,17 @@ void usage(const ie::ExperimentConfig& defaults) {
       "  --quiet              no per-trial progress lines\n"
       "  --help               this text\n\n"
       "experiment (as ilc-demo):\n%s\n"
+      "The output directory is locked while a run uses it (a second run on it is refused), and\n"
+      "its result files are replaced only by a complete new set (written aside, then renamed).\n"
+      "SIGINT/SIGTERM stop the run cleanly: the trial in progress is aborted, the drives are\n"
+      "stopped and the network put to pre-operational, the log is completed, the results are\n"
+      "not written (the directory keeps what it had). During bring-up the signal takes effect\n"
+      "when bring-up ends (at most --bringup-timeout).\n\n"
       "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts) or the\n"
       "cell runs another world configuration than this one (checked at every trial's start),\n"
-      "2 bad option or configuration, 3 the network could not be brought up.\n\n"
+      "2 bad option or configuration, 3 the network could not be brought up, 4 the results,\n"
+      "the log or a timing file could not be written or the output directory is in use,\n"
+      "128+N stopped by signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
       ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
@@ -103,6 +112,8 @@ class ConfigCheckingPlant final : public ie::TrialPlant {
   bool first_ = false;
   int mismatches_ = 0;
 };
+
+constexpr int kExitOutput = 4;
 
 int fail(const std::string& msg, int code = 2) {
   std::fprintf(stderr, "ilc-train: %s\n", msg.c_str());
@@ -173,16 +184,25 @@ int main(int argc, char** argv) {
   po.record_timing = !timing_path.empty();
   if (po.period > hal::Duration::zero()) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
 
+  // Locked from here to the end: a second run on the same directory is refused now.
+  std::unique_ptr<ie::OutputDirectory> out;
+  try {
+    out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
+  } catch (const ie::OutputError& e) {
+    return fail(e.what(), kExitOutput);
+  }
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
   if (!log_path.empty()) {
     log.reset(std::fopen(log_path.c_str(), "w"));
-    if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno));
+    if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
   }
+  ilc::train::install_stop_handlers();
   try {
     // Everything slow is built before any socket is open or the nodes are started.
     const ilc::sim::World reference(ie::world_config_for(cfg));  // demonstration + kinematics for reporting
     ilc::sim::World probe(ie::world_config_for(cfg));            // the configuration check's world
     ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    runner.set_stop_flag(&ilc::train::stop_flag());
     SystemBusClock clock;
 
     // The bus: SocketCAN, or a real-time loopback medium with the nodes on a thread.
@@ -263,15 +283,30 @@ int main(int argc, char** argv) {
     plant.stop_network();
     heartbeat.stop();
     if (sim) sim->stop();
-
-    const std::string summary = ie::write_outputs(cfg, runs, reference);
+    std::string log_error;
+    if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
+      log_error = std::to_string(log_writer->lines_lost()) + " of " +
+                  std::to_string(log_writer->lines_written() + log_writer->lines_lost()) + " lines could not be written";
+    if (log && std::fclose(log.release()) != 0 && log_error.empty()) log_error = std::string("close: ") + std::strerror(errno);
+    if (!log_error.empty()) std::fprintf(stderr, "ilc-train: cannot write the log %s: %s\n", log_path.c_str(), log_error.c_str());
+    if (ilc::train::stop_signal() != 0) {
+      int complete = 0;
+      for (const auto& nr : runs)
+        for (const auto& t : nr.run.trials) complete += t.aborted ? 0 : 1;
+      std::fprintf(stderr,
+                   "ilc-train: stopped by %s: the trial in progress was aborted, the drives stopped and the network "
+                   "put to pre-operational; %d trial(s) were complete; their results are not written (%s keeps what it "
+                   "had)%s\n",
+                   ilc::train::stop_signal_name(), complete, cfg.out_dir.c_str(),
+                   log_path.empty() || !log_error.empty() ? "" : ("; the log " + log_path + " is complete").c_str());
+      return 128 + ilc::train::stop_signal();
+    }
+    const std::string summary = ie::write_outputs(*out, cfg, runs, reference);
     if (!timing_path.empty()) ilc::train::write_cycle_timing_csv(timing_path, plant.timing(), po.period);
     if (sim && !sim_timing_path.empty()) ilc::sim_node::write_sync_responses_csv(sim_timing_path, sim->nodes().timing());
     std::printf("\n%s\n", summary.c_str());
     print_counters(plant.counters(), bus.statistics());
     if (heartbeat.failures() > 0) std::printf("heartbeat: %llu sends failed\n", (unsigned long long)heartbeat.failures());
-    if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
-      std::printf("log: %zu lines could not be written\n", log_writer->lines_lost());
     std::printf("results: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", cfg.out_dir.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str());
     if (checked.mismatches() > 0)
@@ -279,10 +314,13 @@ int main(int argc, char** argv) {
                       " trial(s) started from another state than this configuration gives: the cell runs another "
                       "configuration, the results do not describe this one",
                   1);
+    if (!log_error.empty()) return fail("the results are complete, the log is not (see above)", kExitOutput);
     const auto& c = plant.counters();
     if (bus_failed || c.reply_timeouts > 0 || c.ack_timeouts > 0 || c.send_failures > 0 || c.nodes_lost > 0 ||
         heartbeat.failures() > 0)
       return fail("the bus failed during the run (see the counters above)", 1);
+  } catch (const ie::OutputError& e) {
+    return fail(e.what(), kExitOutput);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

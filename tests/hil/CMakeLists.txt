@@ -1,8 +1,10 @@
-# Hardware-in-the-loop tests of the cell over CAN: the simulated nodes
-# (tools/sim_node) and the controller's BusPlant (tools/train) on an in-process
-# loopback bus, the candump log checker, and - through tools/with-vcan, on a
-# host vcan or in the QEMU VM - ilc-sim and ilc-train as two processes on vcan0.
-# vm_smoke/ belongs to the vcan-VM helper.
+# Tests of the cell over CAN: the simulated nodes (tools/sim_node) and the
+# controller's BusPlant (tools/train) on an in-process loopback bus, the
+# candump log checker and the programs' command lines - label "cell": no vcan,
+# no VM, fast - and, through tools/with-vcan on a host vcan or in the QEMU VM,
+# ilc-sim and ilc-train as two processes on vcan0 - labels "hil;vm" (the test
+# names keep their historical "hil." prefix). vm_smoke/ belongs to the
+# vcan-VM helper.
 add_subdirectory(vm_smoke)
 
 if(NOT TARGET ilc_bus_plant OR NOT TARGET ilc_log_check)
@@ -13,7 +15,7 @@ add_executable(test_hil_loopback test_sim_nodes.cpp test_bus_plant.cpp test_log_
 target_include_directories(test_hil_loopback PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_hil_loopback PRIVATE ilc_bus_plant ilc_experiment_app ilc_log_check GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_hil_loopback PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_hil_loopback TEST_PREFIX "hil.loopback." PROPERTIES LABELS "hil" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_hil_loopback TEST_PREFIX "hil.loopback." PROPERTIES LABELS "cell" DISCOVERY_TIMEOUT 60)
 
 # ilc-train --loopback (nodes on a second thread) gives ilc-demo's results.
 # (A cross build runs the programs through its emulator.)
@@ -21,13 +23,13 @@ add_test(NAME hil.loopback_threads_equal_in_process
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_threaded_loopback.sh ${CMAKE_BINARY_DIR}
           ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/threaded_loopback
           ${CMAKE_CROSSCOMPILING_EMULATOR})
-set_tests_properties(hil.loopback_threads_equal_in_process PROPERTIES LABELS "hil" TIMEOUT 120)
+set_tests_properties(hil.loopback_threads_equal_in_process PROPERTIES LABELS "cell" TIMEOUT 120)
 
 # Bad options and configurations are refused with a clear message.
 add_test(NAME hil.cli_errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli
           ${CMAKE_CROSSCOMPILING_EMULATOR})
-set_tests_properties(hil.cli_errors PROPERTIES LABELS "hil" TIMEOUT 60)
+set_tests_properties(hil.cli_errors PROPERTIES LABELS "cell" TIMEOUT 60)
 
 # The VM runs this machine's x86-64 kernel and root: native builds only.
 if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TARGET ilc-train

@@ -12,6 +12,7 @@ set_tests_properties(hil.vm_smoke.candump_roundtrip PROPERTIES
   TIMEOUT 420)
 
 # The log checker must reject wrong logs, or the smoke test could not fail.
+# It runs on the host alone (no vcan, no VM): label "cell".
 add_test(NAME hil.vm_smoke.checker_rejects_bad_logs
   COMMAND bash "${ILC_VM_SMOKE_DIR}/test_checker.sh")
-set_tests_properties(hil.vm_smoke.checker_rejects_bad_logs PROPERTIES LABELS "hil")
+set_tests_properties(hil.vm_smoke.checker_rejects_bad_logs PROPERTIES LABELS "cell")

@@ -13,6 +13,8 @@ iface=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 [ -s "$log" ] || fail "candump log $log is missing or empty"
+# candump -d reports frames the kernel dropped before candump read them.
+if grep -q DROPCOUNT "$log"; then fail "candump dropped frames: $(grep DROPCOUNT "$log" | tail -1)"; fi
 
 # FD frames: mask CANFD_FDF (0x4) out of the flags digit (see frames.expected).
 normalise() {

@@ -78,6 +78,9 @@ sed -i '4s/^(1700000000\./(1600000000./' "$tmp/x"
 expect fail "timestamp going backwards" "$tmp/x"
 : >"$tmp/x"
 expect fail "empty log" "$tmp/x"
+write_log "$tmp/x" vcan0 5A0#00 "${frames[@]}" 5AF#FF
+echo "DROPCOUNT: dropped 3 CAN frames on 'vcan0' socket (total drops 3)" >>"$tmp/x"
+expect fail "candump reported dropped frames" "$tmp/x"
 expect fail "missing log" "$tmp/does-not-exist"
 
 [ "$failures" -eq 0 ] || { echo "$failures checker self-test(s) failed"; exit 1; }

@@ -24,6 +24,7 @@ option(ILC_BUILD_HAL "Build hal/ (CAN frames, bus backends, CANopen dictionary)"
 option(ILC_BUILD_SIM "Build sim/ (simulated arm, drives and camera)" ${ILC_HOSTED})
 option(ILC_BUILD_TOOLS "Build tools/ (demo, trainer, benchmarks)" ${ILC_HOSTED})
 option(ILC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ILC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -45,6 +46,10 @@ endif()
 if(ILC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(ILC_BUILD_FUZZERS)
+  # The fuzz preset: only the fuzz targets (the CTest runs of them live in the
+  # ordinary build, tests/fuzz/CMakeLists.txt).
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(IlcInstall)

@@ -42,3 +42,14 @@ if(ILC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# The fuzz preset (tests/fuzz): everything it builds is instrumented for
+# libFuzzer's coverage and checked by ASan/UBSan (UB aborts, so the fuzzer sees
+# it); the fuzz executables link the fuzzer runtime themselves.
+if(ILC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ILC_BUILD_FUZZERS needs clang (libFuzzer); use the fuzz preset (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

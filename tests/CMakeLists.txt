@@ -37,7 +37,7 @@ endfunction()
 
 set(_ilc_area_needs_hal hal hil)
 set(_ilc_area_needs_sim sim experiment)
-foreach(area core hal sim experiment install cross firmware hil timing)
+foreach(area core hal sim experiment install cross firmware hil timing fuzz)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     continue()
   endif()

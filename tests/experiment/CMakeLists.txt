@@ -28,10 +28,14 @@ add_test(NAME experiment_outputs_csv_and_plots
 set_tests_properties(experiment_outputs_csv_and_plots PROPERTIES LABELS "experiment" TIMEOUT 300)
 
 # Results and logs are safe: a full file system, a log on /dev/full, two runs on
-# one directory, SIGTERM mid-run, a directory as --config (check_run_safety.sh).
+# one directory, SIGTERM/SIGINT mid-run, a directory as --config (check_run_safety.sh).
 if(TARGET ilc-log-check AND NOT CMAKE_CROSSCOMPILING)
+  set(_ilc_train_arg "")
+  if(TARGET ilc-train)
+    set(_ilc_train_arg $<TARGET_FILE:ilc-train>)
+  endif()
   add_test(NAME experiment_run_safety
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_safety.sh $<TARGET_FILE:ilc-demo> $<TARGET_FILE:ilc-log-check>
-            ${CMAKE_CURRENT_BINARY_DIR}/run_safety)
+            ${CMAKE_CURRENT_BINARY_DIR}/run_safety ${_ilc_train_arg})
   set_tests_properties(experiment_run_safety PROPERTIES LABELS "experiment" TIMEOUT 300)
 endif()

@@ -10,10 +10,12 @@
 #   4. SIGTERM stops a run cleanly: exit 143 with a message, the earlier
 #      results untouched, and the --log ends with a whole record and passes
 #      ilc-log-check (it used to be cut mid-record);
-#   5. a --config that is a directory is an error.
-# Usage: check_run_safety.sh ILC_DEMO ILC_LOG_CHECK WORK
+#   5. a --config that is a directory is an error;
+#   6. (with ILC_TRAIN) SIGINT stops ilc-train --loopback (two threads, a
+#      heartbeat thread) cleanly too: exit 130, its log whole and passing.
+# Usage: check_run_safety.sh ILC_DEMO ILC_LOG_CHECK WORK [ILC_TRAIN]
 set -uo pipefail
-demo=$1 check=$2 work=$3
+demo=$1 check=$2 work=$3 train=${4:-}
 rm -rf "$work"
 mkdir -p "$work"
 fails=0
@@ -75,6 +77,25 @@ rc=0
 [ "$rc" -eq 2 ] || fail "--config DIR: exit $rc, want 2"
 grep -q "is a directory" "$work/config_dir.out" || fail "--config DIR: message: $(cat "$work/config_dir.out")"
 [ -e "$work/never" ] && fail "--config DIR: the refused run created its output directory"
+
+# 6. ilc-train over the threaded loopback cell, stopped by SIGINT.
+if [ -n "$train" ]; then
+  "$train" --loopback --trials 400 --quiet --log "$work/train.log" --out "$work/train_out" > "$work/train.out" 2>&1 &
+  pid=$!
+  for _ in $(seq 200); do
+    [ "$(stat -c %s "$work/train.log" 2>/dev/null || echo 0)" -gt 1000000 ] && break
+    sleep 0.05
+  done
+  kill -INT "$pid"
+  rc=0
+  wait "$pid" || rc=$?
+  [ "$rc" -eq 130 ] || fail "ilc-train SIGINT: exit $rc, want 130: $(cat "$work/train.out")"
+  grep -q "stopped by SIGINT" "$work/train.out" || fail "ilc-train SIGINT: no message: $(cat "$work/train.out")"
+  [ -e "$work/train_out/trials.csv" ] && fail "ilc-train SIGINT: an interrupted run wrote results"
+  [ "$(tail -c 1 "$work/train.log" | od -An -c | tr -d ' ')" = '\n' ] || fail "ilc-train SIGINT: the log ends mid-record"
+  "$check" "$work/train.log" > "$work/train_log_check.out" 2>&1 ||
+    fail "ilc-train SIGINT: ilc-log-check rejects the log: $(tail -20 "$work/train_log_check.out")"
+fi
 
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

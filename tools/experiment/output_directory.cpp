@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -71,25 +72,36 @@ OutputDirectory::OutputDirectory(std::string dir, WriteFn write) : dir_(std::mov
   const std::string lock_path = dir_ + "/" + kLockName;
   lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) throw OutputError("cannot create the lock file " + lock_path + ": " + reason(errno));
+  bool locked = true;
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
-    char pid[32] = {};
-    const ssize_t n = ::pread(lock_fd_, pid, sizeof pid - 1, 0);
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    if (err == EWOULDBLOCK) {
-      std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
-      throw OutputError("the output directory " + dir_ + " is in use by another run (pid " + holder + " holds " +
-                        lock_path + "); wait for it to finish or choose another output directory");
+    locked = false;
+    if (err == ENOLCK || err == EOPNOTSUPP || err == ENOSYS) {
+      // A file system without locks (some network shares): no other run can be
+      // kept out, so say so rather than refuse to run at all.
+      std::fprintf(stderr, "warning: %s cannot be locked (%s): a second run on it would not be refused\n",
+                   lock_path.c_str(), reason(err).c_str());
+    } else {
+      char pid[32] = {};
+      const ssize_t n = ::pread(lock_fd_, pid, sizeof pid - 1, 0);
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      if (err == EWOULDBLOCK) {
+        std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
+        while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
+        throw OutputError("the output directory " + dir_ + " is in use by another run (pid " + holder + " holds " +
+                          lock_path + "); wait for it to finish or choose another output directory");
+      }
+      throw OutputError("cannot lock " + lock_path + ": " + reason(err));
     }
-    throw OutputError("cannot lock " + lock_path + ": " + reason(err));
   }
   // The holder's pid, for the message above. Informational only: the flock is
   // the lock, so a failure to record the pid (full disk) changes nothing.
   const std::string me = std::to_string(::getpid()) + "\n";
   if (::ftruncate(lock_fd_, 0) == 0) (void)!::pwrite(lock_fd_, me.data(), me.size(), 0);
-  // Staging directories of an earlier run that died: nobody else can own them now.
+  // Staging directories of an earlier run that died: with the lock held nobody
+  // else can own them.
+  if (!locked) return;
   for (const auto& entry : fs::directory_iterator(dir_, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind(kStagingPrefix, 0) == 0 && entry.is_directory(ec)) fs::remove_all(entry.path(), ec);

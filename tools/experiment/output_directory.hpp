@@ -10,7 +10,9 @@
 // another OutputDirectory in this one) is refused at once with a message
 // naming the holder's pid, instead of both writing into it and mixing their
 // files. The lock file stays (removing it would let a third run lock a new
-// file while the second still holds the old one).
+// file while the second still holds the old one). On a file system that has
+// no locks (flock fails with ENOLCK/EOPNOTSUPP, some network shares) the run
+// goes on with a warning on stderr: nothing could keep a second run out there.
 //
 // Commit, in this order:
 //   1. every file is written into a fresh staging directory inside DIR

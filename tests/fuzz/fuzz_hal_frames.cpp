@@ -1,6 +1,7 @@
 // Fuzz target: what a node does with a frame off the bus - hal::identify(),
-// every decoder of the dictionary (hal/include/ilc/hal/*_codec.hpp) and the
-// camera feature assembler - on frames built from arbitrary bytes.
+// every decoder of the dictionary (hal/include/ilc/hal/*_codec.hpp), the error
+// frame classifier and the camera feature assembler - on frames built from
+// arbitrary bytes.
 // Invariants beyond the sanitizers': a frame a decoder accepts is exactly the
 // frame its encoder makes of the decoded value (nothing accepted that the
 // dictionary does not describe, nothing lost in decoding); decoded physical
@@ -21,6 +22,7 @@
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
 #include "ilc/hal/emcy_codec.hpp"
+#include "ilc/hal/error_frame.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
 #include "ilc/hal/message_id.hpp"
 #include "ilc/hal/nmt_codec.hpp"
@@ -108,6 +110,7 @@ void expect_round_trip(const R& decoded, const CanFrame& frame, Encode encode) {
 
 void decode_everything(const CanFrame& f, SyncCounter expected) {
   (void)to_string(identify(f).kind);
+  if (const auto e = classify_error_frame(f); e.ok()) ILC_FUZZ_CHECK(f.is_error());
   expect_round_trip(decode_nmt(f), f, [](const NmtMessage& m) { return encode_nmt(m); });
   if (auto s = decode_sync(f); s.ok()) ILC_FUZZ_CHECK(encode_sync(s.value()) == f);
   expect_round_trip(decode_heartbeat(f), f, [](const Heartbeat& h) { return encode_heartbeat(h); });

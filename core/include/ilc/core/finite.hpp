@@ -4,7 +4,10 @@
 // -ffast-math, this is belt and braces.
 #pragma once
 
+#include <bit>
+#include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "ilc/core/types.hpp"
 
@@ -26,11 +29,23 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
 
 // The same for n scalars at p, with the same work whatever the values (no
 // early exit): for the per-sample path, which checks every row it commits.
+// It tests the IEEE exponent field with integer operations: adding one unit
+// of the exponent's lowest bit to the masked exponent carries into the sign
+// bit exactly when the exponent is all ones (Inf or NaN). Exact, independent
+// of floating-point flags, and an and/add/or reduction the compiler can
+// vectorise (SSE2 has 64-bit add), so checking a row costs far less than
+// learning it.
 template <typename S>
-constexpr bool all_finite_fixed_work(const S* p, int n) noexcept {
-  bool ok = true;
-  for (int i = 0; i < n; ++i) ok = ok & is_finite(p[i]);
-  return ok;
+bool all_finite_fixed_work(const S* p, int n) noexcept {
+  using U = std::conditional_t<sizeof(S) == 4, std::uint32_t, std::uint64_t>;
+  static_assert(sizeof(U) == sizeof(S) && std::numeric_limits<S>::is_iec559);
+  constexpr int kMantissaBits = std::numeric_limits<S>::digits - 1;  // 23 / 52
+  constexpr U kExponentLsb = U(1) << kMantissaBits;
+  constexpr U kSign = U(1) << (8 * sizeof(U) - 1);
+  constexpr U kExponent = kSign - kExponentLsb;  // 0x7F800000 / 0x7FF0000000000000
+  U carried = 0;
+  for (int i = 0; i < n; ++i) carried |= (std::bit_cast<U>(p[i]) & kExponent) + kExponentLsb;
+  return (carried & kSign) == 0;
 }
 
 // A bound may be infinite (meaning "unbounded on that side") but never NaN.

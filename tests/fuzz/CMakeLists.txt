@@ -7,8 +7,8 @@
 # - In an ordinary build (ILC_BUILD_TESTS): registers the CTest runs, label
 #   "fuzz", when clang++ can link a libFuzzer program: fuzz.build configures and
 #   builds the fuzz preset (build/fuzz), then fuzz.NAME runs the target for
-#   ILC_FUZZ_SECONDS from its checked-in seeds (corpus/NAME/) plus what earlier
-#   runs found (build/fuzz/work/NAME/corpus). A crash, a sanitizer report or a
+#   ILC_FUZZ_SECONDS from its checked-in seeds (corpus/NAME/; what the run
+#   finds goes to build/fuzz/work/NAME/corpus). A crash, a sanitizer report or a
 #   broken invariant fails the test; the input is kept in
 #   build/fuzz/work/NAME/artifacts/ (replay: ilc_fuzz_NAME FILE).
 set(ILC_FUZZ_SECONDS 25 CACHE STRING "seconds each fuzz target runs in its CTest test")

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for a bounded time (the CTest test fuzz.NAME).
 # Usage: run_fuzzer.sh BINARY SEED_DIR WORK_DIR SECONDS
-# New inputs that add coverage go to WORK_DIR/corpus (kept between runs, so
-# later runs start further on); the checked-in seeds in SEED_DIR are read, not
-# written. A crash, sanitizer report, leak, timeout or broken invariant leaves
+# Every run starts from the checked-in seeds in SEED_DIR (read, not written);
+# the inputs it finds go to a fresh WORK_DIR/corpus. (Keeping them across runs
+# made each 25 s run spend most of its time re-reading thousands of inputs.) A crash, sanitizer report, leak, timeout or broken invariant leaves
 # its input in WORK_DIR/artifacts/ and fails the test. The last line reports
 # executions (libFuzzer's final stats).
 set -euo pipefail
 bin=$1 seeds=$2 work=$3 seconds=$4
 [ -x "$bin" ] || { echo "FAIL: $bin not built (the fuzz.build test builds it: cmake --build --preset fuzz)"; exit 1; }
 [ -d "$seeds" ] || { echo "FAIL: no seed corpus $seeds"; exit 1; }
+rm -rf "$work/corpus"
 mkdir -p "$work/corpus" "$work/artifacts"
 log=$work/last_run.log
 rc=0
@@ -25,4 +26,4 @@ if [ "$rc" -ne 0 ]; then
   echo "FAIL: $(basename "$bin") exited with $rc after ${runs:-?} runs; input kept in $work/artifacts/"
   exit 1
 fi
-echo "$(basename "$bin"): ${runs:-?} runs in ${seconds} s (${rate:-?} exec/s), ${cov:-cov ?}, corpus ${inputs} inputs"
+echo "$(basename "$bin"): ${runs:-?} runs in ${seconds} s (${rate:-?} exec/s), ${cov:-cov ?}, ${inputs} new inputs"

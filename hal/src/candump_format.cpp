@@ -107,60 +107,79 @@ CandumpWriter::CandumpWriter(std::FILE* stream, std::string_view interface) : st
 }
 
 CandumpWriter::~CandumpWriter() {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  bool pending = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    pending = used_ > 0;
+  }
   // Only when something is buffered: after flush() the caller may have closed the stream.
-  if (used_ > 0) (void)flush_locked();  // a failure is counted in lost_; nobody is left to ask
+  if (pending) (void)flush();  // a failure is counted in lost_; nobody is left to ask
 }
 
 bool CandumpWriter::write(RealtimeTime timestamp, const CanFrame& frame) {
   char line[kMaxCandumpLineLength];
   const std::size_t n = format_candump_line(line, timestamp, std::string_view(interface_, interface_length_), frame);
-  const std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   if (n == 0 || stream_ == nullptr) {
     ++lost_;
     return false;
   }
   bool ok = true;
-  if (used_ + n > buffer_.size()) ok = flush_locked();
-  std::memcpy(buffer_.data() + used_, line, n);
+  while (used_ + n > kBufferBytes) {  // full: write it out (another thread may refill it meanwhile)
+    lock.unlock();
+    ok = flush() && ok;
+    lock.lock();
+  }
+  std::memcpy(buffers_[static_cast<std::size_t>(active_)].data() + used_, line, n);
   used_ += n;
   ++buffered_lines_;
   return ok;
 }
 
 bool CandumpWriter::flush() {
+  const std::lock_guard<std::mutex> io(io_mutex_);
+  const char* data = nullptr;
+  std::size_t size = 0, lines = 0;
+  {
+    // Take the active buffer; appends go on into the other one meanwhile.
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stream_ == nullptr) return used_ == 0;
+    data = buffers_[static_cast<std::size_t>(active_)].data();
+    size = used_;
+    lines = buffered_lines_;
+    active_ ^= 1;
+    used_ = 0;
+    buffered_lines_ = 0;
+  }
+  const bool ok = write_out(data, size);
   const std::lock_guard<std::mutex> lock(mutex_);
-  return flush_locked();
+  if (ok) {
+    lines_ += lines;
+  } else {
+    lost_ += lines;
+  }
+  return ok;
 }
 
-bool CandumpWriter::flush_locked() {
-  if (stream_ == nullptr) return used_ == 0;
+bool CandumpWriter::write_out(const char* data, std::size_t size) {
   bool ok = true;
-  if (used_ > 0) {
+  if (size > 0) {
     const int fd = ::fileno(stream_);
     if (fd >= 0) {
       // Whatever stdio holds goes first (the caller may have written a header).
       ok = std::fflush(stream_) == 0;
       std::size_t done = 0;
-      while (ok && done < used_) {
-        const ssize_t w = ::write(fd, buffer_.data() + done, used_ - done);
+      while (ok && done < size) {
+        const ssize_t w = ::write(fd, data + done, size - done);
         if (w < 0 && errno == EINTR) continue;
         if (w <= 0) ok = false;
         else done += static_cast<std::size_t>(w);
       }
     } else {  // a memory stream (open_memstream, fmemopen): no descriptor
-      ok = std::fwrite(buffer_.data(), 1, used_, stream_) == used_;
+      ok = std::fwrite(data, 1, size, stream_) == size;
     }
   }
-  ok = std::fflush(stream_) == 0 && ok && std::ferror(stream_) == 0;
-  if (ok) {
-    lines_ += buffered_lines_;
-  } else {
-    lost_ += buffered_lines_;
-  }
-  used_ = 0;
-  buffered_lines_ = 0;
-  return ok;
+  return std::fflush(stream_) == 0 && ok && std::ferror(stream_) == 0;
 }
 
 std::size_t CandumpWriter::lines_written() const {

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -155,6 +156,42 @@ TEST(CandumpLog, WriterHandsTheFileWholeRecordsOnly) {
     ++n;
   }
   EXPECT_EQ(n, frames.size());
+  std::remove(path.c_str());
+}
+
+// Two threads on one writer (ilc-train's control and heartbeat threads): every
+// line whole, none lost, each thread's lines in its own order.
+TEST(CandumpLog, WriterSharedByThreadsKeepsWholeLinesInOrder) {
+  const std::string path = temp_path("threads.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  constexpr int kPerThread = 4000;
+  {
+    CandumpWriter writer(out, "vcan0");
+    auto produce = [&](std::uint32_t id) {
+      for (int i = 0; i < kPerThread; ++i) {
+        const std::uint8_t b[2] = {static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
+        EXPECT_TRUE(writer.write(kStamp, CanFrame::classic(id, b).value()));
+      }
+    };
+    std::thread a(produce, 0x181), b(produce, 0x77F);
+    a.join();
+    b.join();
+    ASSERT_TRUE(writer.flush());
+    EXPECT_EQ(writer.lines_written(), 2U * kPerThread);
+  }
+  std::fclose(out);
+  std::ifstream in(path);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  int next[2] = {0, 0};
+  for (auto step = reader.next(rec); step.outcome != CandumpReader::Outcome::EndOfInput; step = reader.next(rec)) {
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    const int t = rec.frame.id() == 0x181 ? 0 : 1;
+    EXPECT_EQ(rec.frame.data()[0] << 8 | rec.frame.data()[1], next[t]++);
+  }
+  EXPECT_EQ(next[0], kPerThread);
+  EXPECT_EQ(next[1], kPerThread);
   std::remove(path.c_str());
 }
 

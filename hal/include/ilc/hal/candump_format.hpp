@@ -46,8 +46,11 @@ std::size_t format_candump_line(std::span<char> out, RealtimeTime timestamp, std
 // a crash, a power cut aside) leaves a log that ends after a complete line: at
 // most the buffered lines are missing, never half of one. (stdio's own buffer
 // would be flushed whenever it fills, at any byte, and leave half a record.)
-// One writer may be shared by threads (a mutex orders the lines). Call flush()
-// - or destroy the writer - before the stream is closed.
+// One writer may be shared by threads: lines keep the order of the write()
+// calls, and while one thread writes a full buffer out (slow on a network
+// share) the others go on appending to a second buffer instead of waiting
+// for the I/O - ilc-train's heartbeat thread must not stall behind the log.
+// Call flush() - or destroy the writer - before the stream is closed.
 class CandumpWriter {
  public:
   static constexpr std::size_t kBufferBytes = 16384;
@@ -72,16 +75,18 @@ class CandumpWriter {
   [[nodiscard]] std::size_t lines_lost() const;
 
  private:
-  bool flush_locked();
+  bool write_out(const char* data, std::size_t size);  // to the stream; io_mutex_ held
 
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // the active buffer and the counters
+  std::mutex io_mutex_;       // the stream: one chunk at a time, in order
   std::FILE* stream_;
   char interface_[16] = {};
   std::size_t interface_length_ = 0;
-  std::array<char, kBufferBytes> buffer_{};
-  std::size_t used_ = 0;          // bytes in buffer_
-  std::size_t buffered_lines_ = 0;
-  std::size_t lines_ = 0;         // flushed
+  std::array<std::array<char, kBufferBytes>, 2> buffers_{};
+  int active_ = 0;                 // the buffer write() appends to
+  std::size_t used_ = 0;           // bytes in the active buffer
+  std::size_t buffered_lines_ = 0;  // lines in the active buffer
+  std::size_t lines_ = 0;          // flushed
   std::size_t lost_ = 0;
 };
 

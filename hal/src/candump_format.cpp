@@ -1,6 +1,9 @@
 #include "ilc/hal/candump_format.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 namespace ilc::hal {
@@ -103,13 +106,90 @@ CandumpWriter::CandumpWriter(std::FILE* stream, std::string_view interface) : st
   }
 }
 
+CandumpWriter::~CandumpWriter() {
+  bool pending = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    pending = used_ > 0;
+  }
+  // Only when something is buffered: after flush() the caller may have closed the stream.
+  if (pending) (void)flush();  // a failure is counted in lost_; nobody is left to ask
+}
+
 bool CandumpWriter::write(RealtimeTime timestamp, const CanFrame& frame) {
   char line[kMaxCandumpLineLength];
   const std::size_t n = format_candump_line(line, timestamp, std::string_view(interface_, interface_length_), frame);
-  if (n == 0 || stream_ == nullptr) return false;
-  if (std::fwrite(line, 1, n, stream_) != n) return false;
-  ++lines_;
-  return true;
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (n == 0 || stream_ == nullptr) {
+    ++lost_;
+    return false;
+  }
+  bool ok = true;
+  while (used_ + n > kBufferBytes) {  // full: write it out (another thread may refill it meanwhile)
+    lock.unlock();
+    ok = flush() && ok;
+    lock.lock();
+  }
+  std::memcpy(buffers_[static_cast<std::size_t>(active_)].data() + used_, line, n);
+  used_ += n;
+  ++buffered_lines_;
+  return ok;
+}
+
+bool CandumpWriter::flush() {
+  const std::lock_guard<std::mutex> io(io_mutex_);
+  const char* data = nullptr;
+  std::size_t size = 0, lines = 0;
+  {
+    // Take the active buffer; appends go on into the other one meanwhile.
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stream_ == nullptr) return used_ == 0;
+    data = buffers_[static_cast<std::size_t>(active_)].data();
+    size = used_;
+    lines = buffered_lines_;
+    active_ ^= 1;
+    used_ = 0;
+    buffered_lines_ = 0;
+  }
+  const bool ok = write_out(data, size);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (ok) {
+    lines_ += lines;
+  } else {
+    lost_ += lines;
+  }
+  return ok;
+}
+
+bool CandumpWriter::write_out(const char* data, std::size_t size) {
+  bool ok = true;
+  if (size > 0) {
+    const int fd = ::fileno(stream_);
+    if (fd >= 0) {
+      // Whatever stdio holds goes first (the caller may have written a header).
+      ok = std::fflush(stream_) == 0;
+      std::size_t done = 0;
+      while (ok && done < size) {
+        const ssize_t w = ::write(fd, data + done, size - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) ok = false;
+        else done += static_cast<std::size_t>(w);
+      }
+    } else {  // a memory stream (open_memstream, fmemopen): no descriptor
+      ok = std::fwrite(data, 1, size, stream_) == size;
+    }
+  }
+  return std::fflush(stream_) == 0 && ok && std::ferror(stream_) == 0;
+}
+
+std::size_t CandumpWriter::lines_written() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return lines_;
+}
+
+std::size_t CandumpWriter::lines_lost() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return lost_;
 }
 
 }  // namespace ilc::hal

@@ -3,7 +3,8 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
-add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp)
+add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
+               test_output_directory.cpp)
 target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_experiment_app ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
@@ -34,3 +35,15 @@ add_test(NAME experiment_scenario_suites
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario.sh $<TARGET_FILE:ilc-scenario> $<TARGET_FILE:ilc-demo>
           ${CMAKE_CURRENT_BINARY_DIR}/scenario ${CMAKE_CROSSCOMPILING_EMULATOR})
 set_tests_properties(experiment_scenario_suites PROPERTIES LABELS "experiment" TIMEOUT 120)
+# Results and logs are safe: a full file system, a log on /dev/full, two runs on
+# one directory, SIGTERM/SIGINT mid-run, a directory as --config (check_run_safety.sh).
+if(TARGET ilc-log-check AND NOT CMAKE_CROSSCOMPILING)
+  set(_ilc_train_arg "")
+  if(TARGET ilc-train)
+    set(_ilc_train_arg $<TARGET_FILE:ilc-train>)
+  endif()
+  add_test(NAME experiment_run_safety
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_safety.sh $<TARGET_FILE:ilc-demo> $<TARGET_FILE:ilc-log-check>
+            ${CMAKE_CURRENT_BINARY_DIR}/run_safety ${_ilc_train_arg})
+  set_tests_properties(experiment_run_safety PROPERTIES LABELS "experiment" TIMEOUT 300)
+endif()

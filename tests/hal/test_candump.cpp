@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -118,6 +120,97 @@ TEST(CandumpFormat, RefusesWhatCannotBeWritten) {
   EXPECT_GT(format_candump_line(buf, RealtimeTime::from_ns(INT64_MAX), "abcdefghijklmno", longest), 0U);
 }
 
+// The file only ever grows by whole records: a process killed at any moment
+// (the --log of ilc-demo/ilc-train used to end mid-record on SIGTERM, stdio
+// flushing its buffer wherever it filled) leaves a log the reader accepts.
+TEST(CandumpLog, WriterHandsTheFileWholeRecordsOnly) {
+  const std::string path = temp_path("whole_records.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  CandumpWriter writer(out, "vcan0");
+  const auto frames = random_frames(11, 5000);  // several buffers' worth
+  std::size_t checks = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    ASSERT_TRUE(writer.write(kStamp, frames[i]));
+    if (i % 25 != 0) continue;
+    // what a reader (or a kill -9) would find in the file right now
+    std::ifstream now(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(now)), std::istreambuf_iterator<char>());
+    if (!text.empty()) {
+      ASSERT_EQ(text.back(), '\n') << "the file ends mid-record after " << text.size() << " bytes";
+      ++checks;
+    }
+  }
+  EXPECT_GT(checks, 0U);  // the buffer did go out while writing
+  EXPECT_LT(writer.lines_written(), frames.size());  // ... and still holds the latest lines
+  ASSERT_TRUE(writer.flush());
+  EXPECT_EQ(writer.lines_written(), frames.size());
+  EXPECT_EQ(writer.lines_lost(), 0U);
+  std::fclose(out);
+  std::ifstream in(path);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  std::size_t n = 0;
+  for (auto step = reader.next(rec); step.outcome != CandumpReader::Outcome::EndOfInput; step = reader.next(rec)) {
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    ++n;
+  }
+  EXPECT_EQ(n, frames.size());
+  std::remove(path.c_str());
+}
+
+// Two threads on one writer (ilc-train's control and heartbeat threads): every
+// line whole, none lost, each thread's lines in its own order.
+TEST(CandumpLog, WriterSharedByThreadsKeepsWholeLinesInOrder) {
+  const std::string path = temp_path("threads.log");
+  FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  constexpr int kPerThread = 4000;
+  {
+    CandumpWriter writer(out, "vcan0");
+    auto produce = [&](std::uint32_t id) {
+      for (int i = 0; i < kPerThread; ++i) {
+        const std::uint8_t b[2] = {static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i)};
+        EXPECT_TRUE(writer.write(kStamp, CanFrame::classic(id, b).value()));
+      }
+    };
+    std::thread a(produce, 0x181), b(produce, 0x77F);
+    a.join();
+    b.join();
+    ASSERT_TRUE(writer.flush());
+    EXPECT_EQ(writer.lines_written(), 2U * kPerThread);
+  }
+  std::fclose(out);
+  std::ifstream in(path);
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  int next[2] = {0, 0};
+  for (auto step = reader.next(rec); step.outcome != CandumpReader::Outcome::EndOfInput; step = reader.next(rec)) {
+    ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
+    const int t = rec.frame.id() == 0x181 ? 0 : 1;
+    EXPECT_EQ(rec.frame.data()[0] << 8 | rec.frame.data()[1], next[t]++);
+  }
+  EXPECT_EQ(next[0], kPerThread);
+  EXPECT_EQ(next[1], kPerThread);
+  std::remove(path.c_str());
+}
+
+// A full device: the failure is reported (write/flush false, lines counted as
+// lost), never silent.
+TEST(CandumpLog, WriterReportsAFullDevice) {
+  FILE* full = std::fopen("/dev/full", "w");
+  ASSERT_NE(full, nullptr) << "/dev/full";
+  {
+    CandumpWriter writer(full, "vcan0");
+    const auto frames = random_frames(3, 10);
+    for (const CanFrame& f : frames) EXPECT_TRUE(writer.write(kStamp, f));  // buffered
+    EXPECT_FALSE(writer.flush());
+    EXPECT_EQ(writer.lines_written(), 0U);
+    EXPECT_EQ(writer.lines_lost(), frames.size());
+  }
+  std::fclose(full);
+}
+
 TEST(CandumpLog, WriterReaderRoundTrip) {
   const auto frames = random_frames(2024, 3000);
   const std::string path = temp_path("roundtrip.log");
@@ -131,6 +224,7 @@ TEST(CandumpLog, WriterReaderRoundTrip) {
     stamps.push_back(t);
     ASSERT_TRUE(writer.write(t, f));
   }
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   EXPECT_EQ(writer.lines_written(), frames.size());
 
@@ -182,6 +276,44 @@ TEST(CandumpLog, ReaderAcceptsCanUtilsVariants) {
   EXPECT_TRUE(rec.frame.is_error());
   EXPECT_EQ(rec.frame.id(), 0x40U);
   EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
+}
+
+// Seconds beyond what int64 nanoseconds hold used to overflow (UB) from 11
+// digits on, and a release build returned a wrapped time.
+TEST(CandumpLog, TimestampsBeyondTheInt64RangeAreRejected) {
+  for (const char* line : {"(99999999999.000000) vcan0 123#00", "(9223372036.000000) vcan0 123#00",
+                           "(999999999999.000000000) vcan0 123#00",
+                           "(123456789012345678901234567890.000000) vcan0 123#00"}) {
+    auto r = parse_candump_line(line);
+    ASSERT_FALSE(r.ok()) << line;
+    EXPECT_EQ(r.status(), CandumpError::TimestampOutOfRange) << line;
+  }
+  EXPECT_NE(to_string(CandumpError::TimestampOutOfRange).find("9223372035"), std::string_view::npos);
+  // the latest representable second, and leading zeros, are fine
+  auto last = parse_candump_line("(9223372035.999999999) vcan0 123#00");
+  ASSERT_TRUE(last.ok());
+  EXPECT_EQ(last.value().timestamp.ns_since_epoch(), 9223372035999999999);
+  auto padded = parse_candump_line("(0000000000001.500000) vcan0 123#00");
+  ASSERT_TRUE(padded.ok());
+  EXPECT_EQ(padded.value().timestamp.ns_since_epoch(), 1500000000);
+  std::istringstream in("(99999999999.000000) vcan0 123#00\n(1.000000) vcan0 123#00\n");
+  CandumpReader reader(in);
+  CandumpRecord rec;
+  const auto step = reader.next(rec);
+  EXPECT_EQ(step.outcome, CandumpReader::Outcome::Malformed);
+  EXPECT_NE(step.describe().find("line 1: timestamp out of range"), std::string::npos) << step.describe();
+  EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
+}
+
+// A NUL in the interface name used to be accepted, and interface_name() then
+// returned only the part before it.
+TEST(CandumpLog, InterfaceNamesWithNulOrControlCharactersAreRejected) {
+  for (const std::string& line : {std::string("(1.000000) vc\0an0 123#00", 24), std::string("(1.000000) vc\tan0 123#00"),
+                                 std::string("(1.000000) vcan0\x7f 123#00")}) {
+    auto r = parse_candump_line(line);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status(), CandumpError::BadInterface);
+  }
 }
 
 TEST(CandumpLog, MalformedLinesReportLineAndReason) {
@@ -246,6 +378,7 @@ TEST(CandumpCanUtils, Log2longParsesWriterOutput) {
   ASSERT_NE(out, nullptr);
   CandumpWriter writer(out, "vcan0");
   for (const CanFrame& f : frames) ASSERT_TRUE(writer.write(kStamp, f));
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   std::istringstream lines(run(std::string(ILC_LOG2LONG) + " < " + path));
   std::remove(path.c_str());
@@ -305,6 +438,7 @@ TEST(CandumpCanUtils, AscRoundTripThroughCanUtils) {
     t += Duration::milliseconds(10);
     ASSERT_TRUE(writer.write(t, f));
   }
+  ASSERT_TRUE(writer.flush());
   std::fclose(out);
   run(std::string(ILC_LOG2ASC) + " -I " + log + " -O " + asc + " vcan0 2>/dev/null");
   std::istringstream back(run(std::string(ILC_ASC2LOG) + " -I " + asc + " 2>/dev/null"));

@@ -39,6 +39,8 @@ expect 2 "short_row.csv:2: 4 cells, expected 8" "$train" --loopback --set sim.de
 expect 2 "too fast for the drives: joint 1 speed" "$sim" --can vcan0 --set sim.demonstration="$work/too_fast.csv"
 expect 2 "too fast for the drives: joint 1 speed" "$train" --loopback --set sim.demonstration="$work/too_fast.csv" --out "$work/never"
 expect 2 "too fast for the drives: acceleration" "$train" --loopback --set sim.drive_accel_limit=1 --out "$work/never"
+expect 2 "is a directory" "$train" --loopback --config "$work" --out "$work/never"
+expect 2 "is a directory" "$sim" --can vcan0 --config "$work"
 expect 2 "cannot read" "$check" "$work/missing.log"
 expect 2 "no log given" "$check"
 [ ! -e "$work/never" ] || { echo "FAIL: a refused run created its output directory"; fails=$((fails + 1)); }

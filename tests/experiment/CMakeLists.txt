@@ -11,7 +11,8 @@ gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TI
 
 # The same claims over the in-process loopback bus (what tools/demo runs).
 if(TARGET ilc_bus_plant)
-  add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp)
+  add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp
+                 test_experiment_real_cell.cpp)
   # quantizing_sim_plant.hpp: the direct plant with the dictionary's rounding (shared with tests/hil)
   target_include_directories(test_experiment_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/hil)
   target_link_libraries(test_experiment_bus PRIVATE ilc_bus_plant ilc_experiment_app ilc_warnings GTest::gtest_main)
@@ -46,4 +47,12 @@ if(TARGET ilc-log-check AND NOT CMAKE_CROSSCOMPILING)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_run_safety.sh $<TARGET_FILE:ilc-demo> $<TARGET_FILE:ilc-log-check>
             ${CMAKE_CURRENT_BINARY_DIR}/run_safety ${_ilc_train_arg})
   set_tests_properties(experiment_run_safety PROPERTIES LABELS "experiment" TIMEOUT 300)
+endif()
+
+# tools/study: the sweep's tables and plots, the suite's table and per-teacher CSV.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME experiment_study_outputs
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py ${PROJECT_SOURCE_DIR}/tools/study
+            $<TARGET_FILE_DIR:ilc-demo> ${CMAKE_CURRENT_BINARY_DIR}/study)
+  set_tests_properties(experiment_study_outputs PROPERTIES LABELS "experiment" TIMEOUT 300)
 endif()

@@ -12,8 +12,8 @@ bool id_fits(std::uint32_t id, IdFormat format) {
 }  // namespace
 
 Result<CanFrame, Status> CanFrame::classic(std::uint32_t id, std::span<const std::uint8_t> data, IdFormat format) {
-  if (!id_fits(id, format)) return Status::InvalidId;
-  if (data.size() > kMaxClassicLength) return Status::InvalidLength;
+  if (!id_fits(id, format)) return Status::kInvalidId;
+  if (data.size() > kMaxClassicLength) return Status::kInvalidLength;
   CanFrame f;
   f.id_ = id;
   f.size_ = static_cast<std::uint8_t>(data.size());
@@ -23,8 +23,8 @@ Result<CanFrame, Status> CanFrame::classic(std::uint32_t id, std::span<const std
 }
 
 Result<CanFrame, Status> CanFrame::remote(std::uint32_t id, std::uint8_t dlc, IdFormat format) {
-  if (!id_fits(id, format)) return Status::InvalidId;
-  if (dlc > kMaxClassicLength) return Status::InvalidLength;
+  if (!id_fits(id, format)) return Status::kInvalidId;
+  if (dlc > kMaxClassicLength) return Status::kInvalidLength;
   CanFrame f;
   f.id_ = id;
   f.size_ = dlc;
@@ -34,8 +34,8 @@ Result<CanFrame, Status> CanFrame::remote(std::uint32_t id, std::uint8_t dlc, Id
 
 Result<CanFrame, Status> CanFrame::fd(std::uint32_t id, std::span<const std::uint8_t> data, IdFormat format,
                                       FdFlags flags) {
-  if (!id_fits(id, format)) return Status::InvalidId;
-  if (data.size() > kMaxFdLength || !is_valid_fd_length(data.size())) return Status::InvalidLength;
+  if (!id_fits(id, format)) return Status::kInvalidId;
+  if (data.size() > kMaxFdLength || !is_valid_fd_length(data.size())) return Status::kInvalidLength;
   CanFrame f;
   f.id_ = id;
   f.size_ = static_cast<std::uint8_t>(data.size());
@@ -49,8 +49,8 @@ Result<CanFrame, Status> CanFrame::fd(std::uint32_t id, std::span<const std::uin
 }
 
 Result<CanFrame, Status> CanFrame::error(std::uint32_t error_class, std::span<const std::uint8_t> data) {
-  if (error_class > kMaxExtendedId) return Status::InvalidId;
-  if (data.size() > kMaxClassicLength) return Status::InvalidLength;
+  if (error_class > kMaxExtendedId) return Status::kInvalidId;
+  if (data.size() > kMaxClassicLength) return Status::kInvalidLength;
   CanFrame f;
   f.id_ = error_class;
   f.size_ = static_cast<std::uint8_t>(data.size());

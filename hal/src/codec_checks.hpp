@@ -14,10 +14,10 @@ namespace ilc::hal::detail {
 }
 
 [[nodiscard]] constexpr CodecStatus check_classic(const CanFrame& f, std::uint16_t expected_id, std::size_t expected_dlc) {
-  if (!is_classic_data(f)) return CodecStatus::WrongFormat;
-  if (f.id() != expected_id) return CodecStatus::WrongId;
-  if (f.size() != expected_dlc) return CodecStatus::WrongLength;
-  return CodecStatus::Ok;
+  if (!is_classic_data(f)) return CodecStatus::kWrongFormat;
+  if (f.id() != expected_id) return CodecStatus::kWrongId;
+  if (f.size() != expected_dlc) return CodecStatus::kWrongLength;
+  return CodecStatus::kOk;
 }
 
 }  // namespace ilc::hal::detail

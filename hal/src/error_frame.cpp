@@ -12,7 +12,7 @@ std::string_view error_class_name(std::size_t bit_index) {
 }
 
 Result<ErrorFrameInfo, Status> classify_error_frame(const CanFrame& frame) {
-  if (!frame.is_error()) return Status::InvalidFrame;
+  if (!frame.is_error()) return Status::kInvalidFrame;
   ErrorFrameInfo info;
   info.classes = frame.id();
   auto byte = [&frame](std::size_t i) -> std::uint8_t { return i < frame.size() ? frame[i] : 0; };
@@ -69,7 +69,7 @@ Result<ErrorFrameInfo, Status> classify_error_frame(const CanFrame& frame) {
 
 Status account_error_frame(const CanFrame& frame, BusStatistics& stats, ControllerState& state) {
   const auto info = classify_error_frame(frame);
-  if (!info.ok()) return Status::InvalidFrame;
+  if (!info.ok()) return Status::kInvalidFrame;
   const ErrorFrameInfo& e = info.value();
   ++stats.error_frames;
   for (std::size_t bit = 0; bit < error_class::kCount; ++bit) {
@@ -79,9 +79,9 @@ Status account_error_frame(const CanFrame& frame, BusStatistics& stats, Controll
   if (e.has_state) state = e.state;
   if (e.has(error_class::kBusOff)) {
     ++stats.bus_off_events;
-    return Status::BusOff;
+    return Status::kBusOff;
   }
-  return Status::ErrorFrame;
+  return Status::kErrorFrame;
 }
 
 }  // namespace ilc::hal

@@ -3,12 +3,12 @@
 namespace ilc::hal {
 
 CodecStatus HeartbeatMonitor::watch(std::uint8_t node, Duration timeout, MonotonicTime since) {
-  if (!dict::is_valid_node(node)) return CodecStatus::InvalidNode;
-  if (timeout <= Duration::zero()) return CodecStatus::OutOfRange;
+  if (!dict::is_valid_node(node)) return CodecStatus::kInvalidNode;
+  if (timeout <= Duration::zero()) return CodecStatus::kOutOfRange;
   entries_[node] = Entry{true, false, false, timeout, since, dict::NmtState::BootUp};
   pending_recovered_.reset(node);
   pending_rebooted_.reset(node);
-  return CodecStatus::Ok;
+  return CodecStatus::kOk;
 }
 
 void HeartbeatMonitor::unwatch(std::uint8_t node) {

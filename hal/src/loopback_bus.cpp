@@ -59,13 +59,13 @@ bool LoopbackMedium::link_up() const {
 }
 
 Status LoopbackMedium::inject_error_frame(const CanFrame& error_frame) {
-  if (!error_frame.is_error()) return Status::InvalidFrame;
+  if (!error_frame.is_error()) return Status::kInvalidFrame;
   std::lock_guard lock(mutex_);
   const MonotonicTime stamp = now_locked();
   for (LoopbackBus* ep : endpoints_) {
     if ((error_frame.id() & ep->options_.error_mask) != 0) ep->enqueue_locked(error_frame, stamp);
   }
-  return Status::Ok;
+  return Status::kOk;
 }
 
 MonotonicTime LoopbackMedium::now() const {
@@ -200,32 +200,32 @@ void LoopbackBus::enqueue_locked(const CanFrame& frame, MonotonicTime stamp) {
 
 Status LoopbackBus::send(const CanFrame& frame) {
   std::lock_guard lock(medium_->mutex_);
-  Status result = Status::Ok;
+  Status result = Status::kOk;
   if (!medium_->link_up_) {
-    result = Status::LinkDown;
+    result = Status::kLinkDown;
   } else if (bus_off_) {
-    result = Status::BusOff;
+    result = Status::kBusOff;
   } else if (frame.is_error()) {
-    result = Status::InvalidFrame;
+    result = Status::kInvalidFrame;
   } else if (frame.is_fd() && !fd_enabled_locked()) {
-    result = Status::FdNotSupported;
+    result = Status::kFdNotSupported;
   } else {
     for (std::uint32_t attempt = 0; no_buffers_pending_ > 0; ++attempt) {
       --no_buffers_pending_;  // this attempt hit ENOBUFS
       if (attempt == options_.max_send_retries) {
-        result = Status::NoBuffers;
+        result = Status::kNoBuffers;
         break;
       }
       ++stats_.tx_retries;
     }
   }
-  if (result != Status::Ok) {
+  if (result != Status::kOk) {
     ++stats_.tx_failures;
     return result;
   }
   ++stats_.tx_frames;
   medium_->transmit_locked(frame, this);
-  return Status::Ok;
+  return Status::kOk;
 }
 
 Status LoopbackBus::receive(ReceivedFrame& out, Duration timeout) {
@@ -238,18 +238,18 @@ Status LoopbackBus::receive(ReceivedFrame& out, Duration timeout) {
   for (;;) {
     const MonotonicTime now = medium_->now_locked();
     medium_->release_due_locked(now);
-    if (!medium_->link_up_) return Status::LinkDown;
+    if (!medium_->link_up_) return Status::kLinkDown;
     if (count_ > 0) {
       out = ring_[head_];
       head_ = (head_ + 1) % ring_.size();
       --count_;
       if (out.frame.is_error()) return account_error_frame(out.frame, stats_, state_);
       ++stats_.rx_frames;
-      return Status::Ok;
+      return Status::kOk;
     }
-    if (timeout <= Duration::zero()) return Status::WouldBlock;
+    if (timeout <= Duration::zero()) return Status::kWouldBlock;
     const MonotonicTime real_now = monotonic_now();
-    if (real_now >= real_deadline || (!medium_->options_.manual_clock && now >= deadline)) return Status::Timeout;
+    if (real_now >= real_deadline || (!medium_->options_.manual_clock && now >= deadline)) return Status::kTimeout;
     MonotonicTime wake = real_deadline;
     MonotonicTime due;
     if (!medium_->options_.manual_clock && medium_->next_due_locked(due) && due < wake) wake = due;
@@ -268,10 +268,10 @@ ControllerState LoopbackBus::controller_state() const {
 }
 
 Status LoopbackBus::set_filters(std::span<const CanFilter> filters) {
-  if (filters.size() > kMaxKernelFilters) return Status::InvalidArgument;
+  if (filters.size() > kMaxKernelFilters) return Status::kInvalidArgument;
   std::lock_guard lock(medium_->mutex_);
   filters_.assign(filters.begin(), filters.end());
-  return Status::Ok;
+  return Status::kOk;
 }
 
 void LoopbackBus::inject_no_buffers(std::uint32_t attempts) {

@@ -52,17 +52,17 @@ Status status_from_errno(int e) {
     case EAFNOSUPPORT:
     case EPROTONOSUPPORT:
     case ESOCKTNOSUPPORT:
-      return Status::NotSupported;
+      return Status::kNotSupported;
     case ENODEV:
     case ENXIO:
-      return Status::NoSuchInterface;
+      return Status::kNoSuchInterface;
     case EPERM:
     case EACCES:
-      return Status::PermissionDenied;
+      return Status::kPermissionDenied;
     case ENETDOWN:
-      return Status::LinkDown;
+      return Status::kLinkDown;
     default:
-      return Status::IoError;
+      return Status::kIoError;
   }
 }
 
@@ -99,8 +99,8 @@ void SocketCanBus::close() {
 }
 
 Status SocketCanBus::open() {
-  if (options_.interface.empty() || options_.interface.size() >= IFNAMSIZ) return Status::InvalidArgument;
-  if (options_.filters.size() > kMaxKernelFilters) return Status::InvalidArgument;
+  if (options_.interface.empty() || options_.interface.size() >= IFNAMSIZ) return Status::kInvalidArgument;
+  if (options_.filters.size() > kMaxKernelFilters) return Status::kInvalidArgument;
   close();
   link_down_ = false;
   needs_rebind_ = false;
@@ -119,10 +119,10 @@ Status SocketCanBus::create_and_bind() {
 
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, options_.interface.data(), options_.interface.size());
-  if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) return fail(errno == ENODEV ? Status::NoSuchInterface : status_from_errno(errno));
+  if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) return fail(errno == ENODEV ? Status::kNoSuchInterface : status_from_errno(errno));
   ifindex_ = ifr.ifr_ifindex;
 
-  if (const Status s = apply_filters(); s != Status::Ok) return fail(s);
+  if (const Status s = apply_filters(); s != Status::kOk) return fail(s);
   const can_err_mask_t err_mask = options_.error_mask & CAN_ERR_MASK;
   if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0) {
     return fail(status_from_errno(errno));
@@ -151,19 +151,19 @@ Status SocketCanBus::create_and_bind() {
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifindex_;
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) {
-    return fail(interface_gone(errno) ? Status::NoSuchInterface : status_from_errno(errno));
+    return fail(interface_gone(errno) ? Status::kNoSuchInterface : status_from_errno(errno));
   }
   needs_rebind_ = false;
   // MTU, FD mode and IFF_UP. A down interface leaves the socket bound and reports
   // LinkDown on first use.
   link_down_ = true;
   const Status s = refresh_interface();
-  if (s != Status::Ok && s != Status::LinkDown) return fail(s);
-  return Status::Ok;
+  if (s != Status::kOk && s != Status::kLinkDown) return fail(s);
+  return Status::kOk;
 }
 
 Status SocketCanBus::apply_filters() {
-  if (options_.filters.size() > kMaxKernelFilters) return Status::InvalidArgument;
+  if (options_.filters.size() > kMaxKernelFilters) return Status::kInvalidArgument;
   can_filter kernel[kMaxKernelFilters];
   std::size_t n = 0;
   if (options_.filters.empty()) {
@@ -174,13 +174,13 @@ Status SocketCanBus::apply_filters() {
   if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, kernel, static_cast<socklen_t>(n * sizeof(can_filter))) < 0) {
     return status_from_errno(errno);
   }
-  return Status::Ok;
+  return Status::kOk;
 }
 
 Status SocketCanBus::set_filters(std::span<const CanFilter> filters) {
-  if (filters.size() > kMaxKernelFilters) return Status::InvalidArgument;
+  if (filters.size() > kMaxKernelFilters) return Status::kInvalidArgument;
   options_.filters.assign(filters.begin(), filters.end());
-  if (fd_ < 0) return Status::Ok;  // applied at the next open/rebind
+  if (fd_ < 0) return Status::kOk;  // applied at the next open/rebind
   return apply_filters();
 }
 
@@ -190,7 +190,7 @@ Status SocketCanBus::refresh_interface() {
   if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
     if (errno == ENODEV) {
       note_link_down(true);
-      return Status::LinkDown;
+      return Status::kLinkDown;
     }
     return status_from_errno(errno);
   }
@@ -199,13 +199,13 @@ Status SocketCanBus::refresh_interface() {
     needs_rebind_ = true;  // stays set if the new socket cannot be made; ensure_ready() retries
     close();
     ++stats_.rebinds;
-    return create_and_bind() == Status::Ok ? (link_down_ ? Status::LinkDown : Status::Ok) : Status::LinkDown;
+    return create_and_bind() == Status::kOk ? (link_down_ ? Status::kLinkDown : Status::kOk) : Status::kLinkDown;
   }
   if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) < 0) return status_from_errno(errno);
   if ((ifr.ifr_flags & IFF_UP) == 0) {
     if (!link_down_) ++stats_.link_down_events;
     link_down_ = true;
-    return Status::LinkDown;
+    return Status::kLinkDown;
   }
   // Up. The MTU can only change while the link is down, so it is read here.
   if (::ioctl(fd_, SIOCGIFMTU, &ifr) < 0) return status_from_errno(errno);
@@ -218,20 +218,20 @@ Status SocketCanBus::refresh_interface() {
     fd_enabled_ = want_fd != 0;
   }
   link_down_ = false;
-  return Status::Ok;
+  return Status::kOk;
 }
 
 Status SocketCanBus::ensure_ready() {
   if (fd_ < 0) {
-    if (!needs_rebind_) return Status::NotOpen;
+    if (!needs_rebind_) return Status::kNotOpen;
     // The interface vanished while we were bound: try to find it again.
     const Status s = create_and_bind();
-    if (s == Status::Ok) ++stats_.rebinds;
-    if (s == Status::NoSuchInterface) needs_rebind_ = true;
-    return s == Status::Ok ? (link_down_ ? Status::LinkDown : Status::Ok)
-                           : (s == Status::NoSuchInterface ? Status::LinkDown : s);
+    if (s == Status::kOk) ++stats_.rebinds;
+    if (s == Status::kNoSuchInterface) needs_rebind_ = true;
+    return s == Status::kOk ? (link_down_ ? Status::kLinkDown : Status::kOk)
+                           : (s == Status::kNoSuchInterface ? Status::kLinkDown : s);
   }
-  if (!link_down_ && !needs_rebind_) return Status::Ok;
+  if (!link_down_ && !needs_rebind_) return Status::kOk;
   return refresh_interface();
 }
 
@@ -246,9 +246,9 @@ Status SocketCanBus::send(const CanFrame& frame) {
     ++stats_.tx_failures;
     return s;
   };
-  if (frame.is_error()) return fail(Status::InvalidFrame);
-  if (const Status s = ensure_ready(); s != Status::Ok) return fail(s);
-  if (frame.is_fd() && !fd_enabled_) return fail(Status::FdNotSupported);
+  if (frame.is_error()) return fail(Status::kInvalidFrame);
+  if (const Status s = ensure_ready(); s != Status::kOk) return fail(s);
+  if (frame.is_fd() && !fd_enabled_) return fail(Status::kFdNotSupported);
 
   canfd_frame buffer{};  // a can_frame is a prefix-compatible view of it
   buffer.can_id = kernel_can_id(frame);
@@ -268,15 +268,15 @@ Status SocketCanBus::send(const CanFrame& frame) {
     const ssize_t n = ::send(fd_, &buffer, bytes, MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(bytes)) {
       ++stats_.tx_frames;
-      return Status::Ok;
+      return Status::kOk;
     }
-    if (n >= 0) return fail(Status::IoError);  // a raw CAN socket never writes partially
+    if (n >= 0) return fail(Status::kIoError);  // a raw CAN socket never writes partially
     const int e = errno;
     if (e == EINTR) continue;
     if (e == ENOBUFS || e == EAGAIN || e == EWOULDBLOCK) {
       const Duration remaining = deadline - monotonic_now();
       if (remaining <= Duration::zero()) {
-        return fail(state_ == ControllerState::BusOff ? Status::BusOff : Status::NoBuffers);
+        return fail(state_ == ControllerState::BusOff ? Status::kBusOff : Status::kNoBuffers);
       }
       ++stats_.tx_retries;
       if (e == ENOBUFS) {
@@ -290,11 +290,11 @@ Status SocketCanBus::send(const CanFrame& frame) {
     }
     if (e == ENETDOWN) {
       note_link_down(false);
-      return fail(Status::LinkDown);
+      return fail(Status::kLinkDown);
     }
     if (interface_gone(e)) {
       note_link_down(true);
-      return fail(Status::LinkDown);
+      return fail(Status::kLinkDown);
     }
     if (e == EINVAL && frame.is_fd()) {
       // The MTU changed under us (classic now): re-read it rather than fail obscurely.
@@ -303,9 +303,9 @@ Status SocketCanBus::send(const CanFrame& frame) {
       if (::ioctl(fd_, SIOCGIFMTU, &ifr) == 0 && ifr.ifr_mtu != static_cast<int>(CANFD_MTU)) {
         mtu_ = ifr.ifr_mtu;
         fd_enabled_ = false;
-        return fail(Status::FdNotSupported);
+        return fail(Status::kFdNotSupported);
       }
-      return fail(Status::InvalidFrame);
+      return fail(Status::kInvalidFrame);
     }
     return fail(status_from_errno(e));
   }
@@ -317,7 +317,7 @@ Status SocketCanBus::receive(ReceivedFrame& out, Duration timeout) {
   alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(timeval)) +
                                          CMSG_SPACE(sizeof(std::uint32_t)) + 64];
   for (;;) {
-    if (const Status s = ensure_ready(); s != Status::Ok) return s;
+    if (const Status s = ensure_ready(); s != Status::kOk) return s;
     iovec iov{&buffer, sizeof(buffer)};
     msghdr msg{};
     msg.msg_iov = &iov;
@@ -329,19 +329,19 @@ Status SocketCanBus::receive(ReceivedFrame& out, Duration timeout) {
     const int e = errno;
     if (e == EINTR) continue;
     if (e == EAGAIN || e == EWOULDBLOCK) {
-      if (timeout <= Duration::zero()) return Status::WouldBlock;
+      if (timeout <= Duration::zero()) return Status::kWouldBlock;
       const Duration remaining = deadline - monotonic_now();
-      if (remaining <= Duration::zero()) return Status::Timeout;
+      if (remaining <= Duration::zero()) return Status::kTimeout;
       (void)wait_for(fd_, POLLIN, remaining);  // POLLERR (link down) also wakes us; recvmsg reports it
       continue;
     }
     if (e == ENETDOWN) {
       note_link_down(false);
-      return Status::LinkDown;
+      return Status::kLinkDown;
     }
     if (interface_gone(e)) {
       note_link_down(true);
-      return Status::LinkDown;
+      return Status::kLinkDown;
     }
     return status_from_errno(e);
   }
@@ -374,7 +374,7 @@ Status SocketCanBus::decode_received(const void* raw, long bytes, const void* he
   }
 
   const auto* fdf = static_cast<const canfd_frame*>(raw);
-  Result<CanFrame, Status> frame = Status::InvalidFrame;
+  Result<CanFrame, Status> frame = Status::kInvalidFrame;
   if (bytes == static_cast<long>(CAN_MTU)) {
     const auto* cf = static_cast<const can_frame*>(raw);
     const std::uint32_t word = cf->can_id;
@@ -400,7 +400,7 @@ Status SocketCanBus::decode_received(const void* raw, long bytes, const void* he
   }
   if (!frame.ok()) {
     ++stats_.rx_invalid;  // wrong read size, DLC > 8 on classic, or a length FD does not allow
-    return Status::InvalidFrame;
+    return Status::kInvalidFrame;
   }
 
   out.frame = frame.value();
@@ -412,7 +412,7 @@ Status SocketCanBus::decode_received(const void* raw, long bytes, const void* he
   }
   if (out.frame.is_error()) return account_error_frame(out.frame, stats_, state_);
   ++stats_.rx_frames;
-  return Status::Ok;
+  return Status::kOk;
 }
 
 }  // namespace ilc::hal

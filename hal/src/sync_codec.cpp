@@ -12,7 +12,7 @@ CanFrame encode_sync(SyncCounter counter) {
 }
 
 Result<SyncCounter, CodecStatus> decode_sync(const CanFrame& f) {
-  if (const CodecStatus s = detail::check_classic(f, dict::kCobSync, dict::kSyncDlc); s != CodecStatus::Ok) return s;
+  if (const CodecStatus s = detail::check_classic(f, dict::kCobSync, dict::kSyncDlc); s != CodecStatus::kOk) return s;
   return SyncCounter::from_raw(f[0]);
 }
 

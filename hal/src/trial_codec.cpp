@@ -15,7 +15,7 @@ constexpr bool valid_state(std::uint8_t s) { return s <= 3; }
 
 Result<CanFrame, CodecStatus> encode_trial_control(const TrialControl& c) {
   const auto cmd = static_cast<std::uint8_t>(c.command);
-  if (!valid_command(cmd)) return CodecStatus::OutOfRange;
+  if (!valid_command(cmd)) return CodecStatus::kOutOfRange;
   std::array<std::uint8_t, dict::kTrialControlDlc> data{};
   fixed_point::put_u16(&data[0], c.trial_index);
   data[2] = cmd;
@@ -24,16 +24,16 @@ Result<CanFrame, CodecStatus> encode_trial_control(const TrialControl& c) {
 
 Result<TrialControl, CodecStatus> decode_trial_control(const CanFrame& f) {
   if (const CodecStatus s = detail::check_classic(f, dict::kCobTrialControl, dict::kTrialControlDlc);
-      s != CodecStatus::Ok) {
+      s != CodecStatus::kOk) {
     return s;
   }
-  if (!valid_command(f[2])) return CodecStatus::OutOfRange;
+  if (!valid_command(f[2])) return CodecStatus::kOutOfRange;
   return TrialControl{fixed_point::get_u16(f.data().data()), static_cast<dict::TrialCommand>(f[2])};
 }
 
 Result<CanFrame, CodecStatus> encode_trial_status(const TrialStatus& s) {
   const auto state = static_cast<std::uint8_t>(s.state);
-  if (!valid_state(state)) return CodecStatus::OutOfRange;
+  if (!valid_state(state)) return CodecStatus::kOutOfRange;
   std::array<std::uint8_t, dict::kTrialStatusDlc> data{};
   fixed_point::put_u16(&data[0], s.trial_index);
   data[2] = state;
@@ -42,10 +42,10 @@ Result<CanFrame, CodecStatus> encode_trial_status(const TrialStatus& s) {
 
 Result<TrialStatus, CodecStatus> decode_trial_status(const CanFrame& f) {
   if (const CodecStatus s = detail::check_classic(f, dict::kCobTrialStatus, dict::kTrialStatusDlc);
-      s != CodecStatus::Ok) {
+      s != CodecStatus::kOk) {
     return s;
   }
-  if (!valid_state(f[2])) return CodecStatus::OutOfRange;
+  if (!valid_state(f[2])) return CodecStatus::kOutOfRange;
   return TrialStatus{fixed_point::get_u16(f.data().data()), static_cast<dict::TrialState>(f[2])};
 }
 

@@ -155,7 +155,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     decode_everything(f, expected);
     const std::uint8_t before = assembler.received_mask();
     const CodecStatus s = f.is_fd() ? assembler.accept_fd(f) : assembler.accept(f);
-    if (s != CodecStatus::Ok) ILC_FUZZ_CHECK(assembler.received_mask() == before);  // a rejected frame changes nothing
+    if (s != CodecStatus::kOk) ILC_FUZZ_CHECK(assembler.received_mask() == before);  // a rejected frame changes nothing
     if (assembler.complete()) {
       for (const ImagePoint& p : assembler.features().points) check_image_point(p);
       ILC_FUZZ_CHECK(assembler.features().sync == expected);

@@ -286,9 +286,9 @@ TEST(CandumpLog, TimestampsBeyondTheInt64RangeAreRejected) {
                            "(123456789012345678901234567890.000000) vcan0 123#00"}) {
     auto r = parse_candump_line(line);
     ASSERT_FALSE(r.ok()) << line;
-    EXPECT_EQ(r.status(), CandumpError::TimestampOutOfRange) << line;
+    EXPECT_EQ(r.status(), CandumpError::kTimestampOutOfRange) << line;
   }
-  EXPECT_NE(to_string(CandumpError::TimestampOutOfRange).find("9223372035"), std::string_view::npos);
+  EXPECT_NE(to_string(CandumpError::kTimestampOutOfRange).find("9223372035"), std::string_view::npos);
   // the latest representable second, and leading zeros, are fine
   auto last = parse_candump_line("(9223372035.999999999) vcan0 123#00");
   ASSERT_TRUE(last.ok());
@@ -312,7 +312,7 @@ TEST(CandumpLog, InterfaceNamesWithNulOrControlCharactersAreRejected) {
                                  std::string("(1.000000) vcan0\x7f 123#00")}) {
     auto r = parse_candump_line(line);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status(), CandumpError::BadInterface);
+    EXPECT_EQ(r.status(), CandumpError::kBadInterface);
   }
 }
 
@@ -322,28 +322,28 @@ TEST(CandumpLog, MalformedLinesReportLineAndReason) {
     CandumpError error;
   };
   const std::array<Case, 22> cases{{
-      {"(1436509052.2497) vcan0 123#11", CandumpError::BadTimestamp},      // 4 decimals
-      {"(1436509052.2497131) vcan0 123#11", CandumpError::BadTimestamp},   // 7 decimals
-      {"(1436509052) vcan0 123#11", CandumpError::BadTimestamp},
-      {"(14365x9052.249713) vcan0 123#11", CandumpError::BadTimestamp},
-      {"(1436509052.249713 vcan0 123#11", CandumpError::BadTimestamp},
-      {"(1436509052.249713)vcan0 123#11", CandumpError::BadSeparator},
-      {"(1436509052.249713)  vcan0 123#11", CandumpError::BadSeparator},
-      {"(1436509052.249713) vcan0", CandumpError::BadSeparator},
-      {"(1436509052.249713) abcdefghijklmnop 123#11", CandumpError::BadInterface},
-      {"(1436509052.249713) vcan0 12#11", CandumpError::BadId},
-      {"(1436509052.249713) vcan0 800#11", CandumpError::BadId},
-      {"(1436509052.249713) vcan0 12G#11", CandumpError::BadId},
-      {"(1436509052.249713) vcan0 A0000000#11", CandumpError::BadId},
-      {"(1436509052.249713) vcan0 123-11", CandumpError::BadSeparator},
-      {"(1436509052.249713) vcan0 123#1", CandumpError::BadData},
-      {"(1436509052.249713) vcan0 123#1G", CandumpError::BadData},
-      {"(1436509052.249713) vcan0 123#112233445566778899", CandumpError::TooLong},
-      {"(1436509052.249713) vcan0 123##10011223344556677889900", CandumpError::BadFdLength},  // 11 bytes
-      {"(1436509052.249713) vcan0 123##X00", CandumpError::BadData},
-      {"(1436509052.249713) vcan0 123#R9", CandumpError::BadRemote},
-      {"(1436509052.249713) vcan0 20000004#000400000000000000", CandumpError::BadErrorFrame},
-      {"(1436509052.249713) vcan0 123#11 extra", CandumpError::TrailingGarbage},
+      {"(1436509052.2497) vcan0 123#11", CandumpError::kBadTimestamp},      // 4 decimals
+      {"(1436509052.2497131) vcan0 123#11", CandumpError::kBadTimestamp},   // 7 decimals
+      {"(1436509052) vcan0 123#11", CandumpError::kBadTimestamp},
+      {"(14365x9052.249713) vcan0 123#11", CandumpError::kBadTimestamp},
+      {"(1436509052.249713 vcan0 123#11", CandumpError::kBadTimestamp},
+      {"(1436509052.249713)vcan0 123#11", CandumpError::kBadSeparator},
+      {"(1436509052.249713)  vcan0 123#11", CandumpError::kBadSeparator},
+      {"(1436509052.249713) vcan0", CandumpError::kBadSeparator},
+      {"(1436509052.249713) abcdefghijklmnop 123#11", CandumpError::kBadInterface},
+      {"(1436509052.249713) vcan0 12#11", CandumpError::kBadId},
+      {"(1436509052.249713) vcan0 800#11", CandumpError::kBadId},
+      {"(1436509052.249713) vcan0 12G#11", CandumpError::kBadId},
+      {"(1436509052.249713) vcan0 A0000000#11", CandumpError::kBadId},
+      {"(1436509052.249713) vcan0 123-11", CandumpError::kBadSeparator},
+      {"(1436509052.249713) vcan0 123#1", CandumpError::kBadData},
+      {"(1436509052.249713) vcan0 123#1G", CandumpError::kBadData},
+      {"(1436509052.249713) vcan0 123#112233445566778899", CandumpError::kTooLong},
+      {"(1436509052.249713) vcan0 123##10011223344556677889900", CandumpError::kBadFdLength},  // 11 bytes
+      {"(1436509052.249713) vcan0 123##X00", CandumpError::kBadData},
+      {"(1436509052.249713) vcan0 123#R9", CandumpError::kBadRemote},
+      {"(1436509052.249713) vcan0 20000004#000400000000000000", CandumpError::kBadErrorFrame},
+      {"(1436509052.249713) vcan0 123#11 extra", CandumpError::kTrailingGarbage},
   }};
   std::string text = "; header\n";
   for (const Case& c : cases) text += std::string(c.line) + "\n(1436509052.249713) vcan0 7FF#AA\n";
@@ -364,8 +364,8 @@ TEST(CandumpLog, MalformedLinesReportLineAndReason) {
     EXPECT_EQ(rec.frame.id(), 0x7FFU);
     expected_line += 2;
   }
-  EXPECT_EQ(parse_candump_line("not a record").status(), CandumpError::NotARecord);
-  EXPECT_EQ(parse_candump_line(std::string(5000, '(')).status(), CandumpError::LineTooLong);
+  EXPECT_EQ(parse_candump_line("not a record").status(), CandumpError::kNotARecord);
+  EXPECT_EQ(parse_candump_line(std::string(5000, '(')).status(), CandumpError::kLineTooLong);
 }
 
 #ifdef ILC_LOG2LONG

@@ -47,12 +47,12 @@ CanFrame as_remote(const CanFrame& f) { return CanFrame::remote(f.id(), static_c
 // Checks the three format rejections every classic decoder shares.
 template <typename Decode>
 void expect_format_rejections(const CanFrame& good, Decode decode) {
-  EXPECT_EQ(decode(as_extended(good)), CodecStatus::WrongFormat);
-  EXPECT_EQ(decode(as_remote(good)), CodecStatus::WrongFormat);
+  EXPECT_EQ(decode(as_extended(good)), CodecStatus::kWrongFormat);
+  EXPECT_EQ(decode(as_remote(good)), CodecStatus::kWrongFormat);
   if (is_valid_fd_length(good.size())) {
-    EXPECT_EQ(decode(as_fd(good)), CodecStatus::WrongFormat);
+    EXPECT_EQ(decode(as_fd(good)), CodecStatus::kWrongFormat);
   }
-  EXPECT_EQ(decode(CanFrame::error(0x40, good.data()).value()), CodecStatus::WrongFormat);
+  EXPECT_EQ(decode(CanFrame::error(0x40, good.data()).value()), CodecStatus::kWrongFormat);
 }
 
 }  // namespace
@@ -95,11 +95,11 @@ TEST(SyncCodec, RoundTripAllCounters) {
 
 TEST(SyncCodec, Rejections) {
   const CanFrame good = encode_sync(sc(7));
-  EXPECT_EQ(decode_sync(with_id(good, 0x81)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_sync(with_length(good, 0)).status(), CodecStatus::WrongLength);  // SYNC without counter
-  EXPECT_EQ(decode_sync(with_length(good, 2)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_sync(with_byte(good, 0, 0)).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(decode_sync(with_byte(good, 0, 241)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_sync(with_id(good, 0x81)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_sync(with_length(good, 0)).status(), CodecStatus::kWrongLength);  // SYNC without counter
+  EXPECT_EQ(decode_sync(with_length(good, 2)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_sync(with_byte(good, 0, 0)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_sync(with_byte(good, 0, 241)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(good, [](const CanFrame& f) { return decode_sync(f).status(); });
 }
 
@@ -123,14 +123,14 @@ TEST(NmtCodec, RoundTrip) {
 }
 
 TEST(NmtCodec, Rejections) {
-  EXPECT_EQ(encode_nmt({d::NmtCommand::Start, 128}).status(), CodecStatus::InvalidNode);
-  EXPECT_EQ(encode_nmt({static_cast<d::NmtCommand>(3), 1}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_nmt({d::NmtCommand::Start, 128}).status(), CodecStatus::kInvalidNode);
+  EXPECT_EQ(encode_nmt({static_cast<d::NmtCommand>(3), 1}).status(), CodecStatus::kOutOfRange);
   const CanFrame good = encode_nmt({d::NmtCommand::Start, 1}).value();
-  EXPECT_EQ(decode_nmt(with_id(good, 0x001)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_nmt(with_length(good, 1)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_nmt(with_length(good, 3)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_nmt(with_byte(good, 0, 3)).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(decode_nmt(with_byte(good, 1, 128)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_nmt(with_id(good, 0x001)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_nmt(with_length(good, 1)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_nmt(with_length(good, 3)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_nmt(with_byte(good, 0, 3)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_nmt(with_byte(good, 1, 128)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(good, [](const CanFrame& f) { return decode_nmt(f).status(); });
 }
 
@@ -150,16 +150,16 @@ TEST(HeartbeatCodec, RoundTrip) {
 }
 
 TEST(HeartbeatCodec, Rejections) {
-  EXPECT_EQ(encode_heartbeat({0, d::NmtState::Operational}).status(), CodecStatus::InvalidNode);
-  EXPECT_EQ(encode_heartbeat({128, d::NmtState::Operational}).status(), CodecStatus::InvalidNode);
-  EXPECT_EQ(encode_heartbeat({1, static_cast<d::NmtState>(6)}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_heartbeat({0, d::NmtState::Operational}).status(), CodecStatus::kInvalidNode);
+  EXPECT_EQ(encode_heartbeat({128, d::NmtState::Operational}).status(), CodecStatus::kInvalidNode);
+  EXPECT_EQ(encode_heartbeat({1, static_cast<d::NmtState>(6)}).status(), CodecStatus::kOutOfRange);
   const CanFrame good = encode_heartbeat({3, d::NmtState::Operational}).value();
-  EXPECT_EQ(decode_heartbeat(with_id(good, 0x700)).status(), CodecStatus::WrongId);  // node 0
-  EXPECT_EQ(decode_heartbeat(with_id(good, 0x183)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_heartbeat(with_length(good, 0)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_heartbeat(with_length(good, 2)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 0x85)).status(), CodecStatus::OutOfRange);  // toggle bit
-  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 1)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_heartbeat(with_id(good, 0x700)).status(), CodecStatus::kWrongId);  // node 0
+  EXPECT_EQ(decode_heartbeat(with_id(good, 0x183)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_heartbeat(with_length(good, 0)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_heartbeat(with_length(good, 2)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 0x85)).status(), CodecStatus::kOutOfRange);  // toggle bit
+  EXPECT_EQ(decode_heartbeat(with_byte(good, 0, 1)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(good, [](const CanFrame& f) { return decode_heartbeat(f).status(); });
 }
 
@@ -183,11 +183,11 @@ TEST(EmcyCodec, RoundTripEveryDictionaryCode) {
 }
 
 TEST(EmcyCodec, Rejections) {
-  EXPECT_EQ(encode_emcy(Emcy{0, 0x8110, 0x11, {}}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_emcy(Emcy{0, 0x8110, 0x11, {}}).status(), CodecStatus::kInvalidNode);
   const CanFrame good = encode_emcy(Emcy{1, 0x8110, 0x11, {}}).value();
-  EXPECT_EQ(decode_emcy(with_id(good, 0x080)).status(), CodecStatus::WrongId);  // that is SYNC
-  EXPECT_EQ(decode_emcy(with_id(good, 0x100)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_emcy(with_length(good, 7)).status(), CodecStatus::WrongLength);
+  EXPECT_EQ(decode_emcy(with_id(good, 0x080)).status(), CodecStatus::kWrongId);  // that is SYNC
+  EXPECT_EQ(decode_emcy(with_id(good, 0x100)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_emcy(with_length(good, 7)).status(), CodecStatus::kWrongLength);
   expect_format_rejections(good, [](const CanFrame& f) { return decode_emcy(f).status(); });
 }
 
@@ -224,35 +224,35 @@ TEST(DriveSetpointCodec, RoundTripBoundaries) {
 TEST(DriveSetpointCodec, EncodeRejectsRatherThanSaturates) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(encode_drive_setpoint(1, {nan, sc(1), {}}).status(), CodecStatus::NotFinite);
-  EXPECT_EQ(encode_drive_setpoint(1, {-inf, sc(1), {}}).status(), CodecStatus::NotFinite);
-  EXPECT_EQ(encode_drive_setpoint(1, {32.0000006, sc(1), {}}).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_drive_setpoint(1, {-1e300, sc(1), {}}).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_drive_setpoint(0, {0.0, sc(1), {}}).status(), CodecStatus::InvalidNode);
-  EXPECT_EQ(encode_drive_setpoint(7, {0.0, sc(1), {}}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_drive_setpoint(1, {nan, sc(1), {}}).status(), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode_drive_setpoint(1, {-inf, sc(1), {}}).status(), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode_drive_setpoint(1, {32.0000006, sc(1), {}}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_drive_setpoint(1, {-1e300, sc(1), {}}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_drive_setpoint(0, {0.0, sc(1), {}}).status(), CodecStatus::kInvalidNode);
+  EXPECT_EQ(encode_drive_setpoint(7, {0.0, sc(1), {}}).status(), CodecStatus::kInvalidNode);
 }
 
 TEST(DriveSetpointCodec, DecodeRejections) {
   const CanFrame good = encode_drive_setpoint(2, {1.0, sc(9), {true, false, false, false}}).value();
   auto dec = [](const CanFrame& f) { return decode_drive_setpoint(f, 2, sc(9)).status(); };
-  EXPECT_EQ(dec(good), CodecStatus::Ok);
-  EXPECT_EQ(decode_drive_setpoint(good, 3, sc(9)).status(), CodecStatus::WrongId);  // another drive's RPDO
-  EXPECT_EQ(dec(with_id(good, 0x182)), CodecStatus::WrongId);
-  EXPECT_EQ(dec(with_length(good, 5)), CodecStatus::WrongLength);
-  EXPECT_EQ(dec(with_length(good, 8)), CodecStatus::WrongLength);
+  EXPECT_EQ(dec(good), CodecStatus::kOk);
+  EXPECT_EQ(decode_drive_setpoint(good, 3, sc(9)).status(), CodecStatus::kWrongId);  // another drive's RPDO
+  EXPECT_EQ(dec(with_id(good, 0x182)), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(with_length(good, 5)), CodecStatus::kWrongLength);
+  EXPECT_EQ(dec(with_length(good, 8)), CodecStatus::kWrongLength);
   // 32'000'001 LSB = 0x01E84801
   CanFrame over = good;
   for (auto [i, b] : std::array<std::pair<int, std::uint8_t>, 4>{{{0, 0x01}, {1, 0x48}, {2, 0xE8}, {3, 0x01}}}) {
     over = with_byte(over, static_cast<std::size_t>(i), b);
   }
-  EXPECT_EQ(dec(over), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 4, 0)), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 4, 241)), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 5, 0x08)), CodecStatus::ReservedBitsSet);
-  EXPECT_EQ(dec(with_byte(good, 5, 0x40)), CodecStatus::ReservedBitsSet);
-  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(10)).status(), CodecStatus::WrongSyncCounter);
-  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(8)).status(), CodecStatus::WrongSyncCounter);
-  EXPECT_EQ(decode_drive_setpoint(good, 0, sc(9)).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(dec(over), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 4, 0)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 4, 241)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 5, 0x08)), CodecStatus::kReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(good, 5, 0x40)), CodecStatus::kReservedBitsSet);
+  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(10)).status(), CodecStatus::kWrongSyncCounter);
+  EXPECT_EQ(decode_drive_setpoint(good, 2, sc(8)).status(), CodecStatus::kWrongSyncCounter);
+  EXPECT_EQ(decode_drive_setpoint(good, 0, sc(9)).status(), CodecStatus::kInvalidNode);
   expect_format_rejections(good, dec);
 }
 
@@ -280,23 +280,23 @@ TEST(DriveFeedbackCodec, RoundTripBoundaries) {
 }
 
 TEST(DriveFeedbackCodec, Rejections) {
-  EXPECT_EQ(encode_drive_feedback(1, {100.0000006, 0, 0, sc(1)}).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_drive_feedback(1, {0, 32.0006, 0, sc(1)}).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_drive_feedback(1, {0, std::nan(""), 0, sc(1)}).status(), CodecStatus::NotFinite);
-  EXPECT_EQ(encode_drive_feedback(9, {0, 0, 0, sc(1)}).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(encode_drive_feedback(1, {100.0000006, 0, 0, sc(1)}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_drive_feedback(1, {0, 32.0006, 0, sc(1)}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_drive_feedback(1, {0, std::nan(""), 0, sc(1)}).status(), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode_drive_feedback(9, {0, 0, 0, sc(1)}).status(), CodecStatus::kInvalidNode);
   const CanFrame good = encode_drive_feedback(4, {1.0, -2.0, 0x27, sc(200)}).value();
   auto dec = [](const CanFrame& f) { return decode_drive_feedback(f, 4, sc(200)).status(); };
-  EXPECT_EQ(dec(good), CodecStatus::Ok);
-  EXPECT_EQ(decode_drive_feedback(good, 5, sc(200)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(dec(with_id(good, 0x204)), CodecStatus::WrongId);
-  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::WrongLength);
+  EXPECT_EQ(dec(good), CodecStatus::kOk);
+  EXPECT_EQ(decode_drive_feedback(good, 5, sc(200)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(with_id(good, 0x204)), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::kWrongLength);
   // position raw 0x7FFFFFFF > 100e6
   EXPECT_EQ(dec(with_byte(with_byte(with_byte(with_byte(good, 0, 0xFF), 1, 0xFF), 2, 0xFF), 3, 0x7F)),
-            CodecStatus::OutOfRange);
+            CodecStatus::kOutOfRange);
   // velocity raw -32768
-  EXPECT_EQ(dec(with_byte(with_byte(good, 4, 0x00), 5, 0x80)), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 7, 0)), CodecStatus::OutOfRange);
-  EXPECT_EQ(decode_drive_feedback(good, 4, sc(199)).status(), CodecStatus::WrongSyncCounter);
+  EXPECT_EQ(dec(with_byte(with_byte(good, 4, 0x00), 5, 0x80)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 7, 0)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_drive_feedback(good, 4, sc(199)).status(), CodecStatus::kWrongSyncCounter);
   expect_format_rejections(good, dec);
 }
 
@@ -330,21 +330,21 @@ TEST(CameraCodec, ClassicRoundTripBoundaries) {
 }
 
 TEST(CameraCodec, ClassicRejections) {
-  EXPECT_EQ(encode_camera_point(4, {}, sc(1)).status(), CodecStatus::InvalidNode);
-  EXPECT_EQ(encode_camera_point(0, {8.388608e-3, 0, true}, sc(1)).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_camera_point(0, {0, std::nan(""), true}, sc(1)).status(), CodecStatus::NotFinite);
+  EXPECT_EQ(encode_camera_point(4, {}, sc(1)).status(), CodecStatus::kInvalidNode);
+  EXPECT_EQ(encode_camera_point(0, {8.388608e-3, 0, true}, sc(1)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_camera_point(0, {0, std::nan(""), true}, sc(1)).status(), CodecStatus::kNotFinite);
   const CanFrame good = encode_camera_point(2, {1e-3, -2e-3, true}, sc(30)).value();
   auto dec = [](const CanFrame& f) { return decode_camera_point(f, 2, sc(30)).status(); };
-  EXPECT_EQ(dec(good), CodecStatus::Ok);
-  EXPECT_EQ(decode_camera_point(good, 1, sc(30)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(dec(with_id(good, 0x391)), CodecStatus::WrongId);
-  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::WrongLength);
-  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 0, 0x00), 1, 0x00), 2, 0x80)), CodecStatus::OutOfRange);  // -2^23
-  EXPECT_EQ(dec(with_byte(good, 6, 0)), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 7, 0x81)), CodecStatus::OutOfRange);  // claims point 1 in TPDO3
-  EXPECT_EQ(dec(with_byte(good, 7, 0x86)), CodecStatus::ReservedBitsSet);
-  EXPECT_EQ(decode_camera_point(good, 2, sc(31)).status(), CodecStatus::WrongSyncCounter);
-  EXPECT_EQ(decode_camera_point(good, 5, sc(30)).status(), CodecStatus::InvalidNode);
+  EXPECT_EQ(dec(good), CodecStatus::kOk);
+  EXPECT_EQ(decode_camera_point(good, 1, sc(30)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(with_id(good, 0x391)), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(with_length(good, 7)), CodecStatus::kWrongLength);
+  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 0, 0x00), 1, 0x00), 2, 0x80)), CodecStatus::kOutOfRange);  // -2^23
+  EXPECT_EQ(dec(with_byte(good, 6, 0)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 7, 0x81)), CodecStatus::kOutOfRange);  // claims point 1 in TPDO3
+  EXPECT_EQ(dec(with_byte(good, 7, 0x86)), CodecStatus::kReservedBitsSet);
+  EXPECT_EQ(decode_camera_point(good, 2, sc(31)).status(), CodecStatus::kWrongSyncCounter);
+  EXPECT_EQ(decode_camera_point(good, 5, sc(30)).status(), CodecStatus::kInvalidNode);
   expect_format_rejections(good, dec);
 }
 
@@ -369,31 +369,31 @@ TEST(CameraCodec, FdRoundTripAndRejections) {
   EXPECT_EQ(f.value()[25], 0x0D);
   const CanFrame good = f.value();
   auto dec = [](const CanFrame& fr) { return decode_camera_features_fd(fr, sc(240)).status(); };
-  EXPECT_EQ(dec(CanFrame::classic(0x190, std::span(good.data().data(), 8)).value()), CodecStatus::WrongFormat);
-  EXPECT_EQ(dec(CanFrame::fd(0x191, good.data()).value()), CodecStatus::WrongId);
-  EXPECT_EQ(dec(CanFrame::fd(0x190, std::span(good.data().data(), 24)).value()), CodecStatus::WrongLength);
-  EXPECT_EQ(dec(with_byte(good, 24, 0)), CodecStatus::OutOfRange);
-  EXPECT_EQ(dec(with_byte(good, 25, 0x1F)), CodecStatus::ReservedBitsSet);
-  EXPECT_EQ(dec(with_byte(good, 31, 1)), CodecStatus::ReservedBitsSet);
-  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 9, 0), 10, 0), 11, 0x80)), CodecStatus::OutOfRange);
-  EXPECT_EQ(decode_camera_features_fd(good, sc(1)).status(), CodecStatus::WrongSyncCounter);
+  EXPECT_EQ(dec(CanFrame::classic(0x190, std::span(good.data().data(), 8)).value()), CodecStatus::kWrongFormat);
+  EXPECT_EQ(dec(CanFrame::fd(0x191, good.data()).value()), CodecStatus::kWrongId);
+  EXPECT_EQ(dec(CanFrame::fd(0x190, std::span(good.data().data(), 24)).value()), CodecStatus::kWrongLength);
+  EXPECT_EQ(dec(with_byte(good, 24, 0)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(dec(with_byte(good, 25, 0x1F)), CodecStatus::kReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(good, 31, 1)), CodecStatus::kReservedBitsSet);
+  EXPECT_EQ(dec(with_byte(with_byte(with_byte(good, 9, 0), 10, 0), 11, 0x80)), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_camera_features_fd(good, sc(1)).status(), CodecStatus::kWrongSyncCounter);
   in.points[3].u = 1.0;
-  EXPECT_EQ(encode_camera_features_fd(in).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_camera_features_fd(in).status(), CodecStatus::kOutOfRange);
 }
 
 TEST(CameraFeatureAssembler, CollectsFourPointsOfOneSync) {
   CameraFeatureAssembler a;
   a.begin(sc(12));
   for (std::size_t p : {std::size_t{2}, std::size_t{0}, std::size_t{3}}) {
-    EXPECT_EQ(a.accept(encode_camera_point(p, {1e-3 * static_cast<double>(p), 0, true}, sc(12)).value()), CodecStatus::Ok);
+    EXPECT_EQ(a.accept(encode_camera_point(p, {1e-3 * static_cast<double>(p), 0, true}, sc(12)).value()), CodecStatus::kOk);
   }
   EXPECT_FALSE(a.complete());
   EXPECT_EQ(a.received_mask(), 0x0D);
-  EXPECT_EQ(a.accept(encode_camera_point(1, {}, sc(11)).value()), CodecStatus::WrongSyncCounter);  // stale
-  EXPECT_EQ(a.accept(encode_camera_point(2, {}, sc(12)).value()), CodecStatus::OutOfRange);         // duplicate
-  EXPECT_EQ(a.accept(encode_sync(sc(12))), CodecStatus::WrongId);
+  EXPECT_EQ(a.accept(encode_camera_point(1, {}, sc(11)).value()), CodecStatus::kWrongSyncCounter);  // stale
+  EXPECT_EQ(a.accept(encode_camera_point(2, {}, sc(12)).value()), CodecStatus::kOutOfRange);         // duplicate
+  EXPECT_EQ(a.accept(encode_sync(sc(12))), CodecStatus::kWrongId);
   EXPECT_FALSE(a.complete());
-  EXPECT_EQ(a.accept(encode_camera_point(1, {5e-4, -5e-4, false}, sc(12)).value()), CodecStatus::Ok);
+  EXPECT_EQ(a.accept(encode_camera_point(1, {5e-4, -5e-4, false}, sc(12)).value()), CodecStatus::kOk);
   ASSERT_TRUE(a.complete());
   EXPECT_NEAR(a.features().points[2].u, 2e-3, 1e-12);
   EXPECT_NEAR(a.features().points[1].v, -5e-4, 1e-12);
@@ -402,7 +402,7 @@ TEST(CameraFeatureAssembler, CollectsFourPointsOfOneSync) {
   EXPECT_FALSE(a.complete());
   CameraFeatures all;
   all.sync = sc(13);
-  EXPECT_EQ(a.accept_fd(encode_camera_features_fd(all).value()), CodecStatus::Ok);
+  EXPECT_EQ(a.accept_fd(encode_camera_features_fd(all).value()), CodecStatus::kOk);
   EXPECT_TRUE(a.complete());
 }
 
@@ -423,17 +423,17 @@ TEST(TrialCodec, RoundTripAndRejections) {
     EXPECT_EQ(f.value().id(), 0x191U);
     EXPECT_EQ(decode_trial_status(f.value()).value(), (TrialStatus{300, st}));
   }
-  EXPECT_EQ(encode_trial_control({1, static_cast<d::TrialCommand>(0)}).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(encode_trial_status({1, static_cast<d::TrialState>(4)}).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(encode_trial_control({1, static_cast<d::TrialCommand>(0)}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_trial_status({1, static_cast<d::TrialState>(4)}).status(), CodecStatus::kOutOfRange);
   const CanFrame ctl = encode_trial_control({7, d::TrialCommand::ResetWorld}).value();
-  EXPECT_EQ(decode_trial_control(with_id(ctl, 0x210)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_trial_control(with_length(ctl, 2)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 4)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_trial_control(with_id(ctl, 0x210)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_trial_control(with_length(ctl, 2)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 4)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(ctl, [](const CanFrame& f) { return decode_trial_control(f).status(); });
   const CanFrame st = encode_trial_status({7, d::TrialState::Ready}).value();
-  EXPECT_EQ(decode_trial_status(with_id(st, 0x211)).status(), CodecStatus::WrongId);
-  EXPECT_EQ(decode_trial_status(with_length(st, 4)).status(), CodecStatus::WrongLength);
-  EXPECT_EQ(decode_trial_status(with_byte(st, 2, 9)).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(decode_trial_status(with_id(st, 0x211)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_trial_status(with_length(st, 4)).status(), CodecStatus::kWrongLength);
+  EXPECT_EQ(decode_trial_status(with_byte(st, 2, 9)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(st, [](const CanFrame& f) { return decode_trial_status(f).status(); });
 }
 

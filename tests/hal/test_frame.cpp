@@ -44,8 +44,8 @@ TEST(CanFrame, ClassicAcceptsUpToEightBytesAndElevenBitIds) {
     EXPECT_EQ(f.value().dlc(), n);
     EXPECT_TRUE(std::equal(data.begin(), data.end(), f.value().data().begin()));
   }
-  EXPECT_EQ(CanFrame::classic(0x7FF, bytes(9)).status(), Status::InvalidLength);
-  EXPECT_EQ(CanFrame::classic(0x800, bytes(1)).status(), Status::InvalidId);
+  EXPECT_EQ(CanFrame::classic(0x7FF, bytes(9)).status(), Status::kInvalidLength);
+  EXPECT_EQ(CanFrame::classic(0x800, bytes(1)).status(), Status::kInvalidId);
 }
 
 TEST(CanFrame, ExtendedIdsUseTwentyNineBits) {
@@ -53,7 +53,7 @@ TEST(CanFrame, ExtendedIdsUseTwentyNineBits) {
   ASSERT_TRUE(f.ok());
   EXPECT_TRUE(f.value().is_extended());
   EXPECT_EQ(f.value().id(), 0x1FFFFFFFU);
-  EXPECT_EQ(CanFrame::classic(0x20000000, bytes(2), IdFormat::Extended).status(), Status::InvalidId);
+  EXPECT_EQ(CanFrame::classic(0x20000000, bytes(2), IdFormat::Extended).status(), Status::kInvalidId);
   // The same numeric id in both formats is two different frames.
   EXPECT_FALSE(CanFrame::classic(0x123, {}).value() == CanFrame::classic(0x123, {}, IdFormat::Extended).value());
 }
@@ -64,8 +64,8 @@ TEST(CanFrame, RemoteCarriesDlcButNoData) {
   EXPECT_TRUE(f.value().is_remote());
   EXPECT_EQ(f.value().size(), 0U);
   EXPECT_EQ(f.value().remote_dlc(), 4);
-  EXPECT_EQ(CanFrame::remote(0x123, 9).status(), Status::InvalidLength);
-  EXPECT_EQ(CanFrame::remote(0x800, 0).status(), Status::InvalidId);
+  EXPECT_EQ(CanFrame::remote(0x123, 9).status(), Status::kInvalidLength);
+  EXPECT_EQ(CanFrame::remote(0x800, 0).status(), Status::kInvalidId);
 }
 
 TEST(CanFrame, FdOnlyValidFdLengths) {
@@ -79,7 +79,7 @@ TEST(CanFrame, FdOnlyValidFdLengths) {
       EXPECT_EQ(f.value().size(), n);
       EXPECT_EQ(fd_dlc_to_length(f.value().dlc()), n);
     } else {
-      EXPECT_EQ(f.status(), Status::InvalidLength);
+      EXPECT_EQ(f.status(), Status::kInvalidLength);
     }
   }
   auto brs = CanFrame::fd(0x100, bytes(12), IdFormat::Standard, FdFlags{true, true});
@@ -87,7 +87,7 @@ TEST(CanFrame, FdOnlyValidFdLengths) {
   EXPECT_TRUE(brs.value().fd_flags().bit_rate_switch);
   EXPECT_TRUE(brs.value().fd_flags().error_state_indicator);
   EXPECT_EQ(brs.value().dlc(), 9);
-  EXPECT_EQ(CanFrame::fd(0x800, bytes(8)).status(), Status::InvalidId);
+  EXPECT_EQ(CanFrame::fd(0x800, bytes(8)).status(), Status::kInvalidId);
 }
 
 TEST(CanFrame, ErrorFrameClassesAndLength) {
@@ -95,8 +95,8 @@ TEST(CanFrame, ErrorFrameClassesAndLength) {
   ASSERT_TRUE(f.ok());
   EXPECT_TRUE(f.value().is_error());
   EXPECT_EQ(f.value().id(), error_class::kBusOff);
-  EXPECT_EQ(CanFrame::error(0x20000000, bytes(8)).status(), Status::InvalidId);
-  EXPECT_EQ(CanFrame::error(error_class::kBusOff, bytes(9)).status(), Status::InvalidLength);
+  EXPECT_EQ(CanFrame::error(0x20000000, bytes(8)).status(), Status::kInvalidId);
+  EXPECT_EQ(CanFrame::error(error_class::kBusOff, bytes(9)).status(), Status::kInvalidLength);
 }
 
 TEST(CanFrame, MutableDataKeepsLength) {
@@ -133,7 +133,7 @@ TEST(CanFilter, KernelSemantics) {
 }
 
 TEST(ErrorFrame, ClassifierRejectsDataFrames) {
-  EXPECT_EQ(classify_error_frame(CanFrame::classic(0x1, {}).value()).status(), Status::InvalidFrame);
+  EXPECT_EQ(classify_error_frame(CanFrame::classic(0x1, {}).value()).status(), Status::kInvalidFrame);
 }
 
 TEST(ErrorFrame, ControllerStateFromData1) {
@@ -185,12 +185,12 @@ TEST(ErrorFrame, AccountingCountsByClass) {
   const std::array<std::uint8_t, 8> passive{0, controller_problem::kRxPassive, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(account_error_frame(CanFrame::error(error_class::kController | error_class::kProtocol, passive).value(),
                                 stats, state),
-            Status::ErrorFrame);
+            Status::kErrorFrame);
   EXPECT_EQ(state, ControllerState::ErrorPassive);
-  EXPECT_EQ(account_error_frame(CanFrame::error(error_class::kBusOff, {}).value(), stats, state), Status::BusOff);
+  EXPECT_EQ(account_error_frame(CanFrame::error(error_class::kBusOff, {}).value(), stats, state), Status::kBusOff);
   EXPECT_EQ(state, ControllerState::BusOff);
   EXPECT_EQ(account_error_frame(CanFrame::error(error_class::kRestarted, {}).value(), stats, state),
-            Status::ErrorFrame);
+            Status::kErrorFrame);
   EXPECT_EQ(state, ControllerState::ErrorActive);
   EXPECT_EQ(stats.error_frames, 3U);
   EXPECT_EQ(stats.error_frames_by_class[2], 1U);  // controller
@@ -199,7 +199,7 @@ TEST(ErrorFrame, AccountingCountsByClass) {
   EXPECT_EQ(stats.error_frames_by_class[8], 1U);  // restarted
   EXPECT_EQ(stats.bus_off_events, 1U);
   EXPECT_EQ(stats.restarts, 1U);
-  EXPECT_EQ(account_error_frame(CanFrame::classic(1, {}).value(), stats, state), Status::InvalidFrame);
+  EXPECT_EQ(account_error_frame(CanFrame::classic(1, {}).value(), stats, state), Status::kInvalidFrame);
   EXPECT_EQ(stats.error_frames, 3U);
 }
 
@@ -233,12 +233,12 @@ TEST(Time, RealtimeToMonotonicConversion) {
 
 TEST(Result, ValueAndStatus) {
   Result<int, Status> ok = 5;
-  Result<int, Status> bad = Status::Timeout;
+  Result<int, Status> bad = Status::kTimeout;
   EXPECT_TRUE(ok.ok());
   EXPECT_EQ(ok.value(), 5);
   EXPECT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status(), Status::Timeout);
+  EXPECT_EQ(bad.status(), Status::kTimeout);
   EXPECT_EQ(bad.value_or(7), 7);
-  EXPECT_EQ(to_string(Status::FdNotSupported), "FdNotSupported");
-  EXPECT_EQ(to_string(Status::LinkDown), "LinkDown");
+  EXPECT_EQ(to_string(Status::kFdNotSupported), "FdNotSupported");
+  EXPECT_EQ(to_string(Status::kLinkDown), "LinkDown");
 }

@@ -32,7 +32,7 @@ std::shared_ptr<LoopbackMedium> manual_medium(std::uint64_t seed = 1, bool fd = 
 std::vector<CanFrame> drain(LoopbackBus& bus) {
   std::vector<CanFrame> out;
   ReceivedFrame rx;
-  while (bus.receive(rx, Duration::zero()) == Status::Ok) out.push_back(rx.frame);
+  while (bus.receive(rx, Duration::zero()) == Status::kOk) out.push_back(rx.frame);
   return out;
 }
 
@@ -44,8 +44,8 @@ TEST(LoopbackBus, DeliversToAllOthersInOrderButNotSelf) {
   LoopbackBus drive1(medium, "drive1");
   LoopbackBus drive2(medium, "drive2");
   EXPECT_EQ(medium->endpoint_count(), 3U);
-  for (std::uint8_t i = 0; i < 10; ++i) ASSERT_EQ(master.send(frame(0x200 + i, i)), Status::Ok);
-  ASSERT_EQ(drive1.send(frame(0x181, 99)), Status::Ok);
+  for (std::uint8_t i = 0; i < 10; ++i) ASSERT_EQ(master.send(frame(0x200 + i, i)), Status::kOk);
+  ASSERT_EQ(drive1.send(frame(0x181, 99)), Status::kOk);
   const auto at1 = drain(drive1);
   const auto at2 = drain(drive2);
   const auto atm = drain(master);
@@ -70,7 +70,7 @@ TEST(LoopbackBus, ReceiveOwnWhenEnabled) {
   own.receive_own = true;
   LoopbackBus a(medium, "a", own);
   LoopbackBus b(medium, "b");
-  ASSERT_EQ(a.send(frame(0x10)), Status::Ok);
+  ASSERT_EQ(a.send(frame(0x10)), Status::kOk);
   EXPECT_EQ(drain(a).size(), 1U);
   EXPECT_EQ(drain(b).size(), 1U);
 }
@@ -80,11 +80,11 @@ TEST(LoopbackBus, TimeoutsAndTimestamps) {
   LoopbackBus a(medium, "a");
   LoopbackBus b(medium, "b");
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::WouldBlock);
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::Timeout);
+  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::kWouldBlock);
+  EXPECT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::kTimeout);
   medium->advance(Duration::milliseconds(40));
-  ASSERT_EQ(a.send(frame(0x1)), Status::Ok);
-  ASSERT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::Ok);
+  ASSERT_EQ(a.send(frame(0x1)), Status::kOk);
+  ASSERT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::kOk);
   EXPECT_EQ(rx.timestamp, MonotonicTime::from_ns(40000000));  // the manual clock
 }
 
@@ -93,17 +93,17 @@ TEST(LoopbackBus, FiltersLikeTheKernel) {
   LoopbackBus master(medium, "master");
   LoopbackBus drive(medium, "drive");
   const std::array<CanFilter, 2> filters{CanFilter::standard(0x080), CanFilter::standard(0x203)};
-  ASSERT_EQ(drive.set_filters(filters), Status::Ok);
-  ASSERT_EQ(master.send(frame(0x080)), Status::Ok);
-  ASSERT_EQ(master.send(frame(0x202)), Status::Ok);
-  ASSERT_EQ(master.send(frame(0x203)), Status::Ok);
-  ASSERT_EQ(master.send(CanFrame::classic(0x203, {}, IdFormat::Extended).value()), Status::Ok);
+  ASSERT_EQ(drive.set_filters(filters), Status::kOk);
+  ASSERT_EQ(master.send(frame(0x080)), Status::kOk);
+  ASSERT_EQ(master.send(frame(0x202)), Status::kOk);
+  ASSERT_EQ(master.send(frame(0x203)), Status::kOk);
+  ASSERT_EQ(master.send(CanFrame::classic(0x203, {}, IdFormat::Extended).value()), Status::kOk);
   const auto got = drain(drive);
   ASSERT_EQ(got.size(), 2U);
   EXPECT_EQ(got[0].id(), 0x080U);
   EXPECT_EQ(got[1].id(), 0x203U);
   std::vector<CanFilter> too_many(kMaxKernelFilters + 1, CanFilter::all());
-  EXPECT_EQ(drive.set_filters(too_many), Status::InvalidArgument);
+  EXPECT_EQ(drive.set_filters(too_many), Status::kInvalidArgument);
 }
 
 TEST(LoopbackBus, FdHandling) {
@@ -117,22 +117,22 @@ TEST(LoopbackBus, FdHandling) {
   const CanFrame fd = CanFrame::fd(0x190, data).value();
   EXPECT_TRUE(fd_node.fd_enabled());
   EXPECT_FALSE(classic_node.fd_enabled());
-  EXPECT_EQ(classic_node.send(fd), Status::FdNotSupported);
+  EXPECT_EQ(classic_node.send(fd), Status::kFdNotSupported);
   EXPECT_EQ(classic_node.statistics().tx_failures, 1U);
-  ASSERT_EQ(fd_node.send(fd), Status::Ok);
+  ASSERT_EQ(fd_node.send(fd), Status::kOk);
   EXPECT_EQ(drain(other).size(), 1U);
   EXPECT_EQ(drain(classic_node).size(), 0U);  // a classic socket never sees FD frames
 
   auto classic_medium = manual_medium(1, false);
   LoopbackBus c(classic_medium, "c");
   EXPECT_FALSE(c.fd_enabled());
-  EXPECT_EQ(c.send(fd), Status::FdNotSupported);
+  EXPECT_EQ(c.send(fd), Status::kFdNotSupported);
 }
 
 TEST(LoopbackBus, ErrorFramesCannotBeSent) {
   auto medium = manual_medium();
   LoopbackBus a(medium, "a");
-  EXPECT_EQ(a.send(CanFrame::error(error_class::kBusOff, {}).value()), Status::InvalidFrame);
+  EXPECT_EQ(a.send(CanFrame::error(error_class::kBusOff, {}).value()), Status::kInvalidFrame);
 }
 
 TEST(LoopbackBus, FullQueueDropsAndCounts) {
@@ -141,7 +141,7 @@ TEST(LoopbackBus, FullQueueDropsAndCounts) {
   small.queue_capacity = 4;
   LoopbackBus tx(medium, "tx");
   LoopbackBus rx(medium, "rx", small);
-  for (std::uint8_t i = 0; i < 10; ++i) ASSERT_EQ(tx.send(frame(0x100, i)), Status::Ok);
+  for (std::uint8_t i = 0; i < 10; ++i) ASSERT_EQ(tx.send(frame(0x100, i)), Status::kOk);
   EXPECT_EQ(rx.queued(), 4U);
   EXPECT_EQ(rx.statistics().rx_dropped, 6U);
   const auto got = drain(rx);
@@ -157,19 +157,19 @@ TEST(LoopbackFaults, DropAllAndDropSome) {
   LoopbackFaults f;
   f.drop_ppm = 1000000;
   medium->set_faults(f);
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(tx.send(frame(0x100)), Status::Ok);
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(tx.send(frame(0x100)), Status::kOk);
   EXPECT_EQ(drain(rx).size(), 0U);
   EXPECT_EQ(medium->statistics().frames_dropped, 10U);
   EXPECT_EQ(tx.statistics().tx_frames, 10U);  // the sender cannot tell
 
   f.drop_ppm = 300000;  // 30 %
   medium->set_faults(f);
-  for (int i = 0; i < 10000; ++i) ASSERT_EQ(tx.send(frame(0x100)), Status::Ok);
+  for (int i = 0; i < 10000; ++i) ASSERT_EQ(tx.send(frame(0x100)), Status::kOk);
   const std::size_t received = drain(rx).size();
   EXPECT_GT(received, 6700U);
   EXPECT_LT(received, 7300U);
   medium->clear_faults();
-  ASSERT_EQ(tx.send(frame(0x100)), Status::Ok);
+  ASSERT_EQ(tx.send(frame(0x100)), Status::kOk);
   EXPECT_EQ(drain(rx).size(), 1U);
 }
 
@@ -183,7 +183,7 @@ TEST(LoopbackFaults, SameSeedSameFaultsDifferentSeedDifferentFaults) {
     f.corrupt_ppm = 100000;
     f.duplicate_ppm = 100000;
     medium->set_faults(f);
-    for (std::uint8_t i = 0; i < 200; ++i) EXPECT_EQ(tx.send(frame(0x300, i)), Status::Ok);
+    for (std::uint8_t i = 0; i < 200; ++i) EXPECT_EQ(tx.send(frame(0x300, i)), Status::kOk);
     return drain(rx);
   };
   const auto a = run(7);
@@ -201,8 +201,8 @@ TEST(LoopbackFaults, DuplicateDeliversTwiceBackToBack) {
   f.duplicate_ppm = 1000000;
   f.applies_to = CanFilter::standard(0x181);
   medium->set_faults(f);
-  ASSERT_EQ(tx.send(frame(0x181, 1)), Status::Ok);
-  ASSERT_EQ(tx.send(frame(0x182, 2)), Status::Ok);  // not subject to faults
+  ASSERT_EQ(tx.send(frame(0x181, 1)), Status::kOk);
+  ASSERT_EQ(tx.send(frame(0x182, 2)), Status::kOk);  // not subject to faults
   const auto got = drain(rx);
   ASSERT_EQ(got.size(), 3U);
   EXPECT_EQ(got[0], frame(0x181, 1));
@@ -220,9 +220,9 @@ TEST(LoopbackFaults, CorruptFlipsExactlyOneBit) {
   medium->set_faults(f);
   for (std::uint8_t i = 0; i < 50; ++i) {
     const CanFrame sent = frame(0x181, i);
-    ASSERT_EQ(tx.send(sent), Status::Ok);
+    ASSERT_EQ(tx.send(sent), Status::kOk);
     ReceivedFrame got;
-    ASSERT_EQ(rx.receive(got, Duration::zero()), Status::Ok);
+    ASSERT_EQ(rx.receive(got, Duration::zero()), Status::kOk);
     ASSERT_EQ(got.frame.size(), sent.size());
     EXPECT_EQ(got.frame.id(), sent.id());
     int flipped = 0;
@@ -241,14 +241,14 @@ TEST(LoopbackFaults, DelayLetsLaterFramesOvertake) {
   f.delay = Duration::milliseconds(30);
   f.applies_to = CanFilter::standard(0x181);
   medium->set_faults(f);
-  ASSERT_EQ(tx.send(frame(0x181, 1)), Status::Ok);  // delayed until t = 30 ms
-  ASSERT_EQ(tx.send(frame(0x080, 2)), Status::Ok);
+  ASSERT_EQ(tx.send(frame(0x181, 1)), Status::kOk);  // delayed until t = 30 ms
+  ASSERT_EQ(tx.send(frame(0x080, 2)), Status::kOk);
   EXPECT_EQ(drain(rx), (std::vector<CanFrame>{frame(0x080, 2)}));
   medium->advance(Duration::milliseconds(29));
   EXPECT_TRUE(drain(rx).empty());
   medium->advance(Duration::milliseconds(1));
   ReceivedFrame got;
-  ASSERT_EQ(rx.receive(got, Duration::zero()), Status::Ok);
+  ASSERT_EQ(rx.receive(got, Duration::zero()), Status::kOk);
   EXPECT_EQ(got.frame, frame(0x181, 1));
   EXPECT_EQ(got.timestamp, MonotonicTime::from_ns(30000000));
   EXPECT_EQ(medium->statistics().frames_delayed, 1U);
@@ -263,9 +263,9 @@ TEST(LoopbackFaults, DelayedFrameWakesABlockedReceiverOnTheRealClock) {
   f.delay = Duration::milliseconds(20);
   medium->set_faults(f);
   const MonotonicTime t0 = monotonic_now();
-  ASSERT_EQ(tx.send(frame(0x181)), Status::Ok);
+  ASSERT_EQ(tx.send(frame(0x181)), Status::kOk);
   ReceivedFrame got;
-  ASSERT_EQ(rx.receive(got, Duration::seconds(5)), Status::Ok);
+  ASSERT_EQ(rx.receive(got, Duration::seconds(5)), Status::kOk);
   EXPECT_GE(got.timestamp - t0, Duration::milliseconds(20));
 }
 
@@ -274,13 +274,13 @@ TEST(LoopbackBus, InjectedNoBuffersIsRetriedAndCounted) {
   LoopbackBus tx(medium, "tx");  // max_send_retries = 3
   LoopbackBus rx(medium, "rx");
   tx.inject_no_buffers(2);
-  EXPECT_EQ(tx.send(frame(0x1)), Status::Ok);
+  EXPECT_EQ(tx.send(frame(0x1)), Status::kOk);
   EXPECT_EQ(tx.statistics().tx_retries, 2U);
   tx.inject_no_buffers(5);  // outlasts 1 attempt + 3 retries
-  EXPECT_EQ(tx.send(frame(0x2)), Status::NoBuffers);
+  EXPECT_EQ(tx.send(frame(0x2)), Status::kNoBuffers);
   EXPECT_EQ(tx.statistics().tx_retries, 5U);
   EXPECT_EQ(tx.statistics().tx_failures, 1U);
-  EXPECT_EQ(tx.send(frame(0x3)), Status::Ok);  // one left, retried once, then fine: never fatal
+  EXPECT_EQ(tx.send(frame(0x3)), Status::kOk);  // one left, retried once, then fine: never fatal
   EXPECT_EQ(tx.statistics().tx_retries, 6U);
   const auto got = drain(rx);
   ASSERT_EQ(got.size(), 2U);
@@ -295,15 +295,15 @@ TEST(LoopbackBus, InjectedErrorFramesAreClassified) {
   LoopbackBus a(medium, "a");
   LoopbackBus quiet(medium, "quiet", no_errors);
   const std::array<std::uint8_t, 8> passive{0, controller_problem::kTxPassive, 0, 0, 0, 0, 0, 0};
-  ASSERT_EQ(medium->inject_error_frame(CanFrame::error(error_class::kController, passive).value()), Status::Ok);
-  EXPECT_EQ(medium->inject_error_frame(frame(0x1)), Status::InvalidFrame);
+  ASSERT_EQ(medium->inject_error_frame(CanFrame::error(error_class::kController, passive).value()), Status::kOk);
+  EXPECT_EQ(medium->inject_error_frame(frame(0x1)), Status::kInvalidFrame);
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::zero()), Status::ErrorFrame);
+  EXPECT_EQ(a.receive(rx, Duration::zero()), Status::kErrorFrame);
   EXPECT_TRUE(rx.frame.is_error());
   EXPECT_EQ(a.controller_state(), ControllerState::ErrorPassive);
   EXPECT_EQ(a.statistics().error_frames, 1U);
   EXPECT_EQ(a.statistics().error_frames_by_class[2], 1U);
-  EXPECT_EQ(quiet.receive(rx, Duration::zero()), Status::WouldBlock);
+  EXPECT_EQ(quiet.receive(rx, Duration::zero()), Status::kWouldBlock);
 }
 
 TEST(LoopbackBus, BusOffIsLocalStatusAndRecovers) {
@@ -312,19 +312,19 @@ TEST(LoopbackBus, BusOffIsLocalStatusAndRecovers) {
   LoopbackBus master(medium, "master");
   drive.set_bus_off(true);
   EXPECT_EQ(drive.controller_state(), ControllerState::BusOff);
-  EXPECT_EQ(drive.send(frame(0x181)), Status::BusOff);
+  EXPECT_EQ(drive.send(frame(0x181)), Status::kBusOff);
   ReceivedFrame rx;
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::BusOff);
+  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kBusOff);
   EXPECT_EQ(drive.statistics().bus_off_events, 1U);
   // The rest of the bus still works.
-  ASSERT_EQ(master.send(frame(0x080)), Status::Ok);
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::Ok);
+  ASSERT_EQ(master.send(frame(0x080)), Status::kOk);
+  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kOk);
   drive.set_bus_off(false);
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::ErrorFrame);  // restarted
+  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kErrorFrame);  // restarted
   EXPECT_EQ(drive.statistics().restarts, 1U);
   EXPECT_EQ(drive.controller_state(), ControllerState::ErrorActive);
-  EXPECT_EQ(drive.send(frame(0x181)), Status::Ok);
-  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::Ok);
+  EXPECT_EQ(drive.send(frame(0x181)), Status::kOk);
+  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::kOk);
 }
 
 TEST(LoopbackBus, LinkDownIsReportedAndRecovers) {
@@ -333,16 +333,16 @@ TEST(LoopbackBus, LinkDownIsReportedAndRecovers) {
   LoopbackBus b(medium, "b");
   medium->set_link_up(false);
   EXPECT_FALSE(medium->link_up());
-  EXPECT_EQ(a.send(frame(0x1)), Status::LinkDown);
+  EXPECT_EQ(a.send(frame(0x1)), Status::kLinkDown);
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(1)), Status::LinkDown);
+  EXPECT_EQ(b.receive(rx, Duration::milliseconds(1)), Status::kLinkDown);
   EXPECT_EQ(a.statistics().link_down_events, 1U);
   EXPECT_EQ(b.statistics().link_down_events, 1U);
   medium->set_link_up(false);  // no second transition
   EXPECT_EQ(b.statistics().link_down_events, 1U);
   medium->set_link_up(true);
-  EXPECT_EQ(a.send(frame(0x2)), Status::Ok);
-  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::Ok);
+  EXPECT_EQ(a.send(frame(0x2)), Status::kOk);
+  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::kOk);
   EXPECT_EQ(rx.frame.id(), 0x2U);
 }
 
@@ -357,7 +357,7 @@ TEST(LoopbackBus, LinkDownWakesABlockedReceiver) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   medium->set_link_up(false);
   waiter.join();
-  EXPECT_EQ(result.load(), static_cast<int>(Status::LinkDown));
+  EXPECT_EQ(result.load(), static_cast<int>(Status::kLinkDown));
 }
 
 TEST(LoopbackBus, TwoThreadsTwoEndpointsKeepOrder) {
@@ -371,13 +371,13 @@ TEST(LoopbackBus, TwoThreadsTwoEndpointsKeepOrder) {
     ReceivedFrame got;
     while (static_cast<int>(seen.size()) < kFrames) {
       const Status s = rx.receive(got, Duration::seconds(5));
-      if (s != Status::Ok) break;
+      if (s != Status::kOk) break;
       seen.push_back(static_cast<std::uint16_t>(got.frame[0] | (got.frame[1] << 8)));
     }
   });
   for (int i = 0; i < kFrames; ++i) {
     const std::array<std::uint8_t, 2> data{static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(i >> 8)};
-    ASSERT_EQ(tx.send(CanFrame::classic(0x100, data).value()), Status::Ok);
+    ASSERT_EQ(tx.send(CanFrame::classic(0x100, data).value()), Status::kOk);
     // Keep the producer from outrunning the 64-frame queue (overflow is tested elsewhere).
     while (rx.queued() > 48) std::this_thread::yield();
   }
@@ -395,6 +395,6 @@ TEST(LoopbackBus, DestroyedEndpointDetaches) {
     EXPECT_EQ(medium->endpoint_count(), 2U);
   }
   EXPECT_EQ(medium->endpoint_count(), 1U);
-  EXPECT_EQ(a.send(frame(0x1)), Status::Ok);
+  EXPECT_EQ(a.send(frame(0x1)), Status::kOk);
   EXPECT_EQ(a.name(), "a");
 }

@@ -21,8 +21,8 @@ TEST(SyncCounter, StartsAtOneAndWrapsAfter240) {
   EXPECT_EQ(c.value(), 240);
   EXPECT_EQ(c.next().value(), 1);
   EXPECT_EQ(SyncCounter().previous().value(), 240);
-  EXPECT_EQ(SyncCounter::from_raw(0).status(), CodecStatus::OutOfRange);
-  EXPECT_EQ(SyncCounter::from_raw(241).status(), CodecStatus::OutOfRange);
+  EXPECT_EQ(SyncCounter::from_raw(0).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(SyncCounter::from_raw(241).status(), CodecStatus::kOutOfRange);
   EXPECT_TRUE(SyncCounter::from_raw(240).ok());
   const SyncCounter a = SyncCounter::from_raw(238).value();
   const SyncCounter b = SyncCounter::from_raw(3).value();
@@ -33,11 +33,11 @@ TEST(SyncCounter, StartsAtOneAndWrapsAfter240) {
 
 TEST(HeartbeatMonitor, DetectsTimeoutOnceAndRecovery) {
   HeartbeatMonitor m;
-  ASSERT_EQ(m.watch(1, Duration::milliseconds(150), ms(0)), CodecStatus::Ok);
-  ASSERT_EQ(m.watch(d::kMasterNode, Duration::milliseconds(100), ms(0)), CodecStatus::Ok);
-  EXPECT_EQ(m.watch(0, Duration::milliseconds(100), ms(0)), CodecStatus::InvalidNode);
-  EXPECT_EQ(m.watch(128, Duration::milliseconds(100), ms(0)), CodecStatus::InvalidNode);
-  EXPECT_EQ(m.watch(2, Duration::zero(), ms(0)), CodecStatus::OutOfRange);
+  ASSERT_EQ(m.watch(1, Duration::milliseconds(150), ms(0)), CodecStatus::kOk);
+  ASSERT_EQ(m.watch(d::kMasterNode, Duration::milliseconds(100), ms(0)), CodecStatus::kOk);
+  EXPECT_EQ(m.watch(0, Duration::milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
+  EXPECT_EQ(m.watch(128, Duration::milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
+  EXPECT_EQ(m.watch(2, Duration::zero(), ms(0)), CodecStatus::kOutOfRange);
   EXPECT_FALSE(m.last_seen(1).has_value());
 
   EXPECT_TRUE(m.on_heartbeat({1, d::NmtState::Operational}, ms(50)));
@@ -74,7 +74,7 @@ TEST(HeartbeatMonitor, DetectsTimeoutOnceAndRecovery) {
 
 TEST(HeartbeatMonitor, BootUpIsReportedAsReboot) {
   HeartbeatMonitor m;
-  ASSERT_EQ(m.watch(3, Duration::milliseconds(150), ms(0)), CodecStatus::Ok);
+  ASSERT_EQ(m.watch(3, Duration::milliseconds(150), ms(0)), CodecStatus::kOk);
   m.on_heartbeat({3, d::NmtState::Operational}, ms(10));
   m.on_heartbeat({3, d::NmtState::BootUp}, ms(20));
   auto c = m.update(ms(21));

@@ -73,8 +73,8 @@ std::vector<ReceivedFrame> collect(SocketCanBus& bus, std::size_t want, Duration
     const Duration left = deadline - monotonic_now();
     if (left <= Duration::zero()) break;
     const Status s = bus.receive(rx, left);
-    if (s == Status::Ok) got.push_back(rx);
-    if (s == Status::Timeout) break;
+    if (s == Status::kOk) got.push_back(rx);
+    if (s == Status::kTimeout) break;
   }
   return got;
 }
@@ -82,7 +82,7 @@ std::vector<ReceivedFrame> collect(SocketCanBus& bus, std::size_t want, Duration
 // Drops whatever is queued (frames from earlier tests).
 void flush(SocketCanBus& bus) {
   ReceivedFrame rx;
-  while (bus.receive(rx, Duration::zero()) != Status::WouldBlock) {
+  while (bus.receive(rx, Duration::zero()) != Status::kWouldBlock) {
   }
 }
 
@@ -167,25 +167,25 @@ class SocketCan : public ::testing::Test {
 
 TEST_F(SocketCan, OpensTheConfiguredInterface) {
   SocketCanBus bus(options(kIface));
-  ASSERT_EQ(bus.open(), Status::Ok) << "cannot open " << kIface << " (set ILC_VCAN_IFACE; run via tools/with-vcan)";
+  ASSERT_EQ(bus.open(), Status::kOk) << "cannot open " << kIface << " (set ILC_VCAN_IFACE; run via tools/with-vcan)";
   EXPECT_TRUE(bus.is_open());
   EXPECT_GT(bus.interface_index(), 0);
   EXPECT_EQ(bus.name(), kIface);
 }
 
 TEST_F(SocketCan, OpenErrorsAreStatuses) {
-  EXPECT_EQ(SocketCanBus(options("ilcnosuch0")).open(), Status::NoSuchInterface);
-  EXPECT_EQ(SocketCanBus(options("")).open(), Status::InvalidArgument);
-  EXPECT_EQ(SocketCanBus(options("abcdefghijklmnopq")).open(), Status::InvalidArgument);
+  EXPECT_EQ(SocketCanBus(options("ilcnosuch0")).open(), Status::kNoSuchInterface);
+  EXPECT_EQ(SocketCanBus(options("")).open(), Status::kInvalidArgument);
+  EXPECT_EQ(SocketCanBus(options("abcdefghijklmnopq")).open(), Status::kInvalidArgument);
   SocketCanOptions many = options(kIface);
   many.filters.assign(kMaxKernelFilters + 1, CanFilter::all());
-  EXPECT_EQ(SocketCanBus(many).open(), Status::InvalidArgument);
+  EXPECT_EQ(SocketCanBus(many).open(), Status::kInvalidArgument);
   many.filters.resize(kMaxKernelFilters);
-  EXPECT_EQ(SocketCanBus(many).open(), Status::Ok);
+  EXPECT_EQ(SocketCanBus(many).open(), Status::kOk);
   SocketCanBus never_opened(options(kIface));
   ReceivedFrame rx;
-  EXPECT_EQ(never_opened.send(CanFrame{}), Status::NotOpen);
-  EXPECT_EQ(never_opened.receive(rx, Duration::zero()), Status::NotOpen);
+  EXPECT_EQ(never_opened.send(CanFrame{}), Status::kNotOpen);
+  EXPECT_EQ(never_opened.receive(rx, Duration::zero()), Status::kNotOpen);
 }
 
 TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
@@ -193,8 +193,8 @@ TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
   SocketCanOptions own = options(kIface);
   own.receive_own = true;
   SocketCanBus b(own);
-  ASSERT_EQ(a.open(), Status::Ok);
-  ASSERT_EQ(b.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
+  ASSERT_EQ(b.open(), Status::kOk);
   // CAN_RAW_LOOPBACK must still be on: otherwise nothing reaches the other socket.
   int loopback = 0;
   socklen_t len = sizeof(loopback);
@@ -204,15 +204,15 @@ TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
   const std::vector<CanFrame> sent{classic<4>(0x123, {0xDE, 0xAD, 0xBE, 0xEF}),
                                    classic<8>(0x1ABCDEF0, {1, 2, 3, 4, 5, 6, 7, 8}, IdFormat::Extended),
                                    CanFrame::remote(0x7FF, 3).value(), CanFrame::classic(0x000, {}).value()};
-  for (const CanFrame& f : sent) ASSERT_EQ(a.send(f), Status::Ok);
+  for (const CanFrame& f : sent) ASSERT_EQ(a.send(f), Status::kOk);
   const auto got = collect(b, sent.size());
   ASSERT_EQ(got.size(), sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) EXPECT_EQ(got[i].frame, sent[i]) << i;
   EXPECT_EQ(a.statistics().tx_frames, sent.size());
   EXPECT_EQ(b.statistics().rx_frames, sent.size());
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::milliseconds(20)), Status::Timeout);  // not its own (RECV_OWN_MSGS off)
-  ASSERT_EQ(b.send(sent[0]), Status::Ok);
+  EXPECT_EQ(a.receive(rx, Duration::milliseconds(20)), Status::kTimeout);  // not its own (RECV_OWN_MSGS off)
+  ASSERT_EQ(b.send(sent[0]), Status::kOk);
   const auto own_copy = collect(b, 1);  // RECV_OWN_MSGS on
   ASSERT_EQ(own_copy.size(), 1U);
   EXPECT_EQ(own_copy[0].frame, sent[0]);
@@ -221,17 +221,17 @@ TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
 TEST_F(SocketCan, FdEnabledWhenMtuIs72) {
   SocketCanBus a(options(kIface));
   SocketCanBus b(options(kIface));
-  ASSERT_EQ(a.open(), Status::Ok);
-  ASSERT_EQ(b.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
+  ASSERT_EQ(b.open(), Status::kOk);
   ASSERT_EQ(a.interface_mtu(), static_cast<int>(CANFD_MTU)) << kIface << " must be an FD vcan (MTU 72)";
   EXPECT_TRUE(a.fd_enabled());
   std::array<std::uint8_t, 64> data{};
   for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::uint8_t>(i);
   const CanFrame fd64 = CanFrame::fd(0x190, data, IdFormat::Standard, FdFlags{true, false}).value();
   const CanFrame fd12 = CanFrame::fd(0x12345, std::span(data.data(), 12), IdFormat::Extended).value();
-  ASSERT_EQ(a.send(fd64), Status::Ok);
-  ASSERT_EQ(a.send(fd12), Status::Ok);
-  ASSERT_EQ(a.send(classic<1>(0x1, {9})), Status::Ok);  // classic still fine on an FD socket
+  ASSERT_EQ(a.send(fd64), Status::kOk);
+  ASSERT_EQ(a.send(fd12), Status::kOk);
+  ASSERT_EQ(a.send(classic<1>(0x1, {9})), Status::kOk);  // classic still fine on an FD socket
   const auto got = collect(b, 3);
   ASSERT_EQ(got.size(), 3U);
   EXPECT_EQ(got[0].frame, fd64);
@@ -249,14 +249,14 @@ TEST_F(SocketCan, FdNotSupportedOnClassicInterface) {
   }
   SocketCanBus a(options(iface));
   SocketCanBus b(options(iface));
-  ASSERT_EQ(a.open(), Status::Ok);
-  ASSERT_EQ(b.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
+  ASSERT_EQ(b.open(), Status::kOk);
   EXPECT_EQ(a.interface_mtu(), static_cast<int>(CAN_MTU));
   EXPECT_FALSE(a.fd_enabled());
   const std::array<std::uint8_t, 12> data{};
-  EXPECT_EQ(a.send(CanFrame::fd(0x190, data).value()), Status::FdNotSupported);
+  EXPECT_EQ(a.send(CanFrame::fd(0x190, data).value()), Status::kFdNotSupported);
   EXPECT_EQ(a.statistics().tx_failures, 1U);
-  ASSERT_EQ(a.send(classic<2>(0x181, {1, 2})), Status::Ok);
+  ASSERT_EQ(a.send(classic<2>(0x181, {1, 2})), Status::kOk);
   const auto got = collect(b, 1);
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].frame, classic<2>(0x181, {1, 2}));
@@ -266,18 +266,18 @@ TEST_F(SocketCan, MtuChangeWhileDownIsPickedUp) {
   OwnVcan own("ilchalm0", 72);
   ASSERT_TRUE(own.ok());
   SocketCanBus a(options(own.name()));
-  ASSERT_EQ(a.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
   ASSERT_TRUE(a.fd_enabled());
   const std::array<std::uint8_t, 16> data{};
   const CanFrame fd = CanFrame::fd(0x100, data).value();
-  ASSERT_EQ(a.send(fd), Status::Ok);
+  ASSERT_EQ(a.send(fd), Status::kOk);
   ASSERT_EQ(sh("ip link set " + own.name() + " down"), 0);
-  EXPECT_EQ(a.send(fd), Status::LinkDown);
+  EXPECT_EQ(a.send(fd), Status::kLinkDown);
   ASSERT_EQ(sh("ip link set " + own.name() + " mtu 16"), 0);
   ASSERT_EQ(sh("ip link set up " + own.name()), 0);
-  EXPECT_EQ(a.send(fd), Status::FdNotSupported);  // not EINVAL: the MTU is re-read after the link came back
+  EXPECT_EQ(a.send(fd), Status::kFdNotSupported);  // not EINVAL: the MTU is re-read after the link came back
   EXPECT_FALSE(a.fd_enabled());
-  EXPECT_EQ(a.send(classic<1>(0x100, {1})), Status::Ok);
+  EXPECT_EQ(a.send(classic<1>(0x100, {1})), Status::kOk);
 }
 
 TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
@@ -287,16 +287,16 @@ TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
   drive_opts.filters.assign(drive3.view().begin(), drive3.view().end());
   SocketCanBus drive(drive_opts);
   SocketCanBus all(options(kIface));
-  ASSERT_EQ(tx.open(), Status::Ok);
-  ASSERT_EQ(drive.open(), Status::Ok);
-  ASSERT_EQ(all.open(), Status::Ok);
+  ASSERT_EQ(tx.open(), Status::kOk);
+  ASSERT_EQ(drive.open(), Status::kOk);
+  ASSERT_EQ(all.open(), Status::kOk);
   std::vector<CanFrame> sent;
   for (std::uint32_t id : {0x000U, 0x080U, 0x183U, 0x202U, 0x203U, 0x204U, 0x703U, 0x77FU, 0x603U}) {
     sent.push_back(classic<1>(id, {static_cast<std::uint8_t>(id)}));
   }
   sent.push_back(classic<1>(0x203, {0xEE}, IdFormat::Extended));  // same low bits, extended
   sent.push_back(CanFrame::remote(0x203, 1).value());              // remote request
-  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::Ok);
+  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::kOk);
   EXPECT_EQ(collect(all, sent.size()).size(), sent.size());
   const auto got = collect(drive, sent.size(), Duration::milliseconds(300));
   std::vector<std::uint32_t> ids;
@@ -307,8 +307,8 @@ TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x000, 0x080, 0x203, 0x77F}));
   // Filters can be replaced at run time.
   const std::array<CanFilter, 1> only_feedback{CanFilter::standard(0x183)};
-  ASSERT_EQ(drive.set_filters(only_feedback), Status::Ok);
-  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::Ok);
+  ASSERT_EQ(drive.set_filters(only_feedback), Status::kOk);
+  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::kOk);
   const auto got2 = collect(drive, sent.size(), Duration::milliseconds(300));
   ASSERT_EQ(got2.size(), 1U);
   EXPECT_EQ(got2[0].frame.id(), 0x183U);
@@ -320,8 +320,8 @@ TEST_F(SocketCan, ErrorFilterIsSetAndErrorFramesAreClassified) {
   without.error_mask = 0;
   SocketCanBus bus(with_errors);
   SocketCanBus quiet(without);
-  ASSERT_EQ(bus.open(), Status::Ok);
-  ASSERT_EQ(quiet.open(), Status::Ok);
+  ASSERT_EQ(bus.open(), Status::kOk);
+  ASSERT_EQ(quiet.open(), Status::kOk);
   can_err_mask_t mask = 0;
   socklen_t len = sizeof(mask);
   ASSERT_EQ(::getsockopt(bus.native_handle(), SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, &len), 0);
@@ -329,7 +329,7 @@ TEST_F(SocketCan, ErrorFilterIsSetAndErrorFramesAreClassified) {
   len = sizeof(mask);
   ASSERT_EQ(::getsockopt(quiet.native_handle(), SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, &len), 0);
   EXPECT_EQ(mask, 0U);
-  EXPECT_EQ(bus.send(CanFrame::error(error_class::kBusOff, {}).value()), Status::InvalidFrame);
+  EXPECT_EQ(bus.send(CanFrame::error(error_class::kBusOff, {}).value()), Status::kInvalidFrame);
 
   // vcan does not generate error frames, but a raw socket may inject one; the
   // kernel then delivers it only to sockets whose error mask selects it.
@@ -351,23 +351,23 @@ TEST_F(SocketCan, ErrorFilterIsSetAndErrorFramesAreClassified) {
   ::close(raw);
   ASSERT_TRUE(injected && injected2) << "this kernel refuses error frames from user space: " << std::strerror(errno);
   ReceivedFrame rx;
-  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::ErrorFrame);
+  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::kErrorFrame);
   EXPECT_TRUE(rx.frame.is_error());
   EXPECT_EQ(bus.controller_state(), ControllerState::ErrorPassive);
-  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::BusOff);
+  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::kBusOff);
   EXPECT_EQ(bus.controller_state(), ControllerState::BusOff);
   EXPECT_EQ(bus.statistics().error_frames, 2U);
   EXPECT_EQ(bus.statistics().bus_off_events, 1U);
   EXPECT_EQ(bus.statistics().error_frames_by_class[2], 1U);
-  EXPECT_EQ(quiet.receive(rx, Duration::milliseconds(50)), Status::Timeout);
+  EXPECT_EQ(quiet.receive(rx, Duration::milliseconds(50)), Status::kTimeout);
 }
 
 TEST_F(SocketCan, InterfaceDownMidRunIsReportedAndRecovers) {
   SocketCanBus a(options(kIface));
   SocketCanBus b(options(kIface));
-  ASSERT_EQ(a.open(), Status::Ok);
-  ASSERT_EQ(b.open(), Status::Ok);
-  ASSERT_EQ(a.send(classic<1>(0x100, {1})), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
+  ASSERT_EQ(b.open(), Status::kOk);
+  ASSERT_EQ(a.send(classic<1>(0x100, {1})), Status::kOk);
   ASSERT_EQ(collect(b, 1).size(), 1U);
 
   // A receiver blocked in poll() when the link goes down wakes with LinkDown.
@@ -382,18 +382,18 @@ TEST_F(SocketCan, InterfaceDownMidRunIsReportedAndRecovers) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(sh("ip link set " + kIface + " down"), 0);
   waiter.join();
-  EXPECT_EQ(blocked_status.load(), static_cast<int>(Status::LinkDown));
+  EXPECT_EQ(blocked_status.load(), static_cast<int>(Status::kLinkDown));
   EXPECT_LT(blocked_ns.load(), Duration::seconds(4).count_ns());
 
-  EXPECT_EQ(a.send(classic<1>(0x100, {2})), Status::LinkDown);
-  EXPECT_EQ(a.send(classic<1>(0x100, {3})), Status::LinkDown);  // stays LinkDown, never fatal
+  EXPECT_EQ(a.send(classic<1>(0x100, {2})), Status::kLinkDown);
+  EXPECT_EQ(a.send(classic<1>(0x100, {3})), Status::kLinkDown);  // stays LinkDown, never fatal
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(10)), Status::LinkDown);
+  EXPECT_EQ(b.receive(rx, Duration::milliseconds(10)), Status::kLinkDown);
   EXPECT_EQ(a.statistics().link_down_events, 1U);
   EXPECT_EQ(b.statistics().link_down_events, 1U);
 
   ASSERT_EQ(sh("ip link set up " + kIface), 0);
-  ASSERT_EQ(a.send(classic<1>(0x100, {4})), Status::Ok);
+  ASSERT_EQ(a.send(classic<1>(0x100, {4})), Status::kOk);
   const auto got = collect(b, 1);
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].frame, classic<1>(0x100, {4}));
@@ -404,20 +404,20 @@ TEST_F(SocketCan, RecreatedInterfaceIsRebound) {
   auto own = std::make_unique<OwnVcan>("ilchalr0", 72);
   ASSERT_TRUE(own->ok());
   SocketCanBus a(options("ilchalr0"));
-  ASSERT_EQ(a.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
   const int old_index = a.interface_index();
-  ASSERT_EQ(a.send(classic<1>(0x1, {1})), Status::Ok);
+  ASSERT_EQ(a.send(classic<1>(0x1, {1})), Status::kOk);
   own.reset();  // deletes the interface
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::milliseconds(50)), Status::LinkDown);
-  EXPECT_EQ(a.send(classic<1>(0x1, {2})), Status::LinkDown);
+  EXPECT_EQ(a.receive(rx, Duration::milliseconds(50)), Status::kLinkDown);
+  EXPECT_EQ(a.send(classic<1>(0x1, {2})), Status::kLinkDown);
   // Another interface takes the old index so the new one surely gets a new index.
   OwnVcan filler("ilchalf0", 72);
   own = std::make_unique<OwnVcan>("ilchalr0", 72);
   ASSERT_TRUE(own->ok());
   SocketCanBus peer(options("ilchalr0"));
-  ASSERT_EQ(peer.open(), Status::Ok);
-  ASSERT_EQ(a.send(classic<1>(0x1, {3})), Status::Ok);
+  ASSERT_EQ(peer.open(), Status::kOk);
+  ASSERT_EQ(a.send(classic<1>(0x1, {3})), Status::kOk);
   EXPECT_NE(a.interface_index(), old_index);
   EXPECT_GE(a.statistics().rebinds, 1U);
   const auto got = collect(peer, 1);
@@ -428,38 +428,38 @@ TEST_F(SocketCan, RecreatedInterfaceIsRebound) {
 TEST_F(SocketCan, SilentPeerTimesOutWithinTheRequestedTimeout) {
   SocketCanBus master(options(kIface));
   SocketCanBus drive(options(kIface));
-  ASSERT_EQ(master.open(), Status::Ok);
-  ASSERT_EQ(drive.open(), Status::Ok);
+  ASSERT_EQ(master.open(), Status::kOk);
+  ASSERT_EQ(drive.open(), Status::kOk);
   flush(master);
   // The drive answers a few periods, then stops.
   for (std::uint8_t k = 1; k <= 3; ++k) {
     const CanFrame fb = encode_drive_feedback(1, {0.1 * k, 0.0, 0, SyncCounter::from_raw(k).value()}).value();
-    ASSERT_EQ(drive.send(fb), Status::Ok);
+    ASSERT_EQ(drive.send(fb), Status::kOk);
   }
   EXPECT_EQ(collect(master, 3).size(), 3U);
   const Duration timeout = Duration::milliseconds(100);
   for (int i = 0; i < 3; ++i) {
     ReceivedFrame rx;
     const MonotonicTime t0 = monotonic_now();
-    EXPECT_EQ(master.receive(rx, timeout), Status::Timeout);
+    EXPECT_EQ(master.receive(rx, timeout), Status::kTimeout);
     const Duration waited = monotonic_now() - t0;
     EXPECT_GE(waited, timeout);
     EXPECT_LT(waited, timeout + Duration::milliseconds(400)) << "slack for a loaded VM";  // generous: a VM may be slow
   }
   ReceivedFrame rx;
-  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::WouldBlock);
+  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::kWouldBlock);
 }
 
 TEST_F(SocketCan, TimestampsArePresentAndOnTheMonotonicClock) {
   SocketCanBus a(options(kIface));
   SocketCanBus b(options(kIface));
-  ASSERT_EQ(a.open(), Status::Ok);
-  ASSERT_EQ(b.open(), Status::Ok);
+  ASSERT_EQ(a.open(), Status::kOk);
+  ASSERT_EQ(b.open(), Status::kOk);
   flush(b);
   MonotonicTime previous = MonotonicTime::min();
   for (std::uint8_t i = 0; i < 20; ++i) {
     const MonotonicTime before = monotonic_now();
-    ASSERT_EQ(a.send(classic<1>(0x321, {i})), Status::Ok);
+    ASSERT_EQ(a.send(classic<1>(0x321, {i})), Status::kOk);
     const auto got = collect(b, 1);
     const MonotonicTime after = monotonic_now();
     ASSERT_EQ(got.size(), 1U);
@@ -481,24 +481,24 @@ TEST_F(SocketCan, ReceiveQueueOverflowIsCounted) {
   SocketCanOptions small = options(kIface);
   small.receive_buffer_bytes = 4096;  // a handful of frames
   SocketCanBus rx(small);
-  ASSERT_EQ(tx.open(), Status::Ok);
-  ASSERT_EQ(rx.open(), Status::Ok);
+  ASSERT_EQ(tx.open(), Status::kOk);
+  ASSERT_EQ(rx.open(), Status::kOk);
   flush(rx);
   std::uint64_t sent = 0;
   for (int i = 0; i < 2000; ++i) {
     const std::array<std::uint8_t, 2> d{static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(i >> 8)};
-    if (tx.send(CanFrame::classic(0x555, d).value()) == Status::Ok) ++sent;
+    if (tx.send(CanFrame::classic(0x555, d).value()) == Status::kOk) ++sent;
   }
   ASSERT_GT(sent, 1000U);
   std::uint64_t received = 0;
   ReceivedFrame r;
-  while (rx.receive(r, Duration::milliseconds(50)) == Status::Ok) ++received;
+  while (rx.receive(r, Duration::milliseconds(50)) == Status::kOk) ++received;
   EXPECT_LT(received, sent);
   // SO_RXQ_OVFL accounts for every frame: delivered + dropped = sent. Each frame
   // carries the drop count at the time it was queued, and the drops happened after
   // the queued frames, so one more frame brings the final tally.
-  ASSERT_EQ(tx.send(classic<1>(0x556, {0})), Status::Ok);
-  ASSERT_EQ(rx.receive(r, Duration::seconds(1)), Status::Ok);
+  ASSERT_EQ(tx.send(classic<1>(0x556, {0})), Status::kOk);
+  ASSERT_EQ(rx.receive(r, Duration::seconds(1)), Status::kOk);
   EXPECT_EQ(r.frame.id(), 0x556U);
   EXPECT_GT(rx.statistics().rx_dropped, 0U);
   EXPECT_EQ(received + rx.statistics().rx_dropped, sent);
@@ -508,13 +508,13 @@ TEST_F(SocketCan, CandumpReadsWhatWeSendAndWeReadWhatCandumpPrints) {
   Child candump({"candump", "-L", kIface});
   ASSERT_TRUE(candump.started());
   SocketCanBus tx(options(kIface));
-  ASSERT_EQ(tx.open(), Status::Ok);
+  ASSERT_EQ(tx.open(), Status::kOk);
   // Wait until candump is listening: send a probe until it shows up.
   const CanFrame probe = classic<1>(0x7FE, {0xAA});
   std::string line;
   bool ready = false;
   for (int i = 0; i < 100 && !ready; ++i) {
-    ASSERT_EQ(tx.send(probe), Status::Ok);
+    ASSERT_EQ(tx.send(probe), Status::kOk);
     ready = candump.read_line(line, 50);
   }
   ASSERT_TRUE(ready) << "candump printed nothing";
@@ -529,7 +529,7 @@ TEST_F(SocketCan, CandumpReadsWhatWeSendAndWeReadWhatCandumpPrints) {
                                    CanFrame::fd(0x190, std::span(data.data(), 32), IdFormat::Standard, FdFlags{true, false}).value(),
                                    CanFrame::fd(0x191, std::span(data.data(), 0)).value(),
                                    CanFrame::classic(0x000, {}).value()};
-  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::Ok);
+  for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::kOk);
   for (const CanFrame& f : sent) {
     ASSERT_TRUE(candump.read_line(line, 2000));
     auto rec = parse_candump_line(line);
@@ -551,7 +551,7 @@ TEST_F(SocketCan, CandumpReadsWhatWeSendAndWeReadWhatCandumpPrints) {
 
 TEST_F(SocketCan, CanplayerReplaysWhatWeWrite) {
   SocketCanBus rx(options(kIface));
-  ASSERT_EQ(rx.open(), Status::Ok);
+  ASSERT_EQ(rx.open(), Status::kOk);
   flush(rx);
   const std::string path = "/tmp/ilc_hal_canplayer_" + std::to_string(::getpid()) + ".log";
   std::vector<CanFrame> frames;

@@ -199,7 +199,7 @@ TEST(BusPlant, RebootedNodeIsStartedAgain) {
   // Another tool resets the camera behind the master's back.
   ilc::hal::LoopbackBus intruder(c.cell.shared_medium(), "tool");
   ASSERT_EQ(intruder.send(ilc::hal::encode_nmt({ilc::hal::dict::NmtCommand::ResetNode, 0x10}).value()),
-            ilc::hal::Status::Ok);
+            ilc::hal::Status::kOk);
   ASSERT_TRUE(c.plant().apply(ie::Joints::Zero()));
   EXPECT_FALSE(c.cell.nodes().all_operational());
   // While waiting for the next SYNC's deadline the plant sees the boot-up and
@@ -278,12 +278,12 @@ TEST(HeartbeatThread, SendsBootUpThenOperationalEveryPeriodUntilStopped) {
   EXPECT_LE(sent, 8u);
   std::vector<ilc::hal::Heartbeat> seen;
   ilc::hal::ReceivedFrame rx;
-  while (listener.receive(rx, ilc::hal::Duration::zero()) == ilc::hal::Status::Ok)
+  while (listener.receive(rx, ilc::hal::Duration::zero()) == ilc::hal::Status::kOk)
     seen.push_back(ilc::hal::decode_heartbeat(rx.frame).value());
   ASSERT_EQ(seen.size(), sent);
   EXPECT_EQ(seen.front().state, ilc::hal::dict::NmtState::BootUp);
   EXPECT_EQ(seen.back().state, ilc::hal::dict::NmtState::Operational);
   EXPECT_EQ(seen.back().node, ilc::hal::dict::kMasterNode);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(listener.receive(rx, ilc::hal::Duration::zero()), ilc::hal::Status::WouldBlock) << "sent after stop()";
+  EXPECT_EQ(listener.receive(rx, ilc::hal::Duration::zero()), ilc::hal::Status::kWouldBlock) << "sent after stop()";
 }

@@ -37,19 +37,19 @@ class Cell : public ::testing::Test {
         node_bus_(medium_, "sim"),
         world_(ilc::sim::WorldConfig{}),
         nodes_(world_, node_bus_, clock_, options) {
-    EXPECT_EQ(node_bus_.set_filters(sn::cell_filters()), hal::Status::Ok);
+    EXPECT_EQ(node_bus_.set_filters(sn::cell_filters()), hal::Status::kOk);
   }
 
   // Sends as the master and lets the nodes react; returns what they sent.
   std::vector<hal::CanFrame> exchange(const hal::CanFrame& f) {
-    EXPECT_EQ(master_.send(f), hal::Status::Ok);
+    EXPECT_EQ(master_.send(f), hal::Status::kOk);
     return run();
   }
   std::vector<hal::CanFrame> run() {
     nodes_.service();
     std::vector<hal::CanFrame> out;
     hal::ReceivedFrame rx;
-    while (master_.receive(rx, Duration::zero()) == hal::Status::Ok) out.push_back(rx.frame);
+    while (master_.receive(rx, Duration::zero()) == hal::Status::kOk) out.push_back(rx.frame);
     return out;
   }
   std::vector<hal::CanFrame> advance(Duration d) {
@@ -71,7 +71,7 @@ class Cell : public ::testing::Test {
   }
   void setpoints(double v, hal::SyncCounter c, hal::DriveControl control = {.enable = true}) {
     for (std::uint8_t d = 1; d <= 6; ++d)
-      ASSERT_EQ(master_.send(hal::encode_drive_setpoint(d, {v, c, control}).value()), hal::Status::Ok);
+      ASSERT_EQ(master_.send(hal::encode_drive_setpoint(d, {v, c, control}).value()), hal::Status::kOk);
     (void)run();
   }
   std::vector<hal::CanFrame> master_heartbeat() {

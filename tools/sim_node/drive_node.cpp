@@ -33,7 +33,7 @@ void DriveNode::on_setpoint(const hal::ReceivedFrame& rx) {
   }
   const auto sp = hal::decode_drive_setpoint(rx.frame, node(), *last_sync_);
   if (!sp) {
-    if (sp.status() == hal::CodecStatus::WrongSyncCounter) {
+    if (sp.status() == hal::CodecStatus::kWrongSyncCounter) {
       ++counters_.setpoints_stale;
     } else {
       ++counters_.setpoints_malformed;

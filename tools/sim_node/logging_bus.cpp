@@ -14,13 +14,13 @@ void LoggingBus::log(hal::MonotonicTime t, const hal::CanFrame& frame) {
 hal::Status LoggingBus::send(const hal::CanFrame& frame) {
   const hal::MonotonicTime t = clock_.now();
   const hal::Status s = inner_.send(frame);
-  if (s == hal::Status::Ok) log(t, frame);
+  if (s == hal::Status::kOk) log(t, frame);
   return s;
 }
 
 hal::Status LoggingBus::receive(hal::ReceivedFrame& out, hal::Duration timeout) {
   const hal::Status s = inner_.receive(out, timeout);
-  if (s == hal::Status::Ok || s == hal::Status::ErrorFrame || s == hal::Status::BusOff) log(out.timestamp, out.frame);
+  if (s == hal::Status::kOk || s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) log(out.timestamp, out.frame);
   return s;
 }
 

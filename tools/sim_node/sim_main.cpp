@@ -119,9 +119,9 @@ int main(int argc, char** argv) {
     bo.interface = iface;
     bo.filters = sn::cell_filters();
     hal::SocketCanBus socket_bus(bo);
-    if (const hal::Status s = socket_bus.open(); s != hal::Status::Ok) {
-      const std::string hint = s == hal::Status::NotSupported ? " (this kernel has no SocketCAN: use tools/with-vcan)"
-                               : s == hal::Status::NoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
+    if (const hal::Status s = socket_bus.open(); s != hal::Status::kOk) {
+      const std::string hint = s == hal::Status::kNotSupported ? " (this kernel has no SocketCAN: use tools/with-vcan)"
+                               : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
                                                                    : "";
       return fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
     }

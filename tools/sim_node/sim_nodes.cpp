@@ -52,7 +52,7 @@ SimNodes::SimNodes(sim::World& world, hal::CanBus& bus, BusClock& clock, SimNode
 
 void SimNodes::emit(const hal::CanFrame& frame) {
   const hal::Status s = bus_.send(frame);
-  if (s == hal::Status::Ok) {
+  if (s == hal::Status::kOk) {
     ++counters_.frames_sent;
     if (frame.id() > dict::kCobEmcyBase && frame.id() < dict::kCobTpdo1Base) ++counters_.emcy_sent;
   } else {
@@ -203,12 +203,12 @@ void SimNodes::service() {
   hal::ReceivedFrame rx;
   for (;;) {
     const hal::Status s = bus_.receive(rx, hal::Duration::zero());
-    if (s == hal::Status::Ok) {
+    if (s == hal::Status::kOk) {
       handle(rx);
-    } else if (s == hal::Status::ErrorFrame || s == hal::Status::BusOff) {
+    } else if (s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) {
       ++counters_.error_frames;
     } else {
-      if (s != hal::Status::WouldBlock) ++counters_.receive_errors;
+      if (s != hal::Status::kWouldBlock) ++counters_.receive_errors;
       break;
     }
   }
@@ -232,15 +232,15 @@ void SimNodes::run(const std::atomic<bool>& stop) {
     const hal::MonotonicTime now = clock_.now();
     const hal::Duration wait = std::clamp(next_timer() - now, hal::Duration::zero(), kMaxWait);
     const hal::Status s = bus_.receive(rx, wait);
-    if (s == hal::Status::Ok) {
+    if (s == hal::Status::kOk) {
       handle(rx);
-    } else if (s == hal::Status::ErrorFrame || s == hal::Status::BusOff) {
+    } else if (s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) {
       ++counters_.error_frames;
-    } else if (s != hal::Status::Timeout && s != hal::Status::WouldBlock) {
+    } else if (s != hal::Status::kTimeout && s != hal::Status::kWouldBlock) {
       ++counters_.receive_errors;
       clock_.sleep_until(clock_.now() + hal::Duration::milliseconds(10));  // link down: do not spin
     }
-    if (clock_.now() >= next_timer() || s != hal::Status::Ok) poll();
+    if (clock_.now() >= next_timer() || s != hal::Status::kOk) poll();
   }
 }
 

@@ -49,7 +49,7 @@ void BusPlant::fail(std::string message) { last_error_ = std::move(message); }
 
 bool BusPlant::send(const hal::CanFrame& frame) {
   const Status s = bus_.send(frame);
-  if (s != Status::Ok) {
+  if (s != Status::kOk) {
     ++counters_.send_failures;
     fail("send of frame 0x" + [&] {
       char b[8];
@@ -99,13 +99,13 @@ Status BusPlant::wait_frame(hal::ReceivedFrame& rx, MonotonicTime deadline) {
     if (peer_ != nullptr) {
       peer_->service();
       const Status s = bus_.receive(rx, Duration::zero());
-      if (s != Status::WouldBlock) {
-        if (s == Status::Ok) supervise(rx.timestamp);
+      if (s != Status::kWouldBlock) {
+        if (s == Status::kOk) supervise(rx.timestamp);
         return s;
       }
       supervise(clock_.now());
       const MonotonicTime now = clock_.now();
-      if (now >= deadline) return Status::Timeout;
+      if (now >= deadline) return Status::kTimeout;
       // Nothing queued: time moves to the next instant anyone has work.
       clock_.sleep_until(std::min({deadline, next_heartbeat_, peer_->next_timer()}));
       continue;
@@ -113,25 +113,25 @@ Status BusPlant::wait_frame(hal::ReceivedFrame& rx, MonotonicTime deadline) {
     const MonotonicTime now = clock_.now();
     if (now >= deadline) {
       const Status s = bus_.receive(rx, Duration::zero());
-      if (s != Status::WouldBlock) {
-        if (s == Status::Ok) supervise(rx.timestamp);
+      if (s != Status::kWouldBlock) {
+        if (s == Status::kOk) supervise(rx.timestamp);
         return s;
       }
       supervise(clock_.now());
-      return Status::Timeout;
+      return Status::kTimeout;
     }
     const MonotonicTime wake = std::min(deadline, next_heartbeat_);
     const Status s = bus_.receive(rx, std::max(wake - now, Duration::nanoseconds(1)));
-    if (s == Status::Timeout || s == Status::WouldBlock) {  // a heartbeat was due, or the deadline
+    if (s == Status::kTimeout || s == Status::kWouldBlock) {  // a heartbeat was due, or the deadline
       supervise(clock_.now());
       continue;
     }
-    if (s == Status::LinkDown || s == Status::IoError || s == Status::NotOpen) {
+    if (s == Status::kLinkDown || s == Status::kIoError || s == Status::kNotOpen) {
       ++counters_.receive_errors;
       clock_.sleep_until(std::min(deadline, clock_.now() + Duration::milliseconds(1)));  // do not spin
       continue;
     }
-    if (s == Status::Ok) supervise(rx.timestamp);
+    if (s == Status::kOk) supervise(rx.timestamp);
     return s;
   }
 }
@@ -204,7 +204,7 @@ bool BusPlant::wait_nodes(const char* what, Duration timeout, bool (BusPlant::*d
   hal::ReceivedFrame rx;
   while (!(this->*done)()) {
     const Status s = wait_frame(rx, deadline);
-    if (s == Status::Timeout) {
+    if (s == Status::kTimeout) {
       std::string missing;
       for (std::uint8_t n : kSlaves) {
         const bool ok = done == &BusPlant::all_heard    ? heard_.test(n)
@@ -216,9 +216,9 @@ bool BusPlant::wait_nodes(const char* what, Duration timeout, bool (BusPlant::*d
            std::to_string(timeout.count_ns() / 1'000'000) + " ms");
       return false;
     }
-    if (s == Status::Ok) {
+    if (s == Status::kOk) {
       handle_other(rx);
-    } else if (s == Status::ErrorFrame || s == Status::BusOff) {
+    } else if (s == Status::kErrorFrame || s == Status::kBusOff) {
       ++counters_.error_frames;
     }
   }
@@ -282,12 +282,12 @@ bool BusPlant::request_trial_state(const hal::TrialControl& control, dict::Trial
     const MonotonicTime deadline = clock_.now() + options_.ack_timeout;
     for (;;) {
       const Status s = wait_frame(rx, deadline);
-      if (s == Status::Timeout) break;
-      if (s == Status::ErrorFrame || s == Status::BusOff) {
+      if (s == Status::kTimeout) break;
+      if (s == Status::kErrorFrame || s == Status::kBusOff) {
         ++counters_.error_frames;
         continue;
       }
-      if (s != Status::Ok) continue;
+      if (s != Status::kOk) continue;
       if (hal::identify(rx.frame).kind != hal::MessageKind::TrialStatus) {
         handle_other(rx);
         continue;
@@ -337,10 +337,10 @@ void BusPlant::wait_until(MonotonicTime deadline) {
   hal::ReceivedFrame rx;
   for (;;) {
     const Status s = wait_frame(rx, deadline - margin);
-    if (s == Status::Timeout) break;
-    if (s == Status::Ok) {
+    if (s == Status::kTimeout) break;
+    if (s == Status::kOk) {
       handle_other(rx);
-    } else if (s == Status::ErrorFrame || s == Status::BusOff) {
+    } else if (s == Status::kErrorFrame || s == Status::kBusOff) {
       ++counters_.error_frames;
     }
   }
@@ -385,17 +385,17 @@ experiment::PlantSample BusPlant::sample() {
   MonotonicTime last_rx = t.sync_sent;
   while (drives_missing != 0 || !camera_.complete()) {
     const Status s = wait_frame(rx, deadline);
-    if (s == Status::Timeout) break;
-    if (s == Status::ErrorFrame || s == Status::BusOff) {
+    if (s == Status::kTimeout) break;
+    if (s == Status::kErrorFrame || s == Status::kBusOff) {
       ++counters_.error_frames;
       continue;
     }
-    if (s != Status::Ok) continue;
+    if (s != Status::kOk) continue;
     const hal::MessageId id = hal::identify(rx.frame);
     if (id.kind == hal::MessageKind::DriveFeedback && dict::is_drive_node(id.node)) {
       const auto fb = hal::decode_drive_feedback(rx.frame, id.node, counter_);
       if (!fb) {
-        if (fb.status() == hal::CodecStatus::WrongSyncCounter) {
+        if (fb.status() == hal::CodecStatus::kWrongSyncCounter) {
           ++counters_.stale_replies;
         } else {
           ++counters_.malformed_frames;
@@ -414,11 +414,11 @@ experiment::PlantSample BusPlant::sample() {
     } else if (id.kind == hal::MessageKind::CameraPoint || id.kind == hal::MessageKind::CameraFeaturesFd) {
       const hal::CodecStatus cs =
           id.kind == hal::MessageKind::CameraPoint ? camera_.accept(rx.frame) : camera_.accept_fd(rx.frame);
-      if (cs == hal::CodecStatus::Ok) {
+      if (cs == hal::CodecStatus::kOk) {
         last_rx = std::max(last_rx, rx.timestamp);
-      } else if (cs == hal::CodecStatus::WrongSyncCounter) {
+      } else if (cs == hal::CodecStatus::kWrongSyncCounter) {
         ++counters_.stale_replies;
-      } else if (cs == hal::CodecStatus::OutOfRange && camera_.received_mask() != 0) {
+      } else if (cs == hal::CodecStatus::kOutOfRange && camera_.received_mask() != 0) {
         ++counters_.duplicate_replies;  // the assembler reports a repeated point as OutOfRange
       } else {
         ++counters_.malformed_frames;
@@ -533,9 +533,9 @@ void BusPlant::idle_for(Duration d) {
   hal::ReceivedFrame rx;
   for (;;) {
     const Status s = wait_frame(rx, deadline);
-    if (s == Status::Timeout) return;
-    if (s == Status::Ok) handle_other(rx);
-    if (s == Status::ErrorFrame || s == Status::BusOff) ++counters_.error_frames;
+    if (s == Status::kTimeout) return;
+    if (s == Status::kOk) handle_other(rx);
+    if (s == Status::kErrorFrame || s == Status::kBusOff) ++counters_.error_frames;
   }
 }
 

@@ -36,7 +36,7 @@ void HeartbeatThread::run() {
   while (!stop_) {
     lock.unlock();
     const auto frame = hal::encode_heartbeat({node_, state});
-    if (frame && bus_.send(frame.value()) == hal::Status::Ok) {
+    if (frame && bus_.send(frame.value()) == hal::Status::kOk) {
       ++sent_;
       state = hal::dict::NmtState::Operational;
     } else {

@@ -32,7 +32,7 @@ InProcessCell::InProcessCell(const sim::WorldConfig& world_config, InProcessCell
       plant_(master_bus_, clock_, options.plant, &peer_) {
   const hal::FilterList master = hal::consumed_filters(hal::NodeRole::Master);
   const std::vector<hal::CanFilter> cell = sim_node::cell_filters();
-  if (master_bus_.set_filters(master.view()) != hal::Status::Ok || node_bus_.set_filters(cell) != hal::Status::Ok)
+  if (master_bus_.set_filters(master.view()) != hal::Status::kOk || node_bus_.set_filters(cell) != hal::Status::kOk)
     throw std::logic_error("in-process cell: filters rejected");
   if (options.log != nullptr) {
     tap_.emplace(medium_, "tap", tap_options());
@@ -47,7 +47,7 @@ void InProcessCell::flush_log() {
   hal::ReceivedFrame rx;
   for (;;) {
     const hal::Status s = tap_->receive(rx, hal::Duration::zero());
-    if (s != hal::Status::Ok && s != hal::Status::ErrorFrame && s != hal::Status::BusOff) break;
+    if (s != hal::Status::kOk && s != hal::Status::kErrorFrame && s != hal::Status::kBusOff) break;
     (void)writer_->write(clock_.wall_time(rx.timestamp), rx.frame);  // a failure is counted (lines_lost)
   }
 }

@@ -97,10 +97,10 @@ class Checker {
   }
 
  private:
-  void undecodable(const hal::CanFrame& f, std::size_t line, const char* what, hal::CodecStatus s = hal::CodecStatus::Ok) {
+  void undecodable(const hal::CanFrame& f, std::size_t line, const char* what, hal::CodecStatus s = hal::CodecStatus::kOk) {
     ++r_.undecodable_frames;
     std::string m = std::string("malformed ") + what + " " + hex3(f.id());
-    if (s != hal::CodecStatus::Ok) m += ": " + std::string(hal::to_string(s));
+    if (s != hal::CodecStatus::kOk) m += ": " + std::string(hal::to_string(s));
     problem(line, m);
   }
 
@@ -145,7 +145,7 @@ class Checker {
   template <typename Decoded>
   bool decode_pdo(const Decoded& d, const hal::CanFrame& f, std::size_t counter_byte, std::size_t line,
                   const char* what, bool setpoint) {
-    const bool wrong_sync = d.status() == hal::CodecStatus::WrongSyncCounter || (!in_cycle_ && d.ok());
+    const bool wrong_sync = d.status() == hal::CodecStatus::kWrongSyncCounter || (!in_cycle_ && d.ok());
     if (d.ok() && in_cycle_) return true;
     if (!wrong_sync) {
       undecodable(f, line, what, d.status());
@@ -161,7 +161,7 @@ class Checker {
   void on_feedback(const hal::CanFrame& f, std::uint8_t node, std::size_t line) {
     ++r_.replies;
     if (!dict::is_drive_node(node)) {
-      undecodable(f, line, "drive feedback", hal::CodecStatus::InvalidNode);
+      undecodable(f, line, "drive feedback", hal::CodecStatus::kInvalidNode);
       return;
     }
     if (!decode_pdo(hal::decode_drive_feedback(f, node, sync_), f, 7, line, "drive feedback", false)) return;
@@ -197,7 +197,7 @@ class Checker {
   void on_setpoint(const hal::CanFrame& f, std::uint8_t node, std::size_t line) {
     ++r_.setpoints;
     if (!dict::is_drive_node(node)) {
-      undecodable(f, line, "set-point", hal::CodecStatus::InvalidNode);
+      undecodable(f, line, "set-point", hal::CodecStatus::kInvalidNode);
       return;
     }
     if (!decode_pdo(hal::decode_drive_setpoint(f, node, sync_), f, 4, line, "set-point", true)) return;

@@ -233,9 +233,9 @@ int main(int argc, char** argv) {
       so.interface = iface;
       so.filters.assign(filters.view().begin(), filters.view().end());
       socket_bus.emplace(so);
-      if (const hal::Status s = socket_bus->open(); s != hal::Status::Ok) {
-        std::string hint = s == hal::Status::NotSupported ? " (this kernel has no SocketCAN: use tools/with-vcan)"
-                           : s == hal::Status::NoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
+      if (const hal::Status s = socket_bus->open(); s != hal::Status::kOk) {
+        std::string hint = s == hal::Status::kNotSupported ? " (this kernel has no SocketCAN: use tools/with-vcan)"
+                           : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
                                                                : "";
         return fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
       }
@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
       ho.filters.assign(std::begin(nothing), std::end(nothing));
       ho.error_mask = 0;
       heartbeat_socket.emplace(ho);
-      if (const hal::Status s = heartbeat_socket->open(); s != hal::Status::Ok)
+      if (const hal::Status s = heartbeat_socket->open(); s != hal::Status::kOk)
         return fail("cannot open a second socket on " + iface + ": " + std::string(hal::to_string(s)), 3);
       heartbeat_raw = &*heartbeat_socket;
     }

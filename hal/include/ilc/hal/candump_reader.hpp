@@ -26,20 +26,20 @@
 namespace ilc::hal {
 
 enum class CandumpError : std::uint8_t {
-  Ok,
-  NotARecord,        // does not start with '(' (the reader skips these; parse_candump_line reports them)
-  BadTimestamp,      // not "(<seconds>.<6 or 9 digits>)"
-  BadInterface,      // missing, longer than 15 characters, or with a NUL/control character
-  BadSeparator,      // no single space between fields, or no '#'
-  BadId,             // not 3 or 8 hex digits, or out of range
-  BadData,           // non-hex or odd number of digits
-  TooLong,           // more data bytes than the frame kind allows
-  BadFdLength,       // FD payload length that CAN FD cannot carry (e.g. 11)
-  BadRemote,         // malformed remote request (DLC > 8, data after R)
-  BadErrorFrame,     // error frame with more than 8 bytes
-  TrailingGarbage,   // extra text after the frame (other than " T" / " R")
-  LineTooLong,       // longer than the reader's line limit
-  TimestampOutOfRange,  // seconds beyond what a RealtimeTime holds (> 9223372035, year 2262)
+  kOk,
+  kNotARecord,        // does not start with '(' (the reader skips these; parse_candump_line reports them)
+  kBadTimestamp,      // not "(<seconds>.<6 or 9 digits>)"
+  kBadInterface,      // missing, longer than 15 characters, or with a NUL/control character
+  kBadSeparator,      // no single space between fields, or no '#'
+  kBadId,             // not 3 or 8 hex digits, or out of range
+  kBadData,           // non-hex or odd number of digits
+  kTooLong,           // more data bytes than the frame kind allows
+  kBadFdLength,       // FD payload length that CAN FD cannot carry (e.g. 11)
+  kBadRemote,         // malformed remote request (DLC > 8, data after R)
+  kBadErrorFrame,     // error frame with more than 8 bytes
+  kTrailingGarbage,   // extra text after the frame (other than " T" / " R")
+  kLineTooLong,       // longer than the reader's line limit
+  kTimestampOutOfRange,  // seconds beyond what a RealtimeTime holds (> 9223372035, year 2262)
 };
 [[nodiscard]] std::string_view to_string(CandumpError e);
 
@@ -59,7 +59,7 @@ class CandumpReader {
   struct Step {
     Outcome outcome = Outcome::EndOfInput;
     std::size_t line = 0;  // 1-based line number of the record or the malformed line
-    CandumpError error = CandumpError::Ok;
+    CandumpError error = CandumpError::kOk;
     // "line 12: bad CAN id" - for messages.
     [[nodiscard]] std::string describe() const;
   };

@@ -27,7 +27,7 @@ struct DriveControl {
   }
   // ReservedBitsSet if bits 3-6 are set.
   [[nodiscard]] static constexpr Result<DriveControl, CodecStatus> from_byte(std::uint8_t b) {
-    if ((b & dict::drive_control::kReservedMask) != 0) return CodecStatus::ReservedBitsSet;
+    if ((b & dict::drive_control::kReservedMask) != 0) return CodecStatus::kReservedBitsSet;
     return DriveControl{(b & dict::drive_control::kEnable) != 0, (b & dict::drive_control::kHalt) != 0,
                         (b & dict::drive_control::kTrialReset) != 0, (b & dict::drive_control::kFaultReset) != 0};
   }

@@ -81,7 +81,7 @@ struct ErrorFrameInfo {
 // Decodes an error frame. Precedence for the controller state: a bus-off class
 // means BusOff; a restart means ErrorActive; else data[1] of a controller-problem
 // frame (passive > warning > active); else the counters of a kCounters frame.
-// Returns Status::InvalidFrame for a frame that is not an error frame.
+// Returns Status::kInvalidFrame for a frame that is not an error frame.
 [[nodiscard]] Result<ErrorFrameInfo, Status> classify_error_frame(const CanFrame& frame);
 
 }  // namespace ilc::hal

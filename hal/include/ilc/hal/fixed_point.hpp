@@ -14,9 +14,9 @@ namespace ilc::hal::fixed_point {
 
 // raw = round(value / resolution), |raw| <= max_raw.
 [[nodiscard]] inline Result<std::int32_t, CodecStatus> quantize(double value, double resolution, std::int32_t max_raw) {
-  if (!std::isfinite(value)) return CodecStatus::NotFinite;
+  if (!std::isfinite(value)) return CodecStatus::kNotFinite;
   const double scaled = std::round(value / resolution);
-  if (!(std::fabs(scaled) <= static_cast<double>(max_raw))) return CodecStatus::OutOfRange;
+  if (!(std::fabs(scaled) <= static_cast<double>(max_raw))) return CodecStatus::kOutOfRange;
   return static_cast<std::int32_t>(scaled);
 }
 

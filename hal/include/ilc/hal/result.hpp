@@ -9,7 +9,7 @@
 
 namespace ilc::hal {
 
-// S is an enum class whose success enumerator is S::Ok.
+// S is an enum class whose success enumerator is S::kOk.
 template <typename T, typename S>
 class Result {
   static_assert(std::is_enum_v<S>, "Result status must be an enum");
@@ -20,14 +20,14 @@ class Result {
   using status_type = S;
 
   // Success.
-  constexpr Result(const T& value) : status_(S::Ok), value_(value) {}  // NOLINT(google-explicit-constructor)
-  constexpr Result(T&& value) : status_(S::Ok), value_(std::move(value)) {}  // NOLINT
-  // Failure. Passing S::Ok here is a programming error (there is no value).
+  constexpr Result(const T& value) : status_(S::kOk), value_(value) {}  // NOLINT(google-explicit-constructor)
+  constexpr Result(T&& value) : status_(S::kOk), value_(std::move(value)) {}  // NOLINT
+  // Failure. Passing S::kOk here is a programming error (there is no value).
   constexpr Result(S status) : status_(status), value_() {  // NOLINT(google-explicit-constructor)
-    assert(status != S::Ok && "Result(S::Ok) without a value");
+    assert(status != S::kOk && "Result(S::kOk) without a value");
   }
 
-  [[nodiscard]] constexpr bool ok() const { return status_ == S::Ok; }
+  [[nodiscard]] constexpr bool ok() const { return status_ == S::kOk; }
   [[nodiscard]] constexpr explicit operator bool() const { return ok(); }
   [[nodiscard]] constexpr S status() const { return status_; }
 

@@ -15,7 +15,7 @@ class SyncCounter {
  public:
   constexpr SyncCounter() = default;
   [[nodiscard]] static constexpr Result<SyncCounter, CodecStatus> from_raw(std::uint8_t raw) {
-    if (raw < dict::kSyncCounterMin || raw > dict::kSyncCounterMax) return CodecStatus::OutOfRange;
+    if (raw < dict::kSyncCounterMin || raw > dict::kSyncCounterMax) return CodecStatus::kOutOfRange;
     return SyncCounter(raw);
   }
   [[nodiscard]] constexpr std::uint8_t value() const { return value_; }

@@ -38,6 +38,8 @@ target_include_directories(ilc_hal PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ilc_hal PUBLIC cxx_std_20)
+# The one time type (ilc/loop/loop_time.hpp) and the loop vocabulary come from core/.
+target_link_libraries(ilc_hal PUBLIC ilc::core)
 target_compile_definitions(ilc_hal PUBLIC $<$<BOOL:${ILC_HAL_HAS_SOCKETCAN}>:ILC_HAL_HAS_SOCKETCAN=1>)
 # Warnings only while building this project (ilc_warnings is not exported).
 target_link_libraries(ilc_hal PRIVATE $<BUILD_INTERFACE:ilc_warnings>)

@@ -76,13 +76,13 @@ std::size_t format_candump_frame(std::span<char> out, const CanFrame& frame) {
   return w.finish();
 }
 
-std::size_t format_candump_line(std::span<char> out, RealtimeTime timestamp, std::string_view interface,
+std::size_t format_candump_line(std::span<char> out, Nanos timestamp, std::string_view interface,
                                 const CanFrame& frame) {
   if (interface.empty() || interface.size() > 15) return 0;
   if (std::any_of(interface.begin(), interface.end(), [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\0'; })) {
     return 0;
   }
-  const std::int64_t ns = timestamp.ns_since_epoch();
+  const std::int64_t ns = timestamp;
   if (ns < 0) return 0;
   Writer w{out};
   w.put('(');
@@ -116,7 +116,7 @@ CandumpWriter::~CandumpWriter() {
   if (pending) (void)flush();  // a failure is counted in lost_; nobody is left to ask
 }
 
-bool CandumpWriter::write(RealtimeTime timestamp, const CanFrame& frame) {
+bool CandumpWriter::write(Nanos timestamp, const CanFrame& frame) {
   char line[kMaxCandumpLineLength];
   const std::size_t n = format_candump_line(line, timestamp, std::string_view(interface_, interface_length_), frame);
   std::unique_lock<std::mutex> lock(mutex_);

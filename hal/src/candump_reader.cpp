@@ -17,12 +17,12 @@ int hex_value(char c) {
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
-// The latest time a RealtimeTime (int64 ns since the epoch) holds with any
+// The latest time a Nanos (int64 ns since the epoch) holds with any
 // fraction: 9223372035.999999999 s (year 2262).
 constexpr std::int64_t kMaxTimestampSeconds = std::numeric_limits<std::int64_t>::max() / 1000000000 - 1;
 
 // Parses "<seconds>.<6|9 digits>" between the parentheses.
-CandumpError parse_timestamp(std::string_view s, RealtimeTime& out) {
+CandumpError parse_timestamp(std::string_view s, Nanos& out) {
   const std::size_t dot = s.find('.');
   if (dot == std::string_view::npos || dot == 0) return CandumpError::kBadTimestamp;
   const std::string_view secs = s.substr(0, dot);
@@ -43,7 +43,7 @@ CandumpError parse_timestamp(std::string_view s, RealtimeTime& out) {
   }
   if (too_late) return CandumpError::kTimestampOutOfRange;
   if (frac.size() == 6) fraction *= 1000;
-  out = RealtimeTime::from_ns(seconds * 1000000000 + fraction);
+  out = Nanos(seconds * 1000000000 + fraction);
   return CandumpError::kOk;
 }
 

@@ -2,9 +2,9 @@
 
 namespace ilc::hal {
 
-CodecStatus HeartbeatMonitor::watch(std::uint8_t node, Duration timeout, MonotonicTime since) {
+CodecStatus HeartbeatMonitor::watch(std::uint8_t node, Nanos timeout, Nanos since) {
   if (!dict::is_valid_node(node)) return CodecStatus::kInvalidNode;
-  if (timeout <= Duration::zero()) return CodecStatus::kOutOfRange;
+  if (timeout <= Nanos{0}) return CodecStatus::kOutOfRange;
   entries_[node] = Entry{true, false, false, timeout, since, dict::NmtState::BootUp};
   pending_recovered_.reset(node);
   pending_rebooted_.reset(node);
@@ -22,7 +22,7 @@ bool HeartbeatMonitor::on_frame(const ReceivedFrame& rx) {
   return hb.ok() && on_heartbeat(hb.value(), rx.timestamp);
 }
 
-bool HeartbeatMonitor::on_heartbeat(const Heartbeat& hb, MonotonicTime at) {
+bool HeartbeatMonitor::on_heartbeat(const Heartbeat& hb, Nanos at) {
   if (!watching(hb.node)) return false;
   Entry& e = entries_[hb.node];
   if (at > e.last) e.last = at;  // stamps from several sockets may interleave slightly
@@ -36,13 +36,13 @@ bool HeartbeatMonitor::on_heartbeat(const Heartbeat& hb, MonotonicTime at) {
   return true;
 }
 
-bool HeartbeatMonitor::overdue(std::uint8_t node, MonotonicTime now) const {
+bool HeartbeatMonitor::overdue(std::uint8_t node, Nanos now) const {
   if (!watching(node)) return false;
   const Entry& e = entries_[node];
   return now - e.last > e.timeout;
 }
 
-NodeSet HeartbeatMonitor::overdue_nodes(MonotonicTime now) const {
+NodeSet HeartbeatMonitor::overdue_nodes(Nanos now) const {
   NodeSet s;
   for (std::uint8_t n = 1; n <= dict::kMaxNodeId; ++n) {
     if (overdue(n, now)) s.set(n);
@@ -50,7 +50,7 @@ NodeSet HeartbeatMonitor::overdue_nodes(MonotonicTime now) const {
   return s;
 }
 
-HeartbeatMonitor::Changes HeartbeatMonitor::update(MonotonicTime now) {
+HeartbeatMonitor::Changes HeartbeatMonitor::update(Nanos now) {
   Changes c;
   c.recovered = pending_recovered_;
   c.rebooted = pending_rebooted_;
@@ -66,7 +66,7 @@ HeartbeatMonitor::Changes HeartbeatMonitor::update(MonotonicTime now) {
   return c;
 }
 
-std::optional<MonotonicTime> HeartbeatMonitor::last_seen(std::uint8_t node) const {
+std::optional<Nanos> HeartbeatMonitor::last_seen(std::uint8_t node) const {
   if (!watching(node) || !entries_[node].heard) return std::nullopt;
   return entries_[node].last;
 }

@@ -15,9 +15,9 @@ CanFrame make_error_frame(std::uint32_t classes) {
   return CanFrame::error(classes, zeros).value();
 }
 
-std::chrono::steady_clock::time_point to_steady(MonotonicTime t) {
+std::chrono::steady_clock::time_point to_steady(Nanos t) {
   return std::chrono::steady_clock::time_point(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::nanoseconds(t.ns_since_epoch())));
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::nanoseconds(t)));
 }
 
 }  // namespace
@@ -61,23 +61,23 @@ bool LoopbackMedium::link_up() const {
 Status LoopbackMedium::inject_error_frame(const CanFrame& error_frame) {
   if (!error_frame.is_error()) return Status::kInvalidFrame;
   std::lock_guard lock(mutex_);
-  const MonotonicTime stamp = now_locked();
+  const Nanos stamp = now_locked();
   for (LoopbackBus* ep : endpoints_) {
     if ((error_frame.id() & ep->options_.error_mask) != 0) ep->enqueue_locked(error_frame, stamp);
   }
   return Status::kOk;
 }
 
-MonotonicTime LoopbackMedium::now() const {
+Nanos LoopbackMedium::now() const {
   std::lock_guard lock(mutex_);
   return now_locked();
 }
 
-MonotonicTime LoopbackMedium::now_locked() const { return options_.manual_clock ? manual_now_ : monotonic_now(); }
+Nanos LoopbackMedium::now_locked() const { return options_.manual_clock ? manual_now_ : monotonic_now(); }
 
-void LoopbackMedium::advance(Duration d) {
+void LoopbackMedium::advance(Nanos d) {
   std::lock_guard lock(mutex_);
-  if (!options_.manual_clock || d <= Duration::zero()) return;
+  if (!options_.manual_clock || d <= Nanos{0}) return;
   manual_now_ += d;
   release_due_locked(manual_now_);
 }
@@ -101,7 +101,7 @@ void LoopbackMedium::detach_locked(LoopbackBus* endpoint) {
   }
 }
 
-void LoopbackMedium::deliver_locked(const CanFrame& frame, const LoopbackBus* sender, MonotonicTime stamp) {
+void LoopbackMedium::deliver_locked(const CanFrame& frame, const LoopbackBus* sender, Nanos stamp) {
   for (LoopbackBus* ep : endpoints_) {
     if (ep == sender && !ep->options_.receive_own) continue;
     if (frame.is_fd() && !ep->fd_enabled_locked()) continue;  // a classic socket never sees FD frames
@@ -110,14 +110,14 @@ void LoopbackMedium::deliver_locked(const CanFrame& frame, const LoopbackBus* se
   }
 }
 
-bool LoopbackMedium::next_due_locked(MonotonicTime& due) const {
+bool LoopbackMedium::next_due_locked(Nanos& due) const {
   if (delayed_.empty()) return false;
   due = delayed_.front().due;
   for (const Delayed& d : delayed_) due = std::min(due, d.due);
   return true;
 }
 
-void LoopbackMedium::release_due_locked(MonotonicTime now) {
+void LoopbackMedium::release_due_locked(Nanos now) {
   // Small list: repeatedly take the earliest due entry (ties in send order).
   while (!delayed_.empty()) {
     auto earliest = delayed_.begin();
@@ -133,7 +133,7 @@ void LoopbackMedium::release_due_locked(MonotonicTime now) {
 
 void LoopbackMedium::transmit_locked(const CanFrame& sent, LoopbackBus* sender) {
   ++stats_.frames_sent;
-  const MonotonicTime now = now_locked();
+  const Nanos now = now_locked();
   release_due_locked(now);  // keep ordering: whatever was due goes first
   CanFrame frame = sent;
   bool duplicate = false;
@@ -188,7 +188,7 @@ bool LoopbackBus::fd_enabled_locked() const { return options_.fd_enabled && medi
 
 bool LoopbackBus::fd_enabled() const { return fd_enabled_locked(); }  // both inputs are immutable
 
-void LoopbackBus::enqueue_locked(const CanFrame& frame, MonotonicTime stamp) {
+void LoopbackBus::enqueue_locked(const CanFrame& frame, Nanos stamp) {
   if (count_ == ring_.size()) {
     ++stats_.rx_dropped;
     return;
@@ -228,15 +228,15 @@ Status LoopbackBus::send(const CanFrame& frame) {
   return Status::kOk;
 }
 
-Status LoopbackBus::receive(ReceivedFrame& out, Duration timeout) {
+Status LoopbackBus::receive(ReceivedFrame& out, Nanos timeout) {
   std::unique_lock lock(medium_->mutex_);
-  const MonotonicTime start = medium_->now_locked();
-  const MonotonicTime deadline = start + std::max(timeout, Duration::zero());
+  const Nanos start = medium_->now_locked();
+  const Nanos deadline = add_saturating(start, std::max(timeout, Nanos{0}));
   // Waiting always uses the real clock (another thread must send); with a manual
   // medium clock the real deadline is derived from the requested timeout.
-  const MonotonicTime real_deadline = monotonic_now() + std::max(timeout, Duration::zero());
+  const Nanos real_deadline = add_saturating(monotonic_now(), std::max(timeout, Nanos{0}));
   for (;;) {
-    const MonotonicTime now = medium_->now_locked();
+    const Nanos now = medium_->now_locked();
     medium_->release_due_locked(now);
     if (!medium_->link_up_) return Status::kLinkDown;
     if (count_ > 0) {
@@ -247,11 +247,11 @@ Status LoopbackBus::receive(ReceivedFrame& out, Duration timeout) {
       ++stats_.rx_frames;
       return Status::kOk;
     }
-    if (timeout <= Duration::zero()) return Status::kWouldBlock;
-    const MonotonicTime real_now = monotonic_now();
+    if (timeout <= Nanos{0}) return Status::kWouldBlock;
+    const Nanos real_now = monotonic_now();
     if (real_now >= real_deadline || (!medium_->options_.manual_clock && now >= deadline)) return Status::kTimeout;
-    MonotonicTime wake = real_deadline;
-    MonotonicTime due;
+    Nanos wake = real_deadline;
+    Nanos due{};
     if (!medium_->options_.manual_clock && medium_->next_due_locked(due) && due < wake) wake = due;
     ready_.wait_until(lock, to_steady(wake));
   }

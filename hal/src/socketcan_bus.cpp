@@ -66,8 +66,8 @@ Status status_from_errno(int e) {
   }
 }
 
-timespec to_timespec(Duration d) {
-  const std::int64_t ns = std::max<std::int64_t>(d.count_ns(), 0);
+timespec to_timespec(Nanos d) {
+  const std::int64_t ns = std::max<std::int64_t>(d, 0);
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(ns / 1000000000);
   ts.tv_nsec = static_cast<long>(ns % 1000000000);
@@ -75,7 +75,7 @@ timespec to_timespec(Duration d) {
 }
 
 // Waits for `events` on fd up to `timeout`; returns poll's revents (0 on timeout).
-short wait_for(int fd, short events, Duration timeout) {
+short wait_for(int fd, short events, Nanos timeout) {
   pollfd p{fd, events, 0};
   const timespec ts = to_timespec(timeout);
   const int r = ::ppoll(&p, 1, &ts, nullptr);
@@ -263,7 +263,7 @@ Status SocketCanBus::send(const CanFrame& frame) {
   }
   std::copy(frame.data().begin(), frame.data().end(), buffer.data);
 
-  const MonotonicTime deadline = monotonic_now() + options_.send_timeout;
+  const Nanos deadline = add_saturating(monotonic_now(), options_.send_timeout);
   for (;;) {
     const ssize_t n = ::send(fd_, &buffer, bytes, MSG_DONTWAIT);
     if (n == static_cast<ssize_t>(bytes)) {
@@ -274,14 +274,14 @@ Status SocketCanBus::send(const CanFrame& frame) {
     const int e = errno;
     if (e == EINTR) continue;
     if (e == ENOBUFS || e == EAGAIN || e == EWOULDBLOCK) {
-      const Duration remaining = deadline - monotonic_now();
-      if (remaining <= Duration::zero()) {
+      const Nanos remaining = deadline - monotonic_now();
+      if (remaining <= Nanos{0}) {
         return fail(state_ == ControllerState::BusOff ? Status::kBusOff : Status::kNoBuffers);
       }
       ++stats_.tx_retries;
       if (e == ENOBUFS) {
         // The device queue is full; POLLOUT would report writable at once, so back off briefly.
-        const timespec pause = to_timespec(std::min(remaining, Duration::microseconds(100)));
+        const timespec pause = to_timespec(std::min(remaining, microseconds(100)));
         ::nanosleep(&pause, nullptr);
       } else {
         (void)wait_for(fd_, POLLOUT, remaining);
@@ -311,8 +311,8 @@ Status SocketCanBus::send(const CanFrame& frame) {
   }
 }
 
-Status SocketCanBus::receive(ReceivedFrame& out, Duration timeout) {
-  const MonotonicTime deadline = monotonic_now() + std::max(timeout, Duration::zero());
+Status SocketCanBus::receive(ReceivedFrame& out, Nanos timeout) {
+  const Nanos deadline = add_saturating(monotonic_now(), std::max(timeout, Nanos{0}));
   canfd_frame buffer{};
   alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(timeval)) +
                                          CMSG_SPACE(sizeof(std::uint32_t)) + 64];
@@ -329,9 +329,9 @@ Status SocketCanBus::receive(ReceivedFrame& out, Duration timeout) {
     const int e = errno;
     if (e == EINTR) continue;
     if (e == EAGAIN || e == EWOULDBLOCK) {
-      if (timeout <= Duration::zero()) return Status::kWouldBlock;
-      const Duration remaining = deadline - monotonic_now();
-      if (remaining <= Duration::zero()) return Status::kTimeout;
+      if (timeout <= Nanos{0}) return Status::kWouldBlock;
+      const Nanos remaining = deadline - monotonic_now();
+      if (remaining <= Nanos{0}) return Status::kTimeout;
       (void)wait_for(fd_, POLLIN, remaining);  // POLLERR (link down) also wakes us; recvmsg reports it
       continue;
     }
@@ -350,19 +350,19 @@ Status SocketCanBus::receive(ReceivedFrame& out, Duration timeout) {
 Status SocketCanBus::decode_received(const void* raw, long bytes, const void* header, ReceivedFrame& out) {
   const auto* msg = static_cast<const msghdr*>(header);
   bool have_stamp = false;
-  RealtimeTime stamp;
+  Nanos stamp{};
   for (cmsghdr* c = CMSG_FIRSTHDR(const_cast<msghdr*>(msg)); c != nullptr;
        c = CMSG_NXTHDR(const_cast<msghdr*>(msg), c)) {
     if (c->cmsg_level != SOL_SOCKET) continue;
     if (c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts;
       std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-      stamp = RealtimeTime::from_ns(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
+      stamp = Nanos(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
       have_stamp = true;
     } else if (c->cmsg_type == SCM_TIMESTAMP) {
       timeval tv;
       std::memcpy(&tv, CMSG_DATA(c), sizeof(tv));
-      stamp = RealtimeTime::from_ns(static_cast<std::int64_t>(tv.tv_sec) * 1000000000 +
+      stamp = Nanos(static_cast<std::int64_t>(tv.tv_sec) * 1000000000 +
                                     static_cast<std::int64_t>(tv.tv_usec) * 1000);
       have_stamp = true;
     } else if (c->cmsg_type == SO_RXQ_OVFL) {

@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (step.outcome == CandumpReader::Outcome::EndOfInput) break;
     (void)step.describe();
     if (step.outcome != CandumpReader::Outcome::Record) continue;
-    ILC_FUZZ_CHECK(rec.timestamp.ns_since_epoch() >= 0);
+    ILC_FUZZ_CHECK(rec.timestamp >= 0);
     char line[kMaxCandumpLineLength];
     const std::size_t n = format_candump_line(line, rec.timestamp, rec.interface_name(), rec.frame);
     if (n == 0) continue;  // an interface name the writer refuses (e.g. a control character)
@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ILC_FUZZ_CHECK(again.ok());
     ILC_FUZZ_CHECK(again.value().frame == rec.frame);
     ILC_FUZZ_CHECK(again.value().interface_name() == rec.interface_name());
-    ILC_FUZZ_CHECK(again.value().timestamp.ns_since_epoch() == rec.timestamp.ns_since_epoch() / 1000 * 1000);
+    ILC_FUZZ_CHECK(again.value().timestamp == rec.timestamp / 1000 * 1000);
   }
   // The line parser alone, on the whole input as one line.
   (void)parse_candump_line(std::string_view(text));

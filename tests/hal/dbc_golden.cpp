@@ -208,13 +208,13 @@ int encode(std::uint64_t seed, int rounds, const char* log_path, const char* val
   }
   CandumpWriter writer(log, "vcan0");
   Generator g(seed);
-  RealtimeTime t = RealtimeTime::from_ns(1700000000000000000);
+  Nanos t = Nanos(1700000000000000000);
   std::size_t index = 0;
   std::size_t expected = 0;
   for (int r = 0; r < rounds; ++r) {
     for (const Encoded& e : encode_round(g)) {
       ++expected;
-      t += Duration::microseconds(250);
+      t += microseconds(250);
       if (!writer.write(t, e.frame)) return 2;
       for (const auto& [name, value] : e.signals) {
         std::fprintf(values, "%zu %s %s %.17g\n", index, e.message.c_str(), name.c_str(), value);

@@ -22,9 +22,9 @@ using namespace ilc::hal;
 
 namespace {
 
-const RealtimeTime kStamp = RealtimeTime::from_ns(1436509052249713000);
+const Nanos kStamp = Nanos(1436509052249713000);
 
-std::string line_for(const CanFrame& f, RealtimeTime t = kStamp, std::string_view iface = "vcan0") {
+std::string line_for(const CanFrame& f, Nanos t = kStamp, std::string_view iface = "vcan0") {
   std::array<char, kMaxCandumpLineLength> buf{};
   const std::size_t n = format_candump_line(buf, t, iface, f);
   return std::string(buf.data(), n);
@@ -95,7 +95,7 @@ TEST(CandumpFormat, ExactCanUtilsText) {
   const std::array<std::uint8_t, 8> e{0, 4, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(line_for(CanFrame::error(0x4, e).value()), "(1436509052.249713) vcan0 20000004#0004000000000000\n");
   // Seconds padded to 10 digits, microseconds truncated (candump prints tv_usec).
-  EXPECT_EQ(line_for(CanFrame::classic(0x7FF, {}).value(), RealtimeTime::from_ns(1000002999), "can0"),
+  EXPECT_EQ(line_for(CanFrame::classic(0x7FF, {}).value(), Nanos(1000002999), "can0"),
             "(0000000001.000002) can0 7FF#\n");
   std::array<char, kMaxCandumpLineLength> buf{};
   EXPECT_EQ(format_candump_frame(buf, classic<2>(0x80, {0x01, 0xFF})), 8U);
@@ -110,14 +110,14 @@ TEST(CandumpFormat, RefusesWhatCannotBeWritten) {
   EXPECT_EQ(format_candump_line(buf, kStamp, "", f), 0U);
   EXPECT_EQ(format_candump_line(buf, kStamp, "a_very_long_ifname", f), 0U);
   EXPECT_EQ(format_candump_line(buf, kStamp, "vc an0", f), 0U);
-  EXPECT_EQ(format_candump_line(buf, RealtimeTime::from_ns(-1), "vcan0", f), 0U);
+  EXPECT_EQ(format_candump_line(buf, Nanos(-1), "vcan0", f), 0U);
   CandumpWriter bad_name(stdout, "a_very_long_ifname");
   EXPECT_FALSE(bad_name.write(kStamp, f));
   EXPECT_EQ(bad_name.lines_written(), 0U);
   // The longest possible line fits the advertised maximum.
   std::array<std::uint8_t, 64> big{};
   const CanFrame longest = CanFrame::fd(0x1FFFFFFF, big, IdFormat::Extended).value();
-  EXPECT_GT(format_candump_line(buf, RealtimeTime::from_ns(INT64_MAX), "abcdefghijklmno", longest), 0U);
+  EXPECT_GT(format_candump_line(buf, Nanos(INT64_MAX), "abcdefghijklmno", longest), 0U);
 }
 
 // The file only ever grows by whole records: a process killed at any moment
@@ -217,10 +217,10 @@ TEST(CandumpLog, WriterReaderRoundTrip) {
   FILE* out = std::fopen(path.c_str(), "w");
   ASSERT_NE(out, nullptr);
   CandumpWriter writer(out, "vcan0");
-  std::vector<RealtimeTime> stamps;
-  RealtimeTime t = kStamp;
+  std::vector<Nanos> stamps;
+  Nanos t = kStamp;
   for (const CanFrame& f : frames) {
-    t += Duration::microseconds(137);
+    t += microseconds(137);
     stamps.push_back(t);
     ASSERT_TRUE(writer.write(t, f));
   }
@@ -259,7 +259,7 @@ TEST(CandumpLog, ReaderAcceptsCanUtilsVariants) {
   ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
   EXPECT_EQ(step.line, 3U);
   EXPECT_EQ(reader.lines_skipped(), 2U);
-  EXPECT_EQ(rec.timestamp.ns_since_epoch(), 1436509052249713123);
+  EXPECT_EQ(rec.timestamp, 1436509052249713123);
   EXPECT_EQ(rec.interface_name(), "can1");
   EXPECT_EQ(rec.frame, classic<4>(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
   ASSERT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::Record);
@@ -292,10 +292,10 @@ TEST(CandumpLog, TimestampsBeyondTheInt64RangeAreRejected) {
   // the latest representable second, and leading zeros, are fine
   auto last = parse_candump_line("(9223372035.999999999) vcan0 123#00");
   ASSERT_TRUE(last.ok());
-  EXPECT_EQ(last.value().timestamp.ns_since_epoch(), 9223372035999999999);
+  EXPECT_EQ(last.value().timestamp, 9223372035999999999);
   auto padded = parse_candump_line("(0000000000001.500000) vcan0 123#00");
   ASSERT_TRUE(padded.ok());
-  EXPECT_EQ(padded.value().timestamp.ns_since_epoch(), 1500000000);
+  EXPECT_EQ(padded.value().timestamp, 1500000000);
   std::istringstream in("(99999999999.000000) vcan0 123#00\n(1.000000) vcan0 123#00\n");
   CandumpReader reader(in);
   CandumpRecord rec;
@@ -433,9 +433,9 @@ TEST(CandumpCanUtils, AscRoundTripThroughCanUtils) {
   FILE* out = std::fopen(log.c_str(), "w");
   ASSERT_NE(out, nullptr);
   CandumpWriter writer(out, "vcan0");
-  RealtimeTime t = kStamp;
+  Nanos t = kStamp;
   for (const CanFrame& f : frames) {
-    t += Duration::milliseconds(10);
+    t += milliseconds(10);
     ASSERT_TRUE(writer.write(t, f));
   }
   ASSERT_TRUE(writer.flush());
@@ -446,13 +446,13 @@ TEST(CandumpCanUtils, AscRoundTripThroughCanUtils) {
   std::remove(asc.c_str());
   CandumpReader reader(back);
   CandumpRecord rec;
-  RealtimeTime first;
+  Nanos first{};
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const auto step = reader.next(rec);
     ASSERT_EQ(step.outcome, CandumpReader::Outcome::Record) << step.describe();
     EXPECT_EQ(rec.frame, frames[i]) << i;
     if (i == 0) first = rec.timestamp;
-    EXPECT_EQ((rec.timestamp - first).count_ns() / 1000, static_cast<std::int64_t>(i) * 10000);  // 10 ms steps kept
+    EXPECT_EQ((rec.timestamp - first) / 1000, static_cast<std::int64_t>(i) * 10000);  // 10 ms steps kept
   }
   EXPECT_EQ(reader.next(rec).outcome, CandumpReader::Outcome::EndOfInput);
 }

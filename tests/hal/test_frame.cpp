@@ -203,32 +203,34 @@ TEST(ErrorFrame, AccountingCountsByClass) {
   EXPECT_EQ(stats.error_frames, 3U);
 }
 
-TEST(Time, DurationArithmeticSaturates) {
-  EXPECT_EQ(Duration::milliseconds(20).count_ns(), 20000000);
-  EXPECT_EQ((Duration::seconds(1) - Duration::milliseconds(1)).count_ns(), 999000000);
-  EXPECT_EQ(Duration::max() + Duration::seconds(1), Duration::max());
-  EXPECT_EQ((MonotonicTime::from_ns(5) + Duration::max()).ns_since_epoch(), MonotonicTime::max().ns_since_epoch());
-  EXPECT_EQ(Duration::seconds(INT64_MAX / 2).count_ns(), INT64_MAX);
-  EXPECT_EQ(Duration::seconds(-(INT64_MAX / 2)).count_ns(), INT64_MIN);
-  EXPECT_EQ(Duration::microseconds(-3).count_ns(), -3000);
-  EXPECT_EQ(MonotonicTime::from_ns(100) - MonotonicTime::from_ns(40), Duration::nanoseconds(60));
-  EXPECT_LT(Duration::milliseconds(1), Duration::milliseconds(2));
-  EXPECT_EQ(Duration::from_chrono(std::chrono::milliseconds(3)), Duration::milliseconds(3));
+TEST(Time, ArithmeticSaturatesWhereAsked) {
+  EXPECT_EQ(milliseconds(20), 20000000);
+  EXPECT_EQ((seconds(1) - milliseconds(1)), 999000000);
+  EXPECT_EQ(add_saturating(kNever, seconds(1)), kNever);
+  EXPECT_EQ(add_saturating(Nanos(5), kNever), kNever);
+  EXPECT_EQ(add_saturating(kDawn, -seconds(1)), kDawn);
+  EXPECT_EQ(sub_saturating(Nanos(0), kDawn), kNever);
+  EXPECT_EQ(sub_saturating(Nanos(-7), kDawn), kNever - 6);
+  EXPECT_EQ(seconds(INT64_MAX / 2), INT64_MAX);
+  EXPECT_EQ(seconds(-(INT64_MAX / 2)), INT64_MIN);
+  EXPECT_EQ(microseconds(-3), -3000);
+  EXPECT_EQ(Nanos(100) - Nanos(40), nanoseconds(60));
+  EXPECT_LT(milliseconds(1), milliseconds(2));
 }
 
 TEST(Time, RealtimeToMonotonicConversion) {
-  const auto real = RealtimeTime::from_ns(1'700'000'000'000'000'000);
-  const auto mono = MonotonicTime::from_ns(5'000'000'000);
+  const auto real = Nanos(1'700'000'000'000'000'000);
+  const auto mono = Nanos(5'000'000'000);
   // A stamp 3 ms old maps to 3 ms before the monotonic sample.
-  EXPECT_EQ(to_monotonic(real - Duration::milliseconds(3), real, mono), mono - Duration::milliseconds(3));
+  EXPECT_EQ(to_monotonic(real - milliseconds(3), real, mono), mono - milliseconds(3));
   // A stamp from the future is clamped to the sample time.
-  EXPECT_EQ(to_monotonic(real + Duration::milliseconds(3), real, mono), mono);
+  EXPECT_EQ(to_monotonic(real + milliseconds(3), real, mono), mono);
   // Live: a stamp taken now converts to (about) now.
-  const MonotonicTime before = monotonic_now();
-  const MonotonicTime converted = to_monotonic(realtime_now());
-  const MonotonicTime after = monotonic_now();
+  const Nanos before = monotonic_now();
+  const Nanos converted = to_monotonic(realtime_now());
+  const Nanos after = monotonic_now();
   EXPECT_LE(converted, after);
-  EXPECT_GE(converted, before - Duration::milliseconds(5));
+  EXPECT_GE(converted, before - milliseconds(5));
 }
 
 TEST(Result, ValueAndStatus) {

@@ -32,7 +32,7 @@ std::shared_ptr<LoopbackMedium> manual_medium(std::uint64_t seed = 1, bool fd = 
 std::vector<CanFrame> drain(LoopbackBus& bus) {
   std::vector<CanFrame> out;
   ReceivedFrame rx;
-  while (bus.receive(rx, Duration::zero()) == Status::kOk) out.push_back(rx.frame);
+  while (bus.receive(rx, Nanos{0}) == Status::kOk) out.push_back(rx.frame);
   return out;
 }
 
@@ -80,12 +80,12 @@ TEST(LoopbackBus, TimeoutsAndTimestamps) {
   LoopbackBus a(medium, "a");
   LoopbackBus b(medium, "b");
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::kWouldBlock);
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::kTimeout);
-  medium->advance(Duration::milliseconds(40));
+  EXPECT_EQ(b.receive(rx, Nanos{0}), Status::kWouldBlock);
+  EXPECT_EQ(b.receive(rx, milliseconds(2)), Status::kTimeout);
+  medium->advance(milliseconds(40));
   ASSERT_EQ(a.send(frame(0x1)), Status::kOk);
-  ASSERT_EQ(b.receive(rx, Duration::milliseconds(2)), Status::kOk);
-  EXPECT_EQ(rx.timestamp, MonotonicTime::from_ns(40000000));  // the manual clock
+  ASSERT_EQ(b.receive(rx, milliseconds(2)), Status::kOk);
+  EXPECT_EQ(rx.timestamp, Nanos(40000000));  // the manual clock
 }
 
 TEST(LoopbackBus, FiltersLikeTheKernel) {
@@ -222,7 +222,7 @@ TEST(LoopbackFaults, CorruptFlipsExactlyOneBit) {
     const CanFrame sent = frame(0x181, i);
     ASSERT_EQ(tx.send(sent), Status::kOk);
     ReceivedFrame got;
-    ASSERT_EQ(rx.receive(got, Duration::zero()), Status::kOk);
+    ASSERT_EQ(rx.receive(got, Nanos{0}), Status::kOk);
     ASSERT_EQ(got.frame.size(), sent.size());
     EXPECT_EQ(got.frame.id(), sent.id());
     int flipped = 0;
@@ -238,19 +238,19 @@ TEST(LoopbackFaults, DelayLetsLaterFramesOvertake) {
   LoopbackBus rx(medium, "rx");
   LoopbackFaults f;
   f.delay_ppm = 1000000;
-  f.delay = Duration::milliseconds(30);
+  f.delay = milliseconds(30);
   f.applies_to = CanFilter::standard(0x181);
   medium->set_faults(f);
   ASSERT_EQ(tx.send(frame(0x181, 1)), Status::kOk);  // delayed until t = 30 ms
   ASSERT_EQ(tx.send(frame(0x080, 2)), Status::kOk);
   EXPECT_EQ(drain(rx), (std::vector<CanFrame>{frame(0x080, 2)}));
-  medium->advance(Duration::milliseconds(29));
+  medium->advance(milliseconds(29));
   EXPECT_TRUE(drain(rx).empty());
-  medium->advance(Duration::milliseconds(1));
+  medium->advance(milliseconds(1));
   ReceivedFrame got;
-  ASSERT_EQ(rx.receive(got, Duration::zero()), Status::kOk);
+  ASSERT_EQ(rx.receive(got, Nanos{0}), Status::kOk);
   EXPECT_EQ(got.frame, frame(0x181, 1));
-  EXPECT_EQ(got.timestamp, MonotonicTime::from_ns(30000000));
+  EXPECT_EQ(got.timestamp, Nanos(30000000));
   EXPECT_EQ(medium->statistics().frames_delayed, 1U);
 }
 
@@ -260,13 +260,13 @@ TEST(LoopbackFaults, DelayedFrameWakesABlockedReceiverOnTheRealClock) {
   LoopbackBus rx(medium, "rx");
   LoopbackFaults f;
   f.delay_ppm = 1000000;
-  f.delay = Duration::milliseconds(20);
+  f.delay = milliseconds(20);
   medium->set_faults(f);
-  const MonotonicTime t0 = monotonic_now();
+  const Nanos t0 = monotonic_now();
   ASSERT_EQ(tx.send(frame(0x181)), Status::kOk);
   ReceivedFrame got;
-  ASSERT_EQ(rx.receive(got, Duration::seconds(5)), Status::kOk);
-  EXPECT_GE(got.timestamp - t0, Duration::milliseconds(20));
+  ASSERT_EQ(rx.receive(got, seconds(5)), Status::kOk);
+  EXPECT_GE(got.timestamp - t0, milliseconds(20));
 }
 
 TEST(LoopbackBus, InjectedNoBuffersIsRetriedAndCounted) {
@@ -298,12 +298,12 @@ TEST(LoopbackBus, InjectedErrorFramesAreClassified) {
   ASSERT_EQ(medium->inject_error_frame(CanFrame::error(error_class::kController, passive).value()), Status::kOk);
   EXPECT_EQ(medium->inject_error_frame(frame(0x1)), Status::kInvalidFrame);
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::zero()), Status::kErrorFrame);
+  EXPECT_EQ(a.receive(rx, Nanos{0}), Status::kErrorFrame);
   EXPECT_TRUE(rx.frame.is_error());
   EXPECT_EQ(a.controller_state(), ControllerState::ErrorPassive);
   EXPECT_EQ(a.statistics().error_frames, 1U);
   EXPECT_EQ(a.statistics().error_frames_by_class[2], 1U);
-  EXPECT_EQ(quiet.receive(rx, Duration::zero()), Status::kWouldBlock);
+  EXPECT_EQ(quiet.receive(rx, Nanos{0}), Status::kWouldBlock);
 }
 
 TEST(LoopbackBus, BusOffIsLocalStatusAndRecovers) {
@@ -314,17 +314,17 @@ TEST(LoopbackBus, BusOffIsLocalStatusAndRecovers) {
   EXPECT_EQ(drive.controller_state(), ControllerState::BusOff);
   EXPECT_EQ(drive.send(frame(0x181)), Status::kBusOff);
   ReceivedFrame rx;
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kBusOff);
+  EXPECT_EQ(drive.receive(rx, Nanos{0}), Status::kBusOff);
   EXPECT_EQ(drive.statistics().bus_off_events, 1U);
   // The rest of the bus still works.
   ASSERT_EQ(master.send(frame(0x080)), Status::kOk);
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kOk);
+  EXPECT_EQ(drive.receive(rx, Nanos{0}), Status::kOk);
   drive.set_bus_off(false);
-  EXPECT_EQ(drive.receive(rx, Duration::zero()), Status::kErrorFrame);  // restarted
+  EXPECT_EQ(drive.receive(rx, Nanos{0}), Status::kErrorFrame);  // restarted
   EXPECT_EQ(drive.statistics().restarts, 1U);
   EXPECT_EQ(drive.controller_state(), ControllerState::ErrorActive);
   EXPECT_EQ(drive.send(frame(0x181)), Status::kOk);
-  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::kOk);
+  EXPECT_EQ(master.receive(rx, Nanos{0}), Status::kOk);
 }
 
 TEST(LoopbackBus, LinkDownIsReportedAndRecovers) {
@@ -335,14 +335,14 @@ TEST(LoopbackBus, LinkDownIsReportedAndRecovers) {
   EXPECT_FALSE(medium->link_up());
   EXPECT_EQ(a.send(frame(0x1)), Status::kLinkDown);
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(1)), Status::kLinkDown);
+  EXPECT_EQ(b.receive(rx, milliseconds(1)), Status::kLinkDown);
   EXPECT_EQ(a.statistics().link_down_events, 1U);
   EXPECT_EQ(b.statistics().link_down_events, 1U);
   medium->set_link_up(false);  // no second transition
   EXPECT_EQ(b.statistics().link_down_events, 1U);
   medium->set_link_up(true);
   EXPECT_EQ(a.send(frame(0x2)), Status::kOk);
-  EXPECT_EQ(b.receive(rx, Duration::zero()), Status::kOk);
+  EXPECT_EQ(b.receive(rx, Nanos{0}), Status::kOk);
   EXPECT_EQ(rx.frame.id(), 0x2U);
 }
 
@@ -352,7 +352,7 @@ TEST(LoopbackBus, LinkDownWakesABlockedReceiver) {
   std::atomic<int> result{-1};
   std::thread waiter([&] {
     ReceivedFrame rx;
-    result = static_cast<int>(b.receive(rx, Duration::seconds(10)));
+    result = static_cast<int>(b.receive(rx, seconds(10)));
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   medium->set_link_up(false);
@@ -370,7 +370,7 @@ TEST(LoopbackBus, TwoThreadsTwoEndpointsKeepOrder) {
   std::thread consumer([&] {
     ReceivedFrame got;
     while (static_cast<int>(seen.size()) < kFrames) {
-      const Status s = rx.receive(got, Duration::seconds(5));
+      const Status s = rx.receive(got, seconds(5));
       if (s != Status::kOk) break;
       seen.push_back(static_cast<std::uint16_t>(got.frame[0] | (got.frame[1] << 8)));
     }

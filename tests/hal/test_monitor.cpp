@@ -11,7 +11,7 @@ using namespace ilc::hal;
 namespace d = ilc::hal::dict;
 
 namespace {
-MonotonicTime ms(std::int64_t t) { return MonotonicTime::from_ns(t * 1000000); }
+Nanos ms(std::int64_t t) { return Nanos(t * 1000000); }
 }  // namespace
 
 TEST(SyncCounter, StartsAtOneAndWrapsAfter240) {
@@ -33,11 +33,11 @@ TEST(SyncCounter, StartsAtOneAndWrapsAfter240) {
 
 TEST(HeartbeatMonitor, DetectsTimeoutOnceAndRecovery) {
   HeartbeatMonitor m;
-  ASSERT_EQ(m.watch(1, Duration::milliseconds(150), ms(0)), CodecStatus::kOk);
-  ASSERT_EQ(m.watch(d::kMasterNode, Duration::milliseconds(100), ms(0)), CodecStatus::kOk);
-  EXPECT_EQ(m.watch(0, Duration::milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
-  EXPECT_EQ(m.watch(128, Duration::milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
-  EXPECT_EQ(m.watch(2, Duration::zero(), ms(0)), CodecStatus::kOutOfRange);
+  ASSERT_EQ(m.watch(1, milliseconds(150), ms(0)), CodecStatus::kOk);
+  ASSERT_EQ(m.watch(d::kMasterNode, milliseconds(100), ms(0)), CodecStatus::kOk);
+  EXPECT_EQ(m.watch(0, milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
+  EXPECT_EQ(m.watch(128, milliseconds(100), ms(0)), CodecStatus::kInvalidNode);
+  EXPECT_EQ(m.watch(2, Nanos{0}, ms(0)), CodecStatus::kOutOfRange);
   EXPECT_FALSE(m.last_seen(1).has_value());
 
   EXPECT_TRUE(m.on_heartbeat({1, d::NmtState::Operational}, ms(50)));
@@ -74,7 +74,7 @@ TEST(HeartbeatMonitor, DetectsTimeoutOnceAndRecovery) {
 
 TEST(HeartbeatMonitor, BootUpIsReportedAsReboot) {
   HeartbeatMonitor m;
-  ASSERT_EQ(m.watch(3, Duration::milliseconds(150), ms(0)), CodecStatus::kOk);
+  ASSERT_EQ(m.watch(3, milliseconds(150), ms(0)), CodecStatus::kOk);
   m.on_heartbeat({3, d::NmtState::Operational}, ms(10));
   m.on_heartbeat({3, d::NmtState::BootUp}, ms(20));
   auto c = m.update(ms(21));

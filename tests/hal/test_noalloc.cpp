@@ -48,7 +48,7 @@ TEST(NoAlloc, SteadyStateControlCycle) {
   faults.corrupt_ppm = 20000;
   faults.duplicate_ppm = 20000;
   faults.delay_ppm = 20000;
-  faults.delay = Duration::milliseconds(5);
+  faults.delay = milliseconds(5);
   medium->set_faults(faults);
   HeartbeatMonitor monitor;
   for (std::uint8_t n = 1; n <= 6; ++n) ASSERT_EQ(monitor.watch(n, d::kHeartbeatTimeout, medium->now()), CodecStatus::kOk);
@@ -63,7 +63,7 @@ TEST(NoAlloc, SteadyStateControlCycle) {
     for (std::uint8_t n = 1; n <= 6; ++n) {
       auto& bus = *drives[n - 1];
       ReceivedFrame rx;
-      while (bus.receive(rx, Duration::zero()) == Status::kOk) {
+      while (bus.receive(rx, Nanos{0}) == Status::kOk) {
       }
       (void)bus.send(encode_drive_feedback(n, {0.001 * cycle, 0.5, d::statusword::kOperationEnabled, sync}).value());
       if (cycle % 3 == 0) (void)bus.send(encode_heartbeat({n, d::NmtState::Operational}).value());
@@ -73,12 +73,12 @@ TEST(NoAlloc, SteadyStateControlCycle) {
     }
     assembler.begin(sync);
     ReceivedFrame rx;
-    while (master.receive(rx, Duration::zero()) == Status::kOk) {
+    while (master.receive(rx, Nanos{0}) == Status::kOk) {
       const MessageId id = identify(rx.frame);
       if (id.kind == MessageKind::DriveFeedback) decoded += decode_drive_feedback(rx.frame, id.node, sync).ok();
       if (id.kind == MessageKind::CameraPoint) decoded += assembler.accept(rx.frame) == CodecStatus::kOk;
       if (id.kind == MessageKind::Heartbeat) monitor.on_frame(rx);
-      decoded += format_candump_line(line, RealtimeTime::from_ns(1), "vcan0", rx.frame) > 0;
+      decoded += format_candump_line(line, Nanos(1), "vcan0", rx.frame) > 0;
       decoded += parse_candump_line(std::string_view(line.data())).ok();
     }
     (void)monitor.update(medium->now());

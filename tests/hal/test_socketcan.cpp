@@ -65,13 +65,13 @@ CanFrame classic(std::uint32_t id, const std::array<std::uint8_t, N>& d, IdForma
 }
 
 // Receives until `want` data frames arrived or `budget` passed.
-std::vector<ReceivedFrame> collect(SocketCanBus& bus, std::size_t want, Duration budget = Duration::seconds(2)) {
+std::vector<ReceivedFrame> collect(SocketCanBus& bus, std::size_t want, Nanos budget = seconds(2)) {
   std::vector<ReceivedFrame> got;
-  const MonotonicTime deadline = monotonic_now() + budget;
+  const Nanos deadline = monotonic_now() + budget;
   ReceivedFrame rx;
   while (got.size() < want) {
-    const Duration left = deadline - monotonic_now();
-    if (left <= Duration::zero()) break;
+    const Nanos left = deadline - monotonic_now();
+    if (left <= Nanos{0}) break;
     const Status s = bus.receive(rx, left);
     if (s == Status::kOk) got.push_back(rx);
     if (s == Status::kTimeout) break;
@@ -82,7 +82,7 @@ std::vector<ReceivedFrame> collect(SocketCanBus& bus, std::size_t want, Duration
 // Drops whatever is queued (frames from earlier tests).
 void flush(SocketCanBus& bus) {
   ReceivedFrame rx;
-  while (bus.receive(rx, Duration::zero()) != Status::kWouldBlock) {
+  while (bus.receive(rx, Nanos{0}) != Status::kWouldBlock) {
   }
 }
 
@@ -185,7 +185,7 @@ TEST_F(SocketCan, OpenErrorsAreStatuses) {
   SocketCanBus never_opened(options(kIface));
   ReceivedFrame rx;
   EXPECT_EQ(never_opened.send(CanFrame{}), Status::kNotOpen);
-  EXPECT_EQ(never_opened.receive(rx, Duration::zero()), Status::kNotOpen);
+  EXPECT_EQ(never_opened.receive(rx, Nanos{0}), Status::kNotOpen);
 }
 
 TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
@@ -211,7 +211,7 @@ TEST_F(SocketCan, SendReceiveClassicAndLoopbackStaysOn) {
   EXPECT_EQ(a.statistics().tx_frames, sent.size());
   EXPECT_EQ(b.statistics().rx_frames, sent.size());
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::milliseconds(20)), Status::kTimeout);  // not its own (RECV_OWN_MSGS off)
+  EXPECT_EQ(a.receive(rx, milliseconds(20)), Status::kTimeout);  // not its own (RECV_OWN_MSGS off)
   ASSERT_EQ(b.send(sent[0]), Status::kOk);
   const auto own_copy = collect(b, 1);  // RECV_OWN_MSGS on
   ASSERT_EQ(own_copy.size(), 1U);
@@ -298,7 +298,7 @@ TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
   sent.push_back(CanFrame::remote(0x203, 1).value());              // remote request
   for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::kOk);
   EXPECT_EQ(collect(all, sent.size()).size(), sent.size());
-  const auto got = collect(drive, sent.size(), Duration::milliseconds(300));
+  const auto got = collect(drive, sent.size(), milliseconds(300));
   std::vector<std::uint32_t> ids;
   for (const auto& r : got) {
     EXPECT_FALSE(r.frame.is_extended() || r.frame.is_remote());
@@ -309,7 +309,7 @@ TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
   const std::array<CanFilter, 1> only_feedback{CanFilter::standard(0x183)};
   ASSERT_EQ(drive.set_filters(only_feedback), Status::kOk);
   for (const CanFrame& f : sent) ASSERT_EQ(tx.send(f), Status::kOk);
-  const auto got2 = collect(drive, sent.size(), Duration::milliseconds(300));
+  const auto got2 = collect(drive, sent.size(), milliseconds(300));
   ASSERT_EQ(got2.size(), 1U);
   EXPECT_EQ(got2[0].frame.id(), 0x183U);
 }
@@ -351,15 +351,15 @@ TEST_F(SocketCan, ErrorFilterIsSetAndErrorFramesAreClassified) {
   ::close(raw);
   ASSERT_TRUE(injected && injected2) << "this kernel refuses error frames from user space: " << std::strerror(errno);
   ReceivedFrame rx;
-  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::kErrorFrame);
+  ASSERT_EQ(bus.receive(rx, seconds(1)), Status::kErrorFrame);
   EXPECT_TRUE(rx.frame.is_error());
   EXPECT_EQ(bus.controller_state(), ControllerState::ErrorPassive);
-  ASSERT_EQ(bus.receive(rx, Duration::seconds(1)), Status::kBusOff);
+  ASSERT_EQ(bus.receive(rx, seconds(1)), Status::kBusOff);
   EXPECT_EQ(bus.controller_state(), ControllerState::BusOff);
   EXPECT_EQ(bus.statistics().error_frames, 2U);
   EXPECT_EQ(bus.statistics().bus_off_events, 1U);
   EXPECT_EQ(bus.statistics().error_frames_by_class[2], 1U);
-  EXPECT_EQ(quiet.receive(rx, Duration::milliseconds(50)), Status::kTimeout);
+  EXPECT_EQ(quiet.receive(rx, milliseconds(50)), Status::kTimeout);
 }
 
 TEST_F(SocketCan, InterfaceDownMidRunIsReportedAndRecovers) {
@@ -375,20 +375,20 @@ TEST_F(SocketCan, InterfaceDownMidRunIsReportedAndRecovers) {
   std::atomic<std::int64_t> blocked_ns{0};
   std::thread waiter([&] {
     ReceivedFrame rx;
-    const MonotonicTime t0 = monotonic_now();
-    blocked_status = static_cast<int>(b.receive(rx, Duration::seconds(5)));
-    blocked_ns = (monotonic_now() - t0).count_ns();
+    const Nanos t0 = monotonic_now();
+    blocked_status = static_cast<int>(b.receive(rx, seconds(5)));
+    blocked_ns = (monotonic_now() - t0);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(sh("ip link set " + kIface + " down"), 0);
   waiter.join();
   EXPECT_EQ(blocked_status.load(), static_cast<int>(Status::kLinkDown));
-  EXPECT_LT(blocked_ns.load(), Duration::seconds(4).count_ns());
+  EXPECT_LT(blocked_ns.load(), seconds(4));
 
   EXPECT_EQ(a.send(classic<1>(0x100, {2})), Status::kLinkDown);
   EXPECT_EQ(a.send(classic<1>(0x100, {3})), Status::kLinkDown);  // stays LinkDown, never fatal
   ReceivedFrame rx;
-  EXPECT_EQ(b.receive(rx, Duration::milliseconds(10)), Status::kLinkDown);
+  EXPECT_EQ(b.receive(rx, milliseconds(10)), Status::kLinkDown);
   EXPECT_EQ(a.statistics().link_down_events, 1U);
   EXPECT_EQ(b.statistics().link_down_events, 1U);
 
@@ -409,7 +409,7 @@ TEST_F(SocketCan, RecreatedInterfaceIsRebound) {
   ASSERT_EQ(a.send(classic<1>(0x1, {1})), Status::kOk);
   own.reset();  // deletes the interface
   ReceivedFrame rx;
-  EXPECT_EQ(a.receive(rx, Duration::milliseconds(50)), Status::kLinkDown);
+  EXPECT_EQ(a.receive(rx, milliseconds(50)), Status::kLinkDown);
   EXPECT_EQ(a.send(classic<1>(0x1, {2})), Status::kLinkDown);
   // Another interface takes the old index so the new one surely gets a new index.
   OwnVcan filler("ilchalf0", 72);
@@ -437,17 +437,17 @@ TEST_F(SocketCan, SilentPeerTimesOutWithinTheRequestedTimeout) {
     ASSERT_EQ(drive.send(fb), Status::kOk);
   }
   EXPECT_EQ(collect(master, 3).size(), 3U);
-  const Duration timeout = Duration::milliseconds(100);
+  const Nanos timeout = milliseconds(100);
   for (int i = 0; i < 3; ++i) {
     ReceivedFrame rx;
-    const MonotonicTime t0 = monotonic_now();
+    const Nanos t0 = monotonic_now();
     EXPECT_EQ(master.receive(rx, timeout), Status::kTimeout);
-    const Duration waited = monotonic_now() - t0;
+    const Nanos waited = monotonic_now() - t0;
     EXPECT_GE(waited, timeout);
-    EXPECT_LT(waited, timeout + Duration::milliseconds(400)) << "slack for a loaded VM";  // generous: a VM may be slow
+    EXPECT_LT(waited, timeout + milliseconds(400)) << "slack for a loaded VM";  // generous: a VM may be slow
   }
   ReceivedFrame rx;
-  EXPECT_EQ(master.receive(rx, Duration::zero()), Status::kWouldBlock);
+  EXPECT_EQ(master.receive(rx, Nanos{0}), Status::kWouldBlock);
 }
 
 TEST_F(SocketCan, TimestampsArePresentAndOnTheMonotonicClock) {
@@ -456,18 +456,18 @@ TEST_F(SocketCan, TimestampsArePresentAndOnTheMonotonicClock) {
   ASSERT_EQ(a.open(), Status::kOk);
   ASSERT_EQ(b.open(), Status::kOk);
   flush(b);
-  MonotonicTime previous = MonotonicTime::min();
+  Nanos previous = kDawn;
   for (std::uint8_t i = 0; i < 20; ++i) {
-    const MonotonicTime before = monotonic_now();
+    const Nanos before = monotonic_now();
     ASSERT_EQ(a.send(classic<1>(0x321, {i})), Status::kOk);
     const auto got = collect(b, 1);
-    const MonotonicTime after = monotonic_now();
+    const Nanos after = monotonic_now();
     ASSERT_EQ(got.size(), 1U);
     // Kernel stamp converted from realtime; the conversion is exact to the
     // bracket of two clock reads, which a busy VM can widen: allow 1 ms.
-    EXPECT_GE(got[0].timestamp, before - Duration::milliseconds(1))
-        << "stamp - before = " << (got[0].timestamp - before).count_ns() << " ns, after - before = "
-        << (after - before).count_ns() << " ns, i = " << int(i);
+    EXPECT_GE(got[0].timestamp, before - milliseconds(1))
+        << "stamp - before = " << (got[0].timestamp - before) << " ns, after - before = "
+        << (after - before) << " ns, i = " << int(i);
     EXPECT_LE(got[0].timestamp, after);
     EXPECT_GE(got[0].timestamp, previous);
     previous = got[0].timestamp;
@@ -492,13 +492,13 @@ TEST_F(SocketCan, ReceiveQueueOverflowIsCounted) {
   ASSERT_GT(sent, 1000U);
   std::uint64_t received = 0;
   ReceivedFrame r;
-  while (rx.receive(r, Duration::milliseconds(50)) == Status::kOk) ++received;
+  while (rx.receive(r, milliseconds(50)) == Status::kOk) ++received;
   EXPECT_LT(received, sent);
   // SO_RXQ_OVFL accounts for every frame: delivered + dropped = sent. Each frame
   // carries the drop count at the time it was queued, and the drops happened after
   // the queued frames, so one more frame brings the final tally.
   ASSERT_EQ(tx.send(classic<1>(0x556, {0})), Status::kOk);
-  ASSERT_EQ(rx.receive(r, Duration::seconds(1)), Status::kOk);
+  ASSERT_EQ(rx.receive(r, seconds(1)), Status::kOk);
   EXPECT_EQ(r.frame.id(), 0x556U);
   EXPECT_GT(rx.statistics().rx_dropped, 0U);
   EXPECT_EQ(received + rx.statistics().rx_dropped, sent);
@@ -565,9 +565,9 @@ TEST_F(SocketCan, CanplayerReplaysWhatWeWrite) {
     ASSERT_NE(out, nullptr);
     std::fputs("# written by CandumpWriter\n", out);
     CandumpWriter writer(out, kIface);
-    RealtimeTime t = realtime_now();
+    Nanos t = realtime_now();
     for (const CanFrame& f : frames) {
-      t += Duration::milliseconds(1);
+      t += milliseconds(1);
       ASSERT_TRUE(writer.write(t, f));
     }
     ASSERT_TRUE(writer.flush());

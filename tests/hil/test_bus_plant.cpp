@@ -114,7 +114,7 @@ TEST(BusPlant, BringsTheNetworkUpAndRunsACycle) {
 
 TEST(BusPlant, BringUpFailsNamingTheSilentNode) {
   ilc::train::InProcessCellOptions o;
-  o.plant.bringup_timeout = ilc::hal::Duration::seconds(1);
+  o.plant.bringup_timeout = ilc::hal::seconds(1);
   ilc::train::InProcessCell cell(ilc::sim::WorldConfig{}, o);
   cell.medium().set_faults(drop_all(ilc::hal::dict::heartbeat_cob(ilc::hal::dict::kCameraNode)));
   EXPECT_FALSE(cell.plant().start_network());
@@ -139,7 +139,7 @@ TEST(BusPlant, MissingFeedbackTimesOutWithAReason) {
 
 TEST(BusPlant, RepliesToAnotherSyncAreRejected) {
   ilc::train::InProcessCellOptions o;
-  o.plant.reply_timeout = ilc::hal::Duration::milliseconds(30);
+  o.plant.reply_timeout = ilc::hal::milliseconds(30);
   UpCell c(o);
   ASSERT_TRUE(c.plant().reset_trial(0));
   ASSERT_TRUE(c.plant().sample().ok);
@@ -148,7 +148,7 @@ TEST(BusPlant, RepliesToAnotherSyncAreRejected) {
   ilc::hal::LoopbackFaults late;
   late.applies_to = ilc::hal::CanFilter::standard(ilc::hal::dict::drive_feedback_cob(2));
   late.delay_ppm = 1'000'000;
-  late.delay = ilc::hal::Duration::milliseconds(45);
+  late.delay = ilc::hal::milliseconds(45);
   c.cell.medium().set_faults(late);
   EXPECT_FALSE(c.plant().sample().ok);
   c.cell.medium().clear_faults();
@@ -245,21 +245,21 @@ TEST(BusPlant, AStallOfTheMasterIsNotMistakenForLostNodes) {
   // Real time: the nodes on a thread keep sending heartbeats while the master sleeps.
   auto medium = ilc::hal::LoopbackMedium::create();
   ilc::sim_node::SimNodesOptions so;
-  so.master_heartbeat_timeout = ilc::hal::Duration::seconds(30);  // the drives tolerate the stall here
+  so.master_heartbeat_timeout = ilc::hal::seconds(30);  // the drives tolerate the stall here
   ilc::train::ThreadedSim sim(medium, ilc::sim::WorldConfig{}, so);
   ilc::hal::LoopbackBus bus(medium, "master");
   ilc::sim_node::SystemBusClock clock;
   ilc::train::BusPlantOptions po;
-  po.node_heartbeat_timeout = ilc::hal::Duration::milliseconds(300);  // margin for a loaded test machine
+  po.node_heartbeat_timeout = ilc::hal::milliseconds(300);  // margin for a loaded test machine
   ilc::train::BusPlant plant(bus, clock, po);
   ASSERT_TRUE(plant.start_network()) << plant.last_error();
   std::this_thread::sleep_for(std::chrono::milliseconds(800));  // well beyond the consumer timeout
-  plant.idle_for(ilc::hal::Duration::milliseconds(20));
+  plant.idle_for(ilc::hal::milliseconds(20));
   EXPECT_EQ(plant.counters().nodes_lost, 0u) << plant.last_error();
   // A node that really falls silent is reported.
   ilc::hal::LoopbackFaults f = drop_all(ilc::hal::dict::heartbeat_cob(ilc::hal::dict::kWorldNode));
   medium->set_faults(f);
-  plant.idle_for(ilc::hal::Duration::milliseconds(800));
+  plant.idle_for(ilc::hal::milliseconds(800));
   EXPECT_EQ(plant.counters().nodes_lost, 1u);
   EXPECT_NE(plant.last_error().find("world: heartbeat lost"), std::string::npos) << plant.last_error();
   sim.stop();
@@ -269,7 +269,7 @@ TEST(HeartbeatThread, SendsBootUpThenOperationalEveryPeriodUntilStopped) {
   auto medium = ilc::hal::LoopbackMedium::create();
   ilc::hal::LoopbackBus listener(medium, "listener");
   ilc::hal::LoopbackBus own(medium, "heartbeat");
-  ilc::train::HeartbeatThread hb(own, ilc::hal::Duration::milliseconds(20));
+  ilc::train::HeartbeatThread hb(own, ilc::hal::milliseconds(20));
   hb.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(110));
   hb.stop();
@@ -278,12 +278,12 @@ TEST(HeartbeatThread, SendsBootUpThenOperationalEveryPeriodUntilStopped) {
   EXPECT_LE(sent, 8u);
   std::vector<ilc::hal::Heartbeat> seen;
   ilc::hal::ReceivedFrame rx;
-  while (listener.receive(rx, ilc::hal::Duration::zero()) == ilc::hal::Status::kOk)
+  while (listener.receive(rx, ilc::hal::Nanos{0}) == ilc::hal::Status::kOk)
     seen.push_back(ilc::hal::decode_heartbeat(rx.frame).value());
   ASSERT_EQ(seen.size(), sent);
   EXPECT_EQ(seen.front().state, ilc::hal::dict::NmtState::BootUp);
   EXPECT_EQ(seen.back().state, ilc::hal::dict::NmtState::Operational);
   EXPECT_EQ(seen.back().node, ilc::hal::dict::kMasterNode);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(listener.receive(rx, ilc::hal::Duration::zero()), ilc::hal::Status::kWouldBlock) << "sent after stop()";
+  EXPECT_EQ(listener.receive(rx, ilc::hal::Nanos{0}), ilc::hal::Status::kWouldBlock) << "sent after stop()";
 }

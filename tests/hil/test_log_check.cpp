@@ -80,7 +80,7 @@ bool mentions(const LogCheckReport& r, const std::string& what) {
 }  // namespace
 
 TEST(LogCheck, PassesTheCellsLog) {
-  const LogCheckReport r = check(good_log(), {.max_heartbeat_gap = ilc::hal::Duration::milliseconds(60)});
+  const LogCheckReport r = check(good_log(), {.max_heartbeat_gap = ilc::hal::milliseconds(60)});
   EXPECT_TRUE(r.ok()) << r.summary();
   EXPECT_GT(r.syncs, 250u);
   EXPECT_EQ(r.cycles_fully_answered, r.syncs);
@@ -134,7 +134,7 @@ TEST(LogCheck, FailsForAHeartbeatGapWhenAsked) {
     lines.push_back(l);
   }
   EXPECT_TRUE(check(lines).ok());
-  const auto r = check(lines, {.max_heartbeat_gap = ilc::hal::Duration::milliseconds(150)});
+  const auto r = check(lines, {.max_heartbeat_gap = ilc::hal::milliseconds(150)});
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.heartbeat_gaps_too_long, 1u);
 }

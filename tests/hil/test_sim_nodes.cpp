@@ -24,7 +24,11 @@
 namespace hal = ilc::hal;
 namespace dict = ilc::hal::dict;
 namespace sn = ilc::sim_node;
-using hal::Duration;
+using hal::Nanos;
+using hal::milliseconds;
+using hal::seconds;
+using hal::nanoseconds;
+using hal::kNever;
 
 namespace {
 
@@ -49,10 +53,10 @@ class Cell : public ::testing::Test {
     nodes_.service();
     std::vector<hal::CanFrame> out;
     hal::ReceivedFrame rx;
-    while (master_.receive(rx, Duration::zero()) == hal::Status::kOk) out.push_back(rx.frame);
+    while (master_.receive(rx, Nanos{0}) == hal::Status::kOk) out.push_back(rx.frame);
     return out;
   }
-  std::vector<hal::CanFrame> advance(Duration d) {
+  std::vector<hal::CanFrame> advance(Nanos d) {
     medium_->advance(d);
     return run();
   }
@@ -110,8 +114,8 @@ TEST_F(Cell, BootsWithBootUpThenHeartbeatsEvery50ms) {
   const auto boot = of_kind(run(), hal::MessageKind::Heartbeat);
   ASSERT_EQ(boot.size(), 8u);  // 6 drives, camera, world
   for (const auto& f : boot) EXPECT_EQ(hal::decode_heartbeat(f).value().state, dict::NmtState::BootUp);
-  EXPECT_TRUE(of_kind(advance(Duration::milliseconds(49)), hal::MessageKind::Heartbeat).empty());
-  const auto hb = of_kind(advance(Duration::milliseconds(1)), hal::MessageKind::Heartbeat);
+  EXPECT_TRUE(of_kind(advance(milliseconds(49)), hal::MessageKind::Heartbeat).empty());
+  const auto hb = of_kind(advance(milliseconds(1)), hal::MessageKind::Heartbeat);
   ASSERT_EQ(hb.size(), 8u);
   for (const auto& f : hb) EXPECT_EQ(hal::decode_heartbeat(f).value().state, dict::NmtState::PreOperational);
 }
@@ -189,8 +193,8 @@ TEST_F(Cell, RpdoTimeoutStopsTheDriveWithEmcy8250UntilFaultReset) {
   (void)sync(c);
   setpoints(0.5, c);
   (void)sync(c.next());
-  EXPECT_TRUE(emcy_codes(advance(dict::kRpdoTimeout - Duration::milliseconds(1))).empty());
-  const auto codes = emcy_codes(advance(Duration::milliseconds(2)));
+  EXPECT_TRUE(emcy_codes(advance(dict::kRpdoTimeout - milliseconds(1))).empty());
+  const auto codes = emcy_codes(advance(milliseconds(2)));
   ASSERT_EQ(codes.size(), 6u);
   for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kRpdoTimeout);
   EXPECT_TRUE(nodes_.drive(0).faulted());
@@ -214,7 +218,7 @@ TEST_F(Cell, HaltedDrivesDoNotTimeOut) {
   (void)sync(c);
   setpoints(0.0, c, {.enable = true, .halt = true});
   (void)sync(c.next());
-  EXPECT_TRUE(emcy_codes(advance(Duration::seconds(1))).empty());
+  EXPECT_TRUE(emcy_codes(advance(seconds(1))).empty());
 }
 
 TEST_F(Cell, LostMasterHeartbeatStopsOperationalDrivesWithEmcy8130) {
@@ -224,10 +228,10 @@ TEST_F(Cell, LostMasterHeartbeatStopsOperationalDrivesWithEmcy8130) {
   (void)sync(c);
   setpoints(0.5, c, {.enable = true, .halt = true});  // halted: no RPDO timeout in the way
   (void)sync(c.next());
-  (void)advance(Duration::milliseconds(100));
+  (void)advance(milliseconds(100));
   (void)master_heartbeat();
   EXPECT_TRUE(emcy_codes(advance(dict::kHeartbeatTimeout)).empty());
-  const auto codes = emcy_codes(advance(Duration::milliseconds(1)));
+  const auto codes = emcy_codes(advance(milliseconds(1)));
   ASSERT_EQ(codes.size(), 6u);
   for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kHeartbeatLost);
   EXPECT_EQ(nodes_.counters().master_lost, 1u);
@@ -238,7 +242,7 @@ TEST_F(Cell, PreOperationalNodesIgnoreTheMastersDisappearance) {
   operational_trial();
   (void)master_heartbeat();
   (void)nmt(dict::NmtCommand::EnterPreOperational);
-  EXPECT_TRUE(emcy_codes(advance(Duration::seconds(1))).empty());
+  EXPECT_TRUE(emcy_codes(advance(seconds(1))).empty());
 }
 
 TEST_F(Cell, ResetNodeRebootsWithBootUpAndResetCommunicationKeepsTheWorld) {

@@ -46,7 +46,7 @@ class FakeTickSource {
 
  private:
   struct Entry {
-    Nanos at;
+    Nanos at{};
     std::uint32_t missed;
     WaitStatus status;
   };

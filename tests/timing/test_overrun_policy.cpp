@@ -34,8 +34,8 @@ TEST(OverrunPolicy, CountKeepsTheGridWhenLate) {
 
 TEST(OverrunPolicy, SkipRealignsToTheFirstReleaseStrictlyAfterTheFinish) {
   struct Case {
-    Nanos finished;
-    Nanos next;
+    Nanos finished{};
+    Nanos next{};
     std::uint32_t skipped;
   };
   for (const Case c : {Case{R + P + 1, R + 2 * P, 1}, Case{R + 2 * P - 1, R + 2 * P, 1},

@@ -9,17 +9,17 @@
 namespace ilc::sim_node {
 
 SystemBusClock::SystemBusClock() {
-  const hal::MonotonicTime before = hal::monotonic_now();
-  const hal::RealtimeTime real = hal::realtime_now();
-  const hal::MonotonicTime after = hal::monotonic_now();
-  const std::int64_t mid = before.ns_since_epoch() + (after - before).count_ns() / 2;
-  realtime_minus_monotonic_ = hal::Duration::nanoseconds(real.ns_since_epoch() - mid);
+  const hal::Nanos before = hal::monotonic_now();
+  const hal::Nanos real = hal::realtime_now();
+  const hal::Nanos after = hal::monotonic_now();
+  const std::int64_t mid = before + (after - before) / 2;
+  realtime_minus_monotonic_ = hal::nanoseconds(real - mid);
 }
 
-hal::MonotonicTime SystemBusClock::now() const { return hal::monotonic_now(); }
+hal::Nanos SystemBusClock::now() const { return hal::monotonic_now(); }
 
-void SystemBusClock::sleep_until(hal::MonotonicTime deadline) {
-  const std::int64_t ns = deadline.ns_since_epoch();
+void SystemBusClock::sleep_until(hal::Nanos deadline) {
+  const std::int64_t ns = deadline;
   if (ns <= 0) return;
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(ns / 1'000'000'000);
@@ -29,17 +29,17 @@ void SystemBusClock::sleep_until(hal::MonotonicTime deadline) {
   }
 }
 
-hal::RealtimeTime SystemBusClock::wall_time(hal::MonotonicTime t) const {
-  return hal::RealtimeTime::from_ns(t.ns_since_epoch() + realtime_minus_monotonic_.count_ns());
+hal::Nanos SystemBusClock::wall_time(hal::Nanos t) const {
+  return hal::Nanos(t + realtime_minus_monotonic_);
 }
 
 ManualBusClock::ManualBusClock(std::shared_ptr<hal::LoopbackMedium> medium) : medium_(std::move(medium)) {
   if (!medium_) throw std::invalid_argument("ManualBusClock: no medium");
 }
 
-void ManualBusClock::sleep_until(hal::MonotonicTime deadline) {
-  const hal::Duration d = deadline - medium_->now();
-  if (d > hal::Duration::zero()) medium_->advance(d);
+void ManualBusClock::sleep_until(hal::Nanos deadline) {
+  const hal::Nanos d = deadline - medium_->now();
+  if (d > hal::Nanos{0}) medium_->advance(d);
 }
 
 }  // namespace ilc::sim_node

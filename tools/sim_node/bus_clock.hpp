@@ -18,11 +18,11 @@ namespace ilc::sim_node {
 class BusClock {
  public:
   virtual ~BusClock() = default;
-  [[nodiscard]] virtual hal::MonotonicTime now() const = 0;
+  [[nodiscard]] virtual hal::Nanos now() const = 0;
   // Returns at (or, for the system clock, just after) `deadline`; at once if it has passed.
-  virtual void sleep_until(hal::MonotonicTime deadline) = 0;
+  virtual void sleep_until(hal::Nanos deadline) = 0;
   // Wall-clock time of a monotonic instant, for log lines.
-  [[nodiscard]] virtual hal::RealtimeTime wall_time(hal::MonotonicTime t) const = 0;
+  [[nodiscard]] virtual hal::Nanos wall_time(hal::Nanos t) const = 0;
   // True when time only moves through sleep_until() (nothing happens "meanwhile").
   [[nodiscard]] virtual bool manual() const = 0;
 };
@@ -30,26 +30,26 @@ class BusClock {
 class SystemBusClock final : public BusClock {
  public:
   SystemBusClock();
-  [[nodiscard]] hal::MonotonicTime now() const override;
-  void sleep_until(hal::MonotonicTime deadline) override;
+  [[nodiscard]] hal::Nanos now() const override;
+  void sleep_until(hal::Nanos deadline) override;
   // Uses the realtime-monotonic offset sampled at construction, so all lines of
   // one log share one offset (a wall-clock step during a run does not reorder them).
-  [[nodiscard]] hal::RealtimeTime wall_time(hal::MonotonicTime t) const override;
+  [[nodiscard]] hal::Nanos wall_time(hal::Nanos t) const override;
   [[nodiscard]] bool manual() const override { return false; }
 
  private:
-  hal::Duration realtime_minus_monotonic_;
+  hal::Nanos realtime_minus_monotonic_{};
 };
 
 class ManualBusClock final : public BusClock {
  public:
   // The medium must have been created with manual_clock = true.
   explicit ManualBusClock(std::shared_ptr<hal::LoopbackMedium> medium);
-  [[nodiscard]] hal::MonotonicTime now() const override { return medium_->now(); }
-  void sleep_until(hal::MonotonicTime deadline) override;
+  [[nodiscard]] hal::Nanos now() const override { return medium_->now(); }
+  void sleep_until(hal::Nanos deadline) override;
   // Medium time counted from the Unix epoch: deterministic log timestamps.
-  [[nodiscard]] hal::RealtimeTime wall_time(hal::MonotonicTime t) const override {
-    return hal::RealtimeTime::from_ns(t.ns_since_epoch());
+  [[nodiscard]] hal::Nanos wall_time(hal::Nanos t) const override {
+    return hal::Nanos(t);
   }
   [[nodiscard]] bool manual() const override { return true; }
 

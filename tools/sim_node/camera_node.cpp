@@ -4,7 +4,7 @@
 
 namespace ilc::sim_node {
 
-CameraNode::CameraNode(hal::Duration heartbeat_period, bool use_fd)
+CameraNode::CameraNode(hal::Nanos heartbeat_period, bool use_fd)
     : nmt_(hal::dict::kCameraNode, heartbeat_period), use_fd_(use_fd) {}
 
 hal::ImagePoint CameraNode::point(const sim::FeatureVector& f, std::size_t p, bool in_front) const {

@@ -26,7 +26,7 @@ struct CameraCounters {
 
 class CameraNode {
  public:
-  CameraNode(hal::Duration heartbeat_period, bool use_fd);
+  CameraNode(hal::Nanos heartbeat_period, bool use_fd);
 
   NmtSlave& nmt() { return nmt_; }
   [[nodiscard]] const NmtSlave& nmt() const { return nmt_; }

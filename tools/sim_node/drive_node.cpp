@@ -7,7 +7,7 @@ namespace ilc::sim_node {
 
 namespace sw = hal::dict::statusword;
 
-DriveNode::DriveNode(std::uint8_t node, hal::Duration heartbeat_period, hal::Duration rpdo_timeout)
+DriveNode::DriveNode(std::uint8_t node, hal::Nanos heartbeat_period, hal::Nanos rpdo_timeout)
     : nmt_(node, heartbeat_period), rpdo_timeout_(rpdo_timeout) {}
 
 void DriveNode::reset_application() {
@@ -19,7 +19,7 @@ void DriveNode::reset_application() {
   clamped_ = false;
   fault_reset_bit_ = false;
   fault_code_ = 0;
-  rpdo_deadline_ = hal::MonotonicTime::max();
+  rpdo_deadline_ = hal::kNever;
 }
 
 void DriveNode::on_setpoint(const hal::ReceivedFrame& rx) {
@@ -44,7 +44,7 @@ void DriveNode::on_setpoint(const hal::ReceivedFrame& rx) {
   pending_ = sp.value();
   ++counters_.setpoints_accepted;
   const hal::DriveControl& c = sp.value().control;
-  rpdo_deadline_ = (c.enable && !c.halt) ? rx.timestamp + rpdo_timeout_ : hal::MonotonicTime::max();
+  rpdo_deadline_ = (c.enable && !c.halt) ? rx.timestamp + rpdo_timeout_ : hal::kNever;
 }
 
 void DriveNode::take_effect(const hal::DriveSetpoint& sp, FrameSink& sink) {
@@ -62,7 +62,7 @@ void DriveNode::take_effect(const hal::DriveSetpoint& sp, FrameSink& sink) {
   ++counters_.setpoints_applied;
 }
 
-double DriveNode::on_sync(hal::SyncCounter counter, hal::MonotonicTime now, FrameSink& sink) {
+double DriveNode::on_sync(hal::SyncCounter counter, hal::Nanos now, FrameSink& sink) {
   poll(now, sink);  // a timeout that expired before this SYNC counts first
   if (pending_) {
     take_effect(*pending_, sink);
@@ -100,16 +100,16 @@ void DriveNode::send_feedback(hal::SyncCounter counter, double position, double 
   ++counters_.feedback_sent;
 }
 
-void DriveNode::poll(hal::MonotonicTime now, FrameSink& sink) {
+void DriveNode::poll(hal::Nanos now, FrameSink& sink) {
   if (now <= rpdo_deadline_) return;
-  rpdo_deadline_ = hal::MonotonicTime::max();
+  rpdo_deadline_ = hal::kNever;
   if (!nmt_.operational() || !enabled_ || halted_ || faulted()) return;
   ++counters_.rpdo_timeouts;
   enter_fault(hal::dict::emcy_code::kRpdoTimeout, sink);
 }
 
-hal::MonotonicTime DriveNode::next_deadline() const {
-  return rpdo_deadline_ == hal::MonotonicTime::max() ? rpdo_deadline_ : rpdo_deadline_ + hal::Duration::nanoseconds(1);
+hal::Nanos DriveNode::next_deadline() const {
+  return rpdo_deadline_ == hal::kNever ? rpdo_deadline_ : rpdo_deadline_ + hal::nanoseconds(1);
 }
 
 void DriveNode::on_master_lost(FrameSink& sink) {
@@ -121,7 +121,7 @@ void DriveNode::on_master_lost(FrameSink& sink) {
 void DriveNode::enter_fault(std::uint16_t code, FrameSink& sink) {
   fault_code_ = code;
   pending_.reset();
-  rpdo_deadline_ = hal::MonotonicTime::max();
+  rpdo_deadline_ = hal::kNever;
   send_emcy(code, hal::dict::error_register::kGeneric | hal::dict::error_register::kCommunication, sink);
 }
 

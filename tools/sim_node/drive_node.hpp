@@ -48,7 +48,7 @@ struct DriveCounters {
 
 class DriveNode {
  public:
-  DriveNode(std::uint8_t node, hal::Duration heartbeat_period, hal::Duration rpdo_timeout);
+  DriveNode(std::uint8_t node, hal::Nanos heartbeat_period, hal::Nanos rpdo_timeout);
 
   [[nodiscard]] std::uint8_t node() const { return nmt_.node(); }
   NmtSlave& nmt() { return nmt_; }
@@ -60,15 +60,15 @@ class DriveNode {
   void on_setpoint(const hal::ReceivedFrame& rx);
   // SYNC `counter` at `now`: the latched set-point takes effect. Returns the
   // joint velocity the drive commands from this SYNC on [rad/s].
-  double on_sync(hal::SyncCounter counter, hal::MonotonicTime now, FrameSink& sink);
+  double on_sync(hal::SyncCounter counter, hal::Nanos now, FrameSink& sink);
   // The world clamped this joint's set-point in the last step (statusword warning).
   void set_velocity_clamped(bool clamped) { clamped_ = clamped; }
   // TPDO1 answering `counter` (Operational only).
   void send_feedback(hal::SyncCounter counter, double position, double velocity, FrameSink& sink);
 
   // Timers: the RPDO timeout.
-  void poll(hal::MonotonicTime now, FrameSink& sink);
-  [[nodiscard]] hal::MonotonicTime next_deadline() const;
+  void poll(hal::Nanos now, FrameSink& sink);
+  [[nodiscard]] hal::Nanos next_deadline() const;
   // The master's heartbeat is overdue.
   void on_master_lost(FrameSink& sink);
 
@@ -85,7 +85,7 @@ class DriveNode {
   void take_effect(const hal::DriveSetpoint& sp, FrameSink& sink);
 
   NmtSlave nmt_;
-  hal::Duration rpdo_timeout_;
+  hal::Nanos rpdo_timeout_{};
   std::optional<hal::SyncCounter> last_sync_;
   std::optional<hal::DriveSetpoint> pending_;
   double held_velocity_ = 0.0;
@@ -94,7 +94,7 @@ class DriveNode {
   bool clamped_ = false;
   bool fault_reset_bit_ = false;  // last control byte's fault reset bit (edge detection)
   std::uint16_t fault_code_ = 0;  // 0 = no fault
-  hal::MonotonicTime rpdo_deadline_{hal::MonotonicTime::max()};
+  hal::Nanos rpdo_deadline_{hal::kNever};
   DriveCounters counters_{};
 };
 

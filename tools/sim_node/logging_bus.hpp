@@ -20,14 +20,14 @@ class LoggingBus final : public hal::CanBus {
   LoggingBus(hal::CanBus& inner, const BusClock& clock, hal::CandumpWriter* writer);
 
   hal::Status send(const hal::CanFrame& frame) override;
-  hal::Status receive(hal::ReceivedFrame& out, hal::Duration timeout) override;
+  hal::Status receive(hal::ReceivedFrame& out, hal::Nanos timeout) override;
   [[nodiscard]] hal::BusStatistics statistics() const override { return inner_.statistics(); }
   [[nodiscard]] hal::ControllerState controller_state() const override { return inner_.controller_state(); }
   [[nodiscard]] bool fd_enabled() const override { return inner_.fd_enabled(); }
   [[nodiscard]] std::string_view name() const override { return inner_.name(); }
 
  private:
-  void log(hal::MonotonicTime t, const hal::CanFrame& frame);
+  void log(hal::Nanos t, const hal::CanFrame& frame);
 
   hal::CanBus& inner_;
   const BusClock& clock_;

@@ -4,15 +4,15 @@
 
 namespace ilc::sim_node {
 
-NmtSlave::NmtSlave(std::uint8_t node, hal::Duration heartbeat_period) : nmt_(node), period_(heartbeat_period) {}
+NmtSlave::NmtSlave(std::uint8_t node, hal::Nanos heartbeat_period) : nmt_(node), period_(heartbeat_period) {}
 
-void NmtSlave::boot(hal::MonotonicTime now) {
+void NmtSlave::boot(hal::Nanos now) {
   nmt_.boot();
   boot_up_pending_ = true;
   next_ = now;
 }
 
-std::optional<hal::CanFrame> NmtSlave::heartbeat_due(hal::MonotonicTime now) {
+std::optional<hal::CanFrame> NmtSlave::heartbeat_due(hal::Nanos now) {
   if (nmt_.initialising() || now < next_) return std::nullopt;
   const hal::dict::NmtState reported = boot_up_pending_ ? hal::dict::NmtState::BootUp : nmt_.state();
   boot_up_pending_ = false;
@@ -24,8 +24,8 @@ std::optional<hal::CanFrame> NmtSlave::heartbeat_due(hal::MonotonicTime now) {
   return frame.value();
 }
 
-hal::MonotonicTime NmtSlave::next_heartbeat() const {
-  return nmt_.initialising() ? hal::MonotonicTime::max() : next_;
+hal::Nanos NmtSlave::next_heartbeat() const {
+  return nmt_.initialising() ? hal::kNever : next_;
 }
 
 }  // namespace ilc::sim_node

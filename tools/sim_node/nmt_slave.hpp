@@ -14,18 +14,18 @@ namespace ilc::sim_node {
 
 class NmtSlave {
  public:
-  NmtSlave(std::uint8_t node, hal::Duration heartbeat_period);
+  NmtSlave(std::uint8_t node, hal::Nanos heartbeat_period);
 
   // Finishes (re)initialisation: PreOperational, and the boot-up message is due now.
-  void boot(hal::MonotonicTime now);
+  void boot(hal::Nanos now);
   // Applies an NMT command. A reset leaves the node initialising; the caller
   // resets what the command covers and calls boot() again.
   hal::NmtEffect apply(const hal::NmtMessage& message) { return nmt_.apply(message); }
 
   // The heartbeat (or boot-up) frame to send now, if one is due.
-  std::optional<hal::CanFrame> heartbeat_due(hal::MonotonicTime now);
+  std::optional<hal::CanFrame> heartbeat_due(hal::Nanos now);
   // When the next heartbeat is due (max() while initialising).
-  [[nodiscard]] hal::MonotonicTime next_heartbeat() const;
+  [[nodiscard]] hal::Nanos next_heartbeat() const;
 
   [[nodiscard]] bool operational() const { return nmt_.pdo_allowed(); }
   // EMCY may be sent in PreOperational and Operational (not Stopped, not while initialising).
@@ -37,9 +37,9 @@ class NmtSlave {
 
  private:
   hal::NmtStateMachine nmt_;
-  hal::Duration period_;
+  hal::Nanos period_{};
   bool boot_up_pending_ = false;
-  hal::MonotonicTime next_{hal::MonotonicTime::max()};
+  hal::Nanos next_{hal::kNever};
 };
 
 }  // namespace ilc::sim_node

@@ -59,8 +59,8 @@ int fail(const std::string& msg, int code = 2) {
 }
 
 // Milliseconds in 1..60000 (timeouts and periods of the nodes).
-hal::Duration parse_ms(const std::string& option, const std::string& text) {
-  return hal::Duration::milliseconds(ie::parse_whole_number(option, text, 1, 60'000, "milliseconds"));
+hal::Nanos parse_ms(const std::string& option, const std::string& text) {
+  return hal::milliseconds(ie::parse_whole_number(option, text, 1, 60'000, "milliseconds"));
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ SimNodes::SimNodes(sim::World& world, hal::CanBus& bus, BusClock& clock, SimNode
   for (std::size_t j = 0; j < dict::kDriveCount; ++j)
     drives_.emplace_back(dict::drive_node(j), options.heartbeat_period, options.rpdo_timeout);
   if (options_.record_timing) timing_.reserve(1 << 16);
-  const hal::MonotonicTime now = clock_.now();
+  const hal::Nanos now = clock_.now();
   for (DriveNode& d : drives_) d.reset_application();
   world_node_.reset_application();
   for_each_slave([&](NmtSlave& n) { n.boot(now); });
@@ -93,7 +93,7 @@ void SimNodes::on_nmt(const hal::ReceivedFrame& rx) {
     return;
   }
   ++counters_.nmt_commands;
-  const hal::MonotonicTime now = clock_.now();
+  const hal::Nanos now = clock_.now();
   auto apply = [&](NmtSlave& n, auto&& reset_application) {
     switch (n.apply(m.value())) {
       case hal::NmtEffect::ResetApplication:
@@ -118,7 +118,7 @@ void SimNodes::on_sync(const hal::ReceivedFrame& rx) {
   ++counters_.syncs;
   const hal::SyncCounter s = counter.value();
   if (options_.record_timing) timing_.push_back({s.value(), rx.timestamp, rx.timestamp, 0});
-  const hal::MonotonicTime now = clock_.now();
+  const hal::Nanos now = clock_.now();
   // 1. set-points latched since the previous SYNC take effect
   sim::JointVector u;
   for (std::size_t j = 0; j < dict::kDriveCount; ++j)
@@ -186,7 +186,7 @@ void SimNodes::watch_controller() {
 }
 
 void SimNodes::poll() {
-  const hal::MonotonicTime now = clock_.now();
+  const hal::Nanos now = clock_.now();
   watch_controller();
   if (master_monitor_.update(now).lost.test(dict::kMasterNode)) {
     ++counters_.master_lost;
@@ -202,7 +202,7 @@ void SimNodes::poll() {
 void SimNodes::service() {
   hal::ReceivedFrame rx;
   for (;;) {
-    const hal::Status s = bus_.receive(rx, hal::Duration::zero());
+    const hal::Status s = bus_.receive(rx, hal::Nanos{0});
     if (s == hal::Status::kOk) {
       handle(rx);
     } else if (s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) {
@@ -215,22 +215,22 @@ void SimNodes::service() {
   poll();
 }
 
-hal::MonotonicTime SimNodes::next_timer() const {
-  hal::MonotonicTime t = hal::MonotonicTime::max();
+hal::Nanos SimNodes::next_timer() const {
+  hal::Nanos t = hal::kNever;
   for (const DriveNode& d : drives_) t = std::min({t, d.next_deadline(), d.nmt().next_heartbeat()});
   t = std::min({t, camera_.nmt().next_heartbeat(), world_node_.nmt().next_heartbeat()});
   if (const auto seen = master_monitor_.last_seen(dict::kMasterNode); seen && !master_lost_)
-    t = std::min(t, *seen + options_.master_heartbeat_timeout + hal::Duration::nanoseconds(1));
+    t = std::min(t, *seen + options_.master_heartbeat_timeout + hal::nanoseconds(1));
   return t;
 }
 
 void SimNodes::run(const std::atomic<bool>& stop) {
-  constexpr hal::Duration kMaxWait = hal::Duration::milliseconds(50);
+  constexpr hal::Nanos kMaxWait = hal::milliseconds(50);
   hal::ReceivedFrame rx;
   poll();
   while (!stop.load(std::memory_order_relaxed)) {
-    const hal::MonotonicTime now = clock_.now();
-    const hal::Duration wait = std::clamp(next_timer() - now, hal::Duration::zero(), kMaxWait);
+    const hal::Nanos now = clock_.now();
+    const hal::Nanos wait = std::clamp(next_timer() - now, hal::Nanos{0}, kMaxWait);
     const hal::Status s = bus_.receive(rx, wait);
     if (s == hal::Status::kOk) {
       handle(rx);
@@ -238,7 +238,7 @@ void SimNodes::run(const std::atomic<bool>& stop) {
       ++counters_.error_frames;
     } else if (s != hal::Status::kTimeout && s != hal::Status::kWouldBlock) {
       ++counters_.receive_errors;
-      clock_.sleep_until(clock_.now() + hal::Duration::milliseconds(10));  // link down: do not spin
+      clock_.sleep_until(clock_.now() + hal::milliseconds(10));  // link down: do not spin
     }
     if (clock_.now() >= next_timer() || s != hal::Status::kOk) poll();
   }

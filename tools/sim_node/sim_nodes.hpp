@@ -39,9 +39,9 @@
 namespace ilc::sim_node {
 
 struct SimNodesOptions {
-  hal::Duration heartbeat_period = hal::dict::kHeartbeatPeriod;
-  hal::Duration master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
-  hal::Duration rpdo_timeout = hal::dict::kRpdoTimeout;
+  hal::Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;
+  hal::Nanos master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
+  hal::Nanos rpdo_timeout = hal::dict::kRpdoTimeout;
   bool camera_fd = false;      // camera as one CAN FD frame (needs an FD bus) instead of four classic TPDOs
   bool record_timing = false;  // keep a SyncResponse per SYNC (timing())
 };
@@ -82,7 +82,7 @@ class SimNodes final : private FrameSink {
   // ...) are counted and the loop goes on: the nodes recover with the bus.
   void run(const std::atomic<bool>& stop);
 
-  [[nodiscard]] hal::MonotonicTime next_timer() const;
+  [[nodiscard]] hal::Nanos next_timer() const;
   [[nodiscard]] const SimNodesCounters& counters() const { return counters_; }
   [[nodiscard]] const DriveNode& drive(std::size_t joint) const { return drives_[joint]; }
   [[nodiscard]] const CameraNode& camera() const { return camera_; }

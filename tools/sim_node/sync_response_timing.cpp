@@ -12,7 +12,7 @@ void write_sync_responses_csv(const std::string& path, const std::vector<SyncRes
   for (const SyncResponse& r : rows) {
     if (r.setpoints > 0) {
       std::fprintf(f, "%u,%d,%.3f\n", static_cast<unsigned>(r.counter), r.setpoints,
-                   static_cast<double>((r.last_setpoint_rx - r.sync_rx).count_ns()) * 1e-3);
+                   static_cast<double>((r.last_setpoint_rx - r.sync_rx)) * 1e-3);
     } else {
       std::fprintf(f, "%u,0,\n", static_cast<unsigned>(r.counter));
     }

@@ -15,8 +15,8 @@ namespace ilc::sim_node {
 
 struct SyncResponse {
   std::uint8_t counter = 0;
-  hal::MonotonicTime sync_rx;
-  hal::MonotonicTime last_setpoint_rx;
+  hal::Nanos sync_rx{};
+  hal::Nanos last_setpoint_rx{};
   int setpoints = 0;  // set-points received for this SYNC (6 in a complete cycle)
 };
 

@@ -5,7 +5,7 @@ namespace ilc::sim_node {
 using hal::dict::TrialCommand;
 using hal::dict::TrialState;
 
-WorldNode::WorldNode(sim::World& world, hal::Duration heartbeat_period)
+WorldNode::WorldNode(sim::World& world, hal::Nanos heartbeat_period)
     : world_(world), nmt_(hal::dict::kWorldNode, heartbeat_period) {}
 
 void WorldNode::reset_application() {

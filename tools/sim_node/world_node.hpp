@@ -34,7 +34,7 @@ struct WorldCounters {
 
 class WorldNode {
  public:
-  WorldNode(sim::World& world, hal::Duration heartbeat_period);
+  WorldNode(sim::World& world, hal::Nanos heartbeat_period);
 
   NmtSlave& nmt() { return nmt_; }
   [[nodiscard]] const NmtSlave& nmt() const { return nmt_; }

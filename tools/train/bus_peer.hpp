@@ -15,7 +15,7 @@ class BusPeer {
   // Handle everything queued for the peer and run its due timers.
   virtual void service() = 0;
   // When the peer next has something to do on its own (heartbeat, timeout).
-  [[nodiscard]] virtual hal::MonotonicTime next_timer() const = 0;
+  [[nodiscard]] virtual hal::Nanos next_timer() const = 0;
 };
 
 }  // namespace ilc::train

@@ -13,8 +13,12 @@
 namespace ilc::train {
 
 namespace dict = hal::dict;
-using hal::Duration;
-using hal::MonotonicTime;
+using hal::Nanos;
+using hal::kNever;
+using hal::kDawn;
+using hal::nanoseconds;
+using hal::milliseconds;
+using hal::microseconds;
 using hal::Status;
 
 namespace {
@@ -40,7 +44,7 @@ std::string node_name(std::uint8_t n) {
 
 BusPlant::BusPlant(hal::CanBus& bus, sim_node::BusClock& clock, BusPlantOptions options, BusPeer* peer)
     : bus_(bus), clock_(clock), options_(options), peer_(peer) {
-  if (!options_.send_heartbeat) next_heartbeat_ = MonotonicTime::max();
+  if (!options_.send_heartbeat) next_heartbeat_ = kNever;
   for (std::uint8_t n : kSlaves) tracker_.manage(n);
   if (options_.record_timing) timing_.reserve(1 << 16);
 }
@@ -67,7 +71,7 @@ void BusPlant::after_send() {
 
 void BusPlant::background() {
   if (!options_.send_heartbeat) return;
-  const MonotonicTime now = clock_.now();
+  const Nanos now = clock_.now();
   if (now >= next_heartbeat_) {
     const dict::NmtState state = boot_up_sent_ ? dict::NmtState::Operational : dict::NmtState::BootUp;
     if (const auto f = hal::encode_heartbeat({dict::kMasterNode, state}); f && send(f.value())) {
@@ -75,13 +79,13 @@ void BusPlant::background() {
       boot_up_sent_ = true;
       after_send();
     }
-    next_heartbeat_ = next_heartbeat_ == MonotonicTime::min() ? now + options_.heartbeat_period
+    next_heartbeat_ = next_heartbeat_ == kDawn ? now + options_.heartbeat_period
                                                                : next_heartbeat_ + options_.heartbeat_period;
     if (next_heartbeat_ <= now) next_heartbeat_ = now + options_.heartbeat_period;  // after a stall: new grid
   }
 }
 
-void BusPlant::supervise(MonotonicTime at) {
+void BusPlant::supervise(Nanos at) {
   if (network_started_) {
     const hal::HeartbeatMonitor::Changes c = monitor_.update(at);
     for (std::uint8_t n : kSlaves) {
@@ -93,26 +97,26 @@ void BusPlant::supervise(MonotonicTime at) {
   }
 }
 
-Status BusPlant::wait_frame(hal::ReceivedFrame& rx, MonotonicTime deadline) {
+Status BusPlant::wait_frame(hal::ReceivedFrame& rx, Nanos deadline) {
   for (;;) {
     background();
     if (peer_ != nullptr) {
       peer_->service();
-      const Status s = bus_.receive(rx, Duration::zero());
+      const Status s = bus_.receive(rx, Nanos{0});
       if (s != Status::kWouldBlock) {
         if (s == Status::kOk) supervise(rx.timestamp);
         return s;
       }
       supervise(clock_.now());
-      const MonotonicTime now = clock_.now();
+      const Nanos now = clock_.now();
       if (now >= deadline) return Status::kTimeout;
       // Nothing queued: time moves to the next instant anyone has work.
       clock_.sleep_until(std::min({deadline, next_heartbeat_, peer_->next_timer()}));
       continue;
     }
-    const MonotonicTime now = clock_.now();
+    const Nanos now = clock_.now();
     if (now >= deadline) {
-      const Status s = bus_.receive(rx, Duration::zero());
+      const Status s = bus_.receive(rx, Nanos{0});
       if (s != Status::kWouldBlock) {
         if (s == Status::kOk) supervise(rx.timestamp);
         return s;
@@ -120,15 +124,15 @@ Status BusPlant::wait_frame(hal::ReceivedFrame& rx, MonotonicTime deadline) {
       supervise(clock_.now());
       return Status::kTimeout;
     }
-    const MonotonicTime wake = std::min(deadline, next_heartbeat_);
-    const Status s = bus_.receive(rx, std::max(wake - now, Duration::nanoseconds(1)));
+    const Nanos wake = std::min(deadline, next_heartbeat_);
+    const Status s = bus_.receive(rx, std::max(wake - now, nanoseconds(1)));
     if (s == Status::kTimeout || s == Status::kWouldBlock) {  // a heartbeat was due, or the deadline
       supervise(clock_.now());
       continue;
     }
     if (s == Status::kLinkDown || s == Status::kIoError || s == Status::kNotOpen) {
       ++counters_.receive_errors;
-      clock_.sleep_until(std::min(deadline, clock_.now() + Duration::milliseconds(1)));  // do not spin
+      clock_.sleep_until(std::min(deadline, clock_.now() + milliseconds(1)));  // do not spin
       continue;
     }
     if (s == Status::kOk) supervise(rx.timestamp);
@@ -199,8 +203,8 @@ bool BusPlant::all_booted() const {
 }
 bool BusPlant::all_operational() const { return tracker_.all_in(dict::NmtState::Operational); }
 
-bool BusPlant::wait_nodes(const char* what, Duration timeout, bool (BusPlant::*done)() const) {
-  const MonotonicTime deadline = clock_.now() + timeout;
+bool BusPlant::wait_nodes(const char* what, Nanos timeout, bool (BusPlant::*done)() const) {
+  const Nanos deadline = clock_.now() + timeout;
   hal::ReceivedFrame rx;
   while (!(this->*done)()) {
     const Status s = wait_frame(rx, deadline);
@@ -213,7 +217,7 @@ bool BusPlant::wait_nodes(const char* what, Duration timeout, bool (BusPlant::*d
         if (!ok) missing += (missing.empty() ? "" : ", ") + node_name(n);
       }
       fail(std::string("no ") + what + " from " + missing + " within " +
-           std::to_string(timeout.count_ns() / 1'000'000) + " ms");
+           std::to_string(timeout / 1'000'000) + " ms");
       return false;
     }
     if (s == Status::kOk) {
@@ -255,7 +259,7 @@ bool BusPlant::start_network() {
     ++counters_.ack_timeouts;
     return false;
   }
-  const MonotonicTime now = clock_.now();
+  const Nanos now = clock_.now();
   for (std::uint8_t n : kSlaves) (void)monitor_.watch(n, options_.node_heartbeat_timeout, now);
   network_started_ = true;
   last_error_.clear();
@@ -279,7 +283,7 @@ bool BusPlant::request_trial_state(const hal::TrialControl& control, dict::Trial
     if (attempt > 0) ++counters_.ack_retries;
     if (!send(frame.value())) continue;
     after_send();
-    const MonotonicTime deadline = clock_.now() + options_.ack_timeout;
+    const Nanos deadline = clock_.now() + options_.ack_timeout;
     for (;;) {
       const Status s = wait_frame(rx, deadline);
       if (s == Status::kTimeout) break;
@@ -330,10 +334,10 @@ bool BusPlant::reset_trial(int trial) {
   return true;
 }
 
-void BusPlant::wait_until(MonotonicTime deadline) {
+void BusPlant::wait_until(Nanos deadline) {
   // Serve the bus until shortly before the deadline, then sleep to it exactly
   // (an absolute clock_nanosleep: receive timeouts are coarser).
-  const Duration margin = peer_ != nullptr ? Duration::zero() : Duration::microseconds(300);
+  const Nanos margin = peer_ != nullptr ? Nanos{0} : microseconds(300);
   hal::ReceivedFrame rx;
   for (;;) {
     const Status s = wait_frame(rx, deadline - margin);
@@ -356,7 +360,7 @@ experiment::PlantSample BusPlant::sample() {
   CycleTiming t;
   t.trial = trial_;
   t.sample = sample_index_;
-  if (options_.period > Duration::zero()) {
+  if (options_.period > Nanos{0}) {
     t.deadline = grid_start_ + options_.period * sample_index_;
     wait_until(t.deadline);
   }
@@ -365,8 +369,8 @@ experiment::PlantSample BusPlant::sample() {
   t.counter = counter_.value();
   const auto sync = hal::encode_sync(counter_);
   t.sync_sent = clock_.now();
-  if (options_.period <= Duration::zero()) t.deadline = t.sync_sent;
-  if (options_.period > Duration::zero() && t.sync_sent - t.deadline > options_.period) ++counters_.deadline_overruns;
+  if (options_.period <= Nanos{0}) t.deadline = t.sync_sent;
+  if (options_.period > Nanos{0} && t.sync_sent - t.deadline > options_.period) ++counters_.deadline_overruns;
   if (!send(sync)) {
     if (options_.record_timing) timing_.push_back(t);
     return out;
@@ -380,9 +384,9 @@ experiment::PlantSample BusPlant::sample() {
   std::uint8_t drives_missing = 0x3F;  // bit j = joint j
   std::array<std::uint8_t, dict::kDriveCount> status{};
   camera_.begin(counter_);
-  const MonotonicTime deadline = t.sync_sent + options_.reply_timeout;
+  const Nanos deadline = t.sync_sent + options_.reply_timeout;
   hal::ReceivedFrame rx;
-  MonotonicTime last_rx = t.sync_sent;
+  Nanos last_rx = t.sync_sent;
   while (drives_missing != 0 || !camera_.complete()) {
     const Status s = wait_frame(rx, deadline);
     if (s == Status::kTimeout) break;
@@ -445,7 +449,7 @@ experiment::PlantSample BusPlant::sample() {
       if ((camera_.received_mask() & (1U << p)) == 0)
         missing += (missing.empty() ? "camera point " : ", camera point ") + std::to_string(p + 1);
     fail(std::string(where) + ": no reply from " + missing + " within " +
-         std::to_string(options_.reply_timeout.count_ns() / 1000) + " us");
+         std::to_string(options_.reply_timeout / 1000) + " us");
     return out;
   }
   for (std::size_t j = 0; j < dict::kDriveCount; ++j) {
@@ -500,7 +504,7 @@ bool BusPlant::apply(const experiment::Joints& u) {
     fail("apply() before a sample of this trial");
     return false;
   }
-  const MonotonicTime start = clock_.now();
+  const Nanos start = clock_.now();
   hal::DriveControl c;
   c.enable = true;
   c.trial_reset = first_setpoint_;
@@ -528,8 +532,8 @@ void BusPlant::stop() {
                             dict::TrialState::Idle);
 }
 
-void BusPlant::idle_for(Duration d) {
-  const MonotonicTime deadline = clock_.now() + d;
+void BusPlant::idle_for(Nanos d) {
+  const Nanos deadline = clock_.now() + d;
   hal::ReceivedFrame rx;
   for (;;) {
     const Status s = wait_frame(rx, deadline);

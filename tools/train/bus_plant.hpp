@@ -48,13 +48,13 @@
 namespace ilc::train {
 
 struct BusPlantOptions {
-  hal::Duration period = hal::Duration::zero();  // 0 = lockstep: next SYNC as soon as the cycle completes
-  hal::Duration reply_timeout = hal::Duration::milliseconds(200);  // SYNC -> all TPDOs
-  hal::Duration ack_timeout = hal::Duration::milliseconds(200);    // trial control / NMT answers, per attempt
+  hal::Nanos period = hal::Nanos{0};  // 0 = lockstep: next SYNC as soon as the cycle completes
+  hal::Nanos reply_timeout = hal::milliseconds(200);  // SYNC -> all TPDOs
+  hal::Nanos ack_timeout = hal::milliseconds(200);    // trial control / NMT answers, per attempt
   int ack_attempts = 3;
-  hal::Duration bringup_timeout = hal::Duration::seconds(10);  // first heartbeat of every node
-  hal::Duration heartbeat_period = hal::dict::kHeartbeatPeriod;
-  hal::Duration node_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
+  hal::Nanos bringup_timeout = hal::seconds(10);  // first heartbeat of every node
+  hal::Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;
+  hal::Nanos node_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
   bool record_timing = false;  // keep a CycleTiming per SYNC (timing())
   // The plant sends the master heartbeat itself whenever it is called or waits
   // (single-threaded, deterministic: the in-process cell). false: a
@@ -107,7 +107,7 @@ class BusPlant final : public experiment::TrialPlant {
   void stop() override;
 
   // Keeps the master's duties (heartbeat, supervision) going while the caller is busy elsewhere.
-  void idle_for(hal::Duration d);
+  void idle_for(hal::Nanos d);
 
   [[nodiscard]] const std::string& last_error() const { return last_error_; }
   void clear_error() { last_error_.clear(); }
@@ -121,20 +121,20 @@ class BusPlant final : public experiment::TrialPlant {
   bool send(const hal::CanFrame& frame);
   void after_send();
   // Next frame before `deadline` (Timeout otherwise); runs the background duties meanwhile.
-  hal::Status wait_frame(hal::ReceivedFrame& rx, hal::MonotonicTime deadline);
-  void wait_until(hal::MonotonicTime deadline);
+  hal::Status wait_frame(hal::ReceivedFrame& rx, hal::Nanos deadline);
+  void wait_until(hal::Nanos deadline);
   // The master's heartbeat, when due.
   void background();
   // Node heartbeat supervision as of `at`: the receive time of the newest frame
   // read (frames arrive in order, so every heartbeat sent before it has been
   // seen), or the clock when the queue was just found empty. A stall of ours
   // with heartbeats still queued is therefore not mistaken for lost nodes.
-  void supervise(hal::MonotonicTime at);
+  void supervise(hal::Nanos at);
   // Heartbeats, EMCY, error frames, late trial status: everything outside the current exchange.
   void handle_other(const hal::ReceivedFrame& rx);
   bool request_trial_state(const hal::TrialControl& control, hal::dict::TrialState expected);
   bool send_nmt(hal::dict::NmtCommand command, std::uint8_t node);
-  bool wait_nodes(const char* what, hal::Duration timeout, bool (BusPlant::*done)() const);
+  bool wait_nodes(const char* what, hal::Nanos timeout, bool (BusPlant::*done)() const);
   bool all_heard() const;
   bool all_booted() const;
   bool all_operational() const;
@@ -151,7 +151,7 @@ class BusPlant final : public experiment::TrialPlant {
   hal::NodeSet heard_;
   hal::NodeSet booted_;
   bool network_started_ = false;
-  hal::MonotonicTime next_heartbeat_{hal::MonotonicTime::min()};
+  hal::Nanos next_heartbeat_{hal::kDawn};
   bool boot_up_sent_ = false;
 
   // the current trial and cycle
@@ -162,7 +162,7 @@ class BusPlant final : public experiment::TrialPlant {
   bool first_setpoint_ = true;
   hal::SyncCounter counter_;      // the SYNC of the current cycle
   hal::SyncCounter next_counter_;
-  hal::MonotonicTime grid_start_;
+  hal::Nanos grid_start_{};
   hal::CameraFeatureAssembler camera_;
 
   std::string last_error_;

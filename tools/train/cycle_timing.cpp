@@ -9,7 +9,7 @@
 namespace ilc::train {
 namespace {
 
-double us(hal::Duration d) { return static_cast<double>(d.count_ns()) * 1e-3; }
+double us(hal::Nanos d) { return static_cast<double>(d) * 1e-3; }
 
 template <typename... Args>
 void append(std::string& out, const char* format, Args... args) {
@@ -20,7 +20,7 @@ void append(std::string& out, const char* format, Args... args) {
 
 }  // namespace
 
-void write_cycle_timing_csv(const std::string& path, const std::vector<CycleTiming>& cycles, hal::Duration period) {
+void write_cycle_timing_csv(const std::string& path, const std::vector<CycleTiming>& cycles, hal::Nanos period) {
   std::string f =
       "trial,sample,counter,complete,sync_to_replies_us,sync_to_replies_user_us,compute_us,rpdo_send_us,"
       "sync_to_setpoints_us,sync_lateness_us,sync_period_jitter_us\n";
@@ -38,7 +38,7 @@ void write_cycle_timing_csv(const std::string& path, const std::vector<CycleTimi
     } else {
       f += ",,,";
     }
-    if (period > hal::Duration::zero()) {
+    if (period > hal::Nanos{0}) {
       append(f, "%.3f,", us(c.sync_sent - c.deadline));
       const bool has_previous = i > 0 && cycles[i - 1].trial == c.trial && cycles[i - 1].sample + 1 == c.sample;
       if (has_previous) {

@@ -21,12 +21,12 @@ struct CycleTiming {
   std::uint8_t counter = 0;
   bool complete = false;  // every reply arrived
   bool applied = false;   // set-points were sent for this cycle (not the trial's last sample)
-  hal::MonotonicTime deadline;
-  hal::MonotonicTime sync_sent;
-  hal::MonotonicTime last_reply_rx;
-  hal::MonotonicTime replies_done;
-  hal::MonotonicTime apply_start;
-  hal::MonotonicTime apply_end;
+  hal::Nanos deadline{};
+  hal::Nanos sync_sent{};
+  hal::Nanos last_reply_rx{};
+  hal::Nanos replies_done{};
+  hal::Nanos apply_start{};
+  hal::Nanos apply_end{};
 };
 
 // CSV with one row per cycle and the derived figures in microseconds:
@@ -34,6 +34,6 @@ struct CycleTiming {
 //   compute_us,rpdo_send_us,sync_to_setpoints_us,sync_lateness_us,sync_period_jitter_us
 // Figures that do not apply to a row (no set-points, lockstep lateness, the first
 // SYNC of a trial for the period) are left empty. Throws std::runtime_error.
-void write_cycle_timing_csv(const std::string& path, const std::vector<CycleTiming>& cycles, hal::Duration period);
+void write_cycle_timing_csv(const std::string& path, const std::vector<CycleTiming>& cycles, hal::Nanos period);
 
 }  // namespace ilc::train

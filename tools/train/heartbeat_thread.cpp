@@ -6,7 +6,7 @@
 
 namespace ilc::train {
 
-HeartbeatThread::HeartbeatThread(hal::CanBus& bus, hal::Duration period, std::uint8_t node)
+HeartbeatThread::HeartbeatThread(hal::CanBus& bus, hal::Nanos period, std::uint8_t node)
     : bus_(bus), period_(period), node_(node) {}
 
 HeartbeatThread::~HeartbeatThread() { stop(); }
@@ -42,7 +42,7 @@ void HeartbeatThread::run() {
     } else {
       ++failures_;  // retried at the next period; the counters say so
     }
-    next += period_.to_chrono();
+    next += std::chrono::nanoseconds(period_);
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now;  // after a stall: no burst of heartbeats
     lock.lock();

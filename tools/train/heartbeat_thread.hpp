@@ -26,7 +26,7 @@ inline constexpr hal::CanFilter kReceiveNothing = hal::CanFilter::extended(0x1FF
 class HeartbeatThread {
  public:
   // `bus` is used by this thread only (its own socket / endpoint) and must outlive it.
-  HeartbeatThread(hal::CanBus& bus, hal::Duration period = hal::dict::kHeartbeatPeriod,
+  HeartbeatThread(hal::CanBus& bus, hal::Nanos period = hal::dict::kHeartbeatPeriod,
                   std::uint8_t node = hal::dict::kMasterNode);
   ~HeartbeatThread();  // stop()
   HeartbeatThread(const HeartbeatThread&) = delete;
@@ -41,7 +41,7 @@ class HeartbeatThread {
   void run();
 
   hal::CanBus& bus_;
-  hal::Duration period_;
+  hal::Nanos period_{};
   std::uint8_t node_;
   std::mutex mutex_;
   std::condition_variable wake_;

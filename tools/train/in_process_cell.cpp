@@ -46,7 +46,7 @@ void InProcessCell::flush_log() {
   if (!tap_ || !writer_) return;
   hal::ReceivedFrame rx;
   for (;;) {
-    const hal::Status s = tap_->receive(rx, hal::Duration::zero());
+    const hal::Status s = tap_->receive(rx, hal::Nanos{0});
     if (s != hal::Status::kOk && s != hal::Status::kErrorFrame && s != hal::Status::kBusOff) break;
     (void)writer_->write(clock_.wall_time(rx.timestamp), rx.frame);  // a failure is counted (lines_lost)
   }

@@ -69,7 +69,7 @@ class InProcessCell {
    public:
     explicit Peer(InProcessCell& cell) : cell_(cell) {}
     void service() override;
-    [[nodiscard]] hal::MonotonicTime next_timer() const override { return cell_.nodes_.next_timer(); }
+    [[nodiscard]] hal::Nanos next_timer() const override { return cell_.nodes_.next_timer(); }
 
    private:
     InProcessCell& cell_;

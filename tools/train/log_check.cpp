@@ -217,12 +217,12 @@ class Checker {
     }
     HeartbeatStats& h = r_.heartbeats[hb.value().node];
     if (h.count > 0) {
-      const hal::Duration gap = rec.timestamp - h.last;
+      const hal::Nanos gap = rec.timestamp - h.last;
       if (gap > h.max_gap) h.max_gap = gap;
-      if (o_.max_heartbeat_gap > hal::Duration::zero() && gap > o_.max_heartbeat_gap) {
+      if (o_.max_heartbeat_gap > hal::Nanos{0} && gap > o_.max_heartbeat_gap) {
         ++r_.heartbeat_gaps_too_long;
         problem(line, "heartbeat of node " + hex2(hb.value().node) + " after " +
-                          std::to_string(gap.count_ns() / 1'000'000) + " ms");
+                          std::to_string(gap / 1'000'000) + " ms");
       }
     }
     ++h.count;
@@ -254,7 +254,7 @@ class Checker {
   std::size_t sync_line_ = 0;
   std::uint8_t drives_ = 0, camera_ = 0, setpoints_ = 0;
   bool have_time_ = false;
-  hal::RealtimeTime last_time_;
+  hal::Nanos last_time_{};
 };
 
 }  // namespace
@@ -303,7 +303,7 @@ std::string LogCheckReport::summary() const {
   for (std::uint8_t n : kHeartbeatNodes) {
     std::snprintf(b, sizeof b, " %02X:%llu%s(max gap %.0f ms)", static_cast<unsigned>(n),
                   static_cast<unsigned long long>(heartbeats[n].count), heartbeats[n].boot_up ? "+boot " : " ",
-                  static_cast<double>(heartbeats[n].max_gap.count_ns()) * 1e-6);
+                  static_cast<double>(heartbeats[n].max_gap) * 1e-6);
     s += b;
   }
   s += "\n";

@@ -25,7 +25,7 @@
 namespace ilc::train {
 
 struct LogCheckOptions {
-  hal::Duration max_heartbeat_gap = hal::Duration::zero();  // zero: gaps are reported, not checked
+  hal::Nanos max_heartbeat_gap = hal::Nanos{0};  // zero: gaps are reported, not checked
   bool allow_emcy = false;
   bool require_setpoints = true;  // every SYNC must get its six set-points
   std::size_t max_problems = 20;  // problems kept with their line numbers (all are counted)
@@ -34,8 +34,8 @@ struct LogCheckOptions {
 struct HeartbeatStats {
   std::uint64_t count = 0;
   bool boot_up = false;
-  hal::Duration max_gap = hal::Duration::zero();
-  hal::RealtimeTime last;
+  hal::Nanos max_gap = hal::Nanos{0};
+  hal::Nanos last{};
 };
 
 struct LogCheckReport {

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
         usage();
         return 0;
       } else if (a == "--max-heartbeat-gap") {
-        o.max_heartbeat_gap = ilc::hal::Duration::milliseconds(number(1, 3'600'000));
+        o.max_heartbeat_gap = ilc::hal::milliseconds(number(1, 3'600'000));
       } else if (a == "--allow-emcy") {
         o.allow_emcy = true;
       } else if (a == "--no-setpoints") {

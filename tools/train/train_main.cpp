@@ -158,11 +158,11 @@ int main(int argc, char** argv) {
       } else if (a == "--loopback") {
         loopback = true;
       } else if (a == "--period") {
-        po.period = hal::Duration::milliseconds(ie::parse_whole_number(a, value(), 0, 10'000));
+        po.period = hal::milliseconds(ie::parse_whole_number(a, value(), 0, 10'000));
       } else if (a == "--reply-timeout") {
-        po.reply_timeout = hal::Duration::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
+        po.reply_timeout = hal::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
       } else if (a == "--bringup-timeout") {
-        po.bringup_timeout = hal::Duration::seconds(ie::parse_whole_number(a, value(), 1, 3600));
+        po.bringup_timeout = hal::seconds(ie::parse_whole_number(a, value(), 1, 3600));
       } else if (a == "--log") {
         log_path = value();
       } else if (a == "--timing") {
@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
   if (!sim_timing_path.empty() && !loopback) return fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
   po.record_timing = !timing_path.empty();
-  if (po.period > hal::Duration::zero()) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
+  if (po.period > hal::Nanos{0}) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
 
   // Locked from here to the end: a second run on the same directory is refused now.
   std::unique_ptr<ie::OutputDirectory> out;
@@ -265,8 +265,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     if (!plant.start_network()) return fail("network bring-up failed: " + plant.last_error(), 3);
     if (!quiet) std::printf("ilc-train: drives 1-6, camera 0x10, world 0x11 operational; period %s\n",
-                            po.period > hal::Duration::zero()
-                                ? (std::to_string(po.period.count_ns() / 1'000'000) + " ms").c_str()
+                            po.period > hal::Nanos{0}
+                                ? (std::to_string(po.period / 1'000'000) + " ms").c_str()
                                 : "lockstep");
 
     bool bus_failed = false;

@@ -14,7 +14,7 @@ namespace ilc::hal {
 
 struct ReceivedFrame {
   CanFrame frame;
-  MonotonicTime timestamp;  // arrival on the loop's monotonic clock
+  Nanos timestamp;  // arrival on the loop's monotonic clock
 };
 
 class CanBus {
@@ -37,7 +37,7 @@ class CanBus {
   //   WouldBlock  timeout 0 and nothing queued;  Timeout  nothing within timeout;
   //   LinkDown, InvalidFrame (a malformed read was discarded), NotOpen, IoError.
   // `out` is only written when the status is Ok, ErrorFrame or BusOff.
-  [[nodiscard]] virtual Status receive(ReceivedFrame& out, Duration timeout) = 0;
+  [[nodiscard]] virtual Status receive(ReceivedFrame& out, Nanos timeout) = 0;
 
   [[nodiscard]] virtual BusStatistics statistics() const = 0;
   // Controller state as learned from error frames (ErrorActive until told otherwise).

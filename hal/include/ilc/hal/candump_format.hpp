@@ -33,7 +33,7 @@ std::size_t format_candump_frame(std::span<char> out, const CanFrame& frame);
 // A whole log line including the trailing '\n'. Returns 0 if the buffer is too
 // small, the interface name is empty/too long (> 15) or contains whitespace, or
 // the timestamp is before the epoch.
-std::size_t format_candump_line(std::span<char> out, RealtimeTime timestamp, std::string_view interface,
+std::size_t format_candump_line(std::span<char> out, Nanos timestamp, std::string_view interface,
                                 const CanFrame& frame);
 
 // Appends lines to a stdio stream, whole records only.
@@ -65,7 +65,7 @@ class CandumpWriter {
   // Buffers one line, writing the buffer out first when the line does not fit.
   // False if the line could not be formatted, or writing the buffer failed
   // (those lines are lost and counted).
-  bool write(RealtimeTime timestamp, const CanFrame& frame);
+  bool write(Nanos timestamp, const CanFrame& frame);
   // Writes the buffered lines to the stream and flushes it. False on any error
   // since the last flush (a short write, or the stream's error indicator).
   bool flush();

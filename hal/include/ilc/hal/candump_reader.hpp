@@ -8,7 +8,7 @@
 // " T" / " R" direction marker (candump -x).
 // Rejected with a reason: anything else, including ids that do not fit 11 bits,
 // odd hex digits, > 8 classic bytes, FD lengths that are not valid FD lengths,
-// and times a RealtimeTime cannot hold (more than 9223372035.999999999 s: the
+// and times a Nanos cannot hold (more than 9223372035.999999999 s: the
 // seconds may have any number of digits, but must not overflow int64 ns).
 #pragma once
 
@@ -39,12 +39,12 @@ enum class CandumpError : std::uint8_t {
   kBadErrorFrame,     // error frame with more than 8 bytes
   kTrailingGarbage,   // extra text after the frame (other than " T" / " R")
   kLineTooLong,       // longer than the reader's line limit
-  kTimestampOutOfRange,  // seconds beyond what a RealtimeTime holds (> 9223372035, year 2262)
+  kTimestampOutOfRange,  // seconds beyond what a Nanos holds (> 9223372035, year 2262)
 };
 [[nodiscard]] std::string_view to_string(CandumpError e);
 
 struct CandumpRecord {
-  RealtimeTime timestamp;
+  Nanos timestamp{};
   std::array<char, 16> interface{};  // NUL-terminated
   CanFrame frame;
   [[nodiscard]] std::string_view interface_name() const { return std::string_view(interface.data()); }

@@ -82,10 +82,10 @@ inline constexpr std::uint16_t kCobTrialControl = cob_id(kCobRpdo1Base, kWorldNo
 inline constexpr std::uint16_t kCobTrialStatus = cob_id(kCobTpdo1Base, kWorldNode);         // 0x191
 
 // ---------------------------------------------------------------- timing
-inline constexpr Duration kControlPeriod = Duration::milliseconds(20);   // SYNC period tau
-inline constexpr Duration kHeartbeatPeriod = Duration::milliseconds(50);  // producer heartbeat time (0x1017)
-inline constexpr Duration kHeartbeatTimeout = Duration::milliseconds(150);  // consumer heartbeat time (0x1016)
-inline constexpr Duration kRpdoTimeout = Duration::milliseconds(60);      // 3 periods without a set-point -> EMCY 0x8250
+inline constexpr Nanos kControlPeriod = milliseconds(20);   // SYNC period tau
+inline constexpr Nanos kHeartbeatPeriod = milliseconds(50);  // producer heartbeat time (0x1017)
+inline constexpr Nanos kHeartbeatTimeout = milliseconds(150);  // consumer heartbeat time (0x1016)
+inline constexpr Nanos kRpdoTimeout = milliseconds(60);      // 3 periods without a set-point -> EMCY 0x8250
 
 // ---------------------------------------------------------------- NMT (0x000, DLC 2: command, node; node 0 = all)
 inline constexpr std::uint8_t kNmtDlc = 2;

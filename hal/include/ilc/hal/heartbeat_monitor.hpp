@@ -23,14 +23,14 @@ class HeartbeatMonitor {
   // Supervises `node` with a consumer timeout. `since` counts as the last sign of
   // life, so a node that never speaks is lost at since + timeout.
   // InvalidNode for node 0 / > 127; OutOfRange for a non-positive timeout.
-  CodecStatus watch(std::uint8_t node, Duration timeout, MonotonicTime since);
+  CodecStatus watch(std::uint8_t node, Nanos timeout, Nanos since);
   void unwatch(std::uint8_t node);
   [[nodiscard]] bool watching(std::uint8_t node) const;
 
   // Feeds a received frame. True if it was a valid heartbeat of a watched node.
   bool on_frame(const ReceivedFrame& rx);
   // Records a decoded heartbeat of a watched node (ignored otherwise).
-  bool on_heartbeat(const Heartbeat& hb, MonotonicTime at);
+  bool on_heartbeat(const Heartbeat& hb, Nanos at);
 
   struct Changes {
     NodeSet lost;       // heartbeat overdue since the last update()
@@ -39,14 +39,14 @@ class HeartbeatMonitor {
     [[nodiscard]] bool any() const { return lost.any() || recovered.any() || rebooted.any(); }
   };
   // Edge-triggered report of what changed up to `now`.
-  Changes update(MonotonicTime now);
+  Changes update(Nanos now);
 
   // Whether the node's heartbeat is overdue at `now` (watched nodes only).
-  [[nodiscard]] bool overdue(std::uint8_t node, MonotonicTime now) const;
-  [[nodiscard]] NodeSet overdue_nodes(MonotonicTime now) const;
-  [[nodiscard]] bool all_alive(MonotonicTime now) const { return overdue_nodes(now).none(); }
+  [[nodiscard]] bool overdue(std::uint8_t node, Nanos now) const;
+  [[nodiscard]] NodeSet overdue_nodes(Nanos now) const;
+  [[nodiscard]] bool all_alive(Nanos now) const { return overdue_nodes(now).none(); }
   // Last heartbeat received (nullopt if none since watch()).
-  [[nodiscard]] std::optional<MonotonicTime> last_seen(std::uint8_t node) const;
+  [[nodiscard]] std::optional<Nanos> last_seen(std::uint8_t node) const;
   [[nodiscard]] std::optional<dict::NmtState> last_state(std::uint8_t node) const;
 
  private:
@@ -54,8 +54,8 @@ class HeartbeatMonitor {
     bool watched = false;
     bool heard = false;
     bool lost = false;  // reported lost and not yet recovered
-    Duration timeout;
-    MonotonicTime last;  // last heartbeat, or the watch() time
+    Nanos timeout{};
+    Nanos last;  // last heartbeat, or the watch() time
     dict::NmtState state = dict::NmtState::BootUp;
   };
   std::array<Entry, dict::kMaxNodeId + 1> entries_{};

@@ -69,10 +69,10 @@ class LoopbackMedium {
   Status inject_error_frame(const CanFrame& error_frame);
 
   // Medium time: the manual clock, or the monotonic clock.
-  [[nodiscard]] MonotonicTime now() const;
+  [[nodiscard]] Nanos now() const;
   // Manual clock only (ignored otherwise): moves time forward and delivers the
   // delayed frames that became due, in due order.
-  void advance(Duration d);
+  void advance(Nanos d);
 
   [[nodiscard]] LoopbackMediumStatistics statistics() const;
   [[nodiscard]] std::size_t endpoint_count() const;
@@ -81,18 +81,18 @@ class LoopbackMedium {
  private:
   friend class LoopbackBus;
   struct Delayed {
-    MonotonicTime due;
+    Nanos due{};
     std::uint64_t sequence;
     LoopbackBus* sender;  // nulled when the sender detaches
     CanFrame frame;
   };
 
-  [[nodiscard]] MonotonicTime now_locked() const;
+  [[nodiscard]] Nanos now_locked() const;
   void attach_locked(LoopbackBus* endpoint);
   void detach_locked(LoopbackBus* endpoint);
-  void deliver_locked(const CanFrame& frame, const LoopbackBus* sender, MonotonicTime stamp);
-  void release_due_locked(MonotonicTime now);
-  [[nodiscard]] bool next_due_locked(MonotonicTime& due) const;
+  void deliver_locked(const CanFrame& frame, const LoopbackBus* sender, Nanos stamp);
+  void release_due_locked(Nanos now);
+  [[nodiscard]] bool next_due_locked(Nanos& due) const;
   // Applies the fault plan and delivers (or delays/drops) one sent frame.
   void transmit_locked(const CanFrame& frame, LoopbackBus* sender);
 
@@ -105,7 +105,7 @@ class LoopbackMedium {
   bool faults_active_ = false;
   DeterministicRng rng_;
   bool link_up_ = true;
-  MonotonicTime manual_now_{};
+  Nanos manual_now_{};
   LoopbackMediumStatistics stats_{};
 };
 
@@ -123,7 +123,7 @@ class LoopbackBus final : public CanBus {
   ~LoopbackBus() override;
 
   Status send(const CanFrame& frame) override;
-  Status receive(ReceivedFrame& out, Duration timeout) override;
+  Status receive(ReceivedFrame& out, Nanos timeout) override;
   [[nodiscard]] BusStatistics statistics() const override;
   [[nodiscard]] ControllerState controller_state() const override;
   [[nodiscard]] bool fd_enabled() const override;
@@ -150,7 +150,7 @@ class LoopbackBus final : public CanBus {
  private:
   friend class LoopbackMedium;
   // All below are guarded by medium_->mutex_.
-  void enqueue_locked(const CanFrame& frame, MonotonicTime stamp);
+  void enqueue_locked(const CanFrame& frame, Nanos stamp);
   [[nodiscard]] bool fd_enabled_locked() const;
 
   std::shared_ptr<LoopbackMedium> medium_;

@@ -16,7 +16,7 @@ struct LoopbackFaults {
   std::uint32_t corrupt_ppm = 0;    // one payload bit flipped (frames with data only)
   std::uint32_t duplicate_ppm = 0;  // every receiver gets the frame twice, back to back
   std::uint32_t delay_ppm = 0;      // delivery postponed by `delay`; later frames overtake it
-  Duration delay = Duration::milliseconds(25);
+  Nanos delay = milliseconds(25);
 };
 
 struct LoopbackMediumStatistics {

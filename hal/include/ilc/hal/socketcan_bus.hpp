@@ -36,7 +36,7 @@ struct SocketCanOptions {
   std::uint32_t error_mask = error_class::kAll;  // CAN_RAW_ERR_FILTER; 0 = no error frames
   bool receive_own = false;                     // CAN_RAW_RECV_OWN_MSGS
   bool enable_fd = true;                        // use FD when the interface MTU allows it
-  Duration send_timeout = Duration::milliseconds(5);  // how long ENOBUFS/EAGAIN is retried
+  Nanos send_timeout = milliseconds(5);  // how long ENOBUFS/EAGAIN is retried
   int receive_buffer_bytes = 0;                 // SO_RCVBUF; 0 = kernel default
   int send_buffer_bytes = 0;                    // SO_SNDBUF; 0 = kernel default
 };
@@ -55,7 +55,7 @@ class SocketCanBus final : public CanBus {
   [[nodiscard]] bool is_open() const { return fd_ >= 0; }
 
   Status send(const CanFrame& frame) override;
-  Status receive(ReceivedFrame& out, Duration timeout) override;
+  Status receive(ReceivedFrame& out, Nanos timeout) override;
   [[nodiscard]] BusStatistics statistics() const override { return stats_; }
   [[nodiscard]] ControllerState controller_state() const override { return state_; }
   [[nodiscard]] bool fd_enabled() const override { return fd_enabled_; }

@@ -6,6 +6,8 @@
 //               controller.update(R_n, period_n)         the controller's per-sample step
 //               hardware.write(R_n, period_n)            commands out of the process image
 //               log.push(record)                         lock-free ring, drained elsewhere
+//                                                        (cycle_record.hpp; hardware and update
+//                                                        may annotate the record's payload)
 //               R_{n+1} = plan_next_release(...)         overrun policy (overrun_policy.hpp)
 //
 // period_n = R_n - R_{n-1} (the nominal period for the first cycle of a run()
@@ -17,6 +19,8 @@
 //               write(Nanos time, Nanos period) -> HardwareStatus
 //               safe_stop() -> HardwareStatus       command zero / hold, brakes, ...
 //   Controller  update(Nanos time, Nanos period) -> UpdateResult
+//   (both optionally: void annotate(Payload&) noexcept, called before a
+//   record with that payload is pushed)
 //   Trigger     CycleTrigger (wake.hpp): ClockTrigger or ExternalTrigger
 //   Bins        histogram bins of the statistics (1 us each by default)
 // Hardware and controller share the process image (measurements, commands)
@@ -25,7 +29,8 @@
 // Loop rules, which the executor itself keeps and asks of its parts: no heap,
 // no exceptions (everything is noexcept), no lock a non-real-time thread can
 // hold, bounded work per cycle. The only cross-thread state is the atomic stop
-// flag and the log ring.
+// flags (request_stop(), and ExecutorConfig::stop_flag, which a signal handler
+// may set) and the log ring.
 //
 // Faults (read/update/write error, overrun under kStop, trigger timeout or
 // error, a stop request) end the loop after calling hardware.safe_stop(): the
@@ -59,8 +64,9 @@ concept CycleController = requires(C c, Nanos t) {
   { c.update(t, t) } noexcept -> std::same_as<UpdateResult>;
 };
 
+// A log takes records of its value_type (a CycleRecord<Payload>).
 template <typename L>
-concept CycleLog = requires(L l, const CycleRecord& r) {
+concept CycleLog = requires(L l, const typename L::value_type& r) {
   { l.push(r) } noexcept;
 };
 
@@ -70,6 +76,11 @@ struct ExecutorConfig {
   // Delay of the first release after run() (clock trigger: the first deadline
   // is now() + start_delay; external trigger: the first tick is expected then).
   Nanos start_delay = kNanosPerMilli;
+  // Width of a histogram bin of the statistics (Bins of them, then overflow).
+  Nanos histogram_bin = kNanosPerMicro;
+  // A flag another party (a signal handler, another thread) sets to stop the
+  // loop safely, checked like request_stop(). Null: none.
+  const std::atomic<bool>* stop_flag = nullptr;
 };
 
 struct RunResult {
@@ -87,7 +98,7 @@ class CycleExecutor {
   using Statistics = CycleStatistics<Bins>;
 
   CycleExecutor(Hardware& hardware, Controller& controller, Trigger& trigger, const ExecutorConfig& config) noexcept
-      : hw_(hardware), ctrl_(controller), trigger_(trigger), config_(config) {}
+      : hw_(hardware), ctrl_(controller), trigger_(trigger), config_(config), stats_(config.histogram_bin) {}
 
   // Run up to max_cycles cycles, the first released start_delay from now.
   template <CycleLog Log>
@@ -114,7 +125,7 @@ class CycleExecutor {
     Nanos previous = first_release - config_.period;
     Nanos not_before = std::numeric_limits<Nanos>::min();
     while (result.cycles < max_cycles) {
-      if (stop_requested_.load(std::memory_order_acquire)) return stop(result, LoopExit::kStopRequested);
+      if (stop_requested()) return stop(result, LoopExit::kStopRequested);
 
       const Wake wake = trigger_.wait(release, not_before);
       if (wake.status != WaitStatus::kOk)
@@ -124,14 +135,17 @@ class CycleExecutor {
       const Nanos period = result.cycles == 0 ? config_.period : release - previous;
       stats_.wake_latency.record(wake.woke - release);
 
+      const Nanos read_start = trigger_.now();
       if (hw_.read(release, period) != HardwareStatus::kOk) return stop(result, LoopExit::kReadError);
       const Nanos update_start = trigger_.now();
+      stats_.read_time.record(update_start - read_start);
       const UpdateResult update = ctrl_.update(release, period);
       const Nanos update_end = trigger_.now();
       stats_.update_time.record(update_end - update_start);
       if (update == UpdateResult::kError) return stop(result, LoopExit::kUpdateError);
       if (hw_.write(release, period) != HardwareStatus::kOk) return stop(result, LoopExit::kWriteError);
       const Nanos finished = trigger_.now();
+      stats_.write_time.record(finished - update_end);
 
       const NextRelease next = plan_next_release(release, config_.period, finished, config_.overrun);
       if (next.overrun) {
@@ -144,14 +158,17 @@ class CycleExecutor {
       // drops (Wake::missed of the next wait) instead.
       if constexpr (Trigger::kReleasesFollowSchedule) stats_.skipped += next.skipped;
 
-      CycleRecord record;
+      typename Log::value_type record;
       record.cycle = stats_.cycles;
       record.release = release;
       record.wake_latency = wake.woke - release;
+      record.read_time = update_start - read_start;
       record.update_time = update_end - update_start;
+      record.write_time = finished - update_end;
       record.work_time = finished - wake.woke;
       record.overruns = stats_.overruns;
       record.skipped = stats_.skipped;
+      annotate(record.payload);
       if (!push_log(log, record)) ++stats_.log_drops;
 
       ++stats_.cycles;
@@ -176,15 +193,24 @@ class CycleExecutor {
   // Any thread, any time: the loop stops safely before its next wait.
   void request_stop() noexcept { stop_requested_.store(true, std::memory_order_release); }
   void clear_stop() noexcept { stop_requested_.store(false, std::memory_order_release); }
-  bool stop_requested() const noexcept { return stop_requested_.load(std::memory_order_acquire); }
+  bool stop_requested() const noexcept {
+    return stop_requested_.load(std::memory_order_acquire) ||
+           (config_.stop_flag != nullptr && config_.stop_flag->load(std::memory_order_acquire));
+  }
 
   const Statistics& statistics() const noexcept { return stats_; }
   void reset_statistics() noexcept { stats_.reset(); }
   const ExecutorConfig& config() const noexcept { return config_; }
 
  private:
+  template <typename Payload>
+  void annotate(Payload& p) noexcept {
+    if constexpr (requires { hw_.annotate(p); }) hw_.annotate(p);
+    if constexpr (requires { ctrl_.annotate(p); }) ctrl_.annotate(p);
+  }
+
   template <typename Log>
-  static bool push_log(Log& log, const CycleRecord& r) noexcept {
+  static bool push_log(Log& log, const typename Log::value_type& r) noexcept {
     if constexpr (std::same_as<decltype(log.push(r)), bool>) {
       return log.push(r);
     } else {
@@ -206,7 +232,7 @@ class CycleExecutor {
   Controller& ctrl_;
   Trigger& trigger_;
   ExecutorConfig config_;
-  Statistics stats_{};
+  Statistics stats_;
   std::atomic<bool> stop_requested_{false};
 };
 

@@ -1,6 +1,7 @@
-// What the cycle executor measures: counters and two fixed-bin histograms
-// (wake-up latency = woke - release; update time = duration of the update
-// step). Owned by the loop thread; read it after run() has returned.
+// What the cycle executor measures: counters and fixed-bin histograms of the
+// wake-up latency (woke - release) and of the time each part of the cycle
+// took (read, update, write). Owned by the loop thread; read it after run()
+// has returned.
 #pragma once
 
 #include <cstdint>
@@ -11,15 +12,20 @@ namespace ilc::loop {
 
 template <std::uint32_t Bins>
 struct CycleStatistics {
+  explicit constexpr CycleStatistics(Nanos bin_width = kNanosPerMicro) noexcept
+      : wake_latency(bin_width), read_time(bin_width), update_time(bin_width), write_time(bin_width) {}
+
   std::uint64_t cycles = 0;       // cycles executed (read + update + write)
   std::uint32_t overruns = 0;     // cycles that finished after their deadline
   std::uint32_t skipped = 0;      // releases dropped (kSkip) or ticks missed (external trigger)
   std::uint32_t log_drops = 0;    // log records the log refused (its push() returned false)
   Nanos worst_finish_late = 0;    // max over overrunning cycles of (finished - deadline)
-  LatencyHistogram<Bins> wake_latency{};
-  LatencyHistogram<Bins> update_time{};
+  LatencyHistogram<Bins> wake_latency;
+  LatencyHistogram<Bins> read_time;
+  LatencyHistogram<Bins> update_time;
+  LatencyHistogram<Bins> write_time;
 
-  constexpr void reset() noexcept { *this = CycleStatistics{}; }
+  constexpr void reset() noexcept { *this = CycleStatistics(wake_latency.bin_width()); }
 };
 
 }  // namespace ilc::loop

@@ -37,4 +37,15 @@ FilterList consumed_filters(NodeRole role, std::uint8_t node) {
   return list;
 }
 
+FilterList cell_filters(bool world_node) {
+  FilterList list;
+  list.add(CanFilter::standard(dict::kCobNmt));
+  list.add(CanFilter::standard(dict::kCobSync));
+  list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+  for (std::uint8_t d = dict::kFirstDriveNode; d <= dict::kLastDriveNode; ++d)
+    list.add(CanFilter::standard(dict::drive_setpoint_cob(d)));
+  if (world_node) list.add(CanFilter::standard(dict::kCobTrialControl));
+  return list;
+}
+
 }  // namespace ilc::hal

@@ -1,5 +1,13 @@
-// The bus interface every backend implements (LoopbackBus, SocketCanBus). This is
-// the only virtual dispatch on the frame path: one call per frame.
+// The bus interface every backend implements (SocketCanBus, LoopbackBus,
+// StaticBus) and the wrappers that stand between a node and its backend (a
+// candump logger, a co-simulation): one virtual call per send() or receive(),
+// plus one per wrapper. The CANopen master and slaves (ilc/canopen) call no
+// other virtual function per frame.
+//
+// Objects are never deleted through this interface (the destructor is
+// protected and not virtual): a virtual destructor would make every vtable
+// reference operator delete, which a bare-metal image without a heap must not
+// link.
 #pragma once
 
 #include <string_view>
@@ -19,10 +27,8 @@ struct ReceivedFrame {
 
 class CanBus {
  public:
-  CanBus() = default;
   CanBus(const CanBus&) = delete;
   CanBus& operator=(const CanBus&) = delete;
-  virtual ~CanBus() = default;
 
   // Queues one frame for transmission. Ok, or: LinkDown, BusOff, NoBuffers (the
   // send deadline passed while the queue stayed full), FdNotSupported, InvalidFrame
@@ -45,6 +51,10 @@ class CanBus {
   // True when this bus accepts CAN FD frames right now.
   [[nodiscard]] virtual bool fd_enabled() const = 0;
   [[nodiscard]] virtual std::string_view name() const = 0;
+
+ protected:
+  CanBus() = default;
+  ~CanBus() = default;
 };
 
 }  // namespace ilc::hal

@@ -120,7 +120,7 @@ struct LoopbackBusOptions {
 class LoopbackBus final : public CanBus {
  public:
   LoopbackBus(std::shared_ptr<LoopbackMedium> medium, std::string name, LoopbackBusOptions options = {});
-  ~LoopbackBus() override;
+  ~LoopbackBus();
 
   Status send(const CanFrame& frame) override;
   Status receive(ReceivedFrame& out, Nanos timeout) override;

@@ -31,4 +31,9 @@ struct FilterList {
 // `node` is only used for Drive.
 [[nodiscard]] FilterList consumed_filters(NodeRole role, std::uint8_t node = 0);
 
+// What a process that runs the whole simulated cell (drives 1..6, the camera
+// and, with world_node, the world node) on one socket consumes: NMT, SYNC, the
+// master heartbeat, the six drive RPDOs and trial control.
+[[nodiscard]] FilterList cell_filters(bool world_node);
+
 }  // namespace ilc::hal

@@ -44,7 +44,7 @@ struct SocketCanOptions {
 class SocketCanBus final : public CanBus {
  public:
   explicit SocketCanBus(SocketCanOptions options);
-  ~SocketCanBus() override;
+  ~SocketCanBus();
 
   // Creates and binds the socket. Errors: NotSupported (no SocketCAN in this
   // kernel), NoSuchInterface, InvalidArgument (empty/too long name, > 512 filters),

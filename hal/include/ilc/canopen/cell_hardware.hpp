@@ -1,0 +1,370 @@
+// The cell (six drives and a camera, and in the simulator optionally the
+// world node) seen through the CANopen master as the cycle executor's
+// hardware (loop::CycleHardware, loop::TrialHardware):
+//
+//   read(t)         SYNC, then the master collects the ten TPDOs answering it
+//                   (six drive feedbacks, four camera points, or the FD frame)
+//                   within the reply budget, serving every other frame and
+//                   its own timers (heartbeat) meanwhile; fills the process
+//                   image. Fails (and the executor stops safely) when a reply
+//                   is missing, a drive reports a fault, the camera lost a
+//                   point, the SYNC cannot be sent or the network is not
+//                   operational.
+//   write(t)        the six RPDO set-points computed for that SYNC (enable;
+//                   the first of a trial or a return move also trial reset +
+//                   fault reset; `halt` in the image: zero velocity with halt).
+//   safe_stop()     halt set-points for the last SYNC if its set-points were
+//                   not sent yet (one set per SYNC, as the cycle requires),
+//                   then NMT enter pre-operational to all nodes: the drives
+//                   command zero from then on (a set-point latched for the
+//                   next SYNC never takes effect: no SYNC follows) and stop
+//                   supervising the master.
+//   between trials  begin_return_move() or prepare_trial(i): restart the
+//                   network if a safe stop left it pre-operational, and after a
+//                   fault reset the drives (recover_drives: one SYNC, halt
+//                   set-points with the fault-reset bit, one more SYNC); with the
+//                   world node prepare_trial(i) then sends TrialControl
+//                   ResetWorld{i} -> Ready{i}, StartTrial{i} -> Running{i}, and
+//                   end_trial() StopTrial{i} -> Idle (world node only).
+//
+// Waiting is the bus's: receive() with a timeout up to the master's next timer
+// (a socket's ppoll, or a simulated bus that advances simulated time), so the
+// same code runs in real time and in a deterministic simulation. Clock gives
+// now() on the bus's clock and sleep_until() (used only to back off while the
+// link is down). Nothing here allocates or throws.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ilc/canopen/master.hpp"
+#include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/loop/cycle_status.hpp"
+#include "ilc/loop/servo_image.hpp"
+#include "ilc/loop/servo_sample.hpp"
+
+namespace ilc::canopen {
+
+using CellImage = loop::ServoImage<2 * hal::dict::kCameraPointCount, hal::dict::kDriveCount>;
+using CellSample = loop::ServoSample<2 * hal::dict::kCameraPointCount, hal::dict::kDriveCount>;
+
+struct CellConfig {
+  Nanos reply_budget = hal::milliseconds(200);  // SYNC -> all ten TPDOs
+  // A finite set-point beyond the dictionary's +-32 rad/s is sent as +-32 rad/s
+  // (the drives clamp to their own 2-3 rad/s anyway); false: refused.
+  bool saturate_setpoints = true;
+  // The simulator's trial supervisor (node 0x11) resets the world between
+  // trials; false: a real cell, the return move brings the arm back.
+  bool world_node = false;
+  Nanos link_down_backoff = hal::milliseconds(1);
+};
+
+struct CellCounters {
+  std::uint64_t cycles_complete = 0;
+  std::uint64_t reply_timeouts = 0;
+  std::uint64_t drive_faults = 0;
+  std::uint64_t camera_points_lost = 0;
+  std::uint64_t safe_stops = 0;
+  std::uint64_t trials_prepared = 0;
+  std::uint64_t return_moves = 0;
+  std::uint64_t recoveries = 0;  // fault-reset exchanges after a fault (recover_drives)
+};
+
+template <typename Clock>
+class CellHardware {
+ public:
+  static constexpr std::size_t kDrives = hal::dict::kDriveCount;
+
+  CellHardware(Master& master, Clock& clock, CellImage& image, const CellConfig& config) noexcept
+      : master_(master), clock_(clock), image_(image), config_(config) {}
+
+  // ---- network (outside the cycles) ------------------------------------
+
+  // Brings every slave to Operational (bring_up: heartbeats, reset, start).
+  // Blocks while serving the bus; false with the master's fault() on failure.
+  bool bring_up() noexcept {
+    master_.bring_up(clock_.now());
+    return serve_until([&] { return !master_.network_busy(); }, hal::kNever) && master_.operational();
+  }
+  // NMT enter pre-operational (the end of a run).
+  void shut_down() noexcept { master_.enter_pre_operational(clock_.now()); }
+  // Serves the bus (heartbeats, supervision) for `d`.
+  void idle_for(Nanos d) noexcept {
+    const Nanos until = hal::add_saturating(clock_.now(), d);
+    (void)serve_until([] { return false; }, until);
+  }
+
+  // ---- loop::CycleHardware ---------------------------------------------
+
+  loop::HardwareStatus read(Nanos, Nanos) noexcept {
+    if (!sync_and_collect()) return loop::HardwareStatus::kError;
+    const PdoCollector& c = master_.collector();
+    for (std::size_t j = 0; j < kDrives; ++j) {
+      if ((c.statuswords()[j] & hal::dict::statusword::kFault) != 0) {
+        ++counters_.drive_faults;
+        needs_recovery_ = true;
+        Fault f;
+        f.code = FaultCode::kDriveFault;
+        f.node = hal::dict::drive_node(j);
+        f.value = c.statuswords()[j];
+        f.sync = counter_;
+        master_.raise(f);
+        return loop::HardwareStatus::kError;
+      }
+    }
+    const hal::CameraFeatures& cam = c.camera();
+    for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
+      if (!cam.points[p].valid) {
+        ++counters_.camera_points_lost;
+        Fault f;
+        f.code = FaultCode::kCameraPointLost;
+        f.node = hal::dict::kCameraNode;
+        f.value = static_cast<std::uint32_t>(p + 1);
+        f.sync = counter_;
+        master_.raise(f);
+        return loop::HardwareStatus::kError;
+      }
+    }
+    for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
+      image_.features[2 * p] = cam.points[p].u;
+      image_.features[2 * p + 1] = cam.points[p].v;
+    }
+    image_.joints = c.positions();
+    ++counters_.cycles_complete;
+    return loop::HardwareStatus::kOk;
+  }
+
+  loop::HardwareStatus write(Nanos, Nanos) noexcept {
+    hal::DriveControl control;
+    control.enable = true;
+    std::array<double, kDrives> v{};
+    if (image_.halt) {
+      control.halt = true;
+    } else {
+      v = image_.command;
+      control.trial_reset = first_setpoint_;
+      control.fault_reset = first_setpoint_;  // a rising edge once per trial: clears a fault left by an aborted one
+    }
+    if (!master_.send_setpoints(v, control, config_.saturate_setpoints)) return loop::HardwareStatus::kError;
+    if (!image_.halt) first_setpoint_ = false;
+    written_ = master_.last_sync();
+    have_written_ = true;
+    return loop::HardwareStatus::kOk;
+  }
+
+  loop::HardwareStatus safe_stop() noexcept {
+    ++counters_.safe_stops;
+    bool ok = true;
+    const bool written = have_written_ && written_ == master_.last_sync();
+    if (master_.operational() && master_.sync_sent() && !written) {
+      hal::DriveControl halt;
+      halt.enable = true;
+      halt.halt = true;
+      ok = master_.send_setpoints({}, halt, true);
+    }
+    image_.halt = true;
+    needs_recovery_ = true;  // the next trial starts with a fault reset of the drives
+    const std::uint64_t failures = master_.counters().send_failures;
+    master_.enter_pre_operational(clock_.now());
+    return ok && master_.counters().send_failures == failures ? loop::HardwareStatus::kOk
+                                                             : loop::HardwareStatus::kError;
+  }
+
+  // ---- loop::TrialHardware ---------------------------------------------
+
+  bool needs_return_move() const noexcept { return !config_.world_node; }
+
+  loop::HardwareStatus begin_return_move() noexcept {
+    if (!ensure_operational()) return loop::HardwareStatus::kError;
+    ++counters_.return_moves;
+    first_setpoint_ = true;  // the move's first set-point clears a fault left by an aborted trial
+    return loop::HardwareStatus::kOk;
+  }
+
+  loop::HardwareStatus prepare_trial(int trial) noexcept {
+    if (trial < 0 || trial > 0xFFFF) return loop::HardwareStatus::kError;  // the trial index is a u16 on the bus
+    if (!ensure_operational()) return loop::HardwareStatus::kError;
+    trial_ = static_cast<std::uint16_t>(trial);
+    if (config_.world_node) {
+      if (!trial_request(hal::dict::TrialCommand::ResetWorld, hal::dict::TrialState::Ready) ||
+          !trial_request(hal::dict::TrialCommand::StartTrial, hal::dict::TrialState::Running))
+        return loop::HardwareStatus::kError;
+    }
+    first_setpoint_ = true;
+    ++counters_.trials_prepared;
+    return loop::HardwareStatus::kOk;
+  }
+
+  loop::HardwareStatus end_trial() noexcept {
+    if (!config_.world_node || !master_.operational()) return loop::HardwareStatus::kOk;
+    return trial_request(hal::dict::TrialCommand::StopTrial, hal::dict::TrialState::Idle)
+               ? loop::HardwareStatus::kOk
+               : loop::HardwareStatus::kError;
+  }
+
+  // The cycle record's bus part.
+  void annotate(CellSample& p) const noexcept {
+    p.sync_counter = counter_;
+    p.sync_sent = sync_sent_;
+    p.last_reply_rx = last_reply_rx_;
+  }
+
+  [[nodiscard]] const CellCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const CellConfig& config() const noexcept { return config_; }
+  [[nodiscard]] Master& master() noexcept { return master_; }
+  [[nodiscard]] CellImage& image() noexcept { return image_; }
+
+ private:
+  // SYNC, then the ten TPDOs answering it within the reply budget (serving
+  // every other frame and the master's timers meanwhile). False, with the
+  // master's fault, when the SYNC cannot be sent or a reply is missing.
+  bool sync_and_collect() noexcept {
+    Nanos now = clock_.now();
+    (void)master_.process(now);
+    if (!master_.operational()) {
+      Fault f;
+      f.code = FaultCode::kNotOperational;
+      master_.raise(f);
+      return false;
+    }
+    if (!master_.send_sync(now)) return false;
+    sync_sent_ = now;
+    const Nanos deadline = hal::add_saturating(now, config_.reply_budget);
+    const PdoCollector& c = master_.collector();
+    bool complete = false;
+    for (;;) {
+      now = clock_.now();
+      const Nanos next = master_.process(now);
+      if (c.complete()) {
+        complete = true;
+        break;
+      }
+      if (now >= deadline) break;
+      (void)wait_for_frame(now, next < deadline ? next : deadline);
+    }
+    last_reply_rx_ = c.last_rx();
+    counter_ = c.counter().value();
+    master_.end_collection();  // anything later for this SYNC is stale
+    if (complete) return true;
+    ++counters_.reply_timeouts;
+    Fault f;
+    f.code = FaultCode::kReplyTimeout;
+    f.sync = counter_;
+    for (std::size_t j = 0; j < kDrives; ++j)
+      if ((c.drives_missing() & (1U << j)) != 0) f.nodes.set(hal::dict::drive_node(j));
+    f.value = static_cast<std::uint32_t>(~c.camera_received() & 0x0FU);
+    if (f.value != 0) f.nodes.set(hal::dict::kCameraNode);
+    master_.raise(f);
+    return false;
+  }
+
+  [[nodiscard]] bool any_drive_faulted() const noexcept {
+    for (std::uint8_t sw : master_.collector().statuswords())
+      if ((sw & hal::dict::statusword::kFault) != 0) return true;
+    return false;
+  }
+
+  bool send_halt(bool fault_reset) noexcept {
+    hal::DriveControl c;
+    c.enable = true;
+    c.halt = true;
+    c.fault_reset = fault_reset;
+    if (!master_.send_setpoints({}, c, true)) return false;
+    written_ = master_.last_sync();
+    have_written_ = true;
+    return true;
+  }
+
+  // After a fault (a safe stop, or a drive that reported one): a CiA 402 fault
+  // reset before the next trial or return move, outside the trial's cycles.
+  // SYNC; if a drive reports a fault, halt set-points with the fault-reset bit
+  // (its rising edge clears the fault at the next SYNC), SYNC, halt set-points
+  // with the bit low again, so the next rising edge works too.
+  bool recover_drives() noexcept {
+    ++counters_.recoveries;
+    if (!sync_and_collect()) return false;
+    if (any_drive_faulted()) {
+      if (!send_halt(true) || !sync_and_collect() || !send_halt(false)) return false;
+      if (any_drive_faulted()) {
+        Fault f;
+        f.code = FaultCode::kDriveFault;
+        for (std::size_t j = 0; j < kDrives; ++j)
+          if ((master_.collector().statuswords()[j] & hal::dict::statusword::kFault) != 0) {
+            f.node = hal::dict::drive_node(j);
+            f.value = master_.collector().statuswords()[j];
+            break;
+          }
+        f.sync = counter_;
+        master_.raise(f);
+        return false;
+      }
+    } else if (!send_halt(false)) {
+      return false;
+    }
+    needs_recovery_ = false;
+    return true;
+  }
+
+  bool ensure_operational() noexcept {
+    if (!master_.operational()) {
+      master_.start_network(clock_.now());
+      if (!serve_until([&] { return !master_.network_busy(); }, hal::kNever) || !master_.operational()) return false;
+    }
+    return !needs_recovery_ || recover_drives();
+  }
+
+  bool trial_request(hal::dict::TrialCommand command, hal::dict::TrialState expected) noexcept {
+    master_.request_trial(trial_, command, expected, clock_.now());
+    return serve_until([&] { return master_.trial_request() != RequestState::kPending; }, hal::kNever) &&
+           master_.trial_request() == RequestState::kDone;
+  }
+
+  // Serves the bus until done() or `until` (then false). The master's own
+  // timers bound every wait, so its state machines always make progress.
+  template <typename Done>
+  bool serve_until(Done done, Nanos until) noexcept {
+    for (;;) {
+      const Nanos now = clock_.now();
+      const Nanos next = master_.process(now);
+      if (done()) return true;
+      if (now >= until) return false;
+      (void)wait_for_frame(now, next < until ? next : until);
+    }
+  }
+
+  // Waits until `until` for one frame and hands it to the master. False when
+  // the wait timed out or failed (a link down is backed off).
+  bool wait_for_frame(Nanos now, Nanos until) noexcept {
+    hal::ReceivedFrame rx;
+    const Nanos timeout = until > now ? until - now : 0;
+    const hal::Status s = master_.transmitter().bus().receive(rx, timeout);
+    if (s == hal::Status::kOk) {
+      master_.on_frame(rx);
+      return true;
+    }
+    if (s == hal::Status::kTimeout || s == hal::Status::kWouldBlock) return false;
+    master_.on_receive_status(s);
+    if (s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) return true;
+    // Link down, I/O error: do not spin; the next receive re-checks the link.
+    const Nanos later = hal::add_saturating(now, config_.link_down_backoff);
+    (void)clock_.sleep_until(later < until ? later : until);
+    return false;
+  }
+
+  Master& master_;
+  Clock& clock_;
+  CellImage& image_;
+  CellConfig config_;
+  bool first_setpoint_ = true;
+  std::uint16_t trial_ = 0;
+  std::uint8_t counter_ = 0;
+  Nanos sync_sent_ = 0;
+  Nanos last_reply_rx_ = 0;
+  hal::SyncCounter written_{};  // the SYNC whose set-points were sent last
+  bool have_written_ = false;
+  bool needs_recovery_ = false;  // a fault reset of the drives is due before the next trial
+  CellCounters counters_{};
+};
+
+}  // namespace ilc::canopen

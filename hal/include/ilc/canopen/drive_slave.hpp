@@ -1,0 +1,125 @@
+// A joint drive as a CANopen slave (nodes 1..6): CiA 402-style cyclic
+// synchronous velocity, as the dictionary (hal/dictionary.hpp) and docs/can.md
+// define it. Non-blocking: frames in through on_*(), timers through
+// process(now) -> next timer, frames out through a Transmitter.
+//
+//  - RPDO1 (0x200 + n) set-point: accepted only in Operational and only when it
+//    carries the counter of the last SYNC (it was computed for that cycle);
+//    anything else is counted and dropped and does not touch the RPDO timeout.
+//    An accepted set-point is latched and takes effect at the NEXT SYNC,
+//    velocity and control byte together (CANopen synchronous RPDO). A second
+//    accepted set-point for the same SYNC replaces the first. Without a new
+//    one the drive holds the previous set-point.
+//  - Control byte: enable (follow the set-point), halt (zero velocity, stay
+//    enabled), trial reset (drop trial-local state: the statusword warning),
+//    fault reset (its rising edge clears a fault; EMCY 0x0000 reports it).
+//  - Faults, each reported once by EMCY (error register 0x11: generic +
+//    communication) and answered by zero velocity until a fault reset:
+//    RPDO timeout 0x8250 (enabled, not halted, Operational and no accepted
+//    set-point for rpdo_timeout), master heartbeat lost 0x8130 (Operational;
+//    consumption starts with the first master heartbeat received).
+//  - TPDO1 (0x180 + n) answering each SYNC: position, velocity, statusword
+//    (0x37 operation enabled, 0x50 switch-on disabled, 0x18 fault; bit 7
+//    warning = the velocity was clamped in the last period).
+//  - Outside Operational: zero velocity, no PDOs; leaving Operational disables
+//    the drive (it needs an enabling set-point again) and stops the RPDO timeout.
+// The motion itself is the owner's (a simulated arm, a motor): the drive
+// decides the velocity it commands (on_sync) and reports what it is told.
+#pragma once
+
+#include <cstdint>
+
+#include "ilc/canopen/nmt_slave.hpp"
+#include "ilc/canopen/transmitter.hpp"
+#include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/drive_setpoint_codec.hpp"
+#include "ilc/hal/sync_counter.hpp"
+
+namespace ilc::canopen {
+
+struct DriveSlaveConfig {
+  Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;
+  Nanos master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
+  Nanos rpdo_timeout = hal::dict::kRpdoTimeout;
+};
+
+struct DriveCounters {
+  std::uint64_t setpoints_accepted = 0;
+  std::uint64_t setpoints_stale = 0;         // counter of another SYNC (late or early), or before any SYNC
+  std::uint64_t setpoints_malformed = 0;     // wrong length, range, reserved bits, ...
+  std::uint64_t setpoints_not_operational = 0;
+  std::uint64_t setpoints_replaced = 0;      // a second set-point for the same SYNC (the newer one wins)
+  std::uint64_t setpoints_applied = 0;       // took effect at a SYNC
+  std::uint64_t feedback_sent = 0;
+  std::uint64_t feedback_encode_failures = 0;
+  std::uint64_t rpdo_timeouts = 0;
+  std::uint64_t heartbeat_faults = 0;
+  std::uint64_t fault_resets = 0;
+  std::uint64_t master_heartbeats = 0;
+};
+
+class DriveSlave {
+ public:
+  DriveSlave(std::uint8_t node, const DriveSlaveConfig& config) noexcept;
+
+  [[nodiscard]] std::uint8_t node() const noexcept { return nmt_.node(); }
+  NmtSlave& nmt() noexcept { return nmt_; }
+  [[nodiscard]] const NmtSlave& nmt() const noexcept { return nmt_; }
+
+  // Application reset (NMT reset node, start-up): disabled, no fault, nothing
+  // latched, master supervision restarts with the next master heartbeat.
+  void reset_application() noexcept;
+
+  // NMT moved the node out of Operational (to PreOperational or Stopped): the
+  // drive disables (statusword 0x50), drops a latched set-point and stops its
+  // RPDO timeout; a fault stays until a fault reset.
+  void on_left_operational() noexcept;
+
+  void on_setpoint(const hal::ReceivedFrame& rx) noexcept;
+  void on_master_heartbeat(Nanos at) noexcept;
+  // SYNC `counter` at `now`: the latched set-point takes effect. Returns the
+  // joint velocity the drive commands from this SYNC on [rad/s].
+  double on_sync(hal::SyncCounter counter, Nanos now, Transmitter& tx) noexcept;
+  // The owner clamped this joint's set-point in the last period (statusword warning).
+  void set_velocity_clamped(bool clamped) noexcept { clamped_ = clamped; }
+  // TPDO1 answering `counter` (Operational only).
+  void send_feedback(hal::SyncCounter counter, double position, double velocity, Transmitter& tx) noexcept;
+
+  // Timers at `now`: RPDO timeout, master heartbeat supervision. Returns the
+  // next instant it has something to check (kNever if none).
+  Nanos process(Nanos now, Transmitter& tx) noexcept;
+  [[nodiscard]] Nanos next_timer() const noexcept;
+
+  [[nodiscard]] double commanded_velocity() const noexcept;
+  [[nodiscard]] bool enabled() const noexcept { return enabled_; }
+  [[nodiscard]] bool halted() const noexcept { return halted_; }
+  [[nodiscard]] bool faulted() const noexcept { return fault_code_ != 0; }
+  [[nodiscard]] std::uint16_t fault_code() const noexcept { return fault_code_; }
+  [[nodiscard]] std::uint8_t statusword() const noexcept;
+  [[nodiscard]] const DriveCounters& counters() const noexcept { return counters_; }
+
+ private:
+  void enter_fault(std::uint16_t code, Transmitter& tx) noexcept;
+  void send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
+  void take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept;
+
+  NmtSlave nmt_;
+  DriveSlaveConfig config_;
+  bool have_sync_ = false;
+  hal::SyncCounter last_sync_{};
+  bool have_pending_ = false;
+  hal::DriveSetpoint pending_{};
+  double held_velocity_ = 0.0;
+  bool enabled_ = false;
+  bool halted_ = false;
+  bool clamped_ = false;
+  bool fault_reset_bit_ = false;  // the last control byte's fault reset bit (edge detection)
+  std::uint16_t fault_code_ = 0;  // 0 = no fault
+  Nanos rpdo_deadline_ = hal::kNever;
+  bool master_watched_ = false;   // a master heartbeat has been received since the reset
+  bool master_lost_ = false;      // reported lost, not heard since
+  Nanos master_last_ = 0;
+  DriveCounters counters_{};
+};
+
+}  // namespace ilc::canopen

@@ -1,0 +1,204 @@
+// The CANopen master of the cell, made of non-blocking state machines in the
+// style of CANopenNode: nothing here waits. The owner calls process(now) from
+// its loop (it reads every frame queued on the bus without waiting, dispatches
+// it, and runs the timers due at `now`) and waits on the bus itself until the
+// returned instant or until a frame arrives. Parts:
+//
+//   NMT master        bring_up(): every slave's heartbeat (the cell may start
+//                     after the master), NMT reset node to all and every
+//                     boot-up (a known state), NMT start and every slave
+//                     reporting Operational; start_network() after a safe stop;
+//                     enter_pre_operational(). A slave that reboots while
+//                     operational (boot-up seen) is counted and started again.
+//   SYNC producer     send_sync(): the next counter 1..240 (wrapping to 1).
+//   heartbeat         producer (0x77F: one boot-up message, then Operational
+//                     (5) every period) and consumer of every slave (from the
+//                     moment the network is operational; supervision is judged
+//                     at `now` after the queue was read empty, so heartbeats
+//                     still queued after a stall of the owner are not taken for
+//                     lost nodes).
+//   EMCY consumer     emcy_consumer.hpp.
+//   PDO collection    pdo_collector.hpp, for the cycle of the last SYNC; a PDO
+//                     of another SYNC, a duplicate or a malformed one is
+//                     counted and dropped.
+//   RPDO producer     send_setpoints(): all six encoded before any is sent, so
+//                     a set-point that cannot be carried (NaN) sends nothing.
+//   trial control     request_trial(): TrialControl to the world node and its
+//                     TrialStatus acknowledgement, retried (simulator only:
+//                     a real cell has no world node).
+//
+// Fixed storage, no allocation, no exceptions, no text: what went wrong is a
+// Fault (fault.hpp), the first since clear_fault(), and counters.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ilc/canopen/emcy_consumer.hpp"
+#include "ilc/canopen/fault.hpp"
+#include "ilc/canopen/heartbeat_consumer.hpp"
+#include "ilc/canopen/heartbeat_producer.hpp"
+#include "ilc/canopen/node_set.hpp"
+#include "ilc/canopen/pdo_collector.hpp"
+#include "ilc/canopen/transmitter.hpp"
+#include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/hal/drive_setpoint_codec.hpp"
+#include "ilc/hal/nmt_codec.hpp"
+#include "ilc/hal/sync_counter.hpp"
+#include "ilc/hal/trial_codec.hpp"
+
+namespace ilc::canopen {
+
+struct MasterConfig {
+  static constexpr std::size_t kMaxSlaves = 16;
+  std::array<std::uint8_t, kMaxSlaves> slaves{};
+  std::uint8_t slave_count = 0;
+  Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;         // the master's own heartbeat
+  Nanos slave_heartbeat_timeout = hal::dict::kHeartbeatTimeout;  // consumer time of every slave
+  Nanos bringup_timeout = hal::seconds(10);                     // first heartbeat of every slave
+  Nanos ack_timeout = hal::milliseconds(200);                   // NMT and trial-control answers, per attempt
+  int ack_attempts = 3;
+  bool produce_heartbeat = true;
+
+  // The experiment's cell: drives 1..6 and the camera 0x10, plus the world
+  // node 0x11 when the simulator's trial supervisor is used.
+  static MasterConfig cell(bool with_world_node) noexcept {
+    MasterConfig c;
+    for (std::uint8_t d = hal::dict::kFirstDriveNode; d <= hal::dict::kLastDriveNode; ++d) c.slaves[c.slave_count++] = d;
+    c.slaves[c.slave_count++] = hal::dict::kCameraNode;
+    if (with_world_node) c.slaves[c.slave_count++] = hal::dict::kWorldNode;
+    return c;
+  }
+};
+
+enum class NetworkState : std::uint8_t {
+  kDown,                  // nothing done yet
+  kWaitingForHeartbeats,  // bring-up: until every slave has been heard
+  kResetting,             // NMT reset node sent: until every slave's boot-up
+  kStarting,              // NMT start sent: until every slave reports Operational
+  kOperational,           // supervised; PDOs flow
+  kPreOperational,        // after enter_pre_operational() (a safe stop or the end)
+  kFailed,                // a bring-up or start step timed out (fault() says which nodes)
+};
+
+enum class RequestState : std::uint8_t { kIdle, kPending, kDone, kFailed };
+
+struct MasterCounters {
+  std::uint64_t syncs_sent = 0;
+  std::uint64_t stale_replies = 0;       // PDO answering another SYNC / a trial status of another request
+  std::uint64_t duplicate_replies = 0;   // a second TPDO of one node for the same SYNC
+  std::uint64_t malformed_frames = 0;    // a dictionary id that does not decode
+  std::uint64_t unexpected_frames = 0;   // not a message the master consumes
+  std::uint64_t error_frames = 0;
+  std::uint64_t receive_errors = 0;      // LinkDown, IoError, ...
+  std::uint64_t send_failures = 0;
+  std::uint64_t setpoints_sent = 0;
+  std::uint64_t setpoints_rejected = 0;  // a velocity the codec cannot carry: nothing sent
+  std::uint64_t setpoints_saturated = 0; // components sent at +-32 rad/s
+  std::uint64_t ack_retries = 0;
+  std::uint64_t ack_timeouts = 0;
+  std::uint64_t heartbeats_sent = 0;
+  std::uint64_t nodes_lost = 0;
+  std::uint64_t nodes_restarted = 0;
+  std::uint64_t emcy_received = 0;
+  std::uint64_t faults = 0;              // every fault raised (the first is kept in fault())
+};
+
+class Master {
+ public:
+  Master(hal::CanBus& bus, const MasterConfig& config) noexcept;
+
+  // Reads what is queued, dispatches it, runs the timers due at `now`.
+  // Returns the next instant the master has something to do (kNever if none).
+  Nanos process(Nanos now) noexcept;
+  // One received frame (process() calls it; an owner that waits with
+  // receive() hands the frame it got here).
+  void on_frame(const hal::ReceivedFrame& rx) noexcept;
+  // A receive() status other than kOk / kWouldBlock / kTimeout.
+  void on_receive_status(hal::Status s) noexcept;
+
+  // NMT.
+  void bring_up(Nanos now) noexcept;
+  void start_network(Nanos now) noexcept;
+  void enter_pre_operational(Nanos now) noexcept;
+  [[nodiscard]] NetworkState network_state() const noexcept { return state_; }
+  [[nodiscard]] bool operational() const noexcept { return state_ == NetworkState::kOperational; }
+  [[nodiscard]] bool network_busy() const noexcept {
+    return state_ == NetworkState::kWaitingForHeartbeats || state_ == NetworkState::kResetting ||
+           state_ == NetworkState::kStarting;
+  }
+
+  // SYNC and the PDOs of its cycle.
+  bool send_sync(Nanos now) noexcept;
+  [[nodiscard]] const PdoCollector& collector() const noexcept { return collector_; }
+  void end_collection() noexcept { collector_.end(); }
+  // Six RPDO set-points computed for the last SYNC. A finite velocity beyond
+  // +-32 rad/s is sent as +-32 rad/s when `saturate` (counted), refused
+  // otherwise; a non-finite one is refused. Refused: nothing is sent.
+  bool send_setpoints(const std::array<double, hal::dict::kDriveCount>& velocity, hal::DriveControl control,
+                      bool saturate) noexcept;
+  [[nodiscard]] hal::SyncCounter last_sync() const noexcept { return counter_; }
+  [[nodiscard]] bool sync_sent() const noexcept { return have_sync_; }
+
+  // Trial control with the world node (simulator only).
+  void request_trial(std::uint16_t index, hal::dict::TrialCommand command, hal::dict::TrialState expected,
+                     Nanos now) noexcept;
+  [[nodiscard]] RequestState trial_request() const noexcept { return trial_.state; }
+
+  [[nodiscard]] const Fault& fault() const noexcept { return fault_; }
+  void clear_fault() noexcept { fault_ = Fault{}; }
+  void raise(const Fault& f) noexcept;
+  [[nodiscard]] const MasterCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const EmcyConsumer& emcys() const noexcept { return emcys_; }
+  [[nodiscard]] const HeartbeatConsumer& heartbeats() const noexcept { return consumer_; }
+  [[nodiscard]] const MasterConfig& config() const noexcept { return config_; }
+  [[nodiscard]] bool manages(std::uint8_t node) const noexcept;
+  Transmitter& transmitter() noexcept { return tx_; }
+
+ private:
+  struct Slave {
+    std::uint8_t node = 0;
+    bool heard = false;    // a heartbeat since the current phase began
+    bool booted = false;   // a boot-up message since the current phase began
+    hal::dict::NmtState reported = hal::dict::NmtState::BootUp;
+    hal::dict::NmtState expected = hal::dict::NmtState::PreOperational;
+  };
+  struct TrialRequest {
+    RequestState state = RequestState::kIdle;
+    hal::TrialControl control{};
+    hal::dict::TrialState expected = hal::dict::TrialState::Idle;
+    int attempts = 0;
+    Nanos deadline = hal::kNever;
+  };
+
+  bool send(const hal::CanFrame& frame) noexcept;
+  bool send_nmt(hal::dict::NmtCommand command, std::uint8_t node) noexcept;
+  void on_heartbeat(const hal::ReceivedFrame& rx) noexcept;
+  void on_trial_status(const hal::ReceivedFrame& rx) noexcept;
+  void enter(NetworkState s, Nanos now) noexcept;
+  void run_network(Nanos now) noexcept;
+  void run_trial_request(Nanos now) noexcept;
+  void supervise(Nanos at) noexcept;
+  Slave* slave(std::uint8_t node) noexcept;
+  [[nodiscard]] NodeSet slaves_where(bool (*pred)(const Slave&)) const noexcept;
+
+  Transmitter tx_;
+  MasterConfig config_;
+  std::array<Slave, MasterConfig::kMaxSlaves> slaves_{};
+  NetworkState state_ = NetworkState::kDown;
+  Nanos phase_deadline_ = hal::kNever;
+  int attempts_ = 0;
+  HeartbeatProducer heartbeat_;
+  HeartbeatConsumer consumer_;
+  EmcyConsumer emcys_;
+  PdoCollector collector_;
+  hal::SyncCounter counter_{};
+  hal::SyncCounter next_counter_{};
+  bool have_sync_ = false;
+  TrialRequest trial_{};
+  Fault fault_{};
+  MasterCounters counters_{};
+};
+
+}  // namespace ilc::canopen

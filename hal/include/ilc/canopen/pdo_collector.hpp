@@ -1,0 +1,67 @@
+// Collects the TPDOs answering one SYNC: the six drives' feedback and the
+// camera's four points (or its FD frame). Every PDO carries the counter it
+// answers; a PDO of another SYNC (late, early), a second one of a node for the
+// same SYNC, or a malformed one is rejected with its reason and does not
+// disturb what was gathered.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ilc/hal/camera_feature_assembler.hpp"
+#include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/hal/message_id.hpp"
+#include "ilc/hal/sync_counter.hpp"
+
+namespace ilc::canopen {
+
+using hal::Nanos;
+
+enum class PdoVerdict : std::uint8_t {
+  kTaken,      // belongs to this cycle and was new
+  kStale,      // answers another SYNC
+  kDuplicate,  // this node/point was already received for this SYNC
+  kMalformed,  // a dictionary id whose payload does not decode
+  kNotAPdo,    // not a drive feedback / camera frame
+};
+
+class PdoCollector {
+ public:
+  static constexpr std::size_t kDrives = hal::dict::kDriveCount;
+  static constexpr std::uint8_t kAllDrives = (1U << kDrives) - 1U;
+
+  // Starts collecting the answers to SYNC `counter`, sent at `sent_at`.
+  void begin(hal::SyncCounter counter, Nanos sent_at) noexcept;
+  // Stops collecting: every PDO from now on is stale.
+  void end() noexcept { active_ = false; }
+  PdoVerdict accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept;
+
+  [[nodiscard]] bool active() const noexcept { return active_; }
+  [[nodiscard]] bool complete() const noexcept { return drives_missing_ == 0 && camera_.complete(); }
+  [[nodiscard]] std::uint8_t drives_missing() const noexcept { return drives_missing_; }  // bit j = joint j
+  [[nodiscard]] std::uint8_t camera_received() const noexcept { return camera_.received_mask(); }
+  [[nodiscard]] hal::SyncCounter counter() const noexcept { return counter_; }
+  [[nodiscard]] Nanos sent_at() const noexcept { return sent_at_; }
+  // Receive time of the newest PDO taken (sent_at when none).
+  [[nodiscard]] Nanos last_rx() const noexcept { return last_rx_; }
+
+  // Valid once complete().
+  [[nodiscard]] const std::array<double, kDrives>& positions() const noexcept { return positions_; }
+  [[nodiscard]] const std::array<double, kDrives>& velocities() const noexcept { return velocities_; }
+  [[nodiscard]] const std::array<std::uint8_t, kDrives>& statuswords() const noexcept { return statuswords_; }
+  [[nodiscard]] const hal::CameraFeatures& camera() const noexcept { return camera_.features(); }
+
+ private:
+  bool active_ = false;
+  hal::SyncCounter counter_{};
+  Nanos sent_at_ = 0;
+  Nanos last_rx_ = 0;
+  std::uint8_t drives_missing_ = kAllDrives;
+  std::array<double, kDrives> positions_{};
+  std::array<double, kDrives> velocities_{};
+  std::array<std::uint8_t, kDrives> statuswords_{};
+  hal::CameraFeatureAssembler camera_;
+};
+
+}  // namespace ilc::canopen

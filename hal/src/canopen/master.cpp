@@ -1,0 +1,405 @@
+#include "ilc/canopen/master.hpp"
+
+#include <cmath>
+
+#include "ilc/hal/emcy_codec.hpp"
+#include "ilc/hal/heartbeat_codec.hpp"
+#include "ilc/hal/message_id.hpp"
+#include "ilc/hal/sync_codec.hpp"
+
+namespace ilc::canopen {
+
+namespace dict = hal::dict;
+
+namespace {
+// At most this many frames per process() call: bounded work even on a
+// flooded bus (the rest is read at the next call).
+constexpr int kMaxFramesPerProcess = 256;
+}  // namespace
+
+Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
+    : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period) {
+  if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
+}
+
+bool Master::manages(std::uint8_t node) const noexcept {
+  for (std::size_t i = 0; i < config_.slave_count; ++i)
+    if (slaves_[i].node == node) return true;
+  return false;
+}
+
+Master::Slave* Master::slave(std::uint8_t node) noexcept {
+  for (std::size_t i = 0; i < config_.slave_count; ++i)
+    if (slaves_[i].node == node) return &slaves_[i];
+  return nullptr;
+}
+
+NodeSet Master::slaves_where(bool (*pred)(const Slave&)) const noexcept {
+  NodeSet s;
+  for (std::size_t i = 0; i < config_.slave_count; ++i)
+    if (pred(slaves_[i])) s.set(slaves_[i].node);
+  return s;
+}
+
+void Master::raise(const Fault& f) noexcept {
+  ++counters_.faults;
+  if (!fault_.any()) fault_ = f;
+}
+
+bool Master::send(const hal::CanFrame& frame) noexcept {
+  const hal::Status s = tx_.send(frame);
+  if (s == hal::Status::kOk) return true;
+  ++counters_.send_failures;
+  Fault f;
+  f.code = FaultCode::kSendFailed;
+  f.bus = s;
+  f.value = frame.id();
+  raise(f);
+  return false;
+}
+
+bool Master::send_nmt(dict::NmtCommand command, std::uint8_t node) noexcept {
+  const hal::NmtMessage m{command, node};
+  const auto frame = hal::encode_nmt(m);
+  if (!frame || !send(frame.value())) return false;
+  dict::NmtState next = dict::NmtState::PreOperational;  // reset node / communication: after the boot-up
+  if (command == dict::NmtCommand::Start) next = dict::NmtState::Operational;
+  if (command == dict::NmtCommand::Stop) next = dict::NmtState::Stopped;
+  for (std::size_t i = 0; i < config_.slave_count; ++i)
+    if (hal::nmt_addresses(m, slaves_[i].node)) slaves_[i].expected = next;
+  return true;
+}
+
+// --------------------------------------------------------------- receiving
+
+void Master::on_receive_status(hal::Status s) noexcept {
+  if (s == hal::Status::kErrorFrame || s == hal::Status::kBusOff) {
+    ++counters_.error_frames;
+    if (s == hal::Status::kBusOff) {
+      Fault f;
+      f.code = FaultCode::kBusOff;
+      f.bus = s;
+      raise(f);
+    }
+    return;
+  }
+  ++counters_.receive_errors;
+  Fault f;
+  f.code = FaultCode::kReceiveFailed;
+  f.bus = s;
+  raise(f);
+}
+
+void Master::on_frame(const hal::ReceivedFrame& rx) noexcept {
+  const hal::MessageId id = hal::identify(rx.frame);
+  switch (id.kind) {
+    case hal::MessageKind::Heartbeat: on_heartbeat(rx); return;
+    case hal::MessageKind::Emcy: {
+      const auto e = hal::decode_emcy(rx.frame);
+      if (!e) {
+        ++counters_.malformed_frames;
+        return;
+      }
+      ++counters_.emcy_received;
+      emcys_.on_emcy(e.value(), rx.timestamp);
+      if (e.value().code != dict::emcy_code::kErrorReset) {
+        Fault f;
+        f.code = FaultCode::kEmcy;
+        f.node = e.value().node;
+        f.value = e.value().code;
+        raise(f);
+      }
+      return;
+    }
+    case hal::MessageKind::DriveFeedback:
+    case hal::MessageKind::CameraPoint:
+    case hal::MessageKind::CameraFeaturesFd:
+      switch (collector_.accept(rx, id)) {
+        case PdoVerdict::kTaken: break;
+        case PdoVerdict::kStale: ++counters_.stale_replies; break;
+        case PdoVerdict::kDuplicate: ++counters_.duplicate_replies; break;
+        case PdoVerdict::kMalformed: ++counters_.malformed_frames; break;
+        case PdoVerdict::kNotAPdo: ++counters_.unexpected_frames; break;
+      }
+      return;
+    case hal::MessageKind::TrialStatus: on_trial_status(rx); return;
+    default: ++counters_.unexpected_frames; return;
+  }
+}
+
+void Master::on_heartbeat(const hal::ReceivedFrame& rx) noexcept {
+  const auto hb = hal::decode_heartbeat(rx.frame);
+  if (!hb) {
+    ++counters_.malformed_frames;
+    return;
+  }
+  Slave* s = slave(hb.value().node);
+  if (s == nullptr) return;  // another master or tool on the bus
+  s->heard = true;
+  const bool boot_up = hb.value().state == dict::NmtState::BootUp;
+  if (boot_up) s->booted = true;
+  // A boot-up message means the node just finished initialising into PreOperational.
+  s->reported = boot_up ? dict::NmtState::PreOperational : hb.value().state;
+  (void)consumer_.on_heartbeat(hb.value(), rx.timestamp);
+  if (state_ == NetworkState::kOperational && boot_up) {
+    // The node reset itself: it is pre-operational now and would stay silent.
+    ++counters_.nodes_restarted;
+    Fault f;
+    f.code = FaultCode::kNodeRebooted;
+    f.node = s->node;
+    raise(f);
+    (void)send_nmt(dict::NmtCommand::Start, s->node);
+  }
+}
+
+void Master::on_trial_status(const hal::ReceivedFrame& rx) noexcept {
+  const auto st = hal::decode_trial_status(rx.frame);
+  if (!st) {
+    ++counters_.malformed_frames;
+    return;
+  }
+  if (trial_.state == RequestState::kPending && st.value().trial_index == trial_.control.trial_index &&
+      st.value().state == trial_.expected) {
+    trial_.state = RequestState::kDone;
+    trial_.deadline = hal::kNever;
+    return;
+  }
+  ++counters_.stale_replies;  // an answer to an earlier request, or a refusal (the request is retried)
+}
+
+// --------------------------------------------------------------- NMT
+
+void Master::enter(NetworkState s, Nanos now) noexcept {
+  state_ = s;
+  attempts_ = 0;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    slaves_[i].heard = false;
+    slaves_[i].booted = false;
+  }
+  switch (s) {
+    case NetworkState::kWaitingForHeartbeats:
+      phase_deadline_ = hal::add_saturating(now, config_.bringup_timeout);
+      break;
+    case NetworkState::kResetting:
+      consumer_.unwatch_all();
+      ++attempts_;
+      phase_deadline_ = hal::add_saturating(now, config_.ack_timeout);
+      (void)send_nmt(dict::NmtCommand::ResetNode, dict::kNmtAllNodes);
+      break;
+    case NetworkState::kStarting:
+      ++attempts_;
+      phase_deadline_ = hal::add_saturating(now, config_.heartbeat_period + config_.ack_timeout);
+      (void)send_nmt(dict::NmtCommand::Start, dict::kNmtAllNodes);
+      break;
+    case NetworkState::kOperational:
+      phase_deadline_ = hal::kNever;
+      for (std::size_t i = 0; i < config_.slave_count; ++i)
+        (void)consumer_.watch(slaves_[i].node, config_.slave_heartbeat_timeout, now);
+      break;
+    case NetworkState::kPreOperational:
+    case NetworkState::kDown:
+    case NetworkState::kFailed:
+      phase_deadline_ = hal::kNever;
+      consumer_.unwatch_all();
+      break;
+  }
+}
+
+void Master::bring_up(Nanos now) noexcept {
+  if (config_.produce_heartbeat && heartbeat_.next_due() == hal::kNever) heartbeat_.boot(now);
+  enter(NetworkState::kWaitingForHeartbeats, now);
+  run_network(now);
+}
+
+void Master::start_network(Nanos now) noexcept {
+  if (config_.produce_heartbeat && heartbeat_.next_due() == hal::kNever) heartbeat_.boot(now);
+  enter(NetworkState::kStarting, now);
+  run_network(now);
+}
+
+void Master::enter_pre_operational(Nanos now) noexcept {
+  (void)send_nmt(dict::NmtCommand::EnterPreOperational, dict::kNmtAllNodes);
+  collector_.end();
+  enter(NetworkState::kPreOperational, now);
+}
+
+void Master::run_network(Nanos now) noexcept {
+  auto all = [&](bool (*pred)(const Slave&)) { return slaves_where(pred).count() == config_.slave_count; };
+  switch (state_) {
+    case NetworkState::kWaitingForHeartbeats:
+      if (all([](const Slave& s) { return s.heard; })) {
+        enter(NetworkState::kResetting, now);
+      } else if (now >= phase_deadline_) {
+        Fault f;
+        f.code = FaultCode::kBringUpTimeout;
+        f.nodes = slaves_where([](const Slave& s) { return !s.heard; });
+        raise(f);
+        enter(NetworkState::kFailed, now);
+      }
+      break;
+    case NetworkState::kResetting:
+    case NetworkState::kStarting: {
+      const bool resetting = state_ == NetworkState::kResetting;
+      const bool done = resetting ? all([](const Slave& s) { return s.booted; })
+                                  : all([](const Slave& s) {
+                                      return s.heard && s.reported == dict::NmtState::Operational &&
+                                             s.expected == dict::NmtState::Operational;
+                                    });
+      if (done) {
+        enter(resetting ? NetworkState::kStarting : NetworkState::kOperational, now);
+        break;
+      }
+      if (now < phase_deadline_) break;
+      if (attempts_ < config_.ack_attempts) {
+        ++counters_.ack_retries;
+        const int a = attempts_;
+        enter(state_, now);  // resends the command
+        attempts_ = a + 1;
+        break;
+      }
+      ++counters_.ack_timeouts;
+      Fault f;
+      f.code = FaultCode::kNmtTimeout;
+      f.nodes = resetting ? slaves_where([](const Slave& s) { return !s.booted; })
+                          : slaves_where([](const Slave& s) { return s.reported != dict::NmtState::Operational; });
+      raise(f);
+      enter(NetworkState::kFailed, now);
+      break;
+    }
+    default: break;
+  }
+}
+
+void Master::supervise(Nanos at) noexcept {
+  if (state_ != NetworkState::kOperational) return;
+  const HeartbeatConsumer::Changes c = consumer_.update(at);
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    if (!c.lost.test(slaves_[i].node)) continue;
+    ++counters_.nodes_lost;
+    Fault f;
+    f.code = FaultCode::kHeartbeatLost;
+    f.node = slaves_[i].node;
+    raise(f);
+  }
+}
+
+// --------------------------------------------------------------- cycle
+
+bool Master::send_sync(Nanos now) noexcept {
+  (void)now;
+  const hal::SyncCounter c = next_counter_;
+  if (!send(hal::encode_sync(c))) return false;
+  counter_ = c;
+  next_counter_ = c.next();
+  have_sync_ = true;
+  ++counters_.syncs_sent;
+  collector_.begin(c, now);
+  return true;
+}
+
+bool Master::send_setpoints(const std::array<double, dict::kDriveCount>& velocity, hal::DriveControl control,
+                            bool saturate) noexcept {
+  std::array<hal::CanFrame, dict::kDriveCount> frames;
+  std::uint64_t saturated = 0;
+  for (std::size_t j = 0; j < dict::kDriveCount; ++j) {
+    double v = velocity[j];
+    if (saturate && std::isfinite(v) && std::fabs(v) > dict::kTargetVelocityMax) {
+      v = std::copysign(dict::kTargetVelocityMax, v);
+      ++saturated;
+    }
+    const auto f = hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
+    if (!f) {
+      ++counters_.setpoints_rejected;
+      Fault fault;
+      fault.code = FaultCode::kSetpointNotEncodable;
+      fault.value = static_cast<std::uint32_t>(j + 1);
+      fault.node = dict::drive_node(j);
+      fault.sync = counter_.value();
+      raise(fault);
+      return false;
+    }
+    frames[j] = f.value();
+  }
+  counters_.setpoints_saturated += saturated;
+  for (const hal::CanFrame& f : frames) {
+    if (!send(f)) return false;
+    ++counters_.setpoints_sent;
+  }
+  return true;
+}
+
+// --------------------------------------------------------------- trial control
+
+void Master::request_trial(std::uint16_t index, dict::TrialCommand command, dict::TrialState expected,
+                           Nanos now) noexcept {
+  trial_ = TrialRequest{};
+  trial_.state = RequestState::kPending;
+  trial_.control = {index, command};
+  trial_.expected = expected;
+  trial_.deadline = now;  // the first attempt goes out now
+  run_trial_request(now);
+}
+
+void Master::run_trial_request(Nanos now) noexcept {
+  if (trial_.state != RequestState::kPending || now < trial_.deadline) return;
+  if (trial_.attempts >= config_.ack_attempts) {
+    ++counters_.ack_timeouts;
+    trial_.state = RequestState::kFailed;
+    trial_.deadline = hal::kNever;
+    Fault f;
+    f.code = FaultCode::kTrialControlTimeout;
+    f.node = dict::kWorldNode;
+    f.value = trial_.control.trial_index;
+    raise(f);
+    return;
+  }
+  if (trial_.attempts > 0) ++counters_.ack_retries;
+  ++trial_.attempts;
+  trial_.deadline = hal::add_saturating(now, config_.ack_timeout);
+  const auto frame = hal::encode_trial_control(trial_.control);
+  if (frame) (void)send(frame.value());
+}
+
+// --------------------------------------------------------------- the loop
+
+Nanos Master::process(Nanos now) noexcept {
+  hal::ReceivedFrame rx;
+  bool drained = false;
+  Nanos newest = now;
+  for (int i = 0; i < kMaxFramesPerProcess; ++i) {
+    const hal::Status s = tx_.bus().receive(rx, 0);
+    if (s == hal::Status::kOk) {
+      on_frame(rx);
+      newest = rx.timestamp;
+      continue;
+    }
+    if (s == hal::Status::kWouldBlock || s == hal::Status::kTimeout) {
+      drained = true;
+      break;
+    }
+    on_receive_status(s);
+    if (s != hal::Status::kErrorFrame && s != hal::Status::kBusOff) break;  // link down: read again later
+  }
+  // Frames arrive in order: with the queue read empty, every heartbeat sent
+  // before `now` has been seen; otherwise judge at the newest frame read.
+  supervise(drained ? now : newest);
+  if (config_.produce_heartbeat) {
+    hal::CanFrame hb;
+    const dict::NmtState own = dict::NmtState::Operational;
+    if (heartbeat_.due(now, own, hb) && send(hb)) ++counters_.heartbeats_sent;
+  }
+  run_network(now);
+  run_trial_request(now);
+
+  Nanos next = heartbeat_.next_due();
+  if (state_ == NetworkState::kOperational) {
+    const Nanos d = consumer_.next_deadline();
+    if (d < next) next = d;
+  }
+  if (network_busy() && phase_deadline_ < next) next = phase_deadline_;
+  if (trial_.state == RequestState::kPending && trial_.deadline < next) next = trial_.deadline;
+  return next;
+}
+
+}  // namespace ilc::canopen

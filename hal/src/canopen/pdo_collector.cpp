@@ -1,0 +1,48 @@
+#include "ilc/canopen/pdo_collector.hpp"
+
+#include "ilc/hal/drive_feedback_codec.hpp"
+
+namespace ilc::canopen {
+
+void PdoCollector::begin(hal::SyncCounter counter, Nanos sent_at) noexcept {
+  active_ = true;
+  counter_ = counter;
+  sent_at_ = sent_at;
+  last_rx_ = sent_at;
+  drives_missing_ = kAllDrives;
+  camera_.begin(counter);
+}
+
+PdoVerdict PdoCollector::accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept {
+  if (id.kind == hal::MessageKind::DriveFeedback && hal::dict::is_drive_node(id.node)) {
+    if (!active_) return PdoVerdict::kStale;
+    const auto fb = hal::decode_drive_feedback(rx.frame, id.node, counter_);
+    if (!fb) return fb.status() == hal::CodecStatus::kWrongSyncCounter ? PdoVerdict::kStale : PdoVerdict::kMalformed;
+    const std::size_t j = hal::dict::joint_of(id.node);
+    const auto bit = static_cast<std::uint8_t>(1U << j);
+    if ((drives_missing_ & bit) == 0) return PdoVerdict::kDuplicate;
+    drives_missing_ = static_cast<std::uint8_t>(drives_missing_ & ~bit);
+    positions_[j] = fb.value().position;
+    velocities_[j] = fb.value().velocity;
+    statuswords_[j] = fb.value().statusword;
+    if (rx.timestamp > last_rx_) last_rx_ = rx.timestamp;
+    return PdoVerdict::kTaken;
+  }
+  if (id.kind == hal::MessageKind::CameraPoint || id.kind == hal::MessageKind::CameraFeaturesFd) {
+    if (!active_) return PdoVerdict::kStale;
+    const std::uint8_t before = camera_.received_mask();
+    const hal::CodecStatus cs =
+        id.kind == hal::MessageKind::CameraPoint ? camera_.accept(rx.frame) : camera_.accept_fd(rx.frame);
+    if (cs == hal::CodecStatus::kOk) {
+      if (rx.timestamp > last_rx_) last_rx_ = rx.timestamp;
+      return PdoVerdict::kTaken;
+    }
+    if (cs == hal::CodecStatus::kWrongSyncCounter) return PdoVerdict::kStale;
+    // The assembler reports a point it already has as kOutOfRange.
+    if (cs == hal::CodecStatus::kOutOfRange && before != 0) return PdoVerdict::kDuplicate;
+    return PdoVerdict::kMalformed;
+  }
+  return PdoVerdict::kNotAPdo;
+}
+
+}  // namespace ilc::canopen

@@ -10,8 +10,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
-# A bare-metal toolchain (CMAKE_SYSTEM_NAME Generic) builds only the core and
-# the firmware example: there is no OS for the HAL, the simulator or the tools.
+# A bare-metal toolchain (CMAKE_SYSTEM_NAME Generic) builds the core, the
+# portable parts of hal/ (frames, codecs, the CANopen layer) and sim/ (the
+# simulated cell) and the firmware example: there is no OS for the rest.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(ILC_HOSTED OFF)
 else()
@@ -20,8 +21,8 @@ endif()
 
 option(ILC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(ILC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
-option(ILC_BUILD_HAL "Build hal/ (CAN frames, bus backends, CANopen dictionary)" ${ILC_HOSTED})
-option(ILC_BUILD_SIM "Build sim/ (simulated arm, drives and camera)" ${ILC_HOSTED})
+option(ILC_BUILD_HAL "Build hal/ (CAN frames, buses, the CANopen layer; its portable part on bare metal)" ON)
+option(ILC_BUILD_SIM "Build sim/ (simulated world, cell and experiment; only the portable cell on bare metal)" ON)
 option(ILC_BUILD_TOOLS "Build tools/ (demo, trainer, benchmarks)" ${ILC_HOSTED})
 option(ILC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ILC_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)

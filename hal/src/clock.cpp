@@ -44,4 +44,11 @@ Nanos to_monotonic(Nanos stamp) {
   return to_monotonic(stamp, best_real, best_mid);
 }
 
+Nanos wall_clock_offset() {
+  const Nanos before = monotonic_now();
+  const Nanos real = realtime_now();
+  const Nanos after = monotonic_now();
+  return real - (before + (after - before) / 2);
+}
+
 }  // namespace ilc::hal

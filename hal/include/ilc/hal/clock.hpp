@@ -23,4 +23,8 @@ namespace ilc::hal {
 [[nodiscard]] Nanos to_monotonic(Nanos stamp, Nanos realtime_at_sample,
                                          Nanos monotonic_at_sample);
 
+// realtime_now() - monotonic_now(), sampled now (the realtime read bracketed
+// by two monotonic reads): add it to a monotonic stamp to get the wall clock.
+[[nodiscard]] Nanos wall_clock_offset();
+
 }  // namespace ilc::hal

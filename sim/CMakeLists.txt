@@ -1,6 +1,29 @@
 # sim/: the simulated world of the paper's visual-servoing example (PUMA 560
 # arm holding a cube, static pinhole camera, velocity drives, the teacher's
-# demonstration). Host-side code: it uses the heap and exceptions.
+# demonstration), the simulated cell on a CAN bus, and the experiment.
+#
+#   ilc_sim_cell (ilc::sim_cell)  header-only, portable (no heap, no exceptions): the
+#                                 simulated cell of CANopen slaves around a plant, its
+#                                 SYNC-driven loop, the co-simulation of master and cell
+#                                 in one thread. The firmware example uses it.
+#   ilc_sim (ilc::sim)            host: the world itself (heap and exceptions), the world
+#                                 as a plant, the in-process cell, the direct cell
+#   ilc_experiment (ilc::experiment)  host: the paper's experiment (configuration, runner,
+#                                 result files) that ilc-demo, ilc-train and ilc-sim share
+add_library(ilc_sim_cell INTERFACE)
+add_library(ilc::sim_cell ALIAS ilc_sim_cell)
+target_include_directories(ilc_sim_cell INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ilc_sim_cell INTERFACE ilc::hal)
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  return()
+endif()
+
+# The synthetic paper-sized plant and its controller set-up (header-only; the
+# determinism scenario's source is compiled by each of its programs).
+add_library(ilc_synthetic_plant INTERFACE)
+target_include_directories(ilc_synthetic_plant INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ilc_synthetic_plant INTERFACE ilc::core)
+
 add_library(ilc_sim
   src/arm_kinematics.cpp
   src/held_cube.cpp
@@ -16,11 +39,25 @@ add_library(ilc_sim
   src/teacher_csv.cpp
   src/random_teacher.cpp
   src/world_config.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/in_process_cell.cpp
+  src/cell_thread.cpp)
 add_library(ilc::sim ALIAS ilc_sim)
 set_target_properties(ilc_sim PROPERTIES EXPORT_NAME sim)
 target_include_directories(ilc_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ilc_sim PUBLIC cxx_std_20)
-target_link_libraries(ilc_sim PUBLIC ilc_eigen_config PRIVATE ilc_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(ilc_sim PUBLIC ilc_eigen_config ilc_sim_cell ilc::hal Threads::Threads PRIVATE ilc_warnings)
+
+add_library(ilc_experiment STATIC
+  src/experiment/experiment_config.cpp
+  src/experiment/experiment_options.cpp
+  src/experiment/experiment_runner.cpp
+  src/experiment/experiment_session.cpp
+  src/experiment/output_directory.cpp
+  src/experiment/results_writer.cpp
+  src/experiment/stop_signal.cpp)
+add_library(ilc::experiment ALIAS ilc_experiment)
+target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc_warnings)

@@ -1,0 +1,98 @@
+// Every parameter of the paper's experiment (section 5), in one place.
+//
+// Sources, in order: built-in defaults (the paper's values) <- a config file
+// (`key = value` lines, see paper.conf) <- command-line overrides
+// (`--set key=value` or the shortcut options of ilc-demo). Unknown keys,
+// malformed values and out-of-range values are errors with the file and line
+// (or the option) named, reported before anything runs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ilc/sim/demonstration.hpp"
+#include "ilc/sim/world_config.hpp"
+
+namespace ilc::experiment {
+
+enum class KernelChoice { kConstant, kFirstOrder };
+enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights, kDesiredVelocityOffset };
+enum class LearningSignalChoice { kInnovationPole, kClosedLoop };
+enum class VelocityPrior { kZero, kDesired };
+
+struct IlcSettings {
+  double k2 = 3.0;          // K2 in (24)
+  double f = 10.0;          // F, desired-velocity kernel gain, law (9)
+  double f_j = 2.0;         // F_J, Jacobian kernel gain, law (20) (constant term, bounded)
+  double f_jprime = 2.0;    // gain of law (13) for the first-order terms J' (unbounded in the paper)
+  double eps_m = 3e-4;      // permitted region Omega_M [m on the sensor, 8-vector norm]
+  double eps_d = 3e-5;      // desired region Omega_D
+  double eps_f = 5e-7;      // deadzone width, every component
+  bool one_step_ahead = true;
+  GeneralisationChoice generalisation = GeneralisationChoice::kAverageVelocity;
+  int generalisation_window = 6;  // rows averaged: t = 1.2 .. 1.3 s in the paper
+  double solver_damping = 16 * 2.220446049250313e-16;  // relative damping of the least-norm solve
+  double innovation_pole = 0.0;  // innovation learning, 0 = the paper's laws (ilc_params.hpp)
+  // Options for a real cell (ilc_params.hpp; the defaults are the paper's law).
+  int learning_lead = 0;
+  LearningSignalChoice learning_signal = LearningSignalChoice::kInnovationPole;
+  bool predict_in_flight = false;
+  double correction_damping = -1.0;
+  double gain_decay = 0.0;
+  double gain_floor = 0.0;
+  double correction_decay = 0.0;
+  // Initial xdot_d_hat: zero (the paper) or the desired trajectory's own
+  // velocity for each row (IlcController::desired_velocity).
+  VelocityPrior velocity_prior = VelocityPrior::kZero;
+  // Bounded identification (18) of xdot_d_hat: per sample, the recorded
+  // demonstration's finite-difference velocity +- this fraction of each
+  // component's largest |velocity|; negative = unbounded (the paper's choice).
+  double velocity_bound = -1.0;
+  KernelChoice kernel = KernelChoice::kConstant;
+  double kernel_zero = 0.0;  // a of the first-order kernel
+};
+
+struct BroydenSettings {
+  double s = 0.01;
+  double k = 13.0;
+  double solver_damping = 16 * 2.220446049250313e-16;
+};
+
+struct ExperimentConfig {
+  int trials = 25;
+  std::vector<std::string> methods = {"ilc", "broyden"};
+  IlcSettings ilc;
+  BroydenSettings broyden;
+  // the simulated world
+  double noise_px = 0.0;
+  int latency_frames = 0;
+  std::uint64_t seed = 1;
+  double bound_fraction = 0.5;  // eq. (23)
+  double drive_lag_s = 0.0;
+  // the scenario (docs/experiment.md, "Scenarios"); the defaults are the built-in one
+  std::string demonstration_file;                     // sim.demonstration; empty = the preset
+  std::vector<sim::Submovement> demonstration_rows;   // the file's rows, read when the key is set
+  sim::JointVector start_joints = sim::demonstration_preset(sim::DemonstrationPreset::kSweepAndLift).start_joints;
+  double camera_distance = 0.0;    // [m] from the look-at point; 0 = the built-in camera as it is
+  double drive_accel_limit = 0.0;  // [rad/s^2], every joint; 0 = no limit
+  sim::Transport transport = sim::Transport::kIdeal;
+  sim::DemonstrationLatency demonstration_latency = sim::DemonstrationLatency::kCamera;
+  std::string out_dir = "out/demo";
+};
+
+// Apply one `key = value` setting; returns an empty string on success or the
+// reason it was rejected.
+std::string apply_setting(ExperimentConfig& cfg, const std::string& key, const std::string& value);
+
+// Parse a config file into cfg (on top of what cfg holds). Returns an empty
+// string or "file:line: reason".
+std::string load_config_file(ExperimentConfig& cfg, const std::string& path);
+
+// Cross-field checks (eps_d < eps_m, eps_d > ||eps_f||, ...). Empty or reason.
+std::string validate(const ExperimentConfig& cfg);
+
+// The keys with their meaning and current value, for --help and the run log.
+std::string describe(const ExperimentConfig& cfg);
+
+}  // namespace ilc::experiment

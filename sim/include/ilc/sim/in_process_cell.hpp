@@ -1,0 +1,125 @@
+// The whole cell in one process and one thread, through the CAN dictionary:
+// the CANopen master (canopen::Master behind canopen::CellHardware, the
+// cycle executor's hardware) and the simulated cell (SimulatedCell around a
+// sim::World, driven by SYNC through its own CellLoop) on two endpoints of a
+// hal::LoopbackMedium with a manual clock, run as a co-simulation
+// (co_simulation.hpp): the cell answers each SYNC at the instant it was sent,
+// and time moves to the next instant either side has work whenever the master
+// waits. A run is therefore exactly reproducible, and with a 20 ms period its
+// log shows the real cycle's spacing. This is what ilc-demo runs; over
+// SocketCAN, ilc-sim and ilc-train run the same two halves as two processes
+// and must produce the same trial table.
+//
+// Optionally a third, unfiltered endpoint taps the medium like `candump -L`
+// and writes every frame, in bus order, to a log.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/canopen/master.hpp"
+#include "ilc/hal/candump_format.hpp"
+#include "ilc/hal/loopback_bus.hpp"
+#include "ilc/loop/clock_trigger.hpp"
+#include "ilc/loop/cycle_executor.hpp"
+#include "ilc/sim/cell_loop.hpp"
+#include "ilc/sim/co_simulation.hpp"
+#include "ilc/sim/world.hpp"
+#include "ilc/sim/world_plant.hpp"
+
+namespace ilc::sim {
+
+struct InProcessCellOptions {
+  bool world_node = true;  // the simulator's trial supervisor resets the world; false: the return move does
+  Nanos period = hal::dict::kControlPeriod;  // the master's SYNC period (simulated time: free)
+  canopen::MasterConfig master = canopen::MasterConfig::cell(true);  // its slave list follows world_node
+  canopen::CellConfig cell{};                                        // its world_node follows world_node
+  SimulatedCellConfig slaves{};                                      // its world_node follows world_node
+  std::FILE* log = nullptr;  // candump log of all traffic (the caller owns the stream)
+  const char* log_interface = "loopback";
+};
+
+class InProcessCell {
+ public:
+  // The cell side's clock: the medium's manual clock.
+  struct MediumClock {
+    hal::LoopbackMedium* medium;
+    Nanos now() noexcept { return medium->now(); }
+    bool sleep_until(Nanos t) noexcept {
+      const Nanos n = medium->now();
+      if (t > n) medium->advance(t - n);
+      return true;
+    }
+  };
+  using Slaves = CellLoop<WorldPlant, MediumClock>;
+
+  // The co-simulation's peer: the cell loop, and the log tap after it.
+  struct Peer {
+    InProcessCell* owner;
+    std::uint64_t service() noexcept;
+    [[nodiscard]] Nanos next_timer() const noexcept { return owner->slaves_.next_timer(); }
+  };
+  using CoSim = CoSimulation<hal::LoopbackMedium, Peer>;
+  using Clock = CoSim::Clock;
+  using Hardware = canopen::CellHardware<Clock>;
+  using Trigger = loop::ClockTrigger<Clock>;
+
+  // Throws sim::ConfigError for an invalid world configuration.
+  explicit InProcessCell(const WorldConfig& world_config, InProcessCellOptions options = {});
+  ~InProcessCell();
+  InProcessCell(const InProcessCell&) = delete;
+  InProcessCell& operator=(const InProcessCell&) = delete;
+
+  // The master's side.
+  Hardware& hardware() { return hardware_; }
+  Trigger& trigger() { return trigger_; }
+  Clock& clock() { return clock_; }
+  canopen::Master& master() { return master_; }
+  canopen::CellImage& image() { return image_; }
+  [[nodiscard]] loop::ExecutorConfig executor_config() const;
+  bool bring_up() { return hardware_.bring_up(); }
+  void shut_down() { hardware_.shut_down(); }
+
+  // The cell's side.
+  [[nodiscard]] const Slaves::Cell& slaves() const { return slaves_.cell(); }
+  [[nodiscard]] const Slaves& cell_loop() const { return slaves_; }
+  [[nodiscard]] const World& world() const { return world_; }
+  hal::LoopbackMedium& medium() { return *medium_; }
+  [[nodiscard]] const std::shared_ptr<hal::LoopbackMedium>& shared_medium() const { return medium_; }
+  hal::LoopbackBus& master_endpoint() { return master_bus_; }
+  hal::LoopbackBus& cell_endpoint() { return cell_bus_; }
+  [[nodiscard]] const InProcessCellOptions& options() const { return options_; }
+
+  // Hands what the tap has seen so far to the log writer (also done after
+  // every service of the cell and at destruction).
+  void flush_log();
+  // flush_log(), then writes everything to the stream: true if every line of
+  // the run reached it.
+  [[nodiscard]] bool finish_log();
+  [[nodiscard]] std::size_t log_lines() const { return writer_ ? writer_->lines_written() : 0; }
+  [[nodiscard]] std::size_t log_lines_lost() const { return writer_ ? writer_->lines_lost() : 0; }
+
+ private:
+  InProcessCellOptions options_;
+  std::shared_ptr<hal::LoopbackMedium> medium_;
+  MediumClock medium_clock_;
+  hal::LoopbackBus master_bus_;
+  hal::LoopbackBus cell_bus_;
+  std::optional<hal::LoopbackBus> tap_;
+  std::optional<hal::CandumpWriter> writer_;
+  World world_;
+  WorldPlant plant_;
+  Slaves slaves_;
+  Peer peer_;
+  CoSim cosim_;
+  CoSim::Bus bus_;
+  Clock clock_;
+  canopen::Master master_;
+  canopen::CellImage image_{};
+  Hardware hardware_;
+  Trigger trigger_;
+};
+
+}  // namespace ilc::sim

@@ -1,0 +1,52 @@
+// sim::World as the plant of a SimulatedCell (simulated_cell.hpp): the arm's
+// joints and the camera's features in the arrays the CAN slaves speak, one
+// period of integration per step with the drives' commanded velocities, and
+// the trial reset the world node asks for.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ilc/sim/world.hpp"
+
+namespace ilc::sim {
+
+class WorldPlant {
+ public:
+  explicit WorldPlant(World& world) noexcept : world_(world) {}
+
+  [[nodiscard]] std::array<double, 6> joints() const noexcept { return to_array(world_.joint_positions()); }
+  [[nodiscard]] std::array<double, 6> joint_velocities() const noexcept { return to_array(world_.joint_velocities()); }
+  [[nodiscard]] std::array<double, 8> features() const noexcept {
+    std::array<double, 8> f{};
+    for (int i = 0; i < 8; ++i) f[static_cast<std::size_t>(i)] = world_.camera_features()(i);
+    return f;
+  }
+  // The camera measured the cube (in front of it).
+  [[nodiscard]] bool features_measured() const noexcept { return world_.camera_measurement().in_front; }
+
+  // One period with velocity set-points u (finite: they come from the drive
+  // codec). Returns the joints whose set-point the drives clamped.
+  std::array<bool, 6> step(const std::array<double, 6>& u) noexcept {
+    JointVector v;
+    for (int j = 0; j < 6; ++j) v(j) = u[static_cast<std::size_t>(j)];
+    const DriveStepReport r = world_.apply_joint_velocity(v);
+    std::array<bool, 6> clamped{};
+    for (std::size_t j = 0; j < 6; ++j) clamped[j] = r.velocity_saturated[j];
+    return clamped;
+  }
+
+  void reset_trial(std::uint16_t trial) noexcept { world_.reset_trial(trial); }
+
+  World& world() noexcept { return world_; }
+
+ private:
+  static std::array<double, 6> to_array(const JointVector& v) noexcept {
+    std::array<double, 6> a{};
+    for (int j = 0; j < 6; ++j) a[static_cast<std::size_t>(j)] = v(j);
+    return a;
+  }
+  World& world_;
+};
+
+}  // namespace ilc::sim

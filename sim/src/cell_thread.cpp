@@ -1,0 +1,43 @@
+#include "ilc/sim/cell_thread.hpp"
+
+#include <chrono>
+
+#include "ilc/hal/clock.hpp"
+#include "ilc/hal/node_filters.hpp"
+#include "ilc/loop/spsc_ring.hpp"
+
+namespace ilc::sim {
+
+// The loop's records: a ring drained after stop(), so it is large (a run of
+// the experiment fits: 25 trials of two methods with their return moves are
+// about 20 000 SYNCs; beyond 65 536 the newest are dropped and counted).
+struct CellThread::Records : loop::SpscRing<Loop::Record, 65536> {};
+
+Nanos CellThread::SteadyClock::now() noexcept { return hal::monotonic_now(); }
+
+bool CellThread::SteadyClock::sleep_until(Nanos t) noexcept {
+  const Nanos d = t - now();
+  if (d > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(d));
+  return true;
+}
+
+CellThread::CellThread(std::shared_ptr<hal::LoopbackMedium> medium, const WorldConfig& world_config,
+                       const SimulatedCellConfig& config)
+    : bus_(std::move(medium), "sim"), world_(world_config), plant_(world_) {
+  (void)bus_.set_filters(hal::cell_filters(config.world_node).view());
+  loop_ = std::make_unique<Loop>(plant_, bus_, clock_, config, loop::seconds(3600), &stop_);
+  ring_ = std::make_unique<Records>();
+  thread_ = std::thread([this] { (void)loop_->run_until_stopped(*ring_); });
+}
+
+CellThread::~CellThread() { stop(); }
+
+void CellThread::stop() {
+  stop_.store(true);
+  if (!thread_.joinable()) return;
+  thread_.join();
+  Loop::Record r;
+  while (ring_->pop(r)) records_.push_back(r.payload);
+}
+
+}  // namespace ilc::sim

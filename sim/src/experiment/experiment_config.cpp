@@ -1,0 +1,366 @@
+#include "ilc/experiment/experiment_config.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "ilc/sim/pinhole_camera.hpp"
+#include "ilc/sim/teacher_csv.hpp"
+
+namespace ilc::experiment {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::string parse_double(const std::string& v, double lo, double hi, double& out) {
+  if (v.empty()) return "empty value";
+  char* end = nullptr;
+  errno = 0;
+  const double d = std::strtod(v.c_str(), &end);
+  if (*end != '\0') return "'" + v + "' is not a number";
+  std::ostringstream o;
+  if (errno == ERANGE) {  // a number, but not one a double holds: say which way
+    o << "'" << v << "' "
+      << (std::fabs(d) > 1 ? "overflows a double (beyond 1.8e308)"
+                           : "underflows: it is below the smallest normal double, 2.2e-308")
+      << "; allowed: [" << lo << ", " << hi << "]";
+    return o.str();
+  }
+  if (!std::isfinite(d)) return "'" + v + "' is not finite";
+  if (d < lo || d > hi) {
+    o << "'" << v << "' is outside [" << lo << ", " << hi << "]";
+    return o.str();
+  }
+  out = d;
+  return {};
+}
+
+std::string parse_int(const std::string& v, long lo, long hi, long& out) {
+  if (v.empty()) return "empty value";
+  char* end = nullptr;
+  errno = 0;
+  const long d = std::strtol(v.c_str(), &end, 10);
+  if (*end != '\0' || errno == ERANGE) return "'" + v + "' is not an integer";
+  if (d < lo || d > hi) return "'" + v + "' is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  out = d;
+  return {};
+}
+
+std::string parse_bool(const std::string& v, bool& out) {
+  if (v == "1" || v == "true" || v == "on" || v == "yes") return out = true, std::string{};
+  if (v == "0" || v == "false" || v == "off" || v == "no") return out = false, std::string{};
+  return "'" + v + "' is not a boolean (true/false)";
+}
+
+struct Key {
+  const char* help;
+  std::function<std::string(ExperimentConfig&, const std::string&)> set;
+  std::function<std::string(const ExperimentConfig&)> get;
+};
+
+std::string num(double d) {
+  std::ostringstream o;
+  o << d;
+  return o.str();
+}
+
+const std::map<std::string, Key>& keys() {
+  static const std::map<std::string, Key> k = {
+      {"trials", {"trials per method",
+                  [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 10000, x); if (e.empty()) c.trials = int(x); return e; },
+                  [](const ExperimentConfig& c) { return std::to_string(c.trials); }}},
+      {"methods", {"comma-separated list of ilc, broyden",
+                   [](ExperimentConfig& c, const std::string& v) {
+                     std::vector<std::string> m;
+                     std::stringstream ss(v);
+                     std::string item;
+                     while (std::getline(ss, item, ',')) {
+                       item = trim(item);
+                       if (item != "ilc" && item != "broyden") return "unknown method '" + item + "' (ilc, broyden)";
+                       m.push_back(item);
+                     }
+                     if (m.empty()) return std::string("no method given");
+                     c.methods = m;
+                     return std::string{};
+                   },
+                   [](const ExperimentConfig& c) { std::string s; for (auto& m : c.methods) s += (s.empty() ? "" : ",") + m; return s; }}},
+      {"ilc.k2", {"K2, feedback gain of (24) [1/s]",
+                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.ilc.k2); },
+                  [](const ExperimentConfig& c) { return num(c.ilc.k2); }}},
+      {"ilc.f", {"F, desired-velocity learning gain, law (9)",
+                 [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.ilc.f); },
+                 [](const ExperimentConfig& c) { return num(c.ilc.f); }}},
+      {"ilc.f_j", {"F_J, Jacobian learning gain, laws (13)/(20)",
+                   [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.ilc.f_j); },
+                   [](const ExperimentConfig& c) { return num(c.ilc.f_j); }}},
+      {"ilc.eps_m", {"permitted region Omega_M, image-error norm [m on the sensor]",
+                     [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-12, 1, c.ilc.eps_m); },
+                     [](const ExperimentConfig& c) { return num(c.ilc.eps_m); }}},
+      {"ilc.eps_d", {"desired region Omega_D [m on the sensor]",
+                     [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-12, 1, c.ilc.eps_d); },
+                     [](const ExperimentConfig& c) { return num(c.ilc.eps_d); }}},
+      {"ilc.eps_f", {"deadzone width per component, eq. (4) [m on the sensor]",
+                     [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-15, 1, c.ilc.eps_f); },
+                     [](const ExperimentConfig& c) { return num(c.ilc.eps_f); }}},
+      {"ilc.one_step_ahead", {"one-step-ahead modification of section 5 (true/false)",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.one_step_ahead); },
+                              [](const ExperimentConfig& c) { return std::string(c.ilc.one_step_ahead ? "true" : "false"); }}},
+      {"ilc.generalisation", {"initialisation of new segment rows: none, velocity (paper), velocity+weights, desired-velocity-offset",
+                              [](ExperimentConfig& c, const std::string& v) {
+                                if (v == "none") c.ilc.generalisation = GeneralisationChoice::kNone;
+                                else if (v == "velocity") c.ilc.generalisation = GeneralisationChoice::kAverageVelocity;
+                                else if (v == "velocity+weights") c.ilc.generalisation = GeneralisationChoice::kAverageVelocityAndWeights;
+                                else if (v == "desired-velocity-offset") c.ilc.generalisation = GeneralisationChoice::kDesiredVelocityOffset;
+                                else return "'" + v + "' is not one of none, velocity, velocity+weights, desired-velocity-offset";
+                                return std::string{};
+                              },
+                              [](const ExperimentConfig& c) {
+                                switch (c.ilc.generalisation) {
+                                  case GeneralisationChoice::kNone: return std::string("none");
+                                  case GeneralisationChoice::kAverageVelocity: return std::string("velocity");
+                                  case GeneralisationChoice::kDesiredVelocityOffset: return std::string("desired-velocity-offset");
+                                  default: return std::string("velocity+weights");
+                                }
+                              }}},
+      {"ilc.generalisation_window", {"rows averaged at the end of the trained segment",
+                                     [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.ilc.generalisation_window = int(x); return e; },
+                                     [](const ExperimentConfig& c) { return std::to_string(c.ilc.generalisation_window); }}},
+      {"ilc.solver_damping", {"relative damping of the least-norm solve (see least_norm_solver.hpp)",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.solver_damping); },
+                              [](const ExperimentConfig& c) { return num(c.ilc.solver_damping); }}},
+      {"ilc.innovation_pole", {"innovation learning: the laws learn from e_delta(k) - b e_delta(k-1); 0 <= b <= 0.999 (0: paper)",
+                               [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 0.999, c.ilc.innovation_pole); },
+                               [](const ExperimentConfig& c) { return num(c.ilc.innovation_pole); }}},
+      {"ilc.learning_lead", {"delay-aware learning: row k-d learns from e(k); d = the loop delay in samples, 0..6 (0: paper)",
+                             [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 6, x); if (e.empty()) c.ilc.learning_lead = int(x); return e; },
+                             [](const ExperimentConfig& c) { return std::to_string(c.ilc.learning_lead); }}},
+      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0) or closed-loop (the error change the controller's own corrections do not explain)",
+                               [](ExperimentConfig& c, const std::string& v) {
+                                 if (v == "innovation") c.ilc.learning_signal = LearningSignalChoice::kInnovationPole;
+                                 else if (v == "closed-loop") c.ilc.learning_signal = LearningSignalChoice::kClosedLoop;
+                                 else return "'" + v + "' is not one of innovation, closed-loop";
+                                 return std::string{};
+                               },
+                               [](const ExperimentConfig& c) { return std::string(c.ilc.learning_signal == LearningSignalChoice::kClosedLoop ? "closed-loop" : "innovation"); }}},
+      {"ilc.predict_in_flight", {"correction terms act on the error minus the corrections still in flight (needs ilc.learning_lead > 0) (true/false)",
+                                 [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.predict_in_flight); },
+                                 [](const ExperimentConfig& c) { return std::string(c.ilc.predict_in_flight ? "true" : "false"); }}},
+      {"ilc.correction_damping", {"relative damping of a separate solve for the correction terms (guard for weakly seen directions); -1: one solve (paper)",
+                                  [](ExperimentConfig& c, const std::string& v) {
+                                    double d = 0;
+                                    auto e = parse_double(v, -1, 1, d);
+                                    if (e.empty()) c.ilc.correction_damping = d < 0 ? -1.0 : d;
+                                    return e;
+                                  },
+                                  [](const ExperimentConfig& c) { return num(c.ilc.correction_damping); }}},
+      {"ilc.gain_decay", {"decreasing gains: each row's learning gains x max(floor, 1/(1 + decay n)), n = trials it learned in (0: paper)",
+                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.gain_decay); },
+                          [](const ExperimentConfig& c) { return num(c.ilc.gain_decay); }}},
+      {"ilc.gain_floor", {"lower limit of the decreasing-gain factor, 0..1",
+                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.gain_floor); },
+                          [](const ExperimentConfig& c) { return num(c.ilc.gain_floor); }}},
+      {"ilc.correction_decay", {"the one-step-ahead correction term x 1/(1 + decay n) per row (0: paper)",
+                                [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.correction_decay); },
+                                [](const ExperimentConfig& c) { return num(c.ilc.correction_decay); }}},
+      {"ilc.velocity_prior", {"initial xdot_d_hat: zero (paper) or desired (the desired trajectory's own velocity per row)",
+                              [](ExperimentConfig& c, const std::string& v) {
+                                if (v == "zero") c.ilc.velocity_prior = VelocityPrior::kZero;
+                                else if (v == "desired") c.ilc.velocity_prior = VelocityPrior::kDesired;
+                                else return "'" + v + "' is not one of zero, desired";
+                                return std::string{};
+                              },
+                              [](const ExperimentConfig& c) { return std::string(c.ilc.velocity_prior == VelocityPrior::kDesired ? "desired" : "zero"); }}},
+      {"ilc.velocity_bound", {"bounds (18) on xdot_d_hat: finite-difference velocity +- this x max|velocity| (-1: unbounded, paper)",
+                              [](ExperimentConfig& c, const std::string& v) {
+                                double d = 0;
+                                auto e = parse_double(v, -1, 100, d);
+                                if (e.empty()) c.ilc.velocity_bound = d < 0 ? -1.0 : d;
+                                return e;
+                              },
+                              [](const ExperimentConfig& c) { return num(c.ilc.velocity_bound); }}},
+      {"broyden.solver_damping", {"relative damping of Broyden's least-norm solve",
+                                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.broyden.solver_damping); },
+                                  [](const ExperimentConfig& c) { return num(c.broyden.solver_damping); }}},
+      {"ilc.kernel", {"learning kernel: constant (paper) or first-order",
+                      [](ExperimentConfig& c, const std::string& v) {
+                        if (v == "constant") c.ilc.kernel = KernelChoice::kConstant;
+                        else if (v == "first-order") c.ilc.kernel = KernelChoice::kFirstOrder;
+                        else return "'" + v + "' is not one of constant, first-order";
+                        return std::string{};
+                      },
+                      [](const ExperimentConfig& c) { return std::string(c.ilc.kernel == KernelChoice::kConstant ? "constant" : "first-order"); }}},
+      {"ilc.kernel_zero", {"zero a of the first-order kernel, -1 < a < 1",
+                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, -0.999999, 0.999999, c.ilc.kernel_zero); },
+                           [](const ExperimentConfig& c) { return num(c.ilc.kernel_zero); }}},
+      {"broyden.s", {"s of the Broyden update (22)",
+                     [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-15, 1e6, c.broyden.s); },
+                     [](const ExperimentConfig& c) { return num(c.broyden.s); }}},
+      {"broyden.k", {"K of the Broyden control (22) [1/s]",
+                     [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.broyden.k); },
+                     [](const ExperimentConfig& c) { return num(c.broyden.k); }}},
+      {"sim.noise_px", {"Gaussian image noise, standard deviation [pixels]",
+                        [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 100, c.noise_px); },
+                        [](const ExperimentConfig& c) { return num(c.noise_px); }}},
+      {"sim.latency_frames", {"camera latency [frames]",
+                              [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 16, x); if (e.empty()) c.latency_frames = int(x); return e; },
+                              [](const ExperimentConfig& c) { return std::to_string(c.latency_frames); }}},
+      {"sim.seed", {"seed of the noise streams",
+                    [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 2147483647L, x); if (e.empty()) c.seed = std::uint64_t(x); return e; },
+                    [](const ExperimentConfig& c) { return std::to_string(c.seed); }}},
+      {"sim.drive_lag_s", {"first-order lag of the joint drives [s] (0 = ideal)",
+                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.drive_lag_s); },
+                           [](const ExperimentConfig& c) { return num(c.drive_lag_s); }}},
+      {"sim.demonstration", {"the teacher's motion: a CSV file 'start_s,duration_s,d1,d2,d3,d4,d5,d6', one minimum-jerk "
+                             "sub-movement per row [s, s, rad x 6]; a relative path is relative to the current "
+                             "directory; empty = the built-in preset",
+                             [](ExperimentConfig& c, const std::string& v) {
+                               if (v.empty()) {
+                                 c.demonstration_file.clear();
+                                 c.demonstration_rows.clear();
+                                 return std::string{};
+                               }
+                               try {
+                                 c.demonstration_rows = sim::read_teacher_csv(v);
+                               } catch (const std::exception& e) {
+                                 return std::string(e.what());
+                               }
+                               c.demonstration_file = v;
+                               return std::string{};
+                             },
+                             [](const ExperimentConfig& c) { return c.demonstration_file; }}},
+      {"sim.start_joints", {"the teacher's (and every trial's) start pose, six joint angles a,b,c,d,e,f [rad]",
+                            [](ExperimentConfig& c, const std::string& v) {
+                              std::vector<std::string> items;
+                              std::stringstream ss(v);
+                              std::string item;
+                              while (std::getline(ss, item, ',')) items.push_back(trim(item));
+                              if (!v.empty() && v.back() == ',') items.emplace_back();
+                              if (items.size() != 6)
+                                return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
+                              sim::JointVector q;
+                              for (int j = 0; j < 6; ++j) {
+                                double d = 0;
+                                const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
+                                if (!e.empty()) return "joint " + std::to_string(j + 1) + ": " + e;
+                                q(j) = d;
+                              }
+                              c.start_joints = q;
+                              return std::string{};
+                            },
+                            [](const ExperimentConfig& c) {
+                              std::string s = num(c.start_joints(0));
+                              for (int j = 1; j < 6; ++j) {
+                                s += ',';
+                                s += num(c.start_joints(j));
+                              }
+                              return s;
+                            }}},
+      {"sim.camera_distance", {"camera distance from its look-at point along its optical axis [m], > 0.3; "
+                               "0 = the built-in camera (1.685 m) as it is",
+                               [](ExperimentConfig& c, const std::string& v) {
+                                 double d = 0;
+                                 auto e = parse_double(v, 0, 1000, d);
+                                 if (!e.empty()) return e;
+                                 if (d != 0.0 && !(d > sim::kMinCameraDistance))
+                                   return "'" + v + "' must be 0 (the built-in camera) or > " + num(sim::kMinCameraDistance) + " m";
+                                 c.camera_distance = d;
+                                 return std::string{};
+                               },
+                               [](const ExperimentConfig& c) { return num(c.camera_distance); }}},
+      {"sim.drive_accel_limit", {"acceleration limit of every joint drive [rad/s^2] (0 = none, ideal)",
+                                 [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.drive_accel_limit); },
+                                 [](const ExperimentConfig& c) { return num(c.drive_accel_limit); }}},
+      {"sim.transport", {"when a set-point acts: ideal (over [k, k+1], the paper's model) or canopen (cyclic synchronous "
+                         "CANopen: the set-point computed from sample k acts over [k+1, k+2])",
+                         [](ExperimentConfig& c, const std::string& v) {
+                           if (v == "ideal") c.transport = sim::Transport::kIdeal;
+                           else if (v == "canopen") c.transport = sim::Transport::kCanOpen;
+                           else return "'" + v + "' is not one of ideal, canopen";
+                           return std::string{};
+                         },
+                         [](const ExperimentConfig& c) { return std::string(c.transport == sim::Transport::kIdeal ? "ideal" : "canopen"); }}},
+      {"sim.demonstration_latency", {"with sim.latency_frames = L > 0: camera (x_d(k) recorded through the same camera, the "
+                                     "teacher's image of sample k-L) or none (x_d(k) exact at k)",
+                                     [](ExperimentConfig& c, const std::string& v) {
+                                       if (v == "camera") c.demonstration_latency = sim::DemonstrationLatency::kCamera;
+                                       else if (v == "none") c.demonstration_latency = sim::DemonstrationLatency::kNone;
+                                       else return "'" + v + "' is not one of camera, none";
+                                       return std::string{};
+                                     },
+                                     [](const ExperimentConfig& c) {
+                                       return std::string(c.demonstration_latency == sim::DemonstrationLatency::kCamera ? "camera" : "none");
+                                     }}},
+      {"bounds.fraction", {"half-width of the Jacobian bounds (23), relative",
+                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 10, c.bound_fraction); },
+                           [](const ExperimentConfig& c) { return num(c.bound_fraction); }}},
+      {"out_dir", {"output directory",
+                   [](ExperimentConfig& c, const std::string& v) { if (v.empty()) return std::string("empty path"); c.out_dir = v; return std::string{}; },
+                   [](const ExperimentConfig& c) { return c.out_dir; }}},
+  };
+  return k;
+}
+
+}  // namespace
+
+std::string apply_setting(ExperimentConfig& cfg, const std::string& key, const std::string& value) {
+  // A NUL would silently cut the text where C functions (strtod, fopen) read it.
+  if (key.find('\0') != std::string::npos) return "a key contains a NUL character";
+  if (value.find('\0') != std::string::npos) return trim(key) + ": the value contains a NUL character";
+  const auto it = keys().find(trim(key));
+  if (it == keys().end()) return "unknown key '" + trim(key) + "'";
+  ExperimentConfig copy = cfg;  // nothing changes on error
+  const std::string e = it->second.set(copy, trim(value));
+  if (!e.empty()) return trim(key) + ": " + e;
+  cfg = copy;
+  return {};
+}
+
+std::string load_config_file(ExperimentConfig& cfg, const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return path + ": is a directory, not a configuration file";
+  std::ifstream in(path);
+  if (!in) return path + ": cannot open";
+  ExperimentConfig copy = cfg;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) return path + ":" + std::to_string(n) + ": expected 'key = value'";
+    const std::string e = apply_setting(copy, line.substr(0, eq), line.substr(eq + 1));
+    if (!e.empty()) return path + ":" + std::to_string(n) + ": " + e;
+  }
+  if (in.bad()) return path + ": read error after line " + std::to_string(n);
+  cfg = copy;
+  return {};
+}
+
+std::string validate(const ExperimentConfig& c) {
+  if (!(c.ilc.eps_d < c.ilc.eps_m)) return "ilc.eps_d must be smaller than ilc.eps_m";
+  if (!(c.ilc.eps_d > std::sqrt(8.0) * c.ilc.eps_f))
+    return "ilc.eps_d must exceed the deadzone's norm sqrt(8) * ilc.eps_f (paper section 4)";
+  if (c.methods.empty()) return "no method";
+  return {};
+}
+
+std::string describe(const ExperimentConfig& cfg) {
+  std::ostringstream o;
+  for (const auto& [name, key] : keys()) o << "  " << name << " = " << key.get(cfg) << "    # " << key.help << "\n";
+  return o.str();
+}
+
+}  // namespace ilc::experiment

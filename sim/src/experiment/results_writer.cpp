@@ -1,0 +1,190 @@
+#include "ilc/experiment/results_writer.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "ilc/core/training_events.hpp"
+
+namespace ilc::experiment {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string events_text(const TrialResult& r, double tau) {
+  std::string s;
+  auto add = [&](const std::string& t) { s += (s.empty() ? "" : ", ") + t; };
+  if (r.aborted) add("ABORTED: " + r.abort_reason);
+  if (r.events & ilc::kEventTrialStopped) add("stopped at " + fmt("%.2f", r.cut_at * tau) + " s (segment cut)");
+  if (r.events & ilc::kEventSegmentTrained) add("segment trained");
+  if (r.events & ilc::kEventSegmentExtended) add("segment extended to t_f");
+  if (r.events & ilc::kEventTrajectoryComplete) add("whole trajectory in Omega_D");
+  return s;
+}
+
+}  // namespace
+
+std::string trials_csv(const std::vector<NamedRun>& runs) {
+  std::string f = std::string(kTrialsHeader) + "\n";
+  for (const auto& nr : runs)
+    for (const auto& t : nr.run.trials) {
+      char line[256];
+      std::snprintf(line, sizeof line, "%s,%d,%.2f,%d,%.6f,%.6f,%.9e,%d\n", t.method.c_str(), t.trial, t.segment_end_s,
+                    t.samples_tracked, t.rms_mm, t.max_mm, t.max_feature_err, t.left_permitted_region ? 1 : 0);
+      f += line;
+    }
+  return f;
+}
+
+std::string errors_csv(const TrialResult& trial) {
+  std::string f = std::string(kErrorsHeader) + "\n";
+  for (const auto& e : trial.samples) {
+    char line[192];
+    std::snprintf(line, sizeof line, "%.2f,%.6f,%.6f,%.6f,%.9e\n", e.t, 1000 * e.cartesian(0), 1000 * e.cartesian(1),
+                  1000 * e.cartesian(2), e.image_norm);
+    f += line;
+  }
+  return f;
+}
+
+std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch_m) {
+  std::string f = "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n";
+  for (std::size_t k = 0; k < demo.samples(); ++k) {
+    char line[256];
+    const auto& x = demo.x_d(k);
+    std::snprintf(line, sizeof line, "%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", demo.time(k),
+                  x(0) / pixel_pitch_m, x(1) / pixel_pitch_m, x(2) / pixel_pitch_m, x(3) / pixel_pitch_m,
+                  x(4) / pixel_pitch_m, x(5) / pixel_pitch_m, x(6) / pixel_pitch_m, x(7) / pixel_pitch_m);
+    f += line;
+  }
+  return f;
+}
+
+std::string progress_line(const TrialResult& r, int trials) {
+  char b[256];
+  const double tau = r.samples.size() > 1 ? r.samples[1].t - r.samples[0].t : 0.02;
+  std::snprintf(b, sizeof b, "%-7s trial %3d/%d  segment 0-%.2f s  tracked %3d  rms %8.3f mm  max %8.3f mm  max|e| %.2e",
+                r.method.c_str(), r.trial, trials, r.segment_end_s, r.samples_tracked, r.rms_mm, r.max_mm,
+                r.max_feature_err);
+  std::string s = b;
+  const std::string ev = events_text(r, tau);
+  if (!ev.empty()) s += "  [" + ev + "]";
+  return s;
+}
+
+std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentConfig& config) {
+  const MethodRun* ilc = nullptr;
+  const MethodRun* bro = nullptr;
+  for (const auto& nr : runs) {
+    if (nr.method == "ilc") ilc = &nr.run;
+    if (nr.method == "broyden") bro = &nr.run;
+  }
+  std::ostringstream o;
+  o << "trial | ILC-NN: segment end [s]  rms [mm]  max [mm] | Broyden: rms [mm]  max [mm]\n";
+  o << "------+--------------------------------------------+---------------------------\n";
+  for (int i = 0; i < config.trials; ++i) {
+    char b[200];
+    std::string left = "                                           ";
+    std::string right;
+    if (ilc && i < static_cast<int>(ilc->trials.size())) {
+      const auto& t = ilc->trials[static_cast<std::size_t>(i)];
+      std::snprintf(b, sizeof b, " %10.2f%s  %10.3f  %9.3f", t.segment_end_s, t.cut_at >= 0 ? "*" : " ", t.rms_mm,
+                    t.max_mm);
+      left = b;
+      left.resize(43, ' ');
+    }
+    if (bro && i < static_cast<int>(bro->trials.size())) {
+      const auto& t = bro->trials[static_cast<std::size_t>(i)];
+      std::snprintf(b, sizeof b, " %10.3f  %9.3f", t.rms_mm, t.max_mm);
+      right = b;
+    }
+    std::snprintf(b, sizeof b, "%5d |%s |%s\n", i + 1, left.c_str(), right.c_str());
+    o << b;
+  }
+  o << "(* the trial left Omega_M and stopped there: the segment was cut)\n";
+  if (ilc && !ilc->trials.empty()) {
+    const auto& last = ilc->trials.back();
+    bool any_left = false;
+    for (const auto& t : ilc->trials) any_left = any_left || t.left_permitted_region;
+    o << "ILC-NN: left the permitted region during training: " << (any_left ? "YES" : "no") << "\n";
+    o << "ILC-NN: whole 5 s inside Omega_D first at trial "
+      << (ilc->first_trial_all_in_omega_d > 0 ? std::to_string(ilc->first_trial_all_in_omega_d) : std::string("(not reached)"))
+      << "\n";
+    o << "ILC-NN: last trial tracked " << last.samples_tracked << " samples, rms " << fmt("%.3f", last.rms_mm)
+      << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
+  }
+  if (bro && !bro->trials.empty()) {
+    const auto& last = bro->trials.back();
+    o << "Broyden: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
+  }
+  if (ilc && bro && !ilc->trials.empty() && !bro->trials.empty() && ilc->trials.back().rms_mm > 0) {
+    o << "ratio of final RMS, Broyden / ILC-NN: " << fmt("%.1f", bro->trials.back().rms_mm / ilc->trials.back().rms_mm)
+      << "x (trial " << config.trials << ")\n";
+  }
+  return o.str();
+}
+
+}  // namespace ilc::experiment
+
+namespace ilc::experiment {
+namespace {
+
+std::string us_cell(loop::Nanos ns) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", loop::to_microseconds(ns));
+  return b;
+}
+
+std::string stats_line(const char* what, const LoopStatistics& s) {
+  char b[512];
+  auto pct = [](const auto& h, std::uint32_t p) { return loop::to_microseconds(h.percentile(p)); };
+  std::snprintf(b, sizeof b,
+                "  %s: %llu cycles, %u overruns, %u skipped, %u log drops; p50/p99/max [us]: read %.1f/%.1f/%.1f, "
+                "update %.1f/%.1f/%.1f, write %.1f/%.1f/%.1f, wake-up %.1f/%.1f/%.1f\n",
+                what, static_cast<unsigned long long>(s.cycles), s.overruns, s.skipped, s.log_drops,
+                pct(s.read_time, 50000), pct(s.read_time, 99000), loop::to_microseconds(s.read_time.max()),
+                pct(s.update_time, 50000), pct(s.update_time, 99000), loop::to_microseconds(s.update_time.max()),
+                pct(s.write_time, 50000), pct(s.write_time, 99000), loop::to_microseconds(s.write_time.max()),
+                pct(s.wake_latency, 50000), pct(s.wake_latency, 99000), loop::to_microseconds(s.wake_latency.max()));
+  return b;
+}
+
+}  // namespace
+
+std::string cycles_csv(const std::vector<NamedRun>& runs, loop::Nanos period) {
+  std::string f =
+      "method,trial,sample,counter,halted,wake_latency_us,read_us,update_us,write_us,work_us,sync_to_replies_us,"
+      "sync_to_setpoints_us,sync_lateness_us,sync_period_jitter_us\n";
+  for (const NamedRun& nr : runs) {
+    const std::vector<CycleRow>& rows = nr.run.cycles;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const CycleRow& c = rows[i];
+      const bool bus = c.sync_counter != 0;
+      const loop::Nanos written = c.release + c.wake_latency + c.work_time;
+      f += nr.method + "," + std::to_string(c.trial) + "," + std::to_string(c.sample) + "," +
+           std::to_string(c.sync_counter) + "," + (c.halted ? "1" : "0") + "," + us_cell(c.wake_latency) + "," +
+           us_cell(c.read_time) + "," + us_cell(c.update_time) + "," + us_cell(c.write_time) + "," +
+           us_cell(c.work_time) + "," + (bus ? us_cell(c.last_reply_rx - c.sync_sent) : "") + "," +
+           (bus ? us_cell(written - c.sync_sent) : "") + "," + (period > 0 ? us_cell(c.wake_latency) : "") + ",";
+      const bool has_previous = i > 0 && rows[i - 1].trial == c.trial && rows[i - 1].sample + 1 == c.sample;
+      if (period > 0 && bus && has_previous) {
+        const loop::Nanos d = c.sync_sent - rows[i - 1].sync_sent - period;
+        f += us_cell(d < 0 ? -d : d);
+      }
+      f += "\n";
+    }
+  }
+  return f;
+}
+
+std::string loop_report(const NamedRun& nr) {
+  std::string s = nr.method + " loop (the executor's own measurements):\n";
+  if (nr.run.trial_loop) s += stats_line("trial cycles", *nr.run.trial_loop);
+  if (nr.run.return_loop && nr.run.return_loop->cycles > 0) s += stats_line("return moves", *nr.run.return_loop);
+  return s;
+}
+
+}  // namespace ilc::experiment

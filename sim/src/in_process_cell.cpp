@@ -1,0 +1,89 @@
+#include "ilc/sim/in_process_cell.hpp"
+
+#include <stdexcept>
+
+#include "ilc/hal/node_filters.hpp"
+
+namespace ilc::sim {
+namespace {
+
+std::shared_ptr<hal::LoopbackMedium> manual_medium() {
+  hal::LoopbackMediumOptions o;
+  o.manual_clock = true;
+  return hal::LoopbackMedium::create(o);
+}
+
+hal::LoopbackBusOptions tap_options() {
+  hal::LoopbackBusOptions o;
+  o.queue_capacity = 4096;  // drained after every service of the cell; one cycle is ~20 frames
+  return o;
+}
+
+InProcessCellOptions agreed(InProcessCellOptions o) {
+  o.master = canopen::MasterConfig::cell(o.world_node);
+  o.cell.world_node = o.world_node;
+  o.slaves.world_node = o.world_node;
+  return o;
+}
+
+}  // namespace
+
+std::uint64_t InProcessCell::Peer::service() noexcept {
+  const std::uint64_t cycles = owner->slaves_.service();
+  owner->flush_log();
+  return cycles;
+}
+
+InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptions options)
+    : options_(agreed(options)),
+      medium_(manual_medium()),
+      medium_clock_{medium_.get()},
+      master_bus_(medium_, "master"),
+      cell_bus_(medium_, "sim"),
+      world_(world_config),
+      plant_(world_),
+      slaves_(plant_, cell_bus_, medium_clock_, options_.slaves, 0),
+      peer_{this},
+      cosim_(*medium_, peer_),
+      bus_(cosim_, master_bus_),
+      clock_(cosim_),
+      master_(bus_, options_.master),
+      hardware_(master_, clock_, image_, options_.cell),
+      trigger_(clock_) {
+  const hal::FilterList master = hal::consumed_filters(hal::NodeRole::Master);
+  if (master_bus_.set_filters(master.view()) != hal::Status::kOk ||
+      cell_bus_.set_filters(hal::cell_filters(options_.world_node).view()) != hal::Status::kOk)
+    throw std::logic_error("in-process cell: filters rejected");
+  if (options_.log != nullptr) {
+    tap_.emplace(medium_, "tap", tap_options());
+    writer_.emplace(options_.log, options_.log_interface);
+  }
+}
+
+InProcessCell::~InProcessCell() { flush_log(); }
+
+loop::ExecutorConfig InProcessCell::executor_config() const {
+  loop::ExecutorConfig c;
+  c.period = options_.period;
+  c.start_delay = options_.period;
+  c.histogram_bin = loop::kNanosPerMicro;
+  return c;
+}
+
+void InProcessCell::flush_log() {
+  if (!tap_ || !writer_) return;
+  hal::ReceivedFrame rx;
+  for (;;) {
+    const hal::Status s = tap_->receive(rx, 0);
+    if (s != hal::Status::kOk && s != hal::Status::kErrorFrame && s != hal::Status::kBusOff) break;
+    (void)writer_->write(rx.timestamp, rx.frame);  // medium time counted from the Unix epoch; failures are counted
+  }
+}
+
+bool InProcessCell::finish_log() {
+  if (!writer_) return true;
+  flush_log();
+  return writer_->flush() && writer_->lines_lost() == 0;
+}
+
+}  // namespace ilc::sim

@@ -1,38 +1,28 @@
 // ilc-demo: the paper's experiment (section 5), ILC-NN against dynamic
 // Broyden on the simulated arm and camera. tools/demo builds and runs it.
 //
-// By default the controller reaches the simulated cell through the CAN
-// dictionary, exactly as ilc-train does over SocketCAN: the BusPlant and the
-// simulated drive/camera/world nodes on an in-process loopback bus, one thread,
-// deterministic (train::InProcessCell). --plant direct calls the simulator
-// directly instead (no bus, no quantisation by the codec).
+// By default the controller runs in the cycle executor over the CANopen
+// master, exactly as ilc-train does over SocketCAN, with the simulated cell on
+// an in-process loopback bus (sim::InProcessCell: one thread, deterministic).
+// --reset drives leaves the world node out: the master brings the arm back to
+// the start through the drives, as on a real cell. --plant direct runs the
+// same loop on the simulator directly (no bus, no quantisation).
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "experiment_config.hpp"
-#include "experiment_options.hpp"
-#include "experiment_runner.hpp"
-#include "experiment_session.hpp"
-#include "stop_signal.hpp"
-#include "ilc/sim/world.hpp"
-#include "sim_plant.hpp"
-#ifdef ILC_DEMO_HAS_BUS
-#include "in_process_cell.hpp"
-#endif
+#include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/experiment_options.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/stop_signal.hpp"
 
 namespace ie = ilc::experiment;
 
 namespace {
-
-#ifdef ILC_DEMO_HAS_BUS
-constexpr bool kHasBus = true;
-#else
-constexpr bool kHasBus = false;
-#endif
 
 void usage(const ie::ExperimentConfig& defaults) {
   std::printf(
@@ -42,9 +32,12 @@ void usage(const ie::ExperimentConfig& defaults) {
       "dynamic Broyden baseline, and writes the results to the output directory.\n\n"
       "options:\n"
       "%s"
-      "  --plant bus|direct  bus: through the CAN dictionary to simulated drive/camera nodes on an\n"
-      "                    in-process loopback bus (default; what ilc-train does over SocketCAN);\n"
-      "                    direct: the simulator called in-process, no bus\n"
+      "  --plant bus|direct  bus: the controller's loop over the CANopen master to the simulated\n"
+      "                    drives and camera on an in-process loopback bus (default; what ilc-train\n"
+      "                    does over SocketCAN); direct: the same loop on the simulator, no bus\n"
+      "  --reset world|drives  with --plant bus, how the arm returns to the start between trials:\n"
+      "                    world: the simulator's world node resets it (default); drives: the master\n"
+      "                    moves it back through the drives, as on a real cell (no world node)\n"
       "  --log FILE        with --plant bus: candump -L format log of all bus traffic (whole\n"
       "                    records only, also when the run is interrupted)\n"
       "  --quiet           no per-trial progress lines\n"
@@ -71,11 +64,14 @@ int fail(const std::string& msg, int code = 2) {
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions options;
-  bool quiet = false;
-  bool over_bus = kHasBus;
+  bool quiet = false, over_bus = true, world_node = true;
   std::string log_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
     try {
       if (a == "--help" || a == "-h") {
         usage(cfg);
@@ -83,19 +79,15 @@ int main(int argc, char** argv) {
       } else if (a == "--quiet") {
         quiet = true;
       } else if (a == "--plant") {
-        if (i + 1 >= argc) return fail("--plant needs a value (bus or direct)");
-        const std::string p = argv[++i];
-        if (p == "direct") {
-          over_bus = false;
-        } else if (p == "bus") {
-          if (!kHasBus) return fail("--plant bus: this build has no hal/ (configure with ILC_BUILD_HAL=ON)");
-          over_bus = true;
-        } else {
-          return fail("--plant expects bus or direct, got '" + p + "'");
-        }
+        const std::string p = value();
+        if (p != "bus" && p != "direct") return fail("--plant expects bus or direct, got '" + p + "'");
+        over_bus = p == "bus";
+      } else if (a == "--reset") {
+        const std::string r = value();
+        if (r != "world" && r != "drives") return fail("--reset expects world or drives, got '" + r + "'");
+        world_node = r == "world";
       } else if (a == "--log") {
-        if (i + 1 >= argc) return fail("--log needs a value");
-        log_path = argv[++i];
+        log_path = value();
       } else if (!options.consume(argc, argv, i)) {
         return fail("unknown option '" + a + "' (see --help)");
       }
@@ -113,61 +105,53 @@ int main(int argc, char** argv) {
   } catch (const ie::OutputError& e) {
     return fail(e.what(), kExitOutput);
   }
-  ilc::train::install_stop_handlers();
+  ie::install_stop_handlers();
 
   try {
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
     ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-    runner.set_stop_flag(&ilc::train::stop_flag());
-    std::string plant_error;
+    runner.set_stop_flag(&ie::stop_flag());
+    runner.prepare_all();  // O(K) configuration before anything runs
     int complete_trials = 0;
     auto on_trial = [&](const ie::TrialResult& r) {
       if (!r.aborted) ++complete_trials;
-      if (!quiet) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
-      if (r.aborted && !plant_error.empty()) std::printf("        bus: %s\n", plant_error.c_str());
+      if (!quiet || r.aborted) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
       std::fflush(stdout);
     };
     std::vector<ie::NamedRun> runs;
     std::string log_error;
     if (over_bus) {
-#ifdef ILC_DEMO_HAS_BUS
       std::FILE* log = nullptr;
       if (!log_path.empty()) {
         log = std::fopen(log_path.c_str(), "w");
         if (log == nullptr) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
       }
       {
-        ilc::train::InProcessCellOptions co;
+        ilc::sim::InProcessCellOptions co;
+        co.world_node = world_node;
         co.log = log;
-        ilc::train::InProcessCell cell(wc, co);
-        ilc::train::BusPlant& plant = cell.plant();
-        if (!plant.start_network()) return fail("in-process bus: " + plant.last_error());
-        runs = ie::run_methods(runner, plant, cfg, [&](const ie::TrialResult& r) {
-          plant_error = plant.last_error();
-          on_trial(r);
-          plant.clear_error();
-        });
-        plant.stop_network();
+        ilc::sim::InProcessCell cell(wc, co);
+        if (!cell.bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
+        runs = ie::run_methods_in_process(runner, cell, on_trial);
+        cell.shut_down();
         if (!cell.finish_log())
           log_error = std::to_string(cell.log_lines_lost()) + " of " +
                       std::to_string(cell.log_lines() + cell.log_lines_lost()) + " lines could not be written";
       }  // the cell, and with it the log's writer, ends before the stream is closed
       if (log != nullptr && std::fclose(log) != 0 && log_error.empty())
         log_error = std::string("close: ") + std::strerror(errno);
-#endif
     } else {
-      ie::SimPlant plant(world);
-      runs = ie::run_methods(runner, plant, cfg, on_trial);
+      runs = ie::run_methods_direct(runner, world, on_trial);
     }
     if (!log_error.empty()) std::fprintf(stderr, "ilc-demo: cannot write the log %s: %s\n", log_path.c_str(), log_error.c_str());
-    if (ilc::train::stop_signal() != 0) {
+    if (ie::stop_signal() != 0) {
       std::fprintf(stderr,
                    "ilc-demo: stopped by %s: the trial in progress was aborted and the drives stopped; %d trial(s) "
                    "were complete; their results are not written (%s keeps what it had)%s\n",
-                   ilc::train::stop_signal_name(), complete_trials, cfg.out_dir.c_str(),
+                   ie::stop_signal_name(), complete_trials, cfg.out_dir.c_str(),
                    log_path.empty() || !log_error.empty() ? "" : ("; the log " + log_path + " is complete").c_str());
-      return 128 + ilc::train::stop_signal();
+      return 128 + ie::stop_signal();
     }
     const std::string summary = ie::write_outputs(*out, cfg, runs, world);
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", summary.c_str(),

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "experiment_config.hpp"
-#include "experiment_options.hpp"
-#include "experiment_session.hpp"
+#include "ilc/experiment/experiment_config.hpp"
+#include "ilc/experiment/experiment_options.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 #include "ilc/sim/random_teacher.hpp"
 #include "ilc/sim/teacher_csv.hpp"
 

@@ -1,27 +1,35 @@
-// ilc-sim: the simulated cell of the experiment - six joint drives (nodes 1..6),
-// the camera (0x10) and the world's trial supervisor (0x11) around one
-// sim::World - as ONE process on a SocketCAN interface. It reads the same
-// configuration as ilc-demo / ilc-train (only the world's settings matter here)
-// and runs until SIGINT/SIGTERM. docs/can.md describes the cycle.
+// ilc-sim: the simulated cell of the experiment - six joint drives (nodes
+// 1..6), the camera (0x10) and, unless --no-world-node, the world's trial
+// supervisor (0x11), the CANopen slaves of sim::SimulatedCell around one
+// sim::World - as ONE process on a SocketCAN interface, driven by the
+// master's SYNC through its cycle executor (sim::CellLoop). It reads the same
+// configuration as ilc-demo / ilc-train (only the world's settings matter
+// here) and runs until SIGINT/SIGTERM. docs/can.md describes the cycle.
 #include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
-#include "experiment_options.hpp"
-#include "experiment_session.hpp"
+#include "ilc/experiment/experiment_options.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/output_directory.hpp"
+#include "ilc/hal/clock.hpp"
+#include "ilc/hal/logging_bus.hpp"
+#include "ilc/hal/node_filters.hpp"
 #include "ilc/hal/socketcan_bus.hpp"
-#include "logging_bus.hpp"
-#include "sim_nodes.hpp"
+#include "ilc/loop/spsc_ring.hpp"
+#include "ilc/sim/cell_loop.hpp"
+#include "ilc/sim/world_plant.hpp"
+#include "ilc/timing/log_drain.hpp"
+#include "ilc/timing/monotonic_clock.hpp"
 
 namespace ie = ilc::experiment;
 namespace hal = ilc::hal;
-namespace sn = ilc::sim_node;
 
 namespace {
 
@@ -32,13 +40,15 @@ void usage(const ie::ExperimentConfig& defaults) {
   std::printf(
       "usage: ilc-sim --can IFACE [options]\n"
       "The simulated cell on a CAN bus: joint drives 1..6, camera 0x10 and world supervisor 0x11\n"
-      "(CANopen dictionary of hal/README.md) as one process. Boots the nodes (boot-up heartbeats),\n"
-      "answers NMT, and once started: every SYNC is answered by each drive's feedback and the\n"
-      "camera's image features; set-points take effect at the next SYNC; the world resets on the\n"
-      "trial-control message. Drives stop with EMCY 0x8130 when the master's heartbeat is lost\n"
-      "and with 0x8250 on an RPDO timeout. Runs until SIGINT/SIGTERM.\n\n"
+      "(CANopen dictionary of hal/README.md, contract in docs/can.md) as one process. Boots the\n"
+      "nodes (boot-up heartbeats), answers NMT, and once started: every SYNC is answered by each\n"
+      "drive's feedback and the camera's image features; set-points take effect at the next SYNC;\n"
+      "the world resets on the trial-control message. Drives stop with EMCY 0x8130 when the\n"
+      "master's heartbeat is lost and with 0x8250 on an RPDO timeout. Runs until SIGINT/SIGTERM.\n\n"
       "options:\n"
       "  --can IFACE            SocketCAN interface (vcan0, can0, ...)\n"
+      "  --no-world-node        no node 0x11: a cell of six drives and a camera, as a real one;\n"
+      "                         the master returns the arm to the start through the drives\n"
       "  --camera-fd            send the camera's four points as one CAN FD frame (FD bus only)\n"
       "  --heartbeat-ms N       heartbeat producer period (default 50)\n"
       "  --master-timeout-ms N  master heartbeat consumer timeout (default 150)\n"
@@ -58,17 +68,20 @@ int fail(const std::string& msg, int code = 2) {
   return code;
 }
 
-// Milliseconds in 1..60000 (timeouts and periods of the nodes).
 hal::Nanos parse_ms(const std::string& option, const std::string& text) {
   return hal::milliseconds(ie::parse_whole_number(option, text, 1, 60'000, "milliseconds"));
 }
+
+using Clock = ilc::timing::MonotonicClock;
+using Loop = ilc::sim::CellLoop<ilc::sim::WorldPlant, Clock>;
+using Ring = ilc::loop::SpscRing<Loop::Record, 4096>;
 
 }  // namespace
 
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  sn::SimNodesOptions so;
+  ilc::sim::SimulatedCellConfig so;
   std::string iface, log_path, timing_path;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -83,6 +96,8 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--can") {
         iface = value();
+      } else if (a == "--no-world-node") {
+        so.world_node = false;
       } else if (a == "--camera-fd") {
         so.camera_fd = true;
       } else if (a == "--heartbeat-ms") {
@@ -106,7 +121,6 @@ int main(int argc, char** argv) {
   }
   if (iface.empty()) return fail("--can IFACE is required (see --help)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
-  so.record_timing = !timing_path.empty();
 
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
   if (!log_path.empty()) {
@@ -115,51 +129,83 @@ int main(int argc, char** argv) {
   }
   try {
     ilc::sim::World world(ie::world_config_for(cfg));
+    ilc::sim::WorldPlant plant(world);
     hal::SocketCanOptions bo;
     bo.interface = iface;
-    bo.filters = sn::cell_filters();
+    const hal::FilterList filters = hal::cell_filters(so.world_node);
+    bo.filters.assign(filters.view().begin(), filters.view().end());
     hal::SocketCanBus socket_bus(bo);
     if (const hal::Status s = socket_bus.open(); s != hal::Status::kOk) {
-      const std::string hint = s == hal::Status::kNotSupported ? " (this kernel has no SocketCAN: use tools/with-vcan)"
+      const std::string hint = s == hal::Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
                                : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
-                                                                   : "";
+                                                                    : "";
       return fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
     }
     if (so.camera_fd && !socket_bus.fd_enabled())
       return fail("--camera-fd needs a CAN FD interface (MTU 72); " + iface + " is classic", 2);
-    sn::SystemBusClock clock;
     std::optional<hal::CandumpWriter> log_writer;  // whole records only (hal/candump_format.hpp)
     if (log) log_writer.emplace(log.get(), iface);
-    sn::LoggingBus bus(socket_bus, clock, log_writer ? &*log_writer : nullptr);
-    sn::SimNodes nodes(world, bus, clock, so);
+    hal::LoggingBus bus(socket_bus, log_writer ? &*log_writer : nullptr, hal::wall_clock_offset());
 
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+
+    // A SYNC-driven slave: no SYNC for a while is no fault (the master may be
+    // between trials), so the tick may take an hour; the stop flag ends the wait.
+    Clock clock;
+    auto cell = std::make_unique<Loop>(plant, bus, clock, so, ilc::loop::seconds(3600), &g_stop);
+    // The drives' view of every cycle, drained off the loop thread.
+    auto ring = std::make_unique<Ring>();
+    std::vector<ilc::sim::CellLoopSample> rows;
+    auto sink = [&rows](const Loop::Record& r) { rows.push_back(r.payload); };
+    ilc::timing::LogDrain<Ring, decltype(sink)> drain(*ring, sink);
+    drain.start();
     if (!quiet) {
-      std::printf("ilc-sim: drives 1-6, camera 0x10, world 0x11 on %s (seed %llu, noise %.3g px, latency %d)\n",
-                  iface.c_str(), static_cast<unsigned long long>(cfg.seed), cfg.noise_px, cfg.latency_frames);
+      std::printf("ilc-sim: drives 1-6, camera 0x10%s on %s (seed %llu, noise %.3g px, latency %d)\n",
+                  so.world_node ? ", world 0x11" : " (no world node)", iface.c_str(),
+                  static_cast<unsigned long long>(cfg.seed), cfg.noise_px, cfg.latency_frames);
       std::fflush(stdout);
     }
-    nodes.run(g_stop);
+    (void)cell->run_until_stopped(*ring);
+    drain.stop();
 
-    const sn::SimNodesCounters& c = nodes.counters();
+    const ilc::sim::SimulatedCellCounters& c = cell->cell().counters();
     if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0)) {
       return fail("cannot write the log " + log_path + ": " + std::to_string(log_writer->lines_lost()) +
                   " lines could not be written", 4);
     }
-    if (!timing_path.empty()) sn::write_sync_responses_csv(timing_path, nodes.timing());
-    if (!quiet) {
-      std::printf(
-          "ilc-sim: stopped; %llu SYNCs, %llu trial resets, %llu steps, rx %llu (%llu malformed), "
-          "tx %llu (%llu failed), %llu EMCY, master lost %llu times\n",
-          (unsigned long long)c.syncs, (unsigned long long)nodes.world_node().counters().resets,
-          (unsigned long long)nodes.world_node().counters().steps, (unsigned long long)c.frames_received,
-          (unsigned long long)c.frames_malformed, (unsigned long long)c.frames_sent,
-          (unsigned long long)c.send_failures, (unsigned long long)c.emcy_sent, (unsigned long long)c.master_lost);
+    if (!timing_path.empty()) {
+      std::string csv = "counter,setpoints,sync_to_last_setpoint_us\n";
+      for (const ilc::sim::CellLoopSample& r : rows) {
+        if (r.previous_counter == 0) continue;
+        char line[96];
+        if (r.previous_setpoints > 0) {
+          std::snprintf(line, sizeof line, "%u,%u,%.3f\n", static_cast<unsigned>(r.previous_counter),
+                        static_cast<unsigned>(r.previous_setpoints), ilc::loop::to_microseconds(r.previous_sync_to_last_setpoint));
+        } else {
+          std::snprintf(line, sizeof line, "%u,0,\n", static_cast<unsigned>(r.previous_counter));
+        }
+        csv += line;
+      }
+      ie::OutputDirectory::write_file_atomically(timing_path, csv);
     }
+    if (!quiet) {
+      const auto& st = cell->executor().statistics();
+      std::printf(
+          "ilc-sim: stopped; %llu SYNCs, %llu trial resets, %llu steps, rx %llu (%llu malformed), tx %llu "
+          "(%llu failed); cell loop: %llu cycles, %u overruns, %u SYNCs missed, cycle p50 %.1f us max %.1f us\n",
+          (unsigned long long)c.syncs, (unsigned long long)c.trial_resets, (unsigned long long)c.steps,
+          (unsigned long long)c.frames_received, (unsigned long long)c.frames_malformed,
+          (unsigned long long)cell->cell().transmitter().sent(),
+          (unsigned long long)cell->cell().transmitter().failures(), (unsigned long long)st.cycles, st.overruns,
+          st.skipped, ilc::loop::to_microseconds(st.write_time.percentile(50000) + st.read_time.percentile(50000)),
+          ilc::loop::to_microseconds(st.write_time.max() + st.read_time.max()));
+    }
+  } catch (const ie::OutputError& e) {
+    return fail(e.what(), 4);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -1,9 +1,7 @@
-# tools/timing: the Linux side of the deterministic cycle loop and the
-# determinism / step-cost / timing programs.
-#   ilc_timing (ilc::timing)  static library: CLOCK_MONOTONIC clock with absolute
-#                             clock_nanosleep, real-time set-up (mlockall, SCHED_FIFO,
-#                             affinity) with reports, the log-ring drain thread, and the
-#                             synthetic paper-sized plant + controller set-up (headers)
+# tools/timing: the determinism / step-cost / timing programs. Their parts live
+# in the libraries: the Linux side of the loop (clock, real-time set-up, log
+# drain: ilc::timing in hal/), the synthetic paper-sized plant, its controller
+# set-up and the determinism scenario (sim/include/ilc/timing, sim/src/timing).
 #   ilc-determinism           fixed scenario -> hashes of commands, tables, Broyden
 #   ilc-determinism-O0/-O2    the same source at -O0 (asserts on) and -O2 (the determinism tests
 #                             compare their reports with the build type's binary)
@@ -11,20 +9,17 @@
 #                             (step_cost_report.py runs valgrind and checks the spread)
 #   ilc-timing-bench          100k cycles at 1 ms on the host (tools/timing-bench)
 # The no-heap, OS-independent loop parts are header-only in core/include/ilc/loop/.
-find_package(Threads REQUIRED)
-
-add_library(ilc_timing STATIC src/monotonic_clock.cpp src/realtime_setup.cpp)
-add_library(ilc::timing ALIAS ilc_timing)
-target_include_directories(ilc_timing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ilc_timing PUBLIC ilc::core Threads::Threads PRIVATE ilc_warnings)
+if(NOT TARGET ilc_timing OR NOT TARGET ilc_synthetic_plant)
+  return()
+endif()
 
 # The determinism program, once per optimisation level. Flags come last on the
-# command line, so the per-target -O wins over CMAKE_CXX_FLAGS_<CONFIG>.
-set(_ilc_determinism_sources determinism/determinism_scenario.cpp determinism/determinism_main.cpp)
+# command line, so the per-target -O wins over CMAKE_CXX_FLAGS_<CONFIG>; the
+# scenario's source is compiled into each, at that level.
+set(_ilc_determinism_sources ${PROJECT_SOURCE_DIR}/sim/src/timing/determinism_scenario.cpp determinism/determinism_main.cpp)
 function(ilc_determinism_program name)
   add_executable(${name} ${_ilc_determinism_sources})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/determinism)
-  target_link_libraries(${name} PRIVATE ilc::timing ilc_warnings)
+  target_link_libraries(${name} PRIVATE ilc::timing ilc_synthetic_plant ilc_warnings)
   if(ARGN)
     target_compile_options(${name} PRIVATE ${ARGN})
   endif()
@@ -38,7 +33,7 @@ include(CheckIncludeFileCXX)
 check_include_file_cxx(valgrind/callgrind.h ILC_HAVE_CALLGRIND_H)
 if(ILC_HAVE_CALLGRIND_H)
   add_executable(ilc-step-cost step_cost/step_cost_main.cpp)
-  target_link_libraries(ilc-step-cost PRIVATE ilc::timing ilc_warnings)
+  target_link_libraries(ilc-step-cost PRIVATE ilc::timing ilc_synthetic_plant ilc_warnings)
   # Resolve every symbol at load time: no lazy PLT binding inside a measured call.
   target_link_options(ilc-step-cost PRIVATE -Wl,-z,now)
 else()
@@ -46,4 +41,4 @@ else()
 endif()
 
 add_executable(ilc-timing-bench timing_bench/timing_bench_main.cpp)
-target_link_libraries(ilc-timing-bench PRIVATE ilc::timing ilc_warnings)
+target_link_libraries(ilc-timing-bench PRIVATE ilc::timing ilc_synthetic_plant ilc_warnings)

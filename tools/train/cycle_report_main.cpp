@@ -1,7 +1,10 @@
 // ilc-cycle-report: latency and jitter histograms from the timing CSVs of
 // ilc-train --timing / ilc-sim --timing (every column named *_us), written as
 // text, CSV and JSON. tools/hil-bench runs it over its measured variants.
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -9,15 +12,68 @@
 #include <string>
 #include <vector>
 
-#include "latency_stats.hpp"
+#include "ilc/loop/latency_histogram.hpp"
 
 namespace {
+
+// The loop's histogram (ilc/loop/latency_histogram.hpp): 1 us bins up to
+// 100 ms, like the executor's and cyclictest's; the report's 1-2-5 buckets are
+// sums of its bins.
+using Histogram = ilc::loop::LatencyHistogram<100000>;
+constexpr std::array<double, 16> kHistogramEdgesUs{1,    2,    5,     10,    20,    50,    100,   200,
+                                                   500,  1000, 2000,  5000,  10000, 20000, 50000, 100000};
+
+struct Distribution {
+  std::size_t count = 0;
+  double min = 0, p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0;
+  std::array<std::size_t, kHistogramEdgesUs.size() + 1> histogram{};  // [i]: < edge i (and >= edge i-1); last: above
+};
+
+Distribution distribution_of(const std::vector<double>& values_us, Histogram& h) {
+  h.reset();
+  for (double v : values_us) h.record(static_cast<ilc::loop::Nanos>(std::llround(v * 1000.0)));
+  Distribution d;
+  d.count = static_cast<std::size_t>(h.count());
+  if (d.count == 0) return d;
+  auto us = [](ilc::loop::Nanos ns) { return static_cast<double>(ns) * 1e-3; };
+  d.min = us(h.min());
+  d.max = us(h.max());
+  d.mean = static_cast<double>(h.sum()) / static_cast<double>(h.count()) * 1e-3;
+  d.p50 = us(h.percentile(50000));
+  d.p90 = us(h.percentile(90000));
+  d.p99 = us(h.percentile(99000));
+  d.p999 = us(h.percentile(99900));
+  std::size_t bucket = 0;
+  d.histogram[0] += static_cast<std::size_t>(h.underflow());
+  for (std::uint32_t b = 0; b < Histogram::kBins; ++b) {
+    while (bucket < kHistogramEdgesUs.size() && static_cast<double>(b) >= kHistogramEdgesUs[bucket]) ++bucket;
+    d.histogram[bucket] += static_cast<std::size_t>(h.bin(b));
+  }
+  d.histogram[kHistogramEdgesUs.size()] += static_cast<std::size_t>(h.overflow());
+  return d;
+}
+
+std::string histogram_text(const Distribution& d, const std::string& indent) {
+  std::string out;
+  char b[96];
+  for (std::size_t i = 0; i < d.histogram.size(); ++i) {
+    if (d.histogram[i] == 0) continue;
+    const double lo = i == 0 ? 0.0 : kHistogramEdgesUs[i - 1];
+    if (i < kHistogramEdgesUs.size()) {
+      std::snprintf(b, sizeof b, "%s%g-%g us: %zu\n", indent.c_str(), lo, kHistogramEdgesUs[i], d.histogram[i]);
+    } else {
+      std::snprintf(b, sizeof b, "%s>= %g us: %zu\n", indent.c_str(), lo, d.histogram[i]);
+    }
+    out += b;
+  }
+  return out;
+}
 
 struct Input {
   std::string label;
   std::string path;
   std::vector<std::string> metrics;  // column names in file order
-  std::map<std::string, ilc::train::Distribution> stats;
+  std::map<std::string, Distribution> stats;
 };
 
 void usage() {
@@ -25,7 +81,7 @@ void usage() {
       "usage: ilc-cycle-report --out DIR [--title TEXT] [--note TEXT]... LABEL=FILE...\n"
       "Reads timing CSVs (ilc-train --timing, ilc-sim --timing, ilc-train --sim-timing) and writes\n"
       "DIR/latency.txt, DIR/latency.csv and DIR/latency.json: for every column named *_us, the count,\n"
-      "min, p50, p90, p99, p99.9, max, mean and a 1-2-5 histogram in microseconds.\n");
+      "min, p50, p90, p99, p99.9, max, mean (1 us resolution) and a 1-2-5 histogram in microseconds.\n");
 }
 
 int error(const std::string& m) {
@@ -74,8 +130,8 @@ std::string read_input(Input& in) {
       values[k].push_back(v);
     }
   }
-  for (std::size_t k = 0; k < columns.size(); ++k)
-    in.stats[in.metrics[k]] = ilc::train::distribution_of(std::move(values[k]));
+  auto histogram = std::make_unique<Histogram>(ilc::loop::kNanosPerMicro);
+  for (std::size_t k = 0; k < columns.size(); ++k) in.stats[in.metrics[k]] = distribution_of(values[k], *histogram);
   return "";
 }
 
@@ -143,8 +199,8 @@ int main(int argc, char** argv) {
   json << "{\n  \"title\": \"" << json_escape(title) << "\",\n  \"notes\": [";
   for (std::size_t i = 0; i < notes.size(); ++i) json << (i ? ", " : "") << "\"" << json_escape(notes[i]) << "\"";
   json << "],\n  \"histogram_upper_edges_us\": [";
-  for (std::size_t i = 0; i < ilc::train::kHistogramEdgesUs.size(); ++i)
-    json << (i ? ", " : "") << ilc::train::kHistogramEdgesUs[i];
+  for (std::size_t i = 0; i < kHistogramEdgesUs.size(); ++i)
+    json << (i ? ", " : "") << kHistogramEdgesUs[i];
   json << "],\n  \"variants\": [\n";
   for (std::size_t v = 0; v < inputs.size(); ++v) {
     const Input& in = inputs[v];
@@ -155,7 +211,7 @@ int main(int argc, char** argv) {
     json << "    {\"label\": \"" << json_escape(in.label) << "\", \"file\": \"" << json_escape(in.path)
          << "\", \"metrics\": {";
     for (std::size_t m = 0; m < in.metrics.size(); ++m) {
-      const ilc::train::Distribution& d = in.stats.at(in.metrics[m]);
+      const Distribution& d = in.stats.at(in.metrics[m]);
       std::snprintf(b, sizeof b, "  %-26s %7zu %10.1f %10.1f %10.1f %10.1f %10.1f\n", in.metrics[m].c_str(), d.count,
                     d.p50, d.p90, d.p99, d.p999, d.max);
       txt << b;
@@ -172,9 +228,9 @@ int main(int argc, char** argv) {
     }
     json << "}}" << (v + 1 < inputs.size() ? "," : "") << "\n";
     for (const std::string& m : in.metrics) {
-      const ilc::train::Distribution& d = in.stats.at(m);
+      const Distribution& d = in.stats.at(m);
       if (d.count == 0) continue;
-      txt << "  histogram " << m << ":\n" << ilc::train::histogram_text(d, "    ");
+      txt << "  histogram " << m << ":\n" << histogram_text(d, "    ");
     }
     txt << "\n";
   }

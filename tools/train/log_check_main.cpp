@@ -7,7 +7,7 @@
 #include <iostream>
 #include <string>
 
-#include "log_check.hpp"
+#include "ilc/canopen/log_check.hpp"
 
 namespace {
 
@@ -23,6 +23,7 @@ void usage() {
       "  --max-heartbeat-gap MS  fail when a node's heartbeats are further apart (default: report only)\n"
       "  --allow-emcy            EMCY messages are reported, not failures\n"
       "  --no-setpoints          do not require six set-points per SYNC (a log without the controller's RPDOs)\n"
+      "  --no-world-node         a cell of six drives and a camera: no heartbeat of 0x11, no trial control\n"
       "  --max-problems N        problems listed (default 20; all are counted)\n"
       "  --quiet                 print only the verdict\n"
       "  --help                  this text\n");
@@ -36,7 +37,7 @@ int usage_error(const std::string& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ilc::train::LogCheckOptions o;
+  ilc::canopen::LogCheckOptions o;
   std::string path;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -62,6 +63,8 @@ int main(int argc, char** argv) {
         o.allow_emcy = true;
       } else if (a == "--no-setpoints") {
         o.require_setpoints = false;
+      } else if (a == "--no-world-node") {
+        o.world_node = false;
       } else if (a == "--max-problems") {
         o.max_problems = static_cast<std::size_t>(number(0, 1'000'000));
       } else if (a == "--quiet") {
@@ -78,13 +81,13 @@ int main(int argc, char** argv) {
     }
   }
   if (path.empty()) return usage_error("no log given (see --help)");
-  ilc::train::LogCheckReport r;
+  ilc::canopen::LogCheckReport r;
   if (path == "-") {
-    r = ilc::train::check_log(std::cin, o);
+    r = ilc::canopen::check_log(std::cin, o);
   } else {
     std::ifstream in(path);
     if (!in) return usage_error("cannot read " + path + ": " + std::strerror(errno));
-    r = ilc::train::check_log(in, o);
+    r = ilc::canopen::check_log(in, o);
   }
   if (!quiet) std::fputs(r.summary().c_str(), stdout);
   std::printf("%s: %s\n", path.c_str(), r.ok() ? "OK" : "FAILED");

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "determinism_scenario.hpp"
+#include "ilc/timing/determinism_scenario.hpp"
 
 namespace {
 

@@ -55,10 +55,7 @@ using Plant = ilc::timing::SyntheticServoPlant<float>;
 constexpr std::uint32_t kBins = 100000;
 
 // The process image shared by the hardware and the update step.
-struct ProcessImage {
-  Plant::Features x = Plant::Features::Zero();
-  Plant::Joints u = Plant::Joints::Zero();
-};
+using ProcessImage = ilc::loop::ServoImage<8, 6>;
 
 // A synthetic arm + camera: the plant integrated per cycle.
 class SyntheticArm {
@@ -70,16 +67,20 @@ class SyntheticArm {
     state_ = plant_.initial_state(trial, ilc::timing::scenario_ilc_params<Controller>().eps_f(0));
   }
   HardwareStatus read(Nanos, Nanos) noexcept {
-    image_.x = state_;
+    for (std::size_t i = 0; i < 8; ++i) image_.features[i] = static_cast<double>(state_(static_cast<Eigen::Index>(i)));
     return HardwareStatus::kOk;
   }
   HardwareStatus write(Nanos, Nanos) noexcept {
-    if (k_ < Plant::K - 1) state_ = plant_.advance(k_, state_, image_.u);
+    Plant::Joints u = Plant::Joints::Zero();
+    if (!image_.halt)
+      for (std::size_t j = 0; j < 6; ++j) u(static_cast<Eigen::Index>(j)) = static_cast<float>(image_.command[j]);
+    if (k_ < Plant::K - 1) state_ = plant_.advance(k_, state_, u);
     ++k_;
     return HardwareStatus::kOk;
   }
   HardwareStatus safe_stop() noexcept {
-    image_.u.setZero();
+    image_.command.fill(0.0);
+    image_.halt = true;
     return HardwareStatus::kOk;
   }
 
@@ -200,18 +201,18 @@ int main(int argc, char** argv) {
   }
   ProcessImage image;
   SyntheticArm arm(*plant, image);
-  ilc::loop::TrialStepUpdate<Controller> update(*controller, image.x, image.u);
+  ilc::loop::TrialStepUpdate<Controller, ProcessImage> update(*controller, image);
   ilc::timing::MonotonicClock clock;
   ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
   ilc::loop::ExecutorConfig config;
   config.period = static_cast<Nanos>(opt.period_us) * ilc::loop::kNanosPerMicro;
   config.overrun = opt.policy;
   config.start_delay = 10 * config.period;
-  using Executor = ilc::loop::CycleExecutor<SyntheticArm, ilc::loop::TrialStepUpdate<Controller>,
+  using Executor = ilc::loop::CycleExecutor<SyntheticArm, ilc::loop::TrialStepUpdate<Controller, ProcessImage>,
                                             ilc::loop::ClockTrigger<ilc::timing::MonotonicClock>, kBins>;
   auto executor = std::make_unique<Executor>(arm, update, trigger, config);
 
-  using Ring = ilc::loop::SpscRing<ilc::loop::CycleRecord, 8192>;
+  using Ring = ilc::loop::SpscRing<ilc::loop::CycleRecord<>, 8192>;
   auto ring = std::make_unique<Ring>();
   const std::string cycles_path = opt.out + "/cycles.csv";
   std::FILE* cycles_csv = std::fopen(cycles_path.c_str(), "w");
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
   }
   std::fprintf(cycles_csv, "cycle,release_ns,wake_latency_ns,update_ns,work_ns,overruns,skipped\n");
   const bool write_cycles = opt.cycle_log;
-  auto sink = [cycles_csv, write_cycles](const ilc::loop::CycleRecord& r) {
+  auto sink = [cycles_csv, write_cycles](const ilc::loop::CycleRecord<>& r) {
     if (!write_cycles) return;  // still drained and counted, not written
     std::fprintf(cycles_csv, "%" PRIu64 ",%" PRId64 ",%" PRId64 ",%" PRId64 ",%" PRId64 ",%" PRIu32 ",%" PRIu32 "\n",
                  r.cycle, r.release, r.wake_latency, r.update_time, r.work_time, r.overruns, r.skipped);
@@ -243,17 +244,15 @@ int main(int argc, char** argv) {
     std::uint64_t left = opt.cycles;
     Nanos next = trigger.now() + config.start_delay;
     while (left > 0) {
-      if (!ok(controller->begin_trial())) {
+      if (!update.begin_trial()) {
         ++controller_failures;
         break;
       }
       arm.reset_trial(trials);
-      update.start_trial();
       last = executor->resume(next, left, *ring);
       left -= last.cycles;
       next = last.next_release;
-      Controller::Summary summary;
-      if (!ok(controller->end_trial(summary))) ++controller_failures;
+      if (!update.end_trial()) ++controller_failures;
       ++trials;
       if (last.exit != ilc::loop::LoopExit::kFinished) break;  // cycle limit or a fault
     }

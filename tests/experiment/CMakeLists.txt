@@ -5,20 +5,16 @@ if(NOT TARGET ilc_experiment)
 endif()
 add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
                test_output_directory.cpp)
-target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_experiment_app ilc_warnings GTest::gtest_main)
+target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
-# The same claims over the in-process loopback bus (what tools/demo runs).
-if(TARGET ilc_bus_plant)
-  add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp
-                 test_experiment_real_cell.cpp)
-  # quantizing_sim_plant.hpp: the direct plant with the dictionary's rounding (shared with tests/hil)
-  target_include_directories(test_experiment_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/hil)
-  target_link_libraries(test_experiment_bus PRIVATE ilc_bus_plant ilc_experiment_app ilc_warnings GTest::gtest_main)
-  target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
-endif()
+# The same claims over the CANopen master and the in-process loopback cell (what tools/demo runs).
+add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp
+               test_experiment_real_cell.cpp)
+target_link_libraries(test_experiment_bus PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # In a cross build (aarch64 under qemu-user) the demo runs through the emulator.

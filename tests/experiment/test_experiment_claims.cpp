@@ -1,5 +1,5 @@
 // The paper's qualitative claims on our scenario, on the exact in-process
-// plant (SimPlant; the full 25-trial experiment takes well under a second).
+// plant (the loop on sim::DirectCell; the full 25-trial experiment takes well under a second).
 // tools/demo runs over the loopback bus instead: test_experiment_claims_bus.cpp
 // checks the same there. See docs/experiment.md for the figures.
 //  - ILC-NN never leaves Omega_M during training (every trial);
@@ -16,10 +16,10 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment_runner.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/core/training_events.hpp"
 #include "ilc/sim/world.hpp"
-#include "sim_plant.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 
 namespace ie = ilc::experiment;
 
@@ -38,10 +38,9 @@ Runs run(const std::string& conf, int trials, const std::function<void(ie::Exper
   if (adjust) adjust(cfg);
   ilc::sim::World world(ilc::sim::WorldConfig{});
   ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-  ie::SimPlant plant(world);
   Runs r;
-  r.ilc = runner.run_ilc(plant);
-  r.broyden = runner.run_broyden(plant);
+  r.ilc = ie::run_direct(runner, "ilc", world);
+  r.broyden = ie::run_direct(runner, "broyden", world);
   return r;
 }
 

@@ -1,6 +1,7 @@
 // What holds over the bus, the way tools/demo runs the experiment: the
-// in-process loopback cell (simulated drive, camera and world nodes behind the
-// CAN dictionary's fixed-point codecs), 25 trials.
+// controller in the cycle executor over the CANopen master, the in-process
+// loopback cell (simulated drive, camera and world nodes behind the CAN
+// dictionary's fixed-point codecs), 25 trials.
 //  - improved.conf (tools/demo's default, out/demo): ILC-NN never leaves
 //    Omega_M, its first trial is cut and its segment extended step by step,
 //    it tracks the whole 5 s, gets all of it inside Omega_D and ends at least
@@ -14,10 +15,10 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment_runner.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/core/training_events.hpp"
-#include "experiment_session.hpp"
-#include "in_process_cell.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/sim/in_process_cell.hpp"
 
 namespace ie = ilc::experiment;
 
@@ -33,12 +34,12 @@ Runs run_over_the_bus(const char* conf) {
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
   ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
-  ilc::train::InProcessCell cell(wc);
-  EXPECT_TRUE(cell.plant().start_network()) << cell.plant().last_error();
+  ilc::sim::InProcessCell cell(wc);
+  EXPECT_TRUE(cell.bring_up());
   Runs r;
-  r.ilc = runner.run_ilc(cell.plant());
-  r.bro = runner.run_broyden(cell.plant());
-  cell.plant().stop_network();
+  r.ilc = ie::run_in_process(runner, "ilc", cell);
+  r.bro = ie::run_in_process(runner, "broyden", cell);
+  cell.shut_down();
   return r;
 }
 

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment_config.hpp"
+#include "ilc/experiment/experiment_config.hpp"
 
 namespace ie = ilc::experiment;
 

@@ -19,10 +19,10 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment_runner.hpp"
-#include "experiment_session.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 #include "ilc/sim/random_teacher.hpp"
-#include "in_process_cell.hpp"
+#include "ilc/sim/in_process_cell.hpp"
 
 namespace ie = ilc::experiment;
 
@@ -54,10 +54,10 @@ ie::MethodRun run_ilc_over_the_bus(const ie::ExperimentConfig& cfg) {
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
   ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
-  ilc::train::InProcessCell cell(wc);
-  EXPECT_TRUE(cell.plant().start_network()) << cell.plant().last_error();
-  ie::MethodRun r = runner.run_ilc(cell.plant());
-  cell.plant().stop_network();
+  ilc::sim::InProcessCell cell(wc);
+  EXPECT_TRUE(cell.bring_up());
+  ie::MethodRun r = ie::run_in_process(runner, "ilc", cell);
+  cell.shut_down();
   return r;
 }
 

@@ -10,12 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment_config.hpp"
-#include "experiment_runner.hpp"
-#include "experiment_session.hpp"
+#include "ilc/experiment/experiment_config.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 #include "ilc/sim/teacher_csv.hpp"
 #include "ilc/sim/world.hpp"
-#include "sim_plant.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 
 namespace ie = ilc::experiment;
 namespace sim = ilc::sim;
@@ -40,8 +40,7 @@ void expect_refused(const std::string& key, const std::string& value, const std:
 ie::MethodRun run_direct(const ie::ExperimentConfig& cfg, const sim::WorldConfig& wc, const std::string& method) {
   sim::World world(wc);
   ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
-  ie::SimPlant plant(world);
-  return runner.run(method, plant);
+  return ie::run_direct(runner, method, world);
 }
 
 void expect_same_trials(const ie::MethodRun& a, const ie::MethodRun& b) {

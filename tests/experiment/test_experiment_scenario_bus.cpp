@@ -1,14 +1,13 @@
-// sim.transport = canopen over the bus: the in-process loopback cell (BusPlant
-// and the simulated CANopen nodes, which call the same sim::World at each
-// SYNC) gives the same trials as the direct plant with the dictionary's
+// sim.transport = canopen over the bus: the in-process loopback cell (the
+// CANopen master and the simulated slaves, which call the same sim::World at
+// each SYNC) gives the same trials as the direct plant with the dictionary's
 // quantisation, bit for bit, so the one-period actuation delay is modelled
 // once and both plants see it.
 #include <gtest/gtest.h>
 
-#include "experiment_runner.hpp"
-#include "experiment_session.hpp"
-#include "in_process_cell.hpp"
-#include "quantizing_sim_plant.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/sim/in_process_cell.hpp"
 
 namespace ie = ilc::experiment;
 
@@ -21,20 +20,18 @@ TEST(ExperimentScenarioOverTheBus, CanOpenTransportBusEqualsTheQuantisedDirectPl
   ASSERT_EQ(wc.transport, ilc::sim::Transport::kCanOpen);
   ilc::sim::World reference(wc);
   ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
-  ilc::train::InProcessCell cell(wc);
-  ASSERT_TRUE(cell.plant().start_network()) << cell.plant().last_error();
+  ilc::sim::InProcessCell cell(wc);
+  ASSERT_TRUE(cell.bring_up());
   ilc::sim::World direct_world(wc);
-  ilc::test::QuantizingSimPlant direct(direct_world);
   // The same configuration with the ideal transport, to show the delay changes the trials.
   ie::ExperimentConfig ideal_cfg = cfg;
   ideal_cfg.transport = ilc::sim::Transport::kIdeal;
   ilc::sim::World ideal_world(ie::world_config_for(ideal_cfg));
-  ilc::test::QuantizingSimPlant ideal(ideal_world);
   for (const char* method : {"ilc", "broyden"}) {
     SCOPED_TRACE(method);
-    const ie::MethodRun bus = runner.run(method, cell.plant());
-    const ie::MethodRun quantised = runner.run(method, direct);
-    const ie::MethodRun undelayed = runner.run(method, ideal);
+    const ie::MethodRun bus = ie::run_in_process(runner, method, cell);
+    const ie::MethodRun quantised = ie::run_direct(runner, method, direct_world, ilc::sim::Quantisation::kDictionary);
+    const ie::MethodRun undelayed = ie::run_direct(runner, method, ideal_world, ilc::sim::Quantisation::kDictionary);
     ASSERT_EQ(bus.trials.size(), 4u);
     ASSERT_EQ(quantised.trials.size(), 4u);
     for (std::size_t i = 0; i < bus.trials.size(); ++i) {
@@ -52,9 +49,9 @@ TEST(ExperimentScenarioOverTheBus, CanOpenTransportBusEqualsTheQuantisedDirectPl
     }
     EXPECT_NE(bus.trials[0].rms_mm, undelayed.trials[0].rms_mm);
   }
-  const auto& c = cell.plant().counters();
-  EXPECT_EQ(c.reply_timeouts, 0u);
+  const auto& c = cell.master().counters();
+  EXPECT_EQ(cell.hardware().counters().reply_timeouts, 0u);
   EXPECT_EQ(c.stale_replies, 0u);
-  EXPECT_EQ(c.syncs_sent, c.cycles_complete);
-  cell.plant().stop_network();
+  EXPECT_EQ(c.syncs_sent, cell.hardware().counters().cycles_complete);
+  cell.shut_down();
 }

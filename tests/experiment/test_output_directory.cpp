@@ -16,7 +16,7 @@
 
 #include <gtest/gtest.h>
 
-#include "output_directory.hpp"
+#include "ilc/experiment/output_directory.hpp"
 
 namespace fs = std::filesystem;
 namespace ie = ilc::experiment;

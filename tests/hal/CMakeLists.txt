@@ -12,14 +12,14 @@ ilc_hal_test(test_hal_frame test_frame.cpp)
 ilc_hal_test(test_hal_codec test_codec.cpp)
 ilc_hal_test(test_hal_candump test_candump.cpp)
 ilc_hal_test(test_hal_loopback test_loopback.cpp)
-ilc_hal_test(test_hal_monitor test_monitor.cpp)
+ilc_hal_test(test_hal_sync_counter test_sync_counter.cpp)
 
 add_test(NAME hal_frame COMMAND test_hal_frame)
 add_test(NAME hal_codec COMMAND test_hal_codec)
 add_test(NAME hal_candump COMMAND test_hal_candump)
 add_test(NAME hal_loopback COMMAND test_hal_loopback)
-add_test(NAME hal_monitor COMMAND test_hal_monitor)
-set_tests_properties(hal_frame hal_codec hal_candump hal_loopback hal_monitor PROPERTIES LABELS "hal")
+add_test(NAME hal_sync_counter COMMAND test_hal_sync_counter)
+set_tests_properties(hal_frame hal_codec hal_candump hal_loopback hal_sync_counter PROPERTIES LABELS "hal")
 
 # can-utils' own parser (log2long) must accept what CandumpWriter produces.
 find_program(ILC_LOG2LONG log2long)

@@ -1,7 +1,10 @@
 // The frame path must not allocate: every global operator new and every
-// malloc-family call in this binary is counted (tests/support/allocation_counter), and a steady-state cycle of the experiment's traffic over a LoopbackBus
-// (with fault injection), the codecs, the heartbeat monitor and candump formatting
+// malloc-family call in this binary is counted (tests/support/allocation_counter),
+// and a steady-state cycle of the experiment's traffic over a LoopbackBus (with
+// fault injection), the codecs, a heartbeat consumer and candump formatting
 // must leave the count unchanged. The first test proves the counter works.
+// (The whole master path, master and slaves in the cycle executor, is checked
+// by tests/canopen/test_canopen_no_heap.cpp.)
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
@@ -20,7 +23,7 @@
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
-#include "ilc/hal/heartbeat_monitor.hpp"
+#include "ilc/canopen/heartbeat_consumer.hpp"
 #include "ilc/hal/loopback_bus.hpp"
 #include "ilc/hal/message_id.hpp"
 #include "ilc/hal/sync_codec.hpp"
@@ -50,8 +53,8 @@ TEST(NoAlloc, SteadyStateControlCycle) {
   faults.delay_ppm = 20000;
   faults.delay = milliseconds(5);
   medium->set_faults(faults);
-  HeartbeatMonitor monitor;
-  for (std::uint8_t n = 1; n <= 6; ++n) ASSERT_EQ(monitor.watch(n, d::kHeartbeatTimeout, medium->now()), CodecStatus::kOk);
+  ilc::canopen::HeartbeatConsumer monitor;
+  for (std::uint8_t n = 1; n <= 6; ++n) ASSERT_TRUE(monitor.watch(n, d::kHeartbeatTimeout, medium->now()));
   CameraFeatureAssembler assembler;
   std::array<char, kMaxCandumpLineLength> line{};
 
@@ -77,7 +80,9 @@ TEST(NoAlloc, SteadyStateControlCycle) {
       const MessageId id = identify(rx.frame);
       if (id.kind == MessageKind::DriveFeedback) decoded += decode_drive_feedback(rx.frame, id.node, sync).ok();
       if (id.kind == MessageKind::CameraPoint) decoded += assembler.accept(rx.frame) == CodecStatus::kOk;
-      if (id.kind == MessageKind::Heartbeat) monitor.on_frame(rx);
+      if (id.kind == MessageKind::Heartbeat) {
+        if (const auto hb = decode_heartbeat(rx.frame)) (void)monitor.on_heartbeat(hb.value(), rx.timestamp);
+      }
       decoded += format_candump_line(line, Nanos(1), "vcan0", rx.frame) > 0;
       decoded += parse_candump_line(std::string_view(line.data())).ok();
     }

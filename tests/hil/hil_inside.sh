@@ -4,6 +4,7 @@
 # controller) run a short training as two processes on the interface.
 #
 # Usage: hil_inside.sh WORK ILC_SIM ILC_TRAIN CONFIG [ilc-train options...]
+# ILC_HIL_SIM_ARGS (environment): extra ilc-sim options (e.g. --no-world-node).
 # Writes WORK/vcan.log (candump -L), WORK/train.log (ilc-train's own view),
 # WORK/vcan/ (ilc-train's results), WORK/sim.out, WORK/train.out, WORK/where.
 set -euo pipefail
@@ -29,7 +30,8 @@ for _ in $(seq 100); do
 done
 sleep 0.2
 
-"$sim" --can "$iface" --config "$conf" --timing "$work/sim_timing.csv" > "$work/sim.out" 2>&1 &
+# shellcheck disable=SC2086
+"$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --timing "$work/sim_timing.csv" > "$work/sim.out" 2>&1 &
 spid=$!
 pids+=("$spid")
 
@@ -50,11 +52,12 @@ rm -f "$capture"
 
 # A cell started with another configuration (image noise) must be noticed.
 if [ "$rc" -eq 0 ]; then
-  "$sim" --can "$iface" --config "$conf" --noise-px 0.5 --quiet &
+  # shellcheck disable=SC2086
+  "$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --noise-px 0.5 --quiet &
   spid=$!
   pids=("$spid")
   mrc=0
-  "$train" --can "$iface" --config "$conf" --trials 1 --methods broyden --quiet --out "$work/mismatch" \
+  "$train" --can "$iface" --config "$conf" --trials 1 --methods broyden --quiet --out "$work/mismatch" ${ILC_HIL_TRAIN_ARGS:-} \
     > "$work/mismatch.out" 2>&1 || mrc=$?
   kill -TERM "$spid"
   wait "$spid" || true

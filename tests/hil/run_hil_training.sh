@@ -10,11 +10,23 @@
 #   2. ilc-train's trials.csv (and every errors_*.csv) is identical, value for
 #      value, to the in-process loopback run of ilc-demo with the same config.
 #
-# Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS [with-vcan options...]
+# With RESET = drives the cell has no world node (ilc-sim --no-world-node):
+# six drives and a camera, as a real cell; ilc-train --reset drives returns the
+# arm to the start through the drives between trials, and the reference is
+# ilc-demo --reset drives. The candump checks then also require that no world
+# node and no trial control appear on the bus.
+#
+# Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-with_vcan=$1 work=$2 bin=$3 conf=$4 trials=$5
-shift 5
+with_vcan=$1 work=$2 bin=$3 conf=$4 trials=$5 reset=$6
+shift 6
+case "$reset" in
+  world) demo_reset=(--reset world) check_args=() ;;
+  drives) demo_reset=(--reset drives) check_args=(--no-world-node)
+          export ILC_HIL_SIM_ARGS=--no-world-node ILC_HIL_TRAIN_ARGS="--reset drives" ;;
+  *) echo "FAIL: RESET must be world or drives, not '$reset'"; exit 2 ;;
+esac
 demo=$bin/tools/experiment/ilc-demo
 sim=$bin/tools/sim_node/ilc-sim
 train=$bin/tools/train/ilc-train
@@ -25,17 +37,18 @@ rm -rf "$work"
 mkdir -p "$work"
 cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
-run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet)
+run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}")
 
 echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
-"$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet \
+"$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet "${demo_reset[@]}" \
   --out "$work/loopback" --log "$work/loopback.log" > "$work/loopback.out"
-"$check" --quiet --max-heartbeat-gap 150 "$work/loopback.log"
+"$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/loopback.log"
 
 echo "== vcan: ilc-sim + ilc-train as two processes"
 t1=$(date +%s%N)
 rc=0
+# (with-vcan passes every ILC_* variable, ILC_HIL_SIM_ARGS and ILC_HIL_TRAIN_ARGS included)
 "$with_vcan" --iface vcan0 --share "$work" "$@" -- \
   bash "$work/hil_inside.sh" "$work" "$sim" "$train" "$conf_copy" "${run_args[@]}" || rc=$?
 t2=$(date +%s%N)
@@ -54,9 +67,9 @@ if grep -q DROPCOUNT "$work/vcan.log"; then
   echo "FAIL: candump dropped frames, the capture is incomplete:"; grep DROPCOUNT "$work/vcan.log" | tail -3
   exit 1
 fi
-"$check" --max-heartbeat-gap 150 "$work/vcan.log"
+"$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log"
 echo "== checking ilc-train's own log"
-"$check" --quiet --max-heartbeat-gap 150 "$work/train.log"
+"$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/train.log"
 
 echo "== a cell with another configuration is refused"
 if [ "$(cat "$work/mismatch.rc" 2>/dev/null)" != 1 ] || ! grep -q "same --config" "$work/mismatch.out"; then

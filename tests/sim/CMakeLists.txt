@@ -12,7 +12,8 @@ set(_ilc_sim_tests
   random_teacher
   world
   oracle_tracking
-  scenario_figures)
+  scenario_figures
+  simulated_cell)
 foreach(name IN LISTS _ilc_sim_tests)
   add_executable(test_sim_${name} test_sim_${name}.cpp)
   target_link_libraries(test_sim_${name} PRIVATE ilc::sim GTest::gtest_main ilc_warnings)

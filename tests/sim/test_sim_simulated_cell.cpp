@@ -1,13 +1,14 @@
-// The simulated cell's nodes (tools/sim_node) seen from a test master on an
-// in-process loopback bus with a manual clock: boot-up and heartbeats, NMT,
-// the SYNC cycle (answers, set-points taking effect at the next SYNC, stale
-// set-points), trial control, and the failure reactions (RPDO timeout, master
-// heartbeat lost, fault reset).
+// The simulated cell (sim::SimulatedCell: the CANopen drive and camera slaves
+// and the world node around a sim::World, run by its SYNC-driven CellLoop)
+// seen from a test master on an in-process loopback bus with a manual clock:
+// boot-up and heartbeats, NMT, the SYNC cycle (answers, set-points taking
+// effect at the next SYNC, stale set-points), trial control, the failure
+// reactions (RPDO timeout, master heartbeat lost, fault reset), and the cell
+// without a world node (a real cell: the plant moves at every SYNC).
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "bus_clock.hpp"
 #include "ilc/hal/camera_codec.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
@@ -16,14 +17,15 @@
 #include "ilc/hal/loopback_bus.hpp"
 #include "ilc/hal/message_id.hpp"
 #include "ilc/hal/nmt_codec.hpp"
+#include "ilc/hal/node_filters.hpp"
 #include "ilc/hal/sync_codec.hpp"
 #include "ilc/hal/trial_codec.hpp"
+#include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/world.hpp"
-#include "sim_nodes.hpp"
+#include "ilc/sim/world_plant.hpp"
 
 namespace hal = ilc::hal;
 namespace dict = ilc::hal::dict;
-namespace sn = ilc::sim_node;
 using hal::Nanos;
 using hal::milliseconds;
 using hal::seconds;
@@ -32,17 +34,29 @@ using hal::kNever;
 
 namespace {
 
+struct MediumClock {
+  hal::LoopbackMedium* medium;
+  Nanos now() noexcept { return medium->now(); }
+  bool sleep_until(Nanos t) noexcept {
+    if (t > medium->now()) medium->advance(t - medium->now());
+    return true;
+  }
+};
+using Loop = ilc::sim::CellLoop<ilc::sim::WorldPlant, MediumClock>;
+
 class Cell : public ::testing::Test {
  protected:
-  explicit Cell(sn::SimNodesOptions options = {})
+  explicit Cell(ilc::sim::SimulatedCellConfig options = {})
       : medium_(hal::LoopbackMedium::create({.manual_clock = true})),
-        clock_(medium_),
+        clock_{medium_.get()},
         master_(medium_, "master"),
         node_bus_(medium_, "sim"),
         world_(ilc::sim::WorldConfig{}),
-        nodes_(world_, node_bus_, clock_, options) {
-    EXPECT_EQ(node_bus_.set_filters(sn::cell_filters()), hal::Status::kOk);
+        plant_(world_),
+        loop_(plant_, node_bus_, clock_, options, 0) {
+    EXPECT_EQ(node_bus_.set_filters(hal::cell_filters(options.world_node).view()), hal::Status::kOk);
   }
+  const Loop::Cell& nodes() const { return loop_.cell(); }
 
   // Sends as the master and lets the nodes react; returns what they sent.
   std::vector<hal::CanFrame> exchange(const hal::CanFrame& f) {
@@ -50,7 +64,7 @@ class Cell : public ::testing::Test {
     return run();
   }
   std::vector<hal::CanFrame> run() {
-    nodes_.service();
+    (void)loop_.service();
     std::vector<hal::CanFrame> out;
     hal::ReceivedFrame rx;
     while (master_.receive(rx, Nanos{0}) == hal::Status::kOk) out.push_back(rx.frame);
@@ -101,11 +115,12 @@ class Cell : public ::testing::Test {
   }
 
   std::shared_ptr<hal::LoopbackMedium> medium_;
-  sn::ManualBusClock clock_;
+  MediumClock clock_;
   hal::LoopbackBus master_;
   hal::LoopbackBus node_bus_;
   ilc::sim::World world_;
-  sn::SimNodes nodes_;
+  ilc::sim::WorldPlant plant_;
+  Loop loop_;
 };
 
 }  // namespace
@@ -160,10 +175,10 @@ TEST_F(Cell, RejectsSetpointsComputedForAnotherSync) {
   hal::SyncCounter c;
   (void)sync(c);
   setpoints(0.5, c.next());  // claims the next SYNC: stale / early
-  EXPECT_EQ(nodes_.drive(0).counters().setpoints_stale, 1u);
-  EXPECT_EQ(nodes_.drive(0).counters().setpoints_accepted, 0u);
+  EXPECT_EQ(nodes().drive(0).counters().setpoints_stale, 1u);
+  EXPECT_EQ(nodes().drive(0).counters().setpoints_accepted, 0u);
   (void)sync(c.next());
-  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0);
+  EXPECT_EQ(nodes().drive(0).commanded_velocity(), 0.0);
 }
 
 TEST_F(Cell, FirstSyncOfATrialReportsSampleZeroAndResetIsIdempotent) {
@@ -197,8 +212,8 @@ TEST_F(Cell, RpdoTimeoutStopsTheDriveWithEmcy8250UntilFaultReset) {
   const auto codes = emcy_codes(advance(milliseconds(2)));
   ASSERT_EQ(codes.size(), 6u);
   for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kRpdoTimeout);
-  EXPECT_TRUE(nodes_.drive(0).faulted());
-  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0);
+  EXPECT_TRUE(nodes().drive(0).faulted());
+  EXPECT_EQ(nodes().drive(0).commanded_velocity(), 0.0);
   const auto fb = of_kind(sync(c.next().next()), hal::MessageKind::DriveFeedback);
   ASSERT_EQ(fb.size(), 6u);
   EXPECT_NE(hal::decode_drive_feedback(fb[0], 1, c.next().next()).value().statusword & dict::statusword::kFault, 0);
@@ -208,8 +223,8 @@ TEST_F(Cell, RpdoTimeoutStopsTheDriveWithEmcy8250UntilFaultReset) {
   const auto reset_codes = emcy_codes(after);
   ASSERT_EQ(reset_codes.size(), 6u);
   EXPECT_EQ(reset_codes[0], dict::emcy_code::kErrorReset);
-  EXPECT_FALSE(nodes_.drive(0).faulted());
-  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.5);
+  EXPECT_FALSE(nodes().drive(0).faulted());
+  EXPECT_EQ(nodes().drive(0).commanded_velocity(), 0.5);
 }
 
 TEST_F(Cell, HaltedDrivesDoNotTimeOut) {
@@ -234,8 +249,8 @@ TEST_F(Cell, LostMasterHeartbeatStopsOperationalDrivesWithEmcy8130) {
   const auto codes = emcy_codes(advance(milliseconds(1)));
   ASSERT_EQ(codes.size(), 6u);
   for (auto code : codes) EXPECT_EQ(code, dict::emcy_code::kHeartbeatLost);
-  EXPECT_EQ(nodes_.counters().master_lost, 1u);
-  EXPECT_TRUE(nodes_.drive(5).faulted());
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(nodes().drive(j).counters().heartbeat_faults, 1u);
+  EXPECT_TRUE(nodes().drive(5).faulted());
 }
 
 TEST_F(Cell, PreOperationalNodesIgnoreTheMastersDisappearance) {
@@ -255,7 +270,7 @@ TEST_F(Cell, ResetNodeRebootsWithBootUpAndResetCommunicationKeepsTheWorld) {
   auto boot = of_kind(nmt(dict::NmtCommand::ResetCommunication), hal::MessageKind::Heartbeat);
   EXPECT_EQ(boot.size(), 8u);
   EXPECT_EQ(world_.sample_index(), 1u);
-  EXPECT_EQ(nodes_.drive(0).commanded_velocity(), 0.0) << "not operational any more";
+  EXPECT_EQ(nodes().drive(0).commanded_velocity(), 0.0) << "not operational any more";
   boot = of_kind(nmt(dict::NmtCommand::ResetNode, dict::kWorldNode), hal::MessageKind::Heartbeat);
   ASSERT_EQ(boot.size(), 1u);
   EXPECT_EQ(hal::identify(boot[0]).node, dict::kWorldNode);
@@ -271,8 +286,8 @@ TEST_F(Cell, MalformedFramesAreCountedAndChangeNothing) {
   EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::drive_setpoint_cob(2), bad_dlc).value()).empty());
   const std::uint8_t bad_sync[1] = {0};  // counter 0 does not exist
   EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::kCobSync, bad_sync).value()).empty());
-  EXPECT_EQ(nodes_.drive(1).counters().setpoints_malformed, 1u);
-  EXPECT_EQ(nodes_.counters().frames_malformed, 1u);
+  EXPECT_EQ(nodes().drive(1).counters().setpoints_malformed, 1u);
+  EXPECT_EQ(nodes().counters().frames_malformed, 1u);
   EXPECT_EQ(world_.sample_index(), 0u);
 }
 
@@ -280,6 +295,31 @@ class FdCameraCell : public Cell {
  protected:
   FdCameraCell() : Cell({.camera_fd = true}) {}
 };
+
+class CellWithoutWorldNode : public Cell {
+ protected:
+  CellWithoutWorldNode() : Cell({.world_node = false}) {}
+};
+
+TEST_F(CellWithoutWorldNode, SixDrivesAndACameraBootAndThePlantMovesAtEverySync) {
+  const auto boot = of_kind(run(), hal::MessageKind::Heartbeat);
+  ASSERT_EQ(boot.size(), 7u);  // no world node
+  for (const auto& f : boot) EXPECT_NE(hal::identify(f).node, dict::kWorldNode);
+  (void)nmt(dict::NmtCommand::Start);
+  EXPECT_TRUE(trial(0, dict::TrialCommand::ResetWorld).empty()) << "nobody answers trial control";
+  EXPECT_EQ(nodes().counters().frames_ignored, 0u) << "the socket's filters keep trial control out";
+  hal::SyncCounter c;
+  const double q0 = feedback_position(sync(c), 1, c);
+  EXPECT_EQ(world_.sample_index(), 1u) << "without a world node every SYNC integrates a period";
+  setpoints(0.5, c);
+  const auto s1 = sync(c.next());
+  EXPECT_EQ(world_.sample_index(), 2u);
+  EXPECT_NEAR(feedback_position(s1, 1, c.next()) - q0, 0.5 * world_.config().tau, 2e-6);
+  // NMT reset node leaves the arm where it is (there is no world to reset).
+  (void)nmt(dict::NmtCommand::ResetNode);
+  EXPECT_EQ(world_.sample_index(), 2u);
+  EXPECT_NEAR(world_.joint_positions()(0) - q0, 0.5 * world_.config().tau, 2e-6);
+}
 
 TEST_F(FdCameraCell, SendsAllFourPointsInOneFdFrame) {
   operational_trial();

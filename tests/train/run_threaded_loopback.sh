@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# ilc-train --loopback (the simulated nodes on a second thread, real time, the
+# ilc-train --loopback (the simulated cell on a second thread, real time, the
 # two sides woken by the bus like two processes) must produce the same trial
 # table as ilc-demo's single-threaded in-process bus: the cycle does not depend
-# on timing. Also runs it at a 20 ms period (absolute deadlines) for one trial.
+# on timing. Also runs it at a 20 ms period (absolute deadlines) for one trial,
+# and without the world node (the return through the drives), lockstep.
 #
 # Usage: run_threaded_loopback.sh BIN_DIR CONFIG WORK [EMULATOR...]
 # (a cross build passes its CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu)
@@ -26,3 +27,11 @@ ${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --quiet --max-heartbeat-g
 ${emu[@]+"${emu[@]}"} "$bin/tools/experiment/ilc-demo" --config "$conf" --trials 1 --methods broyden --quiet --out "$work/in_process1" > /dev/null
 cmp "$work/in_process1/trials.csv" "$work/threads20/trials.csv" || { echo "FAIL: 20 ms run differs"; exit 1; }
 echo "20 ms period over the threaded loopback bus: identical results"
+${emu[@]+"${emu[@]}"} "$bin/tools/experiment/ilc-demo" "${run[@]}" --reset drives --out "$work/in_process_drives" > /dev/null
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback "${run[@]}" --reset drives --out "$work/threads_drives" \
+  --log "$work/threads_drives.log" > "$work/threads_drives.out"
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --quiet --max-heartbeat-gap 150 --no-world-node "$work/threads_drives.log"
+for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; do
+  cmp "$f" "$work/threads_drives/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (reset through the drives)"; exit 1; }
+done
+echo "reset through the drives over the threaded loopback bus: identical results"

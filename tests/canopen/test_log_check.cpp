@@ -1,5 +1,6 @@
-// The candump log checker (tools/train/log_check): it passes the in-process
-// cell's complete log, and each kind of damage the HIL test must catch makes it fail.
+// The candump log checker (hal: ilc/canopen/log_check.hpp): it passes the
+// in-process cell's complete log, and each kind of damage the HIL test must
+// catch makes it fail.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,15 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "experiment_runner.hpp"
-#include "experiment_session.hpp"
-#include "in_process_cell.hpp"
-#include "log_check.hpp"
+#include "ilc/canopen/log_check.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/sim/in_process_cell.hpp"
 
 namespace ie = ilc::experiment;
-using ilc::train::check_log;
-using ilc::train::LogCheckOptions;
-using ilc::train::LogCheckReport;
+using ilc::canopen::check_log;
+using ilc::canopen::LogCheckOptions;
+using ilc::canopen::LogCheckReport;
 
 namespace {
 
@@ -33,12 +34,12 @@ const std::vector<std::string>& good_log() {
       const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
       ilc::sim::World reference(wc);
       ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
-      ilc::train::InProcessCellOptions o;
+      ilc::sim::InProcessCellOptions o;
       o.log = mem;
-      ilc::train::InProcessCell cell(wc, o);
-      EXPECT_TRUE(cell.plant().start_network());
-      (void)ie::run_methods(runner, cell.plant(), cfg, {});
-      cell.plant().stop_network();
+      ilc::sim::InProcessCell cell(wc, o);
+      EXPECT_TRUE(cell.bring_up());
+      (void)ie::run_methods_in_process(runner, cell);
+      cell.shut_down();
     }
     std::fclose(mem);
     std::vector<std::string> out;
@@ -80,7 +81,9 @@ bool mentions(const LogCheckReport& r, const std::string& what) {
 }  // namespace
 
 TEST(LogCheck, PassesTheCellsLog) {
-  const LogCheckReport r = check(good_log(), {.max_heartbeat_gap = ilc::hal::milliseconds(60)});
+  // The slaves keep their 50 ms grid; the master's heartbeat goes out at its
+  // loop's first look at the bus after it is due, at most one 20 ms cycle late.
+  const LogCheckReport r = check(good_log(), {.max_heartbeat_gap = ilc::hal::milliseconds(70)});
   EXPECT_TRUE(r.ok()) << r.summary();
   EXPECT_GT(r.syncs, 250u);
   EXPECT_EQ(r.cycles_fully_answered, r.syncs);

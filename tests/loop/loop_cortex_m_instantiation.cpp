@@ -49,10 +49,8 @@ struct IrqTicks {
 
 using Controller = ilc::vs::IlcNn<float>;
 
-struct Image {
-  ilc::Vec<float, 8> x = ilc::Vec<float, 8>::Zero();
-  ilc::Vec<float, 6> u = ilc::Vec<float, 6>::Zero();
-};
+using Image = ilc::loop::ServoImage<8, 6>;
+using Record = ilc::loop::CycleRecord<ilc::loop::ServoSample<8, 6>>;
 
 extern "C" volatile float fw_features[8];
 extern "C" volatile float fw_velocity[6];
@@ -60,11 +58,11 @@ extern "C" volatile float fw_velocity[6];
 struct Drives {
   Image* image;
   HardwareStatus read(Nanos, Nanos) noexcept {
-    for (int j = 0; j < 8; ++j) image->x(j) = fw_features[j];
+    for (std::size_t j = 0; j < 8; ++j) image->features[j] = fw_features[j];
     return HardwareStatus::kOk;
   }
   HardwareStatus write(Nanos, Nanos) noexcept {
-    for (int j = 0; j < 6; ++j) fw_velocity[j] = image->u(j);
+    for (std::size_t j = 0; j < 6; ++j) fw_velocity[j] = image->halt ? 0.0f : static_cast<float>(image->command[j]);
     return HardwareStatus::kOk;
   }
   HardwareStatus safe_stop() noexcept {
@@ -73,7 +71,7 @@ struct Drives {
   }
 };
 
-using Update = ilc::loop::TrialStepUpdate<Controller>;
+using Update = ilc::loop::TrialStepUpdate<Controller, Image>;
 using ClockExec = ilc::loop::CycleExecutor<Drives, Update, ilc::loop::ClockTrigger<TimerClock>, 200>;
 using TickExec = ilc::loop::CycleExecutor<Drives, Update, ilc::loop::ExternalTrigger<TimerClock, IrqTicks>, 200>;
 
@@ -81,13 +79,13 @@ using TickExec = ilc::loop::CycleExecutor<Drives, Update, ilc::loop::ExternalTri
 Controller controller;
 Image image;
 Drives drives{&image};
-Update update(controller, image.x, image.u);
+Update update(controller, image);
 TimerClock clock;
 IrqTicks ticks{&clock};
 ilc::loop::ClockTrigger<TimerClock> clock_trigger(clock);
 ilc::loop::ExternalTrigger<TimerClock, IrqTicks> tick_trigger(clock, ticks, 20'000'000);
-ilc::loop::SpscRing<ilc::loop::CycleRecord, 64> log_ring;
-ilc::loop::OverwritingSpscRing<ilc::loop::CycleRecord, 32> monitor_ring;
+ilc::loop::SpscRing<Record, 64> log_ring;
+ilc::loop::OverwritingSpscRing<Record, 32> monitor_ring;
 
 constexpr ilc::loop::ExecutorConfig config(ilc::loop::OverrunPolicy p) {
   ilc::loop::ExecutorConfig cfg;
@@ -102,18 +100,16 @@ TickExec tick_exec(drives, update, tick_trigger, config(ilc::loop::OverrunPolicy
 
 }  // namespace fw
 
-template class ilc::loop::SpscRing<ilc::loop::CycleRecord, 64>;
-template class ilc::loop::OverwritingSpscRing<ilc::loop::CycleRecord, 32>;
+template class ilc::loop::SpscRing<fw::Record, 64>;
+template class ilc::loop::OverwritingSpscRing<fw::Record, 32>;
 template class ilc::loop::LatencyHistogram<200>;
-template class ilc::loop::TrialStepUpdate<fw::Controller>;
+template class ilc::loop::TrialStepUpdate<fw::Controller, fw::Image>;
 
 extern "C" int fw_run_clock_trial(bool stop_on_overrun) {
   fw::ClockExec& exec = stop_on_overrun ? fw::clock_exec_stop : fw::clock_exec_count;
-  if (!ilc::ok(fw::controller.begin_trial())) return -1;
-  fw::update.start_trial();
+  if (!fw::update.begin_trial()) return -1;
   const auto r = exec.run(1000, fw::log_ring);
-  fw::Controller::Summary s;
-  fw::controller.end_trial(s);
+  (void)fw::update.end_trial();
   return static_cast<int>(r.exit) + static_cast<int>(exec.statistics().wake_latency.percentile(99900) / 1000);
 }
 
@@ -123,4 +119,4 @@ extern "C" int fw_run_tick_trial() {
   return static_cast<int>(r.exit);
 }
 
-extern "C" bool fw_drain_one(ilc::loop::CycleRecord* out) { return fw::log_ring.pop(*out) || fw::monitor_ring.pop(*out); }
+extern "C" bool fw_drain_one(fw::Record* out) { return fw::log_ring.pop(*out) || fw::monitor_ring.pop(*out); }

@@ -33,10 +33,8 @@ namespace {
 using Controller = ilc::vs::IlcNn<float>;
 using Plant = ilc::timing::SyntheticServoPlant<float>;
 
-struct Image {
-  Plant::Features x = Plant::Features::Zero();
-  Plant::Joints u = Plant::Joints::Zero();
-};
+using Image = ServoImage<8, 6>;
+using Record = CycleRecord<ServoSample<8, 6>>;
 
 class PlantHardware {
  public:
@@ -46,18 +44,22 @@ class PlantHardware {
     x_ = plant_.initial_state(trial, 2e-5f);
   }
   HardwareStatus read(Nanos, Nanos) noexcept {
-    image_.x = x_;
+    for (std::size_t i = 0; i < 8; ++i) image_.features[i] = static_cast<double>(x_(static_cast<Eigen::Index>(i)));
     clock_.advance(20'000);
     return HardwareStatus::kOk;
   }
   HardwareStatus write(Nanos, Nanos) noexcept {
-    if (k_ < Plant::K - 1) x_ = plant_.advance(k_, x_, image_.u);
+    Plant::Joints u = Plant::Joints::Zero();
+    if (!image_.halt)
+      for (std::size_t j = 0; j < 6; ++j) u(static_cast<Eigen::Index>(j)) = static_cast<float>(image_.command[j]);
+    if (k_ < Plant::K - 1) x_ = plant_.advance(k_, x_, u);
     ++k_;
     clock_.advance(10'000);
     return HardwareStatus::kOk;
   }
   HardwareStatus safe_stop() noexcept {
-    image_.u.setZero();
+    image_.command.fill(0.0);
+    image_.halt = true;
     return HardwareStatus::kOk;
   }
 
@@ -86,21 +88,19 @@ class FakeTicks {
 // Runs `trials` ILC trials through the executor; returns the cycles run and
 // counts the trials that did not end as planned.
 template <typename Executor>
-std::uint64_t run_trials(Executor& ex, Controller& c, TrialStepUpdate<Controller>& update, PlantHardware& hw,
-                         int trials, int& failures) {
-  SpscRing<CycleRecord, 256> drop_newest;
-  OverwritingSpscRing<CycleRecord, 64> overwriting;
+std::uint64_t run_trials(Executor& ex, TrialStepUpdate<Controller, Image>& update, PlantHardware& hw, int trials,
+                         int& failures) {
+  SpscRing<Record, 256> drop_newest;
+  OverwritingSpscRing<Record, 64> overwriting;
   std::uint64_t cycles = 0;
   for (int i = 0; i < trials; ++i) {
-    if (!ilc::ok(c.begin_trial())) ++failures;
+    if (!update.begin_trial()) ++failures;
     hw.reset(i);
-    update.start_trial();
     const RunResult r = (i % 2 == 0) ? ex.run(1000, drop_newest) : ex.run(1000, overwriting);
     if (r.exit != LoopExit::kFinished) ++failures;
     cycles += r.cycles;
-    Controller::Summary s;
-    if (!ilc::ok(c.end_trial(s))) ++failures;
-    CycleRecord rec;
+    if (!update.end_trial()) ++failures;
+    Record rec;
     while (drop_newest.pop(rec)) {
     }
     while (overwriting.pop(rec)) {
@@ -119,7 +119,7 @@ struct LoopRig {
   Image image;
   FakeClock clock;
   PlantHardware hw{*plant, image, clock};
-  TrialStepUpdate<Controller> update{*controller, image.x, image.u};
+  TrialStepUpdate<Controller, Image> update{*controller, image};
 };
 
 }  // namespace
@@ -152,14 +152,14 @@ TEST(LoopNoHeap, ClockDrivenTrialsAllocateNothing) {
   Trigger trigger(s.clock);
   ExecutorConfig cfg;
   cfg.period = kPeriod;
-  auto ex = std::make_unique<CycleExecutor<PlantHardware, TrialStepUpdate<Controller>, Trigger>>(s.hw, s.update,
+  auto ex = std::make_unique<CycleExecutor<PlantHardware, TrialStepUpdate<Controller, Image>, Trigger>>(s.hw, s.update,
                                                                                                   trigger, cfg);
   int failures = 0;
   std::uint64_t cycles = 0;
   long news = -1, mallocs = -1;
   {
     alloc_test::NoHeapScope guard;
-    cycles = run_trials(*ex, *s.controller, s.update, s.hw, 8, failures);
+    cycles = run_trials(*ex, s.update, s.hw, 8, failures);
     news = alloc_test::news();
     mallocs = alloc_test::mallocs();
   }
@@ -178,14 +178,14 @@ TEST(LoopNoHeap, TickDrivenTrialsAllocateNothing) {
   ExecutorConfig cfg;
   cfg.period = kPeriod;
   cfg.overrun = OverrunPolicy::kSkip;
-  auto ex = std::make_unique<CycleExecutor<PlantHardware, TrialStepUpdate<Controller>, Trigger>>(s.hw, s.update,
+  auto ex = std::make_unique<CycleExecutor<PlantHardware, TrialStepUpdate<Controller, Image>, Trigger>>(s.hw, s.update,
                                                                                                   trigger, cfg);
   int failures = 0;
   std::uint64_t cycles = 0;
   long news = -1, mallocs = -1;
   {
     alloc_test::NoHeapScope guard;
-    cycles = run_trials(*ex, *s.controller, s.update, s.hw, 4, failures);
+    cycles = run_trials(*ex, s.update, s.hw, 4, failures);
     news = alloc_test::news();
     mallocs = alloc_test::mallocs();
   }

@@ -239,14 +239,14 @@ TEST(CycleExecutor, LogsOneRecordPerCycleAndCountsRefusedRecords) {
   Rig r;
   r.clock.set_wake_delay(3'000);
   r.plan.update_cost[1] = 20'000;
-  ilc::loop::SpscRing<ilc::loop::CycleRecord, 4> ring;
+  ilc::loop::SpscRing<ilc::loop::CycleRecord<>, 4> ring;
   const Nanos R0 = r.clock.now() + kPeriod;
   const auto res = r.exec.run(6, ring);
   EXPECT_EQ(res.cycles, 6u);
   EXPECT_EQ(ring.size(), 4u);
   EXPECT_EQ(ring.dropped(), 2u);
   EXPECT_EQ(r.exec.statistics().log_drops, 2u);
-  ilc::loop::CycleRecord rec;
+  ilc::loop::CycleRecord<> rec;
   for (std::uint64_t n = 0; n < 4; ++n) {
     ASSERT_TRUE(ring.pop(rec));
     EXPECT_EQ(rec.cycle, n);
@@ -260,10 +260,10 @@ TEST(CycleExecutor, LogsOneRecordPerCycleAndCountsRefusedRecords) {
 
 TEST(CycleExecutor, AnOverwritingLogNeverCountsAsDropped) {
   Rig r;
-  ilc::loop::OverwritingSpscRing<ilc::loop::CycleRecord, 4> ring;
+  ilc::loop::OverwritingSpscRing<ilc::loop::CycleRecord<>, 4> ring;
   r.exec.run(6, ring);
   EXPECT_EQ(r.exec.statistics().log_drops, 0u);
-  ilc::loop::CycleRecord rec;
+  ilc::loop::CycleRecord<> rec;
   ASSERT_TRUE(ring.pop(rec));
   EXPECT_EQ(rec.cycle, 2u);  // the 4 newest records survive
   EXPECT_EQ(ring.dropped(), 2u);

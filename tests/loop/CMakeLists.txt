@@ -1,4 +1,5 @@
-# Tests of the cycle loop (core/include/ilc/loop, header-only) and of its Linux side and
+# Tests of the cycle loop (core/include/ilc/loop, header-only), of its Linux side (hal/:
+# ilc::timing) and of the timing
 # programs (tools/timing). Labels: "timing" (fast, deterministic: fake clocks, exact
 # hashes), "slow" (valgrind, a 2 s run next to cyclictest), "cross" (arm-none-eabi compile).
 #
@@ -42,12 +43,12 @@ if(NOT CMAKE_CROSSCOMPILING)
               -P "${PROJECT_SOURCE_DIR}/tests/cross/compile_bare_metal_headers.cmake")
     set_tests_properties(timing_loop_headers_cortex_m4 PROPERTIES LABELS "cross" TIMEOUT 600)
   else()
-    message(STATUS "tests/timing: arm-none-eabi-g++ not found (gcc-arm-none-eabi): timing_loop_headers_cortex_m4 not registered")
+    message(STATUS "tests/loop: arm-none-eabi-g++ not found (gcc-arm-none-eabi): timing_loop_headers_cortex_m4 not registered")
   endif()
 endif()
 
-if(NOT TARGET ilc_timing)
-  message(STATUS "tests/timing: tools/timing is not built (ILC_BUILD_TOOLS=OFF): only the header-only loop tests are registered")
+if(NOT TARGET ilc_timing OR NOT TARGET ilc_synthetic_plant)
+  message(STATUS "tests/loop: the Linux loop port (hal/) or the synthetic plant (sim/) is not built: only the header-only loop tests are registered")
   return()
 endif()
 
@@ -55,14 +56,13 @@ ilc_timing_gtest(test_timing_linux test_linux_timing.cpp)
 target_link_libraries(test_timing_linux PRIVATE ilc::timing)
 
 ilc_timing_gtest(test_timing_determinism test_determinism_scenario.cpp
-  ${PROJECT_SOURCE_DIR}/tools/timing/determinism/determinism_scenario.cpp)
-target_link_libraries(test_timing_determinism PRIVATE ilc::timing)
-target_include_directories(test_timing_determinism PRIVATE ${PROJECT_SOURCE_DIR}/tools/timing/determinism)
+  ${PROJECT_SOURCE_DIR}/sim/src/timing/determinism_scenario.cpp)
+target_link_libraries(test_timing_determinism PRIVATE ilc::timing ilc_synthetic_plant)
 
 # The no-heap proof must be built WITHOUT NDEBUG (Eigen's guard is an eigen_assert);
 # malloc & co. are wrapped at link time so that every call is counted.
 ilc_no_heap_test(test_timing_no_heap test_loop_no_heap.cpp)
-target_link_libraries(test_timing_no_heap PRIVATE ilc::timing)
+target_link_libraries(test_timing_no_heap PRIVATE ilc::timing ilc_synthetic_plant)
 target_include_directories(test_timing_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_timing_no_heap PROPERTIES LABELS "timing" DISCOVERY_TIMEOUT 120)
 
@@ -84,7 +84,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_package(Python3 COMPONENTS Interpreter)
   find_program(ILC_VALGRIND valgrind)
   if(ILC_SANITIZE)
-    message(STATUS "tests/timing: sanitizer build: timing_step_cost_constant not registered (valgrind cannot run ASan binaries)")
+    message(STATUS "tests/loop: sanitizer build: timing_step_cost_constant not registered (valgrind cannot run ASan binaries)")
   elseif(TARGET ilc-step-cost AND ILC_VALGRIND AND Python3_Interpreter_FOUND)
     add_test(NAME timing_step_cost_constant
       COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/timing/step_cost_report.py
@@ -93,7 +93,7 @@ if(NOT CMAKE_CROSSCOMPILING)
               --json ${CMAKE_CURRENT_BINARY_DIR}/step_cost/step_cost.json)
     set_tests_properties(timing_step_cost_constant PROPERTIES LABELS "slow" TIMEOUT 600)
   else()
-    message(STATUS "tests/timing: valgrind, valgrind/callgrind.h or python3 missing: timing_step_cost_constant not registered")
+    message(STATUS "tests/loop: valgrind, valgrind/callgrind.h or python3 missing: timing_step_cost_constant not registered")
   endif()
 
   find_program(ILC_CYCLICTEST cyclictest)
@@ -107,6 +107,6 @@ if(NOT CMAKE_CROSSCOMPILING)
     # Two real-time loops of 2 s each; keep the machine's other tests off it meanwhile.
     set_tests_properties(timing_bench_smoke PROPERTIES LABELS "slow" TIMEOUT 300 RUN_SERIAL TRUE)
   else()
-    message(STATUS "tests/timing: cyclictest (rt-tests), bash or python3 missing: timing_bench_smoke not registered")
+    message(STATUS "tests/loop: cyclictest (rt-tests), bash or python3 missing: timing_bench_smoke not registered")
   endif()
 endif()

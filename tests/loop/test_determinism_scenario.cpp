@@ -5,7 +5,7 @@
 // the ilc-determinism programs (tests/timing/CMakeLists.txt).
 #include <gtest/gtest.h>
 
-#include "determinism_scenario.hpp"
+#include "ilc/timing/determinism_scenario.hpp"
 
 using namespace ilc::timing;
 

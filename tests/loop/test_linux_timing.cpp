@@ -183,17 +183,17 @@ TEST(RealtimeSetup, WithoutPrivilegesItContinuesAndSaysWhy) {
 }
 
 TEST(LogDrain, DeliversEveryAcceptedRecordInOrder) {
-  using Ring = ilc::loop::SpscRing<ilc::loop::CycleRecord, 128>;
+  using Ring = ilc::loop::SpscRing<ilc::loop::CycleRecord<>, 128>;
   static Ring ring;
   std::vector<std::uint64_t> seen;
   seen.reserve(20000);
-  auto sink = [&seen](const ilc::loop::CycleRecord& r) { seen.push_back(r.cycle); };
+  auto sink = [&seen](const ilc::loop::CycleRecord<>& r) { seen.push_back(r.cycle); };
   std::uint32_t accepted = 0;
   {
     ilc::timing::LogDrain<Ring, decltype(sink)> drain(ring, sink, std::chrono::microseconds(100));
     drain.start();
     for (std::uint64_t i = 0; i < 20000; ++i) {
-      ilc::loop::CycleRecord r;
+      ilc::loop::CycleRecord<> r;
       r.cycle = i;
       accepted += ring.push(r) ? 1u : 0u;
       if (i % 64 == 0) std::this_thread::yield();

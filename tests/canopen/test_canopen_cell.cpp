@@ -1,0 +1,386 @@
+// The CANopen master behind canopen::CellHardware, in the cycle executor,
+// against the simulated cell on an in-process loopback bus (sim::InProcessCell:
+// one thread, manual clock, deterministic; sim::CellThread: real time): the
+// bus run equals the direct plant with the dictionary's rounding bit for bit,
+// bring-up, the cycle, the fault handling (missing and late replies, trial
+// control retries, unencodable set-points, a rebooted node, a lost master
+// heartbeat, bus-off, link down), the safe stop, determinism down to the log,
+// and trials without a world node, the arm returned through the drives.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/hal/heartbeat_codec.hpp"
+#include "ilc/hal/nmt_codec.hpp"
+#include "ilc/sim/cell_thread.hpp"
+#include "ilc/sim/in_process_cell.hpp"
+#include "ilc/timing/monotonic_clock.hpp"
+
+namespace ie = ilc::experiment;
+namespace co = ilc::canopen;
+namespace hal = ilc::hal;
+namespace dict = ilc::hal::dict;
+using ilc::loop::HardwareStatus;
+
+namespace {
+
+ie::ExperimentConfig config(const char* file, int trials) {
+  ie::ExperimentConfig cfg;
+  EXPECT_EQ(ie::load_config_file(cfg, std::string(ILC_SOURCE_DIR "/tools/experiment/") + file), "");
+  cfg.trials = trials;
+  return cfg;
+}
+
+void expect_same_runs(const ie::MethodRun& a, const ie::MethodRun& b) {
+  ASSERT_EQ(a.trials.size(), b.trials.size());
+  for (std::size_t i = 0; i < a.trials.size(); ++i) {
+    const ie::TrialResult& x = a.trials[i];
+    const ie::TrialResult& y = b.trials[i];
+    EXPECT_EQ(x.aborted, y.aborted) << x.abort_reason << " / " << y.abort_reason;
+    ASSERT_EQ(x.samples.size(), y.samples.size()) << "trial " << x.trial;
+    EXPECT_EQ(x.segment_end, y.segment_end);
+    EXPECT_EQ(x.cut_at, y.cut_at);
+    EXPECT_EQ(x.events, y.events);
+    EXPECT_EQ(x.rms_mm, y.rms_mm) << "trial " << x.trial;  // bit-identical, not close
+    for (std::size_t k = 0; k < x.samples.size(); ++k) {
+      ASSERT_EQ(x.samples[k].image_norm, y.samples[k].image_norm) << "trial " << x.trial << " sample " << k;
+      ASSERT_EQ(x.samples[k].cartesian, y.samples[k].cartesian) << "trial " << x.trial << " sample " << k;
+    }
+  }
+}
+
+hal::LoopbackFaults drop_all(std::uint32_t id) {
+  hal::LoopbackFaults f;
+  f.applies_to = hal::CanFilter::standard(id);
+  f.drop_ppm = 1'000'000;
+  return f;
+}
+
+// An InProcessCell brought up and ready for trial 0, driven cycle by cycle.
+struct UpCell {
+  explicit UpCell(ilc::sim::InProcessCellOptions o = {}) : cell(ilc::sim::WorldConfig{}, o) {
+    EXPECT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
+  }
+  ilc::sim::InProcessCell cell;
+  ilc::sim::InProcessCell::Hardware& hw() { return cell.hardware(); }
+  co::Master& master() { return cell.master(); }
+  std::string fault() { return co::describe(master().fault()); }
+  HardwareStatus read() { return hw().read(0, 0); }
+  // What the executor's clock trigger does between cycles: time moves one period.
+  void next_period() { (void)cell.clock().sleep_until(cell.clock().now() + dict::kControlPeriod); }
+  HardwareStatus write(double v) {
+    cell.image().command.fill(v);
+    cell.image().halt = false;
+    return hw().write(0, 0);
+  }
+};
+
+}  // namespace
+
+TEST(CanopenCell, LoopbackRunEqualsTheQuantisedDirectPlantBitForBit) {
+  for (const char* file : {"improved.conf", "paper.conf"}) {
+    SCOPED_TRACE(file);
+    const ie::ExperimentConfig cfg = config(file, 12);
+    const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+    ilc::sim::World reference(wc);
+    ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    ilc::sim::InProcessCell cell(wc);
+    ASSERT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
+    ilc::sim::World direct_world(wc);
+    for (const char* method : {"ilc", "broyden"}) {
+      SCOPED_TRACE(method);
+      const ie::MethodRun over_bus = ie::run_in_process(runner, method, cell);
+      const ie::MethodRun quantised = ie::run_direct(runner, method, direct_world, ilc::sim::Quantisation::kDictionary);
+      expect_same_runs(over_bus, quantised);
+      EXPECT_GT(over_bus.trial_loop->cycles, 12u * 10u);
+      EXPECT_EQ(over_bus.trial_loop->overruns, 0u);
+    }
+    const auto& c = cell.master().counters();
+    EXPECT_EQ(cell.hardware().counters().reply_timeouts, 0u);
+    EXPECT_EQ(c.stale_replies, 0u);
+    EXPECT_EQ(c.malformed_frames, 0u);
+    EXPECT_EQ(c.emcy_received, 0u);
+    EXPECT_EQ(c.syncs_sent, cell.hardware().counters().cycles_complete);
+  }
+}
+
+TEST(CanopenCell, BringsTheNetworkUpAndRunsACycle) {
+  UpCell c;
+  EXPECT_TRUE(c.cell.slaves().all_operational());
+  EXPECT_EQ(c.master().network_state(), co::NetworkState::kOperational);
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  EXPECT_EQ(c.cell.slaves().trial_state(), dict::TrialState::Running);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  for (int i = 0; i < 8; ++i)
+    EXPECT_NEAR(c.cell.image().features[static_cast<std::size_t>(i)], c.cell.world().camera_features()(i), 0.6e-9);
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(c.cell.image().joints[static_cast<std::size_t>(j)], c.cell.world().joint_positions()(j), 0.6e-6);
+  ASSERT_EQ(c.write(0.1), HardwareStatus::kOk);
+  EXPECT_EQ(c.cell.world().sample_index(), 0u);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  EXPECT_EQ(c.cell.world().sample_index(), 1u);
+  ASSERT_EQ(c.hw().end_trial(), HardwareStatus::kOk);
+  EXPECT_EQ(c.cell.slaves().trial_state(), dict::TrialState::Idle);
+  EXPECT_GT(c.master().counters().heartbeats_sent, 0u);
+}
+
+TEST(CanopenCell, BringUpFailsNamingTheSilentNode) {
+  ilc::sim::InProcessCellOptions o;
+  o.master.bringup_timeout = hal::seconds(1);
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  cell.medium().set_faults(drop_all(dict::heartbeat_cob(dict::kCameraNode)));
+  EXPECT_FALSE(cell.bring_up());
+  const std::string why = co::describe(cell.master().fault());
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kBringUpTimeout);
+  EXPECT_NE(why.find("camera"), std::string::npos) << why;
+  EXPECT_EQ(why.find("drive"), std::string::npos) << why;
+}
+
+TEST(CanopenCell, MissingFeedbackTimesOutSafeStopsAndTheNextTrialWorks) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  c.cell.medium().set_faults(drop_all(dict::drive_feedback_cob(3)));
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  EXPECT_NE(c.fault().find("no reply from drive 3"), std::string::npos) << c.fault();
+  EXPECT_EQ(c.hw().counters().reply_timeouts, 1u);
+  EXPECT_EQ(c.hw().safe_stop(), HardwareStatus::kOk);
+  EXPECT_EQ(c.master().network_state(), co::NetworkState::kPreOperational);
+  c.cell.medium().clear_faults();
+  c.master().clear_fault();
+  c.cell.master_endpoint();  // the late frames of the failed cycle must not confuse the next trial
+  ASSERT_EQ(c.hw().end_trial(), HardwareStatus::kOk);  // pre-operational: no trial control to send
+  ASSERT_EQ(c.hw().prepare_trial(1), HardwareStatus::kOk) << c.fault();  // starts the network again
+  EXPECT_TRUE(c.master().operational());
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+}
+
+TEST(CanopenCell, RepliesToAnotherSyncAreRejected) {
+  ilc::sim::InProcessCellOptions o;
+  o.cell.reply_budget = hal::milliseconds(30);
+  UpCell c(o);
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  // Drive 2's feedback of the next cycle arrives 45 ms late, after that cycle gave up.
+  hal::LoopbackFaults late;
+  late.applies_to = hal::CanFilter::standard(dict::drive_feedback_cob(2));
+  late.delay_ppm = 1'000'000;
+  late.delay = hal::milliseconds(45);
+  c.cell.medium().set_faults(late);
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  c.cell.medium().clear_faults();
+  for (int k = 0; k < 4; ++k) {  // the late frame shows up during one of these cycles and must not be taken
+    ASSERT_EQ(c.write(0.0), HardwareStatus::kOk) << c.fault();
+    c.next_period();
+    ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  }
+  EXPECT_EQ(c.master().counters().stale_replies, 1u);
+  EXPECT_EQ(c.hw().counters().reply_timeouts, 1u);
+}
+
+TEST(CanopenCell, TrialControlIsRetriedAndCounted) {
+  UpCell c;
+  hal::LoopbackFaults f = drop_all(dict::kCobTrialStatus);
+  c.cell.medium().set_faults(f);
+  EXPECT_EQ(c.hw().prepare_trial(0), HardwareStatus::kError);
+  EXPECT_EQ(c.master().counters().ack_retries, 2u);  // 3 attempts
+  EXPECT_EQ(c.master().counters().ack_timeouts, 1u);
+  EXPECT_NE(c.fault().find("did not acknowledge"), std::string::npos) << c.fault();
+  f.drop_ppm = 500'000;  // half the answers lost (seeded: reproducible); a retry recovers most
+  c.cell.medium().set_faults(f);
+  int ok = 0;
+  for (int i = 0; i < 10; ++i) ok += c.hw().prepare_trial(i) == HardwareStatus::kOk ? 1 : 0;
+  EXPECT_GE(ok, 5);
+  EXPECT_GT(c.master().counters().ack_retries, 2u + 5u);
+}
+
+TEST(CanopenCell, SetpointsBeyondTheDictionaryAreSaturatedAndNaNIsRefused) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  c.cell.image().command.fill(0.0);
+  c.cell.image().command[4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(c.hw().write(0, 0), HardwareStatus::kError);
+  EXPECT_NE(c.fault().find("joint 5"), std::string::npos) << c.fault();
+  EXPECT_EQ(c.master().counters().setpoints_sent, 0u) << "nothing may be sent for an unencodable command";
+  c.cell.image().command[4] = -100.0;
+  EXPECT_EQ(c.hw().write(0, 0), HardwareStatus::kOk);
+  EXPECT_EQ(c.master().counters().setpoints_saturated, 1u);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  EXPECT_TRUE(c.cell.slaves().drive(4).commanded_velocity() == -dict::kTargetVelocityMax);
+}
+
+TEST(CanopenCell, RebootedNodeIsStartedAgain) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  // Another tool resets the camera behind the master's back.
+  hal::LoopbackBus intruder(c.cell.shared_medium(), "tool");
+  ASSERT_EQ(intruder.send(hal::encode_nmt({dict::NmtCommand::ResetNode, 0x10}).value()), hal::Status::kOk);
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  EXPECT_FALSE(c.cell.slaves().all_operational());
+  // Serving the bus the master sees the boot-up and starts the camera again.
+  c.hw().idle_for(hal::milliseconds(20));
+  EXPECT_EQ(c.master().counters().nodes_restarted, 1u);
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kNodeRebooted);
+  EXPECT_TRUE(c.cell.slaves().all_operational());
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+}
+
+TEST(CanopenCell, ALostMasterHeartbeatStopsTheDrivesAndTheTrialSafely) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  ASSERT_EQ(c.write(0.2), HardwareStatus::kOk);
+  c.cell.medium().set_faults(drop_all(dict::heartbeat_cob(dict::kMasterNode)));
+  c.hw().idle_for(hal::milliseconds(250));  // beyond the drives' 150 ms consumer time
+  EXPECT_EQ(c.cell.slaves().drive(0).fault_code(), dict::emcy_code::kHeartbeatLost);
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kEmcy);
+  EXPECT_NE(c.fault().find("EMCY 0x8130"), std::string::npos) << c.fault();
+  c.master().clear_fault();
+  EXPECT_EQ(c.read(), HardwareStatus::kError) << "the drives report the fault in their statusword";
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kDriveFault);
+  EXPECT_EQ(c.hw().safe_stop(), HardwareStatus::kOk);
+  // The heartbeat is back: preparing the next trial starts the network and
+  // resets the drives' fault (CiA 402 fault reset, EMCY 0x0000), so it runs.
+  c.cell.medium().clear_faults();
+  c.master().clear_fault();
+  const std::uint64_t recoveries = c.hw().counters().recoveries;
+  ASSERT_EQ(c.hw().prepare_trial(1), HardwareStatus::kOk) << c.fault();
+  EXPECT_EQ(c.hw().counters().recoveries, recoveries + 1);
+  EXPECT_FALSE(c.cell.slaves().drive(0).faulted());
+  co::EmcyRecord last;
+  ASSERT_TRUE(c.master().emcys().recent(0, last));
+  EXPECT_EQ(last.emcy.code, dict::emcy_code::kErrorReset);
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  EXPECT_EQ(c.write(0.1), HardwareStatus::kOk) << c.fault();
+}
+
+TEST(CanopenCell, BusOffAndLinkDownFailTheCycleAndTheCellRecovers) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  c.cell.master_endpoint().set_bus_off(true);
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  EXPECT_EQ(c.master().fault().bus, hal::Status::kBusOff) << c.fault();
+  (void)c.hw().safe_stop();
+  c.cell.master_endpoint().set_bus_off(false);
+  c.master().clear_fault();
+  ASSERT_EQ(c.hw().prepare_trial(1), HardwareStatus::kOk) << c.fault();
+  ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  c.cell.medium().set_link_up(false);
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  EXPECT_GT(c.master().counters().send_failures + c.master().counters().receive_errors, 0u);
+  (void)c.hw().safe_stop();
+  c.cell.medium().set_link_up(true);
+  c.master().clear_fault();
+  ASSERT_EQ(c.hw().prepare_trial(2), HardwareStatus::kOk) << c.fault();
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+}
+
+TEST(CanopenCell, InProcessRunsAreDeterministicDownToTheLog) {
+  auto run_once = [](std::string& log_text, std::string& trials_text) {
+    char* buf = nullptr;
+    std::size_t len = 0;
+    std::FILE* mem = open_memstream(&buf, &len);
+    {
+      ie::ExperimentConfig cfg = config("improved.conf", 3);
+      const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+      ilc::sim::World reference(wc);
+      ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+      ilc::sim::InProcessCellOptions o;
+      o.log = mem;
+      ilc::sim::InProcessCell cell(wc, o);
+      ASSERT_TRUE(cell.bring_up());
+      const auto runs = ie::run_methods_in_process(runner, cell);
+      std::ostringstream t;
+      for (const auto& nr : runs)
+        for (const auto& tr : nr.run.trials) t << nr.method << tr.trial << ' ' << tr.rms_mm << ' ' << tr.samples_tracked << '\n';
+      trials_text = t.str();
+    }
+    std::fclose(mem);
+    log_text.assign(buf, len);
+    std::free(buf);
+  };
+  std::string log1, log2, t1, t2;
+  run_once(log1, t1);
+  run_once(log2, t2);
+  EXPECT_GT(log1.size(), 100000u);
+  EXPECT_EQ(t1, t2);
+  EXPECT_TRUE(log1 == log2) << "the in-process bus log differs between two identical runs";
+}
+
+TEST(CanopenCell, TrialsWithoutAWorldNodeReturnToTheStartThroughTheDrives) {
+  for (const char* file : {"improved.conf", "real-cell.conf"}) {
+    SCOPED_TRACE(file);
+    const ie::ExperimentConfig cfg = config(file, 4);
+    const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+    ilc::sim::World reference(wc);
+    ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    ilc::sim::InProcessCellOptions o;
+    o.world_node = false;
+    ilc::sim::InProcessCell cell(wc, o);
+    ASSERT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
+    EXPECT_FALSE(cell.master().manages(dict::kWorldNode));
+    const ie::MethodRun r = ie::run_in_process(runner, "ilc", cell);
+    ASSERT_EQ(r.trials.size(), 4u);
+    for (const ie::TrialResult& t : r.trials) {
+      EXPECT_FALSE(t.aborted) << t.abort_reason;
+      EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
+      ASSERT_TRUE(t.has_first_sample);
+      const double dq = (t.first_joints - reference.demonstration().theta_d(0)).cwiseAbs().maxCoeff();
+      EXPECT_LE(dq, co::ReturnMoveConfig{}.tolerance + dict::kPositionResolution) << "trial " << t.trial;
+      EXPECT_GT(t.return_cycles, 0u);
+    }
+    EXPECT_GT(r.trials[1].return_cycles, r.trials[0].return_cycles) << "the arm moved away in trial 1";
+    EXPECT_EQ(cell.slaves().counters().trial_resets, 0u);
+    EXPECT_EQ(r.return_loop->overruns, 0u);
+    EXPECT_EQ(cell.master().counters().ack_timeouts, 0u);
+    cell.shut_down();
+    if (cfg.noise_px == 0.0) {
+      // Noise-free, the only difference from the world node's exact reset is a
+      // start within the return's tolerance: the same trials, to within 1 %.
+      ilc::sim::InProcessCell exact(wc);
+      ASSERT_TRUE(exact.bring_up());
+      const ie::MethodRun w = ie::run_in_process(runner, "ilc", exact);
+      for (std::size_t i = 0; i < r.trials.size(); ++i) {
+        EXPECT_EQ(r.trials[i].samples_tracked, w.trials[i].samples_tracked) << "trial " << i + 1;
+        EXPECT_NEAR(r.trials[i].rms_mm, w.trials[i].rms_mm, 0.01 * w.trials[i].rms_mm) << "trial " << i + 1;
+      }
+    }
+  }
+}
+
+TEST(CanopenCell, AStallOfTheMasterIsNotMistakenForLostNodes) {
+  // Real time: the cell on a thread keeps sending heartbeats while the master sleeps.
+  auto medium = hal::LoopbackMedium::create();
+  ilc::sim::SimulatedCellConfig so;
+  so.master_heartbeat_timeout = hal::seconds(30);  // the drives tolerate the stall here
+  ilc::sim::CellThread sim(medium, ilc::sim::WorldConfig{}, so);
+  hal::LoopbackBus bus(medium, "master");
+  co::MasterConfig mc = co::MasterConfig::cell(true);
+  mc.slave_heartbeat_timeout = hal::milliseconds(300);  // margin for a loaded test machine
+  co::Master master(bus, mc);
+  co::CellImage image;
+  ilc::timing::MonotonicClock clock;
+  co::CellHardware<ilc::timing::MonotonicClock> hw(master, clock, image, co::CellConfig{.world_node = true});
+  ASSERT_TRUE(hw.bring_up()) << co::describe(master.fault());
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // well beyond the consumer timeout
+  hw.idle_for(hal::milliseconds(20));
+  EXPECT_EQ(master.counters().nodes_lost, 0u) << co::describe(master.fault());
+  // A node that really falls silent is reported.
+  medium->set_faults(drop_all(dict::heartbeat_cob(dict::kWorldNode)));
+  hw.idle_for(hal::milliseconds(800));
+  EXPECT_EQ(master.counters().nodes_lost, 1u);
+  EXPECT_NE(co::describe(master.fault()).find("world: heartbeat lost"), std::string::npos) << co::describe(master.fault());
+  hw.shut_down();
+  sim.stop();
+}

@@ -21,3 +21,23 @@ ilc_no_heap_test(test_canopen_no_heap test_canopen_no_heap.cpp)
 target_link_libraries(test_canopen_no_heap PRIVATE ilc_experiment)
 target_compile_definitions(test_canopen_no_heap PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_canopen_no_heap TEST_PREFIX "canopen." PROPERTIES LABELS "canopen;cell" DISCOVERY_TIMEOUT 60)
+
+# Every portable ilc/canopen header compiles alone for a Cortex-M4F (warnings as errors), and
+# the master with the simulated cell over the in-image bus references no heap, exception or
+# libatomic symbol (describe.hpp and log_check.hpp are the hosted part: std::string, streams).
+if(NOT CMAKE_CROSSCOMPILING)
+  find_program(ILC_ARM_NONE_EABI_GXX arm-none-eabi-g++)
+  find_program(ILC_ARM_NONE_EABI_NM arm-none-eabi-nm)
+  if(ILC_ARM_NONE_EABI_GXX AND ILC_ARM_NONE_EABI_NM)
+    add_test(NAME canopen_headers_cortex_m4
+      COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/canopen_cortex_m4"
+              "-DCXX=${ILC_ARM_NONE_EABI_GXX}" "-DNM=${ILC_ARM_NONE_EABI_NM}" "-DEIGEN_INCLUDE_DIR=${EIGEN3_INCLUDE_DIR}"
+              -DINCLUDE_ROOT=hal/include -DHEADER_DIR=ilc/canopen "-DEXTRA_INCLUDE_ROOTS=sim/include"
+              "-DEXCLUDE_REGEX=describe\\.hpp|log_check\\.hpp"
+              "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/canopen_cortex_m_instantiation.cpp"
+              -DREQUIRED_SYMBOL=fw_canopen_cycle
+              "-DCPU_FLAGS=-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"
+              -P "${PROJECT_SOURCE_DIR}/tests/cross/compile_bare_metal_headers.cmake")
+    set_tests_properties(canopen_headers_cortex_m4 PROPERTIES LABELS "cross" TIMEOUT 600)
+  endif()
+endif()

@@ -226,6 +226,7 @@ TEST(CanopenCell, RebootedNodeIsStartedAgain) {
   hal::LoopbackBus intruder(c.cell.shared_medium(), "tool");
   ASSERT_EQ(intruder.send(hal::encode_nmt({dict::NmtCommand::ResetNode, 0x10}).value()), hal::Status::kOk);
   ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  (void)c.cell.clock().sleep_until(c.cell.clock().now());  // the cell handles what is queued for it
   EXPECT_FALSE(c.cell.slaves().all_operational());
   // Serving the bus the master sees the boot-up and starts the camera again.
   c.hw().idle_for(hal::milliseconds(20));

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "ilc/canopen/emcy_consumer.hpp"
 #include "ilc/canopen/heartbeat_consumer.hpp"
@@ -159,11 +160,14 @@ TEST(EmcyConsumer, CountsErrorsAndKeepsTheNewest) {
 }
 
 TEST(StaticBus, DeliversToTheOthersInOrderAndCountsOverflow) {
-  hal::StaticMedium<4> medium;
-  hal::StaticBus<4> a(medium, "a"), b(medium, "b"), c(medium, "c");
-  ASSERT_TRUE(a.attached() && b.attached() && c.attached());
+  hal::StaticMedium<4, 3> medium({"a", "b", "c"});
+  auto& a = medium.endpoint(0);
+  auto& b = medium.endpoint(1);
+  auto& c = medium.endpoint(2);
+  EXPECT_EQ(b.name(), "b");
   medium.advance(milliseconds(3));
-  for (std::uint8_t i = 1; i <= 5; ++i) ASSERT_EQ(a.send(hal::encode_sync(hal::SyncCounter::from_raw(i).value())), hal::Status::kOk);
+  for (std::uint8_t i = 1; i <= 5; ++i)
+    ASSERT_EQ(a.send(hal::encode_sync(hal::SyncCounter::from_raw(i).value())), hal::Status::kOk);
   hal::ReceivedFrame r;
   EXPECT_EQ(a.receive(r, 0), hal::Status::kWouldBlock) << "not to the sender";
   for (std::uint8_t i = 1; i <= 4; ++i) {
@@ -176,10 +180,7 @@ TEST(StaticBus, DeliversToTheOthersInOrderAndCountsOverflow) {
   EXPECT_EQ(c.queued(), 4u);
   const std::uint8_t fd[12] = {};
   EXPECT_EQ(a.send(hal::CanFrame::fd(0x123, fd).value()), hal::Status::kFdNotSupported);
-  hal::StaticBus<4> d(medium, "d");
-  hal::StaticBus<4> e(medium, "e");
-  EXPECT_FALSE(e.attached()) << "four endpoints at most";
-  EXPECT_EQ(e.send(hal::encode_sync({})), hal::Status::kNotOpen);
+  static_assert(std::is_trivially_destructible_v<hal::StaticMedium<4, 3>>, "placeable statically on bare metal");
 }
 
 TEST(ReturnMove, ConvergesWithOnePeriodOfDelayAndStaysBounded) {

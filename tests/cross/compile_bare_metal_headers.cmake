@@ -6,7 +6,11 @@
 # check cannot pass on an object the optimiser emptied).
 #   cmake -DSOURCE_DIR=... -DWORK_DIR=... -DCXX=arm-none-eabi-g++ -DNM=arm-none-eabi-nm
 #         -DEIGEN_INCLUDE_DIR=... -DHEADER_DIR=ilc/core -DINSTANTIATION_TU=... -DCPU_FLAGS="..."
-#         [-DREQUIRED_SYMBOL=name] -P compile_bare_metal_headers.cmake
+#         [-DREQUIRED_SYMBOL=name] [-DINCLUDE_ROOT=hal/include] [-DEXTRA_INCLUDE_ROOTS=core/include;...]
+#         [-DEXCLUDE_REGEX=...] -P compile_bare_metal_headers.cmake
+# INCLUDE_ROOT (default core/include) is where HEADER_DIR lies; EXTRA_INCLUDE_ROOTS are
+# further include directories relative to SOURCE_DIR; headers matching EXCLUDE_REGEX (the
+# hosted ones) are skipped.
 # The headers are globbed when the test runs, so a new header is covered without editing this.
 # Flags: the toolchain file's CPU flags (passed in, as in toolchain/arm-none-eabi-*.cmake),
 # -fno-exceptions -fno-rtti, the ilc_eigen_config defines and -ffp-contract=off, the project's
@@ -25,12 +29,22 @@ set(flags
   -DEIGEN_MPL2_ONLY -DILC_EIGEN_CONFIGURED=1
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror
   "-I${SOURCE_DIR}/core/include" -isystem "${EIGEN_INCLUDE_DIR}")
+if(NOT DEFINED INCLUDE_ROOT)
+  set(INCLUDE_ROOT core/include)
+endif()
+list(APPEND flags "-I${SOURCE_DIR}/${INCLUDE_ROOT}")
+foreach(root IN LISTS EXTRA_INCLUDE_ROOTS)
+  list(APPEND flags "-I${SOURCE_DIR}/${root}")
+endforeach()
 
-file(GLOB headers RELATIVE "${SOURCE_DIR}/core/include" "${SOURCE_DIR}/core/include/${HEADER_DIR}/*.hpp")
+file(GLOB headers RELATIVE "${SOURCE_DIR}/${INCLUDE_ROOT}" "${SOURCE_DIR}/${INCLUDE_ROOT}/${HEADER_DIR}/*.hpp")
+if(DEFINED EXCLUDE_REGEX)
+  list(FILTER headers EXCLUDE REGEX "${EXCLUDE_REGEX}")
+endif()
 list(SORT headers)
 list(LENGTH headers count)
 if(count EQUAL 0)
-  message(FATAL_ERROR "no headers found under ${SOURCE_DIR}/core/include/${HEADER_DIR}")
+  message(FATAL_ERROR "no headers found under ${SOURCE_DIR}/${INCLUDE_ROOT}/${HEADER_DIR}")
 endif()
 
 file(REMOVE_RECURSE "${WORK_DIR}")

@@ -8,7 +8,9 @@
 #                              exit 0, print the documented format and a successful verdict
 #   firmware_matches_host      firmware output == host twin output, bit for bit
 #   firmware_no_heap_symbols   nm: no malloc/free/_sbrk/operator new/delete/__cxa_* in the images
-#                              (and the same check flags a heap-using probe object)
+#                              (and the same check flags a heap-using probe object); the
+#                              experiment images contain the CANopen master, the drive slave, the
+#                              codecs and the cycle executor
 #   firmware_heap_link_guard   linking a heap-using probe with the firmware options fails
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
@@ -30,7 +32,7 @@ add_executable(ilc_firmware_host_twin
   "${fw_source}/src/firmware_experiment.cpp"
   "${fw_source}/host/host_twin_main.cpp")
 target_include_directories(ilc_firmware_host_twin PRIVATE "${fw_source}/src")
-target_link_libraries(ilc_firmware_host_twin PRIVATE ilc::core ilc_warnings)
+target_link_libraries(ilc_firmware_host_twin PRIVATE ilc::core ilc::hal ilc_sim_cell ilc_warnings)
 
 add_test(NAME firmware_build
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${fw_source}" "-DBINARY_DIR=${fw_build}"
@@ -52,7 +54,10 @@ add_test(NAME firmware_no_heap_symbols
   COMMAND Python3::Interpreter "${here}/check_no_heap.py"
           --elf "${fw_build}/ilc_firmware_small.elf" --elf "${fw_build}/ilc_firmware_paper.elf"
           --elf "${fw_build}/ilc_firmware_fault_probe.elf"
-          --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj")
+          --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj"
+          --experiment-elf "${fw_build}/ilc_firmware_small.elf" --experiment-elf "${fw_build}/ilc_firmware_paper.elf"
+          --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")
 
 add_test(NAME firmware_heap_link_guard
   COMMAND Python3::Interpreter "${here}/check_heap_link_guard.py"

@@ -17,8 +17,10 @@ import sys
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import firmware_output  # noqa: E402
 
-# Reset_Handler calls these in sequence, each with SP at the top of the stack; the static
-# constructors and the print sink are the only indirect-call targets.
+# Reset_Handler calls these in sequence, each with SP at the top of the stack. Indirect calls:
+# the static constructors and the print sink (function pointers), and the CAN bus interface
+# (virtual): the master's side calls the co-simulation's bus, whose waits run the cell; the
+# cell's side (and the co-simulation's bus itself) calls the in-image bus's endpoints.
 PROGRAM_ROOTS = ["^ilc_firmware_init$", "^main$", "^ilc_firmware_exit$"]
 # A fault can happen at any depth: its report needs the exception frame (8 core + 18 FP
 # words, lazy FP stacking reserves them) plus the handler's own stack, on top of the deepest
@@ -27,6 +29,16 @@ FAULT_ROOT = "^ilc_firmware_fault$"
 EXCEPTION_FRAME_BYTES = 104
 STEP_ROOT = "IlcController.*4stepE"
 INDIRECT = "_GLOBAL__sub_I_|print_line"
+CO_BUS = r"CoSimulation<.*>::Bus::\w+\("
+ENDPOINT = r"StaticMedium<.*>::Endpoint::\w+\("
+INDIRECT_MAP = [
+    rf"CoSimulation<.*>::Bus::=>{ENDPOINT}",
+    rf"SimulatedCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
+    rf"|Hardware = ilc::sim::SimulatedCell=>{ENDPOINT}",
+    rf"canopen::Master::|canopen::CellHardware<|Hardware = ilc::canopen::CellHardware|TrialSequencer<=>{CO_BUS}",
+    rf"canopen::Transmitter::=>{CO_BUS}|{ENDPOINT}",
+    rf"run_experiment|ExperimentRig<=>{CO_BUS}|{ENDPOINT}|print_line",
+]
 PAINT_MARGIN = 64  # words the startup code leaves unpainted below its own frame
 
 
@@ -73,6 +85,10 @@ def main():
                "--ci-dir", str(args.build_dir / "CMakeFiles" / f"{name}.dir"),
                "--ci-dir", str(args.build_dir / "CMakeFiles" / "ilc_firmware_board.dir"),
                "--indirect", INDIRECT, "--json"]
+        if (args.build_dir / "ilc_hal").is_dir():  # hal/ built inside the firmware project: its .ci files
+            cmd += ["--ci-dir", str(args.build_dir / "ilc_hal")]
+        for entry in INDIRECT_MAP:
+            cmd += ["--indirect-map", entry]
         for root in PROGRAM_ROOTS + [FAULT_ROOT, STEP_ROOT]:
             cmd += ["--root", root]
         report = subprocess.run(cmd, capture_output=True, text=True)

@@ -3,10 +3,11 @@
 A run prints (firmware_experiment.cpp):
   ilc-firmware profile=<p> n=8 m=6 L=9 K=<K> trials=<T> scalar=float
   trial=<i> tracked=<n> segment_end=<k> events=0x<hh> rms=<float> max=<float>     (T lines)
+  loop cycles=<n> overruns=<n> return_cycles=<n> syncs=<n> frames=<n> faults=<n>
   table_bytes=<b> table_fnv1a64=0x<16 hex> state_fnv1a64=0x<16 hex>
   result=ok complete_at_trial=<i> first_rms=<float> last_rms=<float>
 and the firmware alone adds diagnostics starting with '#':
-  # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b>
+  # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b> rig_bytes=<b>
 where <float> is 0x<8 hex digits of the IEEE-754 bits>(<d.ddddde+XX>).
 """
 
@@ -18,9 +19,10 @@ FLOAT = r"0x([0-9a-f]{8})\(([-0-9.e+a-z]+)\)"
 HEADER_RE = re.compile(r"^ilc-firmware profile=(\w+) n=8 m=6 L=9 K=(\d+) trials=(\d+) scalar=float$")
 TRIAL_RE = re.compile(r"^trial=(\d+) tracked=(\d+) segment_end=(\d+) events=0x([0-9a-f]{2}) "
                       rf"rms={FLOAT} max={FLOAT}$")
+LOOP_RE = re.compile(r"^loop cycles=(\d+) overruns=(\d+) return_cycles=(\d+) syncs=(\d+) frames=(\d+) faults=(\d+)$")
 HASH_RE = re.compile(r"^table_bytes=(\d+) table_fnv1a64=0x[0-9a-f]{16} state_fnv1a64=0x[0-9a-f]{16}$")
 RESULT_RE = re.compile(rf"^result=ok complete_at_trial=(\d+) first_rms={FLOAT} last_rms={FLOAT}$")
-STACK_RE = re.compile(r"^# stack_peak_bytes=(\d+) stack_size_bytes=(\d+) controller_bytes=(\d+)$")
+STACK_RE = re.compile(r"^# stack_peak_bytes=(\d+) stack_size_bytes=(\d+) controller_bytes=(\d+) rig_bytes=(\d+)$")
 
 WEIGHTS_PER_ROW = 8 + 8 * 9 + 8 * 9 * 6  # n + nL + nLm, constant kernel (no kernel state)
 
@@ -50,8 +52,8 @@ def parse(text, expect_diagnostics):
         raise ValueError(f"bad header line: {body[0]!r}")
     result = {"profile": m.group(1), "K": int(m.group(2)), "trials": int(m.group(3)), "rms": []}
     trials = result["trials"]
-    if len(body) != 1 + trials + 2:
-        raise ValueError(f"expected {1 + trials + 2} lines besides diagnostics, got {len(body)}")
+    if len(body) != 1 + trials + 3:
+        raise ValueError(f"expected {1 + trials + 3} lines besides diagnostics, got {len(body)}")
     for i in range(trials):
         line = body[1 + i]
         t = TRIAL_RE.match(line)
@@ -64,14 +66,24 @@ def parse(text, expect_diagnostics):
             raise ValueError(f"trial figures out of range: {line!r}")
         result["rms"].append(check_float(t.group(5), t.group(6), f"trial {i + 1} rms"))
         check_float(t.group(7), t.group(8), f"trial {i + 1} max")
-    h = HASH_RE.match(body[1 + trials])
+    lp = LOOP_RE.match(body[1 + trials])
+    if not lp:
+        raise ValueError(f"bad loop line: {body[1 + trials]!r}")
+    cycles, overruns, return_cycles, syncs, frames, faults = map(int, lp.groups())
+    # The trials ran in the cycle executor over the CANopen master: every trial cycle and
+    # every return-move cycle is one SYNC (plus the fault-reset cycles, of which a clean run
+    # has none), and nothing faulted.
+    if not (cycles >= trials and syncs == cycles + return_cycles and frames > 10 * syncs and faults == 0):
+        raise ValueError(f"the loop line does not describe a clean run over the bus: {body[1 + trials]!r}")
+    result["loop"] = {"cycles": cycles, "overruns": overruns, "return_cycles": return_cycles, "syncs": syncs}
+    h = HASH_RE.match(body[2 + trials])
     if not h:
-        raise ValueError(f"bad hash line: {body[1 + trials]!r}")
+        raise ValueError(f"bad hash line: {body[2 + trials]!r}")
     if int(h.group(1)) != result["K"] * WEIGHTS_PER_ROW * 4:
         raise ValueError(f"table_bytes {h.group(1)} != K * {WEIGHTS_PER_ROW} * 4")
-    r = RESULT_RE.match(body[2 + trials])
+    r = RESULT_RE.match(body[3 + trials])
     if not r:
-        raise ValueError(f"bad or failing result line: {body[2 + trials]!r}")
+        raise ValueError(f"bad or failing result line: {body[3 + trials]!r}")
     result["complete_at_trial"] = int(r.group(1))
     first = check_float(r.group(2), r.group(3), "first_rms")
     last = check_float(r.group(4), r.group(5), "last_rms")
@@ -81,7 +93,7 @@ def parse(text, expect_diagnostics):
         if len(diagnostics) != 1 or not STACK_RE.match(diagnostics[0]):
             raise ValueError(f"expected one stack diagnostic line, got {diagnostics!r}")
         s = STACK_RE.match(diagnostics[0])
-        result["stack_peak"], result["stack_size"], result["controller_bytes"] = map(int, s.groups())
+        result["stack_peak"], result["stack_size"], result["controller_bytes"], result["rig_bytes"] = map(int, s.groups())
         if not 0 < result["stack_peak"] < result["stack_size"]:
             raise ValueError(f"stack peak {result['stack_peak']} not within the stack {result['stack_size']}")
     elif diagnostics:

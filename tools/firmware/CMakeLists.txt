@@ -37,6 +37,10 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     find_package(Eigen3 3.4 REQUIRED NO_MODULE)
     include("${ILC_SOURCE_DIR}/cmake/IlcCompileOptions.cmake")
     add_subdirectory("${ILC_SOURCE_DIR}/core" "${CMAKE_CURRENT_BINARY_DIR}/ilc_core")
+    # The portable parts the example runs on: hal/ (frames, codecs, the CANopen master and
+    # slaves, the in-image bus) and sim/'s simulated cell.
+    add_subdirectory("${ILC_SOURCE_DIR}/hal" "${CMAKE_CURRENT_BINARY_DIR}/ilc_hal")
+    add_subdirectory("${ILC_SOURCE_DIR}/sim" "${CMAKE_CURRENT_BINARY_DIR}/ilc_sim")
   else()
     find_package(ilc 0.1 CONFIG REQUIRED)  # an installed ilc-servo: ilc::core, ilc::eigen_config
     add_library(ilc_warnings INTERFACE)
@@ -75,6 +79,12 @@ endforeach()
 
 set(_fw "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# hal/ (the CANopen master and slaves, the codecs) runs in the images too: its stack goes into
+# the static bound, so it is compiled with the same call-graph output as the firmware sources.
+if(TARGET ilc_hal)
+  target_compile_options(ilc_hal PRIVATE -fstack-usage -fcallgraph-info=su)
+endif()
+
 # Board support and semihosting, shared by every image.
 add_library(ilc_firmware_board OBJECT
   "${_fw}/src/startup_mps2_an386.cpp"
@@ -110,6 +120,9 @@ function(ilc_firmware_add_image name)
   target_compile_definitions(${name} PRIVATE ${arg_DEFINITIONS})
   target_compile_options(${name} PRIVATE -fstack-usage -fcallgraph-info=su)
   target_link_libraries(${name} PRIVATE ilc::core ilc_warnings)
+  if(TARGET ilc_sim_cell)
+    target_link_libraries(${name} PRIVATE ilc_sim_cell ilc::hal)
+  endif()
   target_link_options(${name} PRIVATE
     -nostartfiles --specs=nano.specs
     "-T${script}"

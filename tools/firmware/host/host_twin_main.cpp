@@ -13,6 +13,8 @@ namespace {
 // Static, like on the target: the paper-size controller is 1.5 MB.
 ilc::firmware::ExperimentController<ilc::firmware::SmallProfile> g_small;
 ilc::firmware::ExperimentController<ilc::firmware::PaperProfile> g_paper;
+ilc::firmware::ExperimentRig<ilc::firmware::SmallProfile> g_small_rig(g_small);
+ilc::firmware::ExperimentRig<ilc::firmware::PaperProfile> g_paper_rig(g_paper);
 
 void print_line(const char* line) { std::fputs(line, stdout); }
 
@@ -20,10 +22,10 @@ void print_line(const char* line) { std::fputs(line, stdout); }
 
 int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "small") == 0) {
-    return ilc::firmware::run_experiment<ilc::firmware::SmallProfile>(g_small, &print_line);
+    return ilc::firmware::run_experiment<ilc::firmware::SmallProfile>(g_small, g_small_rig, &print_line);
   }
   if (argc == 2 && std::strcmp(argv[1], "paper") == 0) {
-    return ilc::firmware::run_experiment<ilc::firmware::PaperProfile>(g_paper, &print_line);
+    return ilc::firmware::run_experiment<ilc::firmware::PaperProfile>(g_paper, g_paper_rig, &print_line);
   }
   std::fprintf(stderr, "usage: %s small|paper\n", argc > 0 ? argv[0] : "ilc_firmware_host_twin");
   return 2;

@@ -8,10 +8,12 @@ largest sum of frame sizes along any call path (the stack that path needs).
 
 Functions without a .ci entry come from libraries (newlib, libgcc). Their frames are read
 from the linked image's disassembly: push/stmdb/vpush register counts plus "sub sp" immediates,
-and their own bl/b.w calls. Indirect calls (function pointers: the static constructors, the
-print sink) can only go to the functions named by --indirect (regular expression on symbol
-names); an indirect call with no such target, recursion, or a frame GCC marks dynamic
-(unbounded) makes the bound unknown and the script fails.
+and their own bl/b.w calls (a blx through a register is an indirect call). Indirect calls
+(function pointers: the static constructors, the print sink; virtual calls: the CAN bus
+interface) go to the functions named by the first --indirect-map CALLER=>TARGETS whose CALLER
+expression matches the calling function, else to those named by --indirect (regular
+expressions on symbol or readable names). An indirect call with no such target, recursion, or
+a frame GCC marks dynamic (unbounded) makes the bound unknown and the script fails.
 
 Not counted: exception entry frames (32 bytes, 104 with FP context) of interrupts, which this
 firmware does not enable.
@@ -19,7 +21,8 @@ firmware does not enable.
 Usage:
   stack_report.py --elf ilc_firmware_paper.elf --ci-dir CMakeFiles/ilc_firmware_paper.dir \
       --ci-dir CMakeFiles/ilc_firmware_board.dir --root main --root 'IlcController<.*>::step' \
-      --indirect '_GLOBAL__sub_I_|print_line'
+      --indirect '_GLOBAL__sub_I_|print_line' \
+      --indirect-map 'canopen::Master::=>CoSimulation<.*>::Bus::'
 Prints one line per root: "stack <root>: <bytes> bytes: f1 (n1) > f2 (n2) > ...".
 With --json, prints a JSON object {root: {"bytes": n, "path": [[name, frame], ...]}} instead.
 """
@@ -75,6 +78,7 @@ class Disassembly:
 
     FUNC_RE = re.compile(r'^([0-9a-f]+) <([^>]+)>:$')
     CALL_RE = re.compile(r'\s(?:bl|blx|b\.w|b)\s+[0-9a-f]+ <([^>+]+)>')
+    REGISTER_CALL_RE = re.compile(r'^blx\s+r\d+')
 
     def __init__(self, elf, objdump):
         out = subprocess.run([objdump, "-d", "--no-show-raw-insn", str(elf)], check=True,
@@ -96,6 +100,8 @@ class Disassembly:
             c = self.CALL_RE.search(" " + insn)
             if c and c.group(1) != current:
                 self.calls[current].add(c.group(1))
+            elif self.REGISTER_CALL_RE.match(insn):
+                self.calls[current].add(INDIRECT)
         # objdump names each address once; libgcc's aliases (__aeabi_dadd = __adddf3) come
         # from the symbol table. Thumb function addresses may carry bit 0.
         start = {}
@@ -143,7 +149,7 @@ class Disassembly:
         return 0
 
 
-def worst_path(graph, disasm, indirect_targets, root):
+def worst_path(graph, disasm, indirect_for, root):
     memo = {}
 
     def visit(sym, active):
@@ -151,12 +157,6 @@ def worst_path(graph, disasm, indirect_targets, root):
             return memo[sym]
         if sym in active:
             raise StackError(f"recursion through {graph.label.get(sym, sym)}")
-        if sym == INDIRECT:
-            if not indirect_targets:
-                raise StackError("indirect call with no --indirect targets")
-            best = max((visit(t, active | {sym}) for t in indirect_targets), key=lambda r: r[0])
-            memo[sym] = best
-            return best
         if sym in graph.frame:
             frame = graph.frame[sym]
             callees = graph.calls.get(sym, set())
@@ -167,6 +167,15 @@ def worst_path(graph, disasm, indirect_targets, root):
             raise StackError(f"no frame information for {sym} (not in any .ci file nor in the image)")
         best_bytes, best_path = 0, []
         for callee in sorted(callees):
+            if callee == INDIRECT:
+                targets = indirect_for(sym)
+                if not targets:
+                    raise StackError(f"indirect call in {graph.label.get(sym, sym)} with no possible target")
+                for t in targets:
+                    callee_bytes, callee_path = visit(t, active | {sym})
+                    if callee_bytes > best_bytes:
+                        best_bytes, best_path = callee_bytes, callee_path
+                continue
             callee_bytes, callee_path = visit(callee, active | {sym})
             if callee_bytes > best_bytes:
                 best_bytes, best_path = callee_bytes, callee_path
@@ -185,6 +194,9 @@ def main():
     ap.add_argument("--root", action="append", required=True,
                     help="regular expression matched against symbol and readable names; every match is a root")
     ap.add_argument("--indirect", default="", help="regular expression: possible targets of indirect calls")
+    ap.add_argument("--indirect-map", action="append", default=[], metavar="CALLER=>TARGETS",
+                    help="indirect calls made by functions matching CALLER go to functions matching TARGETS "
+                         "(regular expressions; the first matching entry wins; repeatable)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
@@ -199,11 +211,25 @@ def main():
             graph.add_ci(p)
         disasm = Disassembly(args.elf, args.objdump)
         linked = set(disasm.frame)
-        indirect = []
-        if args.indirect:
-            pattern = re.compile(args.indirect)
-            indirect = sorted(s for s in set(graph.frame) | linked
-                              if pattern.search(s) and (s in linked or s in graph.frame))
+        candidates = sorted(s for s in set(graph.frame) | linked if s in linked or s in graph.frame)
+
+        def named(pattern):
+            return [s for s in candidates if pattern.search(s) or pattern.search(graph.label.get(s, ""))]
+
+        default_targets = named(re.compile(args.indirect)) if args.indirect else []
+        mapping = []
+        for entry in args.indirect_map:
+            caller, sep, targets = entry.partition("=>")
+            if not sep:
+                raise StackError(f"--indirect-map '{entry}': expected CALLER=>TARGETS")
+            mapping.append((re.compile(caller), named(re.compile(targets))))
+
+        def indirect_for(sym):
+            label = graph.label.get(sym, sym)
+            for caller, targets in mapping:
+                if caller.search(sym) or caller.search(label):
+                    return targets
+            return default_targets
         report = {}
         for root_re in args.root:
             pattern = re.compile(root_re)
@@ -212,7 +238,7 @@ def main():
             if not roots:
                 raise StackError(f"root '{root_re}' matches no function linked into {args.elf.name}")
             for sym in roots:
-                report[graph.label.get(sym, sym)] = worst_path(graph, disasm, indirect, sym)
+                report[graph.label.get(sym, sym)] = worst_path(graph, disasm, indirect_for, sym)
     except StackError as err:
         print(f"stack_report: {err}", file=sys.stderr)
         return 1

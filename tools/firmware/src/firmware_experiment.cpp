@@ -1,5 +1,6 @@
-// See firmware_experiment.hpp. Everything here is plain float arithmetic on fixed-size Eigen
-// objects: no libm call except sqrt (inside the controller and the RMS), no heap, no I/O.
+// See firmware_experiment.hpp. Everything here is float and double arithmetic on fixed-size
+// objects: no libm call except sqrt (inside the controller and the RMS) and round (the CAN
+// codecs), no heap, no I/O.
 #include "firmware_experiment.hpp"
 
 #include <cmath>
@@ -13,95 +14,75 @@ namespace {
 
 constexpr int kN = vs::kFeatures;  // 8 image coordinates: 4 cube corners
 constexpr int kM = vs::kJoints;    // 6 joint velocities
-constexpr float kTau = 0.02f;      // sample period, s
-
-using Features = Vec<float, kN>;
-using Joints = Vec<float, kM>;
-using Jacobian = Mat<float, kN, kM>;
+using Plant = sim::PolynomialServoPlant;
 using Line = LineBuffer<192>;
-
-// The camera-robot system the controller does not know: features move as
-//   x(k+1) = x(k) + tau J(t_k) u(k),
-// an interaction matrix that varies linearly in time (the arm's configuration changes along the
-// motion) and does not depend on x. Entries are a few 1e-3 (image-plane metres per radian):
-//   J(t) = (1 + 0.08 t/s) J_a + t J_b,
-// J_a's upper 6x6 block diagonally dominant (full column rank for every t), J_b only in the
-// last two rows. All constants are small integers scaled by float literals: exactly the same
-// float values on every target.
-struct VisualServoPlant {
-  static Jacobian jacobian(int k) {
-    const float t = static_cast<float>(k) * kTau;
-    const float scale = 1.0f + 0.08f * t;
-    Jacobian J;
-    for (int i = 0; i < kN; ++i) {
-      for (int j = 0; j < kM; ++j) {
-        const float pattern = static_cast<float>((3 * i + 5 * j + 2) % 7 - 3) / 3.0f;  // in [-1, 1]
-        float a;
-        if (i < kM) {
-          a = (i == j ? 1.0f : 0.0f) + 0.15f * pattern;  // off-diagonal row sum <= 0.75 < 1
-        } else {
-          a = 0.2f + 0.6f * pattern;
-        }
-        float b = 0.0f;
-        if (i >= kM) b = 0.0005f * static_cast<float>((i + 2 * j) % 5 - 2);
-        J(i, j) = scale * (0.01f * a) + t * b;
-      }
-    }
-    return J;
-  }
-
-  static Features advance(int k, const Features& x, const Joints& u) {
-    const Jacobian J = jacobian(k);
-    Features dx;
-    dx.noalias() = J * u;
-    return x + kTau * dx;
-  }
-
-  // Image coordinates of 4 cube corners at the start: a 2 cm square around the optical axis.
-  static Features start() {
-    Features x;
-    x << -0.010f, -0.010f, 0.010f, -0.010f, 0.010f, 0.010f, -0.010f, 0.010f;
-    return x;
-  }
-};
 
 // The teacher's joint velocities during the demonstration: a minimum-jerk displacement of each
 // joint plus a zero-mean lateral term (so the feature paths are curved), as polynomials in
-// s = t / T only (no trigonometric functions, whose last bit differs between C libraries).
-// The displacement grows with the duration (mean joint speeds of 0.05-0.25 rad/s), so a short
-// table replays a short, proportionally smaller motion.
-Joints teacher_velocity(int k, int samples) {
+// s = t / T only. The displacement grows with the duration (mean joint speeds of 0.05-0.25
+// rad/s), so a short table replays a short, proportionally smaller motion.
+Plant::JointArray teacher_velocity(int k, int samples) {
   constexpr float mean_speed[kM] = {0.20f, -0.15f, 0.10f, 0.25f, -0.10f, 0.05f};  // rad/s
   constexpr float lateral[kM] = {0.05f, 0.08f, -0.06f, 0.02f, 0.07f, -0.04f};     // rad/s
   const float s = static_cast<float>(k) / static_cast<float>(samples - 1);
   const float bell = 30.0f * s * s * (1.0f - s) * (1.0f - s);  // d/ds of 10s^3 - 15s^4 + 6s^5
   const float odd = 2.0f * bell * (1.0f - 2.0f * s);           // integrates to 0 over [0, 1]
-  Joints u;
-  for (int j = 0; j < kM; ++j) u(j) = mean_speed[j] * bell + lateral[j] * odd;
+  Plant::JointArray u{};
+  for (int j = 0; j < kM; ++j) u[static_cast<std::size_t>(j)] = static_cast<double>(mean_speed[j] * bell + lateral[j] * odd);
   return u;
+}
+
+canopen::MasterConfig master_config() {
+  return canopen::MasterConfig::cell(false);  // six drives and a camera: no world node
+}
+
+sim::SimulatedCellConfig cell_config() {
+  sim::SimulatedCellConfig c;
+  c.world_node = false;
+  return c;
+}
+
+loop::ExecutorConfig executor_config() {
+  loop::ExecutorConfig c;
+  c.period = loop::milliseconds(20);
+  c.start_delay = c.period;
+  c.histogram_bin = loop::kNanosPerMilli;
+  return c;
 }
 
 template <typename Controller>
 bool configure(Controller& controller, int samples) {
-  typename Controller::Params params;  // the paper's values (ilc_params.hpp)
+  // The paper's values (ilc_params.hpp), with the regions and the deadzone scaled to this
+  // plant's image: its demonstration moves the features about a quarter as far as the
+  // paper's camera does (the CAN codec carries +-8.4 mm on the sensor), so Omega_M, Omega_D
+  // and the deadzone are a quarter of the paper's too. Then the first trial leaves Omega_M
+  // and segmented training extends the segment, as in the paper.
+  typename Controller::Params params;
   params.length = samples;
+  params.eps_m *= 0.25f;
+  params.eps_d *= 0.25f;
+  params.eps_f *= 0.25f;
   if (!ok(controller.configure(params))) return false;
 
-  // The demonstration: the teacher's motion played through the true plant.
-  Features xd = VisualServoPlant::start();
+  // The demonstration: the teacher's motion played through the true plant, as the camera
+  // recorded it.
+  Plant::JointArray q = Plant::start();
   using Row = typename Controller::Row;
   for (int k = 0; k < samples; ++k) {
+    const Plant::FeatureArray x = Plant::features_at(q);
+    Vec<float, kN> xd;
+    for (int i = 0; i < kN; ++i) xd(i) = static_cast<float>(x[static_cast<std::size_t>(i)]);
     if (!ok(controller.set_desired(k, xd))) return false;
     // Bounded identification (23): the zeroth-order Jacobian weights within +-50 % of the true
-    // J(x_d(t)); first-order terms and the desired velocity unbounded; the Jacobian weights
+    // J(q_d(t)); first-order terms and the desired velocity unbounded; the Jacobian weights
     // start at their lower bounds, everything else at zero (paper section 5).
-    const Jacobian J = VisualServoPlant::jacobian(k);
+    const Plant::JacobianArray J = Plant::jacobian_at(q);
     Row lower = Row::constant(-std::numeric_limits<float>::infinity());
     Row upper = Row::constant(std::numeric_limits<float>::infinity());
     Row initial;
     for (int l = 0; l < kN; ++l) {
       for (int c = 0; c < kM; ++c) {
-        const float j = J(l, c);
+        const float j = static_cast<float>(J[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)]);
         const float margin = 0.5f * std::abs(j);
         lower.W_l[static_cast<std::size_t>(l)](0, c) = j - margin;
         upper.W_l[static_cast<std::size_t>(l)](0, c) = j + margin;
@@ -110,37 +91,10 @@ bool configure(Controller& controller, int samples) {
     }
     if (!ok(controller.set_row_bounds(k, lower, upper))) return false;
     if (!ok(controller.set_row_weights(k, initial))) return false;
-    xd = VisualServoPlant::advance(k, xd, teacher_velocity(k, samples));
+    const Plant::JointArray u = teacher_velocity(k, samples);
+    for (std::size_t j = 0; j < Plant::kJoints; ++j) q[j] += Plant::kTau * u[j];
   }
   return true;
-}
-
-struct TrialResult {
-  bool ok = false;
-  float rms = 0.0f;  // sqrt(mean over the tracked samples of ||x_d(k) - x(k)||^2)
-  TrialSummary<float> summary{};
-};
-
-template <typename Controller>
-TrialResult run_trial(Controller& controller) {
-  TrialResult result;
-  if (!ok(controller.begin_trial())) return result;
-  Features x = VisualServoPlant::start();  // the arm is reset to the demonstration's start
-  float sum_squares = 0.0f;
-  int tracked = 0;
-  for (int k = 0; k < controller.length(); ++k) {
-    typename Controller::StepOutput out;
-    if (!ok(controller.step(k, x, out))) return result;
-    const Features e = Features(controller.desired().at(k)) - x;
-    sum_squares += e.squaredNorm();
-    ++tracked;
-    if (out.trial_finished) break;
-    x = VisualServoPlant::advance(k, x, out.command);
-  }
-  if (!ok(controller.end_trial(result.summary))) return result;
-  result.rms = std::sqrt(sum_squares / static_cast<float>(tracked));
-  result.ok = is_finite(result.rms);
-  return result;
 }
 
 void emit(LineSink sink, Line& line) {
@@ -151,8 +105,30 @@ void emit(LineSink sink, Line& line) {
 
 }  // namespace
 
+template <typename Controller>
+void RecordingUpdate<Controller>::annotate(SampleError& e) const noexcept {
+  e.sample = sample_;
+  float sq = 0.0f;
+  if (sample_ >= 0 && sample_ < c_.length()) {
+    Vec<float, kN> x;
+    for (int i = 0; i < kN; ++i) x(i) = static_cast<float>(image_.features[static_cast<std::size_t>(i)]);
+    const Vec<float, kN> err = Vec<float, kN>(c_.desired().at(sample_)) - x;
+    sq = err.squaredNorm();
+  }
+  e.error_sq = sq;
+}
+
 template <typename Profile>
-int run_experiment(ExperimentController<Profile>& controller, LineSink sink) {
+ExperimentRig<Profile>::ExperimentRig(Controller& controller) noexcept
+    : cell(plant, cell_bus, medium_clock, cell_config(), 0),
+      master(bus, master_config()),
+      hardware(master, clock, image, canopen::CellConfig{}),
+      update(controller, image),
+      mover(image, canopen::ReturnMoveConfig{}),
+      sequencer(hardware, update, mover, trigger, executor_config()) {}
+
+template <typename Profile>
+int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Profile>& rig, LineSink sink) {
   using Controller = ExperimentController<Profile>;
   Line line;
   line.append("ilc-firmware profile=").append(Profile::kName);
@@ -166,28 +142,60 @@ int run_experiment(ExperimentController<Profile>& controller, LineSink sink) {
     emit(sink, line);
     return 1;
   }
+  if (!rig.hardware.bring_up()) {
+    line.append("result=fail reason=bring-up fault=").append_unsigned(static_cast<unsigned>(rig.master.fault().code));
+    emit(sink, line);
+    return 1;
+  }
 
   float first_rms = 0.0f;
   float last_rms = 0.0f;
   int complete_at = 0;  // trial whose summary first reported the whole trajectory in Omega_D
+  std::uint64_t return_cycles = 0;
   for (int trial = 0; trial < Profile::kTrials; ++trial) {
-    const TrialResult r = run_trial(controller);
-    if (!r.ok) {
+    const loop::TrialOutcome o = rig.sequencer.run_trial(trial, Profile::kSamples + 1, 2000, rig.ring);
+    return_cycles += o.move.cycles;
+    // Outside the loop: the trial's records.
+    float sum_squares = 0.0f;
+    int tracked = 0;
+    loop::CycleRecord<SampleError> r;
+    while (rig.ring.pop(r)) {
+      sum_squares += r.payload.error_sq;
+      ++tracked;
+    }
+    const TrialSummary<float>& s = rig.update.inner().summary();
+    const float rms = tracked > 0 ? std::sqrt(sum_squares / static_cast<float>(tracked)) : 0.0f;
+    if (o.stage != loop::TrialStage::kDone || tracked == 0 || !is_finite(rms)) {
       line.append("result=fail reason=trial ").append_unsigned(static_cast<unsigned>(trial + 1));
+      line.append(" stage=").append_unsigned(static_cast<unsigned>(o.stage));
+      line.append(" exit=").append_unsigned(static_cast<unsigned>(o.run.exit));
+      line.append(" fault=").append_unsigned(static_cast<unsigned>(rig.master.fault().code));
       emit(sink, line);
       return 1;
     }
-    if (trial == 0) first_rms = r.rms;
-    last_rms = r.rms;
-    if (complete_at == 0 && (r.summary.events & kEventTrajectoryComplete) != 0) complete_at = trial + 1;
+    if (trial == 0) first_rms = rms;
+    last_rms = rms;
+    if (complete_at == 0 && (s.events & kEventTrajectoryComplete) != 0) complete_at = trial + 1;
     line.append("trial=").append_unsigned(static_cast<unsigned>(trial + 1));
-    line.append(" tracked=").append_unsigned(static_cast<unsigned>(r.summary.samples_tracked));
-    line.append(" segment_end=").append_unsigned(static_cast<unsigned>(r.summary.segment_end_after));
-    line.append(" events=").append_hex(r.summary.events, 2);
-    line.append(" rms=").append_float(r.rms);
-    line.append(" max=").append_float(r.summary.max_error_norm);
+    line.append(" tracked=").append_unsigned(static_cast<unsigned>(s.samples_tracked));
+    line.append(" segment_end=").append_unsigned(static_cast<unsigned>(s.segment_end_after));
+    line.append(" events=").append_hex(s.events, 2);
+    line.append(" rms=").append_float(rms);
+    line.append(" max=").append_float(s.max_error_norm);
     emit(sink, line);
   }
+  rig.hardware.shut_down();
+
+  // What ran underneath: the loop's cycles and the bus's, the same on every target.
+  const auto& st = rig.sequencer.executor().statistics();
+  line.append("loop cycles=").append_unsigned(static_cast<unsigned>(st.cycles));
+  line.append(" overruns=").append_unsigned(st.overruns);
+  line.append(" return_cycles=").append_unsigned(static_cast<unsigned>(return_cycles));
+  line.append(" syncs=").append_unsigned(static_cast<unsigned>(rig.master.counters().syncs_sent));
+  line.append(" frames=").append_unsigned(static_cast<unsigned>(rig.master_bus.statistics().tx_frames +
+                                                               rig.cell_bus.statistics().tx_frames));
+  line.append(" faults=").append_unsigned(static_cast<unsigned>(rig.master.counters().faults));
+  emit(sink, line);
 
   line.append("table_bytes=").append_unsigned(Controller::table_bytes());
   line.append(" table_fnv1a64=").append_hex(controller.table_hash(), 16);
@@ -204,7 +212,11 @@ int run_experiment(ExperimentController<Profile>& controller, LineSink sink) {
   return learned ? 0 : 1;
 }
 
-template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, LineSink);
-template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, LineSink);
+template class RecordingUpdate<ExperimentController<SmallProfile>>;
+template class RecordingUpdate<ExperimentController<PaperProfile>>;
+template class ExperimentRig<SmallProfile>;
+template class ExperimentRig<PaperProfile>;
+template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, ExperimentRig<SmallProfile>&, LineSink);
+template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, ExperimentRig<PaperProfile>&, LineSink);
 
 }  // namespace ilc::firmware

@@ -1,15 +1,39 @@
 // The firmware example's workload: the paper's visual-servoing ILC controller (float, n = 8,
 // m = 6, first-order Taylor basis L = 9, constant kernels) learning to replay a demonstrated
-// motion on a plant model compiled into the image, for a fixed number of trials.
+// motion, run the way a controller board runs it:
+//
+//   - the controller's step inside the cycle executor (ilc/loop: TrialSequencer over a
+//     CycleExecutor, 20 ms period),
+//   - the executor's hardware is the CANopen master (ilc::canopen::CellHardware: SYNC, the ten
+//     TPDOs of six drives and a camera, six RPDO set-points), with the return to the start
+//     between trials done through the drives (no world node: a real cell's bus),
+//   - the cell is simulated in the image: the drive and camera slaves of ilc::canopen around a
+//     polynomial camera-robot plant (sim::PolynomialServoPlant), driven by SYNC through their
+//     own executor, over a static in-image bus (hal::StaticBus) in a co-simulation with a
+//     manual clock (sim::CoSimulation).
 //
 // This file and firmware_experiment.cpp are compiled unchanged into the bare-metal image and
 // into the host twin (tests/firmware), so the test can demand that both print the same lines:
-// same float operations in the same order (-ffp-contract=off, Eigen's scalar paths, no libm
-// calls besides sqrt, which IEEE-754 requires to be correctly rounded). There is no I/O here:
-// every output line goes to a LineSink the caller provides.
+// same float and double operations in the same order (-ffp-contract=off, Eigen's scalar paths,
+// no libm calls besides sqrt and round, which IEEE-754 requires to be exact or correctly
+// rounded). There is no I/O here: every output line goes to a LineSink the caller provides.
 #pragma once
 
+#include <cstdint>
+
+#include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/canopen/master.hpp"
+#include "ilc/canopen/return_move.hpp"
 #include "ilc/core/visual_servo.hpp"
+#include "ilc/hal/static_bus.hpp"
+#include "ilc/loop/clock_trigger.hpp"
+#include "ilc/loop/cycle_record.hpp"
+#include "ilc/loop/spsc_ring.hpp"
+#include "ilc/loop/trial_sequencer.hpp"
+#include "ilc/loop/trial_step_update.hpp"
+#include "ilc/sim/cell_loop.hpp"
+#include "ilc/sim/co_simulation.hpp"
+#include "ilc/sim/polynomial_servo_plant.hpp"
 
 namespace ilc::firmware {
 
@@ -19,33 +43,121 @@ using LineSink = void (*)(const char* line);
 
 // Table sizes. The controller's RAM is table + bounds + desired trajectory:
 //   K * (n + nL + nLm) * 4 B * 3 + K * (4n + 1) B  =  K * 6177 B  (float, n=8, m=6, L=9).
-// kSmall fits, with stack, a Cortex-M4 part with 192 KB of RAM; kPaper is the paper's
-// 5 s demonstration at 20 ms, 1.55 MB, which needs external RAM (mps2-an386 has 4 MB).
+// kSmall fits, with the rig and the stack, a Cortex-M4 part with 192 KB of RAM; kPaper is the
+// paper's 5 s demonstration at 20 ms, 1.55 MB, which needs external RAM (mps2-an386 has 4 MB).
 struct SmallProfile {
   static constexpr const char* kName = "small";
   static constexpr int kSamples = 26;  // 0.5 s at 20 ms
   static constexpr int kTrials = 25;
+  static constexpr std::uint32_t kRingRecords = 32;  // > kSamples: one trial's cycles
 };
 struct PaperProfile {
   static constexpr const char* kName = "paper";
   static constexpr int kSamples = 251;  // 5 s at 20 ms
   static constexpr int kTrials = 25;    // the paper's Fig. 6 shows 25 trials
+  static constexpr std::uint32_t kRingRecords = 256;
 };
 
 template <typename Profile>
 using ExperimentController = vs::IlcNn<float, Profile::kSamples>;
 
-// Configures `controller` (which must be freshly constructed), runs Profile::kTrials trials and
-// prints, through `sink`: a header line, one line per trial (RMS error, segment, events), the
-// FNV-1a hashes of the learned table and of the whole training state, and a verdict line.
-// Returns 0 when every controller call succeeded, every value stayed finite, the last trial's
-// RMS error is below the first one's and the whole trajectory reached the desired region
-// Omega_D (the controller learned); 1 otherwise.
-// `controller` is a parameter so the caller decides where the large table lives (statically).
-template <typename Profile>
-int run_experiment(ExperimentController<Profile>& controller, LineSink sink);
+// The payload of a cycle record: the sample and its squared image error, all the per-trial
+// report needs (the records are drained after each trial, outside the loop).
+struct SampleError {
+  std::int32_t sample = -1;
+  float error_sq = 0.0f;  // ||x_d(k) - x(k)||^2 of the features the controller stepped with
+};
 
-extern template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, LineSink);
-extern template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, LineSink);
+// The update step: the controller's step (loop::TrialStepUpdate) plus the error it saw.
+template <typename Controller>
+class RecordingUpdate {
+ public:
+  using Inner = loop::TrialStepUpdate<Controller, canopen::CellImage>;
+  RecordingUpdate(Controller& c, canopen::CellImage& image) noexcept : c_(c), image_(image), inner_(c, image) {}
+  bool begin_trial() noexcept { return inner_.begin_trial(); }
+  bool end_trial() noexcept { return inner_.end_trial(); }
+  loop::UpdateResult update(loop::Nanos t, loop::Nanos p) noexcept {
+    sample_ = inner_.next_sample();
+    return inner_.update(t, p);
+  }
+  void annotate(SampleError& e) const noexcept;
+  [[nodiscard]] const Inner& inner() const noexcept { return inner_; }
+
+ private:
+  Controller& c_;
+  canopen::CellImage& image_;
+  Inner inner_;
+  int sample_ = 0;
+};
+
+// Everything the loop runs on, wired once and placed statically by the caller (no heap):
+// the in-image bus and cell, the master, the executors.
+template <typename Profile>
+class ExperimentRig {
+ public:
+  static constexpr std::size_t kQueueDepth = 32;  // frames per endpoint; a cycle is ~20
+  static constexpr std::uint32_t kBins = 32;      // 1 ms histogram bins of the loop statistics
+  using Controller = ExperimentController<Profile>;
+  using Medium = hal::StaticMedium<kQueueDepth, 2>;
+  struct MediumClock {
+    Medium* medium;
+    loop::Nanos now() noexcept { return medium->now(); }
+    bool sleep_until(loop::Nanos t) noexcept {
+      if (t > medium->now()) medium->advance(t - medium->now());
+      return true;
+    }
+  };
+  using Cell = sim::CellLoop<sim::PolynomialServoPlant, MediumClock, kBins>;
+  struct Peer {
+    Cell* cell;
+    std::uint64_t service() noexcept { return cell->service(); }
+    [[nodiscard]] loop::Nanos next_timer() const noexcept { return cell->next_timer(); }
+  };
+  using CoSim = sim::CoSimulation<Medium, Peer>;
+  using Hardware = canopen::CellHardware<typename CoSim::Clock>;
+  using Trigger = loop::ClockTrigger<typename CoSim::Clock>;
+  using Update = RecordingUpdate<Controller>;
+  using Mover = canopen::ReturnMove<canopen::CellImage>;
+  using Sequencer = loop::TrialSequencer<Hardware, Update, Mover, Trigger, kBins>;
+  using Ring = loop::SpscRing<loop::CycleRecord<SampleError>, Profile::kRingRecords>;
+
+  explicit ExperimentRig(Controller& controller) noexcept;
+
+  Medium medium{{"master", "cell"}};
+  hal::CanBus& master_bus = medium.endpoint(0);
+  hal::CanBus& cell_bus = medium.endpoint(1);
+  MediumClock medium_clock{&medium};
+  sim::PolynomialServoPlant plant;
+  Cell cell;
+  Peer peer{&cell};
+  CoSim cosim{medium, peer};
+  typename CoSim::Bus bus{cosim, master_bus};
+  typename CoSim::Clock clock{cosim};
+  canopen::Master master;
+  canopen::CellImage image{};
+  Hardware hardware;
+  Trigger trigger{clock};
+  Update update;
+  Mover mover;
+  Sequencer sequencer;
+  Ring ring;
+};
+
+// Configures `controller` (which must be freshly constructed), brings the in-image network up,
+// runs Profile::kTrials trials and prints, through `sink`: a header line, one line per trial
+// (RMS error, segment, events), the loop's and the bus's counts, the FNV-1a hashes of the
+// learned table and of the whole training state, and a verdict line. Returns 0 when every
+// controller call and every trial succeeded, every value stayed finite, the last trial's RMS
+// error is below the first one's and the whole trajectory reached the desired region Omega_D
+// (the controller learned); 1 otherwise.
+template <typename Profile>
+int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Profile>& rig, LineSink sink);
+
+extern template class ExperimentRig<SmallProfile>;
+extern template class ExperimentRig<PaperProfile>;
+extern template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, ExperimentRig<SmallProfile>&,
+                                                 LineSink);
+extern template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, ExperimentRig<PaperProfile>&,
+                                                 LineSink);
 
 }  // namespace ilc::firmware

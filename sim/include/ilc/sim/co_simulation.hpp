@@ -52,13 +52,9 @@ class CoSimulation {
   class Bus final : public hal::CanBus {
    public:
     Bus(CoSimulation& sim, hal::CanBus& endpoint) noexcept : sim_(sim), inner_(endpoint) {}
-    // The frame reaches the peer at the instant it is sent, as on a bus: the
-    // peer handles it before the master's next step.
-    hal::Status send(const hal::CanFrame& frame) override {
-      const hal::Status s = inner_.send(frame);
-      (void)sim_.peer_.service();
-      return s;
-    }
+    // The frame is queued at the peer with the send time; the peer handles it
+    // before time moves on (the master's next wait), at that same instant.
+    hal::Status send(const hal::CanFrame& frame) override { return inner_.send(frame); }
     hal::Status receive(hal::ReceivedFrame& out, hal::Nanos timeout) override {
       const hal::Nanos deadline = hal::add_saturating(sim_.medium_.now(), timeout > 0 ? timeout : 0);
       for (;;) {

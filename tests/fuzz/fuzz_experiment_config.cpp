@@ -1,5 +1,5 @@
-// Fuzz target: the experiment's configuration parser (tools/experiment/
-// experiment_config.hpp): load_config_file on arbitrary file contents and
+// Fuzz target: the experiment's configuration parser (sim/include/ilc/
+// experiment/experiment_config.hpp): load_config_file on arbitrary file contents and
 // apply_setting on arbitrary key/value pairs. Invariants: a rejected file or
 // setting leaves the configuration exactly as it was (describe() compares
 // every key), an accepted one leaves finite numbers within their documented
@@ -17,7 +17,7 @@
 #include <cstdio>
 #include <string>
 
-#include "experiment_config.hpp"
+#include "ilc/experiment/experiment_config.hpp"
 #include "fuzz_check.hpp"
 
 namespace ie = ilc::experiment;

@@ -23,8 +23,12 @@ with_vcan=$1 work=$2 bin=$3 conf=$4 trials=$5 reset=$6
 shift 6
 case "$reset" in
   world) demo_reset=(--reset world) check_args=() ;;
+  # The return moves run the drives enabled between the trials too, twice the cycles in
+  # which a stall of the emulated VM (TCG) can hold up ilc-sim's answer beyond the drives'
+  # 60 ms RPDO timeout (seen: 90 ms); the timeout itself is tested in-process
+  # (tests/sim, tests/canopen), so here the drives wait 1 s.
   drives) demo_reset=(--reset drives) check_args=(--no-world-node)
-          export ILC_HIL_SIM_ARGS=--no-world-node ILC_HIL_TRAIN_ARGS="--reset drives" ;;
+          export ILC_HIL_SIM_ARGS="--no-world-node --rpdo-timeout-ms 1000" ILC_HIL_TRAIN_ARGS="--reset drives" ;;
   *) echo "FAIL: RESET must be world or drives, not '$reset'"; exit 2 ;;
 esac
 demo=$bin/tools/experiment/ilc-demo

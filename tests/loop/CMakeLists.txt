@@ -28,7 +28,7 @@ endfunction()
 # Header-only parts: need nothing but ilc::core.
 ilc_timing_gtest(test_timing_loop
   test_spsc_ring.cpp test_overwriting_ring.cpp test_latency_histogram.cpp test_overrun_policy.cpp
-  test_cycle_executor.cpp test_external_trigger.cpp)
+  test_cycle_executor.cpp test_external_trigger.cpp test_trial_sequencer.cpp)
 
 if(NOT CMAKE_CROSSCOMPILING)
   find_program(ILC_ARM_NONE_EABI_GXX arm-none-eabi-g++)

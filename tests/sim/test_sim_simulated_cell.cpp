@@ -286,9 +286,63 @@ TEST_F(Cell, MalformedFramesAreCountedAndChangeNothing) {
   EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::drive_setpoint_cob(2), bad_dlc).value()).empty());
   const std::uint8_t bad_sync[1] = {0};  // counter 0 does not exist
   EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::kCobSync, bad_sync).value()).empty());
+  // A SYNC without its counter (DLC 0) is no SYNC either: nothing answers, nothing moves.
+  EXPECT_TRUE(exchange(hal::CanFrame::classic(dict::kCobSync, {}).value()).empty());
   EXPECT_EQ(nodes().drive(1).counters().setpoints_malformed, 1u);
-  EXPECT_EQ(nodes().counters().frames_malformed, 1u);
+  EXPECT_EQ(nodes().counters().frames_malformed, 2u);
+  EXPECT_EQ(nodes().counters().syncs, 1u) << "only the well-formed SYNC was a cycle";
   EXPECT_EQ(world_.sample_index(), 0u);
+}
+
+// The edge cases docs/can.md ("The bus contract") states, one by one.
+TEST_F(Cell, TheContractsEdgeCases) {
+  (void)run();
+  (void)nmt(dict::NmtCommand::Start);
+  hal::SyncCounter c;
+  auto statusword = [&](const std::vector<hal::CanFrame>& fs, hal::SyncCounter at) {
+    for (const auto& f : of_kind(fs, hal::MessageKind::DriveFeedback))
+      if (hal::identify(f).node == 1) return hal::decode_drive_feedback(f, 1, at).value().statusword;
+    ADD_FAILURE() << "no feedback of drive 1";
+    return std::uint8_t{0};
+  };
+  EXPECT_EQ(statusword(sync(c), c), 0x50) << "disabled after boot";
+  // StartTrial without ResetWorld: refused, answered with the world's own state {0, Idle}.
+  auto status = [&](std::uint16_t i, dict::TrialCommand cmd) {
+    const auto st = of_kind(trial(i, cmd), hal::MessageKind::TrialStatus);
+    EXPECT_EQ(st.size(), 1u);
+    return st.empty() ? hal::TrialStatus{} : hal::decode_trial_status(st[0]).value();
+  };
+  EXPECT_EQ(status(3, dict::TrialCommand::StartTrial), (hal::TrialStatus{0, dict::TrialState::Idle}));
+  // Any u16 index is a trial; StopTrial is answered with the index of the trial the world was in.
+  EXPECT_EQ(status(65535, dict::TrialCommand::ResetWorld), (hal::TrialStatus{65535, dict::TrialState::Ready}));
+  EXPECT_EQ(world_.trial_index(), 65535u);
+  EXPECT_EQ(status(65535, dict::TrialCommand::StartTrial), (hal::TrialStatus{65535, dict::TrialState::Running}));
+  EXPECT_EQ(status(12, dict::TrialCommand::StopTrial), (hal::TrialStatus{65535, dict::TrialState::Idle}));
+  // Master supervision does not start before the first master heartbeat: a second without one is no fault.
+  setpoints(0.0, c, {.enable = true, .halt = true});
+  c = c.next();
+  EXPECT_EQ(statusword(sync(c), c), 0x37) << "enabled (halted)";
+  EXPECT_TRUE(emcy_codes(advance(seconds(1))).empty());
+  // A rejected set-point (another SYNC's counter) does not re-arm the RPDO timeout.
+  setpoints(0.2, c);  // enabled, not halted: arms the 60 ms timeout
+  c = c.next();
+  (void)sync(c);
+  (void)advance(milliseconds(40));
+  setpoints(0.2, c.next());  // computed for a SYNC that has not come: rejected
+  EXPECT_EQ(nodes().drive(0).counters().setpoints_stale, 1u);
+  const auto codes = emcy_codes(advance(milliseconds(25)));
+  ASSERT_EQ(codes.size(), 6u) << "the timeout ran from the last accepted set-point";
+  EXPECT_EQ(codes[0], dict::emcy_code::kRpdoTimeout);
+  c = c.next();
+  EXPECT_EQ(statusword(sync(c), c), 0x18) << "fault";
+  // NMT reset node puts the world back to trial 0's start.
+  (void)trial(7, dict::TrialCommand::ResetWorld);
+  (void)trial(7, dict::TrialCommand::StartTrial);
+  (void)nmt(dict::NmtCommand::ResetNode);
+  EXPECT_EQ(world_.trial_index(), 0u);
+  EXPECT_EQ(world_.sample_index(), 0u);
+  EXPECT_EQ(nodes().trial_state(), dict::TrialState::Idle);
+  EXPECT_FALSE(nodes().drive(0).faulted()) << "reset node resets the drive's application, fault included";
 }
 
 class FdCameraCell : public Cell {

@@ -6,7 +6,9 @@
 // Nodes
 //   1..6   joint drives (CiA 402, cyclic synchronous velocity)
 //   0x10   camera: 4 image points of the cube
-//   0x11   world: the simulated world's trial supervisor (resets arm + scene between trials)
+//   0x11   world: the simulated world's trial supervisor (resets arm + scene between
+//          trials; simulator only: a real cell of six drives and a camera has none, and
+//          the master returns the arm to the start through the drives)
 //   0x7F   controller / NMT master (also sends heartbeat; drives stop when it vanishes)
 // No node uses id 0: SYNC is 0x080 and EMCY is 0x080 + n, so n = 0 would collide.
 //
@@ -19,10 +21,11 @@
 // saturate: a clipped velocity set-point would silently change the control law).
 // Physical = raw * resolution; encoders round to nearest (ties away from zero).
 //
-// Trial control (choice): NMT reset-node cannot carry a trial index, so resetting
-// the simulated world is an RPDO to the world node (0x211) with the trial index and
-// a command; the world node acknowledges with its TPDO1 (0x191) carrying the same
-// trial index and its state, so the controller knows when the reset has finished.
+// Trial control (choice, simulator only): NMT reset-node cannot carry a trial
+// index, so resetting the simulated world is an RPDO to the world node (0x211)
+// with the trial index and a command; the world node acknowledges with its TPDO1
+// (0x191) carrying the trial index and its state, so the controller knows when the
+// reset has finished. docs/can.md ("The bus contract") gives the edge cases.
 #pragma once
 
 #include <array>
@@ -48,7 +51,7 @@ inline constexpr std::uint8_t kMaxNodeId = 127;  // CANopen node ids are 1..127
 [[nodiscard]] constexpr std::uint8_t drive_node(std::size_t joint) { return static_cast<std::uint8_t>(kFirstDriveNode + joint); }
 [[nodiscard]] constexpr std::size_t joint_of(std::uint8_t drive) { return static_cast<std::size_t>(drive - kFirstDriveNode); }
 
-// Every node of the experiment (heartbeat producers).
+// Every node of the simulated experiment (heartbeat producers; 0x11 only with the world node).
 inline constexpr std::array<std::uint8_t, 9> kAllNodes{1, 2, 3, 4, 5, 6, kCameraNode, kWorldNode, kMasterNode};
 
 // ---------------------------------------------------------------- COB-IDs (CiA 301 predefined connection set)

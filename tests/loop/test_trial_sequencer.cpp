@@ -1,0 +1,353 @@
+// The loop parts around the executor: the trial sequencer (return to start,
+// prepare, run, end; every failure path), the per-cycle record with a payload
+// the hardware and the update annotate, the read / write times, the external
+// stop flag, the immediate (lockstep) trigger, the manual clock, and
+// TrialStepUpdate on a process image (halt at the trial's last sample, zero
+// and halt on a rejected step).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <limits>
+#include <string>
+
+#include "ilc/core/status.hpp"
+#include "ilc/core/types.hpp"
+#include "ilc/loop/loop.hpp"
+#include "loop_fakes.hpp"
+
+using namespace loop_test;
+using namespace ilc::loop;
+
+namespace {
+
+struct Payload {
+  int from_hardware = -1;
+  int from_update = -1;
+};
+
+// Hardware with the trial-level calls, recording the order as letters:
+// M begin_return_move, P prepare_trial, E end_trial (plus R, W, S of the cycles).
+class TrialHardwareFake {
+ public:
+  TrialHardwareFake(FakeClock& clock, std::string& trace) : clock_(clock), trace_(trace) {}
+  HardwareStatus read(Nanos, Nanos) noexcept {
+    trace_ += 'R';
+    clock_.advance(read_cost);
+    return fail_read_at == reads_++ ? HardwareStatus::kError : HardwareStatus::kOk;
+  }
+  HardwareStatus write(Nanos, Nanos) noexcept {
+    trace_ += 'W';
+    clock_.advance(write_cost);
+    return HardwareStatus::kOk;
+  }
+  HardwareStatus safe_stop() noexcept {
+    trace_ += 'S';
+    return HardwareStatus::kOk;
+  }
+  bool needs_return_move() const noexcept { return return_move; }
+  HardwareStatus begin_return_move() noexcept {
+    trace_ += 'M';
+    return HardwareStatus::kOk;
+  }
+  HardwareStatus prepare_trial(int trial) noexcept {
+    trace_ += 'P';
+    prepared = trial;
+    return fail_prepare ? HardwareStatus::kError : HardwareStatus::kOk;
+  }
+  HardwareStatus end_trial() noexcept {
+    trace_ += 'E';
+    return HardwareStatus::kOk;
+  }
+  void annotate(Payload& p) const noexcept { p.from_hardware = reads_; }
+
+  bool return_move = true;
+  bool fail_prepare = false;
+  int fail_read_at = -1;
+  int prepared = -1;
+  Nanos read_cost = 0;
+  Nanos write_cost = 0;
+
+ private:
+  FakeClock& clock_;
+  std::string& trace_;
+  int reads_ = 0;
+};
+
+// An update step that finishes after `length` cycles (B begin, F end).
+class CountingUpdate {
+ public:
+  CountingUpdate(std::string& trace, int length) : trace_(trace), length_(length) {}
+  bool begin_trial() noexcept {
+    trace_ += 'B';
+    k_ = 0;
+    return !refuse;
+  }
+  bool end_trial() noexcept {
+    trace_ += 'F';
+    return true;
+  }
+  UpdateResult update(Nanos, Nanos) noexcept {
+    trace_ += 'U';
+    return ++k_ >= length_ ? UpdateResult::kFinished : UpdateResult::kContinue;
+  }
+  void annotate(Payload& p) const noexcept { p.from_update = k_; }
+  bool refuse = false;
+
+ private:
+  std::string& trace_;
+  int length_;
+  int k_ = 0;
+};
+
+// A mover that arrives after `cycles` cycles (or never, with -1).
+class CountingMover {
+ public:
+  CountingMover(std::string& trace, int cycles) : trace_(trace), cycles_(cycles) {}
+  bool start() noexcept {
+    n_ = 0;
+    return true;
+  }
+  UpdateResult update(Nanos, Nanos) noexcept {
+    trace_ += 'm';
+    return cycles_ >= 0 && ++n_ >= cycles_ ? UpdateResult::kFinished : UpdateResult::kContinue;
+  }
+
+ private:
+  std::string& trace_;
+  int cycles_;
+  int n_ = 0;
+};
+
+using Trigger = ClockTrigger<FakeClock>;
+using Sequencer = TrialSequencer<TrialHardwareFake, CountingUpdate, CountingMover, Trigger, 100>;
+
+ExecutorConfig config() {
+  ExecutorConfig c;
+  c.period = kPeriod;
+  c.start_delay = kPeriod;
+  return c;
+}
+
+struct Rig {
+  explicit Rig(int trial_length = 3, int move_cycles = 2)
+      : hw(clock, trace), update(trace, trial_length), mover(trace, move_cycles), trigger(clock),
+        seq(hw, update, mover, trigger, config()) {}
+  FakeClock clock;
+  std::string trace;
+  TrialHardwareFake hw;
+  CountingUpdate update;
+  CountingMover mover;
+  Trigger trigger;
+  Sequencer seq;
+  SpscRing<CycleRecord<Payload>, 16> ring;
+};
+
+}  // namespace
+
+TEST(TrialSequencer, ReturnsPreparesRunsAndEndsInThatOrder) {
+  Rig r;
+  const TrialOutcome o = r.seq.run_trial(4, 100, 100, r.ring);
+  EXPECT_EQ(o.stage, TrialStage::kDone);
+  EXPECT_EQ(r.trace, "M" "RmWRmW" "P" "B" "RUWRUWRUW" "E" "F");
+  EXPECT_EQ(o.move.cycles, 2u);
+  EXPECT_EQ(o.run.cycles, 3u);
+  EXPECT_EQ(o.run.exit, LoopExit::kFinished);
+  EXPECT_EQ(r.hw.prepared, 4);
+  // The trial's cycles are logged, each annotated by the hardware and the update step; the
+  // return move's are not.
+  ASSERT_EQ(r.ring.size(), 3u);
+  CycleRecord<Payload> rec;
+  for (int k = 1; k <= 3; ++k) {
+    ASSERT_TRUE(r.ring.pop(rec));
+    EXPECT_EQ(rec.payload.from_update, k);
+    EXPECT_EQ(rec.payload.from_hardware, 2 + k);  // reads so far, the return move's 2 included
+  }
+  EXPECT_EQ(r.seq.executor().statistics().cycles, 3u);
+  EXPECT_EQ(r.seq.mover_executor().statistics().cycles, 2u);
+}
+
+TEST(TrialSequencer, WithoutAReturnMoveTheTrialStartsAtOnce) {
+  Rig r;
+  r.hw.return_move = false;
+  EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kDone);
+  EXPECT_EQ(r.trace, "PBRUWRUWRUWEF");
+}
+
+TEST(TrialSequencer, AReturnMoveThatDoesNotArriveStopsSafely) {
+  Rig r(3, -1);
+  const TrialOutcome o = r.seq.run_trial(0, 100, 5, r.ring);
+  EXPECT_EQ(o.stage, TrialStage::kReturnFailed);
+  EXPECT_EQ(o.move.exit, LoopExit::kCycleLimit);
+  EXPECT_TRUE(o.move.safe_stopped);
+  EXPECT_EQ(r.trace, "MRmWRmWRmWRmWRmWS") << "no trial after a failed return";
+}
+
+TEST(TrialSequencer, EveryFailureEndsWhereItHappened) {
+  {
+    Rig r;
+    r.hw.fail_prepare = true;
+    EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kPrepareFailed);
+    EXPECT_EQ(r.trace, "MRmWRmWP");
+  }
+  {
+    Rig r;
+    r.update.refuse = true;
+    EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kBeginFailed);
+    EXPECT_EQ(r.trace, "MRmWRmWPBE") << "the hardware's trial is ended, the controller's was not begun";
+  }
+  {
+    Rig r;
+    r.hw.fail_read_at = 3;  // the trial's second cycle
+    const TrialOutcome o = r.seq.run_trial(0, 100, 100, r.ring);
+    EXPECT_EQ(o.stage, TrialStage::kRunFailed);
+    EXPECT_EQ(o.run.exit, LoopExit::kReadError);
+    EXPECT_EQ(r.trace, "MRmWRmWPBRUWRSEF") << "safe stop, then the trial is ended and the controller learns";
+  }
+  {
+    Rig r(50);
+    const TrialOutcome o = r.seq.run_trial(0, 4, 100, r.ring);  // a trial longer than its cycle limit
+    EXPECT_EQ(o.stage, TrialStage::kRunFailed);
+    EXPECT_EQ(o.run.exit, LoopExit::kCycleLimit);
+    EXPECT_TRUE(o.run.safe_stopped) << "a trial that did not end by itself is stopped safely";
+  }
+}
+
+TEST(TrialSequencer, AStopFlagEndsTheTrialBeforeItsNextCycle) {
+  FakeClock clock;
+  std::string trace;
+  TrialHardwareFake hw(clock, trace);
+  hw.return_move = false;
+  CountingUpdate update(trace, 10);
+  CountingMover mover(trace, 1);
+  Trigger trigger(clock);
+  std::atomic<bool> stop{false};
+  ExecutorConfig c = config();
+  c.stop_flag = &stop;
+  Sequencer seq(hw, update, mover, trigger, c);
+  SpscRing<CycleRecord<Payload>, 16> ring;
+  stop.store(true);
+  const TrialOutcome o = seq.run_trial(0, 100, 100, ring);
+  EXPECT_EQ(o.run.exit, LoopExit::kStopRequested);
+  EXPECT_EQ(trace, "PBSEF");
+  EXPECT_TRUE(seq.stop_requested());
+}
+
+TEST(CycleExecutor, MeasuresReadUpdateAndWriteTimesApart) {
+  FakeClock clock;
+  std::string trace;
+  TrialHardwareFake hw(clock, trace);
+  hw.read_cost = 7'000;
+  hw.write_cost = 3'000;
+  CountingUpdate update(trace, 2);
+  Trigger trigger(clock);
+  CycleExecutor<TrialHardwareFake, CountingUpdate, Trigger, 100> exec(hw, update, trigger, config());
+  SpscRing<CycleRecord<Payload>, 4> ring;
+  EXPECT_EQ(exec.run(10, ring).exit, LoopExit::kFinished);
+  const auto& st = exec.statistics();
+  EXPECT_EQ(st.read_time.min(), 7'000);
+  EXPECT_EQ(st.write_time.max(), 3'000);
+  EXPECT_EQ(st.update_time.max(), 0);
+  CycleRecord<Payload> rec;
+  ASSERT_TRUE(ring.pop(rec));
+  EXPECT_EQ(rec.read_time, 7'000);
+  EXPECT_EQ(rec.write_time, 3'000);
+  EXPECT_EQ(rec.work_time, 10'000);
+}
+
+TEST(ImmediateTrigger, ReleasesEveryCycleAtOnceAndCountsLongOnesAsOverruns) {
+  FakeClock clock;
+  std::string trace;
+  TrialHardwareFake hw(clock, trace);
+  hw.read_cost = kPeriod / 2;
+  CountingUpdate update(trace, 4);
+  ImmediateTrigger<FakeClock> trigger(clock);
+  CycleExecutor<TrialHardwareFake, CountingUpdate, ImmediateTrigger<FakeClock>, 100> exec(hw, update, trigger,
+                                                                                          config());
+  const Nanos start = clock.now();
+  EXPECT_EQ(exec.run(10).exit, LoopExit::kFinished);
+  EXPECT_EQ(clock.sleeps(), 0) << "lockstep: it never sleeps";
+  EXPECT_EQ(clock.now() - start, 4 * kPeriod / 2) << "each cycle released as the previous one ended";
+  EXPECT_EQ(exec.statistics().overruns, 0u);
+  hw.read_cost = 2 * kPeriod;
+  CountingUpdate slow(trace, 2);
+  CycleExecutor<TrialHardwareFake, CountingUpdate, ImmediateTrigger<FakeClock>, 100> late(hw, slow, trigger,
+                                                                                          config());
+  (void)late.run(10);
+  EXPECT_EQ(late.statistics().overruns, 2u) << "longer than the nominal period";
+}
+
+TEST(ManualClock, MovesOnlyWhenSleptOnAndNeverBackwards) {
+  ManualClock c(100);
+  EXPECT_EQ(c.now(), 100);
+  EXPECT_TRUE(c.sleep_until(50));
+  EXPECT_EQ(c.now(), 100);
+  EXPECT_TRUE(c.sleep_until(250));
+  EXPECT_EQ(c.now(), 250);
+  c.advance(-5);
+  EXPECT_EQ(c.now(), 250);
+  c.advance(kNever);
+  EXPECT_EQ(c.now(), kNever) << "saturates";
+}
+
+namespace {
+
+// The step interface of IlcController (step(k, x, out), begin_trial, end_trial(summary)) on
+// two features and two joints: the command is the measurement, the trial is 3 samples.
+struct ThreeSampleController {
+  struct Summary {
+    int steps = 0;
+  };
+  struct StepOutput {
+    ilc::Vec<double, 2> command = ilc::Vec<double, 2>::Zero();
+    bool trial_finished = false;
+  };
+  ilc::Status begin_trial() noexcept {
+    steps = 0;
+    return ilc::Status::kOk;
+  }
+  ilc::Status end_trial(Summary& s) noexcept {
+    s.steps = steps;
+    return ilc::Status::kOk;
+  }
+  ilc::Status step(int k, const ilc::Vec<double, 2>& x, StepOutput& out) noexcept {
+    if (!(x.array() == x.array()).all()) return ilc::Status::kNonFiniteInput;
+    ++steps;
+    out.command = x;
+    out.trial_finished = k == 2;
+    return ilc::Status::kOk;
+  }
+  int steps = 0;
+};
+
+}  // namespace
+
+TEST(TrialStepUpdate, HaltsAtTheTrialsLastSampleAndOnARejectedStep) {
+  ThreeSampleController c;
+  ServoImage<2, 2> image;
+  TrialStepUpdate<ThreeSampleController, ServoImage<2, 2>> u(c, image);
+  ASSERT_TRUE(u.begin_trial());
+  EXPECT_FALSE(image.halt);
+  image.features = {0.5, -0.25};
+  EXPECT_EQ(u.update(0, 0), UpdateResult::kContinue);
+  EXPECT_EQ(image.command, (std::array<double, 2>{0.5, -0.25}));
+  ServoSample<2, 2> s;
+  u.annotate(s);
+  EXPECT_EQ(s.sample, 0);
+  EXPECT_EQ(s.features, image.features);
+  EXPECT_EQ(u.update(0, 0), UpdateResult::kContinue);
+  EXPECT_EQ(u.update(0, 0), UpdateResult::kFinished) << "sample 2 is the last of 3";
+  EXPECT_TRUE(image.halt) << "no command after the last sample: the drives stop";
+  EXPECT_EQ(image.command, (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_EQ(u.update(0, 0), UpdateResult::kFinished) << "and it stays finished";
+  EXPECT_EQ(c.steps, 3);
+  ASSERT_TRUE(u.end_trial());
+  EXPECT_EQ(u.summary().steps, 3);
+  ASSERT_TRUE(u.begin_trial());
+  EXPECT_FALSE(image.halt);
+  image.features[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(u.update(0, 0), UpdateResult::kError);
+  EXPECT_EQ(u.last_status(), ilc::Status::kNonFiniteInput);
+  EXPECT_TRUE(image.halt);
+  EXPECT_EQ(image.command, (std::array<double, 2>{0.0, 0.0}));
+}

@@ -105,7 +105,9 @@ TEST(ExperimentRealCell, TheDecreasingGainsCarryTheProgress) {
 TEST(ExperimentRealCell, RandomTeachersStayBoundedAtBothDistances) {
   for (double distance : {0.0, 2.25}) {
     ie::ExperimentConfig base = real_cell(2);
-    if (distance > 0) ASSERT_EQ(ie::apply_setting(base, "sim.camera_distance", "2.25"), "");
+    if (distance > 0) {
+      ASSERT_EQ(ie::apply_setting(base, "sim.camera_distance", "2.25"), "");
+    }
     ilc::sim::WorldConfig scenario = ie::world_config_for(base);
     const auto drawn = ilc::sim::draw_valid_teachers(scenario, 3, 202, ilc::sim::RandomTeacherParameters{}, 1000000);
     ASSERT_EQ(drawn.teachers.size(), 3u);

@@ -245,27 +245,11 @@ namespace {
 // velocity_gain), so with velocity_gain = 0 an error leaves a trace only in
 // e_delta(k-1).
 std::unique_ptr<C> innovation_controller(double pole, bool singular_row_1, double velocity_gain = 0.0) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+  C::Params p = hand_params<C>();
   p.innovation_pole = pole;
-  p.eps_f.setConstant(1e-9);
-  p.eps_m = 10.0;
-  p.k2 = 0.0;
-  p.solver_damping = 0.0;
   p.gains.velocity.gain = velocity_gain;
-  p.gains.f_weights.gain = 0.0;
-  p.gains.g_weights.gain = 0.0;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    if (!(singular_row_1 && k == 1)) {
-      w.W_l[0](0, 0) = 1.0;
-      w.W_l[1](0, 1) = 1.0;
-    }
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(p, nullptr,
+                                singular_row_1 ? [](int k) { return k == 1; } : static_cast<bool (*)(int)>(nullptr));
 }
 
 }  // namespace
@@ -335,20 +319,11 @@ bool table_finite(const C& c) {
 
 // x_d = 0, G_hat = I on every row, two samples (so sample 1 is the segment's last).
 std::unique_ptr<C> two_sample_controller(double eps_m, double velocity_gain) {
-  auto c = std::make_unique<C>();
   C::Params p = plant_params<C>();
   p.length = 2;
   p.eps_m = eps_m;
   p.gains.velocity.gain = velocity_gain;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.W_l[0](0, 0) = 1.0;
-    w.W_l[1](0, 1) = 1.0;
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(p);
 }
 
 }  // namespace

@@ -11,28 +11,16 @@ using C = PlantController<>;
 
 namespace {
 
-// x_d = 0, G_hat = diag(1, sigma), row k+1's xdot_d_hat = v (the feed-forward
-// at sample k), K2 = 1, no learning.
-std::unique_ptr<C> damping_controller(double damping, double sigma, const Eigen::Vector2d& v) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+// x_d = 0, G_hat = diag(1, sigma), xdot_d_hat = (0.3, 0.002) on every row
+// (the feed-forward at each sample) or zero, K2 = 1, no learning.
+std::unique_ptr<C> damping_controller(double damping, double sigma, bool feed_forward = true) {
+  C::Params p = hand_params<C>();
   p.correction_damping = damping;
-  p.eps_m = 10.0;
+  p.eps_f.setConstant(1e-4);
   p.k2 = 1.0;
-  p.solver_damping = 0.0;
-  p.gains.velocity.gain = 0.0;
-  p.gains.f_weights.gain = 0.0;
-  p.gains.g_weights.gain = 0.0;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.xdot_d_hat = v;
-    w.W_l[0](0, 0) = 1.0;
-    w.W_l[1](0, 1) = sigma;
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(
+      p, feed_forward ? [](int) { return Eigen::Vector2d(0.3, 0.002); } : static_cast<Eigen::Vector2d (*)(int)>(nullptr),
+      nullptr, sigma);
 }
 
 }  // namespace
@@ -40,7 +28,7 @@ std::unique_ptr<C> damping_controller(double damping, double sigma, const Eigen:
 TEST(CorrectionDamping, DampsOnlyTheCorrectionInTheWeakDirection) {
   const double sigma = 0.01, damping = 1e-3;
   const Eigen::Vector2d v(0.3, 0.002), e(0.1, 0.001);
-  auto c = damping_controller(damping, sigma, v);
+  auto c = damping_controller(damping, sigma);
   ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
   C::StepOutput o;
   ASSERT_EQ(c->step(0, -e, o), ilc::Status::kOk);
@@ -58,9 +46,9 @@ TEST(CorrectionDamping, DampsOnlyTheCorrectionInTheWeakDirection) {
 // Zero damping in the split solve is the undamped inverse: the same command
 // as the paper's single solve, up to rounding.
 TEST(CorrectionDamping, ZeroDampingEqualsTheSingleSolve) {
-  const Eigen::Vector2d v(0.3, 0.002), e(0.1, 0.001);
-  auto split = damping_controller(0.0, 0.01, v);
-  auto single = damping_controller(-1.0, 0.01, v);
+  const Eigen::Vector2d e(0.1, 0.001);
+  auto split = damping_controller(0.0, 0.01);
+  auto single = damping_controller(-1.0, 0.01);
   ASSERT_EQ(split->begin_trial(), ilc::Status::kOk);
   ASSERT_EQ(single->begin_trial(), ilc::Status::kOk);
   C::StepOutput a, b;
@@ -88,7 +76,7 @@ namespace {
 // sees) and measurement noise of 1e-3: the mean |u_2| commanded, i.e. the
 // joint motion that noise alone makes in the weak direction.
 double mean_weak_command(double damping) {
-  auto c = damping_controller(damping, 0.01, Eigen::Vector2d::Zero());
+  auto c = damping_controller(damping, 0.01, false);
   EXPECT_EQ(c->begin_trial(), ilc::Status::kOk);
   const DelayedNoisyCell cell{0, 1e-3, 5};
   std::uint64_t s = 99;

@@ -22,26 +22,11 @@ namespace {
 
 // x_d = 0, G_hat = I, only the velocity law (F = 2), k2 = 0, plain control.
 std::unique_ptr<C> schedule_controller(double decay, double correction_decay) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+  C::Params p = hand_params<C>();
   p.gain_decay = decay;
   p.correction_decay = correction_decay;
-  p.eps_f.setConstant(1e-9);
-  p.eps_m = 10.0;
-  p.k2 = 0.0;
-  p.solver_damping = 0.0;
   p.gains.velocity.gain = 2.0;
-  p.gains.f_weights.gain = 0.0;
-  p.gains.g_weights.gain = 0.0;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.W_l[0](0, 0) = 1.0;
-    w.W_l[1](0, 1) = 1.0;
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(p);
 }
 
 // One (aborted) trial of two samples with errors e0, e1.

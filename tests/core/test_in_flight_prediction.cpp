@@ -13,27 +13,13 @@ namespace {
 // x_d = 0, G_hat = I, xdot_d_hat = 0, no learning, no one-step-ahead term:
 // the command is the correction u = K2 e_p, and w = u (G_hat = I, damping 0).
 std::unique_ptr<C> prediction_controller(bool predict, double tau) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+  C::Params p = hand_params<C>();
   p.learning_lead = 2;
   p.predict_in_flight = predict;
   p.sample_period = tau;
   p.one_step_ahead = false;
-  p.eps_m = 10.0;
   p.k2 = 4.0;
-  p.solver_damping = 0.0;
-  p.gains.velocity.gain = 0.0;
-  p.gains.f_weights.gain = 0.0;
-  p.gains.g_weights.gain = 0.0;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.W_l[0](0, 0) = 1.0;
-    w.W_l[1](0, 1) = 1.0;
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(p);
 }
 
 const Eigen::Vector2d kErrors[] = {{0.5, 0.0}, {0.2, 0.1}, {0.4, -0.2}, {0.1, 0.3}};

@@ -10,38 +10,21 @@ using C = PlantController<>;
 
 namespace {
 
-// x_d = 0, G_hat = I on every row, row k's xdot_d_hat = (0.1 k, -0.1 k),
-// k2 = 0, plain (not one-step-ahead) control, so u(k) = xdot_d_hat(k) exactly
-// (damping 0) and the learning leaves clear traces.
+// x_d = 0, G_hat = I, row k's xdot_d_hat = (0.1 k, -0.1 k), plain (not
+// one-step-ahead) control, so u(k) = xdot_d_hat(k) exactly and the learning
+// leaves clear traces.
 std::unique_ptr<C> lead_controller(int lead, double velocity_gain, double jacobian_gain, bool singular_row_3 = false) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+  C::Params p = hand_params<C>();
   p.learning_lead = lead;
   p.one_step_ahead = false;
-  p.eps_f.setConstant(1e-9);
-  p.eps_m = 10.0;
-  p.k2 = 0.0;
-  p.solver_damping = 0.0;
   p.gains.velocity.gain = velocity_gain;
-  p.gains.f_weights.gain = 0.0;
   p.gains.g_weights.gain = jacobian_gain;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.xdot_d_hat << 0.1 * k, -0.1 * k;
-    if (!(singular_row_3 && k == 3)) {
-      w.W_l[0](0, 0) = 1.0;
-      w.W_l[1](0, 1) = 1.0;
-    }
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(
+      p, [](int k) { return Eigen::Vector2d(0.1 * k, -0.1 * k); },
+      singular_row_3 ? [](int k) { return k == 3; } : static_cast<bool (*)(int)>(nullptr));
 }
 
 const Eigen::Vector2d kErrors[] = {{0.5, 0.0}, {0.2, 0.1}, {0.4, -0.2}, {0.1, 0.3}, {-0.3, 0.2}};
-
-double dz(double e) { return e - std::copysign(1e-9, e); }  // the deadzone of eps_f = 1e-9
 
 }  // namespace
 
@@ -119,29 +102,20 @@ TEST(LearningLeadRejects, RankDeficientStepLeavesTheHistoryUnchanged) {
 
 namespace {
 
-// 300 trials on the synthetic plant whose commands act `delay` samples late;
-// returns max |e_j| over the samples a command can reach (k > delay; the
-// first ones are set by the plant's drift f before any command acts).
+// 300 trials without cuts (the single-segment Lemma) on the synthetic plant
+// whose commands act `delay` samples late.
 double last_trial_error(int delay, int lead) {
   SyntheticPlant plant{2.0};
   auto c = std::make_unique<C>();
   C::Params p = plant_params<C>();
-  p.eps_m = 10.0;  // no cuts: the single-segment Lemma
+  p.eps_m = 10.0;
   p.learning_lead = lead;
   // W_f(k) enters the command of sample k itself (the paper's pairing), so
   // under a lead it would learn from an error its term does not reach; the
   // velocity law absorbs f on its own (as in visual servoing, F_f = 0).
   p.gains.f_weights.gain = 0.0;
   setup_on_plant(*c, plant, p);
-  const DelayedNoisyCell cell{delay, 0.0, 1};
-  double m = 0;
-  for (int i = 0; i < 300; ++i) {
-    const TrialRecord r = run_trial(*c, plant, cell, i);
-    m = 0;
-    for (std::size_t k = static_cast<std::size_t>(delay) + 1; k < r.errors.size(); ++k)
-      m = std::max(m, r.errors[k].cwiseAbs().maxCoeff());
-  }
-  return m;
+  return reachable_error_after(*c, plant, DelayedNoisyCell{delay, 0.0, 1}, 300);
 }
 
 }  // namespace

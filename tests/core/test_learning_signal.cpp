@@ -15,32 +15,16 @@ namespace {
 // one-step-ahead term), K2 = 3: the correction is c = 3 e + 2 e_delta, and
 // with G_hat = I, w = c (no damping).
 std::unique_ptr<C> signal_controller(int lead, double tau) {
-  auto c = std::make_unique<C>();
-  C::Params p = plant_params<C>();
+  C::Params p = hand_params<C>();
   p.learning_signal = ilc::LearningSignal::kClosedLoop;
   p.sample_period = tau;
   p.learning_lead = lead;
-  p.eps_f.setConstant(1e-9);
-  p.eps_m = 10.0;
   p.k2 = 3.0;
-  p.solver_damping = 0.0;
   p.gains.velocity.gain = 2.0;
-  p.gains.f_weights.gain = 0.0;
-  p.gains.g_weights.gain = 0.0;
-  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
-  for (int k = 0; k < kTestSamples; ++k) {
-    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
-    C::Row w;
-    w.W_l[0](0, 0) = 1.0;
-    w.W_l[1](0, 1) = 1.0;
-    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
-  }
-  return c;
+  return identity_controller<C>(p);
 }
 
 const Eigen::Vector2d kErrors[] = {{0.5, 0.0}, {0.2, 0.1}, {0.4, -0.2}, {0.1, 0.3}, {-0.3, 0.2}};
-double dz1(double e) { return std::abs(e) <= 1e-9 ? 0.0 : e - std::copysign(1e-9, e); }  // deadzone (4), eps_f = 1e-9
-Eigen::Vector2d dz(const Eigen::Vector2d& e) { return Eigen::Vector2d(dz1(e(0)), dz1(e(1))); }
 Eigen::Vector2d correction(const Eigen::Vector2d& e) { return 3.0 * e + 2.0 * dz(e); }
 
 }  // namespace
@@ -96,7 +80,7 @@ TEST(LearningSignalRejects, ClosedLoopNeedsTheSamplePeriod) {
 
 namespace {
 
-double last_trial_error(int delay, int trials, bool closed_loop) {
+double last_trial_error(int delay, int trials) {
   SyntheticPlant plant{2.0, true};
   auto c = std::make_unique<C>();
   C::Params p = plant_params<C>();
@@ -104,17 +88,9 @@ double last_trial_error(int delay, int trials, bool closed_loop) {
   p.sample_period = kTau;
   p.learning_lead = delay;
   p.gains.f_weights.gain = 0.0;  // see LearningLead.ConvergesOnADelayedPlant...
-  if (closed_loop) p.learning_signal = ilc::LearningSignal::kClosedLoop;
+  p.learning_signal = ilc::LearningSignal::kClosedLoop;
   setup_on_plant(*c, plant, p);
-  const DelayedNoisyCell cell{delay, 0.0, 1};
-  double m = 0;
-  for (int i = 0; i < trials; ++i) {
-    const TrialRecord r = run_trial(*c, plant, cell, i);
-    m = 0;
-    for (std::size_t k = static_cast<std::size_t>(delay) + 1; k < r.errors.size(); ++k)
-      m = std::max(m, r.errors[k].cwiseAbs().maxCoeff());
-  }
-  return m;
+  return reachable_error_after(*c, plant, DelayedNoisyCell{delay, 0.0, 1}, trials);
 }
 
 }  // namespace
@@ -123,7 +99,7 @@ double last_trial_error(int delay, int trials, bool closed_loop) {
 // point, tolerance as in Convergence.EverySampleConvergesIntoTheDeadzone).
 TEST(LearningSignal, ClosedLoopSignalConvergesIntoTheDeadzone) {
   const double eps_f = plant_params<C>().eps_f(0);
-  const double last = last_trial_error(0, 150, true);
+  const double last = last_trial_error(0, 150);
   std::printf("closed-loop signal, no delay: max|e_j| after 150 trials %.3e\n", last);
   EXPECT_LE(last, 1.2 * eps_f);
 }
@@ -134,7 +110,7 @@ TEST(LearningSignal, ClosedLoopSignalConvergesIntoTheDeadzone) {
 // trajectory moves before the first command acts) stays. Measured 8.3e-4
 // after 150 trials, where the paper's pairing diverges (~1e1).
 TEST(LearningSignal, ClosedLoopSignalUnderALeadConvergesOnADelayedPlant) {
-  const double with = last_trial_error(2, 150, true);
+  const double with = last_trial_error(2, 150);
   std::printf("closed-loop signal, delay 2, lead 2: max|e_j| after 150 trials %.3e\n", with);
   EXPECT_LE(with, 1.5e-3);
 }

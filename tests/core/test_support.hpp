@@ -59,6 +59,46 @@ void setup_on_plant(C& c, const SyntheticPlant& plant, const typename C::Params&
   }
 }
 
+// Parameters for hand-value tests: a deadzone of 1e-9, no cuts, no
+// feedback, no damping, nothing learned; each test switches on what it checks.
+template <typename C>
+typename C::Params hand_params() {
+  typename C::Params p = plant_params<C>();
+  p.eps_f.setConstant(1e-9);
+  p.eps_m = 10.0;
+  p.k2 = 0.0;
+  p.solver_damping = 0.0;
+  p.gains.velocity.gain = 0.0;
+  p.gains.f_weights.gain = 0.0;
+  p.gains.g_weights.gain = 0.0;
+  return p;
+}
+
+// A controller with x_d = 0 and G_hat = diag(1, g1) on every row, except the
+// rows where `singular(k)` holds (G_hat = 0 there), and row k's xdot_d_hat =
+// velocity(k): known commands and learning traces for hand-value tests.
+template <typename C>
+std::unique_ptr<C> identity_controller(const typename C::Params& p, Eigen::Vector2d (*velocity)(int) = nullptr,
+                                       bool (*singular)(int) = nullptr, double g1 = 1.0) {
+  auto c = std::make_unique<C>();
+  EXPECT_EQ(c->configure(p), ilc::Status::kOk);
+  for (int k = 0; k < c->length(); ++k) {
+    EXPECT_EQ(c->set_desired(k, Eigen::Vector2d(0, 0)), ilc::Status::kOk);
+    typename C::Row w;
+    if (velocity) w.xdot_d_hat = velocity(k);
+    if (!(singular && singular(k))) {
+      w.W_l[0](0, 0) = 1.0;
+      w.W_l[1](0, 1) = g1;
+    }
+    EXPECT_EQ(c->set_row_weights(k, w), ilc::Status::kOk);
+  }
+  return c;
+}
+
+// The deadzone (4) of eps_f = 1e-9, for expected values.
+inline double dz(double e) { return std::abs(e) <= 1e-9 ? 0.0 : e - std::copysign(1e-9, e); }
+inline Eigen::Vector2d dz(const Eigen::Vector2d& e) { return Eigen::Vector2d(dz(e(0)), dz(e(1))); }
+
 struct TrialRecord {
   ilc::TrialSummary<double> summary;
   std::vector<double> error_norms;  // measured by the harness, independently of the controller
@@ -132,6 +172,21 @@ TrialRecord run_trial(C& c, const SyntheticPlant& plant, const DelayedNoisyCell&
 inline double max_component(const TrialRecord& r) {
   double m = 0;
   for (const auto& e : r.errors) m = std::max(m, e.cwiseAbs().maxCoeff());
+  return m;
+}
+
+// `trials` trials of c on the plant behind `cell`; returns max |e_j| of the
+// last trial over the samples a command can reach (k > cell.delay: the first
+// ones are set by the plant before any command acts).
+template <typename C>
+double reachable_error_after(C& c, const SyntheticPlant& plant, const DelayedNoisyCell& cell, int trials) {
+  double m = 0;
+  for (int i = 0; i < trials; ++i) {
+    const TrialRecord r = run_trial(c, plant, cell, i);
+    m = 0;
+    for (std::size_t k = static_cast<std::size_t>(cell.delay) + 1; k < r.errors.size(); ++k)
+      m = std::max(m, r.errors[k].cwiseAbs().maxCoeff());
+  }
   return m;
 }
 

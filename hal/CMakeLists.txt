@@ -41,3 +41,15 @@ target_compile_features(ilc_hal PUBLIC cxx_std_20)
 target_compile_definitions(ilc_hal PUBLIC $<$<BOOL:${ILC_HAL_HAS_SOCKETCAN}>:ILC_HAL_HAS_SOCKETCAN=1>)
 # Warnings only while building this project (ilc_warnings is not exported).
 target_link_libraries(ilc_hal PRIVATE $<BUILD_INTERFACE:ilc_warnings>)
+
+# Persistent storage of the learned state: the A/B slot store over a flash
+# region (portable, builds for bare metal) and, on Linux, atomic file
+# replacement. Between trials only; never on the cycle path.
+set(ILC_STORAGE_SOURCES src/storage/ab_slot_store.cpp)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  list(APPEND ILC_STORAGE_SOURCES src/storage/atomic_file_store.cpp)
+endif()
+add_library(ilc_storage STATIC ${ILC_STORAGE_SOURCES})
+add_library(ilc::storage ALIAS ilc_storage)
+target_include_directories(ilc_storage PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(ilc_storage PUBLIC ilc::core PRIVATE $<BUILD_INTERFACE:ilc_warnings>)

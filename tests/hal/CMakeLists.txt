@@ -69,3 +69,5 @@ ilc_no_heap_test(test_hal_noalloc test_noalloc.cpp)
 target_link_libraries(test_hal_noalloc PRIVATE ilc::hal)
 add_test(NAME hal_noalloc COMMAND test_hal_noalloc)
 set_tests_properties(hal_noalloc PROPERTIES LABELS "hal")
+
+add_subdirectory(storage)

@@ -64,6 +64,6 @@ endif()
 ilc_fuzz_target(candump_reader SOURCES fuzz_candump_reader.cpp LIBS ilc::hal)
 ilc_fuzz_target(hal_frames SOURCES fuzz_hal_frames.cpp LIBS ilc::hal)
 ilc_fuzz_target(experiment_config SOURCES fuzz_experiment_config.cpp ${PROJECT_SOURCE_DIR}/tools/experiment/experiment_config.cpp
-                INCLUDES ${PROJECT_SOURCE_DIR}/tools/experiment)
+                LIBS ilc::sim INCLUDES ${PROJECT_SOURCE_DIR}/tools/experiment)
 ilc_fuzz_target(ilc_controller SOURCES fuzz_ilc_controller.cpp LIBS ilc::core)
 ilc_fuzz_target(broyden_controller SOURCES fuzz_broyden_controller.cpp LIBS ilc::core)

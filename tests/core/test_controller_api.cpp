@@ -326,10 +326,11 @@ TEST(ControllerModel, StateHashCoversThePreviousError) {
 namespace {
 
 bool table_finite(const C& c) {
-  const auto* p = reinterpret_cast<const double*>(c.table().bytes());
-  const std::size_t n = C::Table::size_bytes() / sizeof(double);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(p[i])) return false;
+  for (int k = 0; k < C::kK; ++k) {
+    const double* p = c.table().row(k);
+    for (int i = 0; i < C::Table::kRowScalars; ++i)
+      if (!std::isfinite(p[i])) return false;
+  }
   return true;
 }
 

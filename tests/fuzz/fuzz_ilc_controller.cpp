@@ -22,10 +22,11 @@ using ilc_fuzz::Input;
 template <typename C>
 bool table_finite(const C& c) {
   using S = typename C::Scalar;
-  const S* p = static_cast<const S*>(c.table().bytes());
-  const std::size_t n = C::Table::size_bytes() / sizeof(S);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!ilc::is_finite(p[i])) return false;
+  for (int k = 0; k < C::kK; ++k) {
+    const S* p = c.table().row(k);
+    for (int i = 0; i < C::Table::kRowScalars; ++i)
+      if (!ilc::is_finite(p[i])) return false;
+  }
   return true;
 }
 

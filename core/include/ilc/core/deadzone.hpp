@@ -14,10 +14,11 @@
 
 namespace ilc {
 
-// Per-component deadzone; eps_f must be > 0 componentwise (checked by the
-// parameter validation, not here: this is the per-sample path).
-template <typename S, int N>
-Vec<S, N> deadzone_error(const Vec<S, N>& e, const Vec<S, N>& eps_f) noexcept {
+// Per-component deadzone; eps_f (n widths, indexable as eps_f(j): an Eigen
+// vector or IlcModelParams' ParamVector) must be > 0 componentwise (checked by
+// the parameter validation, not here: this is the per-sample path).
+template <typename S, int N, typename Widths>
+Vec<S, N> deadzone_error(const Vec<S, N>& e, const Widths& eps_f) noexcept {
   Vec<S, N> out;
   for (int j = 0; j < N; ++j) {
     const S ej = e(j);

@@ -2,6 +2,10 @@
 // fixed K x n table. sizeof == K * n * sizeof(S) + K (the "row set" flags),
 // rounded up to a multiple of alignof(S). Values must be finite and within
 // magnitude_limit.hpp's limit.
+//
+// Every member except the Eigen forms of set() and at() is constexpr, so a
+// trajectory known at compile time can be built into a constant-initialised
+// (flash) model (ilc_model.hpp).
 #pragma once
 
 #include <array>
@@ -20,23 +24,26 @@ class DesiredTrajectory {
  public:
   static constexpr std::size_t kBytes = static_cast<std::size_t>(K) * N * sizeof(S);
 
-  DesiredTrajectory() noexcept {
-    data_.fill(S(0));
-    set_.fill(0);
-  }
+  constexpr DesiredTrajectory() noexcept : data_{}, set_{} {}
 
-  Status set(int k, const Vec<S, N>& x) noexcept {
+  // x: n values.
+  constexpr Status set(int k, const S* x) noexcept {
     if (k < 0 || k >= K) return Status::kSampleOutOfRange;
-    if (!all_finite(x)) return Status::kNonFiniteInput;
-    if (!all_within_magnitude_limit(x)) return Status::kOutOfRange;
-    for (int j = 0; j < N; ++j) data_[index(k, j)] = x(j);
+    for (int j = 0; j < N; ++j)
+      if (!is_finite(x[j])) return Status::kNonFiniteInput;
+    for (int j = 0; j < N; ++j)
+      if (!within_magnitude_limit(x[j])) return Status::kOutOfRange;
+    for (int j = 0; j < N; ++j) data_[index(k, j)] = x[j];
     set_[static_cast<std::size_t>(k)] = 1;
     return Status::kOk;
   }
+  Status set(int k, const Vec<S, N>& x) noexcept { return set(k, x.data()); }
 
   Eigen::Map<const Vec<S, N>> at(int k) const noexcept {
     return Eigen::Map<const Vec<S, N>>(data_.data() + index(k, 0));
   }
+  // x_d(k) as n contiguous values.
+  constexpr const S* row(int k) const noexcept { return data_.data() + index(k, 0); }
 
   std::uint64_t hash(std::uint64_t h = kFnv1a64Offset) const noexcept {
     h = fnv1a64(data_.data(), sizeof(S) * data_.size(), h);
@@ -44,7 +51,7 @@ class DesiredTrajectory {
   }
 
   // True when rows 0..length-1 have all been set.
-  bool complete(int length) const noexcept {
+  constexpr bool complete(int length) const noexcept {
     if (length < 1 || length > K) return false;
     for (int k = 0; k < length; ++k)
       if (!set_[static_cast<std::size_t>(k)]) return false;

@@ -27,25 +27,42 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
   return true;
 }
 
-// The same for n scalars at p, with the same work whatever the values (no
-// early exit): for the per-sample path, which checks every row it commits.
-// It tests the IEEE exponent field with integer operations: adding one unit
-// of the exponent's lowest bit to the masked exponent carries into the sign
-// bit exactly when the exponent is all ones (Inf or NaN). Exact, independent
-// of floating-point flags, and an and/add/or reduction the compiler can
-// vectorise (SSE2 has 64-bit add), so checking a row costs far less than
-// learning it.
+// The per-value part of the fixed-work check below, for loops that check the
+// values they compute as they go: OR finiteness_marker(v) over the values;
+// marked_non_finite(or) is true exactly when one of them was Inf or NaN. It
+// tests the IEEE exponent field with integer operations: adding one unit of
+// the exponent's lowest bit to the masked exponent carries into the sign bit
+// exactly when the exponent is all ones (Inf or NaN). Exact, independent of
+// floating-point flags, and an and/add/or the compiler can vectorise (SSE2
+// has 64-bit add).
 template <typename S>
-bool all_finite_fixed_work(const S* p, int n) noexcept {
-  using U = std::conditional_t<sizeof(S) == 4, std::uint32_t, std::uint64_t>;
+using FinitenessMarker = std::conditional_t<sizeof(S) == 4, std::uint32_t, std::uint64_t>;
+
+template <typename S>
+constexpr FinitenessMarker<S> finiteness_marker(S v) noexcept {
+  using U = FinitenessMarker<S>;
   static_assert(sizeof(U) == sizeof(S) && std::numeric_limits<S>::is_iec559);
   constexpr int kMantissaBits = std::numeric_limits<S>::digits - 1;  // 23 / 52
   constexpr U kExponentLsb = U(1) << kMantissaBits;
   constexpr U kSign = U(1) << (8 * sizeof(U) - 1);
   constexpr U kExponent = kSign - kExponentLsb;  // 0x7F800000 / 0x7FF0000000000000
-  U carried = 0;
-  for (int i = 0; i < n; ++i) carried |= (std::bit_cast<U>(p[i]) & kExponent) + kExponentLsb;
-  return (carried & kSign) == 0;
+  return (std::bit_cast<U>(v) & kExponent) + kExponentLsb;
+}
+
+template <typename S>
+constexpr bool marked_non_finite(FinitenessMarker<S> ored) noexcept {
+  constexpr FinitenessMarker<S> kSign = FinitenessMarker<S>(1) << (8 * sizeof(S) - 1);
+  return (ored & kSign) != 0;
+}
+
+// The same for n scalars at p, with the same work whatever the values (no
+// early exit): for the per-sample path, which checks every row it commits,
+// so checking a row costs far less than learning it.
+template <typename S>
+bool all_finite_fixed_work(const S* p, int n) noexcept {
+  FinitenessMarker<S> carried = 0;
+  for (int i = 0; i < n; ++i) carried |= finiteness_marker(p[i]);
+  return !marked_non_finite<S>(carried);
 }
 
 // A bound may be infinite (meaning "unbounded on that side") but never NaN.

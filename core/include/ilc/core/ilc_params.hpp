@@ -2,7 +2,18 @@
 // Defaults are the paper's visual-servoing values (section 5) where the paper
 // gives one: K2 = 3, F = 10, F_J = 2, eps_M = 3e-4, eps_D = 3e-5,
 // eps_f = 5e-7, one-step-ahead on, generalising initialisation on.
+//
+// Two forms with the same fields and one validation rule:
+//   IlcParams       what users fill in: the two per-coordinate vectors (eps_f,
+//                   k1) are Eigen vectors;
+//   IlcModelParams  what a model stores (ilc_model.hpp): the same with
+//                   std::array, a literal type, so that a model can be built
+//                   at compile time and placed in flash.
+// Both derive the scalar fields (and their defaults) from IlcScalarParams.
 #pragma once
+
+#include <array>
+#include <cmath>
 
 #include "ilc/core/finite.hpp"
 #include "ilc/core/learning_laws.hpp"
@@ -45,12 +56,38 @@ enum class LearningSignal : unsigned char {
 // Largest learning lead d (samples); the controller keeps d + 2 samples of history.
 inline constexpr int kMaxLearningLead = 6;
 
-template <typename S, int N, typename Kernel>
-struct IlcParams {
-  Vec<S, N> eps_f = Vec<S, N>::Constant(S(5e-7));  // deadzone widths, eq. (4)
+namespace detail {
+
+// sqrt(sum of squares) of v[0..n) with the summation order of Eigen 3.4's
+// norm() under EIGEN_DONT_VECTORIZE: pairwise halves (its completely unrolled
+// reduction) while the reduction's cost 3n - 1 is within Eigen's unrolling
+// limit of 110, a left-to-right loop beyond. Usable at compile time, so the
+// validation below gives the same verdict for both parameter forms.
+template <typename S, typename V>
+constexpr S pairwise_sum_of_squares(const V& v, int start, int n) noexcept {
+  if (n == 1) return v[start] * v[start];
+  const int h = n / 2;
+  return pairwise_sum_of_squares<S>(v, start, h) + pairwise_sum_of_squares<S>(v, start + h, n - h);
+}
+template <typename S, int N, typename V>
+constexpr S eigen_order_norm(const V& v) noexcept {
+  S s = S(0);
+  if constexpr (3 * N - 1 <= 110) {
+    s = pairwise_sum_of_squares<S>(v, 0, N);
+  } else {
+    s = v[0] * v[0];
+    for (int j = 1; j < N; ++j) s += v[j] * v[j];
+  }
+  return std::sqrt(s);
+}
+
+}  // namespace detail
+
+// The scalar parameters and their defaults (see IlcParams for eps_f and k1).
+template <typename S, typename Kernel>
+struct IlcScalarParams {
   S eps_m = S(3e-4);                               // permitted region Omega_M
   S eps_d = S(3e-5);                               // desired region Omega_D
-  Vec<S, N> k1 = Vec<S, N>::Zero();                // diagonal K_1 of (6)
   S k2 = S(3);                                     // K_2 of (6)/(24)
   LearningGains<Kernel> gains{};                   // F, F_f, F_l (kernel parameters)
   bool one_step_ahead = true;                      // section 5 modification of (9)
@@ -117,55 +154,117 @@ struct IlcParams {
   S gain_floor = S(0);
   S correction_decay = S(0);
 
-  IlcParams() {
-    set_constant_gains(S(10), S(0), S(2));
-  }
+  constexpr IlcScalarParams() noexcept { set_constant_gains(S(10), S(0), S(2)); }
 
   // Convenience for kernels whose Params has a `gain` field.
-  void set_constant_gains(S f, S f_f, S f_l) {
+  constexpr void set_constant_gains(S f, S f_f, S f_l) noexcept {
     gains.velocity.gain = f;
     gains.f_weights.gain = f_f;
     gains.g_weights.gain = f_l;
   }
+};
+
+// Check everything; `max_length` is the table's K. P is IlcParams or
+// IlcModelParams (eps_f and k1 indexable with operator()).
+template <int N, typename Kernel, typename P>
+constexpr Status validate_ilc_params(const P& p, int max_length) noexcept {
+  using S = decltype(p.eps_m);
+  for (int j = 0; j < N; ++j) {
+    if (!is_finite(p.eps_f(j)) || !(p.eps_f(j) > S(0))) return Status::kInvalidParameter;
+    if (!is_finite(p.k1(j)) || p.k1(j) < S(0)) return Status::kInvalidParameter;
+  }
+  if (!is_finite(p.eps_m) || !is_finite(p.eps_d) || !(p.eps_d > S(0)) || !(p.eps_m > p.eps_d))
+    return Status::kInvalidParameter;
+  // Omega_D must be larger than the deadzone (section 4): eps_D > ||eps_f||.
+  if (!(p.eps_d > detail::eigen_order_norm<S, N>(p.eps_f))) return Status::kInvalidParameter;
+  if (!is_finite(p.k2) || p.k2 < S(0)) return Status::kInvalidParameter;
+  if (!Kernel::valid(p.gains.velocity) || !Kernel::valid(p.gains.f_weights) || !Kernel::valid(p.gains.g_weights))
+    return Status::kInvalidParameter;
+  if (p.generalisation_window < 1) return Status::kInvalidParameter;
+  const int len = p.length == 0 ? max_length : p.length;
+  if (len < 2 || len > max_length) return Status::kInvalidParameter;
+  if (p.initial_segment_end != -1 && (p.initial_segment_end < 1 || p.initial_segment_end > len - 1))
+    return Status::kInvalidParameter;
+  if (!is_finite(p.solver_damping) || p.solver_damping < S(0)) return Status::kInvalidParameter;
+  if (!is_finite(p.innovation_pole) || p.innovation_pole < S(0) || !(p.innovation_pole < S(1)))
+    return Status::kInvalidParameter;
+  if (!is_finite(p.sample_period) || p.sample_period < S(0)) return Status::kInvalidParameter;
+  if (p.learning_lead < 0 || p.learning_lead > kMaxLearningLead || p.learning_lead > len - 2)
+    return Status::kInvalidParameter;
+  if (p.learning_signal != LearningSignal::kInnovationPole && p.learning_signal != LearningSignal::kClosedLoop)
+    return Status::kInvalidParameter;
+  if (p.generalisation != Generalisation::kNone && p.generalisation != Generalisation::kAverageVelocity &&
+      p.generalisation != Generalisation::kAverageVelocityAndWeights &&
+      p.generalisation != Generalisation::kDesiredVelocityOffset)
+    return Status::kInvalidParameter;
+  const bool needs_tau = p.learning_signal == LearningSignal::kClosedLoop || p.predict_in_flight ||
+                         p.generalisation == Generalisation::kDesiredVelocityOffset;
+  if (needs_tau && !(p.sample_period > S(0))) return Status::kInvalidParameter;
+  if (p.predict_in_flight && p.learning_lead < 1) return Status::kInvalidParameter;
+  if (!is_finite(p.correction_damping)) return Status::kInvalidParameter;  // < 0 means off
+  if (!is_finite(p.gain_decay) || p.gain_decay < S(0) || !is_finite(p.gain_floor) || p.gain_floor < S(0) ||
+      p.gain_floor > S(1) || !is_finite(p.correction_decay) || p.correction_decay < S(0))
+    return Status::kInvalidParameter;
+  return Status::kOk;
+}
+
+// n values indexable like an Eigen vector (v(j)), a literal type.
+template <typename S, int N>
+struct ParamVector {
+  std::array<S, N> v{};
+  constexpr S& operator()(int j) noexcept { return v[static_cast<std::size_t>(j)]; }
+  constexpr const S& operator()(int j) const noexcept { return v[static_cast<std::size_t>(j)]; }
+  constexpr const S& operator[](int j) const noexcept { return v[static_cast<std::size_t>(j)]; }
+  constexpr void setConstant(S x) noexcept { v.fill(x); }
+  constexpr const S* data() const noexcept { return v.data(); }
+  constexpr bool operator==(const ParamVector&) const noexcept = default;
+};
+
+template <typename S, int N, typename Kernel>
+struct IlcParams;
+
+// The stored form (literal type): a model's parameters, built at compile time
+// for a constant model, or converted from IlcParams.
+template <typename S, int N, typename Kernel>
+struct IlcModelParams : IlcScalarParams<S, Kernel> {
+  ParamVector<S, N> eps_f = constant(S(5e-7));  // deadzone widths, eq. (4)
+  ParamVector<S, N> k1{};                       // diagonal K_1 of (6)
+
+  constexpr IlcModelParams() noexcept = default;
+  // Field by field, exact.
+  explicit IlcModelParams(const IlcParams<S, N, Kernel>& p) noexcept : IlcScalarParams<S, Kernel>(p) {
+    for (int j = 0; j < N; ++j) {
+      eps_f(j) = p.eps_f(j);
+      k1(j) = p.k1(j);
+    }
+  }
+  constexpr Status validate(int max_length) const noexcept { return validate_ilc_params<N, Kernel>(*this, max_length); }
+
+ private:
+  static constexpr ParamVector<S, N> constant(S x) noexcept {
+    ParamVector<S, N> r{};
+    r.setConstant(x);
+    return r;
+  }
+};
+
+// What users fill in (the defaults are the paper's).
+template <typename S, int N, typename Kernel>
+struct IlcParams : IlcScalarParams<S, Kernel> {
+  Vec<S, N> eps_f = Vec<S, N>::Constant(S(5e-7));  // deadzone widths, eq. (4)
+  Vec<S, N> k1 = Vec<S, N>::Zero();                // diagonal K_1 of (6)
+
+  IlcParams() = default;
+  // Field by field, exact.
+  explicit IlcParams(const IlcModelParams<S, N, Kernel>& p) noexcept : IlcScalarParams<S, Kernel>(p) {
+    for (int j = 0; j < N; ++j) {
+      eps_f(j) = p.eps_f(j);
+      k1(j) = p.k1(j);
+    }
+  }
 
   // Check everything; `max_length` is the table's K.
-  Status validate(int max_length) const noexcept {
-    for (int j = 0; j < N; ++j) {
-      if (!is_finite(eps_f(j)) || !(eps_f(j) > S(0))) return Status::kInvalidParameter;
-      if (!is_finite(k1(j)) || k1(j) < S(0)) return Status::kInvalidParameter;
-    }
-    if (!is_finite(eps_m) || !is_finite(eps_d) || !(eps_d > S(0)) || !(eps_m > eps_d)) return Status::kInvalidParameter;
-    // Omega_D must be larger than the deadzone (section 4): eps_D > ||eps_f||.
-    if (!(eps_d > eps_f.norm())) return Status::kInvalidParameter;
-    if (!is_finite(k2) || k2 < S(0)) return Status::kInvalidParameter;
-    if (!Kernel::valid(gains.velocity) || !Kernel::valid(gains.f_weights) || !Kernel::valid(gains.g_weights))
-      return Status::kInvalidParameter;
-    if (generalisation_window < 1) return Status::kInvalidParameter;
-    const int len = length == 0 ? max_length : length;
-    if (len < 2 || len > max_length) return Status::kInvalidParameter;
-    if (initial_segment_end != -1 && (initial_segment_end < 1 || initial_segment_end > len - 1))
-      return Status::kInvalidParameter;
-    if (!is_finite(solver_damping) || solver_damping < S(0)) return Status::kInvalidParameter;
-    if (!is_finite(innovation_pole) || innovation_pole < S(0) || !(innovation_pole < S(1)))
-      return Status::kInvalidParameter;
-    if (!is_finite(sample_period) || sample_period < S(0)) return Status::kInvalidParameter;
-    if (learning_lead < 0 || learning_lead > kMaxLearningLead || learning_lead > len - 2) return Status::kInvalidParameter;
-    if (learning_signal != LearningSignal::kInnovationPole && learning_signal != LearningSignal::kClosedLoop)
-      return Status::kInvalidParameter;
-    if (generalisation != Generalisation::kNone && generalisation != Generalisation::kAverageVelocity &&
-        generalisation != Generalisation::kAverageVelocityAndWeights &&
-        generalisation != Generalisation::kDesiredVelocityOffset)
-      return Status::kInvalidParameter;
-    const bool needs_tau = learning_signal == LearningSignal::kClosedLoop || predict_in_flight ||
-                           generalisation == Generalisation::kDesiredVelocityOffset;
-    if (needs_tau && !(sample_period > S(0))) return Status::kInvalidParameter;
-    if (predict_in_flight && learning_lead < 1) return Status::kInvalidParameter;
-    if (!is_finite(correction_damping)) return Status::kInvalidParameter;  // < 0 means off
-    if (!is_finite(gain_decay) || gain_decay < S(0) || !is_finite(gain_floor) || gain_floor < S(0) ||
-        gain_floor > S(1) || !is_finite(correction_decay) || correction_decay < S(0))
-      return Status::kInvalidParameter;
-    return Status::kOk;
-  }
+  Status validate(int max_length) const noexcept { return validate_ilc_params<N, Kernel>(*this, max_length); }
 };
 
 }  // namespace ilc

@@ -26,6 +26,16 @@
 //   rank-deficient G); a damping of 1e-8 or more gives the Tikhonov solution.
 //   The bounded identification (23) keeps G_hat away from that case in use.
 // - Non-finite G or v: kNonFiniteInput, u zero.
+//
+// Arithmetic order (what makes results bit-identical across targets and
+// revisions): every Gram and right-hand-side element is a left-to-right sum
+// over the n (or m) products starting from 0, every Cholesky element the
+// left-to-right subtraction of its products, as written below. G is read row
+// by row (a row-major copy when G is column-major), so the Gram matrix is
+// formed a row at a time with element-wise loops over its columns, which the
+// compiler may vectorise without changing any lane's operations; the
+// symmetric half is formed the same way (the products commute exactly), not
+// copied.
 #pragma once
 
 #include <cmath>
@@ -44,93 +54,136 @@ constexpr S default_solver_damping() noexcept {
 
 namespace detail {
 
-// In-place Cholesky A = R^T R (upper R stored in A's upper triangle) followed
-// by the two triangular solves for A x = b. Fixed loops; a pivot that is not
-// clearly positive (<= 4 eps times its diagonal) is recorded and replaced by 1
-// so that the work stays the same.
+// In-place Cholesky A = R^T R of the D x D row-major matrix a (only its upper
+// triangle is read; R is written there) followed by the two triangular solves
+// for A x = b. Fixed loops; a pivot that is not clearly positive (<= 4 eps
+// times its diagonal) is recorded and replaced by 1 so that the work stays the
+// same.
 template <typename S, int D>
-bool cholesky_solve(Mat<S, D, D>& A, Vec<S, D>& b) noexcept {
+bool cholesky_solve(S (&a)[D][D], S (&b)[D]) noexcept {
   bool pd = true;
   for (int j = 0; j < D; ++j) {
-    const S diag = A(j, j);
+    const S diag = a[j][j];
     S d = diag;
-    for (int p = 0; p < j; ++p) d -= A(p, j) * A(p, j);
+    for (int p = 0; p < j; ++p) d -= a[p][j] * a[p][j];
     // A pivot that is only rounding noise relative to its column's own
     // diagonal means the column is (numerically) in the span of the previous
     // ones: treat it as singular rather than divide by noise.
-    if (!(d > S(4) * std::numeric_limits<S>::epsilon() * diag)) {
-      pd = false;
-      d = S(1);
-    }
+    const bool singular = !(d > S(4) * std::numeric_limits<S>::epsilon() * diag);
+    pd = pd & !singular;
+    d = singular ? S(1) : d;
     const S r = std::sqrt(d);
-    A(j, j) = r;
+    a[j][j] = r;
     for (int c = j + 1; c < D; ++c) {
-      S s = A(j, c);
-      for (int p = 0; p < j; ++p) s -= A(p, j) * A(p, c);
-      A(j, c) = s / r;
+      S s = a[j][c];
+      for (int p = 0; p < j; ++p) s -= a[p][j] * a[p][c];
+      a[j][c] = s / r;
     }
   }
   // R^T y = b
   for (int i = 0; i < D; ++i) {
-    S s = b(i);
-    for (int p = 0; p < i; ++p) s -= A(p, i) * b(p);
-    b(i) = s / A(i, i);
+    S s = b[i];
+    for (int p = 0; p < i; ++p) s -= a[p][i] * b[p];
+    b[i] = s / a[i][i];
   }
   // R x = y
   for (int i = D - 1; i >= 0; --i) {
-    S s = b(i);
-    for (int p = i + 1; p < D; ++p) s -= A(i, p) * b(p);
-    b(i) = s / A(i, i);
+    S s = b[i];
+    for (int p = i + 1; p < D; ++p) s -= a[i][p] * b[p];
+    b[i] = s / a[i][i];
   }
   return pd;
 }
 
+// The same for an Eigen matrix and vector (kept for callers of the earlier form).
+template <typename S, int D>
+bool cholesky_solve(Mat<S, D, D>& A, Vec<S, D>& b) noexcept {
+  S a[D][D];
+  S x[D];
+  for (int r = 0; r < D; ++r) {
+    for (int c = 0; c < D; ++c) a[r][c] = A(r, c);
+    x[r] = b(r);
+  }
+  const bool pd = cholesky_solve<S, D>(a, x);
+  for (int r = 0; r < D; ++r) {
+    for (int c = r; c < D; ++c) A(r, c) = a[r][c];
+    b(r) = x[r];
+  }
+  return pd;
+}
+
+// G's rows as a row-major R x C array (no copy when G is row-major already).
+template <typename S, int R, int C, int Options>
+struct RowMajorView {
+  explicit RowMajorView(const Eigen::Matrix<S, R, C, Options>& G) noexcept {
+    if constexpr ((Options & Eigen::RowMajor) != 0 || R == 1 || C == 1) {
+      p = G.data();
+    } else {
+      for (int r = 0; r < R; ++r)
+        for (int c = 0; c < C; ++c) copy[r * C + c] = G(r, c);
+      p = copy;
+    }
+  }
+  const S* row(int r) const noexcept { return p + r * C; }
+  const S* p = nullptr;
+  S copy[R * C];
+};
+
 }  // namespace detail
 
-template <typename S, int N, int M>
-Status least_norm_solve(const Mat<S, N, M>& G, const Vec<S, N>& v, S damping, Vec<S, M>& u) noexcept {
+template <typename S, int N, int M, int Options>
+Status least_norm_solve(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N>& v, S damping,
+                        Vec<S, M>& u) noexcept {
   u.setZero();
-  if (!all_finite(G) || !all_finite(v)) return Status::kNonFiniteInput;
+  if (!all_finite_fixed_work(G.data(), N * M) || !all_finite_fixed_work(v.data(), N)) return Status::kNonFiniteInput;
+  const detail::RowMajorView<S, N, M, Options> g(G);
   if constexpr (N >= M) {
-    Mat<S, M, M> A;
-    Vec<S, M> b;
+    S a[M][M];
+    S b[M];
+    for (int c = 0; c < M; ++c) b[c] = S(0);
+    for (int p = 0; p < N; ++p) {
+      const S* gp = g.row(p);
+      for (int c = 0; c < M; ++c) b[c] += gp[c] * v(p);
+    }
     for (int r = 0; r < M; ++r) {
-      for (int c = r; c < M; ++c) {
-        S s = S(0);
-        for (int p = 0; p < N; ++p) s += G(p, r) * G(p, c);
-        A(r, c) = s;
-        A(c, r) = s;
+      S acc[M];
+      for (int c = 0; c < M; ++c) acc[c] = S(0);
+      for (int p = 0; p < N; ++p) {
+        const S* gp = g.row(p);
+        const S gpr = gp[r];
+        for (int c = 0; c < M; ++c) acc[c] += gpr * gp[c];
       }
-      S s = S(0);
-      for (int p = 0; p < N; ++p) s += G(p, r) * v(p);
-      b(r) = s;
+      for (int c = 0; c < M; ++c) a[r][c] = acc[c];
     }
     S tr = S(0);
-    for (int r = 0; r < M; ++r) tr += A(r, r);
+    for (int r = 0; r < M; ++r) tr += a[r][r];
     const S lambda = damping * tr / S(M);
-    for (int r = 0; r < M; ++r) A(r, r) += lambda;
-    const bool pd = detail::cholesky_solve<S, M>(A, b);
-    if (!pd || !all_finite(b)) return Status::kRankDeficient;
-    u = b;
+    for (int r = 0; r < M; ++r) a[r][r] += lambda;
+    const bool pd = detail::cholesky_solve<S, M>(a, b);
+    if (!pd || !all_finite_fixed_work(b, M)) return Status::kRankDeficient;
+    for (int c = 0; c < M; ++c) u(c) = b[c];
   } else {
-    Mat<S, N, N> A;
-    for (int r = 0; r < N; ++r)
-      for (int c = r; c < N; ++c) {
+    S a[N][N];
+    for (int r = 0; r < N; ++r) {
+      const S* gr = g.row(r);
+      for (int c = 0; c < N; ++c) {
+        const S* gc = g.row(c);
         S s = S(0);
-        for (int p = 0; p < M; ++p) s += G(r, p) * G(c, p);
-        A(r, c) = s;
-        A(c, r) = s;
+        for (int p = 0; p < M; ++p) s += gr[p] * gc[p];
+        a[r][c] = s;
       }
+    }
     S tr = S(0);
-    for (int r = 0; r < N; ++r) tr += A(r, r);
+    for (int r = 0; r < N; ++r) tr += a[r][r];
     const S lambda = damping * tr / S(N);
-    for (int r = 0; r < N; ++r) A(r, r) += lambda;
-    Vec<S, N> w = v;
-    const bool pd = detail::cholesky_solve<S, N>(A, w);
-    if (!pd || !all_finite(w)) return Status::kRankDeficient;
+    for (int r = 0; r < N; ++r) a[r][r] += lambda;
+    S w[N];
+    for (int r = 0; r < N; ++r) w[r] = v(r);
+    const bool pd = detail::cholesky_solve<S, N>(a, w);
+    if (!pd || !all_finite_fixed_work(w, N)) return Status::kRankDeficient;
     for (int c = 0; c < M; ++c) {
       S s = S(0);
-      for (int p = 0; p < N; ++p) s += G(p, c) * w(p);
+      for (int p = 0; p < N; ++p) s += g.row(p)[c] * w[p];
       u(c) = s;
     }
   }

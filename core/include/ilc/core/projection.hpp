@@ -42,4 +42,18 @@ constexpr S project(S w, S lo, S hi) noexcept {
   return w < lo ? lo : (w > hi ? hi : w);
 }
 
+// project(w, lo, hi) for valid bounds (lo <= hi, valid_bounds), bit for bit,
+// written as t = min(hi, w), max(lo, t) in the operand order of the IEEE
+// minimum/maximum instructions (x86 minss/maxss return the second operand
+// unless the first is strictly smaller/larger), so it compiles without
+// branches and costs the same for every w. Equal to project(): if w < lo then
+// w < hi, t = w and the result is lo; if w > hi the result is hi (hi >= lo);
+// otherwise, and for NaN w (every comparison false) and for zeros of either
+// sign (they compare equal), it is w itself.
+template <typename S>
+constexpr S project_branchless(S w, S lo, S hi) noexcept {
+  const S t = hi < w ? hi : w;
+  return lo > t ? lo : t;
+}
+
 }  // namespace ilc

@@ -22,6 +22,7 @@ enum class Status : std::uint8_t {
   kNotReady,              // the model is incomplete (e.g. desired trajectory not fully set)
   kOutOfRange,            // a finite value beyond the documented magnitude limit (magnitude_limit.hpp)
   kOverflow,              // the step's arithmetic overflowed (a learned row or estimate would not be finite)
+  kUnboundedElement,      // a bound on a row element the bound pattern leaves unbounded (bound_pattern.hpp)
 };
 
 // A short, stable, human-readable name (no I/O here: the caller prints it).
@@ -39,6 +40,7 @@ constexpr const char* to_string(Status s) noexcept {
     case Status::kNotReady: return "model not ready";
     case Status::kOutOfRange: return "value beyond the magnitude limit";
     case Status::kOverflow: return "arithmetic overflow (the learned values would not be finite)";
+    case Status::kUnboundedElement: return "bound on an element the bound pattern does not store";
   }
   return "unknown status";
 }

@@ -1,6 +1,12 @@
 // The paper's visual-servoing configuration (section 5) as named types:
 // n = 8 image coordinates (4 points), m = 6 joint velocities, first-order
-// Taylor basis (L = 9), constant kernels, K = 251 samples (5 s at 20 ms).
+// Taylor basis (L = 9), constant kernels, K = 251 samples (5 s at 20 ms), and
+// bounds on the Jacobian term only (JacobianTermBounded: the 48 weights
+// W_l(0, c) per row that the experiment bounds by (23); everything else is
+// unbounded, as in the paper).
+//   IlcNn<S>       the controller (one model + one data)
+//   IlcNnModel<S>  its model alone (parameters, desired trajectory, bounds)
+//   IlcNnData<S>   its data alone (table, training state)
 #pragma once
 
 #include "ilc/core/broyden_controller.hpp"
@@ -14,8 +20,15 @@ inline constexpr int kFeatures = 8;
 inline constexpr int kJoints = 6;
 inline constexpr int kSamples = 251;
 
+inline constexpr int kBasisLength = kFeatures + 1;
+using JacobianBounds = JacobianTermBounded<kFeatures, kJoints, kBasisLength>;
+
 template <typename S, int K = kSamples>
-using IlcNn = IlcController<S, kFeatures, kJoints, K, TaylorBasis<S, kFeatures>, ConstantKernel<S>>;
+using IlcNn = IlcController<S, kFeatures, kJoints, K, TaylorBasis<S, kFeatures>, ConstantKernel<S>, JacobianBounds>;
+template <typename S, int K = kSamples>
+using IlcNnModel = typename IlcNn<S, K>::Model;
+template <typename S, int K = kSamples>
+using IlcNnData = typename IlcNn<S, K>::Data;
 
 template <typename S, int K = kSamples>
 using Broyden = BroydenController<S, kFeatures, kJoints, K>;

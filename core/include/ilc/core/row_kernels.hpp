@@ -1,0 +1,238 @@
+// The per-sample arithmetic on one table row, written for speed and with the
+// exact operations and summation order of the reference forms (the
+// element-by-element laws of learning_laws.hpp, and the Eigen expressions the
+// controller evaluated before), so that results are bit-identical on every
+// target (tests/core/test_row_kernels.cpp compares them on random rows).
+//
+// Why they are faster:
+//   - learn_row() reads the old row and writes the new one into a second row
+//     (the table's spare, local_network_table.hpp): no copy in, no copy out;
+//     its loops are element-wise over contiguous memory (the compiler may
+//     vectorise them: each lane does the same IEEE operations as the scalar
+//     code, nothing is re-associated, and -ffp-contract=off forbids fusing);
+//     only the bound pattern's elements are projected, every other element is
+//     unbounded and its projection the identity (bound_pattern.hpp); and it
+//     checks the values it writes for Inf/NaN as it goes.
+//   - input_matrix(), subtract_feedforward() and times_command() are plain
+//     loops in the summation order Eigen 3.4 uses under EIGEN_DONT_VECTORIZE
+//     for phi^T W_l and G u (pairwise halves, its unrolled reduction) and for
+//     v -= W_f phi (left to right, then one subtraction; this one can be
+//     vectorised across the n rows).
+#pragma once
+
+#include <array>
+
+#include "ilc/core/finite.hpp"
+#include "ilc/core/learning_laws.hpp"
+#include "ilc/core/local_network_layout.hpp"
+#include "ilc/core/projection.hpp"
+#include "ilc/core/types.hpp"
+
+namespace ilc {
+
+namespace detail {
+
+template <typename Pattern>
+struct PatternElements {
+  static constexpr std::array<int, static_cast<std::size_t>(Pattern::kCount)> make() noexcept {
+    std::array<int, static_cast<std::size_t>(Pattern::kCount)> a{};
+    for (int i = 0; i < Pattern::kCount; ++i) a[static_cast<std::size_t>(i)] = Pattern::element(i);
+    return a;
+  }
+  static constexpr std::array<int, static_cast<std::size_t>(Pattern::kCount)> kIndex = make();
+};
+
+// One element of a law: dst[i] = src[i] + increment, the kernel state carried
+// over and advanced; returns the finiteness markers of what it wrote.
+template <typename Kernel>
+inline FinitenessMarker<typename Kernel::Scalar> learn_element(const typename Kernel::Params& g, int i,
+                                                               typename Kernel::Scalar y,
+                                                               const typename Kernel::Scalar* __restrict src,
+                                                               typename Kernel::Scalar* __restrict dst,
+                                                               int weights) noexcept {
+  using S = typename Kernel::Scalar;
+  constexpr int ks = Kernel::kStatePerElement;
+  const S v = src[i] + Kernel::increment(g, y, src + weights + i * ks);
+  dst[i] = v;
+  FinitenessMarker<S> m = finiteness_marker(v);
+  if constexpr (ks > 0) {
+    S* st = dst + weights + i * ks;
+    for (int s = 0; s < ks; ++s) st[s] = src[weights + i * ks + s];
+    Kernel::advance(st, y);
+    for (int s = 0; s < ks; ++s) m |= finiteness_marker(st[s]);
+  }
+  return m;
+}
+
+}  // namespace detail
+
+// The bounded laws (18)-(20) for one row: reads the row `src` (kWeights
+// values and kWeights * kStatePerElement kernel states), writes the learned
+// row to `dst` (same layout; the two must not overlap). lo/hi: the bounds of
+// the pattern's elements (Pattern::kCount each). The same values, bit for bit,
+// as copying src to dst and calling apply_learning_laws on dst with the
+// pattern's bounds and (-Inf, +Inf) elsewhere.
+// Returns true when every value it computed before the projection was finite;
+// then the whole new row is finite (the projection of a finite value onto
+// valid bounds is finite). False means a value overflowed: the caller checks
+// the projected row itself (a finite bound may have caught an infinity).
+template <typename Kernel, int N, int M, int L, typename Pattern>
+bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Scalar, N>& eps,
+               const Vec<typename Kernel::Scalar, L>& phi, const Vec<typename Kernel::Scalar, M>& u,
+               const typename Kernel::Scalar* lo, const typename Kernel::Scalar* hi,
+               const typename Kernel::Scalar* __restrict src, typename Kernel::Scalar* __restrict dst) noexcept {
+  using S = typename Kernel::Scalar;
+  using Layout = LocalNetworkLayout<N, M, L>;
+  constexpr int W = Layout::kWeights;
+  // Local copies: the compiler can see they do not alias the rows.
+  S e[N];
+  S p[L];
+  for (int j = 0; j < N; ++j) e[j] = eps(j);
+  for (int j = 0; j < L; ++j) p[j] = phi(j);
+  FinitenessMarker<S> marks = 0;
+
+  // (9)/(18): y = e_delta_j
+  {
+    const typename Kernel::Params g = gains.velocity;
+    for (int j = 0; j < N; ++j) marks |= detail::learn_element<Kernel>(g, Layout::kVelocityOffset + j, e[j], src, dst, W);
+  }
+  // (11)/(19): y = -(e_delta_j phi_c), W_f column-major (n x L)
+  {
+    const typename Kernel::Params g = gains.f_weights;
+    for (int c = 0; c < L; ++c) {
+      const S pc = p[c];
+      const int base = Layout::kWfOffset + c * N;
+      for (int j = 0; j < N; ++j) marks |= detail::learn_element<Kernel>(g, base + j, -(e[j] * pc), src, dst, W);
+    }
+  }
+  // (13)/(20): y = -((e_delta_l u_c) phi_j), W_l column-major (L x m). Each
+  // W_l is one block of L m contiguous elements, i = c L + j: with u_c and
+  // phi_j laid out along the block once (u_rep, phi_rep) the block is one
+  // element-wise loop, y_i = -((e_delta_l u_rep_i) phi_rep_i), the same two
+  // products in the same order as the scalar form.
+  {
+    constexpr int B = Layout::kWlBlock;  // L * M
+    S u_rep[B];
+    S phi_rep[B];
+    for (int c = 0; c < M; ++c)
+      for (int j = 0; j < L; ++j) {
+        u_rep[c * L + j] = u(c);
+        phi_rep[c * L + j] = p[j];
+      }
+    const typename Kernel::Params g = gains.g_weights;
+    for (int l = 0; l < N; ++l) {
+      const S el = e[l];
+      const int base = Layout::wl_offset(l);
+      for (int b = 0; b < B; ++b)
+        marks |= detail::learn_element<Kernel>(g, base + b, -((el * u_rep[b]) * phi_rep[b]), src, dst, W);
+    }
+  }
+  // The projection (18)-(20) of the bounded elements (project() in the form
+  // that compiles to min/max instructions without branches, see projection.hpp).
+  constexpr const auto& index = detail::PatternElements<Pattern>::kIndex;
+#pragma GCC unroll 64
+  for (int b = 0; b < Pattern::kCount; ++b) {
+    S& v = dst[index[static_cast<std::size_t>(b)]];
+    v = project_branchless(v, lo[b], hi[b]);
+  }
+  return !marked_non_finite<S>(marks);
+}
+
+namespace detail {
+
+// t[Start] + ... + t[Start + Len - 1] in pairwise halves (Eigen's unrolled reduction).
+template <typename S, int Start, int Len>
+inline S pairwise_sum(const S* t) noexcept {
+  if constexpr (Len == 1) {
+    return t[Start];
+  } else {
+    return pairwise_sum<S, Start, Len / 2>(t) + pairwise_sum<S, Start + Len / 2, Len - Len / 2>(t);
+  }
+}
+
+// Which algorithm Eigen 3.4 picks for a fixed-size (Rows x Depth) * (Depth x
+// Cols) product (GeneralProduct.h): a dimension of 8 or more is "large"
+// (EIGEN_CACHEFRIENDLY_PRODUCT_THRESHOLD); a matrix-vector product with large
+// rows and depth goes to the GEMV kernel, whose column-major form sums each
+// output left to right from 0 over the depth (one block below 128 columns)
+// and then adds alpha times the sum to the destination; otherwise (with a
+// vector operand) each coefficient is a reduction of its products, unrolled
+// into pairwise halves. The fast forms below follow these two rules for the
+// sizes where they were checked against Eigen (tests/core/test_row_kernels.cpp:
+// depths up to 16) and call the Eigen expression itself otherwise.
+inline constexpr int kEigenLarge = 8;
+inline constexpr int kPairwiseMaxDepth = 16;
+
+}  // namespace detail
+
+// G_hat(k) = [phi^T W_l]_{l = 1..n} of row `row` (the input-matrix estimate,
+// n x m, either storage order): each element as Eigen computes
+// G.row(l).noalias() = phi.transpose() * W_l (a coefficient-based product for
+// m < 8: pairwise halves over the L products).
+template <typename S, int N, int M, int L, int Options>
+void input_matrix(const Vec<S, L>& phi, const S* row, Eigen::Matrix<S, N, M, Options>& G) noexcept {
+  using Layout = LocalNetworkLayout<N, M, L>;
+  if constexpr (M < detail::kEigenLarge && L <= detail::kPairwiseMaxDepth) {
+    const S* p = phi.data();
+    for (int l = 0; l < N; ++l) {
+      const S* wl = row + Layout::wl_offset(l);
+      for (int c = 0; c < M; ++c) {
+        S t[L];
+        for (int j = 0; j < L; ++j) t[j] = p[j] * wl[c * L + j];
+        G(l, c) = detail::pairwise_sum<S, 0, L>(t);
+      }
+    }
+  } else {
+    for (int l = 0; l < N; ++l) {
+      const Eigen::Map<const Mat<S, L, M>> wl(row + Layout::wl_offset(l));
+      G.row(l).noalias() = phi.transpose() * wl;
+    }
+  }
+}
+
+// v -= W_f phi for row `row`, as Eigen computes v -= W_f * phi: for n >= 8
+// and L >= 8 the GEMV kernel, t_j = sum_c W_f(j, c) phi_c left to right from
+// 0, then v_j + (-1) t_j (= v_j - t_j, vectorisable across j); for smaller
+// sizes v_j - (pairwise sum of the L products).
+template <typename S, int N, int M, int L>
+void subtract_feedforward(const Vec<S, L>& phi, const S* row, Vec<S, N>& v) noexcept {
+  using Layout = LocalNetworkLayout<N, M, L>;
+  const S* wf = row + Layout::kWfOffset;
+  if constexpr (N >= detail::kEigenLarge && L >= detail::kEigenLarge && L < 128) {
+    S t[N];
+    for (int j = 0; j < N; ++j) t[j] = S(0);
+    for (int c = 0; c < L; ++c) {
+      const S pc = phi(c);
+      for (int j = 0; j < N; ++j) t[j] += wf[c * N + j] * pc;
+    }
+    for (int j = 0; j < N; ++j) v(j) -= t[j];
+  } else if constexpr (!(N >= detail::kEigenLarge && L >= detail::kEigenLarge) && L <= detail::kPairwiseMaxDepth) {
+    for (int j = 0; j < N; ++j) {
+      S t[L];
+      for (int c = 0; c < L; ++c) t[c] = wf[c * N + j] * phi(c);
+      v(j) -= detail::pairwise_sum<S, 0, L>(t);
+    }
+  } else {
+    const Eigen::Map<const Mat<S, N, L>> W_f(wf);
+    v -= W_f * phi;
+  }
+}
+
+// w = G u as Eigen computes w.noalias() = G * u for a column-major G (the
+// coefficient-based product, pairwise halves over m, unless n and m are both
+// 8 or more: then Eigen's own product on a column-major copy).
+template <typename S, int N, int M, int Options>
+void times_command(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, M>& u, Vec<S, N>& w) noexcept {
+  if constexpr (!(N >= detail::kEigenLarge && M >= detail::kEigenLarge) && M <= detail::kPairwiseMaxDepth) {
+    for (int l = 0; l < N; ++l) {
+      S t[M];
+      for (int c = 0; c < M; ++c) t[c] = G(l, c) * u(c);
+      w(l) = detail::pairwise_sum<S, 0, M>(t);
+    }
+  } else {
+    const Mat<S, N, M> column_major = G;
+    w.noalias() = column_major * u;
+  }
+}
+
+}  // namespace ilc

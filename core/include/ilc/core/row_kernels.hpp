@@ -22,10 +22,12 @@
 
 #include <array>
 
+#include "ilc/core/constant_kernel.hpp"
 #include "ilc/core/finite.hpp"
 #include "ilc/core/learning_laws.hpp"
 #include "ilc/core/local_network_layout.hpp"
 #include "ilc/core/projection.hpp"
+#include "ilc/core/simd.hpp"
 #include "ilc/core/types.hpp"
 
 namespace ilc {
@@ -64,33 +66,112 @@ inline FinitenessMarker<typename Kernel::Scalar> learn_element(const typename Ke
   return m;
 }
 
+#if ILC_CORE_SIMD
+// learn_row for the constant kernel with explicit 16-byte vectors: the same
+// operations per element as the generic loops, with one identity used: the
+// laws (11) and (13) add gain * (-z), which is src - gain * z bit for bit
+// (negation is exact and sign-symmetric, and IEEE subtraction is the addition
+// of the negation). Blocks are walked in whole vectors; the few elements left
+// at a block's end go through the scalar form.
+template <typename S, int N, int M, int L>
+FinitenessMarker<S> learn_constant_kernel_simd(const LearningGains<ConstantKernel<S>>& gains, const S* e,
+                                               const S* p, const Vec<S, M>& u, const S* __restrict src,
+                                               S* __restrict dst) noexcept {
+  using Layout = LocalNetworkLayout<N, M, L>;
+  using Vs = simd::V<S>;
+  using Vu = simd::VU<S>;
+  constexpr int W = simd::Traits<S>::kLanes;
+  Vu vmarks = simd::finiteness_marker<S>(simd::broadcast(S(0)));
+  FinitenessMarker<S> marks = 0;
+  // (9)/(18): src + F e_j
+  {
+    const S g = gains.velocity.gain;
+    const Vs gv = simd::broadcast(g);
+    int j = 0;
+    for (; j + W <= N; j += W) {
+      const int i = Layout::kVelocityOffset + j;
+      const Vs v = simd::load(src + i) + gv * simd::load(e + j);
+      simd::store(dst + i, v);
+      vmarks |= simd::finiteness_marker<S>(v);
+    }
+    for (; j < N; ++j) {
+      const int i = Layout::kVelocityOffset + j;
+      const S v = src[i] + g * e[j];
+      dst[i] = v;
+      marks |= finiteness_marker(v);
+    }
+  }
+  // (11)/(19): src - F_f (e_j phi_c)
+  {
+    const S g = gains.f_weights.gain;
+    const Vs gv = simd::broadcast(g);
+    for (int c = 0; c < L; ++c) {
+      const int base = Layout::kWfOffset + c * N;
+      const Vs pc = simd::broadcast(p[c]);
+      int j = 0;
+      for (; j + W <= N; j += W) {
+        const Vs v = simd::load(src + base + j) - gv * (simd::load(e + j) * pc);
+        simd::store(dst + base + j, v);
+        vmarks |= simd::finiteness_marker<S>(v);
+      }
+      for (; j < N; ++j) {
+        const S v = src[base + j] - g * (e[j] * p[c]);
+        dst[base + j] = v;
+        marks |= finiteness_marker(v);
+      }
+    }
+  }
+  // (13)/(20): src - F_l ((e_l u_c) phi_j), each W_l one block of L m elements
+  {
+    constexpr int B = Layout::kWlBlock;
+    alignas(16) S u_rep[B];
+    alignas(16) S phi_rep[B];
+    for (int c = 0; c < M; ++c)
+      for (int j = 0; j < L; ++j) {
+        u_rep[c * L + j] = u(c);
+        phi_rep[c * L + j] = p[j];
+      }
+    const S g = gains.g_weights.gain;
+    const Vs gv = simd::broadcast(g);
+    for (int l = 0; l < N; ++l) {
+      const int base = Layout::wl_offset(l);
+      const S el = e[l];
+      const Vs elv = simd::broadcast(el);
+      int b = 0;
+#pragma GCC unroll 32
+      for (; b + W <= B; b += W) {
+        const Vs z = (elv * simd::load(u_rep + b)) * simd::load(phi_rep + b);
+        const Vs v = simd::load(src + base + b) - gv * z;
+        simd::store(dst + base + b, v);
+        vmarks |= simd::finiteness_marker<S>(v);
+      }
+      for (; b < B; ++b) {
+        const S v = src[base + b] - g * ((el * u_rep[b]) * phi_rep[b]);
+        dst[base + b] = v;
+        marks |= finiteness_marker(v);
+      }
+    }
+  }
+  return marks | simd::or_lanes<S>(vmarks);
+}
+#endif  // ILC_CORE_SIMD
+
 }  // namespace detail
 
-// The bounded laws (18)-(20) for one row: reads the row `src` (kWeights
-// values and kWeights * kStatePerElement kernel states), writes the learned
-// row to `dst` (same layout; the two must not overlap). lo/hi: the bounds of
-// the pattern's elements (Pattern::kCount each). The same values, bit for bit,
-// as copying src to dst and calling apply_learning_laws on dst with the
-// pattern's bounds and (-Inf, +Inf) elsewhere.
-// Returns true when every value it computed before the projection was finite;
-// then the whole new row is finite (the projection of a finite value onto
-// valid bounds is finite). False means a value overflowed: the caller checks
-// the projected row itself (a finite bound may have caught an infinity).
-template <typename Kernel, int N, int M, int L, typename Pattern>
-bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Scalar, N>& eps,
-               const Vec<typename Kernel::Scalar, L>& phi, const Vec<typename Kernel::Scalar, M>& u,
-               const typename Kernel::Scalar* lo, const typename Kernel::Scalar* hi,
-               const typename Kernel::Scalar* __restrict src, typename Kernel::Scalar* __restrict dst) noexcept {
+// The laws (9)/(11)/(13) for any kernel, element by element (the compiler
+// vectorises the loops where it can). Returns the finiteness markers of
+// everything written.
+template <typename Kernel, int N, int M, int L>
+FinitenessMarker<typename Kernel::Scalar> learn_generic(const LearningGains<Kernel>& gains,
+                                                        const typename Kernel::Scalar* e,
+                                                        const typename Kernel::Scalar* p,
+                                                        const Vec<typename Kernel::Scalar, M>& u,
+                                                        const typename Kernel::Scalar* __restrict src,
+                                                        typename Kernel::Scalar* __restrict dst) noexcept {
   using S = typename Kernel::Scalar;
   using Layout = LocalNetworkLayout<N, M, L>;
   constexpr int W = Layout::kWeights;
-  // Local copies: the compiler can see they do not alias the rows.
-  S e[N];
-  S p[L];
-  for (int j = 0; j < N; ++j) e[j] = eps(j);
-  for (int j = 0; j < L; ++j) p[j] = phi(j);
   FinitenessMarker<S> marks = 0;
-
   // (9)/(18): y = e_delta_j
   {
     const typename Kernel::Params g = gains.velocity;
@@ -126,6 +207,40 @@ bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Sc
       for (int b = 0; b < B; ++b)
         marks |= detail::learn_element<Kernel>(g, base + b, -((el * u_rep[b]) * phi_rep[b]), src, dst, W);
     }
+  }
+  return marks;
+}
+
+// The bounded laws (18)-(20) for one row: reads the row `src` (kWeights
+// values and kWeights * kStatePerElement kernel states), writes the learned
+// row to `dst` (same layout; the two must not overlap). lo/hi: the bounds of
+// the pattern's elements (Pattern::kCount each). The same values, bit for bit,
+// as copying src to dst and calling apply_learning_laws on dst with the
+// pattern's bounds and (-Inf, +Inf) elsewhere.
+// Returns true when every value it computed before the projection was finite;
+// then the whole new row is finite (the projection of a finite value onto
+// valid bounds is finite). False means a value overflowed: the caller checks
+// the projected row itself (a finite bound may have caught an infinity).
+template <typename Kernel, int N, int M, int L, typename Pattern>
+bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Scalar, N>& eps,
+               const Vec<typename Kernel::Scalar, L>& phi, const Vec<typename Kernel::Scalar, M>& u,
+               const typename Kernel::Scalar* lo, const typename Kernel::Scalar* hi,
+               const typename Kernel::Scalar* __restrict src, typename Kernel::Scalar* __restrict dst) noexcept {
+  using S = typename Kernel::Scalar;
+  // Local copies: the compiler can see they do not alias the rows.
+  S e[N];
+  S p[L];
+  for (int j = 0; j < N; ++j) e[j] = eps(j);
+  for (int j = 0; j < L; ++j) p[j] = phi(j);
+  FinitenessMarker<S> marks = 0;
+
+#if ILC_CORE_SIMD
+  if constexpr (std::is_same_v<Kernel, ConstantKernel<S>>) {
+    marks = detail::learn_constant_kernel_simd<S, N, M, L>(gains, e, p, u, src, dst);
+  } else
+#endif
+  {
+    marks = learn_generic<Kernel, N, M, L>(gains, e, p, u, src, dst);
   }
   // The projection (18)-(20) of the bounded elements (project() in the form
   // that compiles to min/max instructions without branches, see projection.hpp).
@@ -173,6 +288,45 @@ template <typename S, int N, int M, int L, int Options>
 void input_matrix(const Vec<S, L>& phi, const S* row, Eigen::Matrix<S, N, M, Options>& G) noexcept {
   using Layout = LocalNetworkLayout<N, M, L>;
   if constexpr (M < detail::kEigenLarge && L <= detail::kPairwiseMaxDepth) {
+#if ILC_CORE_SIMD
+    // kLanes outputs at a time: their L x kLanes weights transposed into
+    // kLanes-wide rows (lane i = output i), multiplied by phi_j and summed
+    // over j in the same pairwise halves, lane by lane.
+    using Vs = simd::V<S>;
+    constexpr int W = simd::Traits<S>::kLanes;
+    constexpr int kOutputs = N * M;
+    Vs ph[L];
+    for (int j = 0; j < L; ++j) ph[j] = simd::broadcast(phi(j));
+    constexpr auto offsets = [] {
+      std::array<int, static_cast<std::size_t>(kOutputs)> a{};
+      for (int q = 0; q < kOutputs; ++q) a[static_cast<std::size_t>(q)] = Layout::wl_offset(q / M) + (q % M) * L;
+      return a;
+    }();
+#pragma GCC unroll 64
+    for (int o = 0; o < kOutputs; o += W) {
+      const S* col[W];
+      for (int i = 0; i < W; ++i) {
+        const int q = o + i < kOutputs ? o + i : kOutputs - 1;  // a short last group repeats an output
+        col[i] = row + offsets[static_cast<std::size_t>(q)];
+      }
+      Vs t[L];
+      int j = 0;
+      for (; j + W <= L; j += W) {
+        Vs r[W];
+        for (int i = 0; i < W; ++i) r[i] = simd::load(col[i] + j);
+        simd::transpose(r);
+        for (int i = 0; i < W; ++i) t[j + i] = ph[j + i] * r[i];
+      }
+      for (; j < L; ++j) {
+        Vs r;
+        for (int i = 0; i < W; ++i) r[i] = col[i][j];
+        t[j] = ph[j] * r;
+      }
+      const Vs sum = detail::pairwise_sum<Vs, 0, L>(t);
+      for (int i = 0; i < W && o + i < kOutputs; ++i) G((o + i) / M, (o + i) % M) = sum[i];
+    }
+    return;
+#endif
     const S* p = phi.data();
     for (int l = 0; l < N; ++l) {
       const S* wl = row + Layout::wl_offset(l);
@@ -199,6 +353,23 @@ void subtract_feedforward(const Vec<S, L>& phi, const S* row, Vec<S, N>& v) noex
   using Layout = LocalNetworkLayout<N, M, L>;
   const S* wf = row + Layout::kWfOffset;
   if constexpr (N >= detail::kEigenLarge && L >= detail::kEigenLarge && L < 128) {
+#if ILC_CORE_SIMD
+    if constexpr (N % simd::Traits<S>::kLanes == 0) {
+      using Vs = simd::V<S>;
+      constexpr int W = simd::Traits<S>::kLanes;
+      Vs t[N / W];
+      for (int q = 0; q < N / W; ++q) t[q] = simd::broadcast(S(0));
+      for (int c = 0; c < L; ++c) {
+        const Vs pc = simd::broadcast(phi(c));
+        for (int q = 0; q < N / W; ++q) t[q] += simd::load(wf + c * N + q * W) * pc;
+      }
+      for (int q = 0; q < N / W; ++q) {
+        const Vs r = simd::load(v.data() + q * W) - t[q];
+        simd::store(v.data() + q * W, r);
+      }
+      return;
+    }
+#endif
     S t[N];
     for (int j = 0; j < N; ++j) t[j] = S(0);
     for (int c = 0; c < L; ++c) {

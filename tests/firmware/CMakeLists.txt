@@ -13,6 +13,16 @@
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
 #                              stack, section sizes
+# and for the Cortex-M7 image (model in flash, mps2-an500), built into ./cortex-m7:
+#   firmware_m7_build          configures + builds tools/firmware standalone with
+#                              toolchain/arm-none-eabi-cortex-m7.cmake (fixture of the m7 tests)
+#   firmware_m7_qemu_run       runs on qemu-system-arm -M mps2-an500, exit 0, documented format
+#   firmware_m7_matches_host   image output == its host twin's, bit for bit
+#   firmware_m7_matches_m4_paper  its trial and hash lines == the M4 paper profile's (same
+#                              experiment, model built at run time there)
+#   firmware_m7_no_heap_symbols   no heap symbol in the image; the check flags the heap probe
+#   firmware_m7_stack_and_size static stack bound, step() stack, sections; .data + .bss + stack
+#                              <= 1 MiB; the model is read-only data in ROM
 # Needs: gcc-arm-none-eabi, libstdc++-arm-none-eabi-newlib, qemu-system-arm, python3.
 if(CMAKE_CROSSCOMPILING)
   return()  # these drive cross tools from the build machine; nothing to run on a target
@@ -25,12 +35,17 @@ set(fw_build "${CMAKE_CURRENT_BINARY_DIR}/cortex-m4")
 set(fw_runner "${fw_source}/scripts/run_qemu.py")
 set(here "${CMAKE_CURRENT_SOURCE_DIR}")
 
-# The host twin: the firmware's experiment source compiled for this machine.
+# The host twins: the firmware's experiment sources compiled for this machine.
 add_executable(ilc_firmware_host_twin
   "${fw_source}/src/firmware_experiment.cpp"
   "${fw_source}/host/host_twin_main.cpp")
 target_include_directories(ilc_firmware_host_twin PRIVATE "${fw_source}/src")
 target_link_libraries(ilc_firmware_host_twin PRIVATE ilc::core ilc_warnings)
+add_executable(ilc_firmware_host_twin_m7
+  "${fw_source}/src/firmware_m7_experiment.cpp"
+  "${fw_source}/host/host_twin_m7_main.cpp")
+target_include_directories(ilc_firmware_host_twin_m7 PRIVATE "${fw_source}/src")
+target_link_libraries(ilc_firmware_host_twin_m7 PRIVATE ilc::core ilc_warnings)
 
 add_test(NAME firmware_build
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${fw_source}" "-DBINARY_DIR=${fw_build}"
@@ -74,3 +89,39 @@ set_tests_properties(
              ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)  # no __pycache__ in the source tree
 # The link guard builds in the firmware tree; keep other users of it from running concurrently.
 set_tests_properties(firmware_build firmware_heap_link_guard PROPERTIES RESOURCE_LOCK ilc_firmware_build_tree)
+
+# --- the Cortex-M7 image: the paper-size model in flash (QEMU mps2-an500) -------------------
+set(fw_m7_build "${CMAKE_CURRENT_BINARY_DIR}/cortex-m7")
+add_test(NAME firmware_m7_build
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${fw_source}" "-DBINARY_DIR=${fw_m7_build}"
+          "-DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-none-eabi-cortex-m7.cmake"
+          -P "${here}/build_firmware.cmake")
+set_tests_properties(firmware_m7_build PROPERTIES LABELS "cross" FIXTURES_SETUP ilc_firmware_m7_images TIMEOUT 900
+                     PROCESSORS 2 RESOURCE_LOCK ilc_firmware_m7_build_tree)
+
+add_test(NAME firmware_m7_qemu_run
+  COMMAND Python3::Interpreter "${here}/check_qemu_run.py" --runner "${fw_runner}" --machine mps2-an500
+          --image-dir "${fw_m7_build}" --profile m7_paper)
+
+add_test(NAME firmware_m7_matches_host
+  COMMAND Python3::Interpreter "${here}/compare_with_host.py" --runner "${fw_runner}" --machine mps2-an500
+          --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>" --image-dir "${fw_m7_build}" --profile m7_paper)
+
+add_test(NAME firmware_m7_matches_m4_paper
+  COMMAND Python3::Interpreter "${here}/compare_m7_with_m4.py" --runner "${fw_runner}" --machine mps2-an500
+          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --m4-twin "$<TARGET_FILE:ilc_firmware_host_twin>")
+
+add_test(NAME firmware_m7_no_heap_symbols
+  COMMAND Python3::Interpreter "${here}/check_no_heap.py" --elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
+          --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj")
+
+add_test(NAME firmware_m7_stack_and_size
+  COMMAND Python3::Interpreter "${here}/check_stack_and_size.py" --runner "${fw_runner}" --machine mps2-an500
+          --stack-report "${fw_source}/scripts/stack_report.py" --build-dir "${fw_m7_build}" --profile m7_paper
+          --max-ram 1048576 --rom-symbol "g_model$")
+
+set_tests_properties(
+  firmware_m7_qemu_run firmware_m7_matches_host firmware_m7_matches_m4_paper firmware_m7_no_heap_symbols
+  firmware_m7_stack_and_size
+  PROPERTIES LABELS "cross" FIXTURES_REQUIRED ilc_firmware_m7_images TIMEOUT 300
+             ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

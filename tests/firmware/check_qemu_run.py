@@ -18,6 +18,7 @@ def main():
     ap.add_argument("--image-dir", required=True, type=pathlib.Path)
     ap.add_argument("--profile", action="append", required=True, help="small, paper, ...")
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--machine", default="mps2-an386", help="QEMU board: mps2-an386 (M4) or mps2-an500 (M7)")
     args = ap.parse_args()
     runner = firmware_output.load_runner(args.runner)
 
@@ -29,7 +30,7 @@ def main():
             failures += 1
             continue
         start = time.monotonic()
-        status, out, err = runner.run(image, args.timeout)
+        status, out, err = runner.run(image, args.timeout, machine=args.machine)
         elapsed = time.monotonic() - start
         if status != 0:
             print(f"FAIL {profile}: exit status {status}\n--- stdout\n{out}--- stderr\n{err}")

@@ -6,10 +6,16 @@
   - the stack high-water mark measured on QEMU must not exceed that bound (else the analysis
     missed a path);
 and report the controller step()'s own worst-case stack and the image's section sizes
-(text/data/bss/stack, arm-none-eabi-size -A)."""
+(text/data/bss/stack, arm-none-eabi-size -A). Optionally (the M7 image, whose model is a
+constant in flash):
+  --max-ram BYTES   .data + .bss + .stack must not exceed BYTES;
+  --rom-symbol RE   the symbol whose demangled name matches RE (the model) must be read-only
+                    data (nm type r/R) at an address below the RAM at 0x20000000, and is
+                    reported with its size."""
 
 import argparse
 import json
+import re
 import pathlib
 import subprocess
 import sys
@@ -25,7 +31,8 @@ PROGRAM_ROOTS = ["^ilc_firmware_init$", "^main$", "^ilc_firmware_exit$"]
 # program path.
 FAULT_ROOT = "^ilc_firmware_fault$"
 EXCEPTION_FRAME_BYTES = 104
-STEP_ROOT = "IlcController.*4stepE"
+STEP_ROOT = "IlcAlgorithm.*4stepE"  # the per-sample path (IlcController::step forwards to it)
+RAM_ORIGIN = 0x20000000
 INDIRECT = "_GLOBAL__sub_I_|print_line"
 PAINT_MARGIN = 64  # words the startup code leaves unpainted below its own frame
 
@@ -62,6 +69,11 @@ def main():
     ap.add_argument("--size", default="arm-none-eabi-size")
     ap.add_argument("--objdump", default="arm-none-eabi-objdump")
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--step-root", default=STEP_ROOT, help="regular expression for the controller's step()")
+    ap.add_argument("--max-ram", type=int, help="limit for .data + .bss + .stack in bytes")
+    ap.add_argument("--rom-symbol", help="regular expression: a symbol that must be read-only data in ROM")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--machine", default="mps2-an386", help="QEMU board: mps2-an386 (M4) or mps2-an500 (M7)")
     args = ap.parse_args()
     runner = firmware_output.load_runner(args.runner)
 
@@ -73,7 +85,7 @@ def main():
                "--ci-dir", str(args.build_dir / "CMakeFiles" / f"{name}.dir"),
                "--ci-dir", str(args.build_dir / "CMakeFiles" / "ilc_firmware_board.dir"),
                "--indirect", INDIRECT, "--json"]
-        for root in PROGRAM_ROOTS + [FAULT_ROOT, STEP_ROOT]:
+        for root in PROGRAM_ROOTS + [FAULT_ROOT, args.step_root]:
             cmd += ["--root", root]
         report = subprocess.run(cmd, capture_output=True, text=True)
         if report.returncode != 0:
@@ -85,7 +97,7 @@ def main():
         fault = [v["bytes"] for k, v in bounds.items() if "ilc_firmware_fault" in k]
         program = max(v["bytes"] for k, v in bounds.items() if "::step(" not in k and "ilc_firmware_fault" not in k)
 
-        status, out, err = runner.run(elf, args.timeout)
+        status, out, err = runner.run(elf, args.timeout, machine=args.machine)
         try:
             r = firmware_output.parse(out, expect_diagnostics=True) if status == 0 else None
         except ValueError as e:
@@ -116,6 +128,28 @@ def main():
         if r["stack_peak"] > program + PAINT_MARGIN:
             print(f"FAIL {profile}: measured peak above the static bound: the analysis missed a path")
             failures += 1
+        ram = sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".stack", 0)
+        if args.max_ram is not None:
+            verdict = "ok" if ram <= args.max_ram else "FAIL"
+            print(f"{verdict} {profile}: RAM .data + .bss + .stack = {ram} B, limit {args.max_ram} B "
+                  f"(.data + .bss = {sec.get('.data', 0) + sec.get('.bss', 0)} B)")
+            if ram > args.max_ram:
+                failures += 1
+        if args.rom_symbol:
+            symbols = subprocess.run([args.nm, "-S", "-C", str(elf)], check=True, capture_output=True,
+                                     text=True).stdout.splitlines()
+            hits = [l.split(maxsplit=3) for l in symbols if re.search(args.rom_symbol, l)]
+            hits = [h for h in hits if len(h) == 4]
+            if len(hits) != 1:
+                print(f"FAIL {profile}: expected one symbol matching {args.rom_symbol!r}, found {len(hits)}")
+                failures += 1
+            else:
+                address, size, kind, name = int(hits[0][0], 16), int(hits[0][1], 16), hits[0][2], hits[0][3]
+                in_rom = kind in ("r", "R") and address + size <= RAM_ORIGIN
+                print(f"{'ok' if in_rom else 'FAIL'} {profile}: {name} is {size} B of {'read-only' if kind in ('r', 'R') else kind} "
+                      f"data at 0x{address:08x} ({'ROM' if address < RAM_ORIGIN else 'RAM'})")
+                if not in_rom:
+                    failures += 1
     return 1 if failures else 0
 
 

@@ -33,12 +33,13 @@ def main():
     ap.add_argument("--image-dir", required=True, type=pathlib.Path)
     ap.add_argument("--profile", action="append", required=True)
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--machine", default="mps2-an386", help="QEMU board: mps2-an386 (M4) or mps2-an500 (M7)")
     args = ap.parse_args()
     runner = firmware_output.load_runner(args.runner)
 
     failures = 0
     for profile in args.profile:
-        status, fw_out, err = runner.run(args.image_dir / f"ilc_firmware_{profile}.elf", args.timeout)
+        status, fw_out, err = runner.run(args.image_dir / f"ilc_firmware_{profile}.elf", args.timeout, machine=args.machine)
         host = subprocess.run([args.twin, profile], capture_output=True, text=True, timeout=args.timeout)
         if status != 0 or host.returncode != 0:
             print(f"FAIL {profile}: firmware status {status}, host twin status {host.returncode}\n{err}{host.stderr}")

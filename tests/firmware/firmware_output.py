@@ -7,6 +7,8 @@ A run prints (firmware_experiment.cpp):
   result=ok complete_at_trial=<i> first_rms=<float> last_rms=<float>
 and the firmware alone adds diagnostics starting with '#':
   # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b>
+  # model_bytes=<b> model_address=0x<8 hex> data_address=0x<8 hex>   (the M7 image, whose model
+                                                                      is a constant in flash)
 where <float> is 0x<8 hex digits of the IEEE-754 bits>(<d.ddddde+XX>).
 """
 
@@ -21,6 +23,7 @@ TRIAL_RE = re.compile(r"^trial=(\d+) tracked=(\d+) segment_end=(\d+) events=0x([
 HASH_RE = re.compile(r"^table_bytes=(\d+) table_fnv1a64=0x[0-9a-f]{16} state_fnv1a64=0x[0-9a-f]{16}$")
 RESULT_RE = re.compile(rf"^result=ok complete_at_trial=(\d+) first_rms={FLOAT} last_rms={FLOAT}$")
 STACK_RE = re.compile(r"^# stack_peak_bytes=(\d+) stack_size_bytes=(\d+) controller_bytes=(\d+)$")
+MODEL_RE = re.compile(r"^# model_bytes=(\d+) model_address=0x([0-9a-f]{8}) data_address=0x([0-9a-f]{8})$")
 
 WEIGHTS_PER_ROW = 8 + 8 * 9 + 8 * 9 * 6  # n + nL + nLm, constant kernel (no kernel state)
 
@@ -78,8 +81,13 @@ def parse(text, expect_diagnostics):
     if first != result["rms"][0] or last != result["rms"][-1]:
         raise ValueError("first_rms/last_rms differ from the trial lines")
     if expect_diagnostics:
-        if len(diagnostics) != 1 or not STACK_RE.match(diagnostics[0]):
-            raise ValueError(f"expected one stack diagnostic line, got {diagnostics!r}")
+        model = [MODEL_RE.match(l) for l in diagnostics[1:]]
+        if not 1 <= len(diagnostics) <= 2 or not STACK_RE.match(diagnostics[0]) or not all(model):
+            raise ValueError(f"expected a stack diagnostic line (and a model line), got {diagnostics!r}")
+        if model:
+            result["model_bytes"] = int(model[0].group(1))
+            result["model_address"] = int(model[0].group(2), 16)
+            result["data_address"] = int(model[0].group(3), 16)
         s = STACK_RE.match(diagnostics[0])
         result["stack_peak"], result["stack_size"], result["controller_bytes"] = map(int, s.groups())
         if not 0 < result["stack_peak"] < result["stack_size"]:

@@ -1,9 +1,14 @@
-# Bare-metal firmware example: the visual-servoing ILC controller on QEMU's mps2-an386 board
-# (Cortex-M4F), printing over semihosting. See docs/firmware.md.
+# Bare-metal firmware examples: the visual-servoing ILC controller on QEMU's MPS2 boards,
+# printing over semihosting. See docs/firmware.md.
+#   Cortex-M4F, mps2-an386 (toolchain/arm-none-eabi-cortex-m4.cmake): the controller built at
+#     run time through IlcController, model and data in RAM;
+#   Cortex-M7, mps2-an500 (toolchain/arm-none-eabi-cortex-m7.cmake): the paper-size model built
+#     at compile time and kept in flash, only the data in RAM.
 #
 # Two ways to build it, both with a bare-metal toolchain file:
 #   - as part of the whole project:  cmake --preset cortex-m4 && cmake --build --preset cortex-m4
-#     (the top-level CMakeLists.txt adds this directory when ILC_HOSTED is OFF);
+#     (or the cortex-m7 preset; the top-level CMakeLists.txt adds this directory when ILC_HOSTED
+#     is OFF);
 #   - on its own (what tests/firmware does, and what a copied example does):
 #       cmake -S tools/firmware -B build/fw -G Ninja \
 #             --toolchain toolchain/arm-none-eabi-cortex-m4.cmake -DCMAKE_BUILD_TYPE=Release
@@ -11,12 +16,17 @@
 #     elsewhere it uses an installed ilc-servo (find_package(ilc)), or set ILC_SOURCE_DIR.
 #
 # Images (in the build directory):
+#   Cortex-M4 toolchain:
 #   ilc_firmware_small.elf  K = 26 samples; RAM region limited to 192 KB, so the link proves
 #                           the table fits a typical Cortex-M4 part
 #   ilc_firmware_paper.elf  the paper's n=8, m=6, L=9, K=251; needs the board's 4 MB SSRAM
 #   ilc_firmware_fault_probe.elf  crashes on purpose (tests/firmware checks fault reporting)
-# Run: qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none
-#        -semihosting-config enable=on,target=native -kernel ilc_firmware_paper.elf
+#   Cortex-M7 toolchain:
+#   ilc_firmware_m7_paper.elf  the paper's sizes with the model in flash, linked against 2 MB of
+#                           ROM and 1 MiB of RAM (an STM32H743-class part): the link proves
+#                           data + bss + stack fit 1 MiB
+# Run: qemu-system-arm -M mps2-an386 (or mps2-an500) -nographic -monitor none -serial none
+#        -semihosting-config enable=on,target=native -kernel <image>.elf
 cmake_minimum_required(VERSION 3.25)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
@@ -49,10 +59,16 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" OR NOT CMAKE_CXX_COMPILER_ID STREQUA
                       "toolchain/arm-none-eabi-cortex-m4.cmake (got system '${CMAKE_SYSTEM_NAME}', "
                       "compiler '${CMAKE_CXX_COMPILER_ID}')")
 endif()
-if(NOT CMAKE_CXX_FLAGS MATCHES "-mcpu=cortex-m4")
-  # The linker script and startup code are for the mps2-an386 board, a Cortex-M4F.
-  message(STATUS "tools/firmware: the images target the Cortex-M4F board mps2-an386; "
-                 "skipped for flags '${CMAKE_CXX_FLAGS}'")
+# The board follows the CPU: mps2-an386 (Cortex-M4F) or mps2-an500 (Cortex-M7). In QEMU both
+# have ZBT SSRAM1 at 0x00000000 (used as ROM), SSRAM2&3 at 0x20000000 (RAM) and 32 external
+# interrupts, so they share the startup code and the linker script template.
+if(CMAKE_CXX_FLAGS MATCHES "-mcpu=cortex-m4")
+  set(ILC_FIRMWARE_BOARD mps2-an386)
+elseif(CMAKE_CXX_FLAGS MATCHES "-mcpu=cortex-m7")
+  set(ILC_FIRMWARE_BOARD mps2-an500)
+else()
+  message(STATUS "tools/firmware: the images target the Cortex-M4F board mps2-an386 and the "
+                 "Cortex-M7 board mps2-an500; skipped for flags '${CMAKE_CXX_FLAGS}'")
   return()
 endif()
 
@@ -123,6 +139,18 @@ function(ilc_firmware_add_image name)
     COMMAND arm-none-eabi-size "$<TARGET_FILE:${name}>"
     VERBATIM)
 endfunction()
+
+if(ILC_FIRMWARE_BOARD STREQUAL "mps2-an500")
+  # The paper's sizes with the model in flash (constinit, .rodata in ROM) and only the data in
+  # RAM, linked against the memory of an STM32H743-class part: 2 MB of flash, 1 MiB of RAM
+  # (the link fails with "RAM overflow" if .data + .bss + stack do not fit).
+  ilc_firmware_add_image(ilc_firmware_m7_paper
+    SOURCES "${_fw}/src/firmware_m7_experiment.cpp" "${_fw}/src/firmware_m7_main.cpp"
+    ROM_LENGTH 2M RAM_LENGTH 1M STACK_SIZE 16384)
+  # The heap-using probe's object, which the no-heap symbol check must flag.
+  add_library(ilc_firmware_heap_probe_object OBJECT "${_fw}/probes/heap_probe.cpp")
+  return()
+endif()
 
 set(_experiment "${_fw}/src/firmware_experiment.cpp" "${_fw}/src/firmware_main.cpp")
 

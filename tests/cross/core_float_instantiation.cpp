@@ -7,10 +7,20 @@
 
 namespace ilc {
 
-// The paper's visual-servoing configuration (n = 8, m = 6, L = 9, K = 251).
+// The paper's visual-servoing configuration (n = 8, m = 6, L = 9, K = 251), with bounds on
+// every element and with the Jacobian bound pattern (vs::IlcNn), and its model / data split:
+// the model, the data, the algorithms on them and IlcTrainer.
 template class IlcController<float, 8, 6, 251, TaylorBasis<float, 8>, ConstantKernel<float>>;
-// First-order kernel (one state scalar per element).
+template class IlcController<float, 8, 6, 251, TaylorBasis<float, 8>, ConstantKernel<float>,
+                             JacobianTermBounded<8, 6, 9>>;
+template class IlcModel<float, 8, 6, 251, TaylorBasis<float, 8>, ConstantKernel<float>, JacobianTermBounded<8, 6, 9>>;
+template class IlcData<vs::IlcNnModel<float>>;
+template struct IlcAlgorithm<vs::IlcNnModel<float>>;
+template class IlcTrainer<vs::IlcNnModel<float>>;
+// First-order kernel (one state scalar per element), also with compact bounds.
 template class IlcController<float, 8, 6, 32, TaylorBasis<float, 8>, FirstOrderKernel<float>>;
+template class IlcController<float, 8, 6, 32, TaylorBasis<float, 8>, FirstOrderKernel<float>,
+                             JacobianTermBounded<8, 6, 9>>;
 // Gaussian RBF basis and a wide input matrix (n < m: the other branch of the least-norm solver).
 template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4>, ConstantKernel<float>>;
 template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4, false>, FirstOrderKernel<float>>;

@@ -141,11 +141,14 @@ BENCHMARK_TEMPLATE(BM_BroydenStep, double);
 int main(int argc, char** argv) {
   using Cf = ilc::vs::IlcNn<float>;
   using Cd = ilc::vs::IlcNn<double>;
-  std::printf("table sizes for n=8 m=6 L=9 K=251 (%d learned scalars per row):\n", Cd::kWeights);
-  std::printf("  float : table %zu B, bounds %zu B, desired %zu B, whole controller %zu B\n", Cf::table_bytes(),
-              Cf::bounds_bytes(), Cf::trajectory_bytes(), sizeof(Cf));
-  std::printf("  double: table %zu B, bounds %zu B, desired %zu B, whole controller %zu B\n", Cd::table_bytes(),
-              Cd::bounds_bytes(), Cd::trajectory_bytes(), sizeof(Cd));
+  std::printf("sizes for n=8 m=6 L=9 K=251 (%d learned scalars per row, %d of them bounded):\n", Cd::kWeights,
+              Cd::Model::kBounded);
+  std::printf("  float : table %zu B, bounds %zu B, desired %zu B; model %zu B, data %zu B, whole controller %zu B\n",
+              Cf::table_bytes(), Cf::bounds_bytes(), Cf::trajectory_bytes(), sizeof(Cf::Model), sizeof(Cf::Data),
+              sizeof(Cf));
+  std::printf("  double: table %zu B, bounds %zu B, desired %zu B; model %zu B, data %zu B, whole controller %zu B\n",
+              Cd::table_bytes(), Cd::bounds_bytes(), Cd::trajectory_bytes(), sizeof(Cd::Model), sizeof(Cd::Data),
+              sizeof(Cd));
   std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::Broyden<float>),
               sizeof(ilc::vs::Broyden<double>));
   benchmark::Initialize(&argc, argv);

@@ -21,6 +21,8 @@
 #pragma once
 
 #include <array>
+#include <bit>
+#include <cstring>
 
 #include "ilc/core/constant_kernel.hpp"
 #include "ilc/core/finite.hpp"
@@ -72,17 +74,25 @@ inline FinitenessMarker<typename Kernel::Scalar> learn_element(const typename Ke
 // laws (11) and (13) add gain * (-z), which is src - gain * z bit for bit
 // (negation is exact and sign-symmetric, and IEEE subtraction is the addition
 // of the negation). Blocks are walked in whole vectors; the few elements left
-// at a block's end go through the scalar form.
+// at a block's end go through the scalar form. The written values are checked
+// as v - v, which is +0 (all bits zero) for every finite v and NaN for Inf and
+// NaN, ORed into an integer: nonzero exactly when a value was not finite.
+// Returns true when every value written was finite.
 template <typename S, int N, int M, int L>
-FinitenessMarker<S> learn_constant_kernel_simd(const LearningGains<ConstantKernel<S>>& gains, const S* e,
-                                               const S* p, const Vec<S, M>& u, const S* __restrict src,
-                                               S* __restrict dst) noexcept {
+bool learn_constant_kernel_simd(const LearningGains<ConstantKernel<S>>& gains, const S* e, const S* p,
+                                const Vec<S, M>& u, const S* __restrict src, S* __restrict dst) noexcept {
   using Layout = LocalNetworkLayout<N, M, L>;
   using Vs = simd::V<S>;
   using Vu = simd::VU<S>;
+  using U = typename simd::Traits<S>::U;
   constexpr int W = simd::Traits<S>::kLanes;
-  Vu vmarks = simd::finiteness_marker<S>(simd::broadcast(S(0)));
-  FinitenessMarker<S> marks = 0;
+  const auto bits = [](Vs v) noexcept {
+    Vu b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  Vu vmarks = bits(simd::broadcast(S(0)));
+  U marks = 0;
   // (9)/(18): src + F e_j
   {
     const S g = gains.velocity.gain;
@@ -92,13 +102,13 @@ FinitenessMarker<S> learn_constant_kernel_simd(const LearningGains<ConstantKerne
       const int i = Layout::kVelocityOffset + j;
       const Vs v = simd::load(src + i) + gv * simd::load(e + j);
       simd::store(dst + i, v);
-      vmarks |= simd::finiteness_marker<S>(v);
+      vmarks |= bits(v - v);
     }
     for (; j < N; ++j) {
       const int i = Layout::kVelocityOffset + j;
       const S v = src[i] + g * e[j];
       dst[i] = v;
-      marks |= finiteness_marker(v);
+      marks |= std::bit_cast<U>(S(v - v));
     }
   }
   // (11)/(19): src - F_f (e_j phi_c)
@@ -112,12 +122,12 @@ FinitenessMarker<S> learn_constant_kernel_simd(const LearningGains<ConstantKerne
       for (; j + W <= N; j += W) {
         const Vs v = simd::load(src + base + j) - gv * (simd::load(e + j) * pc);
         simd::store(dst + base + j, v);
-        vmarks |= simd::finiteness_marker<S>(v);
+        vmarks |= bits(v - v);
       }
       for (; j < N; ++j) {
         const S v = src[base + j] - g * (e[j] * p[c]);
         dst[base + j] = v;
-        marks |= finiteness_marker(v);
+        marks |= std::bit_cast<U>(S(v - v));
       }
     }
   }
@@ -143,26 +153,26 @@ FinitenessMarker<S> learn_constant_kernel_simd(const LearningGains<ConstantKerne
         const Vs z = (elv * simd::load(u_rep + b)) * simd::load(phi_rep + b);
         const Vs v = simd::load(src + base + b) - gv * z;
         simd::store(dst + base + b, v);
-        vmarks |= simd::finiteness_marker<S>(v);
+        vmarks |= bits(v - v);
       }
       for (; b < B; ++b) {
         const S v = src[base + b] - g * ((el * u_rep[b]) * phi_rep[b]);
         dst[base + b] = v;
-        marks |= finiteness_marker(v);
+        marks |= std::bit_cast<U>(S(v - v));
       }
     }
   }
-  return marks | simd::or_lanes<S>(vmarks);
+  return (marks | simd::or_lanes<S>(vmarks)) == 0;
 }
 #endif  // ILC_CORE_SIMD
 
 }  // namespace detail
 
 // The laws (9)/(11)/(13) for any kernel, element by element (the compiler
-// vectorises the loops where it can). Returns the finiteness markers of
-// everything written.
+// vectorises the loops where it can). Returns true when everything it wrote
+// was finite.
 template <typename Kernel, int N, int M, int L>
-FinitenessMarker<typename Kernel::Scalar> learn_generic(const LearningGains<Kernel>& gains,
+bool learn_generic(const LearningGains<Kernel>& gains,
                                                         const typename Kernel::Scalar* e,
                                                         const typename Kernel::Scalar* p,
                                                         const Vec<typename Kernel::Scalar, M>& u,
@@ -208,7 +218,7 @@ FinitenessMarker<typename Kernel::Scalar> learn_generic(const LearningGains<Kern
         marks |= detail::learn_element<Kernel>(g, base + b, -((el * u_rep[b]) * phi_rep[b]), src, dst, W);
     }
   }
-  return marks;
+  return !marked_non_finite<S>(marks);
 }
 
 // The bounded laws (18)-(20) for one row: reads the row `src` (kWeights
@@ -232,15 +242,14 @@ bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Sc
   S p[L];
   for (int j = 0; j < N; ++j) e[j] = eps(j);
   for (int j = 0; j < L; ++j) p[j] = phi(j);
-  FinitenessMarker<S> marks = 0;
-
+  bool finite = true;
 #if ILC_CORE_SIMD
   if constexpr (std::is_same_v<Kernel, ConstantKernel<S>>) {
-    marks = detail::learn_constant_kernel_simd<S, N, M, L>(gains, e, p, u, src, dst);
+    finite = detail::learn_constant_kernel_simd<S, N, M, L>(gains, e, p, u, src, dst);
   } else
 #endif
   {
-    marks = learn_generic<Kernel, N, M, L>(gains, e, p, u, src, dst);
+    finite = learn_generic<Kernel, N, M, L>(gains, e, p, u, src, dst);
   }
   // The projection (18)-(20) of the bounded elements (project() in the form
   // that compiles to min/max instructions without branches, see projection.hpp).
@@ -250,7 +259,7 @@ bool learn_row(const LearningGains<Kernel>& gains, const Vec<typename Kernel::Sc
     S& v = dst[index[static_cast<std::size_t>(b)]];
     v = project_branchless(v, lo[b], hi[b]);
   }
-  return !marked_non_finite<S>(marks);
+  return finite;
 }
 
 namespace detail {

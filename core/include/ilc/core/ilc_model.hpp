@@ -71,9 +71,7 @@ class IlcModel {
   // --- building the model (all validated; a rejected call changes nothing) ---
 
   Status configure(const Params& p, const BasisParams& bp = BasisParams{}) noexcept {
-    const Status s = p.validate(K);
-    if (!ok(s)) return s;
-    return configure(StoredParams(p), bp);
+    return configure(StoredParams(p), bp);  // the same fields, the same validation
   }
   constexpr Status configure(const StoredParams& p, const BasisParams& bp = BasisParams{}) noexcept {
     const Status s = p.validate(K);

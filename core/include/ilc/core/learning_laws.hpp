@@ -16,7 +16,10 @@
 // where nothing has been applied yet).
 //
 // Every element goes through the same arithmetic whatever the data: the work
-// per row is fixed (kWeights kernel increments and projections).
+// per row is fixed (kWeights kernel increments and projections). This is the
+// reference form, element by element and in place; the controller's step uses
+// learn_row (row_kernels.hpp), which gives the same bits from the old row into
+// a second one and projects only the bound pattern's elements.
 #pragma once
 
 #include "ilc/core/local_network_layout.hpp"

@@ -147,13 +147,14 @@ class ParameterBounds {
   }
 
  private:
+  static_assert(kWeights <= 32767, "slot indices are 16-bit");
   struct SlotTable {
-    std::array<int, static_cast<std::size_t>(kWeights)> table{};
+    std::array<std::int16_t, static_cast<std::size_t>(kWeights)> table{};
   };
   static constexpr SlotTable make_slots() noexcept {
     SlotTable t{};
     for (int e = 0; e < kWeights; ++e) t.table[static_cast<std::size_t>(e)] = -1;
-    for (int i = 0; i < kStored; ++i) t.table[static_cast<std::size_t>(Pattern::element(i))] = i;
+    for (int i = 0; i < kStored; ++i) t.table[static_cast<std::size_t>(Pattern::element(i))] = static_cast<std::int16_t>(i);
     return t;
   }
   static constexpr SlotTable kSlots = make_slots();

@@ -20,8 +20,8 @@
 #                              toolchain/arm-none-eabi-cortex-m7.cmake (fixture of the m7 tests)
 #   firmware_m7_qemu_run       runs on qemu-system-arm -M mps2-an500, exit 0, documented format
 #   firmware_m7_matches_host   image output == its host twin's, bit for bit
-#   firmware_m7_matches_m4_paper  its trial and hash lines == the M4 paper profile's (same
-#                              experiment, model built at run time there)
+#   firmware_m7_matches_runtime_model  its output == the host twin's with the model built by the
+#                              same builder at run time (constant evaluation builds that model)
 #   firmware_m7_no_heap_symbols   no heap symbol in the image; the check flags the heap probe
 #   firmware_m7_stack_and_size static stack bound, step() stack, sections; .data + .bss + stack
 #                              <= 1 MiB; the model is read-only data in ROM
@@ -112,9 +112,9 @@ add_test(NAME firmware_m7_matches_host
   COMMAND Python3::Interpreter "${here}/compare_with_host.py" --runner "${fw_runner}" --machine mps2-an500
           --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>" --image-dir "${fw_m7_build}" --profile m7_paper)
 
-add_test(NAME firmware_m7_matches_m4_paper
-  COMMAND Python3::Interpreter "${here}/compare_m7_with_m4.py" --runner "${fw_runner}" --machine mps2-an500
-          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --m4-twin "$<TARGET_FILE:ilc_firmware_host_twin>")
+add_test(NAME firmware_m7_matches_runtime_model
+  COMMAND Python3::Interpreter "${here}/compare_m7_with_runtime_model.py" --runner "${fw_runner}" --machine mps2-an500
+          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>")
 
 add_test(NAME firmware_m7_no_heap_symbols
   COMMAND Python3::Interpreter "${here}/check_no_heap.py" --elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
@@ -126,7 +126,7 @@ add_test(NAME firmware_m7_stack_and_size
           --max-ram 1048576 --rom-symbol "g_model$")
 
 set_tests_properties(
-  firmware_m7_qemu_run firmware_m7_matches_host firmware_m7_matches_m4_paper firmware_m7_no_heap_symbols
+  firmware_m7_qemu_run firmware_m7_matches_host firmware_m7_matches_runtime_model firmware_m7_no_heap_symbols
   firmware_m7_stack_and_size
   PROPERTIES LABELS "cross" FIXTURES_REQUIRED ilc_firmware_m7_images TIMEOUT 300
              ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

@@ -2,16 +2,30 @@
 // and the same compile-time model, built for the build machine, printing to stdout.
 // tests/firmware compares its output line by line with the image's under QEMU.
 //
-// Usage: ilc_firmware_host_twin_m7 m7_paper   (the profile name, as for ilc_firmware_host_twin)
+// Usage: ilc_firmware_host_twin_m7 m7_paper           the compile-time model, as in the image
+//        ilc_firmware_host_twin_m7 m7_paper_runtime   the same builder run at run time (its margin
+//                                                     read from a volatile, so the compiler cannot
+//                                                     fold it); firmware_m7_matches_runtime_model
+//                                                     requires the image's output from both
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "firmware_m7_experiment.hpp"
+
+// The builder's rejection, reached only when it runs at run time (m7_paper_runtime) and a call
+// it makes is refused; at compile time reaching it is a build error.
+void ilc::firmware::detail::reject(const char* what) {
+  std::fprintf(stderr, "the paper model's builder was refused: %s\n", what);
+  std::exit(3);
+}
 
 namespace {
 
 constinit const ilc::firmware::PaperModel g_model = ilc::firmware::make_paper_model();
 ilc::firmware::PaperData g_data;  // static, like on the target: 517 kB
+ilc::firmware::PaperModel g_runtime_model;
+volatile float g_margin_ratio = 0.5f;
 
 void print_line(const char* line) { std::fputs(line, stdout); }
 
@@ -21,6 +35,10 @@ int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "m7_paper") == 0) {
     return ilc::firmware::run_m7_experiment(g_model, g_data, &print_line);
   }
-  std::fprintf(stderr, "usage: %s m7_paper\n", argc > 0 ? argv[0] : "ilc_firmware_host_twin_m7");
+  if (argc == 2 && std::strcmp(argv[1], "m7_paper_runtime") == 0) {
+    g_runtime_model = ilc::firmware::make_paper_model(g_margin_ratio);
+    return ilc::firmware::run_m7_experiment(g_runtime_model, g_data, &print_line);
+  }
+  std::fprintf(stderr, "usage: %s m7_paper|m7_paper_runtime\n", argc > 0 ? argv[0] : "ilc_firmware_host_twin_m7");
   return 2;
 }

@@ -34,12 +34,9 @@
 #include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/co_simulation.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
+#include "line_sink.hpp"
 
 namespace ilc::firmware {
-
-// Receives one complete output line (ending in '\n'). Called synchronously; the text is only
-// valid during the call.
-using LineSink = void (*)(const char* line);
 
 // Table sizes. The controller's RAM is table + bounds + desired trajectory:
 //   K * (n + nL + nLm) * 4 B * 3 + K * (4n + 1) B  =  K * 6177 B  (float, n=8, m=6, L=9).

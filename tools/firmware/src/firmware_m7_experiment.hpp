@@ -1,14 +1,15 @@
-// The Cortex-M7 image's workload: the paper's experiment (as firmware_experiment.hpp's paper
-// profile: n = 8, m = 6, L = 9, K = 251, float, the paper's parameters, 25 trials against the
-// in-image cell), with the model constant and in flash (paper_model.hpp) and only the data
-// (table, training state) in RAM, trained through ilc::IlcTrainer.
+// The Cortex-M7 image's workload: the paper-size experiment (n = 8, m = 6, L = 9, K = 251, float,
+// the paper's parameters, 25 trials against the in-image cell of paper_cell.hpp, stepped
+// directly: this image shows the model in flash, the M4 image shows the loop over the CANopen
+// master), with the model constant and in flash (paper_model.hpp) and only the data (table,
+// training state) in RAM, trained through ilc::IlcTrainer.
 //
 // Compiled unchanged into the image and into its host twin (tests/firmware); the output has the
-// M4 example's format (tests/firmware/firmware_output.py) with profile=m7_paper, and its trial
-// and hash lines equal the M4 paper image's: same cell, same parameters, same arithmetic.
+// M4 example's format (tests/firmware/firmware_output.py) with profile=m7_paper. Its lines equal
+// those of the same experiment on a model built at run time (the host twin's m7_paper_runtime).
 #pragma once
 
-#include "firmware_experiment.hpp"  // LineSink
+#include "line_sink.hpp"
 #include "paper_model.hpp"
 
 namespace ilc::firmware {

@@ -2,14 +2,14 @@
 // compiler can evaluate it: the model the image keeps in flash (paper_model.hpp) is the
 // demonstration recorded by playing the teacher through this cell, computed at compile time.
 //
-// It is the plant and the teacher of the Cortex-M4 example (firmware_experiment.cpp,
-// VisualServoPlant and teacher_velocity), operation for operation:
+// It is the direct plant and teacher the Cortex-M4 example used before it ran over the CANopen
+// master (now sim::PolynomialServoPlant behind the in-image bus):
 //   x(k+1) = x(k) + tau J(t_k) u(k),   J(t) = (1 + 0.08 t/s) J_a + t J_b,
 // with J u summed as Eigen sums a fixed 8 x 6 matrix times a vector (pairwise halves over the
-// six products: the coefficient-based product) and the teacher's velocities as the same
-// polynomials in s = t / T. tests/firmware checks the M7 image's per-trial output against the
-// M4 paper image's, which builds its model at run time through IlcController: equal bits mean
-// this cell is that cell and the compile-time model is that model.
+// six products: the coefficient-based product) and the teacher's velocities as polynomials in
+// s = t / T. tests/firmware checks the M7 image's output against the same experiment on a
+// model that the same builder made at run time (firmware_m7_matches_runtime_model): equal bits
+// mean the compile-time model is the run-time one.
 //
 // Plain arrays only (Eigen's types are not usable in constant expressions); J is column-major
 // like Eigen's: J(i, j) = J[j * 8 + i].

@@ -34,7 +34,10 @@ namespace detail {
 void reject(const char* what);
 }  // namespace detail
 
-constexpr PaperModel make_paper_model() {
+// `margin` is the bounds' half-width relative to |J| (the paper's experiment: 0.5). A parameter so
+// that a host program can also build the model at run time, from a value the compiler cannot see
+// (tests/firmware compares the two).
+constexpr PaperModel make_paper_model(float margin_ratio = 0.5f) {
   PaperModel model;
   PaperModel::StoredParams params;  // the paper's values (ilc_params.hpp)
   params.length = kPaperSamples;
@@ -50,7 +53,7 @@ constexpr PaperModel make_paper_model() {
     for (int l = 0; l < cell::kN; ++l) {
       for (int c = 0; c < cell::kM; ++c) {
         const float j = cell::at(J, l, c);
-        const float margin = 0.5f * cell::magnitude(j);
+        const float margin = margin_ratio * cell::magnitude(j);
         lower[static_cast<std::size_t>(l * cell::kM + c)] = j - margin;
         upper[static_cast<std::size_t>(l * cell::kM + c)] = j + margin;
       }

@@ -18,7 +18,7 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_training.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
               ${CMAKE_CURRENT_BINARY_DIR}/vcan_${name} ${CMAKE_BINARY_DIR}
               ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf 3 ${reset} --timeout 400)
-    # Alone: the drives' 60 ms RPDO timeout and the 150 ms heartbeat check must
+    # Alone: the 150 ms heartbeat check (and the drives' RPDO timeout, 1 s here) must
     # not depend on other VMs emulating on the same cores.
     set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
   endforeach()

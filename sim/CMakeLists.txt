@@ -58,6 +58,12 @@ add_library(ilc_experiment STATIC
   src/experiment/experiment_session.cpp
   src/experiment/output_directory.cpp
   src/experiment/results_writer.cpp
-  src/experiment/stop_signal.cpp)
+  src/experiment/stop_signal.cpp
+  src/experiment/numeric_csv.cpp
+  src/experiment/teach_geometry.cpp
+  src/experiment/demonstration_file.cpp
+  src/experiment/bounds_file.cpp
+  src/experiment/training_inputs.cpp
+  src/experiment/demonstration_recorder.cpp)
 add_library(ilc::experiment ALIAS ilc_experiment)
 target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc_warnings)

@@ -8,8 +8,8 @@
 namespace ilc::hal {
 namespace {
 
-constexpr bool valid_command(std::uint8_t c) { return c >= 1 && c <= 3; }
-constexpr bool valid_state(std::uint8_t s) { return s <= 3; }
+constexpr bool valid_command(std::uint8_t c) { return c >= 1 && c <= 4; }
+constexpr bool valid_state(std::uint8_t s) { return s <= 4; }
 
 }  // namespace
 

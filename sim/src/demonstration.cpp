@@ -140,6 +140,50 @@ Demonstration Demonstration::record(const DemonstrationSpec& spec, const ImageFe
   return d;
 }
 
+Demonstration Demonstration::with_desired_features(const std::vector<FeatureVector>& x_d) const {
+  if (x_d.size() != x_d_.size()) {
+    throw std::invalid_argument("demonstration: " + std::to_string(x_d.size()) + " recorded samples, expected " +
+                                std::to_string(x_d_.size()));
+  }
+  for (std::size_t k = 0; k < x_d.size(); ++k) {
+    if (!x_d[k].allFinite()) {
+      throw std::invalid_argument("demonstration: recorded sample " + std::to_string(k) + " is not finite");
+    }
+  }
+  Demonstration d = *this;
+  const std::size_t n = x_d.size();
+  d.x_d_ = x_d;
+  for (std::size_t k = 0; k + 1 < n; ++k) d.xdot_d_[k] = (d.x_d_[k + 1] - d.x_d_[k]) / tau_;
+  d.xdot_d_[n - 1] = d.xdot_d_[n - 2];
+  return d;
+}
+
+Demonstration Demonstration::with_jacobian_bounds(const std::vector<ImageJacobian>& lower,
+                                                  const std::vector<ImageJacobian>& upper) const {
+  if (lower.size() != x_d_.size() || upper.size() != x_d_.size()) {
+    throw std::invalid_argument("demonstration: bounds for " + std::to_string(lower.size()) + "/" +
+                                std::to_string(upper.size()) + " samples, expected " + std::to_string(x_d_.size()));
+  }
+  for (std::size_t k = 0; k < lower.size(); ++k) {
+    for (int l = 0; l < kFeatures; ++l) {
+      for (int m = 0; m < kJoints; ++m) {
+        const double lo = lower[k](l, m);
+        const double hi = upper[k](l, m);
+        if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) {
+          throw std::invalid_argument("demonstration: bounds of sample " + std::to_string(k) + ", element (" +
+                                      std::to_string(l + 1) + ", " + std::to_string(m + 1) +
+                                      ") are not finite with lower <= upper");
+        }
+      }
+    }
+  }
+  Demonstration d = *this;
+  d.jacobian_min_ = lower;
+  d.jacobian_max_ = upper;
+  d.given_bounds_ = true;
+  return d;
+}
+
 void Demonstration::check(std::size_t k) const {
   if (k >= x_d_.size()) {
     throw std::out_of_range("demonstration: sample " + std::to_string(k) + " outside 0.." +

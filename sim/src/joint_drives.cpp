@@ -78,6 +78,12 @@ void JointDrives::reset(const JointVector& theta) {
   omega_.setZero();
 }
 
+void JointDrives::follow(const JointVector& theta, const JointVector& omega) {
+  if (!omega.allFinite()) throw std::invalid_argument("drives: followed rates are not finite");
+  reset(theta);  // checks theta (state unchanged on error)
+  omega_ = omega;
+}
+
 DriveStepReport JointDrives::step(const JointVector& u, double dt) {
   if (!u.allFinite()) throw std::invalid_argument("drives: velocity set-point is not finite");
   if (!std::isfinite(dt) || !(dt > 0.0)) throw std::invalid_argument("drives: hold time dt must be finite and > 0");

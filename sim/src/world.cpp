@@ -31,10 +31,32 @@ void World::reset_trial(std::uint64_t trial_index) {
   drives_.reset(start);
   pending_setpoint_.setZero();  // the drives latched nothing before the trial: they stand still
   trial_ = trial_index;
+  demonstrating_ = false;
   sample_ = 0;
   time_ = 0.0;
   refresh_pose();
   camera_.reset(truth_, Xoshiro256StarStar::for_stream(config_.seed, trial_index, kNoiseStream));
+}
+
+void World::start_demonstration() {
+  drives_.reset(demonstration_.theta_d(0));
+  pending_setpoint_.setZero();
+  demonstrating_ = true;
+  sample_ = 0;
+  time_ = 0.0;
+  refresh_pose();
+  camera_.reset(truth_, Xoshiro256StarStar::for_stream(config_.seed, 0, kTeachStream));
+}
+
+void World::advance_demonstration() {
+  const std::size_t last = demonstration_.samples() - 1;
+  const std::size_t next = sample_ + 1 < last ? static_cast<std::size_t>(sample_ + 1) : last;
+  const bool moving = sample_ + 1 <= last;
+  drives_.follow(demonstration_.theta_d(next), moving ? demonstration_.theta_dot_d(next) : JointVector::Zero());
+  ++sample_;
+  time_ += config_.tau;
+  refresh_pose();
+  camera_.capture(truth_);
 }
 
 DriveStepReport World::apply_joint_velocity(const JointVector& u) { return apply_joint_velocity(u, config_.tau); }

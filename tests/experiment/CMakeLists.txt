@@ -4,14 +4,14 @@ if(NOT TARGET ilc_experiment)
   return()
 endif()
 add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
-               test_output_directory.cpp)
+               test_output_directory.cpp test_teach_files.cpp)
 target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
 # The same claims over the CANopen master and the in-process loopback cell (what tools/demo runs).
 add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp
-               test_experiment_real_cell.cpp)
+               test_experiment_real_cell.cpp test_teach_bus.cpp)
 target_link_libraries(test_experiment_bus PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)

@@ -170,12 +170,12 @@ std::vector<Encoded> encode_round(Generator& g) {
     if (must(f.ok(), "CameraFeaturesFd")) out.push_back({"CameraFeaturesFd", f.value(), features_signals(cf)});
   }
   {
-    const TrialControl tc{static_cast<std::uint16_t>(g.below(65536)), static_cast<d::TrialCommand>(1 + g.below(3))};
+    const TrialControl tc{static_cast<std::uint16_t>(g.below(65536)), static_cast<d::TrialCommand>(1 + g.below(4))};
     auto f = encode_trial_control(tc);
     if (must(f.ok(), "TrialControl")) {
       out.push_back({"TrialControl", f.value(), {{"TrialIndex", tc.trial_index}, {"Command", static_cast<double>(tc.command)}}});
     }
-    const TrialStatus ts{static_cast<std::uint16_t>(g.below(65536)), static_cast<d::TrialState>(g.below(4))};
+    const TrialStatus ts{static_cast<std::uint16_t>(g.below(65536)), static_cast<d::TrialState>(g.below(5))};
     auto s = encode_trial_status(ts);
     if (must(s.ok(), "TrialStatus")) {
       out.push_back({"TrialStatus", s.value(), {{"TrialIndex", ts.trial_index}, {"State", static_cast<double>(ts.state)}}});

@@ -409,7 +409,8 @@ TEST(CameraFeatureAssembler, CollectsFourPointsOfOneSync) {
 // ------------------------------------------------------------------ trial control / status
 
 TEST(TrialCodec, RoundTripAndRejections) {
-  for (auto cmd : {d::TrialCommand::ResetWorld, d::TrialCommand::StartTrial, d::TrialCommand::StopTrial}) {
+  for (auto cmd : {d::TrialCommand::ResetWorld, d::TrialCommand::StartTrial, d::TrialCommand::StopTrial,
+                   d::TrialCommand::PlayDemonstration}) {
     for (std::uint16_t trial : {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{65535}}) {
       auto f = encode_trial_control({trial, cmd});
       ASSERT_TRUE(f.ok());
@@ -417,23 +418,27 @@ TEST(TrialCodec, RoundTripAndRejections) {
       EXPECT_EQ(decode_trial_control(f.value()).value(), (TrialControl{trial, cmd}));
     }
   }
-  for (auto st : {d::TrialState::Idle, d::TrialState::Resetting, d::TrialState::Ready, d::TrialState::Running}) {
+  for (auto st : {d::TrialState::Idle, d::TrialState::Resetting, d::TrialState::Ready, d::TrialState::Running,
+                  d::TrialState::Demonstrating}) {
     auto f = encode_trial_status({300, st});
     ASSERT_TRUE(f.ok());
     EXPECT_EQ(f.value().id(), 0x191U);
     EXPECT_EQ(decode_trial_status(f.value()).value(), (TrialStatus{300, st}));
   }
   EXPECT_EQ(encode_trial_control({1, static_cast<d::TrialCommand>(0)}).status(), CodecStatus::kOutOfRange);
-  EXPECT_EQ(encode_trial_status({1, static_cast<d::TrialState>(4)}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_trial_control({1, static_cast<d::TrialCommand>(5)}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_trial_status({1, static_cast<d::TrialState>(5)}).status(), CodecStatus::kOutOfRange);
   const CanFrame ctl = encode_trial_control({7, d::TrialCommand::ResetWorld}).value();
   EXPECT_EQ(decode_trial_control(with_id(ctl, 0x210)).status(), CodecStatus::kWrongId);
   EXPECT_EQ(decode_trial_control(with_length(ctl, 2)).status(), CodecStatus::kWrongLength);
-  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 4)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 5)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_trial_control(with_byte(ctl, 2, 0)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(ctl, [](const CanFrame& f) { return decode_trial_control(f).status(); });
   const CanFrame st = encode_trial_status({7, d::TrialState::Ready}).value();
   EXPECT_EQ(decode_trial_status(with_id(st, 0x211)).status(), CodecStatus::kWrongId);
   EXPECT_EQ(decode_trial_status(with_length(st, 4)).status(), CodecStatus::kWrongLength);
   EXPECT_EQ(decode_trial_status(with_byte(st, 2, 9)).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(decode_trial_status(with_byte(st, 2, 5)).status(), CodecStatus::kOutOfRange);
   expect_format_rejections(st, [](const CanFrame& f) { return decode_trial_status(f).status(); });
 }
 

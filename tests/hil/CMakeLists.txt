@@ -23,6 +23,14 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
     set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
   endforeach()
 
+  # Teach over the bus: ilc-sim plays the teacher, ilc-train --record-demo records it
+  # over vcan0, ilc-train --demo trains from the file (2 trials, one VM boot).
+  add_test(NAME hil.vcan.record_then_train
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_teach.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+            ${CMAKE_CURRENT_BINARY_DIR}/vcan_record_then_train ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf 2 --timeout 400)
+  set_tests_properties(hil.vcan.record_then_train PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
+
   # Smoke run of the latency benchmark: only that its report is produced and well-formed.
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)

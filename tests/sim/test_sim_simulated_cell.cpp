@@ -181,6 +181,48 @@ TEST_F(Cell, RejectsSetpointsComputedForAnotherSync) {
   EXPECT_EQ(nodes().drive(0).commanded_velocity(), 0.0);
 }
 
+// The world node plays the teacher (docs/teach.md): PlayDemonstration is
+// answered Demonstrating, the first SYNC reports the teacher's sample 0 and
+// each later one the next sample, whatever the drives command; the camera's
+// points are the demonstration's x_d(k) within the PDO's half LSB; StartTrial
+// is refused meanwhile, StopTrial ends it, ResetWorld returns to a trial.
+TEST_F(Cell, PlaysTheDemonstrationOneSamplePerSync) {
+  (void)run();
+  (void)nmt(dict::NmtCommand::Start);
+  const auto ack = of_kind(trial(3, dict::TrialCommand::PlayDemonstration), hal::MessageKind::TrialStatus);
+  ASSERT_EQ(ack.size(), 1u);
+  EXPECT_EQ(hal::decode_trial_status(ack[0]).value(), (hal::TrialStatus{3, dict::TrialState::Demonstrating}));
+  EXPECT_EQ(nodes().counters().demonstrations, 1u);
+  EXPECT_TRUE(world_.demonstrating());
+  const ilc::sim::Demonstration& demo = world_.demonstration();
+  hal::SyncCounter c;
+  for (std::size_t k = 0; k < 12; ++k) {
+    const auto replies = sync(c);
+    EXPECT_EQ(world_.sample_index(), k);
+    const auto cam = of_kind(replies, hal::MessageKind::CameraPoint);
+    ASSERT_EQ(cam.size(), 4u);
+    for (std::size_t p = 0; p < 4; ++p) {
+      const auto pt = hal::decode_camera_point(cam[p], p, c).value();
+      EXPECT_NEAR(pt.u, demo.x_d(k)(2 * static_cast<int>(p)), 0.5e-9 + 1e-15) << "sample " << k;
+      EXPECT_NEAR(pt.v, demo.x_d(k)(2 * static_cast<int>(p) + 1), 0.5e-9 + 1e-15) << "sample " << k;
+    }
+    EXPECT_NEAR(feedback_position(replies, 2, c), demo.theta_d(k)(1), 1e-6);
+    setpoints(1.5, c);  // the drives' set-points do not move the teacher's arm
+    c = c.next();
+  }
+  const auto refused = of_kind(trial(3, dict::TrialCommand::StartTrial), hal::MessageKind::TrialStatus);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(hal::decode_trial_status(refused[0]).value().state, dict::TrialState::Demonstrating);
+  const auto stop = of_kind(trial(3, dict::TrialCommand::StopTrial), hal::MessageKind::TrialStatus);
+  ASSERT_EQ(stop.size(), 1u);
+  EXPECT_EQ(hal::decode_trial_status(stop[0]).value(), (hal::TrialStatus{3, dict::TrialState::Idle}));
+  (void)sync(c);
+  EXPECT_EQ(world_.sample_index(), 11u) << "a stopped demonstration must not move";
+  (void)trial(0, dict::TrialCommand::ResetWorld);
+  EXPECT_FALSE(world_.demonstrating());
+  EXPECT_EQ(world_.sample_index(), 0u);
+}
+
 TEST_F(Cell, FirstSyncOfATrialReportsSampleZeroAndResetIsIdempotent) {
   operational_trial();
   hal::SyncCounter c;

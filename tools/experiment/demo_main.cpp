@@ -16,9 +16,11 @@
 #include <vector>
 
 #include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/stop_signal.hpp"
+#include "ilc/experiment/training_inputs.hpp"
 
 namespace ie = ilc::experiment;
 
@@ -40,6 +42,10 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                    moves it back through the drives, as on a real cell (no world node)\n"
       "  --log FILE        with --plant bus: candump -L format log of all bus traffic (whole\n"
       "                    records only, also when the run is interrupted)\n"
+      "  --record-demo FILE  record a demonstration instead of training (docs/teach.md): the\n"
+      "                    in-process cell plays the teacher (world node PlayDemonstration), the\n"
+      "                    controller records the camera's features from the bus at the SYNC rate\n"
+      "                    and writes FILE (t_s,u1_px,...,v4_px); train from it with --demo FILE\n"
       "  --quiet           no per-trial progress lines\n"
       "  --help            this text\n\n"
       "The output directory is locked while a run uses it (a second run on it is refused), and\n"
@@ -65,7 +71,7 @@ int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions options;
   bool quiet = false, over_bus = true, world_node = true;
-  std::string log_path;
+  std::string log_path, record_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -88,6 +94,8 @@ int main(int argc, char** argv) {
         world_node = r == "world";
       } else if (a == "--log") {
         log_path = value();
+      } else if (a == "--record-demo") {
+        record_path = value();
       } else if (!options.consume(argc, argv, i)) {
         return fail("unknown option '" + a + "' (see --help)");
       }
@@ -97,6 +105,27 @@ int main(int argc, char** argv) {
   }
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
+  if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
+    if (!over_bus || !world_node)
+      return fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
+    if (!log_path.empty()) return fail("--record-demo does not take --log");
+    ie::install_stop_handlers();
+    try {
+      const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+      ilc::sim::InProcessCell cell(wc);
+      if (!cell.bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
+      const auto features = ie::record_demonstration_in_process(cell, wc.samples, &ie::stop_flag());
+      cell.shut_down();
+      ie::write_demonstration_file(record_path, features, wc.tau, wc.camera);
+      if (!quiet) std::printf("ilc-demo: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
+    } catch (const ie::OutputError& e) {
+      return fail(e.what(), kExitOutput);
+    } catch (const std::exception& e) {
+      return fail(ie::stop_signal() != 0 ? std::string("stopped by ") + ie::stop_signal_name() + ": " + e.what() : e.what(),
+                  ie::stop_signal() != 0 ? 128 + ie::stop_signal() : 2);
+    }
+    return 0;
+  }
 
   // Locked from here to the end: a second run on the same directory is refused now.
   std::unique_ptr<ie::OutputDirectory> out;
@@ -110,7 +139,9 @@ int main(int argc, char** argv) {
   try {
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
-    ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+    const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, world.demonstration());  // docs/teach.md
+    if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
+    ie::ExperimentRunner runner(cfg, trained, world.model());
     runner.set_stop_flag(&ie::stop_flag());
     runner.prepare_all();  // O(K) configuration before anything runs
     int complete_trials = 0;

@@ -16,9 +16,11 @@
 #include "ilc/canopen/cell_hardware.hpp"
 #include "ilc/canopen/describe.hpp"
 #include "ilc/canopen/return_move.hpp"
+#include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/stop_signal.hpp"
+#include "ilc/experiment/training_inputs.hpp"
 #include "ilc/hal/clock.hpp"
 #include "ilc/hal/logging_bus.hpp"
 #include "ilc/hal/loopback_bus.hpp"
@@ -59,6 +61,11 @@ void usage(const ie::ExperimentConfig& defaults) {
       "  --timing FILE        the loop's per-cycle records as CSV (SYNC -> replies, read, update,\n"
       "                       write, wake-up, jitter; tools/hil-bench)\n"
       "  --sim-timing FILE    with --loopback: the drives' view, SYNC -> last set-point, CSV\n"
+      "  --record-demo FILE   record a demonstration instead of training (docs/teach.md): with the\n"
+      "                       world node the cell plays the teacher (TrialControl PlayDemonstration),\n"
+      "                       on a real cell (--reset drives) the teacher moves the cube meanwhile;\n"
+      "                       the camera's features at the SYNC rate for K samples go to FILE\n"
+      "                       (t_s,u1_px,...,v4_px); train from it with --demo FILE\n"
       "  --quiet              no per-trial progress lines\n"
       "  --help               this text\n\n"
       "experiment (as ilc-demo):\n%s\n"
@@ -68,7 +75,8 @@ void usage(const ie::ExperimentConfig& defaults) {
       "the drives are stopped and the network put to pre-operational, the log is completed,\n"
       "the results are not written (the directory keeps what it had). During bring-up the\n"
       "signal takes effect when bring-up ends (at most --bringup-timeout).\n\n"
-      "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts) or the\n"
+      "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts, a recording\n"
+      "cut short) or the\n"
       "cell runs another world configuration than this one (checked at every trial's start),\n"
       "2 bad option or configuration, 3 the network could not be brought up, 4 the results,\n"
       "the log or a timing file could not be written or the output directory is in use,\n"
@@ -124,7 +132,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path;
+  std::string iface, log_path, timing_path, sim_timing_path, record_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -159,6 +167,8 @@ int main(int argc, char** argv) {
         timing_path = value();
       } else if (a == "--sim-timing") {
         sim_timing_path = value();
+      } else if (a == "--record-demo") {
+        record_path = value();
       } else if (a == "--quiet") {
         quiet = true;
       } else if (!experiment_options.consume(argc, argv, i)) {
@@ -171,12 +181,18 @@ int main(int argc, char** argv) {
   if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
   if (!sim_timing_path.empty() && !loopback) return fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
+  if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
+    return fail("--record-demo does not take --timing or --sim-timing");
+  // The simulator's truth is no bound for a real cell (docs/teach.md).
+  if (!cfg.demo_features_file.empty() && ie::bounds_from_simulator(cfg) && !world_node && !loopback)
+    return fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
+                "bounds.file = FILE; the simulator's truth exists only in simulation");
   if (period > 0) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
 
   // Locked from here to the end: a second run on the same directory is refused now.
   std::unique_ptr<ie::OutputDirectory> out;
   try {
-    out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
+    if (record_path.empty()) out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);  // a recording writes FILE only
   } catch (const ie::OutputError& e) {
     return fail(e.what(), kExitOutput);
   }
@@ -190,9 +206,10 @@ int main(int argc, char** argv) {
     // Everything slow is done before any socket is open: the controllers' O(K)
     // configuration would keep the loop from serving the bus.
     const ilc::sim::World reference(ie::world_config_for(cfg));  // demonstration + kinematics for reporting
-    ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, reference.demonstration());  // docs/teach.md
+    ie::ExperimentRunner runner(cfg, trained, reference.model());
     runner.set_stop_flag(&ie::stop_flag());
-    runner.prepare_all();
+    if (record_path.empty()) runner.prepare_all();
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
     const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
@@ -245,6 +262,41 @@ int main(int argc, char** argv) {
       std::printf("ilc-train: drives 1-6, camera 0x10%s operational; period %s\n",
                   world_node ? ", world 0x11" : " (reset through the drives)",
                   period > 0 ? (std::to_string(period / ilc::loop::kNanosPerMilli) + " ms").c_str() : "lockstep");
+
+    if (!record_path.empty()) {  // teach: record, write, done
+      ilc::loop::ExecutorConfig executor;
+      executor.period = period > 0 ? period : hal::dict::kControlPeriod;
+      executor.start_delay = period > 0 ? period : 0;
+      executor.stop_flag = &ie::stop_flag();
+      master->clear_fault();
+      auto fault = [&] { return co::describe(master->fault()); };
+      std::vector<ilc::sim::FeatureVector> features;
+      try {
+        if (period > 0) {
+          ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
+          features = ie::record_demonstration(hardware, trigger, executor, reference.config().samples, fault);
+        } else {
+          ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
+          features = ie::record_demonstration(hardware, trigger, executor, reference.config().samples, fault);
+        }
+      } catch (const std::runtime_error& e) {
+        hardware.shut_down();
+        if (cell_thread) cell_thread->stop();
+        if (ie::stop_signal() != 0) {
+          std::fprintf(stderr, "ilc-train: stopped by %s: %s; nothing written\n", ie::stop_signal_name(), e.what());
+          return 128 + ie::stop_signal();
+        }
+        return fail(std::string(e.what()) + "; nothing written", 1);
+      }
+      hardware.shut_down();
+      if (cell_thread) cell_thread->stop();
+      ie::write_demonstration_file(record_path, features, reference.config().tau, reference.config().camera);
+      if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
+        return fail("the demonstration is written, the log " + log_path + " is not complete", kExitOutput);
+      if (!quiet) std::printf("ilc-train: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
+      return 0;
+    }
+    if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
 
     bool bus_failed = false;
     auto on_trial = [&](const ie::TrialResult& r) {

@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+#include "ilc/experiment/bounds_file.hpp"
+#include "ilc/experiment/demonstration_file.hpp"
 #include "ilc/sim/pinhole_camera.hpp"
 #include "ilc/sim/teacher_csv.hpp"
 
@@ -303,6 +305,42 @@ const std::map<std::string, Key>& keys() {
       {"bounds.fraction", {"half-width of the Jacobian bounds (23), relative",
                            [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 10, c.bound_fraction); },
                            [](const ExperimentConfig& c) { return num(c.bound_fraction); }}},
+      {"demo.features", {"train from a recorded demonstration: a CSV file 't_s,u1_px,...,v4_px', one row per sample "
+                         "in pixels (docs/teach.md; --record-demo writes one); empty = the simulator's internal recording",
+                         [](ExperimentConfig& c, const std::string& v) {
+                           if (v.empty()) {
+                             c.demo_features_file.clear();
+                             c.recorded_demonstration.reset();
+                             return std::string{};
+                           }
+                           try {
+                             c.recorded_demonstration = std::make_shared<const RecordedDemonstration>(
+                                 read_demonstration_file(v, builtin_teach_geometry()));
+                           } catch (const std::exception& e) {
+                             return std::string(e.what());
+                           }
+                           c.demo_features_file = v;
+                           return std::string{};
+                         },
+                         [](const ExperimentConfig& c) { return c.demo_features_file; }}},
+      {"bounds.file", {"the bounds (23) from a CSV file 'k,lo_u1_q1,...,hi_v4_q6' [px/rad], one row per sample "
+                       "(docs/teach.md); empty = the simulator's truth with bounds.fraction (simulation only)",
+                       [](ExperimentConfig& c, const std::string& v) {
+                         if (v.empty()) {
+                           c.bounds_file.clear();
+                           c.bounds_table.reset();
+                           return std::string{};
+                         }
+                         try {
+                           c.bounds_table =
+                               std::make_shared<const JacobianBoundsTable>(read_bounds_file(v, builtin_teach_geometry()));
+                         } catch (const std::exception& e) {
+                           return std::string(e.what());
+                         }
+                         c.bounds_file = v;
+                         return std::string{};
+                       },
+                       [](const ExperimentConfig& c) { return c.bounds_file; }}},
       {"out_dir", {"output directory",
                    [](ExperimentConfig& c, const std::string& v) { if (v.empty()) return std::string("empty path"); c.out_dir = v; return std::string{}; },
                    [](const ExperimentConfig& c) { return c.out_dir; }}},

@@ -26,7 +26,8 @@ bool ExperimentOptions::consume(int argc, char** argv, int& i) {
   };
   static const std::pair<const char*, const char*> kShortcuts[] = {
       {"--trials", "trials"},        {"--out", "out_dir"},  {"--noise-px", "sim.noise_px"},
-      {"--latency", "sim.latency_frames"}, {"--seed", "sim.seed"}, {"--methods", "methods"}};
+      {"--latency", "sim.latency_frames"}, {"--seed", "sim.seed"}, {"--methods", "methods"},
+      {"--demo", "demo.features"}, {"--bounds", "bounds.file"}};
   if (a == "--config") {
     config_file_ = value();
     return true;
@@ -70,7 +71,9 @@ const char* ExperimentOptions::help() {
          "  --noise-px X      shortcut for --set sim.noise_px=X\n"
          "  --latency N       shortcut for --set sim.latency_frames=N\n"
          "  --seed N          shortcut for --set sim.seed=N\n"
-         "  --methods LIST    shortcut for --set methods=LIST (ilc,broyden)\n";
+         "  --methods LIST    shortcut for --set methods=LIST (ilc,broyden)\n"
+         "  --demo FILE       shortcut for --set demo.features=FILE (train from a recorded demonstration)\n"
+         "  --bounds FILE     shortcut for --set bounds.file=FILE (the bounds (23) from a file)\n";
 }
 
 }  // namespace ilc::experiment

@@ -148,8 +148,13 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
     }
     for (int l = 0; l < kN; ++l)
       for (int m = 0; m < kM; ++m) {
-        lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
-        hi.W_l[l](0, m) = J(l, m) + config_.bound_fraction * std::abs(J(l, m));
+        if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
+          lo.W_l[l](0, m) = demo_.jacobian_min(uk)(l, m);
+          hi.W_l[l](0, m) = demo_.jacobian_max(uk)(l, m);
+        } else {  // the simulator's truth
+          lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
+          hi.W_l[l](0, m) = J(l, m) + config_.bound_fraction * std::abs(J(l, m));
+        }
         w.W_l[l](0, m) = lo.W_l[l](0, m);  // initial weights: the minimum bound
       }
     check(c->set_row_bounds(k, lo, hi), "ILC set_row_bounds");
@@ -173,11 +178,19 @@ void configure_broyden(const ExperimentConfig& config_, const sim::Demonstration
     const auto uk = static_cast<std::size_t>(k);
     check(b->set_desired(k, demo_.x_d(uk)), "Broyden set_desired");
     const auto& J = demo_.jacobian(uk);
-    check(b->set_bounds(k, J - config_.bound_fraction * J.cwiseAbs(), J + config_.bound_fraction * J.cwiseAbs()),
-          "Broyden set_bounds");
+    if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
+      check(b->set_bounds(k, demo_.jacobian_min(uk), demo_.jacobian_max(uk)), "Broyden set_bounds");
+    } else {
+      check(b->set_bounds(k, J - config_.bound_fraction * J.cwiseAbs(), J + config_.bound_fraction * J.cwiseAbs()),
+            "Broyden set_bounds");
+    }
   }
-  const auto& J0 = demo_.jacobian(0);
-  check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");
+  if (demo_.has_given_bounds()) {
+    check(b->set_jacobian(demo_.jacobian_min(0)), "Broyden set_jacobian");
+  } else {
+    const auto& J0 = demo_.jacobian(0);
+    check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/training_inputs.hpp"
 #include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/manual_clock.hpp"
 
@@ -89,6 +90,7 @@ std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, con
       out.add("errors_" + nr.method + "_" + std::to_string(t) + ".csv",
               errors_csv(nr.run.trials[static_cast<std::size_t>(t - 1)]));
   out.add("trials.csv", trials_csv(runs));
+  out.add("training_inputs.txt", training_inputs_text(cfg));  // which desired trajectory and bounds (docs/teach.md)
   out.add("demonstration.csv", demonstration_csv(reference.demonstration(), reference.config().camera.pixel_pitch));
   const std::string summary = summary_table(runs, cfg);
   out.add("summary.txt", summary);

@@ -25,7 +25,9 @@
 //                   set-points with the fault-reset bit, one more SYNC); with the
 //                   world node prepare_trial(i) then sends TrialControl
 //                   ResetWorld{i} -> Ready{i}, StartTrial{i} -> Running{i}, and
-//                   end_trial() StopTrial{i} -> Idle (world node only).
+//                   end_trial() StopTrial{i} -> Idle (world node only);
+//                   prepare_demonstration(i) instead starts a recording of
+//                   the teacher (PlayDemonstration{i} -> Demonstrating{i}).
 //
 // Waiting is the bus's: receive() with a timeout up to the master's next timer
 // (a socket's ppoll, or a simulated bus that advances simulated time), so the
@@ -193,6 +195,25 @@ class CellHardware {
     }
     first_setpoint_ = true;
     ++counters_.trials_prepared;
+    return loop::HardwareStatus::kOk;
+  }
+
+  // ---- recording a demonstration (docs/teach.md) ------------------------
+
+  // Before the cycles that record the teacher's motion: the network
+  // operational and the drives recovered as for a trial; with the world node,
+  // TrialControl PlayDemonstration{index} -> Demonstrating{index}: the
+  // simulated world plays the teacher from the next SYNC on. Without it
+  // nothing is sent (a real cell: the teacher moves the cube in front of the
+  // camera while the master records). The recording's set-points are halt
+  // (image().halt); end_trial() ends it (StopTrial -> Idle).
+  loop::HardwareStatus prepare_demonstration(std::uint16_t index) noexcept {
+    if (!ensure_operational()) return loop::HardwareStatus::kError;
+    trial_ = index;
+    if (config_.world_node &&
+        !trial_request(hal::dict::TrialCommand::PlayDemonstration, hal::dict::TrialState::Demonstrating))
+      return loop::HardwareStatus::kError;
+    first_setpoint_ = true;
     return loop::HardwareStatus::kOk;
   }
 

@@ -199,6 +199,11 @@ enum class TrialCommand : std::uint8_t {
   ResetWorld = 1,  // put arm, cube and camera back to the trial's initial state
   StartTrial = 2,  // world starts running (the controller begins SYNCing)
   StopTrial = 3,   // world holds still (end of trial / abort)
+  // The world plays the teacher: the arm (holding the cube) is put at the
+  // demonstration's start and, from the second SYNC on, each SYNC moves it one
+  // sample along the teacher's motion, whatever the drives command; the camera
+  // reports what it sees (a recording over the bus, docs/teach.md).
+  PlayDemonstration = 4,
 };
 
 // ---------------------------------------------------------------- trial status: TPDO1 of the world node (0x191, DLC 3)
@@ -209,6 +214,7 @@ enum class TrialState : std::uint8_t {
   Resetting = 1,  // reset in progress
   Ready = 2,      // reset done: initial state reached for this trial index
   Running = 3,
+  Demonstrating = 4,  // PlayDemonstration acknowledged: the world moves along the teacher's motion
 };
 
 }  // namespace ilc::hal::dict

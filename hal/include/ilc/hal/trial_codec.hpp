@@ -1,7 +1,7 @@
 // Trial control between trials of the experiment (see dictionary.hpp for why this
 // is a PDO pair with the world node rather than NMT reset-node).
-//   TrialControl: RPDO1 of the world node, COB-ID 0x211, DLC 3: u16 trial index, u8 command (1..3)
-//   TrialStatus:  TPDO1 of the world node, COB-ID 0x191, DLC 3: u16 trial index, u8 state (0..3)
+//   TrialControl: RPDO1 of the world node, COB-ID 0x211, DLC 3: u16 trial index, u8 command (1..4)
+//   TrialStatus:  TPDO1 of the world node, COB-ID 0x191, DLC 3: u16 trial index, u8 state (0..4)
 #pragma once
 
 #include <cstdint>

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@
 #include "ilc/sim/world_config.hpp"
 
 namespace ilc::experiment {
+
+struct RecordedDemonstration;  // demonstration_file.hpp
+struct JacobianBoundsTable;    // bounds_file.hpp
 
 enum class KernelChoice { kConstant, kFirstOrder };
 enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights, kDesiredVelocityOffset };
@@ -79,6 +83,11 @@ struct ExperimentConfig {
   sim::Transport transport = sim::Transport::kIdeal;
   sim::DemonstrationLatency demonstration_latency = sim::DemonstrationLatency::kCamera;
   std::string out_dir = "out/demo";
+  // Teaching (docs/teach.md, training_inputs.hpp): read and checked when the key is set.
+  std::string demo_features_file;  // demo.features: a recorded demonstration; empty = the simulator's recording
+  std::shared_ptr<const RecordedDemonstration> recorded_demonstration;
+  std::string bounds_file;  // bounds.file: the bounds (23); empty = the simulator's truth (bounds.fraction)
+  std::shared_ptr<const JacobianBoundsTable> bounds_table;
 };
 
 // Apply one `key = value` setting; returns an empty string on success or the

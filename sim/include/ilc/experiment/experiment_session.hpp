@@ -1,7 +1,8 @@
 // What ilc-demo and ilc-train share around the ExperimentRunner: the simulated
 // world's configuration taken from the experiment's, running the configured
 // methods with progress lines, and writing the result files (trials.csv,
-// errors_<method>_<trial>.csv, demonstration.csv, summary.txt) under out_dir.
+// errors_<method>_<trial>.csv, demonstration.csv, summary.txt,
+// training_inputs.txt) under out_dir.
 #pragma once
 
 #include <functional>

@@ -78,6 +78,21 @@ class Demonstration {
   static Demonstration record(const DemonstrationSpec& spec, const ImageFeatureModel& model, double tau, int samples,
                               double jacobian_bound_fraction, int recording_latency_frames = 0);
 
+  // A recorded demonstration in place of the simulator's (docs/teach.md): a
+  // copy of this one whose desired features x_d(k) are `x_d` (k = 0..K-1;
+  // xdot_d recomputed from them the same way), the ground truth (joints,
+  // corners, J) kept for reporting. Throws std::invalid_argument for another
+  // number of samples or a non-finite feature (naming the sample).
+  Demonstration with_desired_features(const std::vector<FeatureVector>& x_d) const;
+  // A copy whose bounds (23) are the given ones (a bounds file) instead of
+  // J(k) -+ fraction |J(k)|; has_given_bounds() is then true, and the
+  // controllers take jacobian_min/jacobian_max as they are. Throws
+  // std::invalid_argument for another number of samples, a non-finite bound
+  // or a lower bound above its upper one (naming the sample and element).
+  Demonstration with_jacobian_bounds(const std::vector<ImageJacobian>& lower,
+                                     const std::vector<ImageJacobian>& upper) const;
+  bool has_given_bounds() const { return given_bounds_; }
+
   std::size_t samples() const { return x_d_.size(); }  // K
   double tau() const { return tau_; }
   double time(std::size_t k) const;  // k tau
@@ -107,6 +122,7 @@ class Demonstration {
   double tau_ = 0.0;
   double bound_fraction_ = 0.0;
   int recording_latency_ = 0;
+  bool given_bounds_ = false;
   std::vector<FeatureVector> x_d_;
   std::vector<FeatureVector> xdot_d_;
   std::vector<JointVector> theta_d_;

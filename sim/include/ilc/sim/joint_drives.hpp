@@ -50,6 +50,11 @@ class JointDrives {
   // not finite or outside the joint limits; state unchanged then).
   void reset(const JointVector& theta);
 
+  // The arm moved from outside (the teacher guiding it, world.hpp "Teaching"):
+  // angles theta and rates omega as given. Throws std::invalid_argument as
+  // reset() does, and for non-finite rates (state unchanged then).
+  void follow(const JointVector& theta, const JointVector& omega);
+
   // Holds set-point u for dt seconds. Throws std::invalid_argument (state
   // unchanged) if u is not finite or dt is not finite and > 0.
   DriveStepReport step(const JointVector& u, double dt);

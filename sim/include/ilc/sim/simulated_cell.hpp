@@ -25,7 +25,9 @@
 // Plant: std::array<double,6> joints(), joint_velocities(); std::array<double,8>
 // features(); bool features_measured(); std::array<bool,6> step(const
 // std::array<double,6>& u) (one period; returns which joints were clamped);
-// and, for the world node, void reset_trial(std::uint16_t).
+// and, for the world node, void reset_trial(std::uint16_t) and optionally
+// void start_demonstration() and void demonstration_step() (the world plays
+// the teacher: PlayDemonstration; without them that command is refused).
 //
 // NMT reset node resets each node's application: the drives forget set-points
 // and faults, the world node goes Idle and resets the plant to trial 0's start.
@@ -70,6 +72,7 @@ struct SimulatedCellCounters {
   std::uint64_t master_heartbeats = 0;
   std::uint64_t steps = 0;             // periods the plant integrated
   std::uint64_t trial_resets = 0;      // world node: ResetWorld
+  std::uint64_t demonstrations = 0;    // world node: PlayDemonstration
   std::uint64_t trial_commands_refused = 0;  // world node: StartTrial for a trial that was not reset
   std::uint64_t trial_commands_ignored = 0;  // world node: not Operational, or malformed
 };
@@ -198,6 +201,18 @@ class SimulatedCell {
   }
 
   loop::UpdateResult update(Nanos, Nanos) noexcept {
+    if constexpr (requires(Plant p) { p.demonstration_step(); }) {
+      // Playing the teacher: the drives' set-points do not move the arm, the
+      // teacher does, one sample per SYNC (not at the first: it reports sample 0).
+      if (config_.world_node && trial_state_ == hal::dict::TrialState::Demonstrating) {
+        if (synced_since_start_) {
+          plant_.demonstration_step();
+          ++counters_.steps;
+        }
+        synced_since_start_ = true;
+        return loop::UpdateResult::kContinue;
+      }
+    }
     if (step_due()) {
       const std::array<bool, kDrives> clamped = plant_.step(velocity_);
       ++counters_.steps;
@@ -291,6 +306,13 @@ class SimulatedCell {
   //                  reset) it is refused and answered with the state it is in
   //   StopTrial{i}   -> Idle, answered with the index of the trial it was in
   //                  (not the request's); SYNCs no longer move the plant
+  //   PlayDemonstration{i}  plant.start_demonstration() -> Demonstrating{i}:
+  //                  the first SYNC after it reports the teacher's sample 0,
+  //                  each later one moves the plant one sample along the
+  //                  teacher's motion (the drives' set-points do not act);
+  //                  idempotent like ResetWorld (restarts the demonstration).
+  //                  A plant without a teacher refuses it (answered with the
+  //                  state it is in)
   // Any trial index 0..65535 is accepted: the world does not know how many
   // trials the master will run. Outside Operational nothing is answered.
   void on_trial_control(const hal::ReceivedFrame& rx) noexcept {
@@ -321,6 +343,17 @@ class SimulatedCell {
         }
         break;
       case hal::dict::TrialCommand::StopTrial: trial_state_ = hal::dict::TrialState::Idle; break;
+      case hal::dict::TrialCommand::PlayDemonstration:
+        if constexpr (requires(Plant p) { p.start_demonstration(); }) {
+          plant_.start_demonstration();
+          trial_ = i;
+          trial_state_ = hal::dict::TrialState::Demonstrating;
+          synced_since_start_ = false;
+          ++counters_.demonstrations;
+        } else {
+          ++counters_.trial_commands_refused;
+        }
+        break;
     }
     const auto frame = hal::encode_trial_status({trial_, trial_state_});
     if (frame) (void)tx_.send(frame.value());

@@ -47,6 +47,7 @@ namespace ilc::sim {
 // of a trial are independent of each other.
 inline constexpr std::uint64_t kNoiseStream = 0x6e6f697365ULL;          // "noise"
 inline constexpr std::uint64_t kResetStream = 0x7265736574ULL;          // "reset"
+inline constexpr std::uint64_t kTeachStream = 0x7465616368ULL;          // "teach"
 
 class World {
  public:
@@ -70,6 +71,20 @@ class World {
   const CameraMeasurement& camera_measurement() const { return camera_.reported(); }
   // All four features are on the sensor and the face is turned toward the camera.
   bool features_visible() const { return camera_.reported().inside_sensor && camera_.reported().facing_camera; }
+
+  // Teaching: the world plays the teacher (the world node's PlayDemonstration,
+  // docs/teach.md). start_demonstration() puts the arm at rest at the
+  // demonstration's start, exactly (no reset perturbation), sample 0, and
+  // captures camera frame 0 with the teaching noise stream (kTeachStream, so a
+  // recording with image noise is reproducible and independent of the
+  // trials'). advance_demonstration() moves the arm to the teacher's pose and
+  // rates of the next sample (the last sample's pose, at rest, after K - 1)
+  // and captures that frame. The camera reports with its latency as in a
+  // trial, so the recording at sample k is what Demonstration::record puts in
+  // x_d(k) (recorded through the camera: the image of sample k - latency).
+  void start_demonstration();
+  void advance_demonstration();
+  [[nodiscard]] bool demonstrating() const { return demonstrating_; }
 
   // Noise-free, latency-free projection of the current pose (ground truth).
   const FeatureFrame& true_features() const { return truth_; }
@@ -112,6 +127,7 @@ class World {
   CameraSampler camera_;
   JointVector pending_setpoint_ = JointVector::Zero();
   std::uint64_t trial_ = 0;
+  bool demonstrating_ = false;
   std::uint64_t sample_ = 0;
   double time_ = 0.0;
   CornerMatrix corners_ = CornerMatrix::Zero();

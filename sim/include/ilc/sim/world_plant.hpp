@@ -1,7 +1,7 @@
 // sim::World as the plant of a SimulatedCell (simulated_cell.hpp): the arm's
 // joints and the camera's features in the arrays the CAN slaves speak, one
 // period of integration per step with the drives' commanded velocities, and
-// the trial reset the world node asks for.
+// the trial reset and the teacher's demonstration the world node asks for.
 #pragma once
 
 #include <array>
@@ -37,6 +37,10 @@ class WorldPlant {
   }
 
   void reset_trial(std::uint16_t trial) noexcept { world_.reset_trial(trial); }
+
+  // The world node's PlayDemonstration: the world plays the teacher (world.hpp, "Teaching").
+  void start_demonstration() noexcept { world_.start_demonstration(); }
+  void demonstration_step() noexcept { world_.advance_demonstration(); }
 
   World& world() noexcept { return world_; }
 

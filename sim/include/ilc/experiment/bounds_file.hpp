@@ -1,0 +1,48 @@
+// The prior knowledge of eq. (23) as a file (docs/teach.md): for each sample
+// k of the demonstration, lower and upper bounds of every element of the
+// image Jacobian J(k) = d x / d q, in pixels per radian.
+//
+//   k,lo_u1_q1,lo_u1_q2,...,lo_v4_q6,hi_u1_q1,...,hi_v4_q6      (1 + 2 x 48 columns)
+//
+// Element order: feature u1, v1, u2, ..., v4 (outer) times joint q1..q6
+// (inner) - the order of the controller's bound pattern
+// (ilc::JacobianTermBounded: i = l M + c). k runs 0..K-1 in order, one row
+// each; every bound finite and lo <= hi. The controllers start from the lower
+// bound (ILC-NN's Jacobian weights, Broyden's J(0)) and keep every learned
+// element inside [lo, hi]. Converted to the controllers' metres on the sensor
+// per radian with the camera's pixel pitch (J_m = J_px * pixel_pitch).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ilc/experiment/teach_geometry.hpp"
+#include "ilc/sim/types.hpp"
+
+namespace ilc::sim {
+class Demonstration;
+}
+
+namespace ilc::experiment {
+
+struct JacobianBoundsTable {
+  std::string file;
+  std::vector<sim::ImageJacobian> lower;  // [m on the sensor / rad], one per sample
+  std::vector<sim::ImageJacobian> upper;
+};
+
+// The header's column names (k, then the 48 lower and the 48 upper bounds).
+const std::vector<std::string>& bounds_file_columns();
+
+// Parses a bounds file's text against `geometry` (K samples, the pixel
+// pitch). Throws InputFileError (numeric_csv.hpp) naming the line and column.
+JacobianBoundsTable parse_bounds_file(std::string_view text, const std::string& name, const TeachGeometry& geometry);
+// Reads and parses `path`. Throws InputFileError.
+JacobianBoundsTable read_bounds_file(const std::string& path, const TeachGeometry& geometry);
+
+// The file's text for `demonstration`'s bounds (23) (jacobian_min/max), in
+// pixels per radian with 17 significant digits.
+std::string bounds_file_text(const sim::Demonstration& demonstration, double pixel_pitch);
+
+}  // namespace ilc::experiment

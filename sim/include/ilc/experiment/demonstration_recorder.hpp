@@ -1,0 +1,100 @@
+// Teach over the bus (docs/teach.md): the controller side records the
+// camera's image features at the SYNC rate for the demonstration's length
+// while the cell plays the teacher.
+//
+//   hardware.prepare_demonstration(0)   with the world node: TrialControl
+//                                       PlayDemonstration -> Demonstrating (the
+//                                       simulated world moves the cube along
+//                                       the teacher's motion); a real cell: the
+//                                       teacher moves it by hand meanwhile
+//   K cycles of the cycle executor      read(): SYNC and the ten TPDOs; the
+//                                       recording step keeps the four points;
+//                                       write(): halt set-points (the drives
+//                                       hold still, the arm is the teacher's)
+//   hardware.end_trial()                StopTrial -> Idle
+//
+// Sample k is the camera's report answering the k-th SYNC after the command,
+// in the PDOs' metres on the sensor (1e-9 m resolution). A missing reply, a
+// lost point, a fault or a stop request ends the recording with an error:
+// there is no partial demonstration.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/loop/cycle_executor.hpp"
+#include "ilc/sim/pinhole_camera.hpp"
+#include "ilc/sim/types.hpp"
+
+namespace ilc::sim {
+class InProcessCell;
+}
+
+namespace ilc::experiment {
+
+// The recording's update step: sample k's features into a vector reserved
+// before the loop (no allocation in it), halt set-points.
+class DemonstrationRecording {
+ public:
+  DemonstrationRecording(canopen::CellImage& image, std::vector<sim::FeatureVector>& out, int samples)
+      : image_(image), out_(out), samples_(samples) {
+    out_.clear();
+    out_.reserve(static_cast<std::size_t>(samples));
+  }
+  loop::UpdateResult update(loop::Nanos, loop::Nanos) noexcept {
+    sim::FeatureVector x;
+    for (int e = 0; e < sim::kFeatures; ++e) x(e) = image_.features[static_cast<std::size_t>(e)];
+    out_.push_back(x);  // capacity reserved: no allocation
+    image_.halt = true;
+    return static_cast<int>(out_.size()) >= samples_ ? loop::UpdateResult::kFinished : loop::UpdateResult::kContinue;
+  }
+
+ private:
+  canopen::CellImage& image_;
+  std::vector<sim::FeatureVector>& out_;
+  int samples_;
+};
+
+// Records `samples` samples on `hardware` (brought up) released by `trigger`.
+// Throws std::runtime_error naming what failed (with fault_text() if given).
+template <typename Clock, typename Trigger>
+std::vector<sim::FeatureVector> record_demonstration(canopen::CellHardware<Clock>& hardware, Trigger& trigger,
+                                                     const loop::ExecutorConfig& executor, int samples,
+                                                     const std::function<std::string()>& fault_text = {}) {
+  auto why = [&](const std::string& what) {
+    const std::string detail = fault_text ? fault_text() : std::string();
+    return std::runtime_error("recording the demonstration: " + what + (detail.empty() ? "" : ": " + detail));
+  };
+  if (samples < 2) throw std::invalid_argument("recording the demonstration: needs at least 2 samples");
+  std::vector<sim::FeatureVector> features;
+  canopen::CellImage& image = hardware.image();
+  image.halt = true;
+  if (hardware.prepare_demonstration(0) != loop::HardwareStatus::kOk)
+    throw why("the cell did not start playing the demonstration");
+  DemonstrationRecording recording(image, features, samples);
+  loop::CycleExecutor<canopen::CellHardware<Clock>, DemonstrationRecording, Trigger> loop(hardware, recording, trigger,
+                                                                                           executor);
+  const loop::RunResult r = loop.run(static_cast<std::uint64_t>(samples));
+  if (r.exit != loop::LoopExit::kFinished || static_cast<int>(features.size()) != samples)
+    throw why(std::string(loop::to_string(r.exit)) + " after " + std::to_string(features.size()) + " of " +
+              std::to_string(samples) + " samples");
+  if (hardware.end_trial() != loop::HardwareStatus::kOk) throw why("the cell did not stop the demonstration");
+  image.halt = false;
+  return features;
+}
+
+// The same on the in-process cell (brought up), its SYNC period and trigger.
+std::vector<sim::FeatureVector> record_demonstration_in_process(sim::InProcessCell& cell, int samples,
+                                                                const std::atomic<bool>* stop_flag = nullptr);
+
+// Writes the recording as a demonstration file (demonstration_file.hpp) at
+// `path`, atomically (temporary file, checked writes, fsync, rename). Throws
+// OutputError (output_directory.hpp).
+void write_demonstration_file(const std::string& path, const std::vector<sim::FeatureVector>& features, double tau,
+                              const sim::CameraParameters& camera);
+
+}  // namespace ilc::experiment

@@ -1,0 +1,191 @@
+// Teach over the bus, then train from the recording (docs/teach.md), in one
+// process: the controller records the demonstration from the simulated cell
+// over the in-process loopback bus (the world node plays the teacher), writes
+// it as a file, reads it back, and trains with it (bounds from the
+// simulator's truth). Compared with today's training from the simulator's
+// internal recording:
+//   - desired features: the recording differs from the internal x_d(k) by at
+//     most the camera PDO's half LSB (0.5e-9 m) plus the file's printed
+//     precision (1e-6 px = 1e-11 m);
+//   - every trial of both methods: the same segment progress (segment end,
+//     samples tracked, cut sample, training events, no abort) and RMS / max
+//     Cartesian errors and the largest image error within small tolerances
+//     (the desired trajectories differ by < 0.06 px).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "ilc/experiment/bounds_file.hpp"
+#include "ilc/experiment/demonstration_recorder.hpp"
+#include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/output_directory.hpp"
+#include "ilc/experiment/training_inputs.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/sim/in_process_cell.hpp"
+
+namespace ie = ilc::experiment;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPdoHalfLsb = 0.5 * ilc::hal::dict::kImageCoordinateResolution;
+constexpr double kCsvPrecision = 1e-11;  // 1e-6 px of 10 um
+
+fs::path scratch(const char* name) {
+  const fs::path d = fs::temp_directory_path() / ("ilc_teach_bus_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+
+double max_difference(const std::vector<ilc::sim::FeatureVector>& a, const ilc::sim::Demonstration& d) {
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - d.x_d(k)).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+struct Differences {
+  double rms_mm = 0, max_mm = 0, feature = 0;
+};
+
+// Same segment progress trial by trial; returns the largest differences of the numbers.
+Differences compare(const ie::MethodRun& a, const ie::MethodRun& b, const char* method) {
+  Differences d;
+  EXPECT_EQ(a.trials.size(), b.trials.size()) << method;
+  for (std::size_t i = 0; i < std::min(a.trials.size(), b.trials.size()); ++i) {
+    const ie::TrialResult& x = a.trials[i];
+    const ie::TrialResult& y = b.trials[i];
+    EXPECT_FALSE(x.aborted) << method << " " << x.trial << ": " << x.abort_reason;
+    EXPECT_FALSE(y.aborted) << method << " " << y.trial << ": " << y.abort_reason;
+    EXPECT_EQ(x.segment_end, y.segment_end) << method << " trial " << x.trial;
+    EXPECT_EQ(x.samples_tracked, y.samples_tracked) << method << " trial " << x.trial;
+    EXPECT_EQ(x.cut_at, y.cut_at) << method << " trial " << x.trial;
+    EXPECT_EQ(x.events, y.events) << method << " trial " << x.trial;
+    EXPECT_EQ(x.left_permitted_region, y.left_permitted_region) << method << " trial " << x.trial;
+    d.rms_mm = std::max(d.rms_mm, std::fabs(x.rms_mm - y.rms_mm));
+    d.max_mm = std::max(d.max_mm, std::fabs(x.max_mm - y.max_mm));
+    d.feature = std::max(d.feature, std::fabs(x.max_feature_err - y.max_feature_err));
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(TeachOverTheBus, RecordedDemonstrationTrainsLikeTheInternalOne) {
+  ie::ExperimentConfig cfg;
+  ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
+  cfg.trials = 10;
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  const ilc::sim::World reference(wc);
+  ilc::sim::InProcessCell cell(wc);
+  ASSERT_TRUE(cell.bring_up());
+
+  // Record over the bus: K samples at the SYNC rate.
+  const std::vector<ilc::sim::FeatureVector> recorded = ie::record_demonstration_in_process(cell, wc.samples);
+  ASSERT_EQ(recorded.size(), 251u);
+  EXPECT_EQ(cell.slaves().counters().demonstrations, 1u);
+  const double pdo = max_difference(recorded, reference.demonstration());
+  EXPECT_LE(pdo, kPdoHalfLsb + 1e-15);
+  EXPECT_GT(pdo, 0.0) << "the PDO quantises: some difference is expected";
+
+  // Through the file and the setting.
+  const fs::path file = scratch("demo.csv");
+  ie::write_demonstration_file(file.string(), recorded, wc.tau, wc.camera);
+  ie::ExperimentConfig taught = cfg;
+  ASSERT_EQ(ie::apply_setting(taught, "demo.features", file.string()), "");
+  const ilc::sim::Demonstration trained = ie::training_demonstration(taught, reference.demonstration());
+  EXPECT_FALSE(trained.has_given_bounds());
+  double desired = 0;
+  for (std::size_t k = 0; k < trained.samples(); ++k)
+    desired = std::max(desired, (trained.x_d(k) - reference.demonstration().x_d(k)).cwiseAbs().maxCoeff());
+  EXPECT_LE(desired, kPdoHalfLsb + kCsvPrecision);
+
+  // Train both ways on the same cell (after the demonstration it runs trials again).
+  ie::ExperimentRunner internal(cfg, reference.demonstration(), reference.model());
+  const ie::MethodRun a_ilc = ie::run_in_process(internal, "ilc", cell);
+  const ie::MethodRun a_bro = ie::run_in_process(internal, "broyden", cell);
+  ie::ExperimentRunner from_file(taught, trained, reference.model());
+  const ie::MethodRun b_ilc = ie::run_in_process(from_file, "ilc", cell);
+  const ie::MethodRun b_bro = ie::run_in_process(from_file, "broyden", cell);
+  cell.shut_down();
+
+  const Differences di = compare(a_ilc, b_ilc, "ilc");
+  const Differences db = compare(a_bro, b_bro, "broyden");
+  std::printf("recorded vs internal: desired features max |diff| %.3g m (%.3g px); ILC-NN rms %.3g mm, max %.3g mm, "
+              "image %.3g m; Broyden rms %.3g mm, max %.3g mm, image %.3g m; last ILC-NN trial %.4f vs %.4f mm\n",
+              desired, desired / wc.camera.pixel_pitch, di.rms_mm, di.max_mm, di.feature, db.rms_mm, db.max_mm,
+              db.feature, a_ilc.trials.back().rms_mm, b_ilc.trials.back().rms_mm);
+  // 0.5 nm of desired trajectory moves point 1 by well under a micrometre.
+  EXPECT_LE(di.rms_mm, 1e-3);
+  EXPECT_LE(di.max_mm, 2e-3);
+  EXPECT_LE(di.feature, 2e-9);
+  EXPECT_LE(db.rms_mm, 1e-3);
+  EXPECT_LE(db.max_mm, 2e-3);
+  EXPECT_LE(db.feature, 2e-9);
+  fs::remove_all(file.parent_path());
+}
+
+// With camera latency the recording through the camera is what the
+// simulator's recording through the same camera gives (sim.demonstration_latency = camera).
+TEST(TeachOverTheBus, RecordingWithCameraLatencyMatchesTheSimulatorsRecording) {
+  ie::ExperimentConfig cfg;
+  cfg.latency_frames = 2;
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  const ilc::sim::World reference(wc);
+  ilc::sim::InProcessCell cell(wc);
+  ASSERT_TRUE(cell.bring_up());
+  const auto recorded = ie::record_demonstration_in_process(cell, wc.samples);
+  cell.shut_down();
+  EXPECT_LE(max_difference(recorded, reference.demonstration()), kPdoHalfLsb + 1e-15);
+  EXPECT_EQ(recorded[0], recorded[2]) << "the first frames show the teacher's start";
+}
+
+// A cell without the world node has no teacher to play: nothing moves, so the
+// recording (a real cell's teacher would move the cube) is the start image,
+// and no trial control is sent.
+TEST(TeachOverTheBus, WithoutTheWorldNodeTheMasterOnlyRecords) {
+  ie::ExperimentConfig cfg;
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  ilc::sim::InProcessCell cell(wc, o);
+  ASSERT_TRUE(cell.bring_up());
+  const auto recorded = ie::record_demonstration_in_process(cell, 20);
+  cell.shut_down();
+  ASSERT_EQ(recorded.size(), 20u);
+  EXPECT_EQ(recorded.front(), recorded.back());
+  EXPECT_EQ(cell.slaves().counters().demonstrations, 0u);
+}
+
+// Bounds from a file written from the simulator's truth train as the truth
+// does (the file's px/rad round trip changes the bounds by ~1e-16 relative).
+TEST(TeachBoundsFile, BoundsFileOfTheTruthTrainsLikeTheTruth) {
+  ie::ExperimentConfig cfg;
+  ASSERT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
+  cfg.trials = 8;
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  ilc::sim::World world(wc);
+  const fs::path file = scratch("bounds.csv");
+  ie::OutputDirectory::write_file_atomically(file.string(),
+                                             ie::bounds_file_text(world.demonstration(), wc.camera.pixel_pitch));
+  ie::ExperimentConfig with_file = cfg;
+  ASSERT_EQ(ie::apply_setting(with_file, "bounds.file", file.string()), "");
+  const ilc::sim::Demonstration given = ie::training_demonstration(with_file, world.demonstration());
+  ASSERT_TRUE(given.has_given_bounds());
+  ie::ExperimentRunner truth(cfg, world.demonstration(), world.model());
+  const auto a_ilc = ie::run_direct(truth, "ilc", world);
+  const auto a_bro = ie::run_direct(truth, "broyden", world);
+  ie::ExperimentRunner filed(with_file, given, world.model());
+  const auto b_ilc = ie::run_direct(filed, "ilc", world);
+  const auto b_bro = ie::run_direct(filed, "broyden", world);
+  const Differences di = compare(a_ilc, b_ilc, "ilc");
+  const Differences db = compare(a_bro, b_bro, "broyden");
+  std::printf("bounds file vs truth: ILC-NN rms %.3g mm, Broyden rms %.3g mm\n", di.rms_mm, db.rms_mm);
+  EXPECT_LE(di.rms_mm, 1e-6);
+  EXPECT_LE(db.rms_mm, 1e-6);
+  fs::remove_all(file.parent_path());
+}

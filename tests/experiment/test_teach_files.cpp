@@ -157,7 +157,7 @@ TEST(DemonstrationFile, NanAndInfinity) {
   for (const char* bad : {"nan", "NaN", "-nan", "inf", "-Infinity", "1e999"}) {
     const std::string e = demo_error(with_cell(good_demo(), 10, 4, bad), 10, 4);
     EXPECT_TRUE(e.find("not finite") != std::string::npos || e.find("overflows") != std::string::npos) << e;
-    EXPECT_NE(e.find("(v1_px)"), std::string::npos) << e;
+    EXPECT_NE(e.find("(u2_px)"), std::string::npos) << e;
   }
 }
 
@@ -177,7 +177,7 @@ TEST(DemonstrationFile, NonUniformTimeStep) {
   // Row 41 (line 42) 2 us late: outside the 1 us tolerance; 0.5 us is inside.
   EXPECT_NE(demo_error(with_cell(good_demo(), 42, 1, "0.800002"), 42, 1).find("sample period 0.02"), std::string::npos);
   EXPECT_NO_THROW((void)ie::parse_demonstration_file(with_cell(good_demo(), 42, 1, "0.8000005"), "d", geometry()));
-  EXPECT_NE(demo_error(with_cell(good_demo(), 3, 1, "0.02"), 3, 1).find("advances by 0 s"), std::string::npos);
+  EXPECT_NE(demo_error(with_cell(good_demo(), 3, 1, "0"), 3, 1).find("advances by 0 s"), std::string::npos);
 }
 
 TEST(DemonstrationFile, PointOffTheSensor) {
@@ -285,13 +285,13 @@ TEST_F(TeachFiles, SettingsReadTheFilesAndRefuseBadOnes) {
   ie::ExperimentConfig cfg;
   const std::string bad = write("bad.csv", with_cell(good_demo(), 30, 4, "oops"));
   const std::string e = ie::apply_setting(cfg, "demo.features", bad);
-  EXPECT_EQ(e.rfind("demo.features: " + bad + ":30:4 (v1_px): 'oops' is not a number", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("demo.features: " + bad + ":30:4 (u2_px): 'oops' is not a number", 0), 0u) << e;
   EXPECT_FALSE(cfg.recorded_demonstration);
   EXPECT_EQ(ie::apply_setting(cfg, "demo.features", dir_.string()).find("is a directory") != std::string::npos, true);
   EXPECT_NE(ie::apply_setting(cfg, "demo.features", std::string("a\0b", 3)).find("NUL"), std::string::npos);
   const std::string bad_bounds = write("bad_bounds.csv", with_cell(good_bounds(), 3, 60, "inf"));
   const std::string eb = ie::apply_setting(cfg, "bounds.file", bad_bounds);
-  EXPECT_EQ(eb.rfind("bounds.file: " + bad_bounds + ":3:60 (hi_u2_q6)", 0), 0u) << eb;
+  EXPECT_EQ(eb.rfind("bounds.file: " + bad_bounds + ":3:60 (hi_v1_q5)", 0), 0u) << eb;
 
   const std::string demo = write("demo.csv", good_demo());
   const std::string bounds = write("bounds.csv", good_bounds());

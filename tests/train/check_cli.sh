@@ -43,6 +43,21 @@ expect 2 "is a directory" "$train" --loopback --config "$work" --out "$work/neve
 expect 2 "is a directory" "$sim" --can vcan0 --config "$work"
 expect 2 "cannot read" "$check" "$work/missing.log"
 expect 2 "no log given" "$check"
+# Teaching (docs/teach.md): a bad recorded demonstration or bounds file is refused before anything runs,
+# naming the file, line and column; a recording that cannot be written is an error (exit 4), the old file kept.
+printf 't_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n0,1,2,3,4,5,6,7,8\n0.02,1,2,3,x,5,6,7,8\n' > "$work/bad_demo.csv"
+expect 2 "bad_demo.csv:3:5 (v2_px): 'x' is not a number" "$train" --loopback --demo "$work/bad_demo.csv" --out "$work/never"
+expect 2 "bad_demo.csv:3:5 (v2_px)" "$sim" --can vcan0 --set demo.features="$work/bad_demo.csv"
+expect 2 "bounds.file: $work: is a directory" "$train" --loopback --bounds "$work" --out "$work/never"
+expect 2 "needs --plant bus --reset world" "$bin/tools/experiment/ilc-demo" --record-demo "$work/d.csv" --reset drives
+"$bin/tools/experiment/ilc-demo" --record-demo "$work/demo.csv" --quiet > /dev/null 2>&1 ||
+  { echo "FAIL: ilc-demo --record-demo"; fails=$((fails + 1)); }
+expect 2 "give the bounds (23) with bounds.file" "$train" --can vcan0 --reset drives --demo "$work/demo.csv" --out "$work/never"
+cp "$work/demo.csv" "$work/demo_before.csv"
+expect 4 "demo_dir_missing" "$bin/tools/experiment/ilc-demo" --record-demo "$work/demo_dir_missing/d.csv"
+expect 0 "recorded 251 samples" "$train" --loopback --record-demo "$work/demo.csv"
+cmp -s "$work/demo.csv" "$work/demo_before.csv" ||
+  { echo "FAIL: ilc-train --loopback --record-demo differs from ilc-demo --record-demo"; fails=$((fails + 1)); }
 [ ! -e "$work/never" ] || { echo "FAIL: a refused run created its output directory"; fails=$((fails + 1)); }
 # Without SocketCAN in this kernel (or without the interface) the error says what to do.
 if ! ip link show vcan0 > /dev/null 2>&1; then

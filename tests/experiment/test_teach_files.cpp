@@ -10,10 +10,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "ilc/experiment/bounds_file.hpp"
 #include "ilc/experiment/demonstration_file.hpp"
+#include "ilc/experiment/demonstration_recorder.hpp"
+#include "ilc/experiment/output_directory.hpp"
 #include "ilc/experiment/experiment_config.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/numeric_csv.hpp"
@@ -320,4 +323,31 @@ TEST(TeachFiles_Help, BothKeysAreListed) {
   EXPECT_NE(d.find("  demo.features = "), std::string::npos);
   EXPECT_NE(d.find("  bounds.file = "), std::string::npos);
   EXPECT_NE(std::string(ie::ExperimentOptions::help()).find("--demo FILE"), std::string::npos);
+}
+
+// The recorder writes only what reads back: a recording with a point off the
+// sensor is refused before anything is written, and a failed write keeps the old file.
+TEST_F(TeachFiles, RecordingsAreCheckedAndWrittenAtomically) {
+  std::vector<ilc::sim::FeatureVector> x;
+  for (std::size_t k = 0; k < 251; ++k) x.push_back(world().demonstration().x_d(k));
+  const std::string path = (dir_ / "rec.csv").string();
+  ie::write_demonstration_file(path, x, geometry().tau, geometry().camera);
+  EXPECT_EQ(ie::read_demonstration_file(path, geometry()).features.size(), 251u);
+  const std::string before = [&] {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  x[17](4) = 4e-3;  // u3 at 720 px
+  try {
+    ie::write_demonstration_file(path, x, geometry().tau, geometry().camera);
+    ADD_FAILURE() << "an off-sensor recording was written";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":19:6 (u3_px): 720 px is off the sensor"), std::string::npos) << e.what();
+  }
+  std::ifstream in(path);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
+  x[17](4) = world().demonstration().x_d(17)(4);
+  EXPECT_THROW(ie::write_demonstration_file((dir_ / "no_such_dir" / "r.csv").string(), x, geometry().tau,
+                                            geometry().camera),
+               ie::OutputError);
 }

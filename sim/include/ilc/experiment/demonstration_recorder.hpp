@@ -93,7 +93,9 @@ std::vector<sim::FeatureVector> record_demonstration_in_process(sim::InProcessCe
 
 // Writes the recording as a demonstration file (demonstration_file.hpp) at
 // `path`, atomically (temporary file, checked writes, fsync, rename). Throws
-// OutputError (output_directory.hpp).
+// std::runtime_error, before writing, if the text would not read back as a
+// demonstration file (e.g. a point off the sensor), and OutputError
+// (output_directory.hpp) if the write fails (the old file is kept).
 void write_demonstration_file(const std::string& path, const std::vector<sim::FeatureVector>& features, double tau,
                               const sim::CameraParameters& camera);
 

@@ -76,11 +76,10 @@ void usage(const ie::ExperimentConfig& defaults) {
       "the results are not written (the directory keeps what it had). During bring-up the\n"
       "signal takes effect when bring-up ends (at most --bringup-timeout).\n\n"
       "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts, a recording\n"
-      "cut short) or the\n"
-      "cell runs another world configuration than this one (checked at every trial's start),\n"
-      "2 bad option or configuration, 3 the network could not be brought up, 4 the results,\n"
-      "the log or a timing file could not be written or the output directory is in use,\n"
-      "128+N stopped by signal N.\n\n"
+      "cut short) or the cell runs another world configuration than this one (checked at every\n"
+      "trial's start), 2 bad option or configuration, 3 the network could not be brought up,\n"
+      "4 the results, the recording, the log or a timing file could not be written or the output\n"
+      "directory is in use, 128+N stopped by signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
       ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
@@ -264,21 +263,11 @@ int main(int argc, char** argv) {
                   period > 0 ? (std::to_string(period / ilc::loop::kNanosPerMilli) + " ms").c_str() : "lockstep");
 
     if (!record_path.empty()) {  // teach: record, write, done
-      ilc::loop::ExecutorConfig executor;
-      executor.period = period > 0 ? period : hal::dict::kControlPeriod;
-      executor.start_delay = period > 0 ? period : 0;
-      executor.stop_flag = &ie::stop_flag();
       master->clear_fault();
-      auto fault = [&] { return co::describe(master->fault()); };
       std::vector<ilc::sim::FeatureVector> features;
       try {
-        if (period > 0) {
-          ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
-          features = ie::record_demonstration(hardware, trigger, executor, reference.config().samples, fault);
-        } else {
-          ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
-          features = ie::record_demonstration(hardware, trigger, executor, reference.config().samples, fault);
-        }
+        features = ie::record_demonstration_paced(hardware, clock, period, reference.config().samples, &ie::stop_flag(),
+                                                  [&] { return co::describe(master->fault()); });
       } catch (const std::runtime_error& e) {
         hardware.shut_down();
         if (cell_thread) cell_thread->stop();

@@ -26,7 +26,10 @@
 #include <vector>
 
 #include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/hal/dictionary.hpp"
+#include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/cycle_executor.hpp"
+#include "ilc/loop/immediate_trigger.hpp"
 #include "ilc/sim/pinhole_camera.hpp"
 #include "ilc/sim/types.hpp"
 
@@ -85,6 +88,26 @@ std::vector<sim::FeatureVector> record_demonstration(canopen::CellHardware<Clock
   if (hardware.end_trial() != loop::HardwareStatus::kOk) throw why("the cell did not stop the demonstration");
   image.halt = false;
   return features;
+}
+
+// The same paced by `clock`: period > 0, a SYNC every period (absolute
+// deadlines, loop::ClockTrigger); 0, lockstep (the next SYNC as soon as a
+// cycle is complete, loop::ImmediateTrigger), what ilc-train's --period selects.
+template <typename Clock>
+std::vector<sim::FeatureVector> record_demonstration_paced(canopen::CellHardware<Clock>& hardware, Clock& clock,
+                                                           loop::Nanos period, int samples,
+                                                           const std::atomic<bool>* stop_flag,
+                                                           const std::function<std::string()>& fault_text = {}) {
+  loop::ExecutorConfig executor;
+  executor.period = period > 0 ? period : hal::dict::kControlPeriod;  // lockstep: the nominal period
+  executor.start_delay = period > 0 ? period : 0;
+  executor.stop_flag = stop_flag;
+  if (period > 0) {
+    loop::ClockTrigger<Clock> trigger(clock);
+    return record_demonstration(hardware, trigger, executor, samples, fault_text);
+  }
+  loop::ImmediateTrigger<Clock> trigger(clock);
+  return record_demonstration(hardware, trigger, executor, samples, fault_text);
 }
 
 // The same on the in-process cell (brought up), its SYNC period and trigger.

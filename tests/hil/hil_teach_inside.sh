@@ -15,7 +15,11 @@ echo "${ILC_VCAN_WHERE:-host} $(uname -r)" > "$work/where"
 spid=
 cleanup() { [ -n "$spid" ] && kill -TERM "$spid" 2>/dev/null || true; }
 trap cleanup EXIT
-"$sim" --can "$iface" --config "$conf" > "$work/sim.out" 2>&1 &
+# The drives wait 1 s for a set-point and for the master's heartbeat (not 60 / 150 ms):
+# stalls of the emulated VM (TCG) on a loaded host (seen: 21-90 ms) tripped both (EMCY
+# 0x8250, 0x8130) in a trial. What this test checks is the recording and the training
+# over the bus; the timeouts themselves are tested in-process (tests/sim, tests/canopen).
+"$sim" --can "$iface" --config "$conf" --rpdo-timeout-ms 1000 --master-timeout-ms 1000 > "$work/sim.out" 2>&1 &
 spid=$!
 
 rc=0

@@ -182,6 +182,31 @@ TEST(World, StepAdvancesOneSampleAndReportsGroundTruth) {
   EXPECT_THROW(static_cast<void>(w.point1_cartesian_error(d.samples())), std::out_of_range);
 }
 
+// The world playing the teacher (docs/teach.md): the camera reports exactly
+// the simulator's recording x_d(k), bit for bit (the same projection of the
+// same poses), also through a camera with latency; after K - 1 the arm rests
+// at the last pose; a trial reset ends the demonstration.
+TEST(World, PlayingTheDemonstrationShowsTheRecordingBitForBit) {
+  for (int latency : {0, 2}) {
+    WorldConfig c;
+    c.sampling.latency_frames = latency;
+    World w(c);
+    w.start_demonstration();
+    EXPECT_TRUE(w.demonstrating());
+    const Demonstration& d = w.demonstration();
+    for (std::size_t k = 0; k < d.samples(); ++k) {
+      ASSERT_EQ(w.sample_index(), k);
+      ASSERT_TRUE(w.camera_features() == d.x_d(k)) << "latency " << latency << ", sample " << k;
+      EXPECT_TRUE(w.joint_positions() == d.theta_d(k));
+      w.advance_demonstration();
+    }
+    EXPECT_TRUE(w.joint_positions() == d.theta_d(d.samples() - 1));
+    EXPECT_TRUE(w.joint_velocities() == JointVector::Zero());
+    w.reset_trial(0);
+    EXPECT_FALSE(w.demonstrating());
+  }
+}
+
 TEST(World, BadSetPointThrowsAndLeavesStateIntact) {
   WorldConfig c;
   c.sampling.noise_px = 0.2;

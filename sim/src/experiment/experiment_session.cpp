@@ -91,7 +91,9 @@ std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, con
               errors_csv(nr.run.trials[static_cast<std::size_t>(t - 1)]));
   out.add("trials.csv", trials_csv(runs));
   out.add("training_inputs.txt", training_inputs_text(cfg));  // which desired trajectory and bounds (docs/teach.md)
-  out.add("demonstration.csv", demonstration_csv(reference.demonstration(), reference.config().camera.pixel_pitch));
+  // The desired trajectory the run trained with (a recorded one with demo.features, docs/teach.md).
+  out.add("demonstration.csv", demonstration_csv(training_demonstration(cfg, reference.demonstration()),
+                                                 reference.config().camera.pixel_pitch));
   const std::string summary = summary_table(runs, cfg);
   out.add("summary.txt", summary);
   // What an earlier run left that this one does not replace: its other traced

@@ -1,6 +1,7 @@
 #include "ilc/sim/in_process_cell.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "ilc/hal/node_filters.hpp"
 
@@ -29,9 +30,24 @@ InProcessCellOptions agreed(InProcessCellOptions o) {
 }  // namespace
 
 std::uint64_t InProcessCell::Peer::service() noexcept {
-  const std::uint64_t cycles = owner->slaves_.service();
+  const std::uint64_t cycles = owner->cell_killed_ ? 0 : owner->slaves_.service();
+  if (owner->disturbance_ != nullptr) owner->disturbance_->service(owner->medium_->now());
   owner->flush_log();
   return cycles;
+}
+
+Nanos InProcessCell::Peer::next_timer() const noexcept {
+  Nanos t = owner->cell_killed_ ? hal::kNever : owner->slaves_.next_timer();
+  if (owner->disturbance_ != nullptr) {
+    const Nanos d = owner->disturbance_->next_timer();
+    if (d < t) t = d;
+  }
+  return t;
+}
+
+void InProcessCell::fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) {
+  if (joint >= hal::dict::kDriveCount) throw std::out_of_range("in-process cell: no drive " + std::to_string(joint));
+  slaves_.cell().fault_drive(joint, emcy_code, error_register);
 }
 
 InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptions options)

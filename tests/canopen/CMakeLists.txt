@@ -41,3 +41,20 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(canopen_headers_cortex_m4 PROPERTIES LABELS "cross" TIMEOUT 600)
   endif()
 endif()
+
+# The fault figures (docs/faults.md): one fault per test against the whole
+# controller (ILC-NN in the trial sequencer over the master) and the simulated
+# cell, co-simulated; the tests write the table into the build tree, and the
+# second test fails when docs/faults.md shows another table (it prints the new one).
+add_executable(test_fault_figures test_fault_figures.cpp)
+target_link_libraries(test_fault_figures PRIVATE ilc_experiment ilc::storage GTest::gtest_main ilc_warnings)
+target_include_directories(test_fault_figures PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_fault_figures PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ILC_FAULT_TABLE="${CMAKE_CURRENT_BINARY_DIR}/fault_table.md")
+add_test(NAME canopen.fault_figures COMMAND test_fault_figures)
+set_tests_properties(canopen.fault_figures PROPERTIES LABELS "canopen;cell" FIXTURES_SETUP fault_table TIMEOUT 600)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME canopen.fault_table_in_docs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fault_table.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/fault_table.md ${PROJECT_SOURCE_DIR}/docs/faults.md)
+set_tests_properties(canopen.fault_table_in_docs PROPERTIES LABELS "canopen;cell" FIXTURES_REQUIRED fault_table)

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -263,6 +264,69 @@ TEST(CanopenCell, ALostMasterHeartbeatStopsTheDrivesAndTheTrialSafely) {
   EXPECT_EQ(last.emcy.code, dict::emcy_code::kErrorReset);
   EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
   EXPECT_EQ(c.write(0.1), HardwareStatus::kOk) << c.fault();
+}
+
+// Regression: a slave whose heartbeat stopped while its PDOs went on used to
+// be reported (kHeartbeatLost) but the trial ran on unsupervised. Now the
+// next cycle fails and the executor stops safely.
+TEST(CanopenCell, ALostSlaveHeartbeatFailsTheCycleAndTheNextTrialWorks) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  c.cell.medium().set_faults(drop_all(dict::heartbeat_cob(4)));
+  const hal::Nanos from = c.cell.clock().now();
+  int cycles = 0;
+  HardwareStatus s = HardwareStatus::kOk;
+  while (s == HardwareStatus::kOk && cycles < 50) {
+    ASSERT_EQ(c.write(0.0), HardwareStatus::kOk) << c.fault();
+    c.next_period();
+    s = c.read();
+    ++cycles;
+  }
+  ASSERT_EQ(s, HardwareStatus::kError) << "the cycles went on without drive 4's heartbeat";
+  // Its last heartbeat came at most one heartbeat period before the drop:
+  // lost 150 ms after it, noticed at the next cycle's start.
+  EXPECT_LE(c.cell.clock().now() - from, dict::kHeartbeatTimeout + dict::kControlPeriod);
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kHeartbeatLost);
+  EXPECT_EQ(c.master().fault().node, 4u);
+  EXPECT_TRUE(c.master().lost_slaves().test(4));
+  EXPECT_EQ(c.hw().counters().heartbeat_losses, 1u);
+  EXPECT_EQ(c.hw().safe_stop(), HardwareStatus::kOk);
+  EXPECT_FALSE(c.master().lost_slaves().any()) << "nothing is supervised in pre-operational";
+  c.cell.medium().clear_faults();
+  c.master().clear_fault();
+  ASSERT_EQ(c.hw().prepare_trial(1), HardwareStatus::kOk) << c.fault();
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+}
+
+TEST(CanopenCell, ADrivesOwnFaultStopsTheCycleAndIsResetBeforeTheNextTrial) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  ASSERT_EQ(c.write(0.2), HardwareStatus::kOk);  // the trial's first set-point: its fault-reset edge comes next
+  c.next_period();
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  ASSERT_EQ(c.write(0.2), HardwareStatus::kOk);
+  c.cell.fault_drive(1, 0x2310, 0x03);  // drive 2: over-current
+  EXPECT_TRUE(c.cell.slaves().drive(1).faulted());
+  EXPECT_EQ(c.cell.slaves().drive(1).commanded_velocity(), 0.0);
+  EXPECT_EQ(c.cell.slaves().drive(1).statusword(), 0x18);
+  c.cell.fault_drive(1, 0x3210, 0x05);  // ignored while faulted
+  EXPECT_EQ(c.cell.slaves().drive(1).fault_code(), 0x2310);
+  c.next_period();
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kEmcy);
+  EXPECT_NE(c.fault().find("drive 2: EMCY 0x2310 (current)"), std::string::npos) << c.fault();
+  co::EmcyRecord last;
+  ASSERT_TRUE(c.master().emcys().recent(0, last));
+  EXPECT_EQ(last.emcy.error_register, 0x03);
+  EXPECT_EQ(c.hw().counters().drive_faults, 1u);
+  EXPECT_EQ(c.hw().safe_stop(), HardwareStatus::kOk);
+  c.master().clear_fault();
+  ASSERT_EQ(c.hw().prepare_trial(1), HardwareStatus::kOk) << c.fault();
+  EXPECT_FALSE(c.cell.slaves().drive(1).faulted());
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  EXPECT_THROW(c.cell.fault_drive(6, 0x2310, 0x03), std::out_of_range);
 }
 
 TEST(CanopenCell, BusOffAndLinkDownFailTheCycleAndTheCellRecovers) {

@@ -24,6 +24,20 @@ const char* emcy_meaning(std::uint32_t code) {
     case dict::emcy_code::kHeartbeatLost: return "master heartbeat lost";
     case dict::emcy_code::kBusOffRecovered: return "recovered from bus-off";
     case dict::emcy_code::kRpdoTimeout: return "RPDO timeout";
+    default: break;
+  }
+  // Another code: its class (CiA 301, table of the emergency error codes).
+  switch (code >> 12) {
+    case 0x1: return "generic error";
+    case 0x2: return "current";
+    case 0x3: return "voltage";
+    case 0x4: return "temperature";
+    case 0x5: return "device hardware";
+    case 0x6: return "device software";
+    case 0x7: return "additional modules";
+    case 0x8: return "monitoring";
+    case 0x9: return "external error";
+    case 0xF: return (code >> 8) == 0xFF ? "device-specific" : "additional functions";
     default: return "manufacturer-specific";
   }
 }

@@ -7,6 +7,12 @@ namespace ilc::canopen {
 
 namespace sw = hal::dict::statusword;
 
+namespace {
+// The drive's own supervision faults: generic + communication (0x11).
+constexpr std::uint8_t kCommunicationFault =
+    hal::dict::error_register::kGeneric | hal::dict::error_register::kCommunication;
+}  // namespace
+
 DriveSlave::DriveSlave(std::uint8_t node, const DriveSlaveConfig& config) noexcept
     : nmt_(node, config.heartbeat_period), config_(config) {}
 
@@ -122,14 +128,14 @@ Nanos DriveSlave::process(Nanos now, Transmitter& tx) noexcept {
     rpdo_deadline_ = hal::kNever;
     if (nmt_.operational() && enabled_ && !halted_ && !faulted()) {
       ++counters_.rpdo_timeouts;
-      enter_fault(hal::dict::emcy_code::kRpdoTimeout, tx);
+      enter_fault(hal::dict::emcy_code::kRpdoTimeout, kCommunicationFault, tx);
     }
   }
   if (master_watched_ && !master_lost_ && now - master_last_ > config_.master_heartbeat_timeout) {
     master_lost_ = true;
     if (nmt_.operational() && !faulted()) {
       ++counters_.heartbeat_faults;
-      enter_fault(hal::dict::emcy_code::kHeartbeatLost, tx);
+      enter_fault(hal::dict::emcy_code::kHeartbeatLost, kCommunicationFault, tx);
     }
   }
   return next_timer();
@@ -144,11 +150,16 @@ Nanos DriveSlave::next_timer() const noexcept {
   return t;
 }
 
-void DriveSlave::enter_fault(std::uint16_t code, Transmitter& tx) noexcept {
+void DriveSlave::report_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept {
+  if (code == 0 || faulted()) return;
+  enter_fault(code, error_register, tx);
+}
+
+void DriveSlave::enter_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept {
   fault_code_ = code;
   have_pending_ = false;
   rpdo_deadline_ = hal::kNever;
-  send_emcy(code, hal::dict::error_register::kGeneric | hal::dict::error_register::kCommunication, tx);
+  send_emcy(code, error_register, tx);
 }
 
 void DriveSlave::send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept {

@@ -271,6 +271,14 @@ void Master::run_network(Nanos now) noexcept {
   }
 }
 
+NodeSet Master::lost_slaves() const noexcept {
+  NodeSet s;
+  if (state_ != NetworkState::kOperational) return s;
+  for (std::size_t i = 0; i < config_.slave_count; ++i)
+    if (consumer_.lost(slaves_[i].node)) s.set(slaves_[i].node);
+  return s;
+}
+
 void Master::supervise(Nanos at) noexcept {
   if (state_ != NetworkState::kOperational) return;
   const HeartbeatConsumer::Changes c = consumer_.update(at);

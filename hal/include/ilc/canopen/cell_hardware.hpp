@@ -7,9 +7,10 @@
 //                   within the reply budget, serving every other frame and
 //                   its own timers (heartbeat) meanwhile; fills the process
 //                   image. Fails (and the executor stops safely) when a reply
-//                   is missing, a drive reports a fault, the camera lost a
-//                   point, the SYNC cannot be sent or the network is not
-//                   operational.
+//                   is missing, a slave's heartbeat is overdue (before the
+//                   SYNC or while waiting for the replies), a drive reports a
+//                   fault, the camera lost a point, the SYNC cannot be sent or
+//                   the network is not operational.
 //   write(t)        the six RPDO set-points computed for that SYNC (enable;
 //                   the first of a trial or a return move also trial reset +
 //                   fault reset; `halt` in the image: zero velocity with halt).
@@ -63,6 +64,7 @@ struct CellConfig {
 struct CellCounters {
   std::uint64_t cycles_complete = 0;
   std::uint64_t reply_timeouts = 0;
+  std::uint64_t heartbeat_losses = 0;  // cycles failed because a slave's heartbeat was overdue
   std::uint64_t drive_faults = 0;
   std::uint64_t camera_points_lost = 0;
   std::uint64_t safe_stops = 0;
@@ -228,16 +230,22 @@ class CellHardware {
       master_.raise(f);
       return false;
     }
+    if (!slaves_supervised()) return false;
     if (!master_.send_sync(now)) return false;
     sync_sent_ = now;
     const Nanos deadline = hal::add_saturating(now, config_.reply_budget);
     const PdoCollector& c = master_.collector();
     bool complete = false;
+    bool lost = false;
     for (;;) {
       now = clock_.now();
       const Nanos next = master_.process(now);
       if (c.complete()) {
         complete = true;
+        break;
+      }
+      if (!slaves_supervised()) {
+        lost = true;
         break;
       }
       if (now >= deadline) break;
@@ -247,6 +255,7 @@ class CellHardware {
     counter_ = c.counter().value();
     master_.end_collection();  // anything later for this SYNC is stale
     if (complete) return true;
+    if (lost) return false;
     ++counters_.reply_timeouts;
     Fault f;
     f.code = FaultCode::kReplyTimeout;
@@ -255,6 +264,22 @@ class CellHardware {
       if ((c.drives_missing() & (1U << j)) != 0) f.nodes.set(hal::dict::drive_node(j));
     f.value = static_cast<std::uint32_t>(~c.camera_received() & 0x0FU);
     if (f.value != 0) f.nodes.set(hal::dict::kCameraNode);
+    master_.raise(f);
+    return false;
+  }
+
+  // False, with a kHeartbeatLost fault, when a slave's heartbeat is overdue:
+  // its PDOs may still arrive, but the node's own supervision (of the master,
+  // of its RPDOs) can no longer be relied on, so the cycle fails and the
+  // executor stops safely instead of carrying on without it.
+  bool slaves_supervised() noexcept {
+    const NodeSet lost = master_.lost_slaves();
+    if (!lost.any()) return true;
+    ++counters_.heartbeat_losses;
+    Fault f;
+    f.code = FaultCode::kHeartbeatLost;
+    f.node = lost.first();
+    f.nodes = lost;
     master_.raise(f);
     return false;
   }

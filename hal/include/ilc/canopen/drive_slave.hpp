@@ -76,6 +76,11 @@ class DriveSlave {
   void on_left_operational() noexcept;
 
   void on_setpoint(const hal::ReceivedFrame& rx) noexcept;
+  // A fault of the drive itself that its owner detects (power stage
+  // over-current, encoder, ...): the same fault state as the drive's own
+  // (EMCY `code` with `error_register` once, zero velocity, statusword 0x18
+  // until a fault reset). Ignored while already faulted and for code 0.
+  void report_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void on_master_heartbeat(Nanos at) noexcept;
   // SYNC `counter` at `now`: the latched set-point takes effect. Returns the
   // joint velocity the drive commands from this SYNC on [rad/s].
@@ -99,7 +104,7 @@ class DriveSlave {
   [[nodiscard]] const DriveCounters& counters() const noexcept { return counters_; }
 
  private:
-  void enter_fault(std::uint16_t code, Transmitter& tx) noexcept;
+  void enter_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept;
 

@@ -152,6 +152,9 @@ class Master {
   [[nodiscard]] const MasterCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const EmcyConsumer& emcys() const noexcept { return emcys_; }
   [[nodiscard]] const HeartbeatConsumer& heartbeats() const noexcept { return consumer_; }
+  // The slaves whose heartbeat is overdue (lost, not heard since); empty
+  // outside Operational, where no heartbeat is supervised.
+  [[nodiscard]] NodeSet lost_slaves() const noexcept;
   [[nodiscard]] const MasterConfig& config() const noexcept { return config_; }
   [[nodiscard]] bool manages(std::uint8_t node) const noexcept;
   Transmitter& transmitter() noexcept { return tx_; }

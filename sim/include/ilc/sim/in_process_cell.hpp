@@ -12,6 +12,11 @@
 //
 // Optionally a third, unfiltered endpoint taps the medium like `candump -L`
 // and writes every frame, in bus order, to a log.
+//
+// Faults of the cell itself, for tests (the bus's own faults are the
+// medium's: hal::LoopbackMedium, hal::LoopbackBus): kill_cell() (the cell's
+// process dies: every node falls silent at once), fault_drive() (a drive's
+// own fault), and a Disturbance (disturbance.hpp) serviced with the cell.
 #pragma once
 
 #include <cstdio>
@@ -26,6 +31,7 @@
 #include "ilc/loop/cycle_executor.hpp"
 #include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/co_simulation.hpp"
+#include "ilc/sim/disturbance.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
@@ -59,7 +65,7 @@ class InProcessCell {
   struct Peer {
     InProcessCell* owner;
     std::uint64_t service() noexcept;
-    [[nodiscard]] Nanos next_timer() const noexcept { return owner->slaves_.next_timer(); }
+    [[nodiscard]] Nanos next_timer() const noexcept;
   };
   using CoSim = CoSimulation<hal::LoopbackMedium, Peer>;
   using Clock = CoSim::Clock;
@@ -84,6 +90,15 @@ class InProcessCell {
 
   // The cell's side.
   [[nodiscard]] const Slaves::Cell& slaves() const { return slaves_.cell(); }
+  // The cell's process dies: from now on its nodes handle no frame, run no
+  // timer and send nothing (the frames queued for them stay unread).
+  void kill_cell() { cell_killed_ = true; }
+  [[nodiscard]] bool cell_killed() const { return cell_killed_; }
+  // Drive `joint` (0..5) detects a fault of its own: EMCY `emcy_code` with
+  // `error_register`, zero velocity, statusword 0x18 until a fault reset.
+  void fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register);
+  // Runs `d` with the cell (nullptr: none). The caller keeps it alive.
+  void set_disturbance(Disturbance* d) { disturbance_ = d; }
   [[nodiscard]] const Slaves& cell_loop() const { return slaves_; }
   [[nodiscard]] const World& world() const { return world_; }
   hal::LoopbackMedium& medium() { return *medium_; }
@@ -120,6 +135,8 @@ class InProcessCell {
   canopen::CellImage image_{};
   Hardware hardware_;
   Trigger trigger_;
+  bool cell_killed_ = false;
+  Disturbance* disturbance_ = nullptr;
 };
 
 }  // namespace ilc::sim

@@ -221,6 +221,11 @@ class SimulatedCell {
 
   void annotate(CellLoopSample& p) const noexcept { p = sample_; }
 
+  // Drive `joint` detects a fault of its own (canopen::DriveSlave::report_fault).
+  void fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) noexcept {
+    if (joint < kDrives) drives_[joint].report_fault(emcy_code, error_register, tx_);
+  }
+
   // ---- state ------------------------------------------------------------
 
   [[nodiscard]] const canopen::DriveSlave& drive(std::size_t joint) const noexcept { return drives_[joint]; }

@@ -106,13 +106,18 @@ hal::LoopbackFaults drop_all(std::uint32_t id, std::uint32_t mask = hal::kMaxSta
 class Bench final : public ilc::sim::Disturbance {
  public:
   explicit Bench(InProcessCell& cell)
-      : cell_(cell), watch_(cell.shared_medium(), "watch", big_queue()), replay_(cell.shared_medium(), "replay", big_queue()) {
+      : cell_(cell),
+        watch_(cell.shared_medium(), "watch", big_queue()),
+        replay_(cell.shared_medium(), "replay", big_queue()),
+        babbler_(cell.shared_medium(), "babbler") {
     const std::array<hal::CanFilter, 3> w{hal::CanFilter::standard(dict::kCobNmt),
                                           hal::CanFilter::standard(dict::kCobSync),
                                           hal::CanFilter::standard(dict::kCobRpdo1Base, 0x780)};
     EXPECT_EQ(watch_.set_filters(w), hal::Status::kOk);
     const std::array<hal::CanFilter, 1> r{hal::CanFilter::standard(dict::kCobTpdo1Base, 0x7F8)};  // drive feedback
     EXPECT_EQ(replay_.set_filters(r), hal::Status::kOk);
+    const std::array<hal::CanFilter, 1> none{hal::CanFilter::extended(0x1FFFFFFF)};  // reads nothing
+    EXPECT_EQ(babbler_.set_filters(none), hal::Status::kOk);
     cell.set_disturbance(this);
   }
   ~Bench() override { cell_.set_disturbance(nullptr); }
@@ -148,6 +153,11 @@ class Bench final : public ilc::sim::Disturbance {
   // period later, with its old SYNC counter.
   bool replaying = false;
   std::uint64_t replayed = 0;
+  // The babbling node: `flood_per_ms` frames `flood` every millisecond.
+  bool flooding = false;
+  hal::CanFrame flood{};
+  int flood_per_ms = 0;
+  std::uint64_t flooded = 0;
 
   void service(Nanos now) override {
     if (!injected_ && now >= fault_at_) {
@@ -163,6 +173,11 @@ class Bench final : public ilc::sim::Disturbance {
       if (replaying && replay_.send(pending_.front().second) == hal::Status::kOk) ++replayed;
       pending_.erase(pending_.begin());
     }
+    if (flooding && now >= flood_next_) {
+      for (int i = 0; i < flood_per_ms; ++i)
+        if (babbler_.send(flood) == hal::Status::kOk) ++flooded;
+      flood_next_ = now + hal::milliseconds(1);
+    }
     if (injected_ && drives_zero_at == hal::kNever && !cell_.cell_killed()) {
       bool zero = true;
       for (std::size_t j = 0; j < dict::kDriveCount; ++j) zero = zero && cell_.slaves().drive(j).commanded_velocity() == 0.0;
@@ -172,6 +187,7 @@ class Bench final : public ilc::sim::Disturbance {
   [[nodiscard]] Nanos next_timer() const override {
     Nanos t = injected_ ? hal::kNever : fault_at_;
     if (!pending_.empty() && pending_.front().first < t) t = pending_.front().first;
+    if (flooding && flood_next_ < t) t = flood_next_;
     return t;
   }
 
@@ -211,6 +227,8 @@ class Bench final : public ilc::sim::Disturbance {
   InProcessCell& cell_;
   hal::LoopbackBus watch_;
   hal::LoopbackBus replay_;
+  hal::LoopbackBus babbler_;
+  Nanos flood_next_ = 0;
   std::vector<std::pair<Nanos, hal::CanFrame>> pending_;
   Nanos fault_at_ = hal::kNever;
   bool injected_ = false;
@@ -309,7 +327,7 @@ struct Outcome {
   Nanos injected_at = 0, stop_at = hal::kNever, drives_zero_at = hal::kNever;
   bool stop_ok = false;
   std::uint64_t cycles_to_stop = 0, setpoints_after_stop = 0, syncs_after_stop = 0, master_frames_after_kill = 0;
-  std::uint64_t replayed = 0;
+  std::uint64_t replayed = 0, flooded = 0, master_rx_dropped = 0;
   co::MasterCounters master{};
   co::CellCounters cell{};
   // The state file after the fault trial: byte-identical to the last
@@ -376,12 +394,23 @@ Outcome run_fault(const Fault& fault) {
   out.syncs_after_stop = bench.syncs_after_stop;
   out.master_frames_after_kill = bench.master_frames_after_kill;
   out.replayed = bench.replayed;
+  out.flooded = bench.flooded;
+  out.master_rx_dropped = cell.master_endpoint().statistics().rx_dropped;
   out.master = cell.master().counters();
   out.cell = cell.hardware().counters();
   EXPECT_TRUE(bench.injected()) << fault.name << ": the fault never came (trial " << kFaultTrial << " shorter than "
                                 << kFaultCycle << " cycles?)";
   std::system(("rm -rf " + dir).c_str());
   return out;
+}
+
+// The same trials with nothing wrong (computed once).
+const Outcome& clean_run() {
+  static const Outcome clean = [] {
+    Fault none{"none", [](Bench&) {}, {}};
+    return run_fault(none);
+  }();
+  return clean;
 }
 
 // ---------------------------------------------------------------- the table
@@ -542,7 +571,8 @@ TEST(FaultFigures, FrameStorm) {
   // frame of a lower priority - every frame of the cell and the controller -
   // wins arbitration while it lasts. The in-process bus has no arbitration,
   // so that is what it is made to do: lose every frame.
-  Fault f{"frame storm: a babbling node floods id 0x001 at full bus load (every other frame loses arbitration)",
+  Fault f{"frame storm, bus saturated: a babbling node floods id 0x001 at full bus load (every other frame loses "
+          "arbitration: in-process, every other frame is lost)",
           [](Bench& b) { b.cell().medium().set_faults(drop_all(0, 0)); },
           [](Bench& b) { b.cell().medium().clear_faults(); }};
   const Outcome o = run_fault(f);
@@ -550,6 +580,50 @@ TEST(FaultFigures, FrameStorm) {
   ASSERT_NE(o.drives_zero_at, hal::kNever);
   EXPECT_LE(o.drives_zero_at - o.injected_at, dict::kRpdoTimeout);
   rows()[5] = stop_row(f.name, o);
+}
+
+TEST(FaultFigures, FrameFloodIntoTheReceiveQueues) {
+  // The same babbler as the in-process bus can carry it: SYNC-id frames
+  // without data (0x080, DLC 0: every node's filter passes them) at 20
+  // frames per ms, what a 1 Mbit/s bus carries of them. Nothing is lost on
+  // the medium; the receivers' queues (256 frames) overflow while their
+  // owner is not reading.
+  Fault f{"frame storm, receive queues: a babbling node sends SYNC-id frames without data (0x080, DLC 0), 20 per ms, "
+          "and every receiver gets them (in-process: no arbitration, only the receive queues fill)",
+          [](Bench& b) {
+            b.flood = hal::CanFrame::classic(dict::kCobSync, {}).value();
+            b.flood_per_ms = 20;
+            b.flooding = true;
+          },
+          [](Bench& b) { b.flooding = false; }};
+  const Outcome o = run_fault(f);
+  ASSERT_GE(o.trials.size(), static_cast<std::size_t>(kFaultTrial));
+  std::printf("flooded %llu frames; master: %llu unexpected frames, rx_dropped %llu\n",
+              static_cast<unsigned long long>(o.flooded), static_cast<unsigned long long>(o.master.unexpected_frames),
+              static_cast<unsigned long long>(o.master_rx_dropped));
+  EXPECT_GT(o.flooded, 0u);
+  if (o.stop_at != hal::kNever) {
+    expect_safe_stop(o, true);
+    rows()[6] = stop_row(f.name, o);
+  } else {
+    for (const auto& t : o.trials) EXPECT_FALSE(t.aborted) << t.abort_reason;
+    EXPECT_TRUE(o.disk_intact && o.disk_equals_last_save);
+    const bool same = o.state_hashes == clean_run().state_hashes;
+    EXPECT_TRUE(same) << "the flood changed what was learned";
+    Row r;
+    r.fault = f.name;
+    r.behaviour = "no stop: " + std::to_string(o.master.unexpected_frames) + " flood frames read and ignored, " +
+                  std::to_string(o.master_rx_dropped) +
+                  " lost to the controller's full receive queue between its cycles (no heartbeat gap reached 150 ms); "
+                  "every trial completes, " +
+                  (same ? "learning bit-identical to a run without it" : "learning DIFFERS from a run without it");
+    r.to_stop = "- (no stop needed)";
+    r.to_drives_zero = "-";
+    r.after_stop = "-";
+    r.state = std::string(o.disk_intact && o.disk_equals_last_save ? "yes" : "NO") + ": trial " +
+              std::to_string(o.last_saved_trial) + "'s save, CRC valid";
+    rows()[6] = r;
+  }
 }
 
 TEST(FaultFigures, CellKilledMidTrial) {
@@ -560,7 +634,7 @@ TEST(FaultFigures, CellKilledMidTrial) {
   EXPECT_EQ(o.drives_zero_at, hal::kNever) << "a dead cell is not serviced";
   Row r = stop_row(f.name, o);
   r.to_drives_zero = "- (the cell is gone)";
-  rows()[6] = r;
+  rows()[7] = r;
 }
 
 TEST(FaultFigures, StaleAndDuplicateFrames) {
@@ -580,9 +654,7 @@ TEST(FaultFigures, StaleAndDuplicateFrames) {
             b.replaying = false;
           }};
   const Outcome o = run_fault(f);
-  Fault none{"none", {}, {}};
-  none.inject = [](Bench&) {};
-  const Outcome clean = run_fault(none);
+  const Outcome& clean = clean_run();
   ASSERT_EQ(o.trials.size(), static_cast<std::size_t>(kTrials));
   for (const auto& t : o.trials) EXPECT_FALSE(t.aborted) << t.abort_reason;
   EXPECT_EQ(o.stop_at, hal::kNever);
@@ -605,7 +677,7 @@ TEST(FaultFigures, StaleAndDuplicateFrames) {
   r.after_stop = "-";
   r.state = std::string(o.disk_intact && o.disk_equals_last_save ? "yes" : "NO") + ": trial " +
             std::to_string(o.last_saved_trial) + "'s save (it completed), CRC valid";
-  rows()[7] = r;
+  rows()[8] = r;
 }
 
 TEST(FaultFigures, DriveFaultMidTrial) {
@@ -617,7 +689,7 @@ TEST(FaultFigures, DriveFaultMidTrial) {
   expect_safe_stop(o, true);
   EXPECT_GE(o.cell.drive_faults, 1u);
   EXPECT_EQ(o.drives_zero_at, o.stop_at);
-  rows()[8] = stop_row(f.name, o);
+  rows()[9] = stop_row(f.name, o);
 }
 
 TEST(FaultFigures, ControllerKilledMidSave) {
@@ -702,5 +774,5 @@ TEST(FaultFigures, ControllerKilledMidSave) {
   r.after_stop = "-";
   r.state = std::string(unreadable == 0 ? "yes" : "NO") + ": " + std::to_string(kKills) +
             " SIGKILLs at random points of the replacement, every load the old or the new state, never unreadable";
-  rows()[9] = r;
+  rows()[10] = r;
 }

@@ -330,6 +330,7 @@ struct Outcome {
   std::uint64_t replayed = 0, flooded = 0, master_rx_dropped = 0;
   co::MasterCounters master{};
   co::CellCounters cell{};
+  std::array<std::uint16_t, dict::kDriveCount> drive_faults{};  // each drive's fault code at the end
   // The state file after the fault trial: byte-identical to the last
   // completed trial's save, and its CRC valid.
   bool checked_after_fault = false;
@@ -398,6 +399,7 @@ Outcome run_fault(const Fault& fault) {
   out.master_rx_dropped = cell.master_endpoint().statistics().rx_dropped;
   out.master = cell.master().counters();
   out.cell = cell.hardware().counters();
+  for (std::size_t j = 0; j < dict::kDriveCount; ++j) out.drive_faults[j] = cell.slaves().drive(j).fault_code();
   EXPECT_TRUE(bench.injected()) << fault.name << ": the fault never came (trial " << kFaultTrial << " shorter than "
                                 << kFaultCycle << " cycles?)";
   std::system(("rm -rf " + dir).c_str());
@@ -709,6 +711,7 @@ TEST(FaultFigures, ControllerKilledMidSave) {
   ASSERT_NE(o.drives_zero_at, hal::kNever) << "the drives must stop without their master";
   EXPECT_LE(o.drives_zero_at - o.injected_at, dict::kRpdoTimeout);
   ASSERT_GE(o.saves.size(), 2u);
+  for (std::uint16_t code : o.drive_faults) EXPECT_EQ(code, dict::emcy_code::kRpdoTimeout);
 
   // (2) The disk, for real: a child saves the last two states in turn, and is
   // killed at seeded random instants; every load is one of them, complete.
@@ -768,7 +771,8 @@ TEST(FaultFigures, ControllerKilledMidSave) {
   r.fault = f.name;
   r.behaviour = "nothing (it is dead): no SYNC, set-point or NMT command after the kill (" +
                 std::to_string(o.master_frames_after_kill) +
-                "); the drives stop on their RPDO timeout (EMCY 0x8250), then report the lost master heartbeat";
+                "); every drive stops on its RPDO timeout (fault, EMCY 0x8250), before its master-heartbeat "
+                "consumer (150 ms) would";
   r.to_stop = "- (no controller)";
   r.to_drives_zero = after(o.injected_at, o.drives_zero_at);
   r.after_stop = "-";

@@ -755,13 +755,21 @@ TEST(FaultFigures, ControllerKilledMidSave) {
       ++unreadable;
     }
   }
-  int leftovers = 0;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (const dirent* e = ::readdir(d)) leftovers += std::string(e->d_name).rfind("learned.state.tmp.", 0) == 0 ? 1 : 0;
-    ::closedir(d);
-  }
+  auto temporaries = [&] {
+    int n = 0;
+    if (DIR* d = ::opendir(dir.c_str())) {
+      while (const dirent* e = ::readdir(d)) n += std::string(e->d_name).rfind("learned.state.tmp.", 0) == 0 ? 1 : 0;
+      ::closedir(d);
+    }
+    return n;
+  };
+  const int leftovers = temporaries();  // at most the last killed writer's: each save removes the dead ones'
+  EXPECT_LE(leftovers, 1);
+  // The restarted controller's first save removes what the killed one left.
+  ASSERT_EQ(ilc::test::write_learned_state(newer, path).status, st::StoreStatus::kOk);
+  EXPECT_EQ(temporaries(), 0) << "a killed writer's temporary file stays after the next save";
   std::printf("one replacement ~%lld us; %d kills: %d loaded the state before the kill's save, %d the next one, "
-              "%d unreadable; %d temporary files left by killed saves\n",
+              "%d unreadable; %d temporary file(s) left by the last killed save\n",
               static_cast<long long>(save_us), kKills, old_loads, new_loads, unreadable, leftovers);
   EXPECT_EQ(unreadable, 0);
   EXPECT_EQ(old_loads + new_loads, kKills);
@@ -777,6 +785,7 @@ TEST(FaultFigures, ControllerKilledMidSave) {
   r.to_drives_zero = after(o.injected_at, o.drives_zero_at);
   r.after_stop = "-";
   r.state = std::string(unreadable == 0 ? "yes" : "NO") + ": " + std::to_string(kKills) +
-            " SIGKILLs at random points of the replacement, every load the old or the new state, never unreadable";
+            " SIGKILLs at random points of the replacement, every load the old or the new state, never unreadable; "
+            "the next save removes the killed writer's temporary file";
   rows()[10] = r;
 }

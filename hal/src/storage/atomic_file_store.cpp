@@ -1,9 +1,13 @@
 #include "ilc/hal/storage/atomic_file_store.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -26,9 +30,39 @@ std::string directory_of(const std::string& path) {
   return path.substr(0, slash);
 }
 
+std::string base_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// A writer killed between creating its temporary file and the rename leaves
+// `<name>.tmp.<pid>` behind (a SIGKILL cannot be cleaned up after). Before a
+// save, remove those of writers that no longer exist (kill(pid, 0) says
+// ESRCH), so repeated crashes do not pile up copies of the state. A live
+// writer's file (another process saving the same path) is never touched.
+void remove_dead_writers_temporaries(const std::string& path) {
+  const std::string prefix = base_of(path) + ".tmp.";
+  DIR* dir = ::opendir(directory_of(path).c_str());
+  if (dir == nullptr) return;  // the save itself reports a directory it cannot use
+  std::vector<std::string> dead;
+  while (const dirent* e = ::readdir(dir)) {
+    const std::string name = e->d_name;
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(digits.c_str(), nullptr, 10);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;  // our own is truncated and reused
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) dead.push_back(name);
+  }
+  ::closedir(dir);
+  const std::string d = directory_of(path);
+  for (const std::string& name : dead) (void)::unlink((d + "/" + name).c_str());
+}
+
 }  // namespace
 
 FileError replace_file(const std::string& path, const void* data, std::size_t size) {
+  remove_dead_writers_temporaries(path);
   const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return fail("open", errno);

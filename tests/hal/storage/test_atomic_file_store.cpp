@@ -96,6 +96,38 @@ TEST(AtomicFile, AFullDiskIsAnErrorAndKeepsTheOldFile) {
   std::system(("rm -rf " + dir).c_str());
 }
 
+// A writer killed mid-save leaves its temporary file; the next save removes
+// those of writers that are gone, and nothing else.
+TEST(AtomicFile, ASaveRemovesTheTemporaryFilesOfKilledWriters) {
+  const std::string dir = temp_dir(), path = dir + "/state.bin";
+  const pid_t gone = ::fork();
+  ASSERT_GE(gone, 0);
+  if (gone == 0) ::_exit(0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(gone, &status, 0), gone);  // reaped: the pid names no process now
+  auto touch = [&](const std::string& name) {
+    FILE* f = std::fopen((dir + "/" + name).c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("partial", f);
+    std::fclose(f);
+  };
+  const std::string dead = "state.bin.tmp." + std::to_string(gone);
+  touch(dead);
+  touch("state.bin.tmp.1");                              // pid 1 exists: a live writer's, kept
+  touch("other.bin.tmp." + std::to_string(gone));        // another file's, kept
+  touch("state.bin.tmp." + std::to_string(gone) + "x");  // not a temporary of ours, kept
+  const auto a = signed_blob(3, 1000);
+  ASSERT_EQ(st::replace_file(path, a.data(), a.size()).status, st::StoreStatus::kOk);
+  EXPECT_EQ(read_all(path), a);
+  auto exists = [&](const std::string& name) { return ::access((dir + "/" + name).c_str(), F_OK) == 0; };
+  const std::string g = std::to_string(gone);
+  EXPECT_FALSE(exists(dead)) << "the killed writer's temporary file is left";
+  EXPECT_TRUE(exists("state.bin.tmp.1"));
+  EXPECT_TRUE(exists("other.bin.tmp." + g));
+  EXPECT_TRUE(exists("state.bin.tmp." + g + "x"));
+  std::system(("rm -rf " + dir).c_str());
+}
+
 // 50 saves killed with SIGKILL at random points: every time, what is on disk
 // is a complete old or new state.
 TEST(AtomicFile, SigkillDuringSavesNeverLeavesAnUnreadableState) {

@@ -5,6 +5,9 @@
 // one, never a mix or a truncated file (the rename is atomic on one file
 // system). Every write, the fsyncs and the close are checked: a failure is an
 // error, the old file is left as it was and the temporary file is removed.
+// The temporary file is `<path>.tmp.<pid>`; a writer killed mid-save leaves
+// its own behind, and the next save removes those of writers that no longer
+// exist.
 //
 // Linux/POSIX only (hal's host side). Not for the cycle path: it does I/O.
 #pragma once

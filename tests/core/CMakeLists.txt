@@ -13,7 +13,7 @@ ilc_core_test(test_core_controller test_controller_api.cpp test_segmented_traini
 ilc_core_test(test_core_convergence test_convergence.cpp)
 ilc_core_test(test_core_broyden test_broyden.cpp)
 ilc_core_test(test_core_determinism test_determinism.cpp)
-ilc_core_test(test_core_persistence test_crc32_byte_stream.cpp)
+ilc_core_test(test_core_persistence test_crc32_byte_stream.cpp test_learned_state_codec.cpp)
 
 # The no-heap proof (see ilc_no_heap_test in tests/CMakeLists.txt).
 ilc_no_heap_test(test_core_no_heap test_no_heap.cpp)

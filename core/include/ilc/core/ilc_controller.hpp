@@ -37,6 +37,7 @@
 #include "ilc/core/ilc_data.hpp"
 #include "ilc/core/ilc_model.hpp"
 #include "ilc/core/ilc_params.hpp"
+#include "ilc/core/learned_state_codec.hpp"
 #include "ilc/core/status.hpp"
 #include "ilc/core/training_events.hpp"
 
@@ -148,6 +149,21 @@ class IlcController {
   // samples of history.
   static constexpr std::size_t per_row_state_bytes() noexcept { return Data::per_row_state_bytes(); }
   static constexpr std::size_t history_bytes() noexcept { return Data::history_bytes(); }
+
+  // --- the persisted learned state (learned_state_codec.hpp) --------------------
+
+  // Bytes of an encoding, at compile time (to size the caller's buffer).
+  static constexpr std::size_t learned_state_size() noexcept { return LearnedStateCodec<Model>::encoded_size(); }
+  // Writes the learned state (table, kernel state, segment, trial count, per-row
+  // counts) with a header naming this model; between trials.
+  LearnedStateStatus save_learned_state(unsigned char* buffer, std::size_t capacity, std::size_t& size) const noexcept {
+    return LearnedStateCodec<Model>::encode(model_, data_, buffer, capacity, size);
+  }
+  // Loads a state saved by a controller with the same sizes, parameters,
+  // trajectory and bounds; between trials. Rejected: nothing changes.
+  LearnedStateStatus load_learned_state(const unsigned char* buffer, std::size_t size) noexcept {
+    return LearnedStateCodec<Model>::decode(model_, data_, buffer, size);
+  }
 
  private:
   bool idle() const noexcept { return data_.training().phase() == Training::Phase::kIdle; }

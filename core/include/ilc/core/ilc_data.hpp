@@ -33,6 +33,8 @@ namespace ilc {
 
 template <typename Model>
 struct IlcAlgorithm;
+template <typename Model>
+struct LearnedStateCodec;
 
 template <typename Model>
 class IlcData {
@@ -97,6 +99,7 @@ class IlcData {
 
  private:
   friend struct IlcAlgorithm<Model>;
+  friend struct LearnedStateCodec<Model>;  // learned_state_codec.hpp: saves and restores the data
   static constexpr int kMaxTrialsLearned = 65535;
 
   void clear_trial() noexcept {

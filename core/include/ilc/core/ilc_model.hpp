@@ -127,8 +127,36 @@ class IlcModel {
   // Hash of the bounds and the desired trajectory (the configuration tables).
   std::uint64_t tables_hash() const noexcept { return trajectory_.hash(bounds_.hash()); }
   // ... and of the parameters, field by field (no padding bytes).
-  std::uint64_t hash() const noexcept {
-    std::uint64_t h = tables_hash();
+  std::uint64_t hash() const noexcept { return hash_params(tables_hash()); }
+  // Hash of the parameters alone (the fields hash() covers after the tables)
+  // and of the basis parameters: what the persisted learned state's header
+  // carries (learned_state_codec.hpp), next to tables_hash(). Of the host's
+  // representation: the same on every little-endian target (x86-64, aarch64,
+  // Cortex-M).
+  std::uint64_t params_hash() const noexcept {
+    std::uint64_t h = hash_params(kFnv1a64Offset);
+    // The bases' parameters are arrays of scalars (no padding); an empty
+    // Params (TaylorBasis) contributes nothing.
+    if constexpr (!std::is_empty_v<BasisParams>) h = fnv1a64(&basis_, sizeof(BasisParams), h);
+    return h;
+  }
+
+  // --- what the step reads, derived once when the parameters are set -----------
+
+  // K1(j) + K2 of (6), per coordinate (the same sum the step formed each time).
+  constexpr const std::array<S, N>& correction_gains() const noexcept { return k12_; }
+  // The correction terms get a solve of their own (needed for their damping,
+  // for w, the in-flight prediction and the closed-loop signal).
+  constexpr bool split_solve() const noexcept { return split_solve_; }
+  // Anything beyond the paper's law configured (state_hash then covers the
+  // history and the per-row counts; the paper's configuration keeps its hash).
+  constexpr bool extended_state() const noexcept { return extended_; }
+
+  static constexpr std::size_t bounds_bytes() noexcept { return Bounds::kBytes; }
+  static constexpr std::size_t trajectory_bytes() noexcept { return Trajectory::kBytes; }
+
+ private:
+  std::uint64_t hash_params(std::uint64_t h) const noexcept {
     const StoredParams& p = params_;
     const S scalars[] = {p.eps_m, p.eps_d, p.k2, p.solver_damping, p.innovation_pole, p.sample_period,
                          p.correction_damping, p.gain_decay, p.gain_floor, p.correction_decay};
@@ -149,21 +177,6 @@ class IlcModel {
     return hash_gains(p.gains.g_weights, h);
   }
 
-  // --- what the step reads, derived once when the parameters are set -----------
-
-  // K1(j) + K2 of (6), per coordinate (the same sum the step formed each time).
-  constexpr const std::array<S, N>& correction_gains() const noexcept { return k12_; }
-  // The correction terms get a solve of their own (needed for their damping,
-  // for w, the in-flight prediction and the closed-loop signal).
-  constexpr bool split_solve() const noexcept { return split_solve_; }
-  // Anything beyond the paper's law configured (state_hash then covers the
-  // history and the per-row counts; the paper's configuration keeps its hash).
-  constexpr bool extended_state() const noexcept { return extended_; }
-
-  static constexpr std::size_t bounds_bytes() noexcept { return Bounds::kBytes; }
-  static constexpr std::size_t trajectory_bytes() noexcept { return Trajectory::kBytes; }
-
- private:
   template <typename KP>
   static std::uint64_t hash_gains(const KP& g, std::uint64_t h) noexcept {
     if constexpr (requires { g.zero; }) {

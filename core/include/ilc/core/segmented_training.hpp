@@ -32,6 +32,19 @@ class SegmentedTraining {
     clear_trial();
   }
 
+  // Between trials: the bookkeeping a persisted learned state carries
+  // (learned_state_codec.hpp, which has validated the values), idle, with the
+  // per-trial counters as begin_trial() would clear them.
+  void restore(int length, int end, int trials, bool complete, int next_sample) noexcept {
+    length_ = length;
+    end_ = end;
+    phase_ = Phase::kIdle;
+    trials_ = trials;
+    complete_ = complete;
+    clear_trial();
+    next_ = next_sample;
+  }
+
   Phase phase() const noexcept { return phase_; }
   int segment_end() const noexcept { return end_; }
   int length() const noexcept { return length_; }

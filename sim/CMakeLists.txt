@@ -56,8 +56,9 @@ add_library(ilc_experiment STATIC
   src/experiment/experiment_options.cpp
   src/experiment/experiment_runner.cpp
   src/experiment/experiment_session.cpp
+  src/experiment/learned_state_file.cpp
   src/experiment/output_directory.cpp
   src/experiment/results_writer.cpp
   src/experiment/stop_signal.cpp)
 add_library(ilc::experiment ALIAS ilc_experiment)
-target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc_warnings)
+target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc::storage ilc_warnings)

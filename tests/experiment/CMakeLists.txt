@@ -16,6 +16,13 @@ target_link_libraries(test_experiment_bus PRIVATE ilc_experiment ilc_warnings GT
 target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
+# --state: the experiment library's save path under SIGKILL, and its refusals.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(test_experiment_state test_learned_state_file.cpp)
+  target_link_libraries(test_experiment_state PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+  gtest_discover_tests(test_experiment_state PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+endif()
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # In a cross build (aarch64 under qemu-user) the demo runs through the emulator.
 string(JOIN " " _ilc_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
@@ -51,4 +58,20 @@ if(NOT CMAKE_CROSSCOMPILING)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py ${PROJECT_SOURCE_DIR}/tools/study
             $<TARGET_FILE_DIR:ilc-demo> ${CMAKE_CURRENT_BINARY_DIR}/study)
   set_tests_properties(experiment_study_outputs PROPERTIES LABELS "experiment" TIMEOUT 300)
+endif()
+
+# ilc-demo --state over the in-process bus with improved.conf (check_state_resume.sh):
+# A trials then a resume for B more == A + B trials in one run (state bytes,
+# table hash, ILC rows of trials.csv), and damaged, foreign or unwritable state
+# files refused. Fast: 3 + 4 == 7 with every refusal; slow: the issue's 10 + 15 == 25.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME experiment_state_resume_3_4
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_state_resume.sh $<TARGET_FILE:ilc-demo>
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_3_4 3 4)
+  set_tests_properties(experiment_state_resume_3_4 PROPERTIES LABELS "experiment" TIMEOUT 300)
+  add_test(NAME experiment_state_resume_10_15
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_state_resume.sh $<TARGET_FILE:ilc-demo>
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_10_15 10 15
+            --no-refusals)
+  set_tests_properties(experiment_state_resume_10_15 PROPERTIES LABELS "experiment;slow" TIMEOUT 900)
 endif()

@@ -18,6 +18,7 @@
 #include "ilc/canopen/describe.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/experiment/stop_signal.hpp"
 
 namespace ie = ilc::experiment;
@@ -40,16 +41,18 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                    moves it back through the drives, as on a real cell (no world node)\n"
       "  --log FILE        with --plant bus: candump -L format log of all bus traffic (whole\n"
       "                    records only, also when the run is interrupted)\n"
+      "%s"
       "  --quiet           no per-trial progress lines\n"
       "  --help            this text\n\n"
       "The output directory is locked while a run uses it (a second run on it is refused), and\n"
       "its result files are replaced only by a complete new set (written aside, then renamed).\n"
       "SIGINT/SIGTERM stop the run cleanly: the trial in progress is aborted, the log is\n"
       "completed, the results are not written (the directory keeps what it had).\n\n"
-      "exit status: 0 done, 2 bad option or configuration (or the run failed), 4 the results or\n"
-      "the log could not be written or the output directory is in use, 128+N stopped by signal N.\n\n"
+      "exit status: 0 done, 2 bad option or configuration, a refused --state file (or the run\n"
+      "failed), 4 the results, the log or the --state file could not be written or the output\n"
+      "directory is in use, 128+N stopped by signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
-      ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
+      ie::ExperimentOptions::help(), ie::state_option_help(), ie::describe(defaults).c_str());
 }
 
 constexpr int kExitOutput = 4;
@@ -65,7 +68,7 @@ int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions options;
   bool quiet = false, over_bus = true, world_node = true;
-  std::string log_path;
+  std::string log_path, state_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -88,6 +91,8 @@ int main(int argc, char** argv) {
         world_node = r == "world";
       } else if (a == "--log") {
         log_path = value();
+      } else if (a == "--state") {
+        state_path = value();
       } else if (!options.consume(argc, argv, i)) {
         return fail("unknown option '" + a + "' (see --help)");
       }
@@ -112,7 +117,14 @@ int main(int argc, char** argv) {
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
     ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
     runner.set_stop_flag(&ie::stop_flag());
-    runner.prepare_all();  // O(K) configuration before anything runs
+    if (!state_path.empty()) {
+      try {
+        runner.set_state_file(state_path);
+      } catch (const ie::StateFileError& e) {
+        return fail(e.what(), kExitOutput);
+      }
+    }
+    runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)  // O(K) configuration before anything runs
     int complete_trials = 0;
     auto on_trial = [&](const ie::TrialResult& r) {
       if (!r.aborted) ++complete_trials;
@@ -156,6 +168,10 @@ int main(int argc, char** argv) {
     const std::string summary = ie::write_outputs(*out, cfg, runs, world);
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", summary.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str());
+    if (!state_path.empty() && runner.state_trial() >= 0)
+      std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
+                  runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));
+    if (!runner.state_error().empty()) return fail(runner.state_error(), kExitOutput);  // never silent
     if (!log_error.empty()) return kExitOutput;  // the results are complete, the log is not
   } catch (const ie::OutputError& e) {
     return fail(e.what(), kExitOutput);

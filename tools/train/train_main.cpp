@@ -18,6 +18,7 @@
 #include "ilc/canopen/return_move.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/experiment/stop_signal.hpp"
 #include "ilc/hal/clock.hpp"
 #include "ilc/hal/logging_bus.hpp"
@@ -59,6 +60,7 @@ void usage(const ie::ExperimentConfig& defaults) {
       "  --timing FILE        the loop's per-cycle records as CSV (SYNC -> replies, read, update,\n"
       "                       write, wake-up, jitter; tools/hil-bench)\n"
       "  --sim-timing FILE    with --loopback: the drives' view, SYNC -> last set-point, CSV\n"
+      "%s"
       "  --quiet              no per-trial progress lines\n"
       "  --help               this text\n\n"
       "experiment (as ilc-demo):\n%s\n"
@@ -70,11 +72,12 @@ void usage(const ie::ExperimentConfig& defaults) {
       "signal takes effect when bring-up ends (at most --bringup-timeout).\n\n"
       "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts) or the\n"
       "cell runs another world configuration than this one (checked at every trial's start),\n"
-      "2 bad option or configuration, 3 the network could not be brought up, 4 the results,\n"
-      "the log or a timing file could not be written or the output directory is in use,\n"
+      "2 bad option or configuration or a refused --state file, 3 the network could not be\n"
+      "brought up, 4 the results, the log, a timing file or the --state file could not be\n"
+      "written or the output directory is in use,\n"
       "128+N stopped by signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
-      ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
+      ie::state_option_help(), ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
 
 constexpr int kExitOutput = 4;
@@ -124,7 +127,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path;
+  std::string iface, log_path, timing_path, sim_timing_path, state_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -159,6 +162,8 @@ int main(int argc, char** argv) {
         timing_path = value();
       } else if (a == "--sim-timing") {
         sim_timing_path = value();
+      } else if (a == "--state") {
+        state_path = value();
       } else if (a == "--quiet") {
         quiet = true;
       } else if (!experiment_options.consume(argc, argv, i)) {
@@ -192,7 +197,14 @@ int main(int argc, char** argv) {
     const ilc::sim::World reference(ie::world_config_for(cfg));  // demonstration + kinematics for reporting
     ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
     runner.set_stop_flag(&ie::stop_flag());
-    runner.prepare_all();
+    if (!state_path.empty()) {
+      try {
+        runner.set_state_file(state_path);
+      } catch (const ie::StateFileError& e) {
+        return fail(e.what(), kExitOutput);
+      }
+    }
+    runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
     const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
@@ -311,6 +323,10 @@ int main(int argc, char** argv) {
                 (unsigned long long)bus.statistics().rx_dropped);
     std::printf("results: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", cfg.out_dir.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str());
+    if (!state_path.empty() && runner.state_trial() >= 0)
+      std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
+                  runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));
+    if (!runner.state_error().empty()) return fail(runner.state_error(), kExitOutput);  // never silent
     const int mismatches = count_mismatches(runs, cfg, world_node, co::ReturnMoveConfig{}.tolerance);
     if (mismatches > 0)
       return fail(std::to_string(mismatches) +

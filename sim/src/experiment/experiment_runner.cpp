@@ -11,6 +11,7 @@
 #include "ilc/core/first_order_kernel.hpp"
 #include "ilc/core/ilc_controller.hpp"
 #include "ilc/core/taylor_basis.hpp"
+#include "ilc/experiment/learned_state_file.hpp"
 
 namespace ilc::experiment {
 namespace {
@@ -195,13 +196,37 @@ ExperimentRunner::Broyden& broyden_storage() {
   return b;
 }
 
+void ExperimentRunner::set_state_file(std::string path) {
+  check_state_path(path);
+  state_file_ = std::move(path);
+}
+
+namespace {
+
+// Configure the ILC-NN controller afresh, then resume it from the state file
+// if there is one; returns the trials the file held.
+template <typename Kernel>
+int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config, const sim::Demonstration& demo,
+                const std::string& state_file) {
+  configure_ilc(c, config, demo);
+  if (state_file.empty() || !load_learned_state_file(state_file, c)) return -1;
+  return c.training().trials();
+}
+
+}  // namespace
+
 void ExperimentRunner::prepare(const std::string& method) {
   if (method == "ilc") {
+    int resumed = -1;
     if (config_.ilc.kernel == KernelChoice::kFirstOrder) {
-      configure_ilc(ilc_first_order_storage(), config_, demo_);
+      resumed = prepare_ilc(ilc_first_order_storage(), config_, demo_, state_file_);
+      state_table_hash_ = ilc_first_order_storage().table_hash();
     } else {
-      configure_ilc(ilc_constant_storage(), config_, demo_);
+      resumed = prepare_ilc(ilc_constant_storage(), config_, demo_, state_file_);
+      state_table_hash_ = ilc_constant_storage().table_hash();
     }
+    ilc_resumed_trials_ = resumed < 0 ? 0 : resumed;
+    state_trial_ = resumed;
     ilc_prepared_ = true;
     return;
   }
@@ -247,6 +272,22 @@ std::string ExperimentRunner::abort_reason(const loop::TrialOutcome& o, int samp
     case loop::LoopExit::kWriteError: return "plant rejected the command" + std::string(" at sample ") + std::to_string(sample - 1) + detail;
     case loop::LoopExit::kStopRequested: return "interrupted at sample " + std::to_string(sample > 0 ? sample - 1 : 0);
     default: return std::string(loop::to_string(o.run.exit)) + at + detail;
+  }
+}
+
+void ExperimentRunner::save_state_after_trial(int trial) {
+  try {
+    if (config_.ilc.kernel == KernelChoice::kFirstOrder) {
+      save_learned_state_file(state_file_, ilc_first_order_storage());
+      state_table_hash_ = ilc_first_order_storage().table_hash();
+    } else {
+      save_learned_state_file(state_file_, ilc_constant_storage());
+      state_table_hash_ = ilc_constant_storage().table_hash();
+    }
+    state_trial_ = trial;
+  } catch (const StateFileError& e) {
+    state_error_ = std::string(e.what()) + " after ILC-NN trial " + std::to_string(trial) +
+                   "; the file holds the state before that trial; the run stopped";
   }
 }
 

@@ -85,9 +85,9 @@ std::vector<NamedRun> run_methods_in_process(ExperimentRunner& runner, sim::InPr
 std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
                           const sim::World& reference) {
   for (const NamedRun& nr : runs)
-    for (int t : trials_to_trace(nr.run))
+    for (int t : trials_to_trace(nr.run))  // trial numbers; a resumed run's start after 1
       out.add("errors_" + nr.method + "_" + std::to_string(t) + ".csv",
-              errors_csv(nr.run.trials[static_cast<std::size_t>(t - 1)]));
+              errors_csv(nr.run.trials[static_cast<std::size_t>(t - nr.run.trials.front().trial)]));
   out.add("trials.csv", trials_csv(runs));
   out.add("demonstration.csv", demonstration_csv(reference.demonstration(), reference.config().camera.pixel_pitch));
   const std::string summary = summary_table(runs, cfg);

@@ -105,6 +105,9 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
     o << b;
   }
   o << "(* the trial left Omega_M and stopped there: the segment was cut)\n";
+  if (ilc && !ilc->trials.empty() && ilc->trials.front().trial != 1)
+    o << "(ILC-NN resumed from its --state file: row i is its trial " << ilc->trials.front().trial - 1
+      << " + i; Broyden's trials are 1..N)\n";
   if (ilc && !ilc->trials.empty()) {
     const auto& last = ilc->trials.back();
     bool any_left = false;
@@ -121,8 +124,11 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
     o << "Broyden: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
   }
   if (ilc && bro && !ilc->trials.empty() && !bro->trials.empty() && ilc->trials.back().rms_mm > 0) {
+    const bool resumed = ilc->trials.front().trial != 1;
     o << "ratio of final RMS, Broyden / ILC-NN: " << fmt("%.1f", bro->trials.back().rms_mm / ilc->trials.back().rms_mm)
-      << "x (trial " << config.trials << ")\n";
+      << (resumed ? "x (ILC-NN trial " + std::to_string(ilc->trials.back().trial) + ", Broyden trial " +
+                        std::to_string(bro->trials.back().trial) + ")\n"
+                  : "x (trial " + std::to_string(config.trials) + ")\n");
   }
   return o.str();
 }

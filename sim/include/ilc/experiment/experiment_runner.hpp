@@ -147,7 +147,27 @@ class ExperimentRunner {
   // cycle: once set, the running trial ends as aborted ("interrupted") after
   // its current cycle, the hardware is stopped safely, and no further trial starts.
   void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
-  [[nodiscard]] bool stop_requested() const { return stop_ != nullptr && stop_->load(); }
+  [[nodiscard]] bool stop_requested() const { return (stop_ != nullptr && stop_->load()) || !state_error_.empty(); }
+
+  // --state FILE (learned_state_file.hpp, docs/persistence.md), before
+  // prepare(): checks that FILE can be written (throws StateFileError).
+  // prepare("ilc") then resumes the ILC-NN controller from FILE if it exists
+  // (or throws StateFileError: refused, nothing trained), its trials are
+  // numbered on from the state's trial count (the world's trial index with
+  // them), and after every ILC-NN trial that completed FILE is replaced
+  // atomically. A failed save ends the run after that trial (no further
+  // trial or method starts) and is reported by state_error(). Broyden is not
+  // affected: it keeps no learned state and runs trials 1..N afresh.
+  void set_state_file(std::string path);
+  [[nodiscard]] const std::string& state_file() const { return state_file_; }
+  // ILC-NN trials the state file held when the controller was prepared (0: none, or no file).
+  [[nodiscard]] int resumed_trials() const { return ilc_resumed_trials_; }
+  // What the state file holds: the ILC-NN trial it was saved after (or
+  // loaded with; -1: neither happened in this run) and that table's hash.
+  [[nodiscard]] int state_trial() const { return state_trial_; }
+  [[nodiscard]] std::uint64_t state_table_hash() const { return state_table_hash_; }
+  // Why the last save failed ("" if none did).
+  [[nodiscard]] const std::string& state_error() const { return state_error_; }
   [[nodiscard]] const ExperimentConfig& config() const { return config_; }
   [[nodiscard]] const sim::Demonstration& demonstration() const { return demo_; }
 
@@ -164,6 +184,12 @@ class ExperimentRunner {
   const sim::Demonstration& demo_;
   const sim::ImageFeatureModel& model_;
   const std::atomic<bool>* stop_ = nullptr;
+  std::string state_file_;
+  std::string state_error_;
+  int ilc_resumed_trials_ = 0;
+  int state_trial_ = -1;
+  std::uint64_t state_table_hash_ = 0;
+  void save_state_after_trial(int trial);
   bool ilc_prepared_ = false;
   bool broyden_prepared_ = false;
   std::unique_ptr<Ring> ring_;
@@ -208,10 +234,13 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
   auto sequencer = std::make_unique<Sequencer>(hw, update, mover, trigger, executor);
 
   MethodRun run;
+  // A resumed ILC-NN run numbers its trials on (the world's trial index too);
+  // Broyden always runs trials 1..N.
+  const int first = kIsIlc ? ilc_resumed_trials_ : 0;
   for (int i = 0; i < config_.trials && !stop_requested(); ++i) {
     TrialResult r;
     r.method = method;
-    r.trial = i + 1;
+    r.trial = first + i + 1;
     if constexpr (kIsIlc) {
       r.segment_end = c.segment_end();
     } else {
@@ -220,7 +249,7 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
     r.segment_end_s = demo_.time(static_cast<std::size_t>(r.segment_end));
     if (setup.clear_fault) setup.clear_fault();
     const loop::TrialOutcome o =
-        sequencer->run_trial(i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_);
+        sequencer->run_trial(first + i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_);
     r.return_cycles = o.move.cycles;
 
     // Outside the loop: the trial's records.
@@ -274,6 +303,11 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
       r.all_in_desired_region = all_in;
     }
     if (r.all_in_desired_region && run.first_trial_all_in_omega_d < 0) run.first_trial_all_in_omega_d = r.trial;
+    // Only a completed trial's state is kept: after an interrupted one the
+    // file still holds the state before it, and a resume runs it again.
+    if constexpr (kIsIlc) {
+      if (!r.aborted && !state_file_.empty()) save_state_after_trial(r.trial);
+    }
     if (progress) progress(r);
     run.trials.push_back(std::move(r));
   }

@@ -61,17 +61,12 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # ilc-demo --state over the in-process bus with improved.conf (check_state_resume.sh):
-# A trials then a resume for B more == A + B trials in one run (state bytes,
-# table hash, ILC rows of trials.csv), and damaged, foreign or unwritable state
-# files refused. Fast: 3 + 4 == 7 with every refusal; slow: the issue's 10 + 15 == 25.
+# the issue's 10 trials then a resume for 15 more == 25 trials in one run (state
+# bytes, table hash, ILC rows of trials.csv), and damaged, foreign or unwritable
+# state files refused. About 15 s (the 50 trials take ~2-4 s): not slow.
 if(NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME experiment_state_resume_3_4
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_state_resume.sh $<TARGET_FILE:ilc-demo>
-            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_3_4 3 4)
-  set_tests_properties(experiment_state_resume_3_4 PROPERTIES LABELS "experiment" TIMEOUT 300)
   add_test(NAME experiment_state_resume_10_15
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_state_resume.sh $<TARGET_FILE:ilc-demo>
-            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_10_15 10 15
-            --no-refusals)
-  set_tests_properties(experiment_state_resume_10_15 PROPERTIES LABELS "experiment;slow" TIMEOUT 900)
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_10_15 10 15)
+  set_tests_properties(experiment_state_resume_10_15 PROPERTIES LABELS "experiment" TIMEOUT 300)
 endif()

@@ -10,13 +10,13 @@
 #      with trailing bytes and one that is not a state at all are refused:
 #      non-zero exit, a message, no trial run, the results directory and the
 #      state file byte for byte as they were;
-#   4. (unless --no-refusals) a state file that cannot be written (a file-size
-#      limit: EFBIG) stops the run after that trial with exit 4 and a message,
-#      and a --state in a missing directory is refused before anything runs;
 #   3. (unless --no-refusals) a state made with another configuration is refused
 #      naming the field: ilc.k2 (params), bounds.fraction (model), ilc.kernel
 #      (kernel); and files whose header says another trajectory length or
-#      table size K (forged, CRC resealed) name 'length' and 'K'.
+#      table size K (forged, CRC resealed) name 'length' and 'K';
+#   4. (unless --no-refusals) a state file that cannot be written (a file-size
+#      limit: EFBIG) stops the run after that trial with exit 4 and a message,
+#      and a --state in a missing directory is refused before anything runs.
 # Usage: check_state_resume.sh ILC_DEMO CONFIG WORK A B [--no-refusals]
 set -uo pipefail
 demo=$1 config=$2 work=$3 a=$4 b=$5 refusals=${6:-}
@@ -101,7 +101,7 @@ EOF
   refused model "$work/bounds.state" "field 'model' differs"
   run kernel --trials 1 --set ilc.kernel=first-order --out "$work/kernel" --state "$work/kernel.state" ||
     fail "the first-order kernel run failed: $(cat "$work/kernel.out")"
-  refused kernel "$work/kernel.state" "field 'kernel' differs (the file has 1, this run 0)"
+  refused kernel_refused "$work/kernel.state" "field 'kernel' differs (the file has 1, this run 0)"
   forge() {  # forge OUT OFFSET VALUE: a u32 header field changed, the CRC made to match again
     python3 - "$good" "$1" "$2" "$3" <<'EOF'
 import struct, sys, zlib

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/sim/world.hpp"
 
@@ -63,8 +64,8 @@ TEST(LearnedStateFile, SigkillDuringSavesNeverLeavesAnUnloadableState) {
   mark(c, 0);
   ie::save_learned_state_file(path, c);  // the file exists from the start: state 0
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_us(0, 60000);
-  int last = 0, kills_mid_run = 0;
+  std::uniform_int_distribution<int> delay_us(0, 150000);  // a save of 1 MB with fsyncs takes ~10-100 ms here
+  int last = 0, kills_mid_run = 0, advanced = 0;
   for (int kill = 0; kill < 50; ++kill) {
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
@@ -99,11 +100,15 @@ TEST(LearnedStateFile, SigkillDuringSavesNeverLeavesAnUnloadableState) {
     EXPECT_GE(got, static_cast<double>(last)) << "kill " << kill << ": an older state than before";
     EXPECT_EQ(got, static_cast<double>(static_cast<int>(got))) << "kill " << kill;
     if (got == static_cast<double>(last)) EXPECT_EQ(c.state_hash(), before);  // the old state, bit for bit
+    if (static_cast<int>(got) > last) ++advanced;
     last = static_cast<int>(got);
   }
   EXPECT_EQ(kills_mid_run, 50);
-  EXPECT_GT(last, 0) << "no save ever completed: the kills did not test both outcomes";
-  std::printf("50 kills; the last state loaded is save %d\n", last);
+  EXPECT_GT(advanced, 0) << "no save ever completed: the kills did not test both outcomes";
+  int temporaries = 0;  // what the killed saves left beside the file (hal/storage does not clean them up)
+  for (const auto& entry : fs::directory_iterator(dir)) temporaries += entry.path().filename() != "ilc.state" ? 1 : 0;
+  std::printf("50 kills: %d found a newer state, %d the one before; %d saves completed; %d temporary files left\n",
+              advanced, 50 - advanced, last, temporaries);
   fs::remove_all(dir);
 }
 

@@ -63,10 +63,16 @@ endif()
 # ilc-demo --state over the in-process bus with improved.conf (check_state_resume.sh):
 # the issue's 10 trials then a resume for 15 more == 25 trials in one run (state
 # bytes, table hash, ILC rows of trials.csv), and damaged, foreign or unwritable
-# state files refused. About 15 s (the 50 trials take ~2-4 s): not slow.
+# state files refused; with ilc-train, its --loopback resume too. About 15 s
+# (the 50 trials take 2-4 s): not slow.
 if(NOT CMAKE_CROSSCOMPILING)
+  set(_ilc_train_arg "")
+  if(TARGET ilc-train)
+    set(_ilc_train_arg $<TARGET_FILE:ilc-train>)
+  endif()
   add_test(NAME experiment_state_resume_10_15
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_state_resume.sh $<TARGET_FILE:ilc-demo>
-            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_10_15 10 15)
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf ${CMAKE_CURRENT_BINARY_DIR}/state_10_15 10 15
+            --refusals ${_ilc_train_arg})
   set_tests_properties(experiment_state_resume_10_15 PROPERTIES LABELS "experiment" TIMEOUT 300)
 endif()

@@ -17,9 +17,11 @@
 #   4. (unless --no-refusals) a state file that cannot be written (a file-size
 #      limit: EFBIG) stops the run after that trial with exit 4 and a message,
 #      and a --state in a missing directory is refused before anything runs.
-# Usage: check_state_resume.sh ILC_DEMO CONFIG WORK A B [--no-refusals]
+#   5. (with ILC_TRAIN) the same equivalence for ilc-train --loopback (the cell on
+#      a thread, lockstep), 2 + 2 == 4 trials, and its refusal of a damaged file.
+# Usage: check_state_resume.sh ILC_DEMO CONFIG WORK A B [--refusals|--no-refusals] [ILC_TRAIN]
 set -uo pipefail
-demo=$1 config=$2 work=$3 a=$4 b=$5 refusals=${6:-}
+demo=$1 config=$2 work=$3 a=$4 b=$5 refusals=${6:-} train=${7:-}
 rm -rf "$work"
 mkdir -p "$work"
 fails=0
@@ -67,7 +69,7 @@ if [ "$refusals" != "--no-refusals" ]; then
     local before rc=0
     before=$(sha256sum < "$file")
     run "$name" --trials 2 --out "$res" --state "$file" "$@" || rc=$?
-    [ "$rc" -ne 0 ] || fail "$name: accepted (exit 0)"
+    [ "$rc" -eq 2 ] || fail "$name: exit $rc, want 2"
     grep -q -- "$pattern" "$work/$name.out" || fail "$name: the message does not say '$pattern': $(cat "$work/$name.out")"
     grep -q 'nothing was trained' "$work/$name.out" || fail "$name: the message does not say nothing was trained"
     grep -q '^ilc ' "$work/$name.out" && fail "$name: a trial ran: $(cat "$work/$name.out")"
@@ -134,6 +136,24 @@ EOF
   grep -q '^ilc ' "$work/no_dir.out" && fail "--state in a missing directory: a trial ran"
   # the good file still loads (the refusals above did not depend on the directory)
   run good_again --trials 1 --out "$work/again" --state "$work/resumed.state" || fail "the good state no longer loads"
+fi
+
+if [ -n "$train" ]; then
+  t() {  # t NAME ARGS...: ilc-train over the loopback bus
+    local name=$1
+    shift
+    "$train" --loopback --config "$config" --methods ilc --quiet "$@" > "$work/$name.out" 2>&1
+  }
+  t train_whole --trials 4 --out "$work/train_whole" --state "$work/train_whole.state" || fail "ilc-train 4 trials: $(cat "$work/train_whole.out")"
+  t train_first --trials 2 --out "$work/train_a" --state "$work/train.state" || fail "ilc-train 2 trials: $(cat "$work/train_first.out")"
+  t train_resume --trials 2 --out "$work/train_b" --state "$work/train.state" || fail "ilc-train resume: $(cat "$work/train_resume.out")"
+  cmp -s "$work/train_whole.state" "$work/train.state" || fail "ilc-train: the state after 2 + 2 trials differs from 4"
+  [ "$(cut -d, -f2 "$work/train_b/trials.csv" | tail -n +2 | tr '\n' ' ')" = "3 4 " ] || fail "ilc-train: the resumed trials are not 3 4"
+  head -c 1000 "$work/train.state" > "$work/train_short.state"
+  rc=0
+  t train_refused --trials 1 --out "$work/train_refused" --state "$work/train_short.state" || rc=$?
+  [ "$rc" -eq 2 ] || fail "ilc-train: a truncated state: exit $rc, want 2: $(cat "$work/train_refused.out")"
+  grep -q "damaged: truncated" "$work/train_refused.out" || fail "ilc-train: $(cat "$work/train_refused.out")"
 fi
 
 if [ "$fails" -ne 0 ]; then

@@ -7,6 +7,7 @@
 // --reset drives leaves the world node out: the master brings the arm back to
 // the start through the drives, as on a real cell. --plant direct runs the
 // same loop on the simulator directly (no bus, no quantisation).
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -118,6 +119,8 @@ int main(int argc, char** argv) {
     ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
     runner.set_stop_flag(&ie::stop_flag());
     if (!state_path.empty()) {
+      if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
+        return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
       try {
         runner.set_state_file(state_path);
       } catch (const ie::StateFileError& e) {

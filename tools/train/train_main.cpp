@@ -6,6 +6,7 @@
 // same result files as ilc-demo.
 #include <sys/prctl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -198,6 +199,8 @@ int main(int argc, char** argv) {
     ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
     runner.set_stop_flag(&ie::stop_flag());
     if (!state_path.empty()) {
+      if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
+        return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
       try {
         runner.set_state_file(state_path);
       } catch (const ie::StateFileError& e) {

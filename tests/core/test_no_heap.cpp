@@ -13,6 +13,7 @@
 #error "test_no_heap needs EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
+#include <array>
 #include <cstdlib>
 
 #include <Eigen/Dense>
@@ -109,6 +110,29 @@ TEST(NoHeap, BroydenFullTrials) {
       B::Summary s;
       ASSERT_EQ(b->end_trial(s), ilc::Status::kOk);
     }
+    news = alloc_test::news();
+    mallocs = alloc_test::mallocs();
+  }
+  EXPECT_EQ(news, 0);
+  EXPECT_EQ(mallocs, 0);
+}
+
+// The learned-state codec: encoding and decoding (also a rejected decode)
+// into and from a buffer allocated before, nothing else.
+TEST(NoHeap, LearnedStateSaveAndLoad) {
+  SyntheticPlant plant{2.0};
+  using C = PlantController<ilc::FirstOrderKernel<double>>;
+  auto c = std::make_unique<C>();
+  setup_on_plant(*c, plant, plant_params<C>());
+  auto buffer = std::make_unique<std::array<unsigned char, C::learned_state_size()>>();
+  std::size_t size = 0;
+  long news = -1, mallocs = -1;
+  {
+    NoHeapScope guard;
+    ASSERT_EQ(c->save_learned_state(buffer->data(), buffer->size(), size), ilc::LearnedStateStatus::kOk);
+    ASSERT_EQ(c->load_learned_state(buffer->data(), size), ilc::LearnedStateStatus::kOk);
+    (*buffer)[size / 2] ^= 1;
+    ASSERT_EQ(c->load_learned_state(buffer->data(), size), ilc::LearnedStateStatus::kCrcMismatch);
     news = alloc_test::news();
     mallocs = alloc_test::mallocs();
   }

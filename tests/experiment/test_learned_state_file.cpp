@@ -99,7 +99,9 @@ TEST(LearnedStateFile, SigkillDuringSavesNeverLeavesAnUnloadableState) {
     const double got = c.row(0).xdot_d_hat(0);
     EXPECT_GE(got, static_cast<double>(last)) << "kill " << kill << ": an older state than before";
     EXPECT_EQ(got, static_cast<double>(static_cast<int>(got))) << "kill " << kill;
-    if (got == static_cast<double>(last)) EXPECT_EQ(c.state_hash(), before);  // the old state, bit for bit
+    if (got == static_cast<double>(last)) {
+      EXPECT_EQ(c.state_hash(), before);  // the old state, bit for bit
+    }
     if (static_cast<int>(got) > last) ++advanced;
     last = static_cast<int>(got);
   }

@@ -6,6 +6,7 @@
 // same result files as ilc-demo.
 #include <sys/prctl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/experiment/stop_signal.hpp"
 #include "ilc/experiment/training_inputs.hpp"
 #include "ilc/hal/clock.hpp"
@@ -66,6 +68,7 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                       on a real cell (--reset drives) the teacher moves the cube meanwhile;\n"
       "                       the camera's features at the SYNC rate for K samples go to FILE\n"
       "                       (t_s,u1_px,...,v4_px); train from it with --demo FILE\n"
+      "%s"
       "  --quiet              no per-trial progress lines\n"
       "  --help               this text\n\n"
       "experiment (as ilc-demo):\n%s\n"
@@ -77,11 +80,12 @@ void usage(const ie::ExperimentConfig& defaults) {
       "signal takes effect when bring-up ends (at most --bringup-timeout).\n\n"
       "exit status: 0 done, 1 the bus failed during the run (trials aborted, timeouts, a recording\n"
       "cut short) or the cell runs another world configuration than this one (checked at every\n"
-      "trial's start), 2 bad option or configuration, 3 the network could not be brought up,\n"
-      "4 the results, the recording, the log or a timing file could not be written or the output\n"
-      "directory is in use, 128+N stopped by signal N.\n\n"
+      "trial's start), 2 bad option or configuration or a refused --state file, 3 the network\n"
+      "could not be brought up, 4 the results, the recording, the log, a timing file or the\n"
+      "--state file could not be written or the output directory is in use, 128+N stopped by\n"
+      "signal N.\n\n"
       "settings (defaults = the paper's values):\n%s",
-      ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
+      ie::state_option_help(), ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
 
 constexpr int kExitOutput = 4;
@@ -131,7 +135,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path, record_path;
+  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -168,6 +172,8 @@ int main(int argc, char** argv) {
         sim_timing_path = value();
       } else if (a == "--record-demo") {
         record_path = value();
+      } else if (a == "--state") {
+        state_path = value();
       } else if (a == "--quiet") {
         quiet = true;
       } else if (!experiment_options.consume(argc, argv, i)) {
@@ -208,7 +214,18 @@ int main(int argc, char** argv) {
     const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, reference.demonstration());  // docs/teach.md
     ie::ExperimentRunner runner(cfg, trained, reference.model());
     runner.set_stop_flag(&ie::stop_flag());
-    if (record_path.empty()) runner.prepare_all();
+    if (!state_path.empty() && !record_path.empty())
+      return fail("--state and --record-demo exclude each other: a recording trains nothing");
+    if (!state_path.empty()) {
+      if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
+        return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
+      try {
+        runner.set_state_file(state_path);
+      } catch (const ie::StateFileError& e) {
+        return fail(e.what(), kExitOutput);
+      }
+    }
+    if (record_path.empty()) runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
     const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
@@ -352,6 +369,10 @@ int main(int argc, char** argv) {
                 (unsigned long long)bus.statistics().rx_dropped);
     std::printf("results: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", cfg.out_dir.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str());
+    if (!state_path.empty() && runner.state_trial() >= 0)
+      std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
+                  runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));
+    if (!runner.state_error().empty()) return fail(runner.state_error(), kExitOutput);  // never silent
     const int mismatches = count_mismatches(runs, cfg, world_node, co::ReturnMoveConfig{}.tolerance);
     if (mismatches > 0)
       return fail(std::to_string(mismatches) +

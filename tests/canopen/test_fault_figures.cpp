@@ -380,7 +380,7 @@ Outcome run_fault(const Fault& fault) {
       const std::vector<unsigned char> disk = ilc::test::read_learned_state(path, e);
       EXPECT_EQ(e.status, st::StoreStatus::kOk) << st::describe(e);
       out.disk_equals_last_save = !last_save.empty() && disk == last_save;
-      out.disk_intact = ilc::test::learned_state_intact(disk);
+      out.disk_intact = ilc::test::learned_state_intact(c, disk);
       out.memory_finite = c.table().all_finite();
       out.memory_idle = c.training().phase() == decltype(c.training().phase())::kIdle;
     }
@@ -746,7 +746,7 @@ TEST(FaultFigures, ControllerKilledMidSave) {
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     st::FileError e;
     const std::vector<unsigned char> disk = ilc::test::read_learned_state(path, e);
-    const bool intact = e.status == st::StoreStatus::kOk && ilc::test::learned_state_intact(disk);
+    const bool intact = e.status == st::StoreStatus::kOk && ilc::test::learned_state_intact(ie::ilc_constant_storage(), disk);
     const bool changed = intact && disk != (on_disk_is_older ? older : newer);
     if (intact && (disk == older || disk == newer)) {
       changed ? ++new_loads : ++old_loads;

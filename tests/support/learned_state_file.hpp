@@ -1,17 +1,10 @@
 // The learned state of an ILC-NN controller in a file, persisted the way the
-// product does it: after every completed trial the state's bytes replace the
-// file atomically (hal/storage/atomic_file_store.hpp: temporary file, fsync,
-// rename, directory fsync).
-//
-// Until the learned-state codec (core) is in, the bytes are an interim
-// format made of what the codec will carry and what identifies it, every
-// field little-endian (core/byte_stream.hpp):
-//   u32 magic "ILCT", u32 version 1, u32 trials learned, u64 state_hash(),
-//   u64 table size n, then the K table rows in sample order (weights and
-//   kernel state, each scalar as its IEEE-754 bits), and last the CRC-32
-//   (core/crc32.hpp) of everything before it.
-// learned_state_bytes() is the one function to replace by the codec's
-// encoder; learned_state_intact() by its decoder's checks.
+// product does it (sim/src/experiment/learned_state_file.cpp): after every
+// completed trial the controller's learned-state encoding (core's
+// learned_state_codec.hpp: header with sizes and hashes, table, kernel and
+// segment state, CRC-32) replaces the file atomically
+// (hal/storage/atomic_file_store.hpp: temporary file, fsync, rename,
+// directory fsync); intact means the codec's own checks accept it.
 #pragma once
 
 #include <cstddef>
@@ -19,34 +12,18 @@
 #include <string>
 #include <vector>
 
-#include "ilc/core/byte_stream.hpp"
-#include "ilc/core/crc32.hpp"
+#include "ilc/core/learned_state_codec.hpp"
+#include "ilc/core/learned_state_status.hpp"
 #include "ilc/hal/storage/atomic_file_store.hpp"
 
 namespace ilc::test {
 
-inline constexpr std::uint32_t kLearnedStateMagic = 0x54434C49u;  // "ILCT" little-endian
-inline constexpr std::uint32_t kLearnedStateVersion = 1;
-inline constexpr std::size_t kLearnedStateHeader = 4 + 4 + 4 + 8 + 8;
-
 template <typename Controller>
 std::vector<unsigned char> learned_state_bytes(const Controller& c) {
-  using Table = typename Controller::Table;
-  using S = typename Controller::Scalar;
-  const std::size_t n = Controller::table_bytes();
-  std::vector<unsigned char> out(kLearnedStateHeader + n + 4);
-  ByteWriter w(out.data(), out.size());
-  w.u32(kLearnedStateMagic);
-  w.u32(kLearnedStateVersion);
-  w.u32(static_cast<std::uint32_t>(c.training().trials()));
-  w.u64(c.state_hash());
-  w.u64(n);
-  for (int k = 0; k < Table::kRows; ++k) {
-    const S* row = c.table().row(k);
-    for (int i = 0; i < Table::kRowScalars; ++i) w.scalar<S>(row[i]);
-  }
-  w.u32(crc32(out.data(), w.size()));
-  if (w.failed() || w.size() != out.size()) out.clear();  // cannot happen: sized above
+  std::vector<unsigned char> out(Controller::learned_state_size());
+  std::size_t size = 0;
+  if (c.save_learned_state(out.data(), out.size(), size) != LearnedStateStatus::kOk) size = 0;
+  out.resize(size);
   return out;
 }
 
@@ -60,19 +37,12 @@ hal::storage::FileError save_learned_state(const Controller& c, const std::strin
   return write_learned_state(learned_state_bytes(c), path);
 }
 
-// Magic, version, the size the header announces and the CRC-32 all agree.
-inline bool learned_state_intact(const std::vector<unsigned char>& b) {
-  if (b.size() < kLearnedStateHeader + 4) return false;
-  ByteReader r(b.data(), b.size());
-  const std::uint32_t magic = r.u32();
-  const std::uint32_t version = r.u32();
-  (void)r.u32();
-  (void)r.u64();
-  const std::uint64_t n = r.u64();
-  if (r.failed() || magic != kLearnedStateMagic || version != kLearnedStateVersion) return false;
-  if (n != b.size() - kLearnedStateHeader - 4) return false;
-  ByteReader tail(b.data() + b.size() - 4, 4);
-  return tail.u32() == crc32(b.data(), b.size() - 4);
+// The codec accepts `b` for `c`'s model: whole, CRC-32 intact, the same sizes,
+// parameters and model, finite content inside the bounds.
+template <typename Controller>
+bool learned_state_intact(const Controller& c, const std::vector<unsigned char>& b) {
+  return LearnedStateCodec<typename Controller::Model>::validate(c.model(), b.data(), b.size()) ==
+         LearnedStateStatus::kOk;
 }
 
 // The whole file ({} with `error` set if it cannot be read).

@@ -44,10 +44,10 @@ add_executable(ilc_firmware_host_twin
 target_include_directories(ilc_firmware_host_twin PRIVATE "${fw_source}/src")
 target_link_libraries(ilc_firmware_host_twin PRIVATE ilc::core ilc::hal ilc_sim_cell ilc_warnings)
 add_executable(ilc_firmware_host_twin_m7
-  "${fw_source}/src/firmware_m7_experiment.cpp"
+  "${fw_source}/src/firmware_experiment.cpp"
   "${fw_source}/host/host_twin_m7_main.cpp")
 target_include_directories(ilc_firmware_host_twin_m7 PRIVATE "${fw_source}/src")
-target_link_libraries(ilc_firmware_host_twin_m7 PRIVATE ilc::core ilc_warnings)
+target_link_libraries(ilc_firmware_host_twin_m7 PRIVATE ilc::core ilc::hal ilc_sim_cell ilc_warnings)
 
 add_test(NAME firmware_build
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${fw_source}" "-DBINARY_DIR=${fw_build}"

@@ -1,9 +1,11 @@
 # Bare-metal firmware examples: the visual-servoing ILC controller on QEMU's MPS2 boards,
 # printing over semihosting. See docs/firmware.md.
+# Every experiment image runs the controller in the cycle executor over the CANopen master
+# against a simulated cell on an in-image bus (src/firmware_experiment.hpp):
 #   Cortex-M4F, mps2-an386 (toolchain/arm-none-eabi-cortex-m4.cmake): the controller built at
 #     run time through IlcController, model and data in RAM;
 #   Cortex-M7, mps2-an500 (toolchain/arm-none-eabi-cortex-m7.cmake): the paper-size model built
-#     at compile time and kept in flash, only the data in RAM.
+#     at compile time and kept in flash, only the data and the rig in RAM.
 #
 # Two ways to build it, both with a bare-metal toolchain file:
 #   - as part of the whole project:  cmake --preset cortex-m4 && cmake --build --preset cortex-m4
@@ -22,9 +24,9 @@
 #   ilc_firmware_paper.elf  the paper's n=8, m=6, L=9, K=251; needs the board's 4 MB SSRAM
 #   ilc_firmware_fault_probe.elf  crashes on purpose (tests/firmware checks fault reporting)
 #   Cortex-M7 toolchain:
-#   ilc_firmware_m7_paper.elf  the paper's sizes with the model in flash, linked against 2 MB of
-#                           ROM and 1 MiB of RAM (an STM32H743-class part): the link proves
-#                           data + bss + stack fit 1 MiB
+#   ilc_firmware_m7_paper.elf  the M4 paper image's experiment with the model in flash, linked
+#                           against 2 MB of ROM and 1 MiB of RAM (an STM32H743-class part): the
+#                           link proves data + bss (the data and the rig) + stack fit 1 MiB
 # Run: qemu-system-arm -M mps2-an386 (or mps2-an500) -nographic -monitor none -serial none
 #        -semihosting-config enable=on,target=native -kernel <image>.elf
 cmake_minimum_required(VERSION 3.25)
@@ -154,11 +156,11 @@ function(ilc_firmware_add_image name)
 endfunction()
 
 if(ILC_FIRMWARE_BOARD STREQUAL "mps2-an500")
-  # The paper's sizes with the model in flash (constinit, .rodata in ROM) and only the data in
-  # RAM, linked against the memory of an STM32H743-class part: 2 MB of flash, 1 MiB of RAM
-  # (the link fails with "RAM overflow" if .data + .bss + stack do not fit).
+  # The M4 paper image's experiment with the model in flash (constinit, .rodata in ROM) and only
+  # the data and the rig in RAM, linked against the memory of an STM32H743-class part: 2 MB of
+  # flash, 1 MiB of RAM (the link fails with "RAM overflow" if .data + .bss + stack do not fit).
   ilc_firmware_add_image(ilc_firmware_m7_paper
-    SOURCES "${_fw}/src/firmware_m7_experiment.cpp" "${_fw}/src/firmware_m7_main.cpp"
+    SOURCES "${_fw}/src/firmware_experiment.cpp" "${_fw}/src/firmware_m7_main.cpp"
     ROM_LENGTH 2M RAM_LENGTH 1M STACK_SIZE 16384)
   # The heap-using probe's object, which the no-heap symbol check must flag.
   add_library(ilc_firmware_heap_probe_object OBJECT "${_fw}/probes/heap_probe.cpp")

@@ -1,6 +1,6 @@
-// Host twin of the Cortex-M7 image: the same experiment source (firmware_m7_experiment.cpp)
-// and the same compile-time model, built for the build machine, printing to stdout.
-// tests/firmware compares its output line by line with the image's under QEMU.
+// Host twin of the Cortex-M7 image: the same experiment source (firmware_experiment.cpp, the
+// M7PaperProfile) and the same compile-time model, built for the build machine, printing to
+// stdout. tests/firmware compares its output line by line with the image's under QEMU.
 //
 // Usage: ilc_firmware_host_twin_m7 m7_paper           the compile-time model, as in the image
 //        ilc_firmware_host_twin_m7 m7_paper_runtime   the same builder run at run time (its margin
@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "firmware_m7_experiment.hpp"
+#include "firmware_experiment.hpp"
 
 // The builder's rejection, reached only when it runs at run time (m7_paper_runtime) and a call
 // it makes is refused; at compile time reaching it is a build error.
@@ -22,22 +22,28 @@ void ilc::firmware::detail::reject(const char* what) {
 
 namespace {
 
+using Profile = ilc::firmware::M7PaperProfile;
+
 constinit const ilc::firmware::PaperModel g_model = ilc::firmware::make_paper_model();
-ilc::firmware::PaperData g_data;  // static, like on the target: 517 kB
 ilc::firmware::PaperModel g_runtime_model;
+ilc::firmware::PaperData g_data;  // static, like on the target: 518 kB
 volatile float g_margin_ratio = 0.5f;
 
 void print_line(const char* line) { std::fputs(line, stdout); }
 
+int run(const ilc::firmware::PaperModel& model) {
+  static ilc::firmware::ExperimentController<Profile> trainer(model, g_data);
+  static ilc::firmware::ExperimentRig<Profile> rig(trainer);
+  return ilc::firmware::run_experiment<Profile>(trainer, rig, &print_line);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 2 && std::strcmp(argv[1], "m7_paper") == 0) {
-    return ilc::firmware::run_m7_experiment(g_model, g_data, &print_line);
-  }
+  if (argc == 2 && std::strcmp(argv[1], "m7_paper") == 0) return run(g_model);
   if (argc == 2 && std::strcmp(argv[1], "m7_paper_runtime") == 0) {
     g_runtime_model = ilc::firmware::make_paper_model(g_margin_ratio);
-    return ilc::firmware::run_m7_experiment(g_runtime_model, g_data, &print_line);
+    return run(g_runtime_model);
   }
   std::fprintf(stderr, "usage: %s m7_paper|m7_paper_runtime\n", argc > 0 ? argv[0] : "ilc_firmware_host_twin_m7");
   return 2;

@@ -14,23 +14,7 @@ namespace {
 
 constexpr int kN = vs::kFeatures;  // 8 image coordinates: 4 cube corners
 constexpr int kM = vs::kJoints;    // 6 joint velocities
-using Plant = sim::PolynomialServoPlant;
 using Line = LineBuffer<192>;
-
-// The teacher's joint velocities during the demonstration: a minimum-jerk displacement of each
-// joint plus a zero-mean lateral term (so the feature paths are curved), as polynomials in
-// s = t / T only. The displacement grows with the duration (mean joint speeds of 0.05-0.25
-// rad/s), so a short table replays a short, proportionally smaller motion.
-Plant::JointArray teacher_velocity(int k, int samples) {
-  constexpr float mean_speed[kM] = {0.20f, -0.15f, 0.10f, 0.25f, -0.10f, 0.05f};  // rad/s
-  constexpr float lateral[kM] = {0.05f, 0.08f, -0.06f, 0.02f, 0.07f, -0.04f};     // rad/s
-  const float s = static_cast<float>(k) / static_cast<float>(samples - 1);
-  const float bell = 30.0f * s * s * (1.0f - s) * (1.0f - s);  // d/ds of 10s^3 - 15s^4 + 6s^5
-  const float odd = 2.0f * bell * (1.0f - 2.0f * s);           // integrates to 0 over [0, 1]
-  Plant::JointArray u{};
-  for (int j = 0; j < kM; ++j) u[static_cast<std::size_t>(j)] = static_cast<double>(mean_speed[j] * bell + lateral[j] * odd);
-  return u;
-}
 
 canopen::MasterConfig master_config() {
   return canopen::MasterConfig::cell(false);  // six drives and a camera: no world node
@@ -50,49 +34,48 @@ loop::ExecutorConfig executor_config() {
   return c;
 }
 
-template <typename Controller>
-bool configure(Controller& controller, int samples) {
-  // The paper's values (ilc_params.hpp), with the regions and the deadzone scaled to this
-  // plant's image: its demonstration moves the features about a quarter as far as the
-  // paper's camera does (the CAN codec carries +-8.4 mm on the sensor), so Omega_M, Omega_D
-  // and the deadzone are a quarter of the paper's too. Then the first trial leaves Omega_M
-  // and segmented training extends the segment, as in the paper.
-  typename Controller::Params params;
-  params.length = samples;
-  params.eps_m *= 0.25f;
-  params.eps_d *= 0.25f;
-  params.eps_f *= 0.25f;
-  if (!ok(controller.configure(params))) return false;
-
-  // The demonstration: the teacher's motion played through the true plant, as the camera
-  // recorded it.
-  Plant::JointArray q = Plant::start();
+// An IlcController (the M4 images): its model is built here, at run time, from
+// demonstration.hpp; its data starts with the Jacobian weights at their lower bounds,
+// everything else at zero (paper section 5).
+template <int K>
+bool prepare(vs::IlcNn<float, K>& controller, int samples) {
+  using Controller = vs::IlcNn<float, K>;
   using Row = typename Controller::Row;
-  for (int k = 0; k < samples; ++k) {
-    const Plant::FeatureArray x = Plant::features_at(q);
+  using Params = typename Controller::Params;
+  if (!ok(controller.configure(Params(experiment_params<typename Controller::Model::StoredParams>(samples))))) return false;
+  return for_each_demonstration_sample(samples, 0.5f, [&](int k, const DemonstrationSample& d) {
     Vec<float, kN> xd;
-    for (int i = 0; i < kN; ++i) xd(i) = static_cast<float>(x[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < kN; ++i) xd(i) = d.desired[static_cast<std::size_t>(i)];
     if (!ok(controller.set_desired(k, xd))) return false;
-    // Bounded identification (23): the zeroth-order Jacobian weights within +-50 % of the true
-    // J(q_d(t)); first-order terms and the desired velocity unbounded; the Jacobian weights
-    // start at their lower bounds, everything else at zero (paper section 5).
-    const Plant::JacobianArray J = Plant::jacobian_at(q);
     Row lower = Row::constant(-std::numeric_limits<float>::infinity());
     Row upper = Row::constant(std::numeric_limits<float>::infinity());
     Row initial;
     for (int l = 0; l < kN; ++l) {
       for (int c = 0; c < kM; ++c) {
-        const float j = static_cast<float>(J[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)]);
-        const float margin = 0.5f * std::abs(j);
-        lower.W_l[static_cast<std::size_t>(l)](0, c) = j - margin;
-        upper.W_l[static_cast<std::size_t>(l)](0, c) = j + margin;
-        initial.W_l[static_cast<std::size_t>(l)](0, c) = j - margin;
+        const std::size_t e = static_cast<std::size_t>(l * kM + c);
+        lower.W_l[static_cast<std::size_t>(l)](0, c) = d.lower[e];
+        upper.W_l[static_cast<std::size_t>(l)](0, c) = d.upper[e];
+        initial.W_l[static_cast<std::size_t>(l)](0, c) = d.lower[e];
       }
     }
     if (!ok(controller.set_row_bounds(k, lower, upper))) return false;
-    if (!ok(controller.set_row_weights(k, initial))) return false;
-    const Plant::JointArray u = teacher_velocity(k, samples);
-    for (std::size_t j = 0; j < Plant::kJoints; ++j) q[j] += Plant::kTau * u[j];
+    return ok(controller.set_row_weights(k, initial));
+  });
+}
+
+// An IlcTrainer (the M7 image): its model is complete and constant (built by the compiler
+// from the same demonstration.hpp); only the data is initialised, to the same weights.
+template <typename Model>
+bool prepare(IlcTrainer<Model>& trainer, int samples) {
+  const Model& model = trainer.model();
+  if (!model.ready() || model.length() != samples) return false;
+  if (!ok(trainer.reset())) return false;
+  for (int k = 0; k < samples; ++k) {
+    const float* lower = model.bounds().lower_stored(k);
+    typename Model::Row initial;
+    for (int l = 0; l < kN; ++l)
+      for (int c = 0; c < kM; ++c) initial.W_l[static_cast<std::size_t>(l)](0, c) = lower[l * kM + c];
+    if (!ok(trainer.set_row_weights(k, initial))) return false;
   }
   return true;
 }
@@ -137,7 +120,7 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
   line.append(" trials=").append_unsigned(Profile::kTrials).append(" scalar=float");
   emit(sink, line);
 
-  if (!configure(controller, Profile::kSamples)) {
+  if (!prepare(controller, Profile::kSamples)) {
     line.append("result=fail reason=configure");
     emit(sink, line);
     return 1;
@@ -197,7 +180,7 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
   line.append(" faults=").append_unsigned(static_cast<unsigned>(rig.master.counters().faults));
   emit(sink, line);
 
-  line.append("table_bytes=").append_unsigned(Controller::table_bytes());
+  line.append("table_bytes=").append_unsigned(Controller::Data::table_bytes());
   line.append(" table_fnv1a64=").append_hex(controller.table_hash(), 16);
   line.append(" state_fnv1a64=").append_hex(controller.state_hash(), 16);
   emit(sink, line);
@@ -214,9 +197,13 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
 
 template class RecordingUpdate<ExperimentController<SmallProfile>>;
 template class RecordingUpdate<ExperimentController<PaperProfile>>;
+template class RecordingUpdate<ExperimentController<M7PaperProfile>>;
 template class ExperimentRig<SmallProfile>;
 template class ExperimentRig<PaperProfile>;
+template class ExperimentRig<M7PaperProfile>;
 template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, ExperimentRig<SmallProfile>&, LineSink);
 template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, ExperimentRig<PaperProfile>&, LineSink);
+template int run_experiment<M7PaperProfile>(ExperimentController<M7PaperProfile>&, ExperimentRig<M7PaperProfile>&,
+                                            LineSink);
 
 }  // namespace ilc::firmware

@@ -1,4 +1,4 @@
-// The firmware example's workload: the paper's visual-servoing ILC controller (float, n = 8,
+// The firmware examples' workload: the paper's visual-servoing ILC controller (float, n = 8,
 // m = 6, first-order Taylor basis L = 9, constant kernels) learning to replay a demonstrated
 // motion, run the way a controller board runs it:
 //
@@ -12,8 +12,14 @@
 //     own executor, over a static in-image bus (hal::StaticBus) in a co-simulation with a
 //     manual clock (sim::CoSimulation).
 //
-// This file and firmware_experiment.cpp are compiled unchanged into the bare-metal image and
-// into the host twin (tests/firmware), so the test can demand that both print the same lines:
+// Three profiles: SmallProfile and PaperProfile (the Cortex-M4 images) hold an IlcController
+// whose model run_experiment() builds at run time from demonstration.hpp; M7PaperProfile (the
+// Cortex-M7 image) holds an IlcTrainer over a model the compiler built from the same
+// demonstration.hpp (paper_model.hpp, constant, in flash) and a data object in RAM. The paper
+// and m7_paper runs therefore print the same lines apart from the profile name.
+//
+// This file and firmware_experiment.cpp are compiled unchanged into the bare-metal images and
+// into the host twins (tests/firmware), so the tests can demand that both print the same lines:
 // same float and double operations in the same order (-ffp-contract=off, Eigen's scalar paths,
 // no libm calls besides sqrt and round, which IEEE-754 requires to be exact or correctly
 // rounded). There is no I/O here: every output line goes to a LineSink the caller provides.
@@ -35,28 +41,40 @@
 #include "ilc/sim/co_simulation.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 #include "line_sink.hpp"
+#include "paper_model.hpp"
 
 namespace ilc::firmware {
 
-// Table sizes. The controller's RAM is table + bounds + desired trajectory:
-//   K * (n + nL + nLm) * 4 B * 3 + K * (4n + 1) B  =  K * 6177 B  (float, n=8, m=6, L=9).
-// kSmall fits, with the rig and the stack, a Cortex-M4 part with 192 KB of RAM; kPaper is the
-// paper's 5 s demonstration at 20 ms, 1.55 MB, which needs external RAM (mps2-an386 has 4 MB).
+// Table sizes. The controller as one object (IlcController: model and data in RAM) takes
+// about 2 480 B per sample (float, n=8, m=6, L=9; the formulas are in docs/firmware.md and
+// tests/core/test_sizes.cpp). kSmall fits, with the rig and the stack, a Cortex-M4 part with
+// 192 KB of RAM; kPaper is the paper's 5 s demonstration at 20 ms, 623 kB, more than such a
+// part has (mps2-an386 has 4 MB). M7PaperProfile keeps the model (105 kB) in flash and only
+// the data (518 kB) in RAM.
 struct SmallProfile {
   static constexpr const char* kName = "small";
   static constexpr int kSamples = 26;  // 0.5 s at 20 ms
   static constexpr int kTrials = 25;
   static constexpr std::uint32_t kRingRecords = 32;  // > kSamples: one trial's cycles
+  using Controller = vs::IlcNn<float, kSamples>;     // model built at run time, in RAM
 };
 struct PaperProfile {
   static constexpr const char* kName = "paper";
-  static constexpr int kSamples = 251;  // 5 s at 20 ms
-  static constexpr int kTrials = 25;    // the paper's Fig. 6 shows 25 trials
+  static constexpr int kSamples = kPaperSamples;  // 251: 5 s at 20 ms
+  static constexpr int kTrials = 25;              // the paper's Fig. 6 shows 25 trials
   static constexpr std::uint32_t kRingRecords = 256;
+  using Controller = vs::IlcNn<float, kSamples>;
+};
+struct M7PaperProfile {
+  static constexpr const char* kName = "m7_paper";
+  static constexpr int kSamples = kPaperSamples;
+  static constexpr int kTrials = PaperProfile::kTrials;
+  static constexpr std::uint32_t kRingRecords = PaperProfile::kRingRecords;
+  using Controller = IlcTrainer<PaperModel>;  // a const model (make_paper_model()) + its data
 };
 
 template <typename Profile>
-using ExperimentController = vs::IlcNn<float, Profile::kSamples>;
+using ExperimentController = typename Profile::Controller;
 
 // The payload of a cycle record: the sample and its squared image error, all the per-trial
 // report needs (the records are drained after each trial, outside the loop).
@@ -66,6 +84,8 @@ struct SampleError {
 };
 
 // The update step: the controller's step (loop::TrialStepUpdate) plus the error it saw.
+// Controller: an IlcController or an IlcTrainer (both have the per-trial API, length() and
+// desired()).
 template <typename Controller>
 class RecordingUpdate {
  public:
@@ -140,21 +160,26 @@ class ExperimentRig {
   Ring ring;
 };
 
-// Configures `controller` (which must be freshly constructed), brings the in-image network up,
-// runs Profile::kTrials trials and prints, through `sink`: a header line, one line per trial
-// (RMS error, segment, events), the loop's and the bus's counts, the FNV-1a hashes of the
-// learned table and of the whole training state, and a verdict line. Returns 0 when every
-// controller call and every trial succeeded, every value stayed finite, the last trial's RMS
-// error is below the first one's and the whole trajectory reached the desired region Omega_D
-// (the controller learned); 1 otherwise.
+// Prepares `controller` (freshly constructed; an IlcController is configured from
+// demonstration.hpp, an IlcTrainer's data is initialised for its ready model: the Jacobian
+// weights at their lower bounds, everything else zero), brings the in-image network up, runs
+// Profile::kTrials trials and prints, through `sink`: a header line, one line per trial (RMS
+// error, segment, events), the loop's and the bus's counts, the FNV-1a hashes of the learned
+// table and of the whole training state, and a verdict line. Returns 0 when every controller
+// call and every trial succeeded, every value stayed finite, the last trial's RMS error is
+// below the first one's and the whole trajectory reached the desired region Omega_D (the
+// controller learned); 1 otherwise.
 template <typename Profile>
 int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Profile>& rig, LineSink sink);
 
 extern template class ExperimentRig<SmallProfile>;
 extern template class ExperimentRig<PaperProfile>;
+extern template class ExperimentRig<M7PaperProfile>;
 extern template int run_experiment<SmallProfile>(ExperimentController<SmallProfile>&, ExperimentRig<SmallProfile>&,
                                                  LineSink);
 extern template int run_experiment<PaperProfile>(ExperimentController<PaperProfile>&, ExperimentRig<PaperProfile>&,
                                                  LineSink);
+extern template int run_experiment<M7PaperProfile>(ExperimentController<M7PaperProfile>&,
+                                                   ExperimentRig<M7PaperProfile>&, LineSink);
 
 }  // namespace ilc::firmware

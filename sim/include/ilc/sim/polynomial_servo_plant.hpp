@@ -14,6 +14,11 @@
 // demonstration stays within about 6 mm of the axis: inside what the camera
 // codec carries (+-8.388607 mm). The drives clamp to +-2 rad/s and integrate
 // exactly (ideal drives). Portable: no heap, no exceptions, no I/O.
+//
+// features_at() and jacobian_at() are constexpr: the Cortex-M7 firmware image
+// records its demonstration through them at compile time (a model in flash,
+// tools/firmware/src/paper_model.hpp), and constant evaluation rounds every
+// double operation as the run time does (IEEE-754, no contraction).
 #pragma once
 
 #include <array>
@@ -34,13 +39,13 @@ class PolynomialServoPlant {
   // The start of every trial: all joints at 0.
   static constexpr JointArray start() noexcept { return {}; }
 
-  static FeatureArray features_at(const JointArray& q) noexcept {
+  static constexpr FeatureArray features_at(const JointArray& q) noexcept {
     FeatureArray x = x0();
     for (std::size_t i = 0; i < kFeatures; ++i)
       for (std::size_t j = 0; j < kJoints; ++j) x[i] += a(i, j) * q[j] + b(i, j) * (q[j] * q[j]);
     return x;
   }
-  static JacobianArray jacobian_at(const JointArray& q) noexcept {
+  static constexpr JacobianArray jacobian_at(const JointArray& q) noexcept {
     JacobianArray J{};
     for (std::size_t i = 0; i < kFeatures; ++i)
       for (std::size_t j = 0; j < kJoints; ++j) J[i][j] = a(i, j) + 2.0 * b(i, j) * q[j];

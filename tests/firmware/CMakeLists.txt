@@ -15,14 +15,19 @@
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
 #                              stack, section sizes
-# and for the Cortex-M7 image (model in flash, mps2-an500), built into ./cortex-m7:
+# and for the Cortex-M7 image (the M4 paper experiment with the model in flash, mps2-an500),
+# built into ./cortex-m7:
 #   firmware_m7_build          configures + builds tools/firmware standalone with
 #                              toolchain/arm-none-eabi-cortex-m7.cmake (fixture of the m7 tests)
 #   firmware_m7_qemu_run       runs on qemu-system-arm -M mps2-an500, exit 0, documented format
 #   firmware_m7_matches_host   image output == its host twin's, bit for bit
+#   firmware_m7_matches_m4_paper  its lines == the M4 host twin's paper run (model built at run
+#                              time by IlcController's setters), profile name aside, bit for bit
 #   firmware_m7_matches_runtime_model  its output == the host twin's with the model built by the
 #                              same builder at run time (constant evaluation builds that model)
-#   firmware_m7_no_heap_symbols   no heap symbol in the image; the check flags the heap probe
+#   firmware_m7_no_heap_symbols   no heap symbol in the image; the check flags the heap probe; the
+#                              image contains the master, the drive slave, the codecs and the
+#                              cycle executor
 #   firmware_m7_stack_and_size static stack bound, step() stack, sections; .data + .bss + stack
 #                              <= 1 MiB; the model is read-only data in ROM
 # Needs: gcc-arm-none-eabi, libstdc++-arm-none-eabi-newlib, qemu-system-arm, python3.
@@ -112,13 +117,22 @@ add_test(NAME firmware_m7_matches_host
   COMMAND Python3::Interpreter "${here}/compare_with_host.py" --runner "${fw_runner}" --machine mps2-an500
           --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>" --image-dir "${fw_m7_build}" --profile m7_paper)
 
+add_test(NAME firmware_m7_matches_m4_paper
+  COMMAND Python3::Interpreter "${here}/compare_m7_with_twin.py" --runner "${fw_runner}" --machine mps2-an500
+          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --twin "$<TARGET_FILE:ilc_firmware_host_twin>"
+          --twin-profile paper)
+
 add_test(NAME firmware_m7_matches_runtime_model
-  COMMAND Python3::Interpreter "${here}/compare_m7_with_runtime_model.py" --runner "${fw_runner}" --machine mps2-an500
-          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>")
+  COMMAND Python3::Interpreter "${here}/compare_m7_with_twin.py" --runner "${fw_runner}" --machine mps2-an500
+          --image "${fw_m7_build}/ilc_firmware_m7_paper.elf" --twin "$<TARGET_FILE:ilc_firmware_host_twin_m7>"
+          --twin-profile m7_paper_runtime)
 
 add_test(NAME firmware_m7_no_heap_symbols
   COMMAND Python3::Interpreter "${here}/check_no_heap.py" --elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
-          --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj")
+          --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj"
+          --experiment-elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
+          --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")
 
 add_test(NAME firmware_m7_stack_and_size
   COMMAND Python3::Interpreter "${here}/check_stack_and_size.py" --runner "${fw_runner}" --machine mps2-an500
@@ -126,7 +140,7 @@ add_test(NAME firmware_m7_stack_and_size
           --max-ram 1048576 --rom-symbol "g_model$")
 
 set_tests_properties(
-  firmware_m7_qemu_run firmware_m7_matches_host firmware_m7_matches_runtime_model firmware_m7_no_heap_symbols
-  firmware_m7_stack_and_size
+  firmware_m7_qemu_run firmware_m7_matches_host firmware_m7_matches_m4_paper firmware_m7_matches_runtime_model
+  firmware_m7_no_heap_symbols firmware_m7_stack_and_size
   PROPERTIES LABELS "cross" FIXTURES_REQUIRED ilc_firmware_m7_images TIMEOUT 300
              ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

@@ -1,14 +1,15 @@
 """The firmware experiment's output format, shared by the tests/firmware checks.
 
-A run prints (firmware_experiment.cpp):
+A run prints (firmware_experiment.cpp; every profile, the M7 image's m7_paper too):
   ilc-firmware profile=<p> n=8 m=6 L=9 K=<K> trials=<T> scalar=float
   trial=<i> tracked=<n> segment_end=<k> events=0x<hh> rms=<float> max=<float>     (T lines)
   loop cycles=<n> overruns=<n> return_cycles=<n> syncs=<n> frames=<n> faults=<n>
   table_bytes=<b> table_fnv1a64=0x<16 hex> state_fnv1a64=0x<16 hex>
   result=ok complete_at_trial=<i> first_rms=<float> last_rms=<float>
 and the firmware alone adds diagnostics starting with '#':
-  # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b> [rig_bytes=<b>]   (rig_bytes: the M4
-                                                             image's bus, master and simulated cell)
+  # stack_peak_bytes=<b> stack_size_bytes=<b> controller_bytes=<b> [rig_bytes=<b>]   (rig_bytes: the
+                          images' bus, master, simulated cell and executors; controller_bytes: the M7
+                          image's data alone)
   # model_bytes=<b> model_address=0x<8 hex> data_address=0x<8 hex>   (the M7 image, whose model
                                                                       is a constant in flash)
 where <float> is 0x<8 hex digits of the IEEE-754 bits>(<d.ddddde+XX>).

@@ -3,15 +3,20 @@
 // the hardware and the update annotate, the read / write times, the external
 // stop flag, the immediate (lockstep) trigger, the manual clock, and
 // TrialStepUpdate on a process image (halt at the trial's last sample, zero
-// and halt on a rejected step).
+// and halt on a rejected step; an IlcTrainer on a const model driven like the
+// IlcController that holds the same model).
 #include <gtest/gtest.h>
 
 #include <array>
 #include <atomic>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "ilc/core/constant_kernel.hpp"
+#include "ilc/core/ilc_controller.hpp"
 #include "ilc/core/status.hpp"
+#include "ilc/core/taylor_basis.hpp"
 #include "ilc/core/types.hpp"
 #include "ilc/loop/loop.hpp"
 #include "loop_fakes.hpp"
@@ -350,4 +355,80 @@ TEST(TrialStepUpdate, HaltsAtTheTrialsLastSampleAndOnARejectedStep) {
   EXPECT_EQ(u.last_status(), ilc::Status::kNonFiniteInput);
   EXPECT_TRUE(image.halt);
   EXPECT_EQ(image.command, (std::array<double, 2>{0.0, 0.0}));
+}
+
+namespace {
+
+// A small ILC controller (n = m = 2, L = 3, K = 6) and a linear plant
+// x(k+1) = x(k) + tau J u(k) for the trainer test below.
+using SmallIlc = ilc::IlcController<double, 2, 2, 6, ilc::TaylorBasis<double, 2>, ilc::ConstantKernel<double>>;
+constexpr double kPlantTau = 0.02;
+constexpr double kPlantJ[2][2] = {{0.010, 0.002}, {-0.001, 0.020}};
+
+void configure_small(SmallIlc& c) {
+  SmallIlc::Params p;
+  p.length = 6;
+  ASSERT_EQ(c.configure(p), ilc::Status::kOk);
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(c.set_desired(k, ilc::Vec<double, 2>(1e-4 * k, -5e-5 * k)), ilc::Status::kOk);
+    SmallIlc::Row w;  // the Jacobian estimate at half the true one, everything else zero
+    for (int l = 0; l < 2; ++l)
+      for (int j = 0; j < 2; ++j) w.W_l[static_cast<std::size_t>(l)](0, j) = 0.5 * kPlantJ[l][j];
+    ASSERT_EQ(c.set_row_weights(k, w), ilc::Status::kOk);
+  }
+}
+
+// One trial of `update` against the plant on `image`: the commands it wrote, in order.
+template <typename Update>
+std::vector<std::array<double, 2>> run_plant_trial(Update& u, ServoImage<2, 2>& image) {
+  std::vector<std::array<double, 2>> commands;
+  image.features = {0.0, 0.0};
+  EXPECT_TRUE(u.begin_trial());
+  for (int cycle = 0; cycle < 10; ++cycle) {
+    const UpdateResult r = u.update(0, 0);
+    EXPECT_NE(r, UpdateResult::kError) << "cycle " << cycle;
+    if (r != UpdateResult::kContinue) break;
+    commands.push_back(image.command);
+    const std::array<double, 2> x = image.features;
+    for (int i = 0; i < 2; ++i)
+      image.features[static_cast<std::size_t>(i)] =
+          x[static_cast<std::size_t>(i)] + kPlantTau * (kPlantJ[i][0] * image.command[0] + kPlantJ[i][1] * image.command[1]);
+  }
+  EXPECT_TRUE(u.end_trial());
+  return commands;
+}
+
+}  // namespace
+
+TEST(TrialStepUpdate, DrivesAnIlcTrainerOnAConstModelLikeTheController) {
+  SmallIlc controller;
+  configure_small(controller);
+  // The same model, const, and a data object of its own initialised to the same weights.
+  const SmallIlc::Model model = controller.model();
+  SmallIlc::Data data;
+  ilc::IlcTrainer<SmallIlc::Model> trainer(model, data);
+  ASSERT_EQ(trainer.reset(), ilc::Status::kOk);
+  for (int k = 0; k < 6; ++k) ASSERT_EQ(trainer.set_row_weights(k, controller.row(k)), ilc::Status::kOk);
+  ASSERT_EQ(trainer.state_hash(), controller.state_hash());
+  const std::uint64_t model_hash = model.hash();
+  const std::uint64_t untrained = trainer.state_hash();
+
+  ServoImage<2, 2> ci, ti;
+  TrialStepUpdate<SmallIlc, ServoImage<2, 2>> cu(controller, ci);
+  TrialStepUpdate<ilc::IlcTrainer<SmallIlc::Model>, ServoImage<2, 2>> tu(trainer, ti);
+  for (int trial = 0; trial < 3; ++trial) {
+    const auto from_controller = run_plant_trial(cu, ci);
+    const auto from_trainer = run_plant_trial(tu, ti);
+    ASSERT_FALSE(from_trainer.empty());
+    EXPECT_EQ(from_trainer, from_controller) << "trial " << trial;
+    EXPECT_EQ(tu.summary().samples_tracked, cu.summary().samples_tracked);
+    EXPECT_EQ(tu.summary().segment_end_after, cu.summary().segment_end_after);
+    EXPECT_EQ(tu.summary().events, cu.summary().events);
+    EXPECT_TRUE(tu.finished());
+    EXPECT_TRUE(ti.halt);
+  }
+  EXPECT_EQ(trainer.state_hash(), controller.state_hash()) << "the same training, bit for bit";
+  EXPECT_NE(trainer.state_hash(), untrained) << "the trials trained the data";
+  EXPECT_EQ(model.hash(), model_hash) << "the model is not touched";
+  EXPECT_EQ(&tu.controller(), &trainer);
 }

@@ -1,9 +1,10 @@
 // The update step of the cycle executor for one trial of a repetitive
-// controller (IlcController, or BroydenController, which also takes the joint
-// positions): one call of the controller's per-sample step per cycle, on the
-// process image it shares with the hardware (servo_image.hpp: read() fills
-// features and joints, write() sends the command or, once `halt` is set, holds
-// zero velocity).
+// controller (IlcController; IlcTrainer, a data object training against a
+// const model, e.g. one in flash; or BroydenController, which also takes the
+// joint positions): one call of the controller's per-sample step per cycle,
+// on the process image it shares with the hardware (servo_image.hpp: read()
+// fills features and joints, write() sends the command or, once `halt` is
+// set, holds zero velocity).
 //
 //   update.begin_trial();     controller.begin_trial(), sample 0, halt off
 //   executor.resume(...)      -> LoopExit::kFinished after the trial's last sample

@@ -6,6 +6,8 @@ file per object: every function the object defines with its exact frame size, an
 it makes. This script joins them into one call graph and returns, for each root function, the
 largest sum of frame sizes along any call path (the stack that path needs).
 
+A call to a symbol that the .ci files know under another name at the same address (GCC emits
+a constructor once and makes its C1 symbol an alias of the C2 one) uses that name's entry.
 Functions without a .ci entry come from libraries (newlib, libgcc). Their frames are read
 from the linked image's disassembly: push/stmdb/vpush register counts plus "sub sp" immediates,
 and their own bl/b.w calls (a blx through a register is an indirect call). Indirect calls
@@ -85,6 +87,7 @@ class Disassembly:
                              capture_output=True, text=True).stdout
         self.frame = {}
         self.calls = {}
+        self.aliases = {}  # symbol -> every symbol at the same address (C1/C2 constructors, ...)
         current = None
         for line in out.splitlines():
             m = self.FUNC_RE.match(line)
@@ -110,15 +113,20 @@ class Disassembly:
             if m:
                 start[int(m.group(1), 16)] = m.group(2)
         table = subprocess.run([objdump, "-t", str(elf)], check=True, capture_output=True, text=True).stdout
+        at = {}
         for line in table.splitlines():
             fields = line.split()
             if len(fields) >= 6 and fields[-4 if len(fields) >= 6 else 0] and " F " in line:
                 address = int(fields[0], 16) & ~1
                 name = fields[-1]
+                at.setdefault(address, set()).add(name)
                 primary = start.get(address)
                 if primary is not None and name not in self.frame:
                     self.frame[name] = self.frame[primary]
                     self.calls[name] = self.calls[primary]
+        for names in at.values():
+            for name in names:
+                self.aliases[name] = sorted(names)
 
     @staticmethod
     def _register_count(reglist):
@@ -153,6 +161,11 @@ def worst_path(graph, disasm, indirect_for, root):
     memo = {}
 
     def visit(sym, active):
+        if sym not in graph.frame:
+            # A call through one name of a function that the .ci files know by another (GCC
+            # emits a constructor once and aliases its C1 symbol to the C2 one): use the .ci
+            # entry, whose readable label the indirect-call map matches.
+            sym = next((a for a in disasm.aliases.get(sym, ()) if a in graph.frame), sym)
         if sym in memo:
             return memo[sym]
         if sym in active:

@@ -27,7 +27,7 @@ using Profile = ilc::firmware::M7PaperProfile;
 constinit const ilc::firmware::PaperModel g_model = ilc::firmware::make_paper_model();
 ilc::firmware::PaperModel g_runtime_model;
 ilc::firmware::PaperData g_data;  // static, like on the target: 518 kB
-volatile float g_margin_ratio = 0.5f;
+volatile float g_margin_ratio = ilc::firmware::kBoundMarginRatio;
 
 void print_line(const char* line) { std::fputs(line, stdout); }
 

@@ -3,11 +3,11 @@
 // through the cell's true plant (sim::PolynomialServoPlant) and the bounds (23) around that
 // plant's Jacobian.
 //
-// Everything here is constexpr: the Cortex-M4 image evaluates it at run time
-// (firmware_experiment.cpp, configure()), the Cortex-M7 image's builder at compile time for
-// its model in flash (paper_model.hpp). Constant evaluation rounds each float and double
-// operation as the run time does (IEEE-754 round to nearest, no contraction), so both get the
-// same bits (tests/firmware: firmware_m7_matches_m4_paper).
+// Everything here is constexpr: the Cortex-M4 images evaluate it at run time
+// (firmware_experiment.cpp, prepare() for an IlcController), the Cortex-M7 image's builder at
+// compile time for its model in flash (paper_model.hpp). Constant evaluation rounds each float
+// and double operation as the run time does (IEEE-754 round to nearest, no contraction), so
+// both get the same bits (tests/firmware: firmware_m7_matches_m4_paper).
 #pragma once
 
 #include <array>
@@ -67,6 +67,9 @@ struct DemonstrationSample {
   std::array<float, static_cast<std::size_t>(kBounded)> upper{};
 };
 
+// The bounds' half-width relative to |J| in the paper's experiment: +-50 %.
+inline constexpr float kBoundMarginRatio = 0.5f;
+
 // |v| as std::fabs computes it (the sign bit cleared), usable at compile time.
 constexpr float magnitude(float v) noexcept {
   return std::bit_cast<float>(std::bit_cast<std::uint32_t>(v) & 0x7FFFFFFFU);
@@ -81,7 +84,7 @@ constexpr bool for_each_demonstration_sample(int samples, float margin_ratio, Si
   for (int k = 0; k < samples; ++k) {
     DemonstrationSample d;
     const Plant::FeatureArray x = Plant::features_at(q);
-    for (int i = 0; i < kFeatureCount; ++i) d.desired[static_cast<std::size_t>(i)] = static_cast<float>(x[static_cast<std::size_t>(i)]);
+    for (std::size_t i = 0; i < Plant::kFeatures; ++i) d.desired[i] = static_cast<float>(x[i]);
     const Plant::JacobianArray J = Plant::jacobian_at(q);
     for (int l = 0; l < kFeatureCount; ++l) {
       for (int c = 0; c < kJointCount; ++c) {

@@ -41,9 +41,10 @@ template <int K>
 bool prepare(vs::IlcNn<float, K>& controller, int samples) {
   using Controller = vs::IlcNn<float, K>;
   using Row = typename Controller::Row;
-  using Params = typename Controller::Params;
-  if (!ok(controller.configure(Params(experiment_params<typename Controller::Model::StoredParams>(samples))))) return false;
-  return for_each_demonstration_sample(samples, 0.5f, [&](int k, const DemonstrationSample& d) {
+  using StoredParams = typename Controller::Model::StoredParams;
+  const typename Controller::Params params(experiment_params<StoredParams>(samples));  // exact, field by field
+  if (!ok(controller.configure(params))) return false;
+  return for_each_demonstration_sample(samples, kBoundMarginRatio, [&](int k, const DemonstrationSample& d) {
     Vec<float, kN> xd;
     for (int i = 0; i < kN; ++i) xd(i) = d.desired[static_cast<std::size_t>(i)];
     if (!ok(controller.set_desired(k, xd))) return false;

@@ -10,7 +10,7 @@
 // (a rejected call reaches reject(), which cannot be evaluated at compile time).
 //
 // The configuration is the Cortex-M4 paper profile's (demonstration.hpp, which
-// firmware_experiment.cpp's configure() uses at run time): the paper's parameters with the
+// firmware_experiment.cpp's prepare() uses at run time): the paper's parameters with the
 // regions scaled to the plant, the teacher's motion played through the cell's true plant
 // (sim::PolynomialServoPlant), bounds (23) within +-50 % of its Jacobian. So the M7 image,
 // training this model, prints the M4 paper image's lines (firmware_m7_matches_m4_paper).
@@ -38,7 +38,7 @@ void reject(const char* what);
 // `margin_ratio` is the bounds' half-width relative to |J| (the paper's experiment: 0.5). A
 // parameter so that a host program can also build the model at run time, from a value the
 // compiler cannot see (tests/firmware compares the two).
-constexpr PaperModel make_paper_model(float margin_ratio = 0.5f) {
+constexpr PaperModel make_paper_model(float margin_ratio = kBoundMarginRatio) {
   PaperModel model;
   if (model.configure(experiment_params<PaperModel::StoredParams>(kPaperSamples)) != Status::kOk)
     detail::reject("configure");

@@ -5,7 +5,7 @@
 #
 # Two parts in one target:
 #   portable  frames, codecs, dictionary, the CANopen layer and the in-image bus
-#             (StaticBus): builds for bare metal (the cortex-m4 preset) as well;
+#             (StaticMedium): builds for bare metal (the cortex-m4 preset) as well;
 #   hosted    the Linux side: clocks, the in-process loopback bus (threads),
 #             candump logs and their checker, SocketCAN (Linux only).
 set(ILC_HAL_SOURCES

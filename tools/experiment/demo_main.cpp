@@ -159,7 +159,9 @@ int main(int argc, char** argv) {
         return fail(e.what(), kExitOutput);
       }
     }
-    runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)  // O(K) configuration before anything runs
+    // O(K) configuration before anything runs; with --state ILC-NN resumes from the file, or
+    // the file is refused and nothing runs.
+    runner.prepare_all();
     int complete_trials = 0;
     auto on_trial = [&](const ie::TrialResult& r) {
       if (!r.aborted) ++complete_trials;

@@ -9,7 +9,7 @@
 //     between trials done through the drives (no world node: a real cell's bus),
 //   - the cell is simulated in the image: the drive and camera slaves of ilc::canopen around a
 //     polynomial camera-robot plant (sim::PolynomialServoPlant), driven by SYNC through their
-//     own executor, over a static in-image bus (hal::StaticBus) in a co-simulation with a
+//     own executor, over a static in-image bus (hal::StaticMedium) in a co-simulation with a
 //     manual clock (sim::CoSimulation).
 //
 // Three profiles: SmallProfile and PaperProfile (the Cortex-M4 images) hold an IlcController

@@ -1,5 +1,5 @@
 // The bus interface every backend implements (SocketCanBus, LoopbackBus,
-// StaticBus) and the wrappers that stand between a node and its backend (a
+// StaticMedium's endpoints) and the wrappers that stand between a node and its backend (a
 // candump logger, a co-simulation): one virtual call per send() or receive(),
 // plus one per wrapper. The CANopen master and slaves (ilc/canopen) call no
 // other virtual function per frame.

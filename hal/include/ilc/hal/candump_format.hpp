@@ -49,7 +49,8 @@ std::size_t format_candump_line(std::span<char> out, Nanos timestamp, std::strin
 // One writer may be shared by threads: lines keep the order of the write()
 // calls, and while one thread writes a full buffer out (slow on a network
 // share) the others go on appending to a second buffer instead of waiting
-// for the I/O - ilc-train's heartbeat thread must not stall behind the log.
+// for the I/O - the cycle loop (which sends the master's heartbeat) must not
+// stall behind the log.
 // Call flush() - or destroy the writer - before the stream is closed.
 class CandumpWriter {
  public:

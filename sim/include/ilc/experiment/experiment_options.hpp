@@ -1,7 +1,7 @@
 // The experiment's command-line options, shared by ilc-demo, ilc-train and
 // ilc-sim so that all three read one configuration the same way:
 //   --config FILE, --set KEY=VALUE (repeatable, applied after --config) and the
-//   shortcuts --trials, --out, --noise-px, --latency, --seed, --methods.
+//   shortcuts --trials, --out, --noise-px, --latency, --seed, --methods, --demo, --bounds.
 // A program offers its own options first and hands every other argument to
 // consume(); build() then yields the configuration: built-in defaults (the
 // paper's values) <- the file <- the overrides in command-line order, validated.

@@ -6,7 +6,7 @@
 //
 // The same source is compiled at several optimisation levels (tools/timing/
 // CMakeLists.txt) and for several architectures; every build must print the
-// same report (tests/timing/expected_hashes.txt holds the x86-64 one).
+// same report (tests/loop/expected_hashes.txt holds the x86-64 one).
 #pragma once
 
 #include <cstdint>

@@ -149,7 +149,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto counter = SyncCounter::from_raw(in.byte());
   const SyncCounter expected = counter.ok() ? counter.value() : SyncCounter::from_raw(1).value();
   CameraFeatureAssembler assembler;
-  assembler.begin(expected);
+  SyncCounter assembling = expected;  // the SYNC the assembler collects the points of
+  assembler.begin(assembling);
   CanFrame f;
   while (make_frame(in, f)) {
     decode_everything(f, expected);
@@ -158,8 +159,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (s != CodecStatus::kOk) ILC_FUZZ_CHECK(assembler.received_mask() == before);  // a rejected frame changes nothing
     if (assembler.complete()) {
       for (const ImagePoint& p : assembler.features().points) check_image_point(p);
-      ILC_FUZZ_CHECK(assembler.features().sync == expected);
-      assembler.begin(expected.next());
+      ILC_FUZZ_CHECK(assembler.features().sync == assembling);  // only points of the SYNC it was begun for
+      assembling = assembling.next();
+      assembler.begin(assembling);
     }
   }
   return 0;

@@ -23,14 +23,16 @@ with_vcan=$1 work=$2 bin=$3 conf=$4 trials=$5 reset=$6
 shift 6
 # A stall of the emulated VM (TCG) on a loaded machine can hold up ilc-sim's answer
 # beyond the drives' 60 ms RPDO timeout (seen: 90 ms with the return moves, and a
-# 12-EMCY stop with the world node while three compilers ran beside the VM); the
-# timeout itself is tested in-process (tests/sim, tests/canopen), so here the drives
-# wait 1 s. What this test checks is the bus traffic and the equality with loopback.
+# 12-EMCY stop with the world node while three compilers ran beside the VM, and a
+# master-heartbeat loss, EMCY 0x8130, at a bring-up in CI); the timeouts themselves are
+# tested in-process (tests/sim, tests/canopen), so here the drives wait 1 s for a
+# set-point and for the master's heartbeat. What this test checks is the bus traffic
+# and the equality with loopback.
 case "$reset" in
   world) demo_reset=(--reset world) check_args=()
-         export ILC_HIL_SIM_ARGS="--rpdo-timeout-ms 1000" ;;
+         export ILC_HIL_SIM_ARGS="--rpdo-timeout-ms 1000 --master-timeout-ms 1000" ;;
   drives) demo_reset=(--reset drives) check_args=(--no-world-node)
-          export ILC_HIL_SIM_ARGS="--no-world-node --rpdo-timeout-ms 1000" ILC_HIL_TRAIN_ARGS="--reset drives" ;;
+          export ILC_HIL_SIM_ARGS="--no-world-node --rpdo-timeout-ms 1000 --master-timeout-ms 1000" ILC_HIL_TRAIN_ARGS="--reset drives" ;;
   *) echo "FAIL: RESET must be world or drives, not '$reset'"; exit 2 ;;
 esac
 demo=$bin/tools/experiment/ilc-demo

@@ -50,7 +50,7 @@ expect 2 "bad_demo.csv:3:5 (v2_px): 'x' is not a number" "$train" --loopback --d
 expect 2 "bad_demo.csv:3:5 (v2_px)" "$sim" --can vcan0 --set demo.features="$work/bad_demo.csv"
 expect 2 "bounds.file: $work: is a directory" "$train" --loopback --bounds "$work" --out "$work/never"
 expect 2 "needs --plant bus --reset world" "$bin/tools/experiment/ilc-demo" --record-demo "$work/d.csv" --reset drives
-"$bin/tools/experiment/ilc-demo" --record-demo "$work/demo.csv" --quiet > /dev/null 2>&1 ||
+${emu[@]+"${emu[@]}"} "$bin/tools/experiment/ilc-demo" --record-demo "$work/demo.csv" --quiet > /dev/null 2>&1 ||
   { echo "FAIL: ilc-demo --record-demo"; fails=$((fails + 1)); }
 expect 2 "give the bounds (23) with bounds.file" "$train" --can vcan0 --reset drives --demo "$work/demo.csv" --out "$work/never"
 cp "$work/demo.csv" "$work/demo_before.csv"

@@ -74,7 +74,7 @@ add_test(NAME firmware_no_heap_symbols
   COMMAND Python3::Interpreter "${here}/check_no_heap.py"
           --elf "${fw_build}/ilc_firmware_small.elf" --elf "${fw_build}/ilc_firmware_paper.elf"
           --elf "${fw_build}/ilc_firmware_fault_probe.elf"
-          --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj"
+          --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_build}/ilc_firmware_small.elf" --experiment-elf "${fw_build}/ilc_firmware_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
           --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")
@@ -129,7 +129,7 @@ add_test(NAME firmware_m7_matches_runtime_model
 
 add_test(NAME firmware_m7_no_heap_symbols
   COMMAND Python3::Interpreter "${here}/check_no_heap.py" --elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
-          --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe_object.dir/probes/heap_probe.cpp.obj"
+          --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
           --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")

@@ -23,3 +23,11 @@ execute_process(
 if(NOT build_status EQUAL 0)
   message(FATAL_ERROR "building the firmware images failed (${build_status})")
 endif()
+# The heap probe's object alone (its image must not link): what the no-heap symbol check is
+# shown to flag. Ninja names every object file as a target.
+execute_process(
+  COMMAND "${CMAKE_COMMAND}" --build "${BINARY_DIR}" --target CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj
+  RESULT_VARIABLE probe_status)
+if(NOT probe_status EQUAL 0)
+  message(FATAL_ERROR "compiling the heap probe's object failed (${probe_status})")
+endif()

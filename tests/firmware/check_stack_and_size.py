@@ -95,7 +95,6 @@ def main():
         elf = args.build_dir / f"{name}.elf"
         cmd = [sys.executable, args.stack_report, "--elf", str(elf), "--objdump", args.objdump,
                "--ci-dir", str(args.build_dir / "CMakeFiles" / f"{name}.dir"),
-               "--ci-dir", str(args.build_dir / "CMakeFiles" / "ilc_firmware_board.dir"),
                "--indirect", INDIRECT, "--json"]
         if (args.build_dir / "ilc_hal").is_dir():  # hal/ built inside the firmware project: its .ci files
             cmd += ["--ci-dir", str(args.build_dir / "ilc_hal")]

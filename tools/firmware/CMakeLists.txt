@@ -55,8 +55,6 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     add_subdirectory("${ILC_SOURCE_DIR}/sim" "${CMAKE_CURRENT_BINARY_DIR}/ilc_sim")
   else()
     find_package(ilc 0.1 CONFIG REQUIRED)  # an installed ilc-servo: ilc::core, ilc::eigen_config
-    add_library(ilc_warnings INTERFACE)
-    target_compile_options(ilc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
   endif()
 endif()
 
@@ -103,15 +101,15 @@ if(TARGET ilc_hal)
   target_compile_options(ilc_hal PRIVATE -fstack-usage -fcallgraph-info=su)
 endif()
 
-# Board support and semihosting, shared by every image.
-add_library(ilc_firmware_board OBJECT
+# Board support and semihosting, compiled into every image (each image is a program of its
+# own; this directory defines no library).
+set(_ilc_fw_board_sources
   "${_fw}/src/startup_mps2_an386.cpp"
   "${_fw}/src/semihosting.cpp"
   "${_fw}/src/assert_handler.cpp")
-target_include_directories(ilc_firmware_board PUBLIC "${_fw}/src")
-target_compile_features(ilc_firmware_board PUBLIC cxx_std_20)
-target_compile_options(ilc_firmware_board PRIVATE -fstack-usage -fcallgraph-info=su)
-target_link_libraries(ilc_firmware_board PRIVATE ilc_warnings)
+# The project's warnings: its ilc_warnings target inside the source tree, the same options
+# against an installed ilc-servo (which does not export its warning set).
+set(_ilc_fw_warning_options -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # ilc_firmware_add_image(<name> SOURCES ... [DEFINITIONS ...] ROM_LENGTH <len> RAM_LENGTH <len>
 #                        STACK_SIZE <bytes>)
@@ -132,12 +130,18 @@ function(ilc_firmware_add_image name)
   if(arg_EXCLUDE_FROM_ALL)
     set(exclude EXCLUDE_FROM_ALL)
   endif()
-  add_executable(${name} ${exclude} ${arg_SOURCES} $<TARGET_OBJECTS:ilc_firmware_board>)
+  add_executable(${name} ${exclude} ${arg_SOURCES} ${_ilc_fw_board_sources})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" LINK_DEPENDS "${script}")
   target_include_directories(${name} PRIVATE "${_fw}/src")
   target_compile_definitions(${name} PRIVATE ${arg_DEFINITIONS})
+  target_compile_features(${name} PRIVATE cxx_std_20)
   target_compile_options(${name} PRIVATE -fstack-usage -fcallgraph-info=su)
-  target_link_libraries(${name} PRIVATE ilc::core ilc_warnings)
+  target_link_libraries(${name} PRIVATE ilc::core)
+  if(TARGET ilc_warnings)
+    target_link_libraries(${name} PRIVATE ilc_warnings)
+  else()
+    target_compile_options(${name} PRIVATE ${_ilc_fw_warning_options})
+  endif()
   if(TARGET ilc_sim_cell)
     target_link_libraries(${name} PRIVATE ilc_sim_cell ilc::hal)
   endif()
@@ -155,6 +159,13 @@ function(ilc_firmware_add_image name)
     VERBATIM)
 endfunction()
 
+# Uses the heap on purpose: linking it must fail (tests/firmware builds it on request), and the
+# symbol check must flag its object file, which build_firmware.cmake builds on its own
+# (CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj).
+ilc_firmware_add_image(ilc_firmware_heap_probe EXCLUDE_FROM_ALL
+  SOURCES "${_fw}/probes/heap_probe.cpp"
+  ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 4096)
+
 if(ILC_FIRMWARE_BOARD STREQUAL "mps2-an500")
   # The M4 paper image's experiment with the model in flash (constinit, .rodata in ROM) and only
   # the data and the rig in RAM, linked against the memory of an STM32H743-class part: 2 MB of
@@ -162,8 +173,6 @@ if(ILC_FIRMWARE_BOARD STREQUAL "mps2-an500")
   ilc_firmware_add_image(ilc_firmware_m7_paper
     SOURCES "${_fw}/src/firmware_experiment.cpp" "${_fw}/src/firmware_m7_main.cpp"
     ROM_LENGTH 2M RAM_LENGTH 1M STACK_SIZE 16384)
-  # The heap-using probe's object, which the no-heap symbol check must flag.
-  add_library(ilc_firmware_heap_probe_object OBJECT "${_fw}/probes/heap_probe.cpp")
   return()
 endif()
 
@@ -188,9 +197,3 @@ ilc_firmware_add_image(ilc_firmware_fault_probe
   SOURCES "${_fw}/probes/fault_probe.cpp"
   ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 4096)
 
-# Uses the heap on purpose: linking it must fail (built only by tests/firmware on request).
-ilc_firmware_add_image(ilc_firmware_heap_probe EXCLUDE_FROM_ALL
-  SOURCES "${_fw}/probes/heap_probe.cpp"
-  ROM_LENGTH 512K RAM_LENGTH 192K STACK_SIZE 4096)
-# ... and its object file alone, which the symbol check must flag.
-add_library(ilc_firmware_heap_probe_object OBJECT "${_fw}/probes/heap_probe.cpp")

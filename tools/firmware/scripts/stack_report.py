@@ -22,7 +22,7 @@ firmware does not enable.
 
 Usage:
   stack_report.py --elf ilc_firmware_paper.elf --ci-dir CMakeFiles/ilc_firmware_paper.dir \
-      --ci-dir CMakeFiles/ilc_firmware_board.dir --root main --root 'IlcController<.*>::step' \
+      --root main --root 'IlcAlgorithm<.*>::step' \
       --indirect '_GLOBAL__sub_I_|print_line' \
       --indirect-map 'canopen::Master::=>CoSimulation<.*>::Bus::'
 Prints one line per root: "stack <root>: <bytes> bytes: f1 (n1) > f2 (n2) > ...".

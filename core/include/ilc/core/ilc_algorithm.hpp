@@ -132,8 +132,9 @@ struct IlcAlgorithm {
     if (k > training.segment_end()) return Status::kSampleOutsideSegment;
     if (training.phase() != Training::Phase::kInTrial || k != training.next_sample()) return Status::kOutOfOrder;
     if (model.length() != training.length()) return Status::kOutOfOrder;
-    if (!all_finite(x)) return Status::kNonFiniteInput;
-    if (!all_within_magnitude_limit(x)) return Status::kOutOfRange;
+    // One pass over x on the normal path: the magnitude limit also rejects NaN and Inf, and
+    // only a rejected x is read again, to say which of the two it was.
+    if (!all_within_magnitude_limit(x)) return all_finite(x) ? Status::kOutOfRange : Status::kNonFiniteInput;
 
     const auto& p = model.params();
     const Vec<S, N> xd = model.desired().at(k);
@@ -181,7 +182,7 @@ struct IlcAlgorithm {
         signal = ed;
       }
       const Vec<S, L> phi_r = lead == 0 ? phi : d.history_.phi(r);
-      const Vec<S, M> u_r = lead == 0 ? d.u_prev_ : d.history_.command(r - 1);
+      const Vec<S, M> u_r = d.history_.command(r - 1);  // u(k-1) when d = 0
       const LearningGains<Kernel> gains = scheduled_gains(p, d, r);
       learned_finite = learn_row<Kernel, N, M, L, Pattern>(gains, signal, phi_r, u_r, model.bounds().lower_stored(r),
                                                            model.bounds().upper_stored(r), table.row(r), table.spare());
@@ -222,11 +223,10 @@ struct IlcAlgorithm {
           c(j) = k12[static_cast<std::size_t>(j)] * e_c(j) + (p.one_step_ahead ? f0 * ed_c(j) : S(0));
         Vec<S, M> u_ff;
         Vec<S, M> u_c;
-        Status s = least_norm_solve(G, v_ff, p.solver_damping, u_ff);
-        if (!ok(s)) return s;  // nothing committed
         const S damping_c = p.correction_damping >= S(0) ? p.correction_damping : p.solver_damping;
-        s = least_norm_solve(G, c, damping_c, u_c);
-        if (!ok(s)) return s;
+        // One check of G and one Gram matrix for both right-hand sides.
+        const Status s = least_norm_solve_pair(G, v_ff, p.solver_damping, u_ff, c, damping_c, u_c);
+        if (!ok(s)) return s;  // nothing committed
         u = u_ff + u_c;
         times_command(G, u_c, w);
       }
@@ -243,7 +243,6 @@ struct IlcAlgorithm {
       d.last_learned_ = r;
     }
     d.history_.push(k, o.command, phi, w);
-    d.u_prev_ = o.command;
     d.ed_prev_ = ed;
     training.record_sample(k, norm, p.eps_d);
     o.trial_finished = last;

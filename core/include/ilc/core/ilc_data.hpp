@@ -83,7 +83,8 @@ class IlcData {
     const int words[] = {training_.segment_end(), training_.trials(), training_.next_sample(),
                          static_cast<int>(training_.phase()), training_.trajectory_complete() ? 1 : 0};
     h = fnv1a64(words, sizeof(words), h);
-    h = fnv1a64(u_prev_.data(), sizeof(S) * kM, h);
+    const Vec<S, kM> u_prev = history_.command(history_.newest());  // u(k-1); zero before the first step
+    h = fnv1a64(u_prev.data(), sizeof(S) * kM, h);
     h = fnv1a64(ed_prev_.data(), sizeof(S) * kN, h);
     if (!model.extended_state()) return h;  // the paper's configuration: as before
     h = fnv1a64(history_.bytes(), History::size_bytes(), h);
@@ -103,7 +104,6 @@ class IlcData {
   static constexpr int kMaxTrialsLearned = 65535;
 
   void clear_trial() noexcept {
-    u_prev_.setZero();
     ed_prev_.setZero();
     history_.clear();
     last_learned_ = -1;
@@ -111,7 +111,6 @@ class IlcData {
 
   Table table_{};
   Training training_{};
-  Vec<S, kM> u_prev_ = Vec<S, kM>::Zero();
   Vec<S, kN> ed_prev_ = Vec<S, kN>::Zero();  // e_delta(k-1, i) for the innovation
   History history_{};                        // the last samples' u, phi, w (lead, prediction)
   int last_learned_ = -1;                    // the highest row that learned in this trial

@@ -131,55 +131,66 @@ struct RowMajorView {
 
 }  // namespace detail
 
+namespace detail {
+
+// The normal-equation matrix of G, formed once per G whatever the right-hand sides:
+// N >= M: A = G^T G (M x M, solve A u = G^T v); N < M: A = G G^T (N x N, solve A w = v,
+// u = G^T w). tr is its trace, which scales the damping.
 template <typename S, int N, int M, int Options>
-Status least_norm_solve(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N>& v, S damping,
-                        Vec<S, M>& u) noexcept {
-  u.setZero();
-  if (!all_finite_fixed_work(G.data(), N * M) || !all_finite_fixed_work(v.data(), N)) return Status::kNonFiniteInput;
-  const detail::RowMajorView<S, N, M, Options> g(G);
+struct Gram {
+  static constexpr int D = N >= M ? M : N;
+  explicit Gram(const RowMajorView<S, N, M, Options>& g) noexcept {
+    if constexpr (N >= M) {
+      for (int r = 0; r < M; ++r) {
+        S acc[M];
+        for (int c = 0; c < M; ++c) acc[c] = S(0);
+        for (int p = 0; p < N; ++p) {
+          const S* gp = g.row(p);
+          const S gpr = gp[r];
+          for (int c = 0; c < M; ++c) acc[c] += gpr * gp[c];
+        }
+        for (int c = 0; c < M; ++c) a[r][c] = acc[c];
+      }
+    } else {
+      for (int r = 0; r < N; ++r) {
+        const S* gr = g.row(r);
+        for (int c = 0; c < N; ++c) {
+          const S* gc = g.row(c);
+          S s = S(0);
+          for (int p = 0; p < M; ++p) s += gr[p] * gc[p];
+          a[r][c] = s;
+        }
+      }
+    }
+    for (int r = 0; r < D; ++r) tr += a[r][r];
+  }
+  S a[D][D];
+  S tr = S(0);
+};
+
+// Solves with one right-hand side v (already checked finite) on the Gram matrix of G, damped
+// by lambda = damping * tr / D. The matrix is factored in place: `gram` is used up.
+template <typename S, int N, int M, int Options>
+Status solve_on_gram(const RowMajorView<S, N, M, Options>& g, Gram<S, N, M, Options>& gram, const Vec<S, N>& v,
+                     S damping, Vec<S, M>& u) noexcept {
+  constexpr int D = Gram<S, N, M, Options>::D;
+  auto& a = gram.a;
+  const S lambda = damping * gram.tr / S(D);
+  for (int r = 0; r < D; ++r) a[r][r] += lambda;
   if constexpr (N >= M) {
-    S a[M][M];
     S b[M];
     for (int c = 0; c < M; ++c) b[c] = S(0);
     for (int p = 0; p < N; ++p) {
       const S* gp = g.row(p);
       for (int c = 0; c < M; ++c) b[c] += gp[c] * v(p);
     }
-    for (int r = 0; r < M; ++r) {
-      S acc[M];
-      for (int c = 0; c < M; ++c) acc[c] = S(0);
-      for (int p = 0; p < N; ++p) {
-        const S* gp = g.row(p);
-        const S gpr = gp[r];
-        for (int c = 0; c < M; ++c) acc[c] += gpr * gp[c];
-      }
-      for (int c = 0; c < M; ++c) a[r][c] = acc[c];
-    }
-    S tr = S(0);
-    for (int r = 0; r < M; ++r) tr += a[r][r];
-    const S lambda = damping * tr / S(M);
-    for (int r = 0; r < M; ++r) a[r][r] += lambda;
-    const bool pd = detail::cholesky_solve<S, M>(a, b);
+    const bool pd = cholesky_solve<S, M>(a, b);
     if (!pd || !all_finite_fixed_work(b, M)) return Status::kRankDeficient;
     for (int c = 0; c < M; ++c) u(c) = b[c];
   } else {
-    S a[N][N];
-    for (int r = 0; r < N; ++r) {
-      const S* gr = g.row(r);
-      for (int c = 0; c < N; ++c) {
-        const S* gc = g.row(c);
-        S s = S(0);
-        for (int p = 0; p < M; ++p) s += gr[p] * gc[p];
-        a[r][c] = s;
-      }
-    }
-    S tr = S(0);
-    for (int r = 0; r < N; ++r) tr += a[r][r];
-    const S lambda = damping * tr / S(N);
-    for (int r = 0; r < N; ++r) a[r][r] += lambda;
     S w[N];
     for (int r = 0; r < N; ++r) w[r] = v(r);
-    const bool pd = detail::cholesky_solve<S, N>(a, w);
+    const bool pd = cholesky_solve<S, N>(a, w);
     if (!pd || !all_finite_fixed_work(w, N)) return Status::kRankDeficient;
     for (int c = 0; c < M; ++c) {
       S s = S(0);
@@ -188,6 +199,37 @@ Status least_norm_solve(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N
     }
   }
   return Status::kOk;
+}
+
+}  // namespace detail
+
+template <typename S, int N, int M, int Options>
+Status least_norm_solve(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N>& v, S damping,
+                        Vec<S, M>& u) noexcept {
+  u.setZero();
+  if (!all_finite_fixed_work(G.data(), N * M) || !all_finite_fixed_work(v.data(), N)) return Status::kNonFiniteInput;
+  const detail::RowMajorView<S, N, M, Options> g(G);
+  detail::Gram<S, N, M, Options> gram(g);
+  return detail::solve_on_gram(g, gram, v, damping, u);
+}
+
+// Two least-norm solves with the same G (the feed-forward and the correction terms of the
+// split solve): G is checked and its Gram matrix formed once; each right-hand side is then
+// checked and solved with its own damping. The results and statuses are those of two calls
+// of least_norm_solve in turn (v1 first): the same operations in the same order.
+template <typename S, int N, int M, int Options>
+Status least_norm_solve_pair(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N>& v1, S damping1,
+                             Vec<S, M>& u1, const Vec<S, N>& v2, S damping2, Vec<S, M>& u2) noexcept {
+  u1.setZero();
+  u2.setZero();
+  if (!all_finite_fixed_work(G.data(), N * M) || !all_finite_fixed_work(v1.data(), N)) return Status::kNonFiniteInput;
+  const detail::RowMajorView<S, N, M, Options> g(G);
+  detail::Gram<S, N, M, Options> gram(g);
+  detail::Gram<S, N, M, Options> first = gram;  // the first solve factors a copy
+  const Status s = detail::solve_on_gram(g, first, v1, damping1, u1);
+  if (!ok(s)) return s;
+  if (!all_finite_fixed_work(v2.data(), N)) return Status::kNonFiniteInput;
+  return detail::solve_on_gram(g, gram, v2, damping2, u2);
 }
 
 }  // namespace ilc

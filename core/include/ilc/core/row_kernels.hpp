@@ -75,8 +75,11 @@ inline FinitenessMarker<typename Kernel::Scalar> learn_element(const typename Ke
 // (negation is exact and sign-symmetric, and IEEE subtraction is the addition
 // of the negation). Blocks are walked in whole vectors; the few elements left
 // at a block's end go through the scalar form. The written values are checked
-// as v - v, which is +0 (all bits zero) for every finite v and NaN for Inf and
-// NaN, ORed into an integer: nonzero exactly when a value was not finite.
+// as v - v, which is zero for every finite v (+0 in the default rounding mode,
+// -0 when rounding downward) and NaN for Inf and NaN, ORed into an integer:
+// nonzero whenever a value was not finite. (Under downward rounding a finite
+// row can read as nonzero too; the caller then checks the projected row itself,
+// so the verdict stays right.)
 // Returns true when every value written was finite.
 template <typename S, int N, int M, int L>
 bool learn_constant_kernel_simd(const LearningGains<ConstantKernel<S>>& gains, const S* e, const S* p,

@@ -61,18 +61,6 @@ inline void store(S* p, V<S> v) noexcept {
 inline V<float> broadcast(float x) noexcept { return V<float>{x, x, x, x}; }
 inline V<double> broadcast(double x) noexcept { return V<double>{x, x}; }
 
-// finiteness_marker (finite.hpp) lane by lane.
-template <typename S>
-inline VU<S> finiteness_marker(V<S> v) noexcept {
-  using U = typename Traits<S>::U;
-  constexpr int kMantissaBits = sizeof(S) == 4 ? 23 : 52;
-  constexpr U kExponentLsb = U(1) << kMantissaBits;
-  constexpr U kSign = U(1) << (8 * sizeof(U) - 1);
-  constexpr U kExponent = kSign - kExponentLsb;
-  VU<S> bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  return (bits & kExponent) + kExponentLsb;
-}
 template <typename S>
 inline typename Traits<S>::U or_lanes(VU<S> v) noexcept {
   typename Traits<S>::U r = 0;

@@ -6,7 +6,8 @@
 Checks the files and their structure, not timing figures (this machine's
 timing is noise): loop.json (every statistic present, integer, ordered
 min <= p50 <= p99 <= p99.9 <= max, counts equal the requested cycles),
-loop_histogram.csv (bins sum to the counts), cycles.csv (one line per
+loop_histogram.csv (each series' bins and overflow sum to the counts, its
+widths are loop.json's; the step's bins are finer than 1 us), cycles.csv (one line per
 cycle), cyclictest.json parsed into timing.json, and the side-by-side table
 timing.txt naming both. Exit 1 with a reason on the first problem.
 """
@@ -48,14 +49,34 @@ def main():
     if "realtime" not in loop or "report" not in loop["realtime"]:
         fail("loop.json: no real-time report")
 
+    # The step is a fraction of a microsecond on a fast machine: its bins must be
+    # finer than 1 us, or p50 says nothing (and used to read below the min).
+    if loop["step_time"]["bin_width"] >= 1000:
+        fail(f"step_time: {loop['step_time']['bin_width']} ns bins cannot resolve a sub-microsecond step")
+
     with open(os.path.join(d, "loop_histogram.csv")) as f:
         rows = list(csv.reader(f))
-    if rows[0] != ["bin_us", "wake_latency_count", "step_time_count"] or rows[-1][0] != "overflow":
-        fail("loop_histogram.csv: bad header or no overflow row")
-    wake = sum(int(r[1]) for r in rows[1:])
-    step = sum(int(r[2]) for r in rows[1:])
-    if wake != cycles or step != cycles:
-        fail(f"loop_histogram.csv sums {wake}/{step} != {cycles}")
+    if rows[0] != ["series", "bin_lower_ns", "bin_width_ns", "count"]:
+        fail(f"loop_histogram.csv: bad header {rows[0]}")
+    sums = {"wake_latency": 0, "step_time": 0}
+    overflow_rows = set()
+    for r in rows[1:]:
+        if len(r) != 4 or r[0] not in sums:
+            fail(f"loop_histogram.csv: bad row {r}")
+        stats = loop[r[0]]
+        if int(r[2]) != stats["bin_width"]:
+            fail(f"loop_histogram.csv: {r[0]} bin width {r[2]} != loop.json's {stats['bin_width']}")
+        if r[1] == "overflow":
+            overflow_rows.add(r[0])
+            if int(r[3]) != stats["overflow"]:
+                fail(f"loop_histogram.csv: {r[0]} overflow {r[3]} != loop.json's {stats['overflow']}")
+        elif int(r[1]) % int(r[2]) != 0:
+            fail(f"loop_histogram.csv: {r[0]} bin edge {r[1]} not a multiple of its width")
+        sums[r[0]] += int(r[3])
+    if overflow_rows != set(sums):
+        fail(f"loop_histogram.csv: overflow rows for {sorted(overflow_rows)} only")
+    if sums["wake_latency"] != cycles or sums["step_time"] != cycles:
+        fail(f"loop_histogram.csv sums {sums} != {cycles}")
 
     with open(os.path.join(d, "cycles.csv")) as f:
         lines = f.read().splitlines()

@@ -93,6 +93,28 @@ TEST(CycleExecutor, WakeLatencyIsMeasuredFromTheDeadline) {
   EXPECT_EQ(r.exec.statistics().wake_latency.bin(7), 3u);
 }
 
+// A sub-microsecond step gets bins of its own width: the wake-up latency keeps
+// 1 us bins, read/update/write take ExecutorConfig::work_histogram_bin.
+TEST(CycleExecutor, WorkTimesHaveTheirOwnBinWidth) {
+  ExecutorConfig c = Rig::config(OverrunPolicy::kCount);
+  c.work_histogram_bin = 10;  // ns
+  Rig r(c);
+  for (int k = 0; k < 3; ++k) r.plan.update_cost[static_cast<std::size_t>(k)] = 370;  // a 0.37 us step
+  r.clock.set_wake_delay(7'000);
+  r.exec.run(3);
+  const auto& st = r.exec.statistics();
+  EXPECT_EQ(st.wake_latency.bin_width(), 1000);
+  EXPECT_EQ(st.update_time.bin_width(), 10);
+  EXPECT_EQ(st.read_time.bin_width(), 10);
+  EXPECT_EQ(st.write_time.bin_width(), 10);
+  EXPECT_EQ(st.update_time.bin(37), 3u);
+  EXPECT_EQ(st.update_time.percentile(50000), 370);
+  EXPECT_EQ(st.wake_latency.bin(7), 3u);
+  r.exec.reset_statistics();  // keeps both widths
+  EXPECT_EQ(r.exec.statistics().update_time.bin_width(), 10);
+  EXPECT_EQ(r.exec.statistics().wake_latency.bin_width(), 1000);
+}
+
 TEST(CycleExecutor, CountPolicyKeepsTheGridAndCatchesUp) {
   Rig r;
   const Nanos t0 = r.clock.now();

@@ -1,7 +1,11 @@
 // The fixed-bin histogram: binning at 1 us, exact min/max/mean, under- and
 // overflow, and percentiles read the cyclictest way (lower bin edge of the
-// sample of rank ceil(p * n)).
+// sample of rank ceil(p * n), never below the exact min).
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
 
 #include "ilc/loop/latency_histogram.hpp"
 
@@ -44,7 +48,7 @@ TEST(LatencyHistogram, PercentilesOfAKnownDistribution) {
   EXPECT_EQ(h.percentile(99000), 989'000);   // rank 990
   EXPECT_EQ(h.percentile(99900), 998'000);   // rank 999
   EXPECT_EQ(h.percentile(100000), 999'500);  // max is exact
-  EXPECT_EQ(h.percentile(0), 0);             // rank 1 -> bin 0
+  EXPECT_EQ(h.percentile(0), 500);           // rank 1 -> bin 0, whose edge 0 lies below the min: the min
   EXPECT_EQ(h.mean(), 500'000);              // (sum of i * 1000 + 500) / 1000
 }
 
@@ -78,4 +82,31 @@ TEST(LatencyHistogram, ResetKeepsTheBinWidth) {
   LatencyHistogram<4> z(0);  // a zero width would divide by zero: replaced by 1 ns
   z.record(3);
   EXPECT_EQ(z.bin(3), 1u);
+}
+
+// A fast quiet machine: every step takes 0.26-0.9 us, so with 1 us bins all
+// samples share bin 0. Its edge (0) lies below the minimum; the percentiles
+// must still read min <= p50 <= p99 <= p99.9 <= max (the smoke test of
+// tools/timing-bench failed on exactly this: "min 261, p50 0").
+TEST(LatencyHistogram, PercentilesStayInsideMinAndMax) {
+  LatencyHistogram<1000> h;
+  for (int i = 0; i < 2000; ++i) h.record(261 + (i * 37) % 640);  // 261 .. 900 ns
+  EXPECT_EQ(h.min(), 261);
+  EXPECT_EQ(h.max(), 900);
+  for (std::uint32_t p : {0u, 50000u, 99000u, 99900u}) {
+    EXPECT_GE(h.percentile(p), h.min()) << p;
+    EXPECT_LE(h.percentile(p), h.max()) << p;
+  }
+  EXPECT_EQ(h.percentile(50000), 261);  // bin 0 holds every sample: its edge is raised to the min
+  // A bin of 10 ns resolves them: p50 is the 1000th of the sorted samples, to 10 ns.
+  LatencyHistogram<1000> fine(10);
+  std::vector<long long> v;
+  for (int i = 0; i < 2000; ++i) {
+    fine.record(261 + (i * 37) % 640);
+    v.push_back(261 + (i * 37) % 640);
+  }
+  std::sort(v.begin(), v.end());
+  EXPECT_EQ(fine.percentile(50000), v[999] / 10 * 10);
+  EXPECT_LE(fine.percentile(50000), v[999]);
+  EXPECT_GT(fine.percentile(50000) + 10, v[999]);
 }

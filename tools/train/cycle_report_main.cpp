@@ -1,7 +1,6 @@
 // ilc-cycle-report: latency and jitter histograms from the timing CSVs of
 // ilc-train --timing / ilc-sim --timing (every column named *_us), written as
 // text, CSV and JSON. tools/hil-bench runs it over its measured variants.
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -40,16 +39,11 @@ Distribution distribution_of(const std::vector<double>& values_us, Histogram& h)
   d.min = us(h.min());
   d.max = us(h.max());
   d.mean = static_cast<double>(h.sum()) / static_cast<double>(h.count()) * 1e-3;
-  // The histogram's percentiles are the lower edges of 1 us bins; a value below the
-  // smallest one recorded (or above the largest) is only the bin edge, so they are
-  // clamped into [min, max].
-  auto percentile = [&](std::uint32_t per_100k) {
-    return std::clamp(us(h.percentile(per_100k)), d.min, d.max);
-  };
-  d.p50 = percentile(50000);
-  d.p90 = percentile(90000);
-  d.p99 = percentile(99000);
-  d.p999 = percentile(99900);
+  // The histogram's percentiles are bin edges kept inside [min, max] (latency_histogram.hpp).
+  d.p50 = us(h.percentile(50000));
+  d.p90 = us(h.percentile(90000));
+  d.p99 = us(h.percentile(99000));
+  d.p999 = us(h.percentile(99900));
   std::size_t bucket = 0;
   d.histogram[0] += static_cast<std::size_t>(h.underflow());
   for (std::uint32_t b = 0; b < Histogram::kBins; ++b) {

@@ -19,10 +19,12 @@
 //
 // Written to DIR (default out/timing):
 //   loop.json            statistics: wake-up latency and step time (min, avg,
-//                        p50, p99, p99.9, max; 1 us histogram bins), overruns,
-//                        what real-time settings were granted
-//   loop_histogram.csv   bin_us,wake_latency_count,step_time_count (non-empty
-//                        bins only, then an overflow row)
+//                        p50, p99, p99.9, max in ns; the wake-up latency in
+//                        1 us bins up to 100 ms, the step in 10 ns bins up to
+//                        1 ms), overruns, what real-time settings were granted
+//   loop_histogram.csv   series,bin_lower_ns,bin_width_ns,count: the non-empty
+//                        bins of wake_latency, then of step_time, then one
+//                        overflow row per series (bin_lower_ns = "overflow")
 //   cycles.csv           one line per cycle (from the log ring; header only with
 //                        --no-cycle-log, the records are then drained and dropped)
 #include <cerrno>
@@ -53,6 +55,9 @@ using Plant = ilc::timing::SyntheticServoPlant<float>;
 // loaded or virtual machine more than 0.1 % of the wake-ups can exceed a 1 ms range,
 // and then p99.9 would only say "beyond the histogram".
 constexpr std::uint32_t kBins = 100000;
+// The step takes 0.2-1 us on a fast machine: 10 ns bins (the same 100 000 of them
+// reach 1 ms, and the max beyond stays exact), so p50 is not "bin 0".
+constexpr Nanos kStepBin = 10;
 
 // The process image shared by the hardware and the update step.
 using ProcessImage = ilc::loop::ServoImage<8, 6>;
@@ -208,6 +213,7 @@ int main(int argc, char** argv) {
   config.period = static_cast<Nanos>(opt.period_us) * ilc::loop::kNanosPerMicro;
   config.overrun = opt.policy;
   config.start_delay = 10 * config.period;
+  config.work_histogram_bin = kStepBin;
   using Executor = ilc::loop::CycleExecutor<SyntheticArm, ilc::loop::TrialStepUpdate<Controller, ProcessImage>,
                                             ilc::loop::ClockTrigger<ilc::timing::MonotonicClock>, kBins>;
   auto executor = std::make_unique<Executor>(arm, update, trigger, config);
@@ -304,11 +310,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ilc-timing-bench: cannot write %s\n", hist_path.c_str());
     return 1;
   }
-  std::fprintf(h, "bin_us,wake_latency_count,step_time_count\n");
-  for (std::uint32_t b = 0; b < kBins; ++b)
-    if (st.wake_latency.bin(b) != 0 || st.update_time.bin(b) != 0)
-      std::fprintf(h, "%" PRIu32 ",%" PRIu64 ",%" PRIu64 "\n", b, st.wake_latency.bin(b), st.update_time.bin(b));
-  std::fprintf(h, "overflow,%" PRIu64 ",%" PRIu64 "\n", st.wake_latency.overflow(), st.update_time.overflow());
+  std::fprintf(h, "series,bin_lower_ns,bin_width_ns,count\n");
+  auto bins = [h](const char* series, const auto& hist) {
+    for (std::uint32_t b = 0; b < kBins; ++b)
+      if (hist.bin(b) != 0)
+        std::fprintf(h, "%s,%" PRId64 ",%" PRId64 ",%" PRIu64 "\n", series, static_cast<Nanos>(b) * hist.bin_width(),
+                     hist.bin_width(), hist.bin(b));
+  };
+  bins("wake_latency", st.wake_latency);
+  bins("step_time", st.update_time);
+  std::fprintf(h, "wake_latency,overflow,%" PRId64 ",%" PRIu64 "\n", st.wake_latency.bin_width(), st.wake_latency.overflow());
+  std::fprintf(h, "step_time,overflow,%" PRId64 ",%" PRIu64 "\n", st.update_time.bin_width(), st.update_time.overflow());
   std::fclose(h);
   std::printf("wrote %s, %s, %s\n", json_path.c_str(), hist_path.c_str(), cycles_path.c_str());
 

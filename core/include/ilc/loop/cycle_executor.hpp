@@ -76,8 +76,10 @@ struct ExecutorConfig {
   // Delay of the first release after run() (clock trigger: the first deadline
   // is now() + start_delay; external trigger: the first tick is expected then).
   Nanos start_delay = kNanosPerMilli;
-  // Width of a histogram bin of the statistics (Bins of them, then overflow).
+  // Width of a histogram bin of the statistics (Bins of them, then overflow):
+  // the wake-up latency's, and the read, update and write times' (0: the same).
   Nanos histogram_bin = kNanosPerMicro;
+  Nanos work_histogram_bin = 0;
   // A flag another party (a signal handler, another thread) sets to stop the
   // loop safely, checked like request_stop(). Null: none.
   const std::atomic<bool>* stop_flag = nullptr;
@@ -98,7 +100,11 @@ class CycleExecutor {
   using Statistics = CycleStatistics<Bins>;
 
   CycleExecutor(Hardware& hardware, Controller& controller, Trigger& trigger, const ExecutorConfig& config) noexcept
-      : hw_(hardware), ctrl_(controller), trigger_(trigger), config_(config), stats_(config.histogram_bin) {}
+      : hw_(hardware),
+        ctrl_(controller),
+        trigger_(trigger),
+        config_(config),
+        stats_(config.histogram_bin, config.work_histogram_bin) {}
 
   // Run up to max_cycles cycles, the first released start_delay from now.
   template <CycleLog Log>

@@ -12,8 +12,14 @@ namespace ilc::loop {
 
 template <std::uint32_t Bins>
 struct CycleStatistics {
-  explicit constexpr CycleStatistics(Nanos bin_width = kNanosPerMicro) noexcept
-      : wake_latency(bin_width), read_time(bin_width), update_time(bin_width), write_time(bin_width) {}
+  // latency_bin: the wake-up latency's bin width; work_bin: read, update and
+  // write's (0: the same as latency_bin). A step of a few hundred ns needs
+  // bins of ns, a wake-up latency of ms a range of 100 ms.
+  explicit constexpr CycleStatistics(Nanos latency_bin = kNanosPerMicro, Nanos work_bin = 0) noexcept
+      : wake_latency(latency_bin),
+        read_time(work_bin > 0 ? work_bin : latency_bin),
+        update_time(work_bin > 0 ? work_bin : latency_bin),
+        write_time(work_bin > 0 ? work_bin : latency_bin) {}
 
   std::uint64_t cycles = 0;       // cycles executed (read + update + write)
   std::uint32_t overruns = 0;     // cycles that finished after their deadline
@@ -25,7 +31,7 @@ struct CycleStatistics {
   LatencyHistogram<Bins> update_time;
   LatencyHistogram<Bins> write_time;
 
-  constexpr void reset() noexcept { *this = CycleStatistics(wake_latency.bin_width()); }
+  constexpr void reset() noexcept { *this = CycleStatistics(wake_latency.bin_width(), update_time.bin_width()); }
 };
 
 }  // namespace ilc::loop

@@ -9,8 +9,12 @@
 // bins, so they have the bin's resolution: percentile() returns the lower
 // edge of the bin that holds the sample of rank ceil(p * count), i.e. "p99 =
 // 12 us" reads "99 % of the samples were below 13 us" (how cyclictest's
-// histogram is read too). A rank that falls in the underflow (overflow) part
-// reports the exact min (max).
+// histogram is read too), raised to the exact min when the min lies in that
+// bin: a bin edge below every sample would put p50 under the minimum (a
+// 0.3 us step in a 1 us bin read "min 261 ns, p50 0"). So min <= p50 <= ...
+// <= max always holds. A rank that falls in the underflow (overflow) part
+// reports the exact min (max). Pick a bin width well below the figures of
+// interest (ExecutorConfig::work_histogram_bin) for a useful resolution.
 #pragma once
 
 #include <array>
@@ -74,7 +78,10 @@ class LatencyHistogram {
     if (rank <= seen) return min_;
     for (std::uint32_t b = 0; b < Bins; ++b) {
       seen += bins_[b];
-      if (rank <= seen) return static_cast<Nanos>(b) * width_;
+      if (rank <= seen) {
+        const Nanos edge = static_cast<Nanos>(b) * width_;
+        return edge < min_ ? min_ : edge;  // edge <= every sample of the bin <= max
+      }
     }
     return max_;  // in the overflow part
   }

@@ -19,15 +19,21 @@
 //   phi      = Basis(x_d(k), x)
 //   eps      = e_delta - b e_delta(k-1)                         innovation (b = 0: paper)
 //           or e_delta - e_delta(k-1) + tau w(k-1-d)            closed-loop signal (ilc_params.hpp)
+//           or G_hat(k-d-1) (dq(k) - dq(k-1)) + tau w(k-1-d),
+//              dq = G_hat(k)^+ e_delta                          joint-space signal (ilc_params.hpp)
 //   row k-d <- bounded laws (18)-(20) with eps, phi(k-d), u(k-d-1,i), gains x schedule
 //   e_p      = e   or   e - tau sum_{j=1..d} w(k-j)              in-flight prediction
-//   v        = xdot_d_hat(k+1, i-1) + F(0) e_delta(e_p)        one-step-ahead (section 5)
+//   v        = xdot_d_hat(k+1, i-1) + c F(0) e_delta(e_p)      one-step-ahead (section 5; c = 1 in
+//                                                               the paper, one_step_ahead_correction)
 //           or xdot_d_hat(k, i)                                 plain (9)
-//   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e_p + K2 e_p)    eq. (6)/(24)
+//   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e_p + K2 e_p)    eq. (6)/(24); the correction
+//                                                               terms x 1/(1 + correction_decay n)
 //              (with correction_damping >= 0 the correction terms get their
 //               own damped solve; w(k) = G_hat(k) u_correction)
 // and at the segment's last sample learns and returns u = 0 (trial finished).
 // Fixed work, no allocation, no I/O, no virtual calls, no exceptions.
+// end_trial() optionally low-passes what the trial learned (trial_filter_hz):
+// zero-phase along the rows, bounded work at the trial boundary.
 //
 // Every rejected call returns a Status and leaves the data bit-for-bit
 // unchanged (state_hash); every call that returns kOk leaves finite state and
@@ -59,6 +65,7 @@
 #include "ilc/core/row_kernels.hpp"
 #include "ilc/core/status.hpp"
 #include "ilc/core/training_events.hpp"
+#include "ilc/core/zero_phase_lowpass.hpp"
 
 namespace ilc {
 
@@ -162,6 +169,17 @@ struct IlcAlgorithm {
     const bool learns = r >= (lead > 0 ? 1 : 0);
     Table& table = d.table_;
 
+    // The joint-space error of this sample, through row k as it stands
+    // before this step (LearningSignal::kJointSpace).
+    Vec<S, M> dq = Vec<S, M>::Zero();
+    const bool joint_space = p.learning_signal == LearningSignal::kJointSpace;
+    if (joint_space) {
+      Eigen::Matrix<S, N, M, Eigen::RowMajor> Gk;
+      input_matrix<S, N, M, L>(phi, table.row(k), Gk);
+      const Status s = least_norm_solve(Gk, ed, p.solver_damping, dq);
+      if (!ok(s)) return s;  // nothing committed
+    }
+
     // New row r (and kernel state) into the spare row; committed only on success.
     bool learned_finite = true;
     if (learns) {
@@ -173,7 +191,17 @@ struct IlcAlgorithm {
       // d = 0, e_delta(-1) = 0 at the trial's start, as before.)
       const bool previous_counts = lead == 0 || r >= 2;
       Vec<S, N> signal;
-      if (p.learning_signal == LearningSignal::kClosedLoop) {
+      if (joint_space) {
+        // Back into the image through the row whose command caused the
+        // change: row r - 1 under the one-step-ahead form (its command used
+        // xdot_d_hat(r)), row r otherwise; its phi from the history.
+        const int c = p.one_step_ahead && r >= 1 ? r - 1 : r;
+        Eigen::Matrix<S, N, M, Eigen::RowMajor> Gc;
+        input_matrix<S, N, M, L>(c == k ? phi : d.history_.phi(c), table.row(c), Gc);
+        const Vec<S, M> change = previous_counts ? Vec<S, M>(dq - d.dq_prev_) : dq;
+        times_command(Gc, change, signal);
+        signal += p.sample_period * d.history_.correction_velocity(k - 1 - lead);
+      } else if (p.learning_signal == LearningSignal::kClosedLoop) {
         signal = previous_counts ? Vec<S, N>(ed - d.ed_prev_) : ed;
         signal += p.sample_period * d.history_.correction_velocity(k - 1 - lead);
       } else if (previous_counts) {
@@ -200,8 +228,14 @@ struct IlcAlgorithm {
       if (p.predict_in_flight)
         for (int j = 1; j <= lead; ++j) e_c -= p.sample_period * d.history_.correction_velocity(k - j);
       const Vec<S, N> ed_c = p.predict_in_flight ? deadzone_error<S, N>(e_c, p.eps_f) : ed;
-      const S f0 = correction_factor(p, d, k + 1) * Kernel::f0(p.gains.velocity);
-      const std::array<S, N>& k12 = model.correction_gains();
+      // The correction terms' decreasing factor (1 without correction_decay:
+      // then the gains keep their bits).
+      const S cf = correction_factor(p, d, k + 1);
+      S f0 = cf * Kernel::f0(p.gains.velocity);
+      if (p.one_step_ahead_correction != S(1)) f0 *= p.one_step_ahead_correction;
+      std::array<S, N> k12 = model.correction_gains();
+      if (p.correction_decay > S(0))
+        for (int j = 0; j < N; ++j) k12[static_cast<std::size_t>(j)] *= cf;
       const Eigen::Map<const Vec<S, N>> xdh_k(row_k + Layout::kVelocityOffset);
       Vec<S, M> u;
       if (!model.split_solve()) {  // the paper's single solve, operation for operation
@@ -239,11 +273,18 @@ struct IlcAlgorithm {
       // may have caught an infinity): the same verdict as checking it always.
       if (!learned_finite && !all_finite_fixed_work(table.spare(), Table::kRowScalars))
         return Status::kOverflow;  // nothing committed
-      table.commit_spare(r);
+      table.commit_spare(r);  // row r's old values are the spare now
+      if (p.trial_filter_hz > S(0)) {
+        S* inc = d.trial_increments_.data() + r * N;
+        const S* now = table.row(r) + Layout::kVelocityOffset;
+        const S* before = table.spare() + Layout::kVelocityOffset;
+        for (int j = 0; j < N; ++j) inc[j] = now[j] - before[j];
+      }
       d.last_learned_ = r;
     }
     d.history_.push(k, o.command, phi, w);
     d.ed_prev_ = ed;
+    d.dq_prev_ = dq;
     training.record_sample(k, norm, p.eps_d);
     o.trial_finished = last;
     out = o;
@@ -258,6 +299,7 @@ struct IlcAlgorithm {
     if (d.training_.phase() == Training::Phase::kIdle) return Status::kOutOfOrder;
     if (model.length() != d.training_.length()) return Status::kOutOfOrder;
     summary = d.training_.end_trial();
+    if (model.params().trial_filter_hz > S(0)) filter_trial(model, d);
     for (int r = 0; r <= d.last_learned_; ++r) {
       auto& n = d.trials_learned_[static_cast<std::size_t>(r)];
       if (n < Data::kMaxTrialsLearned) ++n;
@@ -286,7 +328,40 @@ struct IlcAlgorithm {
     g.g_weights = Kernel::scaled(p.gains.g_weights, f);
     return g;
   }
-  // The one-step-ahead term's factor for the feed-forward row `row`.
+  // The trial-boundary low-pass (IlcScalarParams::trial_filter_hz): the rows
+  // that learned in this trial, first .. last_learned_ (row 0 does not learn
+  // under a lead), keep their value before the trial plus the zero-phase
+  // low-passed increments, projected onto their bounds. O(K n).
+  static void filter_trial(const Model& model, Data& d) noexcept {
+    const StoredParams& p = model.params();
+    const int first = p.learning_lead > 0 ? 1 : 0;
+    const int last = d.last_learned_;
+    if (last - first < 1) return;
+    S* inc = d.trial_increments_.data();
+    // Back to the values before the trial (in place: no K-long temporary on
+    // the stack), filter the increments, then add them again.
+    for (int r = first; r <= last; ++r) {
+      S* v = d.table_.row(r) + Layout::kVelocityOffset;
+      for (int j = 0; j < N; ++j) v[j] -= inc[r * N + j];
+    }
+    const auto f = ButterworthLowpass2<S>::design(p.trial_filter_hz, p.sample_period);
+    // The ends start from the mean of the first and last half period of the cutoff.
+    const int edge = static_cast<int>(S(0.5) / (p.trial_filter_hz * p.sample_period));
+    for (int j = 0; j < N; ++j) zero_phase_lowpass(f, inc + first * N + j, last - first + 1, N, edge);
+    const auto& bounds = model.bounds();
+    for (int r = first; r <= last; ++r) {
+      S* row = d.table_.row(r);
+      for (int j = 0; j < N; ++j) {
+        const int e = Layout::kVelocityOffset + j;
+        // A value the filter would take beyond the finite range (only near
+        // the largest doubles) keeps its value before the trial: the state
+        // stays finite.
+        const S filtered = row[e] + inc[r * N + j];
+        row[e] = project(is_finite(filtered) ? filtered : row[e], bounds.lower(r, e), bounds.upper(r, e));
+      }
+    }
+  }
+  // The correction terms' factor for the feed-forward row `row`.
   static S correction_factor(const StoredParams& p, const Data& d, int row) noexcept {
     if (!(p.correction_decay > S(0))) return S(1);
     const int rr = row < d.training_.length() ? row : d.training_.length() - 1;

@@ -3,7 +3,9 @@
 //   - the local-network table (local_network_table.hpp, with its spare row),
 //   - the segmented-training state machine (segmented_training.hpp),
 //   - u(k-1), e_delta(k-1) and the last samples' history (sample_history.hpp),
-//   - per row: the trials it has learned in (the decreasing-gain count).
+//   - per row: the trials it has learned in (the decreasing-gain count),
+//   - per row: what its xdot_d_hat learned in the current trial (for the
+//     trial-boundary low-pass, IlcScalarParams::trial_filter_hz).
 // The algorithms that change it take the model as a const reference
 // (ilc_algorithm.hpp): ilc::begin_trial(model, data), ilc::step(model, data,
 // k, x, out), ilc::end_trial(model, data, summary), ilc::set_row_weights(...).
@@ -13,7 +15,7 @@
 //
 // Size (a compile-time formula, tests/core/test_sizes.cpp):
 //   table       (K + 1) * kRowScalars * sizeof(S) + (K + 1) * sizeof(Slot)
-//   per row     K * sizeof(std::uint16_t)
+//   per row     K * sizeof(std::uint16_t) + K * n * sizeof(S)
 //   history     (kMaxLearningLead + 2) * (m + L + n) * sizeof(S)
 //   and about 100 bytes of training state.
 #pragma once
@@ -89,12 +91,16 @@ class IlcData {
     if (!model.extended_state()) return h;  // the paper's configuration: as before
     h = fnv1a64(history_.bytes(), History::size_bytes(), h);
     h = fnv1a64(trials_learned_.data(), sizeof(trials_learned_), h);
-    return fnv1a64(&last_learned_, sizeof(last_learned_), h);
+    h = fnv1a64(&last_learned_, sizeof(last_learned_), h);
+    if (model.params().learning_signal == LearningSignal::kJointSpace)
+      h = fnv1a64(dq_prev_.data(), sizeof(S) * kM, h);
+    if (!(model.params().trial_filter_hz > S(0))) return h;
+    return fnv1a64(trial_increments_.data(), sizeof(trial_increments_), h);
   }
 
   static constexpr std::size_t table_bytes() noexcept { return Table::kBytes; }
   static constexpr std::size_t per_row_state_bytes() noexcept {
-    return static_cast<std::size_t>(kK) * sizeof(std::uint16_t);
+    return static_cast<std::size_t>(kK) * sizeof(std::uint16_t) + static_cast<std::size_t>(kK * kN) * sizeof(S);
   }
   static constexpr std::size_t history_bytes() noexcept { return History::size_bytes(); }
 
@@ -105,16 +111,22 @@ class IlcData {
 
   void clear_trial() noexcept {
     ed_prev_.setZero();
+    dq_prev_.setZero();
     history_.clear();
     last_learned_ = -1;
+    trial_increments_.fill(S(0));
   }
 
   Table table_{};
   Training training_{};
   Vec<S, kN> ed_prev_ = Vec<S, kN>::Zero();  // e_delta(k-1, i) for the innovation
+  Vec<S, kM> dq_prev_ = Vec<S, kM>::Zero();  // G_hat(k-1)^+ e_delta(k-1, i) (LearningSignal::kJointSpace)
   History history_{};                        // the last samples' u, phi, w (lead, prediction)
   int last_learned_ = -1;                    // the highest row that learned in this trial
   std::array<std::uint16_t, kK> trials_learned_{};  // per row, for the decreasing gains
+  // Row r's xdot_d_hat(r, i) - xdot_d_hat(r, i-1) of the current trial, at
+  // [r * n, (r + 1) * n) (kept only with trial_filter_hz > 0; zero otherwise).
+  std::array<S, static_cast<std::size_t>(kK * kN)> trial_increments_{};
 };
 
 }  // namespace ilc

@@ -172,6 +172,10 @@ class IlcModel {
                          static_cast<int>(p.learning_signal),
                          p.predict_in_flight ? 1 : 0};
     h = fnv1a64(words, sizeof(words), h);
+    // Fields added later enter the hash only when they are used, so a model
+    // without them keeps the hash it had (and its learned-state files).
+    if (p.trial_filter_hz > S(0)) h = fnv1a64(&p.trial_filter_hz, sizeof(S), h);
+    if (p.one_step_ahead_correction != S(1)) h = fnv1a64(&p.one_step_ahead_correction, sizeof(S), h);
     h = hash_gains(p.gains.velocity, h);
     h = hash_gains(p.gains.f_weights, h);
     return hash_gains(p.gains.g_weights, h);
@@ -192,9 +196,9 @@ class IlcModel {
     initial_end_ = params_.initial_segment_end == -1 ? length_ - 1 : params_.initial_segment_end;
     for (int j = 0; j < N; ++j) k12_[static_cast<std::size_t>(j)] = params_.k1(j) + params_.k2;
     split_solve_ = params_.correction_damping >= S(0) || params_.predict_in_flight ||
-                   params_.learning_signal == LearningSignal::kClosedLoop;
+                   params_.learning_signal != LearningSignal::kInnovationPole;
     extended_ = params_.learning_lead != 0 || split_solve_ || params_.gain_decay > S(0) ||
-                params_.correction_decay > S(0);
+                params_.correction_decay > S(0) || params_.trial_filter_hz > S(0);
   }
 
   StoredParams params_{};

@@ -51,6 +51,21 @@ enum class LearningSignal : unsigned char {
   // chosen and follows any correction gain, damping or delay. Needs
   // sample_period > 0.
   kClosedLoop,
+  // The closed-loop signal in joint space (position-domain learning). The
+  // error of each sample is mapped into the joints through that sample's
+  // row, dq(k) = G_hat(k)^+ e_delta(k), and the change the corrections do
+  // not explain is mapped back through the row r - 1 whose command caused it:
+  //   eps = G_hat(r-1) (dq(k) - dq(k-1) + tau u_c(k-1-d)),  r = k - d.
+  // With G_hat(r-1)^+ G_hat(r-1) = I the joint motion a row learns is
+  // dq(k) - dq(k-1) (+ the corrections'), so over the rows the learned joint
+  // positions add up to dq(k): each sample's error is corrected where it was
+  // measured, by a Newton step in joint space. The closed-loop signal's
+  // image-space change instead adds up through a G_hat^+ that varies along
+  // the trajectory: in the weakly seen direction (depth) G_hat^+ is large and
+  // turns fast, so the image noise of every earlier sample is integrated into
+  // the joint positions instead of cancelling (measured on the real cell: it
+  // sets a noise floor of several mm). Needs sample_period > 0.
+  kJointSpace,
 };
 
 // Largest learning lead d (samples); the controller keeps d + 2 samples of history.
@@ -91,6 +106,13 @@ struct IlcScalarParams {
   S k2 = S(3);                                     // K_2 of (6)/(24)
   LearningGains<Kernel> gains{};                   // F, F_f, F_l (kernel parameters)
   bool one_step_ahead = true;                      // section 5 modification of (9)
+  // The one-step-ahead correction term is one_step_ahead_correction * F(0)
+  // e_delta (1: the paper's). Beyond the paper, < 1 keeps the one-step-ahead
+  // feed-forward (xdot_d_hat(k+1), the row whose command the error of k+1+d
+  // shows) but decouples the correction gain from the learning gain: with
+  // learning gains tau F near 1 (averaging schedules) F(0) e_delta would be a
+  // dead-beat correction, unstable with two samples of loop delay. 0..1.
+  S one_step_ahead_correction = S(1);
   Generalisation generalisation = Generalisation::kAverageVelocity;
   int generalisation_window = 6;                   // rows averaged (paper: t = 1.2 .. 1.3 s)
   int length = 0;                                  // samples in the trajectory (0: use K)
@@ -147,12 +169,30 @@ struct IlcScalarParams {
   S correction_damping = S(-1);
   // Decreasing gains (learning_gain_schedule.hpp): the laws' gains are scaled
   // per row by max(gain_floor, 1 / (1 + gain_decay * n)), n = trials the row has
-  // learned in; the one-step-ahead F(0) e_delta term by 1 / (1 + correction_decay * n)
-  // (strong correction where the feed-forward is new, weak where it has been
-  // learned, so that measurement noise is not fed back at full gain).
+  // learned in; the correction terms, (K1 + K2) e and the one-step-ahead
+  // F(0) e_delta, by 1 / (1 + correction_decay * n), n of the row whose
+  // feed-forward the command uses (strong correction where the feed-forward is
+  // new, weak where it has been learned, so that measurement noise is not fed
+  // back at full gain: with three samples of loop delay a correction gain
+  // g = tau K passes about g / (2 - g) of the noise power into the motion).
   S gain_decay = S(0);
   S gain_floor = S(0);
   S correction_decay = S(0);
+  // A zero-phase low-pass of what each trial learned (beyond the paper; 0 =
+  // off). At the trial boundary (end_trial, O(K n) work, outside step()) the
+  // trial's increments of xdot_d_hat along the rows that learned, Delta(r),
+  // pass a second-order Butterworth low-pass forward and then backward (no
+  // phase, |H|^2 of the Butterworth: -6 dB at the cutoff), and each row keeps
+  // xdot_d_hat(r, i-1) + LP(Delta)(r). White measurement noise learned in a
+  // trial is spread over the whole band; the desired image velocity lies
+  // almost entirely below 1 Hz, so a cutoff of a few Hz keeps the signal and
+  // drops most of the noise (at 2 Hz and tau = 20 ms about 7 % of it is kept).
+  // Cutoff in Hz, 0 < trial_filter_hz < 0.25 / sample_period (half the
+  // Nyquist frequency). Needs sample_period > 0 and a kernel without state
+  // (the constant kernel): the filter changes the learned values after the
+  // kernel has seen them. Only xdot_d_hat is filtered: with F_f = F_J = 0 (no
+  // W_f or W_l learning) nothing else integrates the filter's residual.
+  S trial_filter_hz = S(0);
 
   constexpr IlcScalarParams() noexcept { set_constant_gains(S(10), S(0), S(2)); }
 
@@ -191,13 +231,14 @@ constexpr Status validate_ilc_params(const P& p, int max_length) noexcept {
   if (!is_finite(p.sample_period) || p.sample_period < S(0)) return Status::kInvalidParameter;
   if (p.learning_lead < 0 || p.learning_lead > kMaxLearningLead || p.learning_lead > len - 2)
     return Status::kInvalidParameter;
-  if (p.learning_signal != LearningSignal::kInnovationPole && p.learning_signal != LearningSignal::kClosedLoop)
+  if (p.learning_signal != LearningSignal::kInnovationPole && p.learning_signal != LearningSignal::kClosedLoop &&
+      p.learning_signal != LearningSignal::kJointSpace)
     return Status::kInvalidParameter;
   if (p.generalisation != Generalisation::kNone && p.generalisation != Generalisation::kAverageVelocity &&
       p.generalisation != Generalisation::kAverageVelocityAndWeights &&
       p.generalisation != Generalisation::kDesiredVelocityOffset)
     return Status::kInvalidParameter;
-  const bool needs_tau = p.learning_signal == LearningSignal::kClosedLoop || p.predict_in_flight ||
+  const bool needs_tau = p.learning_signal != LearningSignal::kInnovationPole || p.predict_in_flight ||
                          p.generalisation == Generalisation::kDesiredVelocityOffset;
   if (needs_tau && !(p.sample_period > S(0))) return Status::kInvalidParameter;
   if (p.predict_in_flight && p.learning_lead < 1) return Status::kInvalidParameter;
@@ -205,6 +246,15 @@ constexpr Status validate_ilc_params(const P& p, int max_length) noexcept {
   if (!is_finite(p.gain_decay) || p.gain_decay < S(0) || !is_finite(p.gain_floor) || p.gain_floor < S(0) ||
       p.gain_floor > S(1) || !is_finite(p.correction_decay) || p.correction_decay < S(0))
     return Status::kInvalidParameter;
+  if (!is_finite(p.one_step_ahead_correction) || p.one_step_ahead_correction < S(0) ||
+      p.one_step_ahead_correction > S(1))
+    return Status::kInvalidParameter;
+  if (!is_finite(p.trial_filter_hz) || p.trial_filter_hz < S(0)) return Status::kInvalidParameter;
+  if (p.trial_filter_hz > S(0)) {
+    if (!(p.sample_period > S(0)) || !(p.trial_filter_hz * p.sample_period < S(0.25)))
+      return Status::kInvalidParameter;
+    if (Kernel::kStatePerElement != 0) return Status::kInvalidParameter;
+  }
   return Status::kOk;
 }
 

@@ -65,6 +65,7 @@ add_library(ilc_experiment STATIC
   src/experiment/demonstration_file.cpp
   src/experiment/bounds_file.cpp
   src/experiment/training_inputs.cpp
-  src/experiment/demonstration_recorder.cpp)
+  src/experiment/demonstration_recorder.cpp
+  src/experiment/jacobian_probe_run.cpp)
 add_library(ilc::experiment ALIAS ilc_experiment)
 target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc::storage ilc_warnings)

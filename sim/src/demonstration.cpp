@@ -181,7 +181,35 @@ Demonstration Demonstration::with_jacobian_bounds(const std::vector<ImageJacobia
   d.jacobian_min_ = lower;
   d.jacobian_max_ = upper;
   d.given_bounds_ = true;
+  d.jacobian_prior_.clear();  // an estimate belongs to the bounds it came with
   return d;
+}
+
+Demonstration Demonstration::with_jacobian_prior(const std::vector<ImageJacobian>& estimate) const {
+  if (estimate.size() != x_d_.size()) {
+    throw std::invalid_argument("demonstration: " + std::to_string(estimate.size()) + " Jacobian estimates for " +
+                                std::to_string(x_d_.size()) + " samples");
+  }
+  for (std::size_t k = 0; k < estimate.size(); ++k) {
+    for (int l = 0; l < kFeatures; ++l) {
+      for (int m = 0; m < kJoints; ++m) {
+        const double v = estimate[k](l, m);
+        if (!std::isfinite(v) || v < jacobian_min_[k](l, m) || v > jacobian_max_[k](l, m)) {
+          throw std::invalid_argument("demonstration: Jacobian estimate of sample " + std::to_string(k) +
+                                      ", element (" + std::to_string(l + 1) + ", " + std::to_string(m + 1) +
+                                      ") is not finite inside its bounds");
+        }
+      }
+    }
+  }
+  Demonstration d = *this;
+  d.jacobian_prior_ = estimate;
+  return d;
+}
+
+const ImageJacobian& Demonstration::jacobian_start(std::size_t k) const {
+  check(k);
+  return jacobian_prior_.empty() ? jacobian_min_[k] : jacobian_prior_[k];
 }
 
 void Demonstration::check(std::size_t k) const {

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,12 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                    moves it back through the drives, as on a real cell (no world node)\n"
       "  --log FILE        with --plant bus: candump -L format log of all bus traffic (whole\n"
       "                    records only, also when the run is interrupted)\n"
+      "  --probe FILE      before training, the robot measures its image Jacobian along the\n"
+      "                    demonstration (small joint offsets at waypoints, over the same bus and\n"
+      "                    loop as the trials; settings probe.*), writes FILE (a version-2 bounds\n"
+      "                    file: the bounds (23) and the estimate), and trains from it; probe.txt in\n"
+      "                    the output directory says what it measured. --bounds FILE reuses it.\n"
+      "                    A probe that cannot keep a limit stops the run: exit 2, nothing written\n"
       "  --record-demo FILE  record a demonstration instead of training (docs/teach.md): the\n"
       "                    in-process cell plays the teacher (world node PlayDemonstration), the\n"
       "                    controller records the camera's features from the bus at the SYNC rate\n"
@@ -75,7 +82,7 @@ int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions options;
   bool quiet = false, over_bus = true, world_node = true;
-  std::string log_path, record_path, state_path;
+  std::string log_path, record_path, state_path, probe_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -102,6 +109,8 @@ int main(int argc, char** argv) {
         record_path = value();
       } else if (a == "--state") {
         state_path = value();
+      } else if (a == "--probe") {
+        probe_path = value();
       } else if (!options.consume(argc, argv, i)) {
         return fail("unknown option '" + a + "' (see --help)");
       }
@@ -111,6 +120,12 @@ int main(int argc, char** argv) {
   }
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
+  if (!probe_path.empty() && !record_path.empty()) return fail("--probe and --record-demo exclude each other");
+  if (!probe_path.empty() && !cfg.bounds_file.empty())
+    return fail("--probe measures the bounds (23); --bounds / bounds.file gives them: use one");
+  if (!probe_path.empty() && !state_path.empty() && std::filesystem::exists(state_path))
+    return fail("--probe measures new bounds, which the learned state in " + state_path +
+                " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)");
   if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
     if (!over_bus || !world_node)
       return fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
@@ -146,6 +161,42 @@ int main(int argc, char** argv) {
   try {
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
+    int complete_trials = 0;
+    auto on_trial = [&](const ie::TrialResult& r) {
+      if (!r.aborted) ++complete_trials;
+      if (!quiet || r.aborted) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
+      std::fflush(stdout);
+    };
+    std::FILE* log = nullptr;
+    if (!log_path.empty()) {
+      log = std::fopen(log_path.c_str(), "w");
+      if (log == nullptr) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
+    }
+    std::optional<ilc::sim::InProcessCell> cell;
+    if (over_bus) {
+      ilc::sim::InProcessCellOptions co;
+      co.world_node = world_node;
+      co.log = log;
+      cell.emplace(wc, co);
+      if (!cell->bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell->master().fault()));
+    }
+    // --probe: the robot measures the Jacobian first; the run trains from what it measured.
+    std::string probe_text;
+    if (!probe_path.empty()) {
+      const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, world.demonstration());
+      const ie::ProbeRun probe = over_bus ? ie::run_probe_in_process(cfg, to_probe, *cell)
+                                          : ie::run_probe_direct(cfg, to_probe, world);
+      if (!probe.ok) {
+        if (ie::stop_signal() != 0) return fail(std::string("stopped by ") + ie::stop_signal_name() + " during the probe; nothing written", 128 + ie::stop_signal());
+        return fail(probe.failure);
+      }
+      ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
+      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), &world.demonstration(), &world.model());
+      if (!quiet)
+        std::printf("ilc-demo: the probe measured the Jacobian at %d waypoints in %llu cycles (%.1f s of robot time); wrote %s\n",
+                    probe.probe->waypoint_count(), static_cast<unsigned long long>(probe.cycles),
+                    probe.cycles * probe.period_s, probe_path.c_str());
+    }
     const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, world.demonstration());  // docs/teach.md
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
     ie::ExperimentRunner runner(cfg, trained, world.model());
@@ -162,32 +213,15 @@ int main(int argc, char** argv) {
     // O(K) configuration before anything runs; with --state ILC-NN resumes from the file, or
     // the file is refused and nothing runs.
     runner.prepare_all();
-    int complete_trials = 0;
-    auto on_trial = [&](const ie::TrialResult& r) {
-      if (!r.aborted) ++complete_trials;
-      if (!quiet || r.aborted) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
-      std::fflush(stdout);
-    };
     std::vector<ie::NamedRun> runs;
     std::string log_error;
     if (over_bus) {
-      std::FILE* log = nullptr;
-      if (!log_path.empty()) {
-        log = std::fopen(log_path.c_str(), "w");
-        if (log == nullptr) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
-      }
-      {
-        ilc::sim::InProcessCellOptions co;
-        co.world_node = world_node;
-        co.log = log;
-        ilc::sim::InProcessCell cell(wc, co);
-        if (!cell.bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
-        runs = ie::run_methods_in_process(runner, cell, on_trial);
-        cell.shut_down();
-        if (!cell.finish_log())
-          log_error = std::to_string(cell.log_lines_lost()) + " of " +
-                      std::to_string(cell.log_lines() + cell.log_lines_lost()) + " lines could not be written";
-      }  // the cell, and with it the log's writer, ends before the stream is closed
+      runs = ie::run_methods_in_process(runner, *cell, on_trial);
+      cell->shut_down();
+      if (!cell->finish_log())
+        log_error = std::to_string(cell->log_lines_lost()) + " of " +
+                    std::to_string(cell->log_lines() + cell->log_lines_lost()) + " lines could not be written";
+      cell.reset();  // the cell, and with it the log's writer, ends before the stream is closed
       if (log != nullptr && std::fclose(log) != 0 && log_error.empty())
         log_error = std::string("close: ") + std::strerror(errno);
     } else {
@@ -202,9 +236,11 @@ int main(int argc, char** argv) {
                    log_path.empty() || !log_error.empty() ? "" : ("; the log " + log_path + " is complete").c_str());
       return 128 + ie::stop_signal();
     }
+    if (!probe_text.empty()) out->add("probe.txt", probe_text);
     const std::string summary = ie::write_outputs(*out, cfg, runs, world);
-    std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", summary.c_str(),
-                cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str());
+    std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt%s\n", summary.c_str(),
+                cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str(),
+                probe_text.empty() ? "" : (", " + cfg.out_dir + "/probe.txt").c_str());
     if (!state_path.empty() && runner.state_trial() >= 0)
       std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
                   runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));

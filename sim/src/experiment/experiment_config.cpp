@@ -76,6 +76,34 @@ std::string num(double d) {
   return o.str();
 }
 
+// Six comma-separated joint angles a,b,c,d,e,f [rad].
+std::string parse_joints(const std::string& v, sim::JointVector& out) {
+  std::vector<std::string> items;
+  std::stringstream ss(v);
+  std::string item;
+  while (std::getline(ss, item, ',')) items.push_back(trim(item));
+  if (!v.empty() && v.back() == ',') items.emplace_back();
+  if (items.size() != 6) return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
+  sim::JointVector q;
+  for (int j = 0; j < 6; ++j) {
+    double d = 0;
+    const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
+    if (!e.empty()) return "joint " + std::to_string(j + 1) + ": " + e;
+    q(j) = d;
+  }
+  out = q;
+  return {};
+}
+
+std::string joints_text(const sim::JointVector& q) {
+  std::string s = num(q(0));
+  for (int j = 1; j < 6; ++j) {
+    s += ',';
+    s += num(q(j));
+  }
+  return s;
+}
+
 const std::map<std::string, Key>& keys() {
   static const std::map<std::string, Key> k = {
       {"trials", {"trials per method",
@@ -150,10 +178,17 @@ const std::map<std::string, Key>& keys() {
                                [](ExperimentConfig& c, const std::string& v) {
                                  if (v == "innovation") c.ilc.learning_signal = LearningSignalChoice::kInnovationPole;
                                  else if (v == "closed-loop") c.ilc.learning_signal = LearningSignalChoice::kClosedLoop;
-                                 else return "'" + v + "' is not one of innovation, closed-loop";
+                                 else if (v == "joint-space") c.ilc.learning_signal = LearningSignalChoice::kJointSpace;
+                                 else return "'" + v + "' is not one of innovation, closed-loop, joint-space";
                                  return std::string{};
                                },
-                               [](const ExperimentConfig& c) { return std::string(c.ilc.learning_signal == LearningSignalChoice::kClosedLoop ? "closed-loop" : "innovation"); }}},
+                               [](const ExperimentConfig& c) {
+                                 switch (c.ilc.learning_signal) {
+                                   case LearningSignalChoice::kClosedLoop: return std::string("closed-loop");
+                                   case LearningSignalChoice::kJointSpace: return std::string("joint-space");
+                                   default: return std::string("innovation");
+                                 }
+                               }}},
       {"ilc.predict_in_flight", {"correction terms act on the error minus the corrections still in flight (needs ilc.learning_lead > 0) (true/false)",
                                  [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.predict_in_flight); },
                                  [](const ExperimentConfig& c) { return std::string(c.ilc.predict_in_flight ? "true" : "false"); }}},
@@ -171,7 +206,13 @@ const std::map<std::string, Key>& keys() {
       {"ilc.gain_floor", {"lower limit of the decreasing-gain factor, 0..1",
                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.gain_floor); },
                           [](const ExperimentConfig& c) { return num(c.ilc.gain_floor); }}},
-      {"ilc.correction_decay", {"the one-step-ahead correction term x 1/(1 + decay n) per row (0: paper)",
+      {"ilc.one_step_ahead_correction", {"scale of the one-step-ahead correction term F(0) e_delta, 0..1 (1: paper)",
+                                         [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.one_step_ahead_correction); },
+                                         [](const ExperimentConfig& c) { return num(c.ilc.one_step_ahead_correction); }}},
+      {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] (0: off, paper); needs the constant kernel",
+                               [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 12.5, c.ilc.trial_filter_hz); },
+                               [](const ExperimentConfig& c) { return num(c.ilc.trial_filter_hz); }}},
+      {"ilc.correction_decay", {"the correction terms ((K1 + K2) e and the one-step-ahead F(0) e_delta) x 1/(1 + decay n) per row (0: paper)",
                                 [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.correction_decay); },
                                 [](const ExperimentConfig& c) { return num(c.ilc.correction_decay); }}},
       {"ilc.velocity_prior", {"initial xdot_d_hat: zero (paper) or desired (the desired trajectory's own velocity per row)",
@@ -241,32 +282,8 @@ const std::map<std::string, Key>& keys() {
                              },
                              [](const ExperimentConfig& c) { return c.demonstration_file; }}},
       {"sim.start_joints", {"the teacher's (and every trial's) start pose, six joint angles a,b,c,d,e,f [rad]",
-                            [](ExperimentConfig& c, const std::string& v) {
-                              std::vector<std::string> items;
-                              std::stringstream ss(v);
-                              std::string item;
-                              while (std::getline(ss, item, ',')) items.push_back(trim(item));
-                              if (!v.empty() && v.back() == ',') items.emplace_back();
-                              if (items.size() != 6)
-                                return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
-                              sim::JointVector q;
-                              for (int j = 0; j < 6; ++j) {
-                                double d = 0;
-                                const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
-                                if (!e.empty()) return "joint " + std::to_string(j + 1) + ": " + e;
-                                q(j) = d;
-                              }
-                              c.start_joints = q;
-                              return std::string{};
-                            },
-                            [](const ExperimentConfig& c) {
-                              std::string s = num(c.start_joints(0));
-                              for (int j = 1; j < 6; ++j) {
-                                s += ',';
-                                s += num(c.start_joints(j));
-                              }
-                              return s;
-                            }}},
+                            [](ExperimentConfig& c, const std::string& v) { return parse_joints(v, c.start_joints); },
+                            [](const ExperimentConfig& c) { return joints_text(c.start_joints); }}},
       {"sim.camera_distance", {"camera distance from its look-at point along its optical axis [m], > 0.3; "
                                "0 = the built-in camera (1.685 m) as it is",
                                [](ExperimentConfig& c, const std::string& v) {
@@ -341,6 +358,82 @@ const std::map<std::string, Key>& keys() {
                          return std::string{};
                        },
                        [](const ExperimentConfig& c) { return c.bounds_file; }}},
+      {"probe.design", {"the probe's joint offsets: fractional-factorial (2^(6-2), 16 poses), fractional-factorial-8 "
+                        "(2^(6-3), 8 poses) or one-at-a-time (12 poses)",
+                        [](ExperimentConfig& c, const std::string& v) {
+                          if (v == "fractional-factorial") c.probe.design = probe::DesignKind::kFractionalFactorial;
+                          else if (v == "fractional-factorial-8") c.probe.design = probe::DesignKind::kFractionalFactorial8;
+                          else if (v == "one-at-a-time") c.probe.design = probe::DesignKind::kOneAtATime;
+                          else return "'" + v + "' is not one of fractional-factorial, fractional-factorial-8, one-at-a-time";
+                          return std::string{};
+                        },
+                        [](const ExperimentConfig& c) { return std::string(probe::to_string(c.probe.design)); }}},
+      {"probe.basis", {"the directions of the probe's design: joints (every joint +-delta) or singular (J's singular "
+                       "directions, each moving the image by probe.excursion_px, at most delta)",
+                       [](ExperimentConfig& c, const std::string& v) {
+                         if (v == "joints") c.probe.singular_basis = false;
+                         else if (v == "singular") c.probe.singular_basis = true;
+                         else return "'" + v + "' is not one of joints, singular";
+                         return std::string{};
+                       },
+                       [](const ExperimentConfig& c) { return std::string(c.probe.singular_basis ? "singular" : "joints"); }}},
+      {"probe.excursion_px", {"with probe.basis = singular: the image motion of each direction of the design [px]",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0.1, 500, c.probe.excursion_px); },
+                              [](const ExperimentConfig& c) { return num(c.probe.excursion_px); }}},
+      {"probe.step_damping", {"relative damping of the probe's Gauss-Newton steps to the next waypoint (least_norm_solver.hpp)",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.probe.step_damping); },
+                              [](const ExperimentConfig& c) { return num(c.probe.step_damping); }}},
+      {"probe.delta", {"the probe's largest offset along a direction of its design [rad]",
+                       [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-4, 0.2, c.probe.delta); },
+                       [](const ExperimentConfig& c) { return num(c.probe.delta); }}},
+      {"probe.frames", {"camera frames averaged at every probe pose",
+                        [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.probe.frames = int(x); return e; },
+                        [](const ExperimentConfig& c) { return std::to_string(c.probe.frames); }}},
+      {"probe.settle", {"periods to wait at a probe pose after the arm stood still for two (a camera latency beyond two frames)",
+                        [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 100, x); if (e.empty()) c.probe.settle = int(x); return e; },
+                        [](const ExperimentConfig& c) { return std::to_string(c.probe.settle); }}},
+      {"probe.spacing", {"time between the probe's waypoints along the demonstration [s]",
+                         [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0.02, 10, c.probe.spacing_s); },
+                         [](const ExperimentConfig& c) { return num(c.probe.spacing_s); }}},
+      {"probe.guides", {"guide waypoints the probe passes through between two measured ones (keeps it on the teacher's path)",
+                        [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 6, x); if (e.empty()) c.probe.guides = int(x); return e; },
+                        [](const ExperimentConfig& c) { return std::to_string(c.probe.guides); }}},
+      {"probe.secant_update", {"Broyden's update of the probe's model along its steps between waypoints (true/false)",
+                               [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.probe.secant_update); },
+                               [](const ExperimentConfig& c) { return std::string(c.probe.secant_update ? "true" : "false"); }}},
+      {"probe.center_frames", {"frames the probe averages after a step to a waypoint",
+                               [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.probe.center_frames = int(x); return e; },
+                               [](const ExperimentConfig& c) { return std::to_string(c.probe.center_frames); }}},
+      {"probe.guide_frames", {"frames the probe averages after a step to a guide waypoint",
+                              [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.probe.guide_frames = int(x); return e; },
+                              [](const ExperimentConfig& c) { return std::to_string(c.probe.guide_frames); }}},
+      {"probe.max_velocity", {"joint velocity limit of the probe's moves [rad/s]",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-3, 10, c.probe.max_velocity); },
+                              [](const ExperimentConfig& c) { return num(c.probe.max_velocity); }}},
+      {"probe.max_acceleration", {"joint acceleration limit of the probe's moves [rad/s^2]",
+                                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-3, 1000, c.probe.max_acceleration); },
+                                  [](const ExperimentConfig& c) { return num(c.probe.max_acceleration); }}},
+      {"probe.margin_px", {"every probe pose keeps its features this far inside the sensor [px]",
+                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 200, c.probe.margin_px); },
+                           [](const ExperimentConfig& c) { return num(c.probe.margin_px); }}},
+      {"probe.slack_px", {"kept beyond the margin (and a tenth of the planned excursion) when the probe plans a pose with its linear model [px]",
+                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 100, c.probe.slack_px); },
+                          [](const ExperimentConfig& c) { return num(c.probe.slack_px); }}},
+      {"probe.bound_sigmas", {"bounds (23) from a probe: the estimate -+ this many of its standard errors",
+                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 100, c.probe.bound_sigmas); },
+                              [](const ExperimentConfig& c) { return num(c.probe.bound_sigmas); }}},
+      {"probe.bound_floor", {"... and at least this fraction of the row's largest |J|",
+                             [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 10, c.probe.bound_floor); },
+                             [](const ExperimentConfig& c) { return num(c.probe.bound_floor); }}},
+      {"probe.max_cycles", {"the probe's robot time at most, in control periods (9000 = 3 min at 20 ms)",
+                            [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 100, 1000000, x); if (e.empty()) c.probe.max_cycles = int(x); return e; },
+                            [](const ExperimentConfig& c) { return std::to_string(c.probe.max_cycles); }}},
+      {"probe.joint_lower", {"the lower joint limits a probe pose keeps 0.01 rad from, a,b,c,d,e,f [rad] (default: the simulated arm's)",
+                             [](ExperimentConfig& c, const std::string& v) { return parse_joints(v, c.probe.joint_lower); },
+                             [](const ExperimentConfig& c) { return joints_text(c.probe.joint_lower); }}},
+      {"probe.joint_upper", {"the upper joint limits, a,b,c,d,e,f [rad] (default: the simulated arm's)",
+                             [](ExperimentConfig& c, const std::string& v) { return parse_joints(v, c.probe.joint_upper); },
+                             [](const ExperimentConfig& c) { return joints_text(c.probe.joint_upper); }}},
       {"out_dir", {"output directory",
                    [](ExperimentConfig& c, const std::string& v) { if (v.empty()) return std::string("empty path"); c.out_dir = v; return std::string{}; },
                    [](const ExperimentConfig& c) { return c.out_dir; }}},
@@ -392,6 +485,9 @@ std::string validate(const ExperimentConfig& c) {
   if (!(c.ilc.eps_d > std::sqrt(8.0) * c.ilc.eps_f))
     return "ilc.eps_d must exceed the deadzone's norm sqrt(8) * ilc.eps_f (paper section 4)";
   if (c.methods.empty()) return "no method";
+  for (int j = 0; j < 6; ++j)
+    if (!(c.probe.joint_lower(j) < c.probe.joint_upper(j)))
+      return "probe.joint_lower must lie below probe.joint_upper (joint " + std::to_string(j + 1) + ")";
   return {};
 }
 

@@ -116,13 +116,18 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
   p.innovation_pole = s.innovation_pole;
   p.sample_period = demo_.time(1) - demo_.time(0);
   p.learning_lead = s.learning_lead;
-  p.learning_signal = s.learning_signal == LearningSignalChoice::kClosedLoop ? ilc::LearningSignal::kClosedLoop
-                                                                            : ilc::LearningSignal::kInnovationPole;
+  switch (s.learning_signal) {
+    case LearningSignalChoice::kInnovationPole: p.learning_signal = ilc::LearningSignal::kInnovationPole; break;
+    case LearningSignalChoice::kClosedLoop: p.learning_signal = ilc::LearningSignal::kClosedLoop; break;
+    case LearningSignalChoice::kJointSpace: p.learning_signal = ilc::LearningSignal::kJointSpace; break;
+  }
   p.predict_in_flight = s.predict_in_flight;
   p.correction_damping = s.correction_damping;
   p.gain_decay = s.gain_decay;
   p.gain_floor = s.gain_floor;
   p.correction_decay = s.correction_decay;
+  p.trial_filter_hz = s.trial_filter_hz;
+  p.one_step_ahead_correction = s.one_step_ahead_correction;
   p.length = K;
   check(c->configure(p), "ILC configure");
   const double inf = std::numeric_limits<double>::infinity();
@@ -156,7 +161,8 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
           lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
           hi.W_l[l](0, m) = J(l, m) + config_.bound_fraction * std::abs(J(l, m));
         }
-        w.W_l[l](0, m) = lo.W_l[l](0, m);  // initial weights: the minimum bound
+        // initial weights: the measured Jacobian if there is one, else the minimum bound (the paper)
+        w.W_l[l](0, m) = demo_.has_jacobian_prior() ? demo_.jacobian_start(uk)(l, m) : lo.W_l[l](0, m);
       }
     check(c->set_row_bounds(k, lo, hi), "ILC set_row_bounds");
     check(c->set_row_weights(k, w), "ILC set_row_weights");
@@ -187,7 +193,7 @@ void configure_broyden(const ExperimentConfig& config_, const sim::Demonstration
     }
   }
   if (demo_.has_given_bounds()) {
-    check(b->set_jacobian(demo_.jacobian_min(0)), "Broyden set_jacobian");
+    check(b->set_jacobian(demo_.jacobian_start(0)), "Broyden set_jacobian");  // the estimate, or the lower bound
   } else {
     const auto& J0 = demo_.jacobian(0);
     check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");

@@ -3,6 +3,8 @@
 #include <string>
 
 #include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/bounds_file.hpp"
+#include "ilc/experiment/teach_geometry.hpp"
 #include "ilc/experiment/training_inputs.hpp"
 #include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/manual_clock.hpp"
@@ -68,6 +70,25 @@ MethodRun run_direct(ExperimentRunner& runner, const std::string& method, sim::W
 MethodRun run_in_process(ExperimentRunner& runner, const std::string& method, sim::InProcessCell& cell,
                          const ProgressFn& progress) {
   return runner.run(method, cell.hardware(), cell.trigger(), in_process_setup(cell), progress);
+}
+
+ProbeRun run_probe_direct(const ExperimentConfig& cfg, const sim::Demonstration& trained, sim::World& world) {
+  canopen::CellImage image;
+  sim::DirectCell cell(world, image);
+  loop::ManualClock clock;
+  loop::ClockTrigger<loop::ManualClock> trigger(clock);
+  return run_probe(cfg, trained, cell, trigger, direct_setup());
+}
+
+ProbeRun run_probe_in_process(const ExperimentConfig& cfg, const sim::Demonstration& trained, sim::InProcessCell& cell) {
+  return run_probe(cfg, trained, cell.hardware(), cell.trigger(), in_process_setup(cell));
+}
+
+void adopt_probe(ExperimentConfig& cfg, const ProbeRun& run, const std::string& file, int samples) {
+  auto table = std::make_shared<JacobianBoundsTable>(probe_bounds_table(*run.probe, cfg.probe, samples, file));
+  OutputDirectory::write_file_atomically(file, bounds_file_text(*table, builtin_teach_geometry().camera.pixel_pitch));
+  cfg.bounds_file = file;
+  cfg.bounds_table = std::move(table);
 }
 
 std::vector<NamedRun> run_methods_direct(ExperimentRunner& runner, sim::World& world, const ProgressFn& progress) {

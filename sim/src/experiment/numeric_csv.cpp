@@ -150,7 +150,7 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& name, con
   return csv;
 }
 
-NumericCsv read_numeric_csv(const std::string& path, const std::vector<std::string>& header) {
+std::string read_numeric_csv_text(const std::string& path) {
   if (path.empty()) throw InputFileError("(empty path)", 0, 0, "", "no file given");
   if (path.find('\0') != std::string::npos) throw InputFileError(path, 0, 0, "", "the path contains a NUL character");
   struct stat st {};
@@ -164,7 +164,11 @@ NumericCsv read_numeric_csv(const std::string& path, const std::vector<std::stri
   std::ostringstream content;
   content << in.rdbuf();
   if (in.bad()) throw InputFileError(path, 0, 0, "", "read error");
-  return parse_numeric_csv(content.str(), path, header);
+  return content.str();
+}
+
+NumericCsv read_numeric_csv(const std::string& path, const std::vector<std::string>& header) {
+  return parse_numeric_csv(read_numeric_csv_text(path), path, header);
 }
 
 }  // namespace ilc::experiment

@@ -10,7 +10,10 @@ namespace ilc::experiment {
 sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim::Demonstration& simulator) {
   sim::Demonstration d = simulator;
   if (cfg.recorded_demonstration) d = d.with_desired_features(cfg.recorded_demonstration->features);
-  if (cfg.bounds_table) d = d.with_jacobian_bounds(cfg.bounds_table->lower, cfg.bounds_table->upper);
+  if (cfg.bounds_table) {
+    d = d.with_jacobian_bounds(cfg.bounds_table->lower, cfg.bounds_table->upper);
+    if (!cfg.bounds_table->estimate.empty()) d = d.with_jacobian_prior(cfg.bounds_table->estimate);
+  }
   return d;
 }
 
@@ -27,7 +30,10 @@ std::string training_inputs_text(const ExperimentConfig& cfg) {
   }
   o << "bounds (23): ";
   if (cfg.bounds_table) {
-    o << "bounds file " << cfg.bounds_file << "\n";
+    o << "bounds file " << cfg.bounds_file
+      << (cfg.bounds_table->estimate.empty() ? " (the controllers start from the lower bound)"
+                                              : " with a measured Jacobian (the controllers start from it)")
+      << "\n";
   } else {
     o << "the simulator's truth, J(k) -+ " << cfg.bound_fraction << " |J(k)| (simulation only)\n";
   }

@@ -1,16 +1,20 @@
 // The prior knowledge of eq. (23) as a file (docs/teach.md): for each sample
 // k of the demonstration, lower and upper bounds of every element of the
-// image Jacobian J(k) = d x / d q, in pixels per radian.
+// image Jacobian J(k) = d x / d q, in pixels per radian, and optionally the
+// Jacobian itself as measured (a probe's file, docs/experiment.md).
 //
-//   k,lo_u1_q1,lo_u1_q2,...,lo_v4_q6,hi_u1_q1,...,hi_v4_q6      (1 + 2 x 48 columns)
+//   version 1: k,lo_u1_q1,...,lo_v4_q6,hi_u1_q1,...,hi_v4_q6              (1 + 2 x 48 columns)
+//   version 2: k,lo_u1_q1,...,hi_v4_q6,est_u1_q1,...,est_v4_q6            (1 + 3 x 48 columns)
 //
-// Element order: feature u1, v1, u2, ..., v4 (outer) times joint q1..q6
-// (inner) - the order of the controller's bound pattern
+// The header says which. Element order: feature u1, v1, u2, ..., v4 (outer)
+// times joint q1..q6 (inner) - the order of the controller's bound pattern
 // (ilc::JacobianTermBounded: i = l M + c). k runs 0..K-1 in order, one row
-// each; every bound finite and lo <= hi. The controllers start from the lower
-// bound (ILC-NN's Jacobian weights, Broyden's J(0)) and keep every learned
-// element inside [lo, hi]. Converted to the controllers' metres on the sensor
-// per radian with the camera's pixel pitch (J_m = J_px * pixel_pitch).
+// each; every value finite, lo <= hi and, in version 2, lo <= est <= hi. The
+// controllers keep every learned element inside [lo, hi] and start from the
+// estimate (version 2) or from the lower bound (version 1: the paper's
+// initialisation; ILC-NN's Jacobian weights, Broyden's J(0)). Converted to the
+// controllers' metres on the sensor per radian with the camera's pixel pitch
+// (J_m = J_px * pixel_pitch).
 #pragma once
 
 #include <string>
@@ -30,10 +34,13 @@ struct JacobianBoundsTable {
   std::string file;
   std::vector<sim::ImageJacobian> lower;  // [m on the sensor / rad], one per sample
   std::vector<sim::ImageJacobian> upper;
+  std::vector<sim::ImageJacobian> estimate;  // version 2 only; empty otherwise
 };
 
-// The header's column names (k, then the 48 lower and the 48 upper bounds).
+// The header's column names: version 1 (k, the 48 lower and the 48 upper
+// bounds), version 2 (the same, then the 48 estimates).
 const std::vector<std::string>& bounds_file_columns();
+const std::vector<std::string>& bounds_file_columns_with_estimate();
 
 // Parses a bounds file's text against `geometry` (K samples, the pixel
 // pitch). Throws InputFileError (numeric_csv.hpp) naming the line and column.
@@ -42,7 +49,9 @@ JacobianBoundsTable parse_bounds_file(std::string_view text, const std::string& 
 JacobianBoundsTable read_bounds_file(const std::string& path, const TeachGeometry& geometry);
 
 // The file's text for `demonstration`'s bounds (23) (jacobian_min/max), in
-// pixels per radian with 17 significant digits.
+// pixels per radian with 17 significant digits (version 1).
 std::string bounds_file_text(const sim::Demonstration& demonstration, double pixel_pitch);
+// The file's text for a table: version 2 when it has an estimate.
+std::string bounds_file_text(const JacobianBoundsTable& table, double pixel_pitch);
 
 }  // namespace ilc::experiment

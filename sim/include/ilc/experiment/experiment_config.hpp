@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ilc/probe/probe_design.hpp"
 #include "ilc/sim/demonstration.hpp"
 #include "ilc/sim/world_config.hpp"
 
@@ -22,7 +23,7 @@ struct JacobianBoundsTable;    // bounds_file.hpp
 
 enum class KernelChoice { kConstant, kFirstOrder };
 enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights, kDesiredVelocityOffset };
-enum class LearningSignalChoice { kInnovationPole, kClosedLoop };
+enum class LearningSignalChoice { kInnovationPole, kClosedLoop, kJointSpace };
 enum class VelocityPrior { kZero, kDesired };
 
 struct IlcSettings {
@@ -46,6 +47,8 @@ struct IlcSettings {
   double gain_decay = 0.0;
   double gain_floor = 0.0;
   double correction_decay = 0.0;
+  double trial_filter_hz = 0.0;  // zero-phase low-pass of each trial's increments (0: off)
+  double one_step_ahead_correction = 1.0;  // scale of the F(0) e_delta term (1: paper)
   // Initial xdot_d_hat: zero (the paper) or the desired trajectory's own
   // velocity for each row (IlcController::desired_velocity).
   VelocityPrior velocity_prior = VelocityPrior::kZero;
@@ -55,6 +58,33 @@ struct IlcSettings {
   double velocity_bound = -1.0;
   KernelChoice kernel = KernelChoice::kConstant;
   double kernel_zero = 0.0;  // a of the first-order kernel
+};
+
+// The probe that measures the Jacobian along the demonstration before
+// training (--probe FILE; jacobian_probe_run.hpp, docs/experiment.md).
+struct ProbeSettings {
+  probe::DesignKind design = probe::DesignKind::kFractionalFactorial;
+  bool singular_basis = false;       // the design along J's singular directions, each moving the image by excursion_px
+  double excursion_px = 20.0;
+  double step_damping = 1e-9;        // relative damping of the Gauss-Newton steps between waypoints
+  double delta = 0.03;               // [rad] the design's offset of every joint
+  int frames = 16;                   // periods averaged per pose
+  int settle = 0;                    // periods after standing still (a camera latency beyond two frames)
+  double spacing_s = 0.3;            // [s] between waypoints along the demonstration
+  int guides = 0;                    // guide waypoints between two measured ones (passed through, not measured)
+  bool secant_update = false;        // Broyden's update of the probe's model along its steps
+  int center_frames = 8;             // frames averaged after a step to a waypoint
+  int guide_frames = 4;              // ... to a guide waypoint
+  double max_velocity = 0.5;         // [rad/s] of the probe's moves
+  double max_acceleration = 5.0;     // [rad/s^2]
+  double margin_px = 20.0;           // every pose's features this far inside the sensor
+  double slack_px = 1.0;             // kept beyond the margin (and a tenth of the excursion) when a pose is planned
+  double bound_sigmas = 3.0;         // bounds (23): the estimate -+ this many standard errors ...
+  double bound_floor = 0.02;         // ... and at least this fraction of the row's largest |J|
+  int max_cycles = 9000;             // robot time (3 min at 20 ms); the probe stops beyond it
+  // The joint limits a pose keeps 0.01 rad from; default: the simulated arm's.
+  sim::JointVector joint_lower = sim::puma560_parameters().limits.lower;
+  sim::JointVector joint_upper = sim::puma560_parameters().limits.upper;
 };
 
 struct BroydenSettings {
@@ -88,6 +118,7 @@ struct ExperimentConfig {
   std::shared_ptr<const RecordedDemonstration> recorded_demonstration;
   std::string bounds_file;  // bounds.file: the bounds (23); empty = the simulator's truth (bounds.fraction)
   std::shared_ptr<const JacobianBoundsTable> bounds_table;
+  ProbeSettings probe;
 };
 
 // Apply one `key = value` setting; returns an empty string on success or the

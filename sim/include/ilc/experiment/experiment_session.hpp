@@ -11,6 +11,7 @@
 
 #include "ilc/experiment/experiment_config.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/jacobian_probe_run.hpp"
 #include "ilc/sim/direct_cell.hpp"
 #include "ilc/sim/in_process_cell.hpp"
 #include "ilc/sim/world.hpp"
@@ -53,6 +54,18 @@ MethodRun run_direct(ExperimentRunner& runner, const std::string& method, sim::W
 // bus (which must have been brought up). Aborted trials name the master's fault.
 MethodRun run_in_process(ExperimentRunner& runner, const std::string& method, sim::InProcessCell& cell,
                          const ProgressFn& progress = {});
+// The probe (jacobian_probe_run.hpp) on the simulator directly or over the
+// in-process bus (brought up), before the runner exists: `trained` gives the
+// start and the waypoints' desired features.
+ProbeRun run_probe_direct(const ExperimentConfig& cfg, const sim::Demonstration& trained, sim::World& world);
+ProbeRun run_probe_in_process(const ExperimentConfig& cfg, const sim::Demonstration& trained, sim::InProcessCell& cell);
+
+// After a finished probe: its bounds table, written atomically to `file`
+// (version-2 bounds file, docs/teach.md), and set as cfg's bounds.file so
+// that training_demonstration() starts the controllers from the estimate.
+// Throws OutputError when the file cannot be written (cfg unchanged then).
+void adopt_probe(ExperimentConfig& cfg, const ProbeRun& run, const std::string& file, int samples);
+
 // Every method of the configuration, either way.
 std::vector<NamedRun> run_methods_direct(ExperimentRunner& runner, sim::World& world, const ProgressFn& progress = {});
 std::vector<NamedRun> run_methods_in_process(ExperimentRunner& runner, sim::InProcessCell& cell,

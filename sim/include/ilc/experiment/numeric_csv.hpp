@@ -47,6 +47,8 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& name, con
 // Reads `path` whole (refusing a directory and anything that is not a regular
 // file), then parse_numeric_csv. Throws InputFileError.
 NumericCsv read_numeric_csv(const std::string& path, const std::vector<std::string>& header);
+// The reading part alone (for a file whose header says which format it is).
+std::string read_numeric_csv_text(const std::string& path);
 
 // The header as one line: the names joined by commas.
 std::string join_header(const std::vector<std::string>& header);

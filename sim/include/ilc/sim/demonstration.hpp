@@ -92,6 +92,16 @@ class Demonstration {
   Demonstration with_jacobian_bounds(const std::vector<ImageJacobian>& lower,
                                      const std::vector<ImageJacobian>& upper) const;
   bool has_given_bounds() const { return given_bounds_; }
+  // A copy whose controllers start from the measured Jacobian `estimate`
+  // (a probe, docs/experiment.md) instead of the lower bound; each estimate
+  // must lie inside this demonstration's bounds. Throws std::invalid_argument
+  // for another number of samples, a non-finite element or one outside the
+  // bounds (naming the sample and element).
+  Demonstration with_jacobian_prior(const std::vector<ImageJacobian>& estimate) const;
+  bool has_jacobian_prior() const { return !jacobian_prior_.empty(); }
+  // The controllers' initial Jacobian of row k: the prior if there is one,
+  // else jacobian_min(k) (the paper's initialisation, weights at the lower bound).
+  const ImageJacobian& jacobian_start(std::size_t k) const;
 
   std::size_t samples() const { return x_d_.size(); }  // K
   double tau() const { return tau_; }
@@ -132,6 +142,7 @@ class Demonstration {
   std::vector<ImageJacobian> jacobian_;
   std::vector<ImageJacobian> jacobian_min_;
   std::vector<ImageJacobian> jacobian_max_;
+  std::vector<ImageJacobian> jacobian_prior_;  // empty: none
 };
 
 }  // namespace ilc::sim

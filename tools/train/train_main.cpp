@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -68,6 +69,12 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                       on a real cell (--reset drives) the teacher moves the cube meanwhile;\n"
       "                       the camera's features at the SYNC rate for K samples go to FILE\n"
       "                       (t_s,u1_px,...,v4_px); train from it with --demo FILE\n"
+      "  --probe FILE         before training, the robot measures its image Jacobian along the\n"
+      "                       demonstration over this bus (small joint offsets at waypoints; settings\n"
+      "                       probe.*), writes FILE (a version-2 bounds file: the bounds (23) and the\n"
+      "                       estimate), and trains from it; probe.txt in the output directory says\n"
+      "                       what it measured. Works with --reset drives and no world node; reuse\n"
+      "                       FILE with --bounds. A probe that cannot keep a limit stops (exit 1)\n"
       "%s"
       "  --quiet              no per-trial progress lines\n"
       "  --help               this text\n\n"
@@ -135,7 +142,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path;
+  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path, probe_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -174,6 +181,8 @@ int main(int argc, char** argv) {
         record_path = value();
       } else if (a == "--state") {
         state_path = value();
+      } else if (a == "--probe") {
+        probe_path = value();
       } else if (a == "--quiet") {
         quiet = true;
       } else if (!experiment_options.consume(argc, argv, i)) {
@@ -188,8 +197,14 @@ int main(int argc, char** argv) {
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
     return fail("--record-demo does not take --timing or --sim-timing");
+  if (!probe_path.empty() && !record_path.empty()) return fail("--probe and --record-demo exclude each other");
+  if (!probe_path.empty() && !cfg.bounds_file.empty())
+    return fail("--probe measures the bounds (23); --bounds / bounds.file gives them: use one");
+  if (!probe_path.empty() && !state_path.empty() && std::filesystem::exists(state_path))
+    return fail("--probe measures new bounds, which the learned state in " + state_path +
+                " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)");
   // The simulator's truth is no bound for a real cell (docs/teach.md).
-  if (!cfg.demo_features_file.empty() && ie::bounds_from_simulator(cfg) && !world_node && !loopback)
+  if (!cfg.demo_features_file.empty() && ie::bounds_from_simulator(cfg) && probe_path.empty() && !world_node && !loopback)
     return fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
                 "bounds.file = FILE; the simulator's truth exists only in simulation");
   if (period > 0) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
@@ -211,21 +226,30 @@ int main(int argc, char** argv) {
     // Everything slow is done before any socket is open: the controllers' O(K)
     // configuration would keep the loop from serving the bus.
     const ilc::sim::World reference(ie::world_config_for(cfg));  // demonstration + kinematics for reporting
-    const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, reference.demonstration());  // docs/teach.md
-    ie::ExperimentRunner runner(cfg, trained, reference.model());
-    runner.set_stop_flag(&ie::stop_flag());
+    // The runner is made and prepared from what it trains with: before the
+    // bus, or, with --probe, once the probe has measured the bounds.
+    std::optional<ilc::sim::Demonstration> trained;
+    std::unique_ptr<ie::ExperimentRunner> runner;
     if (!state_path.empty() && !record_path.empty())
       return fail("--state and --record-demo exclude each other: a recording trains nothing");
-    if (!state_path.empty()) {
-      if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
-        return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
-      try {
-        runner.set_state_file(state_path);
-      } catch (const ie::StateFileError& e) {
-        return fail(e.what(), kExitOutput);
+    if (!state_path.empty() && std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
+      return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
+    auto make_runner = [&]() -> int {
+      trained.emplace(ie::training_demonstration(cfg, reference.demonstration()));  // docs/teach.md
+      runner = std::make_unique<ie::ExperimentRunner>(cfg, *trained, reference.model());
+      runner->set_stop_flag(&ie::stop_flag());
+      if (!state_path.empty()) {
+        try {
+          runner->set_state_file(state_path);
+        } catch (const ie::StateFileError& e) {
+          return fail(e.what(), kExitOutput);
+        }
       }
-    }
-    if (record_path.empty()) runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
+      runner->prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
+      return 0;
+    };
+    if (record_path.empty() && probe_path.empty())
+      if (const int e = make_runner(); e != 0) return e;
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
     const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
@@ -302,6 +326,51 @@ int main(int argc, char** argv) {
       if (!quiet) std::printf("ilc-train: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
       return 0;
     }
+    ie::RunSetup setup;
+    setup.executor.period = period > 0 ? period : hal::dict::kControlPeriod;  // lockstep: the nominal period
+    setup.executor.start_delay = period > 0 ? period : 0;
+    setup.executor.histogram_bin = ilc::loop::kNanosPerMicro;
+    setup.fault_text = [&] { return co::describe(master->fault()); };
+    setup.clear_fault = [&] { master->clear_fault(); };
+    setup.keep_cycles = !timing_path.empty();
+
+    // --probe: the robot measures the Jacobian over this bus, then the run trains from it.
+    std::string probe_text;
+    if (!probe_path.empty()) {
+      const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, reference.demonstration());
+      ie::ProbeRun probe;
+      if (period > 0) {
+        ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
+        probe = ie::run_probe(cfg, to_probe, hardware, trigger, setup);
+      } else {
+        ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
+        probe = ie::run_probe(cfg, to_probe, hardware, trigger, setup);
+      }
+      if (!probe.ok) {
+        hardware.shut_down();
+        if (cell_thread) cell_thread->stop();
+        if (ie::stop_signal() != 0) {
+          std::fprintf(stderr, "ilc-train: stopped by %s during the probe; nothing written\n", ie::stop_signal_name());
+          return 128 + ie::stop_signal();
+        }
+        return fail(probe.failure, 1);
+      }
+      ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
+      // A real cell has no truth: then the report says which figures need the simulator.
+      const bool simulated = world_node || loopback;
+      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), simulated ? &reference.demonstration() : nullptr,
+                                    simulated ? &reference.model() : nullptr);
+      if (!quiet)
+        std::printf("ilc-train: the probe measured the Jacobian at %d waypoints in %llu cycles (%.1f s of robot time); wrote %s\n",
+                    probe.probe->waypoint_count(), static_cast<unsigned long long>(probe.cycles),
+                    probe.cycles * probe.period_s, probe_path.c_str());
+      // The controllers' O(K) configuration would keep the loop from serving
+      // the bus: the network waits in pre-operational meanwhile, and the
+      // first trial starts it again.
+      hardware.shut_down();
+      if (const int e = make_runner(); e != 0) return e;
+    }
+    ie::ExperimentRunner& run = *runner;
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
 
     bool bus_failed = false;
@@ -310,20 +379,13 @@ int main(int argc, char** argv) {
       if (!quiet || r.aborted) std::printf("%s\n", ie::progress_line(r, cfg.trials).c_str());
       std::fflush(stdout);
     };
-    ie::RunSetup setup;
-    setup.executor.period = period > 0 ? period : hal::dict::kControlPeriod;  // lockstep: the nominal period
-    setup.executor.start_delay = period > 0 ? period : 0;
-    setup.executor.histogram_bin = ilc::loop::kNanosPerMicro;
-    setup.fault_text = [&] { return co::describe(master->fault()); };
-    setup.clear_fault = [&] { master->clear_fault(); };
-    setup.keep_cycles = !timing_path.empty();
     std::vector<ie::NamedRun> runs;
     if (period > 0) {
       ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
-      runs = ie::run_methods(runner, hardware, trigger, setup, on_trial);
+      runs = ie::run_methods(run, hardware, trigger, setup, on_trial);
     } else {
       ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
-      runs = ie::run_methods(runner, hardware, trigger, setup, on_trial);
+      runs = ie::run_methods(run, hardware, trigger, setup, on_trial);
     }
     hardware.shut_down();
     if (cell_thread) cell_thread->stop();
@@ -345,6 +407,7 @@ int main(int argc, char** argv) {
                    log_path.empty() || !log_error.empty() ? "" : ("; the log " + log_path + " is complete").c_str());
       return 128 + ie::stop_signal();
     }
+    if (!probe_text.empty()) out->add("probe.txt", probe_text);
     const std::string summary = ie::write_outputs(*out, cfg, runs, reference);
     if (!timing_path.empty()) ie::OutputDirectory::write_file_atomically(timing_path, ie::cycles_csv(runs, period));
     if (cell_thread && !sim_timing_path.empty()) {
@@ -369,10 +432,10 @@ int main(int argc, char** argv) {
                 (unsigned long long)bus.statistics().rx_dropped);
     std::printf("results: %s/trials.csv, %s/errors_*.csv, %s/summary.txt\n", cfg.out_dir.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str());
-    if (!state_path.empty() && runner.state_trial() >= 0)
+    if (!state_path.empty() && run.state_trial() >= 0)
       std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
-                  runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));
-    if (!runner.state_error().empty()) return fail(runner.state_error(), kExitOutput);  // never silent
+                  run.state_trial(), static_cast<unsigned long long>(run.state_table_hash()));
+    if (!run.state_error().empty()) return fail(run.state_error(), kExitOutput);  // never silent
     const int mismatches = count_mismatches(runs, cfg, world_node, co::ReturnMoveConfig{}.tolerance);
     if (mismatches > 0)
       return fail(std::to_string(mismatches) +

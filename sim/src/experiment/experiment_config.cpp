@@ -1,6 +1,7 @@
 #include "ilc/experiment/experiment_config.hpp"
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -109,14 +110,17 @@ const std::map<std::string, Key>& keys() {
       {"trials", {"trials per method",
                   [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 10000, x); if (e.empty()) c.trials = int(x); return e; },
                   [](const ExperimentConfig& c) { return std::to_string(c.trials); }}},
-      {"methods", {"comma-separated list of ilc, broyden",
+      {"methods", {"comma-separated list of ilc, broyden, broyden-paper (Broyden with the paper's s = 0.01 and "
+                   "K = 13 whatever broyden.* says: beside a Broyden tuned for the cell)",
                    [](ExperimentConfig& c, const std::string& v) {
                      std::vector<std::string> m;
                      std::stringstream ss(v);
                      std::string item;
                      while (std::getline(ss, item, ',')) {
                        item = trim(item);
-                       if (item != "ilc" && item != "broyden") return "unknown method '" + item + "' (ilc, broyden)";
+                       if (item != "ilc" && item != "broyden" && item != "broyden-paper")
+                         return "unknown method '" + item + "' (ilc, broyden, broyden-paper)";
+                       if (std::find(m.begin(), m.end(), item) != m.end()) return "method '" + item + "' given twice";
                        m.push_back(item);
                      }
                      if (m.empty()) return std::string("no method given");
@@ -319,6 +323,26 @@ const std::map<std::string, Key>& keys() {
                                      [](const ExperimentConfig& c) {
                                        return std::string(c.demonstration_latency == sim::DemonstrationLatency::kCamera ? "camera" : "none");
                                      }}},
+      {"sim.demonstration_noise", {"the simulator's recording of the teacher: none (exact, the default) or camera (through "
+                                   "the camera with its image noise sim.noise_px and latency, as a real teach)",
+                                   [](ExperimentConfig& c, const std::string& v) {
+                                     if (v == "camera") c.demonstration_noise = true;
+                                     else if (v == "none") c.demonstration_noise = false;
+                                     else return "'" + v + "' is not one of camera, none";
+                                     return std::string{};
+                                   },
+                                   [](const ExperimentConfig& c) { return std::string(c.demonstration_noise ? "camera" : "none"); }}},
+      {"demo.smoothing_hz", {"a zero-phase low-pass (second-order Butterworth, forward and backward) of the desired "
+                             "trajectory before training, cutoff [Hz]; 0 = none (docs/teach.md)",
+                             [](ExperimentConfig& c, const std::string& v) {
+                               double d = 0;
+                               auto e = parse_double(v, 0, 12.5, d);
+                               if (!e.empty()) return e;
+                               if (d != 0.0 && d < 0.05) return std::string("must be 0 (none) or at least 0.05 Hz");
+                               c.demo_smoothing_hz = d;
+                               return std::string{};
+                             },
+                             [](const ExperimentConfig& c) { return num(c.demo_smoothing_hz); }}},
       {"bounds.fraction", {"half-width of the Jacobian bounds (23), relative",
                            [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 10, c.bound_fraction); },
                            [](const ExperimentConfig& c) { return num(c.bound_fraction); }}},

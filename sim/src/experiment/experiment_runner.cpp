@@ -169,17 +169,18 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
   }
 }
 
-void configure_broyden(const ExperimentConfig& config_, const sim::Demonstration& demo_) {
+void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings& settings,
+                       const ExperimentConfig& config_, const sim::Demonstration& demo_) {
   using Broyden = ExperimentRunner::Broyden;
-  Broyden* b = &fresh(broyden_storage());
+  Broyden* b = &fresh(storage);
   const int K = static_cast<int>(demo_.samples());
   Broyden::Params p;
-  p.s = config_.broyden.s;
-  p.gain = config_.broyden.k;
+  p.s = settings.s;
+  p.gain = settings.k;
   p.tau = demo_.time(1) - demo_.time(0);
   p.eps_m = config_.ilc.eps_m;
   p.length = K;
-  p.solver_damping = config_.broyden.solver_damping;
+  p.solver_damping = settings.solver_damping;
   check(b->configure(p), "Broyden configure");
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);
@@ -211,6 +212,10 @@ ExperimentRunner::Ilc<FirstOrderKernel<double>>& ilc_first_order_storage() {
   return c;
 }
 ExperimentRunner::Broyden& broyden_storage() {
+  static ExperimentRunner::Broyden b;
+  return b;
+}
+ExperimentRunner::Broyden& broyden_paper_storage() {
   static ExperimentRunner::Broyden b;
   return b;
 }
@@ -250,8 +255,13 @@ void ExperimentRunner::prepare(const std::string& method) {
     return;
   }
   if (method == "broyden") {
-    configure_broyden(config_, demo_);
+    configure_broyden(broyden_storage(), config_.broyden, config_, demo_);
     broyden_prepared_ = true;
+    return;
+  }
+  if (method == "broyden-paper") {
+    configure_broyden(broyden_paper_storage(), BroydenSettings{}, config_, demo_);  // s = 0.01, K = 13
+    broyden_paper_prepared_ = true;
     return;
   }
   throw std::invalid_argument("unknown method " + method);
@@ -262,7 +272,10 @@ void ExperimentRunner::prepare_all() {
 }
 
 bool ExperimentRunner::take_prepared(const std::string& method) {
-  bool* flag = method == "ilc" ? &ilc_prepared_ : method == "broyden" ? &broyden_prepared_ : nullptr;
+  bool* flag = method == "ilc"             ? &ilc_prepared_
+              : method == "broyden"         ? &broyden_prepared_
+              : method == "broyden-paper"   ? &broyden_paper_prepared_
+                                            : nullptr;
   if (flag == nullptr) throw std::invalid_argument("unknown method " + method);
   const bool was = *flag;
   *flag = false;

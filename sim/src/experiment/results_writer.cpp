@@ -78,10 +78,13 @@ std::string progress_line(const TrialResult& r, int trials) {
 std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentConfig& config) {
   const MethodRun* ilc = nullptr;
   const MethodRun* bro = nullptr;
+  const MethodRun* paper = nullptr;  // Broyden with the paper's s and K, beside one tuned for the cell
   for (const auto& nr : runs) {
     if (nr.method == "ilc") ilc = &nr.run;
     if (nr.method == "broyden") bro = &nr.run;
+    if (nr.method == "broyden-paper") paper = &nr.run;
   }
+  if (bro == nullptr) std::swap(bro, paper);  // the paper's alone takes Broyden's column
   std::ostringstream o;
   o << "trial | ILC-NN: segment end [s]  rms [mm]  max [mm] | Broyden: rms [mm]  max [mm]\n";
   o << "------+--------------------------------------------+---------------------------\n";
@@ -123,6 +126,11 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
     const auto& last = bro->trials.back();
     o << "Broyden: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
   }
+  if (paper && !paper->trials.empty()) {
+    const auto& last = paper->trials.back();
+    o << "Broyden with the paper's s = 0.01, K = 13: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max "
+      << fmt("%.3f", last.max_mm) << " mm\n";
+  }
   if (ilc && bro && !ilc->trials.empty() && !bro->trials.empty() && ilc->trials.back().rms_mm > 0) {
     const bool resumed = ilc->trials.front().trial != 1;
     o << "ratio of final RMS, Broyden / ILC-NN: " << fmt("%.1f", bro->trials.back().rms_mm / ilc->trials.back().rms_mm)
@@ -130,6 +138,9 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
                         std::to_string(bro->trials.back().trial) + ")\n"
                   : "x (trial " + std::to_string(config.trials) + ")\n");
   }
+  if (ilc && paper && !ilc->trials.empty() && !paper->trials.empty() && ilc->trials.back().rms_mm > 0)
+    o << "ratio of final RMS, Broyden with the paper's s and K / ILC-NN: "
+      << fmt("%.1f", paper->trials.back().rms_mm / ilc->trials.back().rms_mm) << "x\n";
   return o.str();
 }
 

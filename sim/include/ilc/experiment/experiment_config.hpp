@@ -68,15 +68,15 @@ struct ProbeSettings {
   double excursion_px = 20.0;
   double step_damping = 1e-9;        // relative damping of the Gauss-Newton steps between waypoints
   double delta = 0.03;               // [rad] the design's offset of every joint
-  int frames = 16;                   // periods averaged per pose
+  int frames = 14;                   // periods averaged per pose
   int settle = 0;                    // periods after standing still (a camera latency beyond two frames)
-  double spacing_s = 0.3;            // [s] between waypoints along the demonstration
-  int guides = 0;                    // guide waypoints between two measured ones (passed through, not measured)
-  bool secant_update = false;        // Broyden's update of the probe's model along its steps
+  double spacing_s = 0.34;           // [s] between waypoints along the demonstration
+  int guides = 2;                    // guide waypoints between two measured ones (passed through, not measured)
+  bool secant_update = true;         // Broyden's update of the probe's model along its steps
   int center_frames = 8;             // frames averaged after a step to a waypoint
   int guide_frames = 4;              // ... to a guide waypoint
-  double max_velocity = 0.5;         // [rad/s] of the probe's moves
-  double max_acceleration = 5.0;     // [rad/s^2]
+  double max_velocity = 1.0;         // [rad/s] of the probe's moves
+  double max_acceleration = 8.0;     // [rad/s^2]
   double margin_px = 20.0;           // every pose's features this far inside the sensor
   double slack_px = 1.0;             // kept beyond the margin (and a tenth of the excursion) when a pose is planned
   double bound_sigmas = 3.0;         // bounds (23): the estimate -+ this many standard errors ...
@@ -112,6 +112,13 @@ struct ExperimentConfig {
   double drive_accel_limit = 0.0;  // [rad/s^2], every joint; 0 = no limit
   sim::Transport transport = sim::Transport::kIdeal;
   sim::DemonstrationLatency demonstration_latency = sim::DemonstrationLatency::kCamera;
+  // sim.demonstration_noise: whether the simulator's own recording of the
+  // teacher has the camera's image noise (a real teach goes through it) or
+  // is exact (the default, as before). training_inputs.hpp.
+  bool demonstration_noise = false;
+  // demo.smoothing_hz: a zero-phase low-pass of the desired trajectory (a
+  // recorded or a noisy one) before training, cutoff in Hz; 0 = none.
+  double demo_smoothing_hz = 0.0;
   std::string out_dir = "out/demo";
   // Teaching (docs/teach.md, training_inputs.hpp): read and checked when the key is set.
   std::string demo_features_file;  // demo.features: a recorded demonstration; empty = the simulator's recording

@@ -67,7 +67,7 @@ struct CycleRow {
 };
 
 struct TrialResult {
-  std::string method;  // "ilc" or "broyden"
+  std::string method;  // "ilc", "broyden" or "broyden-paper"
   int trial = 0;       // 1-based
   int segment_end = 0;        // last sample of the segment this trial tracked
   double segment_end_s = 0;   // ... in seconds
@@ -130,7 +130,8 @@ class ExperimentRunner {
   ExperimentRunner(const ExperimentConfig& config, const sim::Demonstration& demonstration,
                    const sim::ImageFeatureModel& model);
 
-  // Configures the controller of `method` ("ilc" or "broyden") afresh.
+  // Configures the controller of `method` ("ilc", "broyden" or
+  // "broyden-paper": Broyden with the paper's s and K whatever broyden.* says) afresh.
   // Throws std::runtime_error if the controller refuses the configuration,
   // std::invalid_argument for an unknown method.
   void prepare(const std::string& method);
@@ -192,6 +193,7 @@ class ExperimentRunner {
   void save_state_after_trial(int trial);
   bool ilc_prepared_ = false;
   bool broyden_prepared_ = false;
+  bool broyden_paper_prepared_ = false;
   std::unique_ptr<Ring> ring_;
 };
 
@@ -203,6 +205,7 @@ std::vector<int> trials_to_trace(const MethodRun& run);
 ExperimentRunner::Ilc<ConstantKernel<double>>& ilc_constant_storage();
 ExperimentRunner::Ilc<FirstOrderKernel<double>>& ilc_first_order_storage();
 ExperimentRunner::Broyden& broyden_storage();
+ExperimentRunner::Broyden& broyden_paper_storage();  // "broyden-paper": the paper's s and K
 
 // ---------------------------------------------------------------- run()
 
@@ -212,6 +215,8 @@ MethodRun ExperimentRunner::run(const std::string& method, Hardware& hardware, T
   if (!take_prepared(method)) prepare(method);
   (void)take_prepared(method);
   if (method == "broyden") return run_with(broyden_storage(), "broyden", hardware, trigger, setup, progress);
+  if (method == "broyden-paper")
+    return run_with(broyden_paper_storage(), "broyden-paper", hardware, trigger, setup, progress);
   if (config_.ilc.kernel == KernelChoice::kFirstOrder)
     return run_with(ilc_first_order_storage(), "ilc", hardware, trigger, setup, progress);
   return run_with(ilc_constant_storage(), "ilc", hardware, trigger, setup, progress);

@@ -20,9 +20,15 @@ namespace ilc::experiment {
 
 // The demonstration the controllers are configured from: `simulator` (the
 // world's recording, whose ground truth stays for reporting) with the
-// configured files' desired features and bounds in place of its own. Throws
-// std::invalid_argument if a file does not fit (its checks normally ran when
-// the setting was read).
+// configured files' desired features and bounds in place of its own. Its
+// desired trajectory: a recorded demonstration file (demo.features), or with
+// sim.demonstration_noise = camera the world's teach through its camera
+// (the noise and latency of a trial, its own noise stream: what
+// --record-demo records, unquantised), else the exact recording; then, with
+// demo.smoothing_hz, a zero-phase low-pass along the samples (the filter of
+// core/zero_phase_lowpass.hpp, ends started from the mean of half a cutoff
+// period). Throws std::invalid_argument if a file does not fit (its checks
+// normally ran when the setting was read).
 sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim::Demonstration& simulator);
 
 // True when the bounds come from the simulator's truth (no bounds.file).

@@ -392,18 +392,6 @@ const std::map<std::string, Key>& keys() {
                           return std::string{};
                         },
                         [](const ExperimentConfig& c) { return std::string(probe::to_string(c.probe.design)); }}},
-      {"probe.basis", {"the directions of the probe's design: joints (every joint +-delta) or singular (J's singular "
-                       "directions, each moving the image by probe.excursion_px, at most delta)",
-                       [](ExperimentConfig& c, const std::string& v) {
-                         if (v == "joints") c.probe.singular_basis = false;
-                         else if (v == "singular") c.probe.singular_basis = true;
-                         else return "'" + v + "' is not one of joints, singular";
-                         return std::string{};
-                       },
-                       [](const ExperimentConfig& c) { return std::string(c.probe.singular_basis ? "singular" : "joints"); }}},
-      {"probe.excursion_px", {"with probe.basis = singular: the image motion of each direction of the design [px]",
-                              [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0.1, 500, c.probe.excursion_px); },
-                              [](const ExperimentConfig& c) { return num(c.probe.excursion_px); }}},
       {"probe.step_damping", {"relative damping of the probe's Gauss-Newton steps to the next waypoint (least_norm_solver.hpp)",
                               [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.probe.step_damping); },
                               [](const ExperimentConfig& c) { return num(c.probe.step_damping); }}},

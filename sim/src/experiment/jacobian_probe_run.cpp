@@ -40,12 +40,10 @@ probe::ProbeSettings<double> probe_settings(const ExperimentConfig& cfg, double 
   s.delta = cfg.probe.delta;
   s.frames = cfg.probe.frames;
   s.settle = cfg.probe.settle;
-  s.singular_basis = cfg.probe.singular_basis;
   s.solver_damping = cfg.probe.step_damping;
   s.secant_update = cfg.probe.secant_update;
   s.center_frames = cfg.probe.center_frames;
   s.guide_frames = cfg.probe.guide_frames;
-  s.excursion = cfg.probe.excursion_px * builtin_teach_geometry().camera.pixel_pitch;
   s.period = period_s;
   return s;
 }

@@ -42,8 +42,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include <Eigen/Eigenvalues>
-
 #include "ilc/core/least_norm_solver.hpp"
 #include "ilc/core/status.hpp"
 #include "ilc/core/types.hpp"
@@ -60,8 +58,8 @@ struct ProbeLimits {
   Vec<S, M> joint_lower = Vec<S, M>::Constant(S(-3.14159265358979));  // [rad]
   Vec<S, M> joint_upper = Vec<S, M>::Constant(S(3.14159265358979));
   S joint_margin = S(0.01);   // [rad] kept from every limit
-  S max_velocity = S(0.5);    // [rad/s], every joint
-  S max_acceleration = S(5);  // [rad/s^2], every joint
+  S max_velocity = S(1);      // [rad/s], every joint
+  S max_acceleration = S(8);  // [rad/s^2], every joint
   // The sensor, in the features' units (metres from the principal point):
   // (u, v) is on it when |u| <= half_width and |v| <= half_height.
   S half_width = S(3.2e-3);
@@ -75,13 +73,8 @@ struct ProbeLimits {
 template <typename S>
 struct ProbeSettings {
   DesignKind design = DesignKind::kFractionalFactorial;
-  S delta = S(0.03);          // [rad] the design's largest offset along a direction
-  // The design's directions: the joints (false), or the right singular
-  // vectors of the model's J, each scaled to move the image by `excursion`
-  // but no more than delta (true; begin_waypoint explains).
-  bool singular_basis = false;
-  S excursion = S(2e-4);      // [m] (20 px of 10 um)
-  int frames = 16;            // periods averaged at every pose
+  S delta = S(0.03);          // [rad] the design's offset of every joint
+  int frames = 14;            // periods averaged at every pose
   // Periods to let pass once the encoders stood still for two periods, before
   // averaging: two still periods already cover a camera latency of up to two
   // frames (the frame reported at SYNC k was captured at SYNC k - L).
@@ -101,7 +94,7 @@ struct ProbeSettings {
   int center_steps = 3;
   int center_frames = 8;
   int guide_steps = 1;   // the same at a guide waypoint (add_waypoint)
-  bool secant_update = false;  // Broyden's update of the model along every measured step
+  bool secant_update = true;  // Broyden's update of the model along every measured step
   int guide_frames = 4;
   S center_tolerance = S(1e-5);  // [m] (1 px of 10 um)
   S max_step = S(0.25);          // [rad] the largest joint change of one step (the teacher's 0.3 s is below)
@@ -147,8 +140,7 @@ class JacobianProbe {
     int sample = 0;                    // k_w
     Vec<S, N> desired = Vec<S, N>::Zero();  // x_d(k_w)
     Vec<S, M> center = Vec<S, M>::Zero();   // q_c(w), as planned
-    Mat<S, M, M> basis = Mat<S, M, M>::Identity();  // the design's directions (columns)
-    Vec<S, M> amplitude = Vec<S, M>::Zero();        // and their amplitudes [rad]
+    Vec<S, M> delta = Vec<S, M>::Zero();  // every joint's offset at this waypoint [rad]
     S design_fraction = S(1);  // the smallest amplitude over its plan (1: the limits took nothing)
     bool skipped = false;      // no design fitted inside the limits and the margin: not measured
     bool guide = false;        // passed through, not measured (add_waypoint)
@@ -342,7 +334,6 @@ class JacobianProbe {
       waypoints_[0].first_cycle = cycles_;
       center_ = start_;
       start_features_ = x;
-      basis_.setIdentity();
       amp_now_ = Vec<S, M>::Constant(settings_.pilot_delta);
       visit_ = 0;
       return next_target();
@@ -513,24 +504,18 @@ class JacobianProbe {
   }
 
   // Plans the design of waypoint current_ around `center` with the current
-  // model. The design's sign patterns s_p act along M directions (the
-  // columns of B) with amplitudes a_k: pose p is center + B diag(a) s_p.
-  //   joint basis     B = I, a_k = delta: every joint moves by +-delta.
-  //   singular basis  B = V, the right singular vectors of the model's J
-  //                   (J = U S V^T), a_k = min(delta, excursion / s_k): each
-  //                   direction moves the image by about `excursion` (the
-  //                   strong ones with a small joint motion), the directions
-  //                   the camera barely sees by delta - where the Jacobian
-  //                   is hardest to measure the joints move most, and the
-  //                   features least, so the margin costs no accuracy there.
-  // Then the limits: a joint's room to its limits and a feature's room to
-  // the sensor edge (L_i - |c_i|, L_i = half the sensor - margin - slack)
-  // bound the design's worst excursion sum_k |C_rk| a_k (C = B for a joint,
-  // J B for a feature); for the most violated row the amplitudes are
+  // model: pose p is center + diag(a) s_p, every joint's offset a_j <= delta
+  // as large as the limits and the margin allow. A joint's room to its
+  // limits caps its own a_j; a feature near the sensor edge caps the joints
+  // that move it: the design's worst excursion of feature i, bounded by
+  // sum_j |J_ij| a_j, must fit in its room (L_i - |c_i| - slack) / 1.1 (L_i
+  // = half the sensor - margin: a tenth of the planned excursion is kept for
+  // the model's own error), and for the most violated row the offsets are
   // water-filled down (the largest contributions cut to a common level
-  // first), until every row fits. Below min_delta_fraction of its planned
-  // amplitude for any direction the probe stops: too little motion left to
-  // measure it.
+  // first) until every row fits, so the joints that hardly move that feature
+  // keep their full delta. A joint below min_delta_fraction of delta whose
+  // offset also moves the image by less than min_excursion cannot be
+  // measured: the waypoint is skipped (center_reached).
   bool begin_waypoint(const Vec<S, M>& center) noexcept {
     Waypoint& w = waypoints_[static_cast<std::size_t>(current_)];
     w.center = center;
@@ -546,19 +531,8 @@ class JacobianProbe {
         return fail_bool(ProbeFailure::kJointLimit);
       }
     }
-    Mat<S, M, M> basis = Mat<S, M, M>::Identity();
     Vec<S, M> amp = Vec<S, M>::Constant(settings_.delta);
-    if (settings_.singular_basis) {
-      const Mat<S, M, M> gram = model_.jacobian.transpose() * model_.jacobian;
-      const Eigen::SelfAdjointEigenSolver<Mat<S, M, M>> es(gram);
-      basis = es.eigenvectors();
-      for (int k = 0; k < M; ++k) {
-        const S sigma = std::sqrt(std::fmax(es.eigenvalues()(k), S(0)));
-        amp(k) = sigma > S(0) ? std::fmin(settings_.delta, settings_.excursion / sigma) : settings_.delta;
-      }
-    }
-    const Vec<S, M> planned = amp;
-    const Mat<S, N, M> image = model_.jacobian * basis;
+    const Mat<S, N, M>& image = model_.jacobian;
     const Vec<S, N> c = model_.predict(center);
     for (int i = 0; i < N; ++i)
       if (std::fabs(c(i)) > half(i) - limits_.margin) return fail_feature(i, c(i));
@@ -568,7 +542,7 @@ class JacobianProbe {
       S worst_ratio = S(1);
       for (int r = 0; r < N + M; ++r) {
         S total = S(0);
-        for (int k = 0; k < M; ++k) total += coefficient(image, basis, r, k) * amp(k);
+        for (int k = 0; k < M; ++k) total += coefficient(image, r, k) * amp(k);
         const S room = row_room(c, center, r);
         const S ratio = room > S(0) ? total / room : (total > S(0) ? S(1e30) : S(0));
         if (ratio > worst_ratio) {
@@ -577,7 +551,7 @@ class JacobianProbe {
         }
       }
       if (worst < 0) break;
-      water_fill(image, basis, worst, row_room(c, center, worst), amp);
+      water_fill(image, worst, row_room(c, center, worst), amp);
     }
     // A direction is still measured when it keeps min_delta_fraction of its
     // planned amplitude or moves the image by min_excursion (a strong
@@ -587,11 +561,11 @@ class JacobianProbe {
     bool measurable = true;
     for (int k = 0; k < M; ++k) {
       const S motion = amp(k) * image.col(k).norm();
-      if (amp(k) / planned(k) < smallest) {
-        smallest = amp(k) / planned(k);
+      if (amp(k) / settings_.delta < smallest) {
+        smallest = amp(k) / settings_.delta;
         direction = k;
       }
-      if (amp(k) / planned(k) < settings_.min_delta_fraction && motion < settings_.min_excursion) {
+      if (amp(k) / settings_.delta < settings_.min_delta_fraction && motion < settings_.min_excursion) {
         measurable = false;
         direction = k;
       }
@@ -602,18 +576,17 @@ class JacobianProbe {
       design_fits_ = false;
       return fail_bool(ProbeFailure::kSensorMargin);
     }
-    w.basis = basis;
-    w.amplitude = amp;
+    w.delta = amp;
     w.design_fraction = smallest;
     center_ = center;
-    basis_ = basis;
     amp_now_ = amp;
     visit_ = 0;
     return next_target();
   }
 
-  static S coefficient(const Mat<S, N, M>& image, const Mat<S, M, M>& basis, int row, int k) noexcept {
-    return row < N ? std::fabs(image(row, k)) : std::fabs(basis(row - N, k));
+  // Row r's contribution per unit offset of joint k (a feature: |J_rk|; a joint: its own offset).
+  static S coefficient(const Mat<S, N, M>& image, int row, int k) noexcept {
+    return row < N ? std::fabs(image(row, k)) : (row - N == k ? S(1) : S(0));
   }
   S row_room(const Vec<S, N>& c, const Vec<S, M>& center, int row) const noexcept {
     // A feature's room: up to the margin, less the slack for the model's own
@@ -627,11 +600,11 @@ class JacobianProbe {
 
   // Caps the contributions C_rk a_k of row r at the level t where they sum to
   // `room` (bisection on t; fixed 60 halvings).
-  void water_fill(const Mat<S, N, M>& image, const Mat<S, M, M>& basis, int r, S room, Vec<S, M>& amp) const noexcept {
+  void water_fill(const Mat<S, N, M>& image, int r, S room, Vec<S, M>& amp) const noexcept {
     Vec<S, M> a;
     S hi = S(0);
     for (int k = 0; k < M; ++k) {
-      a(k) = coefficient(image, basis, r, k);
+      a(k) = coefficient(image, r, k);
       hi = std::fmax(hi, a(k) * amp(k));
     }
     S lo = S(0);
@@ -647,9 +620,7 @@ class JacobianProbe {
 
   bool next_target() noexcept {
     const auto& signs = active_design().signs[static_cast<std::size_t>(visit_)];
-    Vec<S, M> s;
-    for (int k = 0; k < M; ++k) s(k) = amp_now_(k) * S(signs[static_cast<std::size_t>(k)]);
-    target_ = center_ + basis_ * s;
+    for (int j = 0; j < M; ++j) target_(j) = center_(j) + amp_now_(j) * S(signs[static_cast<std::size_t>(j)]);
     plan_pending_ = true;
     return true;
   }
@@ -707,7 +678,6 @@ class JacobianProbe {
   int visit_ = -1;
   Vec<S, M> center_ = Vec<S, M>::Zero();
   Vec<S, N> start_features_ = Vec<S, N>::Zero();
-  Mat<S, M, M> basis_ = Mat<S, M, M>::Identity();
   Vec<S, M> amp_now_ = Vec<S, M>::Zero();
   Vec<S, M> target_ = Vec<S, M>::Zero();
   JointMove<S, M> move_{};

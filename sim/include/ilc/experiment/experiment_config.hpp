@@ -64,8 +64,6 @@ struct IlcSettings {
 // training (--probe FILE; jacobian_probe_run.hpp, docs/experiment.md).
 struct ProbeSettings {
   probe::DesignKind design = probe::DesignKind::kFractionalFactorial;
-  bool singular_basis = false;       // the design along J's singular directions, each moving the image by excursion_px
-  double excursion_px = 20.0;
   double step_damping = 1e-9;        // relative damping of the Gauss-Newton steps between waypoints
   double delta = 0.03;               // [rad] the design's offset of every joint
   int frames = 14;                   // periods averaged per pose

@@ -60,6 +60,19 @@ if(NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(experiment_study_outputs PROPERTIES LABELS "experiment" TIMEOUT 300)
 endif()
 
+# --probe FILE: measure, write, train; reuse with --bounds; refusals; a probe
+# that cannot keep a limit; ilc-train over the loopback cell (check_probe_cli.sh).
+if(NOT CMAKE_CROSSCOMPILING)
+  set(_ilc_train_arg "")
+  if(TARGET ilc-train)
+    set(_ilc_train_arg $<TARGET_FILE:ilc-train>)
+  endif()
+  add_test(NAME experiment_probe_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_probe_cli.sh $<TARGET_FILE:ilc-demo>
+            ${PROJECT_SOURCE_DIR}/tools/experiment/real-cell.conf ${CMAKE_CURRENT_BINARY_DIR}/probe_cli ${_ilc_train_arg})
+  set_tests_properties(experiment_probe_cli PROPERTIES LABELS "experiment" TIMEOUT 300)
+endif()
+
 # ilc-demo --state over the in-process bus with improved.conf (check_state_resume.sh):
 # the issue's 10 trials then a resume for 15 more == 25 trials in one run (state
 # bytes, table hash, ILC rows of trials.csv), and damaged, foreign or unwritable

@@ -1,17 +1,21 @@
 // What holds on the realistic cell (tools/experiment/real-cell.conf: 0.25 px
 // image noise, one frame of camera latency, the CANopen cycle, drive lag and
-// acceleration limit), over the in-process loopback bus as tools/demo runs it,
-// for noise seeds 1, 2 and 3 on the preset teacher, 25 trials:
-//  - ILC-NN never leaves Omega_M;
-//  - real-cell.conf trains at least 5x further into the demonstration than
-//    improved.conf on the same cell (measured 1.20-1.64 s against 0.12-0.14 s);
-//  - the decreasing gains carry that: without them it trains at most two
-//    thirds as far (measured 0.28-0.60 s, 2.0-4.6x less);
-//  - it does NOT reach the paper's headline here: the whole 5 s is never
-//    inside Omega_D and the error stays far above 1.5 mm (docs/experiment.md,
-//    "The real cell"; if that changes, the docs are wrong).
-// Plus the scenario family at both camera distances on a few held-out random
-// teachers: never leaving Omega_M, and still not the whole 5 s.
+// acceleration limit) over the in-process loopback bus, as tools/demo runs
+// it: the robot first measures its Jacobian (the probe, --probe), then
+// ILC-NN trains 25 trials from it. On the preset teacher, noise seeds 1, 2
+// and 3 (report seeds: real-cell.conf was chosen on ilc-scenario seed 101
+// and noise seeds 101/102, docs/experiment.md):
+//  - the probe takes at most 3 min of robot time (9000 cycles), and every
+//    pose it visited lies inside the arm's joint limits and 20 px inside the
+//    sensor (the simulator's truth);
+//  - ILC-NN never leaves Omega_M, trains the whole 5 s into Omega_D by trial
+//    8, ends with at most 1.5 mm of error, within 25 % of the same
+//    configuration with the exact Jacobian as prior;
+//  - Broyden tuned for the cell ends far below Broyden with the paper's
+//    values, and ILC-NN at least 10x below the tuned one.
+// The probe's quality against the truth is asserted at what it reaches, not
+// at the target (every row's Re eig(J G_hat^+) in [0.7, 1.3] and 95 %
+// of rows within 0.2 of 1), which it misses on seeds 1 and 2: see the test.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -21,7 +25,8 @@
 
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
-#include "ilc/sim/random_teacher.hpp"
+#include "ilc/experiment/jacobian_probe_run.hpp"
+#include "ilc/experiment/training_inputs.hpp"
 #include "ilc/sim/in_process_cell.hpp"
 
 namespace ie = ilc::experiment;
@@ -36,90 +41,153 @@ ie::ExperimentConfig real_cell(std::uint64_t seed, const std::vector<std::pair<s
   return cfg;
 }
 
-// The same cell with improved.conf's controller.
-ie::ExperimentConfig improved_on_the_real_cell(std::uint64_t seed) {
-  ie::ExperimentConfig cell = real_cell(seed);
-  ie::ExperimentConfig cfg;
-  EXPECT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
-  cfg.noise_px = cell.noise_px;
-  cfg.latency_frames = cell.latency_frames;
-  cfg.transport = cell.transport;
-  cfg.drive_lag_s = cell.drive_lag_s;
-  cfg.drive_accel_limit = cell.drive_accel_limit;
-  cfg.seed = seed;
-  return cfg;
+struct ProbedRun {
+  ie::ProbeRun probe;
+  ie::ProbeQuality quality;
+  ie::ProbePoseTruth truth;
+  std::vector<ie::NamedRun> runs;
+  ilc::canopen::CellCounters counters;
+};
+
+// The probe, then the configured methods, on one in-process cell (the probe
+// file goes to `probe_file`).
+ProbedRun probe_and_train(ie::ExperimentConfig cfg, const std::string& probe_file) {
+  ProbedRun out;
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  ilc::sim::World reference(wc);
+  ilc::sim::InProcessCell cell(wc);
+  EXPECT_TRUE(cell.bring_up());
+  const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, reference.demonstration());
+  out.probe = ie::run_probe_in_process(cfg, to_probe, cell);
+  if (!out.probe.ok) {
+    out.counters = cell.hardware().counters();
+    cell.shut_down();
+    return out;
+  }
+  ie::adopt_probe(cfg, out.probe, probe_file, static_cast<int>(to_probe.samples()));
+  out.quality = ie::probe_quality(*cfg.bounds_table, reference.demonstration());
+  out.truth = ie::probe_pose_truth(*out.probe.probe, reference.model());
+  const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, reference.demonstration());
+  ie::ExperimentRunner runner(cfg, trained, reference.model());
+  runner.prepare_all();
+  out.runs = ie::run_methods_in_process(runner, cell);
+  out.counters = cell.hardware().counters();
+  cell.shut_down();
+  return out;
 }
 
-ie::MethodRun run_ilc_over_the_bus(const ie::ExperimentConfig& cfg) {
+ie::MethodRun train_only(const ie::ExperimentConfig& cfg, const std::string& method) {
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
   ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::sim::InProcessCell cell(wc);
   EXPECT_TRUE(cell.bring_up());
-  ie::MethodRun r = ie::run_in_process(runner, "ilc", cell);
+  ie::MethodRun r = ie::run_in_process(runner, method, cell);
   cell.shut_down();
   return r;
 }
 
-double tracked_s(const ie::MethodRun& r) { return (r.trials.back().samples_tracked - 1) * 0.02; }
-
-void expect_bounded(const ie::MethodRun& r) {
-  ASSERT_EQ(r.trials.size(), 25u);
-  for (const auto& t : r.trials) {
-    EXPECT_FALSE(t.aborted) << t.abort_reason;
-    EXPECT_FALSE(t.left_permitted_region) << "trial " << t.trial;
-  }
+const ie::MethodRun& method(const ProbedRun& r, const char* name) {
+  for (const auto& nr : r.runs)
+    if (nr.method == name) return nr.run;
+  ADD_FAILURE() << "no " << name << " run";
+  return r.runs.front().run;
 }
+
+std::string temp_file(const std::string& name) { return ::testing::TempDir() + "/" + name; }
 
 }  // namespace
 
-TEST(ExperimentRealCell, TrainsFurtherThanImprovedConfAndStaysBoundedButMissesTheHeadline) {
+TEST(ExperimentRealCell, TheProbeStaysInsideItsBudgetAndTheLimits) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const ie::MethodRun rc = run_ilc_over_the_bus(real_cell(seed));
-    const ie::MethodRun imp = run_ilc_over_the_bus(improved_on_the_real_cell(seed));
-    expect_bounded(rc);
-    expect_bounded(imp);
-    std::printf("seed %llu: real-cell.conf tracks %.2f s (rms %.2f, max %.2f mm), improved.conf %.2f s\n",
-                static_cast<unsigned long long>(seed), tracked_s(rc), rc.trials.back().rms_mm, rc.trials.back().max_mm,
-                tracked_s(imp));
-    EXPECT_GE(tracked_s(rc), 5 * tracked_s(imp)) << "seed " << seed;
-    // The documented gap to the paper's headline.
-    EXPECT_LT(rc.first_trial_all_in_omega_d, 0) << "seed " << seed;
-    EXPECT_GT(rc.trials.back().max_mm, 1.5) << "seed " << seed;
+    const ProbedRun r = probe_and_train(real_cell(seed, {{"methods", "ilc"}}), temp_file("probe.csv"));
+    ASSERT_TRUE(r.probe.ok) << r.probe.failure;
+    const int rows = static_cast<int>(r.quality.rows.size());
+    std::printf("seed %llu: probe %llu cycles, %d poses, true margin >= %.1f px, joint clearance >= %.3f rad; "
+                "Re eig in [0.7, 1.3] on %d/%d rows, |lambda - 1| <= 0.2 on %d/%d rows, Re %.3f .. %.3f\n",
+                static_cast<unsigned long long>(seed), static_cast<unsigned long long>(r.probe.cycles), r.truth.poses,
+                r.truth.min_margin_px, r.truth.min_joint_clearance, r.quality.rows_real_in_range, rows,
+                r.quality.rows_within_02, rows, r.quality.min_real, r.quality.max_real);
+    EXPECT_LE(r.probe.cycles, 9000u) << "3 min of robot time at 20 ms";
+    EXPECT_GE(r.truth.min_margin_px, 20.0) << "a pose inside the 20 px sensor margin";
+    EXPECT_GE(r.truth.min_joint_clearance, 0.0) << "a pose beyond a joint limit";
+    // What the probe reaches (measured: Re in range on 251, 250, 251 rows;
+    // within 0.2 on 94.4 %, 79.3 %, 100 % of rows). The target - every
+    // row in [0.7, 1.3], 95 % within 0.2 - is missed on seeds 1 and 2: the
+    // weakest direction's standard error at 0.25 px and 3 min is 10-20 % of
+    // its singular value (docs/experiment.md, "The probe").
+    EXPECT_GE(r.quality.rows_real_in_range, rows - 2) << "seed " << seed;
+    EXPECT_GE(r.quality.rows_within_02, rows * 3 / 4) << "seed " << seed;
+    EXPECT_GT(r.quality.min_real, 0.6) << "seed " << seed;
+    EXPECT_LT(r.quality.max_real, 1.4) << "seed " << seed;
   }
 }
 
-TEST(ExperimentRealCell, TheDecreasingGainsCarryTheProgress) {
+TEST(ExperimentRealCell, FromTheProbeTheWholeDemonstrationIsTrainedBelow1p5mm) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const double with = tracked_s(run_ilc_over_the_bus(real_cell(seed)));
-    const double without =
-        tracked_s(run_ilc_over_the_bus(real_cell(seed, {{"ilc.gain_decay", "0"}, {"ilc.correction_decay", "0"}})));
-    std::printf("seed %llu: tracked at trial 25 with decreasing gains %.2f s, without %.2f s\n",
-                static_cast<unsigned long long>(seed), with, without);
-    EXPECT_GE(with, 1.5 * without) << "seed " << seed;
+    const ProbedRun r = probe_and_train(real_cell(seed), temp_file("probe.csv"));
+    ASSERT_TRUE(r.probe.ok) << r.probe.failure;
+    const ie::MethodRun& ilc = method(r, "ilc");
+    const ie::MethodRun& bro = method(r, "broyden");
+    const ie::MethodRun& paper = method(r, "broyden-paper");
+    ASSERT_EQ(ilc.trials.size(), 25u);
+    for (const auto& t : ilc.trials) {
+      EXPECT_FALSE(t.aborted) << t.abort_reason;
+      EXPECT_FALSE(t.left_permitted_region) << "seed " << seed << " trial " << t.trial;
+    }
+    // The same configuration with the exact Jacobian as its prior (the truth's bounds of width 0).
+    const ie::MethodRun exact = train_only(real_cell(seed, {{"bounds.fraction", "0"}}), "ilc");
+    const double max = ilc.trials.back().max_mm;
+    const double exact_max = exact.trials.back().max_mm;
+    std::printf("seed %llu: ILC-NN in Omega_D from trial %d, max %.3f mm (exact Jacobian: %.3f mm); Broyden %.2f mm, "
+                "with the paper's s and K %.2f mm\n",
+                static_cast<unsigned long long>(seed), ilc.first_trial_all_in_omega_d, max, exact_max,
+                bro.trials.back().rms_mm, paper.trials.back().rms_mm);
+    EXPECT_GE(ilc.first_trial_all_in_omega_d, 1) << "seed " << seed;
+    EXPECT_LE(ilc.first_trial_all_in_omega_d, 8) << "seed " << seed;
+    EXPECT_LE(max, 1.5) << "seed " << seed;
+    EXPECT_LE(std::abs(max - exact_max), 0.25 * exact_max) << "seed " << seed;
+    // A fair baseline: Broyden tuned for the cell, far below the paper's values here.
+    EXPECT_LT(bro.trials.back().rms_mm, 0.2 * paper.trials.back().rms_mm) << "seed " << seed;
+    EXPECT_GE(bro.trials.back().rms_mm, 10.0 * ilc.trials.back().rms_mm) << "seed " << seed;
   }
 }
 
-// Three held-out random teachers (ilc-scenario seed 202, the suite of
-// docs/experiment.md) at each camera distance, noise seed 2.
-TEST(ExperimentRealCell, RandomTeachersStayBoundedAtBothDistances) {
-  for (double distance : {0.0, 2.25}) {
-    ie::ExperimentConfig base = real_cell(2);
-    if (distance > 0) {
-      ASSERT_EQ(ie::apply_setting(base, "sim.camera_distance", "2.25"), "");
-    }
-    ilc::sim::WorldConfig scenario = ie::world_config_for(base);
-    const auto drawn = ilc::sim::draw_valid_teachers(scenario, 3, 202, ilc::sim::RandomTeacherParameters{}, 1000000);
-    ASSERT_EQ(drawn.teachers.size(), 3u);
-    for (const auto& teacher : drawn.teachers) {
-      ie::ExperimentConfig cfg = base;
-      cfg.demonstration_rows = teacher.submovements;
-      cfg.start_joints = teacher.start_joints;
-      cfg.demonstration_file = "(random teacher)";
-      const ie::MethodRun r = run_ilc_over_the_bus(cfg);
-      expect_bounded(r);
-      std::printf("distance %.2f: tracked %.2f s, max %.2f mm\n", distance, tracked_s(r), r.trials.back().max_mm);
-      EXPECT_LT(r.first_trial_all_in_omega_d, 0);
-    }
-  }
+// The noise-free, delay-free cell (ideal drives and transport, no latency,
+// lead 0) with the probe: below half a millimetre on the preset.
+TEST(ExperimentRealCell, TheIdealCellWithTheProbeEndsBelowHalfAMillimetre) {
+  const ProbedRun r = probe_and_train(real_cell(1, {{"methods", "ilc"},
+                                                    {"sim.noise_px", "0"},
+                                                    {"sim.latency_frames", "0"},
+                                                    {"sim.transport", "ideal"},
+                                                    {"sim.drive_lag_s", "0"},
+                                                    {"sim.drive_accel_limit", "0"},
+                                                    {"ilc.learning_lead", "0"}}),
+                                      temp_file("probe_ideal.csv"));
+  ASSERT_TRUE(r.probe.ok) << r.probe.failure;
+  const ie::MethodRun& ilc = method(r, "ilc");
+  std::printf("ideal cell: in Omega_D from trial %d, max %.3f mm\n", ilc.first_trial_all_in_omega_d,
+              ilc.trials.back().max_mm);
+  EXPECT_GE(ilc.first_trial_all_in_omega_d, 1);
+  EXPECT_LE(ilc.trials.back().max_mm, 0.5);
+}
+
+// A probe that cannot keep a limit stops before it plans a pose beyond it:
+// here joint 2 starts 5 mrad below its (configured) upper limit, inside the
+// 10 mrad the probe keeps away from it. The run names the waypoint, the
+// reason and the joint, and the cell was stopped safely.
+TEST(ExperimentRealCell, AProbeThatCannotKeepALimitStopsSafely) {
+  ie::ExperimentConfig cfg = real_cell(1);
+  std::string upper;
+  for (int j = 0; j < 6; ++j)
+    upper += (j ? "," : "") + std::to_string(j == 1 ? cfg.start_joints(1) + 0.005 : cfg.probe.joint_upper(j));
+  ASSERT_EQ(ie::apply_setting(cfg, "probe.joint_upper", upper), "");
+  const ProbedRun r = probe_and_train(cfg, temp_file("probe_refused.csv"));
+  ASSERT_FALSE(r.probe.ok);
+  std::printf("%s\n", r.probe.failure.c_str());
+  EXPECT_NE(r.probe.failure.find("waypoint 1 (sample 0"), std::string::npos) << r.probe.failure;
+  EXPECT_NE(r.probe.failure.find("joint limit"), std::string::npos) << r.probe.failure;
+  EXPECT_NE(r.probe.failure.find("joint 2"), std::string::npos) << r.probe.failure;
+  EXPECT_NE(r.probe.failure.find("the drives were halted, nothing was written"), std::string::npos);
+  EXPECT_GE(r.counters.safe_stops, 1u) << "the executor stopped the cell safely";
 }

@@ -252,6 +252,73 @@ TEST(BoundsFile, ReadsBackTheSimulatorsBounds) {
   EXPECT_EQ(c[49], "hi_u1_q1");
 }
 
+// A probe's file (version 2): the bounds and the estimate between them.
+std::string good_bounds_with_estimate() {
+  static const std::string t = [] {
+    ie::JacobianBoundsTable table;
+    const auto& d = world().demonstration();
+    for (std::size_t k = 0; k < d.samples(); ++k) {
+      table.lower.push_back(d.jacobian_min(k));
+      table.upper.push_back(d.jacobian_max(k));
+      table.estimate.push_back(0.25 * d.jacobian_min(k) + 0.75 * d.jacobian_max(k));
+    }
+    return ie::bounds_file_text(table, geometry().camera.pixel_pitch);
+  }();
+  return t;
+}
+
+TEST(BoundsFile, VersionTwoCarriesTheEstimateAndReadsBackExactly) {
+  const ie::JacobianBoundsTable t = ie::parse_bounds_file(good_bounds_with_estimate(), "p.csv", geometry());
+  ASSERT_EQ(t.estimate.size(), 251u);
+  const auto& d = world().demonstration();
+  double worst = 0;
+  for (std::size_t k = 0; k < t.estimate.size(); ++k) {
+    const ilc::sim::ImageJacobian e = 0.25 * d.jacobian_min(k) + 0.75 * d.jacobian_max(k);
+    worst = std::max(worst, (t.estimate[k] - e).cwiseAbs().maxCoeff() / e.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-15);
+  const auto& c = ie::bounds_file_columns_with_estimate();
+  ASSERT_EQ(c.size(), 145u);
+  EXPECT_EQ(c[97], "est_u1_q1");
+  EXPECT_EQ(c[144], "est_v4_q6");
+  // Written again, the same text; version 1 has no estimate.
+  EXPECT_EQ(ie::bounds_file_text(t, geometry().camera.pixel_pitch), good_bounds_with_estimate());
+  EXPECT_TRUE(ie::parse_bounds_file(good_bounds(), "b.csv", geometry()).estimate.empty());
+}
+
+TEST(BoundsFile, AnEstimateOutsideItsBoundsOrMalformedIsRefusedNamingTheColumn) {
+  // est_u1_q1 is column 98: above its upper bound hi_u1_q1
+  EXPECT_NE(bounds_error(with_cell(good_bounds_with_estimate(), 5, 98, "1e12"), 5, 98)
+                .find("(est_u1_q1): the estimate lies outside its bounds lo_u1_q1 .. hi_u1_q1"),
+            std::string::npos);
+  EXPECT_NE(bounds_error(with_cell(good_bounds_with_estimate(), 5, 145, "nan"), 5, 145).find("not finite"),
+            std::string::npos);
+  auto l = lines_of(good_bounds_with_estimate());
+  l[3] += ",1";
+  EXPECT_NE(bounds_error(joined(l), 4, 146).find("146 cells, expected 145"), std::string::npos);
+  // a version-2 header with a misspelt estimate column
+  auto h = lines_of(good_bounds_with_estimate());
+  h[0].replace(h[0].find("est_v4_q6"), 9, "est_v4_q7");
+  EXPECT_NE(bounds_error(joined(h), 1, 145).find("(est_v4_q6)"), std::string::npos);
+}
+
+// The controllers start from the estimate of a version-2 file, not from the lower bound.
+TEST(BoundsFile, TheTrainingDemonstrationStartsFromTheEstimate) {
+  ie::ExperimentConfig cfg;
+  cfg.bounds_table = std::make_shared<const ie::JacobianBoundsTable>(
+      ie::parse_bounds_file(good_bounds_with_estimate(), "p.csv", geometry()));
+  cfg.bounds_file = "p.csv";
+  const ilc::sim::Demonstration d = ie::training_demonstration(cfg, world().demonstration());
+  ASSERT_TRUE(d.has_jacobian_prior());
+  EXPECT_EQ(d.jacobian_start(7), cfg.bounds_table->estimate[7]);
+  EXPECT_NE(ie::training_inputs_text(cfg).find("with a measured Jacobian (the controllers start from it)"),
+            std::string::npos);
+  cfg.bounds_table = std::make_shared<const ie::JacobianBoundsTable>(ie::parse_bounds_file(good_bounds(), "b.csv", geometry()));
+  const ilc::sim::Demonstration v1 = ie::training_demonstration(cfg, world().demonstration());
+  EXPECT_FALSE(v1.has_jacobian_prior());
+  EXPECT_EQ(v1.jacobian_start(7), v1.jacobian_min(7));
+}
+
 TEST(BoundsFile, EveryMalformedFileNamesLineAndColumn) {
   auto l = lines_of(good_bounds());
   // wrong header

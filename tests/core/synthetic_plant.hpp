@@ -37,6 +37,7 @@ struct SyntheticPlant {
         -0.1 + 0.1 * std::cos(kPi * t / T), 0.8 + 0.1 * std::sin(x(0));
     return m;
   }
+  G jacobian(double t, const V& x) const { return g(t, x, period); }
   V rhs(double t, const V& x, const U& u) const { return drift(t, x) + g(t, x, period) * u; }
 
   // Advance x over [t, t + tau] with u held; `sub` RK4 substeps.

@@ -1,9 +1,9 @@
 // Decreasing gains (learning_gain_schedule.hpp, IlcParams::gain_decay,
 // gain_floor, correction_decay): per row, the laws' gains are scaled by
-// max(floor, 1 / (1 + decay n)) and the one-step-ahead term by
-// 1 / (1 + correction_decay n), n = trials the row has learned in.
+// max(floor, 1 / (1 + decay n)) and the correction terms, (K1 + K2) e and the
+// one-step-ahead F(0) e_delta, by 1 / (1 + correction_decay n), n = trials the
+// row has learned in (of the row whose feed-forward the command uses).
 #include <cmath>
-#include <numeric>
 
 #include "test_support.hpp"
 
@@ -104,13 +104,7 @@ double noisy_floor(double decay, double correction_decay) {
   p.gain_decay = decay;
   p.correction_decay = correction_decay;
   setup_on_plant(*c, plant, p);
-  const DelayedNoisyCell cell{0, 1e-3, 7};
-  std::vector<double> last;
-  for (int i = 0; i < 150; ++i) {
-    const TrialRecord r = run_trial(*c, plant, cell, i);
-    if (i >= 130) last.push_back(max_component(r));
-  }
-  return std::accumulate(last.begin(), last.end(), 0.0) / static_cast<double>(last.size());
+  return noise_floor(*c, plant, DelayedNoisyCell{0, 1e-3, 7}, 150, 20);
 }
 
 }  // namespace
@@ -118,11 +112,23 @@ double noisy_floor(double decay, double correction_decay) {
 // With a constant gain every trial learns its noise and the error settles
 // at a floor; decreasing gains average the noise out over the trials, and
 // weakening the correction where the feed-forward is learned feeds back less
-// of it (measured: 1.36e-3, 7.7e-4, 4.5e-4 in the probe runs).
+// of it. correction_decay scales both correction terms, (K1 + K2) e and
+// F(0) e_delta (it scaled only the latter before df6418d), so a strong decay
+// now also removes the feedback that holds the learned feed-forward's own
+// noise down: at 1.0 the factor is 1/151 of K after 150 trials. This test used
+// correction_decay = 1.0 (then: 1.44e-3, 7.64e-4, 5.45e-4); with the K term
+// scaled too that gives 7.35e-4 (seeds 1-3: 6.6e-4 .. 9.6e-4, the last above
+// gain decay alone), so the mild decay 0.1 is the one compared now, with the
+// same 0.8 margin. Measured (seed 7): constant 1.442e-3, gain decay 7.640e-4,
+// + correction decay 0.1 4.845e-4 (seeds 1-3: 4.4e-4 .. 4.8e-4), + correction
+// decay 3.0 1.638e-3: the decay is a trade-off, not "the more the better".
 TEST(DecreasingGains, LowerTheNoiseFloor) {
-  const double constant = noisy_floor(0.0, 0.0), decaying = noisy_floor(0.5, 0.0), both = noisy_floor(0.5, 1.0);
-  std::printf("noise 1e-3: mean max|e_j| over trials 130-149: constant %.3e, gain decay %.3e, + correction decay %.3e\n",
-              constant, decaying, both);
+  const double constant = noisy_floor(0.0, 0.0), decaying = noisy_floor(0.5, 0.0), both = noisy_floor(0.5, 0.1);
+  const double strong = noisy_floor(0.5, 3.0);
+  std::printf("noise 1e-3: mean max|e_j| over trials 130-149: constant %.3e, gain decay %.3e, + correction decay 0.1 "
+              "%.3e, + correction decay 3.0 %.3e\n",
+              constant, decaying, both, strong);
   EXPECT_LT(decaying, 0.8 * constant);
   EXPECT_LT(both, 0.8 * decaying);
+  EXPECT_GT(strong, 2.0 * both);  // too strong a decay loses the feedback
 }

@@ -29,14 +29,23 @@ void check_formula() {
   EXPECT_EQ(sizeof(typename C::Bounds), K * 2 * Pattern::kCount * sizeof(S));
   EXPECT_EQ(C::bounds_bytes(), sizeof(typename C::Bounds));
   EXPECT_EQ(sizeof(typename C::Trajectory), round_up(K * N * sizeof(S) + K, alignof(S)));
-  EXPECT_EQ(C::per_row_state_bytes(), K * sizeof(std::uint16_t));
+  // Per row: the decreasing-gain count and the trial's xdot_d_hat increments
+  // (n scalars, IlcData::trial_increments_ for the trial filter, stored
+  // whether or not trial_filter_hz is used: the size is a compile-time formula).
+  EXPECT_EQ(C::per_row_state_bytes(), K * sizeof(std::uint16_t) + K * N * sizeof(S));
   EXPECT_EQ(C::history_bytes(), (ilc::kMaxLearningLead + 2) * (M + L + N) * sizeof(S));
-  // The model is its two tables plus the parameters and a few derived words.
+  // The model is its two tables plus the parameters (ilc_model.hpp: sizeof
+  // IlcModelParams + sizeof BasisParams) and a few derived words (K1 + K2 per
+  // coordinate, two ints, two flags, padding). It was bounded by a flat
+  // 256 B + 2 n sizeof(S) for the parameters, which the two scalars added in
+  // df6418d (one_step_ahead_correction, trial_filter_hz) exceeded by 8 B; the
+  // documented formula is the bound now.
   const std::size_t model_tables = sizeof(typename C::Bounds) + sizeof(typename C::Trajectory);
-  EXPECT_GE(sizeof(Model), model_tables);
-  EXPECT_LE(sizeof(Model), model_tables + 256 + 2 * N * sizeof(S));
-  // The data is the table, the per-row counts and the history plus the
-  // training bookkeeping, u(k-1) and e_delta(k-1).
+  const std::size_t params = sizeof(typename Model::StoredParams) + sizeof(typename Model::BasisParams);
+  EXPECT_GE(sizeof(Model), model_tables + sizeof(typename Model::StoredParams));
+  EXPECT_LE(sizeof(Model), model_tables + params + N * sizeof(S) + 32);
+  // The data is the table, the per-row state and the history plus the
+  // training bookkeeping, e_delta(k-1) (n) and dq(k-1) (m, the joint-space signal).
   const std::size_t data_tables = sizeof(typename C::Table) + C::per_row_state_bytes() + C::history_bytes();
   EXPECT_GE(sizeof(Data), data_tables);
   EXPECT_LE(sizeof(Data), data_tables + 128 + (M + N) * sizeof(S));
@@ -130,10 +139,12 @@ TEST(Sizes, PaperSizesAndTheLargestTableThatFits192KB) {
   std::printf("  192 KB part, 16 KB stack: K <= %d (%.2f s at 20 ms) with the model in RAM, K <= %d (%.2f s) with the "
               "model in flash (%zu B of model)\n",
               k_ram, 0.02 * (k_ram - 1), k_flash, 0.02 * (k_flash - 1), sizeof(PaperFloat<k_flash>::Model));
-  // Per sample: a table row (2048 B), its slot (1 B) and count (2 B); with the
-  // model in RAM also x_d(k) and its flag (33 B) and the 48 bound pairs (384 B).
+  // Per sample: a table row (2048 B), its slot (1 B), count (2 B) and trial
+  // increments (8 floats, 32 B, for the trial filter); with the model in RAM
+  // also x_d(k) and its flag (33 B) and the 48 bound pairs (384 B). The 32 B
+  // per sample cost one sample of K on the 192 KB part: 70 / 85 (were 71 / 86).
   constexpr std::size_t flash_100 = ram_bytes<100, true>(), flash_104 = ram_bytes<104, true>();
   constexpr std::size_t ram_100 = ram_bytes<100, false>(), ram_104 = ram_bytes<104, false>();
-  EXPECT_EQ(flash_104 - flash_100, 4u * (2048u + 1u + 2u));
-  EXPECT_EQ(ram_104 - ram_100, 4u * (2048u + 1u + 2u + 33u + 384u));
+  EXPECT_EQ(flash_104 - flash_100, 4u * (2048u + 1u + 2u + 32u));
+  EXPECT_EQ(ram_104 - ram_100, 4u * (2048u + 1u + 2u + 32u + 33u + 384u));
 }

@@ -36,15 +36,17 @@ typename C::Params plant_params() {
   return p;
 }
 
-// Configure c on plant: desired trajectory, bounds, initial weights.
-template <typename C>
-void setup_on_plant(C& c, const SyntheticPlant& plant, const typename C::Params& p) {
+// Configure c on plant: desired trajectory, bounds, initial weights. A plant
+// is anything with desired(t), jacobian(t, x) and advance(t, x, u, tau) (see
+// SyntheticPlant).
+template <typename C, typename Plant = SyntheticPlant>
+void setup_on_plant(C& c, const Plant& plant, const typename C::Params& p) {
   ASSERT_EQ(c.configure(p), ilc::Status::kOk);
   for (int k = 0; k < kTestSamples; ++k) {
     const double t = k * kTau;
     const Eigen::Vector2d xd = plant.desired(t);
     ASSERT_EQ(c.set_desired(k, xd), ilc::Status::kOk);
-    const Eigen::Matrix2d G = SyntheticPlant::g(t, xd, plant.period);
+    const Eigen::Matrix2d G = plant.jacobian(t, xd);
     typename C::Row lo = C::Row::constant(-INFINITY), hi = C::Row::constant(INFINITY), w;
     for (int l = 0; l < 2; ++l) {
       for (int c2 = 0; c2 < 2; ++c2) {
@@ -106,8 +108,8 @@ struct TrialRecord {
 };
 
 // Run one trial of c on the plant. The plant starts at x_d(0).
-template <typename C>
-TrialRecord run_trial(C& c, const SyntheticPlant& plant) {
+template <typename C, typename Plant>
+TrialRecord run_trial(C& c, const Plant& plant) {
   TrialRecord rec;
   EXPECT_EQ(c.begin_trial(), ilc::Status::kOk);
   Eigen::Vector2d x = plant.desired(0.0);
@@ -144,8 +146,8 @@ struct DelayedNoisyCell {
   }
 };
 
-template <typename C>
-TrialRecord run_trial(C& c, const SyntheticPlant& plant, const DelayedNoisyCell& cell, int trial_index) {
+template <typename C, typename Plant>
+TrialRecord run_trial(C& c, const Plant& plant, const DelayedNoisyCell& cell, int trial_index) {
   TrialRecord rec;
   EXPECT_EQ(c.begin_trial(), ilc::Status::kOk);
   Eigen::Vector2d x = plant.desired(0.0);
@@ -178,8 +180,8 @@ inline double max_component(const TrialRecord& r) {
 // `trials` trials of c on the plant behind `cell`; returns max |e_j| of the
 // last trial over the samples a command can reach (k > cell.delay: the first
 // ones are set by the plant before any command acts).
-template <typename C>
-double reachable_error_after(C& c, const SyntheticPlant& plant, const DelayedNoisyCell& cell, int trials) {
+template <typename C, typename Plant>
+double reachable_error_after(C& c, const Plant& plant, const DelayedNoisyCell& cell, int trials) {
   double m = 0;
   for (int i = 0; i < trials; ++i) {
     const TrialRecord r = run_trial(c, plant, cell, i);
@@ -188,6 +190,18 @@ double reachable_error_after(C& c, const SyntheticPlant& plant, const DelayedNoi
       m = std::max(m, r.errors[k].cwiseAbs().maxCoeff());
   }
   return m;
+}
+
+// The noise floor: `trials` trials of c on the plant behind `cell`; the mean
+// of max |e_j| (true, noise-free error) over the last `window` trials.
+template <typename C, typename Plant>
+double noise_floor(C& c, const Plant& plant, const DelayedNoisyCell& cell, int trials, int window) {
+  double sum = 0;
+  for (int i = 0; i < trials; ++i) {
+    const TrialRecord r = run_trial(c, plant, cell, i);
+    if (i >= trials - window) sum += max_component(r);
+  }
+  return sum / window;
 }
 
 }  // namespace ilc_test

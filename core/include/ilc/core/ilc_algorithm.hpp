@@ -229,8 +229,9 @@ struct IlcAlgorithm {
         for (int j = 1; j <= lead; ++j) e_c -= p.sample_period * d.history_.correction_velocity(k - j);
       const Vec<S, N> ed_c = p.predict_in_flight ? deadzone_error<S, N>(e_c, p.eps_f) : ed;
       // The correction terms' decreasing factor (1 without correction_decay:
-      // then the gains keep their bits).
-      const S cf = correction_factor(p, d, k + 1);
+      // then the gains keep their bits), of the row whose feed-forward this
+      // command uses: k + 1 under the one-step-ahead form, k under plain (9).
+      const S cf = correction_factor(p, d, p.one_step_ahead ? k + 1 : k);
       S f0 = cf * Kernel::f0(p.gains.velocity);
       if (p.one_step_ahead_correction != S(1)) f0 *= p.one_step_ahead_correction;
       std::array<S, N> k12 = model.correction_gains();

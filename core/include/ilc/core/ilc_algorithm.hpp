@@ -346,8 +346,11 @@ struct IlcAlgorithm {
       for (int j = 0; j < N; ++j) v[j] -= inc[r * N + j];
     }
     const auto f = ButterworthLowpass2<S>::design(p.trial_filter_hz, p.sample_period);
-    // The ends start from the mean of the first and last half period of the cutoff.
-    const int edge = static_cast<int>(S(0.5) / (p.trial_filter_hz * p.sample_period));
+    // The ends start from the mean of the first and last half period of the
+    // cutoff, at most the whole trial (limited before the conversion: a low
+    // cutoff's half period can exceed an int, and converting it is undefined).
+    const S half_period = S(0.5) / (p.trial_filter_hz * p.sample_period);
+    const int edge = half_period < S(K) ? static_cast<int>(half_period) : K;
     for (int j = 0; j < N; ++j) zero_phase_lowpass(f, inc + first * N + j, last - first + 1, N, edge);
     const auto& bounds = model.bounds();
     for (int r = first; r <= last; ++r) {

@@ -22,3 +22,8 @@ target_include_directories(test_core_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 gtest_discover_tests(test_core_no_heap PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
 ilc_core_test(test_core_real_cell test_learning_lead.cpp test_learning_signal.cpp test_in_flight_prediction.cpp
               test_correction_damping.cpp test_decreasing_gains.cpp test_desired_velocity.cpp)
+# The learning options that average measurement noise (df6418d): the zero-phase low-pass, the
+# trial filter, the joint-space signal, the one-step-ahead correction's scale, and the hashes
+# and bits they keep.
+ilc_core_test(test_core_noise_options test_zero_phase_lowpass.cpp test_trial_filter.cpp test_joint_space_signal.cpp
+              test_one_step_ahead_correction.cpp test_params_hash.cpp)

@@ -77,6 +77,50 @@ TEST(DecreasingGains, CorrectionDecayScalesTheOneStepAheadTerm) {
   }
 }
 
+// Both correction terms, (K1 + K2) e and F(0) e_delta, are scaled by
+// 1 / (1 + correction_decay n), n the count of the row whose feed-forward the
+// command uses: row k+1 under the one-step-ahead form (xdot_d_hat(k+1)), row
+// k under plain (9). Two-sample trials: rows 0 and 1 learn, row 2 does not,
+// so at sample 1 the two forms read different counts (n(1) = i, n(2) = 0).
+// G_hat = I, K1 = (0.5, 1), K2 = 3, F = 2; the single solve and the split
+// solve (correction_damping = 0) scale the same way.
+TEST(DecreasingGains, CorrectionDecayScalesBothCorrectionTerms) {
+  const double decay = 3.0;
+  const Eigen::Vector2d e0(0.1, -0.04), e1(0.2, 0.05), k12(3.5, 4.0);
+  for (const bool one_step_ahead : {true, false}) {
+    for (const double damping : {-1.0, 0.0}) {
+      auto c = schedule_controller(0.0, decay);
+      C::Params p = c->params();
+      p.k2 = 3.0;
+      p.k1 << 0.5, 1.0;
+      p.one_step_ahead = one_step_ahead;
+      p.correction_damping = damping;
+      ASSERT_EQ(c->configure(p), ilc::Status::kOk);
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector2d next1 = c->row(1).xdot_d_hat, next2 = c->row(2).xdot_d_hat;
+        ASSERT_EQ(c->begin_trial(), ilc::Status::kOk);
+        C::StepOutput o0, o1;
+        ASSERT_EQ(c->step(0, -e0, o0), ilc::Status::kOk);
+        ASSERT_EQ(c->step(1, -e1, o1), ilc::Status::kOk);
+        const double n_i = 1.0 / (1.0 + decay * i);  // rows 0, 1: i trials learned; row 2: none
+        Eigen::Vector2d u0, u1;
+        if (one_step_ahead) {  // feed-forward rows 1 and 2
+          u0 = next1 + n_i * (2.0 * dz(e0) + k12.cwiseProduct(e0));
+          u1 = next2 + 1.0 * (2.0 * dz(e1) + k12.cwiseProduct(e1));
+        } else {  // feed-forward rows 0 and 1, as just learned
+          u0 = c->row(0).xdot_d_hat + n_i * k12.cwiseProduct(e0);
+          u1 = c->row(1).xdot_d_hat + n_i * k12.cwiseProduct(e1);
+        }
+        const char* form = one_step_ahead ? "one-step-ahead" : "plain";
+        EXPECT_NEAR((o0.command - u0).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " damping " << damping << " trial " << i;
+        EXPECT_NEAR((o1.command - u1).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " damping " << damping << " trial " << i;
+        C::Summary s;
+        ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
+      }
+    }
+  }
+}
+
 TEST(DecreasingGainsRejects, BadScheduleParameters) {
   auto c = std::make_unique<C>();
   const std::uint64_t before = c->state_hash();

@@ -38,9 +38,11 @@ typename C::Params plant_params() {
 
 // Configure c on plant: desired trajectory, bounds, initial weights. A plant
 // is anything with desired(t), jacobian(t, x) and advance(t, x, u, tau) (see
-// SyntheticPlant).
+// SyntheticPlant). The input-matrix weights start at G + start |G| (-0.5:
+// the lower bounds, the paper's initialisation; 0: the true G, as a measured
+// Jacobian would give).
 template <typename C, typename Plant = SyntheticPlant>
-void setup_on_plant(C& c, const Plant& plant, const typename C::Params& p) {
+void setup_on_plant(C& c, const Plant& plant, const typename C::Params& p, double start = -0.5) {
   ASSERT_EQ(c.configure(p), ilc::Status::kOk);
   for (int k = 0; k < kTestSamples; ++k) {
     const double t = k * kTau;
@@ -53,7 +55,7 @@ void setup_on_plant(C& c, const Plant& plant, const typename C::Params& p) {
         const double gv = G(l, c2);
         lo.W_l[l](0, c2) = gv - 0.5 * std::abs(gv);
         hi.W_l[l](0, c2) = gv + 0.5 * std::abs(gv);
-        w.W_l[l](0, c2) = lo.W_l[l](0, c2);
+        w.W_l[l](0, c2) = gv + start * std::abs(gv);
       }
     }
     ASSERT_EQ(c.set_row_bounds(k, lo, hi), ilc::Status::kOk);

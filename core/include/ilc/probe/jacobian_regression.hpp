@@ -15,12 +15,14 @@
 //
 // Fixed work for a given P, no heap (Q^T Q is solved with core's fixed-loop
 // Cholesky, least_norm_solver.hpp). kRankDeficient when the poses do not
-// span the M joints (a design shrunk to nothing), kNonFiniteInput for NaN/Inf,
+// span the M joints (a design shrunk to nothing, a joint that did not move
+// or two that moved together), kNonFiniteInput for NaN/Inf,
 // kInvalidParameter for P < M + 2 (no residual degree of freedom).
 #pragma once
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "ilc/core/finite.hpp"
 #include "ilc/core/least_norm_solver.hpp"
@@ -68,6 +70,15 @@ Status fit_jacobian(const std::array<Vec<S, M>, Capacity>& q, const std::array<V
       for (int b = 0; b < M; ++b) qtq[a][b] += dq(a) * dq(b);
       for (int l = 0; l < N; ++l) qty(a, l) += dq(a) * dx(l);
     }
+  }
+  // A joint whose centred offsets are no more than the rounding of its mean
+  // (it did not move: every pose reports the same value, which the mean need
+  // not reproduce to the bit) spans nothing. The Cholesky below judges each
+  // pivot against its own diagonal, so such a column, orthogonal to the
+  // others, would pass and give J a column fitted to rounding noise.
+  for (int a = 0; a < M; ++a) {
+    const S level = S(8) * std::numeric_limits<S>::epsilon() * std::fabs(f.q_mean(a));
+    if (!(qtq[a][a] > S(poses) * level * level)) return Status::kRankDeficient;
   }
   // (Q^T Q)^-1 column by column (its diagonal gives the standard errors).
   Mat<S, M, M> inv;

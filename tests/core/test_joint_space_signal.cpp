@@ -24,15 +24,21 @@ Eigen::Matrix2d row_jacobian(int k) {
   return g;
 }
 
+// Hand parameters with the joint-space signal, F = 2 and K2 = k2.
+C::Params joint_params(double k2) {
+  C::Params p = hand_params<C>();
+  p.sample_period = kTau;
+  p.learning_signal = ilc::LearningSignal::kJointSpace;
+  p.gains.velocity.gain = 2.0;
+  p.k2 = k2;
+  return p;
+}
+
 // x_d = 0, G_hat(k) = row_jacobian(k), xdot_d_hat = 0, F = 2, K2 = 3, no damping.
 std::unique_ptr<C> joint_controller(int lead, bool one_step_ahead) {
-  C::Params p = hand_params<C>();
-  p.learning_signal = ilc::LearningSignal::kJointSpace;
-  p.sample_period = kTau;
+  C::Params p = joint_params(3.0);
   p.learning_lead = lead;
   p.one_step_ahead = one_step_ahead;
-  p.k2 = 3.0;
-  p.gains.velocity.gain = 2.0;
   auto c = std::make_unique<C>();
   EXPECT_EQ(c->configure(p), ilc::Status::kOk);
   for (int k = 0; k < c->length(); ++k) {
@@ -92,11 +98,7 @@ TEST(JointSpaceSignal, HandValuesUnderBothFormsAndLeads) {
 // With one G_hat on every row the joint-space signal is the closed-loop
 // signal: G (G^-1 e_delta(k) - G^-1 e_delta(k-1)) = e_delta(k) - e_delta(k-1).
 TEST(JointSpaceSignal, WithAConstantJacobianItIsTheClosedLoopSignal) {
-  C::Params p = hand_params<C>();
-  p.sample_period = kTau;
-  p.k2 = 3.0;
-  p.gains.velocity.gain = 2.0;
-  p.learning_signal = ilc::LearningSignal::kJointSpace;
+  C::Params p = joint_params(3.0);
   auto joint = identity_controller<C>(p, nullptr, nullptr, 0.5);
   p.learning_signal = ilc::LearningSignal::kClosedLoop;
   auto closed = identity_controller<C>(p, nullptr, nullptr, 0.5);
@@ -129,10 +131,7 @@ TEST(JointSpaceSignalRejects, NeedsTheSamplePeriod) {
 // 0.5) and no damping the solve is exact, so dq = (e_delta_1, 2 e_delta_2)
 // to the bit.
 TEST(JointSpaceSignal, StateHashCoversTheLastJointSpaceError) {
-  C::Params p = hand_params<C>();
-  p.sample_period = kTau;
-  p.learning_signal = ilc::LearningSignal::kJointSpace;
-  p.gains.velocity.gain = 2.0;
+  C::Params p = joint_params(0.0);
   auto c = identity_controller<C>(p, nullptr, nullptr, 0.5);
   p.learning_signal = ilc::LearningSignal::kClosedLoop;
   C closed;
@@ -154,11 +153,7 @@ TEST(JointSpaceSignal, StateHashCoversTheLastJointSpaceError) {
 // the rejected step, the same sample with a good measurement and the next one
 // give exactly what they give without the rejected step before them.
 TEST(JointSpaceSignalRejects, RankDeficientStepLeavesTheStateAndTheNextStepsUnchanged) {
-  C::Params p = hand_params<C>();
-  p.sample_period = kTau;
-  p.learning_signal = ilc::LearningSignal::kJointSpace;
-  p.gains.velocity.gain = 2.0;
-  p.k2 = 3.0;
+  const C::Params p = joint_params(3.0);
   auto make = [&] {
     auto c = identity_controller<C>(p);
     C::Row w = c->row(3);

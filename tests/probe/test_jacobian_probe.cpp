@@ -4,6 +4,7 @@
 // what it measures, where it goes, and how it stops.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "probe_test_support.hpp"
@@ -66,6 +67,20 @@ void design_poses(const SixProbe& probe, const CameraMap& camera, std::vector<Vm
   }
 }
 
+// The probe along the teacher's waypoints on a fresh cell, run to its end.
+struct TeacherRun {
+  CameraMap camera;
+  ilc::probe::ProbeLimits<double, kM> limits;
+  ServoCell cell;
+  SixProbe probe;
+  RunRecord run;
+  explicit TeacherRun(const ilc::probe::ProbeLimits<double, kM>& l)
+      : limits(l), cell(camera.teacher(0.0)), probe(cell.image, ilc::probe::ProbeSettings<double>{}, limits) {
+    add_teacher_waypoints(probe, camera);
+    run = run_probe(probe, cell);
+  }
+};
+
 }  // namespace
 
 // It recovers J at every waypoint: each element within 4 of its own standard
@@ -74,12 +89,10 @@ void design_poses(const SixProbe& probe, const CameraMap& camera, std::vector<Vm
 // features within 2 px. Measured: at most 2.0 standard errors, 6.3e-6 of
 // 1.5e-3 (0.4 %).
 TEST(JacobianProbe, RecoversTheJacobianAtEveryWaypoint) {
-  const CameraMap camera;
-  ServoCell cell(camera.teacher(0.0));
-  const auto limits = tight_limits(camera);
-  SixProbe probe(cell.image, ilc::probe::ProbeSettings<double>{}, limits);
-  add_teacher_waypoints(probe, camera);
-  const RunRecord run = run_probe(probe, cell);
+  const auto t = std::make_unique<TeacherRun>(tight_limits(CameraMap{}));
+  SixProbe& probe = t->probe;
+  const RunRecord& run = t->run;
+  const CameraMap& camera = t->camera;
   ASSERT_EQ(run.last, UpdateResult::kFinished) << ilc::probe::to_string(probe.failure().reason);
   EXPECT_TRUE(probe.finished());
   EXPECT_TRUE(probe.end_trial());
@@ -118,18 +131,16 @@ TEST(JacobianProbe, RecoversTheJacobianAtEveryWaypoint) {
 // they stand still to 2e-5 rad per period). The tight limits made designs
 // shrink (measured: smallest design fraction < 1), so the limits were used.
 TEST(JacobianProbe, EveryPoseStaysInsideTheJointLimitsAndTheSensorMargin) {
-  const CameraMap camera;
-  ServoCell cell(camera.teacher(0.0));
-  const auto limits = tight_limits(camera);
-  SixProbe probe(cell.image, ilc::probe::ProbeSettings<double>{}, limits);
-  add_teacher_waypoints(probe, camera);
-  const RunRecord run = run_probe(probe, cell);
+  const auto t = std::make_unique<TeacherRun>(tight_limits(CameraMap{}));
+  const SixProbe& probe = t->probe;
+  const RunRecord& run = t->run;
+  const auto& limits = t->limits;
   ASSERT_EQ(run.last, UpdateResult::kFinished);
   EXPECT_GE(limit_distance(run.joints, limits), 0.0);
   EXPECT_GE(edge_distance(run.features, limits), 0.5 * limits.margin);
   std::vector<Vm> qs;
   std::vector<Vn> xs;
-  design_poses(probe, camera, qs, xs);
+  design_poses(probe, t->camera, qs, xs);
   ASSERT_EQ(qs.size(), 16u * kWaypoints);
   EXPECT_GE(limit_distance(qs, limits), limits.joint_margin - 1e-4);
   EXPECT_GE(edge_distance(xs, limits), limits.margin);

@@ -86,8 +86,8 @@ struct TeacherRun {
 // It recovers J at every waypoint: each element within 4 of its own standard
 // errors (plus 1e-6, 0.1 px per rad) of the true J at the fit's centre, and
 // within 1 % of the largest element; the fitted centre shows the teacher's
-// features within 2 px. Measured: at most 2.0 standard errors, 6.3e-6 of
-// 1.5e-3 (0.4 %).
+// features within 2 px. Measured: at most 2.2 standard errors, 8.1e-6 of
+// 1.5e-3 (0.5 %).
 TEST(JacobianProbe, RecoversTheJacobianAtEveryWaypoint) {
   const auto t = std::make_unique<TeacherRun>(tight_limits(CameraMap{}));
   SixProbe& probe = t->probe;
@@ -170,7 +170,7 @@ Vm pose_with_feature(const CameraMap& camera, Vm q, int i, double value) {
 // the margin: no design fits there, the waypoint is skipped (not measured,
 // nothing unsafe visited) and the probe goes on to the others. Going there
 // it keeps the margin up to center_tolerance (JacobianProbe::center_reached: a
-// pose near x_d may lie that far inside it); measured: 206 um from the edge
+// pose near x_d may lie that far inside it); measured: 205.7 um from the edge
 // at the closest, the margin being 200 um.
 TEST(JacobianProbe, AWaypointAtTheSensorEdgeIsSkipped) {
   const CameraMap camera;

@@ -77,8 +77,8 @@ TEST(JointMove, SetPointsAddUpToTheDisplacementWithinTheLimits) {
   EXPECT_EQ(planned, 300);
 }
 
-// The probe's typical move (0.06 rad at 0.5 rad/s and 5 rad/s^2, 20 ms): a
-// triangle of about ten periods; a long move (2 rad) reaches the velocity
+// A move between design poses (0.06 rad at 0.5 rad/s and 5 rad/s^2, 20 ms):
+// a triangle of about ten periods, as joint_move.hpp says; a long move (2 rad) reaches the velocity
 // limit (the plan is not needlessly slow: within 5 % of it).
 TEST(JointMove, TypicalAndLongMoves) {
   Move m;

@@ -229,8 +229,9 @@ struct IlcAlgorithm {
         for (int j = 1; j <= lead; ++j) e_c -= p.sample_period * d.history_.correction_velocity(k - j);
       const Vec<S, N> ed_c = p.predict_in_flight ? deadzone_error<S, N>(e_c, p.eps_f) : ed;
       // The correction terms' decreasing factor (1 without correction_decay:
-      // then the gains keep their bits).
-      const S cf = correction_factor(p, d, k + 1);
+      // then the gains keep their bits), of the row whose feed-forward this
+      // command uses: k + 1 under the one-step-ahead form, k under plain (9).
+      const S cf = correction_factor(p, d, p.one_step_ahead ? k + 1 : k);
       S f0 = cf * Kernel::f0(p.gains.velocity);
       if (p.one_step_ahead_correction != S(1)) f0 *= p.one_step_ahead_correction;
       std::array<S, N> k12 = model.correction_gains();
@@ -345,8 +346,11 @@ struct IlcAlgorithm {
       for (int j = 0; j < N; ++j) v[j] -= inc[r * N + j];
     }
     const auto f = ButterworthLowpass2<S>::design(p.trial_filter_hz, p.sample_period);
-    // The ends start from the mean of the first and last half period of the cutoff.
-    const int edge = static_cast<int>(S(0.5) / (p.trial_filter_hz * p.sample_period));
+    // The ends start from the mean of the first and last half period of the
+    // cutoff, at most the whole trial (limited before the conversion: a low
+    // cutoff's half period can exceed an int, and converting it is undefined).
+    const S half_period = S(0.5) / (p.trial_filter_hz * p.sample_period);
+    const int edge = half_period < S(K) ? static_cast<int>(half_period) : K;
     for (int j = 0; j < N; ++j) zero_phase_lowpass(f, inc + first * N + j, last - first + 1, N, edge);
     const auto& bounds = model.bounds();
     for (int r = first; r <= last; ++r) {

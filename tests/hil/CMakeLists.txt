@@ -23,6 +23,16 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
     set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
   endforeach()
 
+  # The probe over the bus on a cell with no world node (tools/experiment/real-cell.conf):
+  # ilc-train --can vcan0 --reset drives --probe FILE measures the Jacobian through the
+  # drives and the camera only, then trains from it; equal to ilc-demo --reset drives --probe.
+  add_test(NAME hil.vcan.probe_through_drives
+    COMMAND ${CMAKE_COMMAND} -E env ILC_HIL_PROBE=1
+            bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_training.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+            ${CMAKE_CURRENT_BINARY_DIR}/vcan_probe_through_drives ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/tools/experiment/real-cell.conf 2 drives --timeout 700)
+  set_tests_properties(hil.vcan.probe_through_drives PROPERTIES LABELS "hil;vm" TIMEOUT 800 RUN_SERIAL TRUE)
+
   # Teach over the bus: ilc-sim plays the teacher, ilc-train --record-demo records it
   # over vcan0, ilc-train --demo trains from the file (2 trials, one VM boot).
   add_test(NAME hil.vcan.record_then_train

@@ -50,10 +50,12 @@ wait "$cpid" || true
 cp "$capture" "$work/vcan.log"
 rm -f "$capture"
 
-# A cell started with another configuration (image noise) must be noticed.
+# A cell started with another configuration (the camera 2.25 m away instead of
+# 1.685 m: another image of the same start, whatever the configuration's noise)
+# must be noticed.
 if [ "$rc" -eq 0 ]; then
   # shellcheck disable=SC2086
-  "$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --noise-px 0.5 --quiet &
+  "$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --set sim.camera_distance=2.25 --quiet &
   spid=$!
   pids=("$spid")
   mrc=0

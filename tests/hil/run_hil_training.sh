@@ -16,6 +16,13 @@
 # ilc-demo --reset drives. The candump checks then also require that no world
 # node and no trial control appear on the bus.
 #
+# With ILC_HIL_PROBE=1 (environment) both runs first measure the Jacobian
+# (--probe: the loopback reference with ilc-demo, the vcan run with ilc-train
+# over the bus, with RESET = drives and no world node on it): the probe's
+# files must be equal too, and probe.txt's robot time (ilc-train's has no truth:
+# on a cell without a world node it cannot know it is simulated), and candump's
+# capture is of the probe and the trials.
+#
 # Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -46,11 +53,16 @@ mkdir -p "$work"
 cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
 run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}")
+demo_probe=()
+if [ -n "${ILC_HIL_PROBE:-}" ]; then
+  demo_probe=(--probe "$work/loopback_probe.csv")
+  run_args+=(--probe "$work/vcan_probe.csv")
+fi
 
 echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
 "$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet "${demo_reset[@]}" \
-  --out "$work/loopback" --log "$work/loopback.log" > "$work/loopback.out"
+  --out "$work/loopback" --log "$work/loopback.log" ${demo_probe[@]+"${demo_probe[@]}"} > "$work/loopback.out"
 "$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/loopback.log"
 
 echo "== vcan: ilc-sim + ilc-train as two processes"
@@ -95,6 +107,17 @@ for f in "$work"/loopback/trials.csv "$work"/loopback/errors_*.csv "$work"/loopb
     status=1
   fi
 done
+if [ -n "${ILC_HIL_PROBE:-}" ]; then
+  cmp -s "$work/loopback_probe.csv" "$work/vcan_probe.csv" || { echo "FAIL: the probe's files differ between loopback and vcan"; status=1; }
+  # ilc-train on a cell without a world node cannot know it is simulated: its
+  # probe.txt has no truth; the robot time and the waypoints must be the same.
+  for pattern in '^robot time' '^cycles moving' '^waypoints skipped'; do
+    a=$(grep "$pattern" "$work/loopback/probe.txt") b=$(grep "$pattern" "$work/vcan/probe.txt")
+    [ -n "$a" ] && [ "$a" = "$b" ] || { echo "FAIL: probe.txt differs: '$a' / '$b'"; status=1; }
+  done
+  grep -q 'needs the simulator' "$work/vcan/probe.txt" || { echo "FAIL: ilc-train's probe.txt does not say what needs the simulator"; status=1; }
+  grep '^robot time' "$work/vcan/probe.txt" || true
+fi
 [ -s "$work/vcan/trials.csv" ] || { echo "FAIL: no trials.csv from the vcan run"; status=1; }
 rows=$(($(wc -l < "$work/vcan/trials.csv") - 1))
 [ "$rows" -eq $((2 * trials)) ] || { echo "FAIL: $rows trial rows, expected $((2 * trials))"; status=1; }

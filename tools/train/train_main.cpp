@@ -7,6 +7,8 @@
 #include <sys/prctl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "ilc/canopen/cell_hardware.hpp"
 #include "ilc/canopen/describe.hpp"
@@ -355,20 +358,38 @@ int main(int argc, char** argv) {
         }
         return fail(probe.failure, 1);
       }
-      ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
-      // A real cell has no truth: then the report says which figures need the simulator.
-      const bool simulated = world_node || loopback;
-      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), simulated ? &reference.demonstration() : nullptr,
-                                    simulated ? &reference.model() : nullptr);
+      // What follows the measurement - the bounds table and its file, the
+      // report (against the truth in simulation: 251 eigen-decompositions),
+      // the controllers' O(K) configuration from it - takes tens of ms here
+      // and more on a slow machine. It runs on a thread of its own while this
+      // one keeps serving the bus: the network waits in pre-operational, the
+      // master's heartbeat goes on, and the first trial starts the network again.
+      hardware.shut_down();
+      std::atomic<bool> prepared{false};
+      int prepare_result = 0;
+      std::exception_ptr prepare_error;
+      std::thread preparing([&] {
+        try {
+          ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
+          // A real cell has no truth: then the report says which figures need the simulator.
+          const bool simulated = world_node || loopback;
+          probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(),
+                                        simulated ? &reference.demonstration() : nullptr,
+                                        simulated ? &reference.model() : nullptr);
+          prepare_result = make_runner();
+        } catch (...) {
+          prepare_error = std::current_exception();
+        }
+        prepared = true;
+      });
+      while (!prepared) hardware.idle_for(ilc::loop::milliseconds(5));
+      preparing.join();
+      if (prepare_error) std::rethrow_exception(prepare_error);
+      if (prepare_result != 0) return prepare_result;
       if (!quiet)
         std::printf("ilc-train: the probe measured the Jacobian at %d waypoints in %llu cycles (%.1f s of robot time); wrote %s\n",
                     probe.probe->waypoint_count(), static_cast<unsigned long long>(probe.cycles),
                     probe.cycles * probe.period_s, probe_path.c_str());
-      // The controllers' O(K) configuration would keep the loop from serving
-      // the bus: the network waits in pre-operational meanwhile, and the
-      // first trial starts it again.
-      hardware.shut_down();
-      if (const int e = make_runner(); e != 0) return e;
     }
     ie::ExperimentRunner& run = *runner;
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());

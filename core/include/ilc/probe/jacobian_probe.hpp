@@ -98,6 +98,7 @@ struct ProbeSettings {
   int guide_frames = 4;
   S center_tolerance = S(1e-5);  // [m] (1 px of 10 um)
   S max_step = S(0.25);          // [rad] the largest joint change of one step (the teacher's 0.3 s is below)
+  S edge_guard = S(5e-5);        // [m] (5 px) how far inside the margin the steps aim (aim())
   S period = S(0.02);         // [s]
   S solver_damping = S(1e-9);  // of the Gauss-Newton step to the next waypoint
 };
@@ -379,10 +380,25 @@ class JacobianProbe {
     return step_towards(fit.q_mean, fit.intercept);
   }
 
+  // Where the steps aim: the current waypoint's x_d, each coordinate pulled
+  // inside the margin by edge_guard. A teacher may come as close as the
+  // margin; a step whose model is wrong would overshoot beyond it, and near
+  // the edge the steps approach from the inside instead (the centre then
+  // lies up to edge_guard from the teacher's image).
+  Vec<S, N> aim() const noexcept {
+    Vec<S, N> t = waypoints_[static_cast<std::size_t>(current_)].desired;
+    for (int i = 0; i < N; ++i) {
+      const S inner = half(i) - limits_.margin - settings_.edge_guard;
+      if (t(i) > inner) t(i) = inner;
+      if (t(i) < -inner) t(i) = -inner;
+    }
+    return t;
+  }
+
   // One Gauss-Newton step from q (where the features are x) towards the
-  // current waypoint's x_d, then go there and measure (kCenter).
+  // current waypoint's aim(), then go there and measure (kCenter).
   bool step_towards(const Vec<S, M>& q, const Vec<S, N>& x) noexcept {
-    const Vec<S, N> r = waypoints_[static_cast<std::size_t>(current_)].desired - x;
+    const Vec<S, N> r = aim() - x;
     // Levenberg-Marquardt: the damping grows tenfold until no joint moves by
     // more than max_step. A direction the camera barely sees (the arm's
     // redundancy around the depth axis) would otherwise take a step of
@@ -443,7 +459,7 @@ class JacobianProbe {
   // teacher close to the edge) is skipped: its rows are interpolated from
   // its neighbours, and nothing unsafe is visited.
   bool center_reached(const Vec<S, M>& q, const Vec<S, N>& x) noexcept {
-    const Vec<S, N> r = waypoints_[static_cast<std::size_t>(current_)].desired - x;
+    const Vec<S, N> r = aim() - x;
     for (int i = 0; i < N; ++i)
       if (std::fabs(x(i)) > half(i) - limits_.margin + settings_.center_tolerance) return fail_feature(i, x(i));
     const S residual = r.cwiseAbs().maxCoeff();
@@ -528,6 +544,7 @@ class JacobianProbe {
           center(j) > limits_.joint_upper(j) - limits_.joint_margin) {
         design_fits_ = false;
         failure_.joint = j;
+        failure_.value = center(j);
         return fail_bool(ProbeFailure::kJointLimit);
       }
     }

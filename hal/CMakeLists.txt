@@ -26,7 +26,9 @@ set(ILC_HAL_SOURCES
   src/canopen/pdo_collector.cpp
   src/canopen/master.cpp
   src/canopen/drive_slave.cpp
-  src/canopen/camera_slave.cpp)
+  src/canopen/camera_slave.cpp
+  src/canopen/sdo_server.cpp
+  src/canopen/sdo_client.cpp)
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(ILC_HAL_HOSTED OFF)
 else()

@@ -10,6 +10,11 @@ add_executable(test_canopen_nodes test_canopen_nodes.cpp)
 target_link_libraries(test_canopen_nodes PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
 gtest_discover_tests(test_canopen_nodes TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
+# The SDO layer: dictionary checks, server and client, every abort path.
+add_executable(test_sdo test_sdo.cpp)
+target_link_libraries(test_sdo PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
+gtest_discover_tests(test_sdo TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
+
 add_executable(test_canopen_cell test_canopen_cell.cpp test_log_check.cpp)
 target_link_libraries(test_canopen_cell PRIVATE ilc_experiment ilc::timing GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,6 +18,8 @@ std::string_view to_string(MessageKind k) {
     case MessageKind::CameraFeaturesFd: return "CameraFeaturesFd";
     case MessageKind::TrialControl: return "TrialControl";
     case MessageKind::TrialStatus: return "TrialStatus";
+    case MessageKind::SdoRequest: return "SdoRequest";
+    case MessageKind::SdoResponse: return "SdoResponse";
   }
   return "Unknown";
 }
@@ -41,6 +43,8 @@ MessageId identify(const CanFrame& f) {
   }
   if (id == dict::kCobTrialControl) return {MessageKind::TrialControl, dict::kWorldNode, 0};
   if (id == dict::kCobTrialStatus) return {MessageKind::TrialStatus, dict::kWorldNode, 0};
+  if (function == dict::kCobSdoRequestBase) return {MessageKind::SdoRequest, node, 0};
+  if (function == dict::kCobSdoResponseBase) return {MessageKind::SdoResponse, node, 0};
   if (dict::is_drive_node(node)) {
     if (function == dict::kCobRpdo1Base) return {MessageKind::DriveSetpoint, node, 0};
     if (function == dict::kCobTpdo1Base) return {MessageKind::DriveFeedback, node, 0};

@@ -89,7 +89,7 @@ struct Fixture : ::testing::Test {
   hal::StaticMedium<64, 2> medium{{"client", "server"}};
   TestValues values;
   co::ObjectDictionary od{kEntries, values};
-  co::SdoServer server{kNode, od, milliseconds(100)};
+  co::SdoServer server{kNode, milliseconds(100)};
   co::Transmitter client_tx{medium.endpoint(0)};
   co::Transmitter server_tx{medium.endpoint(1)};
   co::SdoClient client{milliseconds(100)};
@@ -104,7 +104,7 @@ struct Fixture : ::testing::Test {
   void serve() {
     hal::ReceivedFrame rx;
     while (medium.endpoint(1).receive(rx, 0) == hal::Status::kOk) {
-      if (rx.frame.id() == 0x600 + kNode) server.on_request(rx, server_tx);
+      if (rx.frame.id() == 0x600 + kNode) server.on_request(rx, od, server_tx);
     }
   }
   std::vector<Bytes> answers() {
@@ -342,7 +342,7 @@ TEST_F(Fixture, MalformedFramesAreCountedNotAnswered) {
   EXPECT_TRUE(request(upload_request(0x1017, 0), 0).empty());
   EXPECT_EQ(server.counters().malformed, 2U);
   const auto rtr = hal::CanFrame::remote(0x600 + kNode, 8).value();
-  server.on_request({rtr, 0}, server_tx);
+  server.on_request({rtr, 0}, od, server_tx);
   EXPECT_EQ(server.counters().malformed, 3U);
   EXPECT_TRUE(answers().empty());
 }

@@ -315,6 +315,8 @@ bool decode_frame(const CanFrame& f, SyncCounter expected_sync, std::string& mes
       s = emcy_signals(r.value());
       return true;
     }
+    case MessageKind::SdoRequest:
+    case MessageKind::SdoResponse: why = "an SDO frame (configuration, not in the DBC)"; return false;
     case MessageKind::Unknown: break;
   }
   why = "not a dictionary message";

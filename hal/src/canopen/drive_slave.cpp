@@ -1,29 +1,55 @@
 #include "ilc/canopen/drive_slave.hpp"
 
+#include <cmath>
+
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/emcy_codec.hpp"
 
 namespace ilc::canopen {
 
 namespace sw = hal::dict::statusword;
+namespace cw = cia402::controlword;
 
 namespace {
 // The drive's own supervision faults: generic + communication (0x11).
 constexpr std::uint8_t kCommunicationFault =
     hal::dict::error_register::kGeneric | hal::dict::error_register::kCommunication;
+constexpr Nanos kMs = hal::milliseconds(1);
+
+std::int32_t to_raw(double v, double resolution) {
+  const double r = std::round(v / resolution);
+  if (!(r < 2147483647.0)) return 2147483647;  // the actual values are reported, never refused
+  if (!(r > -2147483648.0)) return -2147483647 - 1;
+  return static_cast<std::int32_t>(r);
+}
 }  // namespace
 
 DriveSlave::DriveSlave(std::uint8_t node, const DriveSlaveConfig& config) noexcept
-    : nmt_(node, config.heartbeat_period), config_(config) {}
+    : nmt_(node, config.heartbeat_period), built_(config), config_(config), sdo_(node) {
+  power_.reset();
+}
+
+void DriveSlave::reset_communication() noexcept {
+  config_.heartbeat_period = built_.heartbeat_period;
+  config_.master_heartbeat_timeout = built_.master_heartbeat_timeout;
+  config_.rpdo_timeout = built_.rpdo_timeout;
+  nmt_.set_heartbeat_period(config_.heartbeat_period);
+  sdo_.reset();
+}
 
 void DriveSlave::reset_application() noexcept {
+  reset_communication();
+  config_ = built_;
   have_sync_ = false;
   have_pending_ = false;
   held_velocity_ = 0.0;
-  enabled_ = false;
+  power_.reset();
   halted_ = false;
   clamped_ = false;
-  fault_reset_bit_ = false;
+  controlword_ = 0;
+  mode_ = drive_od::kModeCyclicSynchronousVelocity;
+  interpolation_value_ = 20;
+  interpolation_index_ = -3;
   fault_code_ = 0;
   rpdo_deadline_ = hal::kNever;
   master_watched_ = false;
@@ -32,7 +58,11 @@ void DriveSlave::reset_application() noexcept {
 
 void DriveSlave::on_left_operational() noexcept {
   have_pending_ = false;
-  enabled_ = false;
+  if (!power_.faulted()) {
+    // Disable voltage, without touching the fault reset's edge memory: a fault
+    // stays until a fault reset, whose edge counts from the last set-point.
+    power_.reset_keeping_edge();
+  }
   halted_ = false;
   rpdo_deadline_ = hal::kNever;
 }
@@ -59,8 +89,12 @@ void DriveSlave::on_setpoint(const hal::ReceivedFrame& rx) noexcept {
   pending_ = sp.value();
   have_pending_ = true;
   ++counters_.setpoints_accepted;
+  setpoint_counter_ = rx.frame[4];
+  setpoint_control_ = rx.frame[5];
   const hal::DriveControl& c = sp.value().control;
-  rpdo_deadline_ = (c.enable && !c.halt) ? hal::add_saturating(rx.timestamp, config_.rpdo_timeout) : hal::kNever;
+  rpdo_deadline_ = (c.enable && !c.halt && config_.rpdo_timeout > 0)
+                       ? hal::add_saturating(rx.timestamp, config_.rpdo_timeout)
+                       : hal::kNever;
 }
 
 void DriveSlave::on_master_heartbeat(Nanos at) noexcept {
@@ -70,17 +104,31 @@ void DriveSlave::on_master_heartbeat(Nanos at) noexcept {
   master_lost_ = false;
 }
 
-void DriveSlave::take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept {
-  const hal::DriveControl& c = sp.control;
-  if (c.fault_reset && !fault_reset_bit_ && faulted()) {  // CiA 402: acts on the rising edge
+void DriveSlave::apply_controlword(std::uint16_t word, Transmitter& tx) noexcept {
+  controlword_ = word;
+  if (power_.apply(word)) {  // a fault reset (rising edge of bit 7 while in Fault)
     fault_code_ = 0;
     ++counters_.fault_resets;
     send_emcy(hal::dict::emcy_code::kErrorReset, 0, tx);
   }
-  fault_reset_bit_ = c.fault_reset;
+  halted_ = (word & cw::kHalt) != 0;
+}
+
+void DriveSlave::take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept {
+  const hal::DriveControl& c = sp.control;
+  // The control byte as a controlword: enable -> enable operation (passing
+  // Ready to switch on at once, as the layout has no separate shutdown step).
+  const std::uint16_t common = static_cast<std::uint16_t>((c.fault_reset ? cw::kFaultReset : 0) | (c.halt ? cw::kHalt : 0));
+  if (c.enable) {
+    apply_controlword(common | cw::kCmdEnableOperation, tx);
+    if (power_.state() == cia402::PowerState::kSwitchOnDisabled) {
+      apply_controlword(common | cw::kCmdShutdown, tx);
+      apply_controlword(common | cw::kCmdEnableOperation, tx);
+    }
+  } else {
+    apply_controlword(common | cw::kCmdDisableVoltage, tx);
+  }
   if (c.trial_reset) clamped_ = false;  // trial-local state: the last trial's warning
-  enabled_ = c.enable;
-  halted_ = c.halt;
   held_velocity_ = sp.target_velocity;
   ++counters_.setpoints_applied;
 }
@@ -97,24 +145,27 @@ double DriveSlave::on_sync(hal::SyncCounter counter, Nanos now, Transmitter& tx)
 }
 
 double DriveSlave::commanded_velocity() const noexcept {
-  if (!nmt_.operational() || !enabled_ || halted_ || faulted()) return 0.0;
+  if (!nmt_.operational() || !power_.operation_enabled() || halted_ || faulted()) return 0.0;
   return held_velocity_;
 }
 
 std::uint8_t DriveSlave::statusword() const noexcept {
   if (faulted()) return sw::kFault | sw::kVoltageEnabled;  // 0x18
-  std::uint8_t s = 0;
-  if (enabled_) {
-    s = sw::kReadyToSwitchOn | sw::kSwitchedOn | sw::kOperationEnabled | sw::kVoltageEnabled | sw::kQuickStop;  // 0x37
-  } else {
-    s = sw::kSwitchOnDisabled | sw::kVoltageEnabled;  // 0x50
-  }
+  auto s = static_cast<std::uint8_t>(power_.statusword());  // 0x37 enabled, 0x50 disabled, 0x17 quick stop, ...
   if (clamped_) s |= sw::kWarning;
   return s;
 }
 
+std::uint16_t DriveSlave::statusword_object() const noexcept {
+  return static_cast<std::uint16_t>(statusword() | cia402::statusword::kRemote);
+}
+
 void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double velocity, Transmitter& tx) noexcept {
   if (!nmt_.operational()) return;
+  position_raw_ = to_raw(position, hal::dict::kPositionResolution);
+  velocity_raw_ = to_raw(velocity, hal::dict::kTargetVelocityResolution);
+  velocity_pdo_raw_ = to_raw(velocity, hal::dict::kVelocityActualResolution);
+  feedback_counter_ = counter.value();
   const auto frame = hal::encode_drive_feedback(node(), {position, velocity, statusword(), counter});
   if (!frame) {  // |q| > 100 rad or |qdot| > 32 rad/s cannot be reported; the master times out and says so
     ++counters_.feedback_encode_failures;
@@ -123,30 +174,48 @@ void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double
   if (tx.send(frame.value()) == hal::Status::kOk) ++counters_.feedback_sent;
 }
 
+void DriveSlave::on_master_lost(Transmitter& tx) noexcept {
+  // CiA 301: the heartbeat consumer's event is an EMCY; CiA 402 0x6007: the reaction.
+  switch (config_.abort_connection) {
+    case drive_od::kAbortFault:
+      ++counters_.heartbeat_faults;
+      enter_fault(hal::dict::emcy_code::kHeartbeatLost, kCommunicationFault, tx);
+      return;
+    case drive_od::kAbortDisableVoltage:
+      apply_controlword(cw::kCmdDisableVoltage, tx);
+      break;
+    case drive_od::kAbortQuickStop:
+      apply_controlword(cw::kCmdQuickStop, tx);
+      break;
+    default: break;  // no action: the drive goes on with its last set-point
+  }
+  send_emcy(hal::dict::emcy_code::kHeartbeatLost, hal::dict::error_register::kCommunication, tx);
+}
+
 Nanos DriveSlave::process(Nanos now, Transmitter& tx) noexcept {
   if (now > rpdo_deadline_) {
     rpdo_deadline_ = hal::kNever;
-    if (nmt_.operational() && enabled_ && !halted_ && !faulted()) {
+    if (nmt_.operational() && power_.operation_enabled() && !halted_ && !faulted()) {
       ++counters_.rpdo_timeouts;
       enter_fault(hal::dict::emcy_code::kRpdoTimeout, kCommunicationFault, tx);
     }
   }
-  if (master_watched_ && !master_lost_ && now - master_last_ > config_.master_heartbeat_timeout) {
+  if (master_watched_ && !master_lost_ && config_.master_heartbeat_timeout > 0 &&
+      now - master_last_ > config_.master_heartbeat_timeout) {
     master_lost_ = true;
-    if (nmt_.operational() && !faulted()) {
-      ++counters_.heartbeat_faults;
-      enter_fault(hal::dict::emcy_code::kHeartbeatLost, kCommunicationFault, tx);
-    }
+    if (nmt_.operational() && !faulted()) on_master_lost(tx);
   }
+  (void)sdo_.process(now, tx);
   return next_timer();
 }
 
 Nanos DriveSlave::next_timer() const noexcept {
   Nanos t = rpdo_deadline_ == hal::kNever ? hal::kNever : hal::add_saturating(rpdo_deadline_, 1);
-  if (master_watched_ && !master_lost_) {
+  if (master_watched_ && !master_lost_ && config_.master_heartbeat_timeout > 0) {
     const Nanos m = hal::add_saturating(hal::add_saturating(master_last_, config_.master_heartbeat_timeout), 1);
     if (m < t) t = m;
   }
+  if (sdo_.next_timer() < t) t = sdo_.next_timer();
   return t;
 }
 
@@ -157,6 +226,7 @@ void DriveSlave::report_fault(std::uint16_t code, std::uint8_t error_register, T
 
 void DriveSlave::enter_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept {
   fault_code_ = code;
+  power_.fault();
   have_pending_ = false;
   rpdo_deadline_ = hal::kNever;
   send_emcy(code, error_register, tx);
@@ -170,6 +240,120 @@ void DriveSlave::send_emcy(std::uint16_t code, std::uint8_t error_register, Tran
   e.error_register = error_register;
   const auto frame = hal::encode_emcy(e);
   if (frame) (void)tx.send(frame.value());
+}
+
+// --------------------------------------------------------------- the dictionary
+
+void DriveSlave::on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept {
+  if (!nmt_.sdo_allowed()) {
+    ++counters_.sdo_refused;
+    return;
+  }
+  ObjectDictionary od = dictionary();
+  sdo_tx_ = &tx;
+  sdo_.on_request(rx, od, tx);
+  sdo_tx_ = nullptr;
+}
+
+void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept {
+  const std::uint8_t error_register = faulted() ? kCommunicationFault : 0;
+  if (read_communication_object(e, out, drive_od::kIdentity, node(), error_register, config_.heartbeat_period)) return;
+  auto mapping_entry = [&](std::span<const std::uint32_t> m) {
+    encode_integer(e.sub == 0 ? static_cast<std::int64_t>(m.size()) : static_cast<std::int64_t>(m[e.sub - 1]), out);
+  };
+  switch (e.index) {
+    case 0x1005: encode_integer(hal::dict::kCobSync, out); return;
+    case 0x1016:
+      if (e.sub == 0) {
+        encode_integer(1, out);
+      } else {
+        const std::int64_t ms = config_.master_heartbeat_timeout / kMs;
+        encode_integer(ms == 0 ? 0 : (std::int64_t{hal::dict::kMasterNode} << 16 | ms), out);
+      }
+      return;
+    case 0x1019: encode_integer(hal::dict::kSyncCounterMax, out); return;
+    case 0x1400:
+      if (e.sub == 0) encode_integer(5, out);
+      if (e.sub == 1) encode_integer(hal::dict::drive_setpoint_cob(node()), out);
+      if (e.sub == 2) encode_integer(1, out);  // synchronous: takes effect at the next SYNC
+      if (e.sub == 5) encode_integer(config_.rpdo_timeout / kMs, out);
+      return;
+    case 0x1600: mapping_entry(drive_od::kRpdo1Mapping); return;
+    case 0x1800:
+      if (e.sub == 0) encode_integer(2, out);
+      if (e.sub == 1) encode_integer(hal::dict::drive_feedback_cob(node()), out);
+      if (e.sub == 2) encode_integer(1, out);  // after every SYNC
+      return;
+    case 0x1A00: mapping_entry(drive_od::kTpdo1Mapping); return;
+    case 0x2000:
+      if (e.sub == 0) encode_integer(2, out);
+      if (e.sub == 1) encode_integer(setpoint_counter_, out);
+      if (e.sub == 2) encode_integer(setpoint_control_, out);
+      return;
+    case 0x2001:
+      if (e.sub == 0) encode_integer(3, out);
+      if (e.sub == 1) encode_integer(velocity_pdo_raw_, out);
+      if (e.sub == 2) encode_integer(statusword(), out);
+      if (e.sub == 3) encode_integer(feedback_counter_, out);
+      return;
+    case 0x6007: encode_integer(config_.abort_connection, out); return;
+    case 0x603F: encode_integer(fault_code_, out); return;
+    case 0x6040: encode_integer(controlword_, out); return;
+    case 0x6041: encode_integer(statusword_object(), out); return;
+    case 0x6060:
+    case 0x6061: encode_integer(mode_, out); return;
+    case 0x6064: encode_integer(position_raw_, out); return;
+    case 0x606C: encode_integer(velocity_raw_, out); return;
+    case 0x60C2:
+      if (e.sub == 0) encode_integer(2, out);
+      if (e.sub == 1) encode_integer(interpolation_value_, out);
+      if (e.sub == 2) encode_integer(interpolation_index_, out);
+      return;
+    case 0x60FF: encode_integer(to_raw(held_velocity_, hal::dict::kTargetVelocityResolution), out); return;
+    case 0x6502: encode_integer(drive_od::kSupportedModes, out); return;
+    default: return;
+  }
+}
+
+SdoAbort DriveSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept {
+  const std::int64_t v = decode_integer(e.type, value);
+  switch (e.index) {
+    case 0x1016: {
+      // Only the master's heartbeat is consumed (node 0x7F), or none (0).
+      const auto producer = static_cast<std::uint8_t>((v >> 16) & 0xFF);
+      const std::int64_t ms = v & 0xFFFF;
+      if (v != 0 && (producer != hal::dict::kMasterNode || ms == 0)) return SdoAbort::kInvalidValue;
+      config_.master_heartbeat_timeout = ms * kMs;
+      master_lost_ = false;
+      return SdoAbort::kNone;
+    }
+    case 0x1017:
+      config_.heartbeat_period = v * kMs;
+      nmt_.set_heartbeat_period(config_.heartbeat_period);
+      return SdoAbort::kNone;
+    case 0x1400:  // sub 5 (the only writable sub-index)
+      config_.rpdo_timeout = v * kMs;
+      if (config_.rpdo_timeout == 0) rpdo_deadline_ = hal::kNever;
+      return SdoAbort::kNone;
+    case 0x6007: config_.abort_connection = static_cast<std::int16_t>(v); return SdoAbort::kNone;
+    case 0x6040:
+      if (sdo_tx_ == nullptr) return SdoAbort::kGeneralError;
+      apply_controlword(static_cast<std::uint16_t>(v), *sdo_tx_);
+      return SdoAbort::kNone;
+    case 0x6060:
+      if (v != drive_od::kModeCyclicSynchronousVelocity) return SdoAbort::kInvalidValue;  // 0x6502: CSV only
+      mode_ = static_cast<std::int8_t>(v);
+      return SdoAbort::kNone;
+    case 0x60C2:
+      if (e.sub == 1) interpolation_value_ = static_cast<std::uint8_t>(v);
+      if (e.sub == 2) interpolation_index_ = static_cast<std::int8_t>(v);
+      return SdoAbort::kNone;
+    case 0x60FF:
+      // Held like a set-point's velocity: the commanded velocity from the next SYNC on.
+      held_velocity_ = static_cast<double>(v) * hal::dict::kTargetVelocityResolution;
+      return SdoAbort::kNone;
+    default: return SdoAbort::kReadOnly;
+  }
 }
 
 }  // namespace ilc::canopen

@@ -80,6 +80,12 @@ class Checker {
         ++r_.trial_status;
         if (!hal::decode_trial_status(f)) undecodable(f, line, "trial status");
         break;
+      case hal::MessageKind::SdoRequest:
+      case hal::MessageKind::SdoResponse:
+        // Configuration at bring-up (docs/can.md, "Boot-up"): always 8 bytes.
+        ++r_.sdo;
+        if (f.size() != 8 || f.is_remote() || f.is_fd()) undecodable(f, line, "SDO");
+        break;
       case hal::MessageKind::Unknown:
         ++r_.unknown_frames;
         problem(line, "frame " + hex3(f.id()) + " is not in the dictionary");
@@ -300,10 +306,10 @@ std::string LogCheckReport::summary() const {
                 replies, replies_wrong_sync, replies_duplicate, setpoints, setpoints_wrong_sync, setpoints_duplicate);
   s += b;
   std::snprintf(b, sizeof b,
-                "NMT %zu, trial control %zu, trial status %zu, EMCY %zu (%zu errors), undecodable %zu, unknown %zu, "
-                "error frames %zu, timestamps backwards %zu\n",
-                nmt, trial_control, trial_status, emcy, emcy_errors, undecodable_frames, unknown_frames, error_frames,
-                timestamps_backwards);
+                "NMT %zu, trial control %zu, trial status %zu, SDO %zu, EMCY %zu (%zu errors), undecodable %zu, "
+                "unknown %zu, error frames %zu, timestamps backwards %zu\n",
+                nmt, trial_control, trial_status, sdo, emcy, emcy_errors, undecodable_frames, unknown_frames,
+                error_frames, timestamps_backwards);
   s += b;
   s += "heartbeats:";
   for (std::uint8_t n : kHeartbeatNodes) {

@@ -16,7 +16,7 @@ void SdoServer::abort(std::uint16_t index, std::uint8_t sub, SdoAbort code, Tran
   (void)tx.send(sdo::abort_frame(sdo::response_cob(node_), index, sub, code));
 }
 
-void SdoServer::on_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept {
+void SdoServer::on_request(const hal::ReceivedFrame& rx, ObjectDictionary& od, Transmitter& tx) noexcept {
   if (!sdo::is_sdo_frame(rx.frame, sdo::request_cob(node_))) {
     ++counters_.malformed;
     return;
@@ -25,9 +25,9 @@ void SdoServer::on_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexce
   now_ = rx.timestamp;
   const sdo::Bytes b = sdo::bytes_of(rx.frame);
   switch (sdo::command_of(b[0])) {
-    case sdo::ccs::kInitiateDownload: initiate_download(b, tx); return;
-    case sdo::ccs::kDownloadSegment: download_segment(b, tx); return;
-    case sdo::ccs::kInitiateUpload: initiate_upload(b, tx); return;
+    case sdo::ccs::kInitiateDownload: initiate_download(b, od, tx); return;
+    case sdo::ccs::kDownloadSegment: download_segment(b, od, tx); return;
+    case sdo::ccs::kInitiateUpload: initiate_upload(b, od, tx); return;
     case sdo::ccs::kUploadSegment: upload_segment(b, tx); return;
     case sdo::ccs::kAbort:
       // The client gave up: drop the transfer, answer nothing (CiA 301: an abort is not confirmed).
@@ -41,21 +41,21 @@ void SdoServer::on_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexce
   }
 }
 
-void SdoServer::initiate_download(const sdo::Bytes& b, Transmitter& tx) noexcept {
+void SdoServer::initiate_download(const sdo::Bytes& b, ObjectDictionary& od, Transmitter& tx) noexcept {
   // A new initiate replaces a transfer in progress (the client started over).
   state_ = State::kIdle;
   deadline_ = hal::kNever;
   const std::uint16_t index = sdo::index_of(b);
   const std::uint8_t sub = b[3];
   SdoAbort why = SdoAbort::kNone;
-  const std::size_t entry_size = dictionary_.writable_size(index, sub, why);
+  const std::size_t entry_size = od.writable_size(index, sub, why);
   if (entry_size == 0) return abort(index, sub, why, tx);
   const bool size_indicated = (b[0] & sdo::kSizeIndicated) != 0;
   if ((b[0] & sdo::kExpedited) != 0) {
     // Size not indicated: the object's own size (at most the 4 bytes there are).
     const std::size_t n = size_indicated ? sdo::kExpeditedMax - ((b[0] >> 2) & 0x03U)
                                          : std::min(entry_size, sdo::kExpeditedMax);
-    const SdoAbort a = dictionary_.download(index, sub, std::span<const std::uint8_t>(b.data() + 4, n));
+    const SdoAbort a = od.download(index, sub, std::span<const std::uint8_t>(b.data() + 4, n));
     if (a != SdoAbort::kNone) return abort(index, sub, a, tx);
     ++counters_.downloads;
   } else {
@@ -76,7 +76,7 @@ void SdoServer::initiate_download(const sdo::Bytes& b, Transmitter& tx) noexcept
   respond(r, tx);
 }
 
-void SdoServer::download_segment(const sdo::Bytes& b, Transmitter& tx) noexcept {
+void SdoServer::download_segment(const sdo::Bytes& b, ObjectDictionary& od, Transmitter& tx) noexcept {
   if (state_ != State::kDownloading) return abort(index_, sub_, SdoAbort::kCommandSpecifierInvalid, tx);
   const bool toggle = (b[0] & sdo::kToggle) != 0;
   if (toggle != toggle_) return abort(index_, sub_, SdoAbort::kToggleBitNotAlternated, tx);
@@ -87,7 +87,7 @@ void SdoServer::download_segment(const sdo::Bytes& b, Transmitter& tx) noexcept 
   const bool last = (b[0] & sdo::kLastSegment) != 0;
   if (last) {
     if (done_ != size_) return abort(index_, sub_, SdoAbort::kLengthTooLow, tx);
-    const SdoAbort a = dictionary_.download(index_, sub_, std::span<const std::uint8_t>(buffer_.data(), done_));
+    const SdoAbort a = od.download(index_, sub_, std::span<const std::uint8_t>(buffer_.data(), done_));
     if (a != SdoAbort::kNone) return abort(index_, sub_, a, tx);
     ++counters_.downloads;
     state_ = State::kIdle;
@@ -101,13 +101,13 @@ void SdoServer::download_segment(const sdo::Bytes& b, Transmitter& tx) noexcept 
   toggle_ = !toggle_;
 }
 
-void SdoServer::initiate_upload(const sdo::Bytes& b, Transmitter& tx) noexcept {
+void SdoServer::initiate_upload(const sdo::Bytes& b, const ObjectDictionary& od, Transmitter& tx) noexcept {
   state_ = State::kIdle;
   deadline_ = hal::kNever;
   const std::uint16_t index = sdo::index_of(b);
   const std::uint8_t sub = b[3];
   std::size_t size = 0;
-  const SdoAbort a = dictionary_.upload(index, sub, buffer_, size);
+  const SdoAbort a = od.upload(index, sub, buffer_, size);
   if (a != SdoAbort::kNone) return abort(index, sub, a, tx);
   sdo::Bytes r{};
   sdo::put_multiplexer(r, index, sub);
@@ -157,7 +157,7 @@ Nanos SdoServer::process(Nanos now, Transmitter& tx) noexcept {
     ++counters_.timeouts;
     abort(index_, sub_, SdoAbort::kProtocolTimedOut, tx);
   }
-  return state_ == State::kIdle ? hal::kNever : hal::add_saturating(deadline_, 1);
+  return next_timer();
 }
 
 }  // namespace ilc::canopen

@@ -7,12 +7,19 @@
 // (+-8.388607 mm on the sensor); a point that cannot be carried is sent as
 // (0, 0) and not valid, so the master learns it was lost. PDOs only in
 // Operational. The camera does not supervise the master.
+// Its object dictionary (camera_dictionary.hpp) is served by an SDO server in
+// PreOperational and Operational: 0x1017 is writable; the last points sent
+// can be read from 0x2100 + p. NMT reset node and reset communication restore
+// 0x1017 to the configuration.
 #pragma once
 
 #include <array>
 #include <cstdint>
 
+#include "ilc/canopen/camera_dictionary.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
+#include "ilc/canopen/object_dictionary.hpp"
+#include "ilc/canopen/sdo_server.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/camera_codec.hpp"
 
@@ -22,14 +29,16 @@ struct CameraCounters {
   std::uint64_t frames_sent = 0;
   std::uint64_t points_invalid = 0;   // not measured, not finite, or beyond the codec's range
   std::uint64_t encode_failures = 0;  // FD frame could not be built (not on an FD bus)
+  std::uint64_t sdo_refused = 0;      // SDO requests outside PreOperational / Operational
 };
 
-class CameraSlave {
+class CameraSlave final : private ObjectValues {
  public:
   static constexpr std::size_t kCoordinates = 2 * hal::dict::kCameraPointCount;  // u1, v1, ..., u4, v4 [m]
 
   CameraSlave(Nanos heartbeat_period, bool use_fd) noexcept
-      : nmt_(hal::dict::kCameraNode, heartbeat_period), use_fd_(use_fd) {}
+      : nmt_(hal::dict::kCameraNode, heartbeat_period), built_heartbeat_(heartbeat_period), use_fd_(use_fd),
+        sdo_(hal::dict::kCameraNode) {}
 
   NmtSlave& nmt() noexcept { return nmt_; }
   [[nodiscard]] const NmtSlave& nmt() const noexcept { return nmt_; }
@@ -37,12 +46,31 @@ class CameraSlave {
   void publish(const std::array<double, kCoordinates>& features, bool measured, hal::SyncCounter counter,
                Transmitter& tx) noexcept;
 
+  // NMT reset node or reset communication: 0x1017 back to the configuration.
+  void reset_communication() noexcept {
+    nmt_.set_heartbeat_period(built_heartbeat_);
+    sdo_.reset();
+  }
+  // An SDO request (0x610), served from the camera's dictionary.
+  void on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept;
+  [[nodiscard]] ObjectDictionary dictionary() noexcept { return ObjectDictionary(camera_od::kTable, *this); }
+  [[nodiscard]] const SdoServer& sdo() const noexcept { return sdo_; }
+  Nanos process(Nanos now, Transmitter& tx) noexcept { return sdo_.process(now, tx); }
+  [[nodiscard]] Nanos next_timer() const noexcept { return sdo_.next_timer(); }
+
   [[nodiscard]] const CameraCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool uses_fd() const noexcept { return use_fd_; }
 
  private:
+  void read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept override;
+  SdoAbort write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept override;
+
   NmtSlave nmt_;
+  Nanos built_heartbeat_;
   bool use_fd_;
+  SdoServer sdo_;
+  // The last classic point frames' payloads (0x2100 + p).
+  std::array<std::array<std::uint8_t, hal::dict::kCameraPointDlc>, hal::dict::kCameraPointCount> last_points_{};
   CameraCounters counters_{};
 };
 

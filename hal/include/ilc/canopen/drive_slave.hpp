@@ -23,13 +23,30 @@
 //    warning = the velocity was clamped in the last period).
 //  - Outside Operational: zero velocity, no PDOs; leaving Operational disables
 //    the drive (it needs an enabling set-point again) and stops the RPDO timeout.
+//  - Power: the CiA 402 state machine (cia402_power_state.hpp). The control
+//    byte of the project's set-point layout is read as a controlword: enable 1
+//    is "enable operation" (from Switch on disabled through Ready to switch on
+//    at once), enable 0 "disable voltage", halt bit 8, fault reset bit 7. An
+//    SDO write of the controlword 0x6040 runs the same machine step by step.
+//  - Object dictionary (drive_dictionary.hpp) served by an SDO server in
+//    PreOperational and Operational: heartbeat producer time 0x1017, master
+//    consumer time 0x1016, RPDO timeout 0x1400:5, abort connection option
+//    code 0x6007 (what a lost master does: 0 nothing but the EMCY, 1 fault,
+//    2 disable voltage, 3 quick stop), mode 0x6060 (9, cyclic synchronous
+//    velocity, only), 0x60C2, 0x60FF; the actual values 0x6041, 0x6064, 0x606C.
+//    NMT reset node restores every object to the configuration it was built
+//    with, reset communication the 0x1000-0x1FFF ones (CiA 301).
 // The motion itself is the owner's (a simulated arm, a motor): the drive
 // decides the velocity it commands (on_sync) and reports what it is told.
 #pragma once
 
 #include <cstdint>
 
+#include "ilc/canopen/cia402_power_state.hpp"
+#include "ilc/canopen/drive_dictionary.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
+#include "ilc/canopen/object_dictionary.hpp"
+#include "ilc/canopen/sdo_server.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
@@ -38,9 +55,10 @@
 namespace ilc::canopen {
 
 struct DriveSlaveConfig {
-  Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;
-  Nanos master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
-  Nanos rpdo_timeout = hal::dict::kRpdoTimeout;
+  Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;            // 0x1017
+  Nanos master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;   // 0x1016:1 (0 = not supervised)
+  Nanos rpdo_timeout = hal::dict::kRpdoTimeout;                    // 0x1400:5 (0 = off)
+  std::int16_t abort_connection = drive_od::kAbortFault;           // 0x6007
 };
 
 struct DriveCounters {
@@ -56,9 +74,10 @@ struct DriveCounters {
   std::uint64_t heartbeat_faults = 0;
   std::uint64_t fault_resets = 0;
   std::uint64_t master_heartbeats = 0;
+  std::uint64_t sdo_refused = 0;             // SDO requests outside PreOperational / Operational
 };
 
-class DriveSlave {
+class DriveSlave final : private ObjectValues {
  public:
   DriveSlave(std::uint8_t node, const DriveSlaveConfig& config) noexcept;
 
@@ -67,8 +86,17 @@ class DriveSlave {
   [[nodiscard]] const NmtSlave& nmt() const noexcept { return nmt_; }
 
   // Application reset (NMT reset node, start-up): disabled, no fault, nothing
-  // latched, master supervision restarts with the next master heartbeat.
+  // latched, master supervision restarts with the next master heartbeat;
+  // every object back to the configuration (a communication reset included).
   void reset_application() noexcept;
+  // Communication reset (NMT reset communication): the 0x1000-0x1FFF objects
+  // back to the configuration; the drive's state and its fault stay.
+  void reset_communication() noexcept;
+
+  // An SDO request (0x600 + node), served from the drive's dictionary.
+  void on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept;
+  [[nodiscard]] ObjectDictionary dictionary() noexcept { return ObjectDictionary(drive_od::kTable, *this); }
+  [[nodiscard]] const SdoServer& sdo() const noexcept { return sdo_; }
 
   // NMT moved the node out of Operational (to PreOperational or Stopped): the
   // drive disables (statusword 0x50), drops a latched set-point and stops its
@@ -96,29 +124,51 @@ class DriveSlave {
   [[nodiscard]] Nanos next_timer() const noexcept;
 
   [[nodiscard]] double commanded_velocity() const noexcept;
-  [[nodiscard]] bool enabled() const noexcept { return enabled_; }
+  [[nodiscard]] bool enabled() const noexcept { return power_.operation_enabled(); }
+  [[nodiscard]] cia402::PowerState power_state() const noexcept { return power_.state(); }
   [[nodiscard]] bool halted() const noexcept { return halted_; }
   [[nodiscard]] bool faulted() const noexcept { return fault_code_ != 0; }
   [[nodiscard]] std::uint16_t fault_code() const noexcept { return fault_code_; }
+  // Statusword bits 0-7 as the feedback PDO carries them.
   [[nodiscard]] std::uint8_t statusword() const noexcept;
+  // The whole statusword 0x6041 (bit 9 remote: the drive follows the network).
+  [[nodiscard]] std::uint16_t statusword_object() const noexcept;
+  [[nodiscard]] const DriveSlaveConfig& config() const noexcept { return config_; }
   [[nodiscard]] const DriveCounters& counters() const noexcept { return counters_; }
 
  private:
   void enter_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept;
+  void apply_controlword(std::uint16_t cw, Transmitter& tx) noexcept;
+  void on_master_lost(Transmitter& tx) noexcept;
+  // ObjectValues: the dictionary's values.
+  void read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept override;
+  SdoAbort write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept override;
 
   NmtSlave nmt_;
-  DriveSlaveConfig config_;
+  DriveSlaveConfig built_;   // what resets restore
+  DriveSlaveConfig config_;  // in force (SDO writes change it)
+  SdoServer sdo_;
+  cia402::PowerStateMachine power_;
+  Transmitter* sdo_tx_ = nullptr;  // the transmitter of the SDO request being served (a controlword write may send EMCY)
   bool have_sync_ = false;
   hal::SyncCounter last_sync_{};
   bool have_pending_ = false;
   hal::DriveSetpoint pending_{};
   double held_velocity_ = 0.0;
-  bool enabled_ = false;
   bool halted_ = false;
+  std::uint16_t controlword_ = 0;     // 0x6040 as last applied
+  std::int8_t mode_ = drive_od::kModeCyclicSynchronousVelocity;  // 0x6060
+  std::uint8_t interpolation_value_ = 20;  // 0x60C2: 20 x 10^-3 s, the SYNC period
+  std::int8_t interpolation_index_ = -3;
+  std::int32_t position_raw_ = 0;       // 0x6064, the last feedback [1e-6 rad]
+  std::int32_t velocity_raw_ = 0;       // 0x606C, the last feedback [1e-6 rad/s]
+  std::int32_t velocity_pdo_raw_ = 0;   // 0x2001:1, the same in the feedback PDO's 1e-3 rad/s
+  std::uint8_t setpoint_counter_ = 0;   // 0x2000: the last accepted set-point's counter and control byte
+  std::uint8_t setpoint_control_ = 0;
+  std::uint8_t feedback_counter_ = 0;   // 0x2001:3
   bool clamped_ = false;
-  bool fault_reset_bit_ = false;  // the last control byte's fault reset bit (edge detection)
   std::uint16_t fault_code_ = 0;  // 0 = no fault
   Nanos rpdo_deadline_ = hal::kNever;
   bool master_watched_ = false;   // a master heartbeat has been received since the reset

@@ -2,7 +2,8 @@
 // when the node (re)initialises, then the node's NMT state every period on a
 // fixed grid. After a stall longer than a period the grid restarts instead of
 // sending a burst of late heartbeats. Used by the master (node 0x7F) and by
-// every slave (nmt_slave.hpp).
+// every slave (nmt_slave.hpp). A period of 0 (0x1017 = 0) produces the
+// boot-up message only.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,14 @@ class HeartbeatProducer {
     next_ = hal::kNever;
   }
 
+  // A new producer time (an SDO write of 0x1017): the next heartbeat is due
+  // one new period after the last one sent (at once if that has passed).
+  void set_period(Nanos period) noexcept {
+    period_ = period;
+    if (!running_ || boot_up_pending_) return;
+    next_ = period_ > 0 ? hal::add_saturating(last_, period_) : hal::kNever;
+  }
+
   // The frame to send at `now` if one is due: the boot-up message first, then
   // `state`. Advances the schedule; the caller sends the frame.
   bool due(Nanos now, hal::dict::NmtState state, hal::CanFrame& out) noexcept {
@@ -40,8 +49,13 @@ class HeartbeatProducer {
     const auto frame = hal::encode_heartbeat({node_, reported});
     if (!frame) return false;  // node ids come from the dictionary: cannot fail
     boot_up_pending_ = false;
-    next_ = hal::add_saturating(next_, period_);
-    if (next_ <= now) next_ = hal::add_saturating(now, period_);
+    last_ = now;
+    if (period_ <= 0) {
+      next_ = hal::kNever;
+    } else {
+      next_ = hal::add_saturating(next_, period_);
+      if (next_ <= now) next_ = hal::add_saturating(now, period_);
+    }
     out = frame.value();
     ++sent_;
     return true;
@@ -60,6 +74,7 @@ class HeartbeatProducer {
   bool running_ = false;
   bool boot_up_pending_ = false;
   Nanos next_ = hal::kNever;
+  Nanos last_ = 0;  // when the last heartbeat (or boot-up) was sent
   std::uint64_t sent_ = 0;
 };
 

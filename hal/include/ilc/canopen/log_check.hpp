@@ -63,6 +63,7 @@ struct LogCheckReport {
   std::size_t nmt = 0;
   std::size_t trial_control = 0;
   std::size_t trial_status = 0;
+  std::size_t sdo = 0;          // SDO requests and responses (the master's configuration at bring-up)
   std::size_t emcy = 0;
   std::size_t emcy_errors = 0;  // EMCY other than 0x0000 error reset
   std::size_t timestamps_backwards = 0;

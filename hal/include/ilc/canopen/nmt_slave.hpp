@@ -4,7 +4,7 @@
 // and Stopped; ResetNode / ResetCommunication go back to Initialising from any
 // state, and the node's owner resets what the command covers, then calls
 // boot() again (a new boot-up message). PDOs only in Operational; EMCY in
-// PreOperational and Operational.
+// PreOperational and Operational; SDO too.
 #pragma once
 
 #include <cstdint>
@@ -72,6 +72,11 @@ class NmtSlave {
   [[nodiscard]] bool emcy_allowed() const noexcept {
     return !initialising_ && state_ != hal::dict::NmtState::Stopped;
   }
+  // SDO is served in PreOperational and Operational (CiA 301), as EMCY.
+  [[nodiscard]] bool sdo_allowed() const noexcept { return emcy_allowed(); }
+  // The producer heartbeat time (object 0x1017), from the next heartbeat on.
+  void set_heartbeat_period(Nanos period) noexcept { heartbeat_.set_period(period); }
+  [[nodiscard]] Nanos heartbeat_period() const noexcept { return heartbeat_.period(); }
   [[nodiscard]] std::uint8_t node() const noexcept { return heartbeat_.node(); }
 
  private:

@@ -9,6 +9,7 @@
 // table allows (a mode it does not support, a change in the wrong state).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -27,6 +28,7 @@ enum class DataType : std::uint16_t {
   kUnsigned16 = 0x0006,
   kUnsigned32 = 0x0007,
   kVisibleString = 0x0009,
+  kInteger24 = 0x0010,
 };
 
 enum class Access : std::uint8_t {
@@ -39,7 +41,8 @@ enum class Access : std::uint8_t {
 [[nodiscard]] constexpr bool readable(Access a) noexcept { return a != Access::kWriteOnly; }
 [[nodiscard]] constexpr bool writable(Access a) noexcept { return a == Access::kWriteOnly || a == Access::kReadWrite; }
 [[nodiscard]] constexpr bool is_signed(DataType t) noexcept {
-  return t == DataType::kInteger8 || t == DataType::kInteger16 || t == DataType::kInteger32;
+  return t == DataType::kInteger8 || t == DataType::kInteger16 || t == DataType::kInteger24 ||
+         t == DataType::kInteger32;
 }
 [[nodiscard]] constexpr bool is_integer(DataType t) noexcept { return t != DataType::kVisibleString; }
 

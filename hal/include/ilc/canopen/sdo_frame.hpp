@@ -13,11 +13,12 @@
 
 #include "ilc/canopen/sdo_abort.hpp"
 #include "ilc/hal/can_frame.hpp"
+#include "ilc/hal/dictionary.hpp"
 
 namespace ilc::canopen::sdo {
 
-inline constexpr std::uint16_t kCobRequestBase = 0x600;   // client -> server (rx of the server)
-inline constexpr std::uint16_t kCobResponseBase = 0x580;  // server -> client
+inline constexpr std::uint16_t kCobRequestBase = hal::dict::kCobSdoRequestBase;    // client -> server (0x600)
+inline constexpr std::uint16_t kCobResponseBase = hal::dict::kCobSdoResponseBase;  // server -> client (0x580)
 inline constexpr std::size_t kFrameSize = 8;
 inline constexpr std::size_t kSegmentData = 7;
 inline constexpr std::size_t kExpeditedMax = 4;

@@ -1,6 +1,8 @@
 // An SDO server (CiA 301) over a node's object dictionary: expedited and
 // segmented upload and download, one transfer at a time, non-blocking.
-// Requests come in through on_request() (0x600 + node), responses and aborts
+// Requests come in through on_request() (0x600 + node) with the dictionary to
+// serve (the owner's: the server keeps no reference, so its owner stays
+// copyable), responses and aborts
 // go out through the Transmitter (0x580 + node); process(now) ends a segmented
 // transfer whose next segment is overdue with abort 0x05040000.
 //
@@ -39,13 +41,15 @@ class SdoServer {
  public:
   static constexpr Nanos kDefaultTimeout = hal::milliseconds(500);
 
-  SdoServer(std::uint8_t node, ObjectDictionary& dictionary, Nanos timeout = kDefaultTimeout) noexcept
-      : node_(node), dictionary_(dictionary), timeout_(timeout) {}
+  explicit SdoServer(std::uint8_t node, Nanos timeout = kDefaultTimeout) noexcept : node_(node), timeout_(timeout) {}
 
-  // A frame on 0x600 + node at rx.timestamp.
-  void on_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept;
+  // A frame on 0x600 + node at rx.timestamp, served from `od`.
+  void on_request(const hal::ReceivedFrame& rx, ObjectDictionary& od, Transmitter& tx) noexcept;
   // Ends an overdue segmented transfer. Returns the next instant to look (kNever if idle).
   Nanos process(Nanos now, Transmitter& tx) noexcept;
+  [[nodiscard]] Nanos next_timer() const noexcept {
+    return state_ == State::kIdle ? hal::kNever : hal::add_saturating(deadline_, 1);
+  }
   // Drops a transfer in progress without a frame (NMT reset of the node).
   void reset() noexcept { state_ = State::kIdle; }
 
@@ -53,20 +57,18 @@ class SdoServer {
   [[nodiscard]] bool busy() const noexcept { return state_ != State::kIdle; }
   [[nodiscard]] SdoAbort last_abort() const noexcept { return last_abort_; }
   [[nodiscard]] const SdoServerCounters& counters() const noexcept { return counters_; }
-  [[nodiscard]] ObjectDictionary& dictionary() noexcept { return dictionary_; }
 
  private:
   enum class State : std::uint8_t { kIdle, kDownloading, kUploading };
 
-  void initiate_download(const sdo::Bytes& b, Transmitter& tx) noexcept;
-  void download_segment(const sdo::Bytes& b, Transmitter& tx) noexcept;
-  void initiate_upload(const sdo::Bytes& b, Transmitter& tx) noexcept;
+  void initiate_download(const sdo::Bytes& b, ObjectDictionary& od, Transmitter& tx) noexcept;
+  void download_segment(const sdo::Bytes& b, ObjectDictionary& od, Transmitter& tx) noexcept;
+  void initiate_upload(const sdo::Bytes& b, const ObjectDictionary& od, Transmitter& tx) noexcept;
   void upload_segment(const sdo::Bytes& b, Transmitter& tx) noexcept;
   void abort(std::uint16_t index, std::uint8_t sub, SdoAbort code, Transmitter& tx) noexcept;
   void respond(const sdo::Bytes& b, Transmitter& tx) noexcept;
 
   std::uint8_t node_;
-  ObjectDictionary& dictionary_;
   Nanos timeout_;
   State state_ = State::kIdle;
   std::uint16_t index_ = 0;

@@ -66,6 +66,8 @@ inline constexpr std::uint16_t kCobTpdo3Base = 0x380;
 inline constexpr std::uint16_t kCobRpdo3Base = 0x400;
 inline constexpr std::uint16_t kCobTpdo4Base = 0x480;
 inline constexpr std::uint16_t kCobRpdo4Base = 0x500;
+inline constexpr std::uint16_t kCobSdoResponseBase = 0x580;  // SDO server -> client (CiA 301 default channel)
+inline constexpr std::uint16_t kCobSdoRequestBase = 0x600;   // SDO client -> server
 inline constexpr std::uint16_t kCobHeartbeatBase = 0x700;
 inline constexpr std::array<std::uint16_t, 4> kCobTpdoBases{kCobTpdo1Base, kCobTpdo2Base, kCobTpdo3Base, kCobTpdo4Base};
 

@@ -22,6 +22,8 @@ enum class MessageKind : std::uint8_t {
   CameraFeaturesFd,  // FD frame on 0x190
   TrialControl,
   TrialStatus,
+  SdoRequest,   // client -> server, 0x600 + node (node = the server)
+  SdoResponse,  // server -> client, 0x580 + node
 };
 [[nodiscard]] std::string_view to_string(MessageKind k);
 

@@ -31,6 +31,8 @@
 //
 // NMT reset node resets each node's application: the drives forget set-points
 // and faults, the world node goes Idle and resets the plant to trial 0's start.
+// The drives and the camera serve their object dictionaries over SDO
+// (0x600 + node); the world node has none.
 #pragma once
 
 #include <array>
@@ -121,6 +123,15 @@ class SimulatedCell {
           ++counters_.frames_ignored;
         }
         break;
+      case hal::MessageKind::SdoRequest:
+        if (hal::dict::is_drive_node(id.node)) {
+          drives_[hal::dict::joint_of(id.node)].on_sdo_request(rx, tx_);
+        } else if (id.node == hal::dict::kCameraNode) {
+          camera_.on_sdo_request(rx, tx_);
+        } else {
+          ++counters_.frames_ignored;
+        }
+        break;
       case hal::MessageKind::TrialControl:
         if (config_.world_node) {
           on_trial_control(rx);
@@ -156,6 +167,7 @@ class SimulatedCell {
   Nanos process(Nanos now) noexcept {
     watch_controller();
     for (canopen::DriveSlave& d : drives_) (void)d.process(now, tx_);
+    (void)camera_.process(now, tx_);
     hal::CanFrame hb;
     for (canopen::DriveSlave& d : drives_)
       if (d.nmt().heartbeat_due(now, hb)) (void)tx_.send(hb);
@@ -166,6 +178,7 @@ class SimulatedCell {
 
   [[nodiscard]] Nanos next_timer() const noexcept {
     Nanos t = camera_.nmt().next_heartbeat();
+    if (camera_.next_timer() < t) t = camera_.next_timer();
     for (const canopen::DriveSlave& d : drives_) {
       if (d.next_timer() < t) t = d.next_timer();
       if (d.nmt().next_heartbeat() < t) t = d.nmt().next_heartbeat();
@@ -244,6 +257,7 @@ class SimulatedCell {
   // ---- state ------------------------------------------------------------
 
   [[nodiscard]] const canopen::DriveSlave& drive(std::size_t joint) const noexcept { return drives_[joint]; }
+  [[nodiscard]] canopen::DriveSlave& drive(std::size_t joint) noexcept { return drives_[joint]; }
   [[nodiscard]] const canopen::CameraSlave& camera() const noexcept { return camera_; }
   [[nodiscard]] const canopen::NmtSlave& world_node() const noexcept { return world_; }
   [[nodiscard]] hal::dict::TrialState trial_state() const noexcept { return trial_state_; }
@@ -291,11 +305,14 @@ class SimulatedCell {
       const canopen::NmtEffect e = d.nmt().apply(m.value());
       if (e == canopen::NmtEffect::kStateChanged && !d.nmt().operational()) d.on_left_operational();
       if (e == canopen::NmtEffect::kResetApplication) d.reset_application();
+      if (e == canopen::NmtEffect::kResetCommunication) d.reset_communication();
       if (e == canopen::NmtEffect::kResetApplication || e == canopen::NmtEffect::kResetCommunication) d.nmt().boot(now);
     }
     const canopen::NmtEffect c = camera_.nmt().apply(m.value());
-    if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication)
+    if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication) {
+      camera_.reset_communication();
       camera_.nmt().boot(now);
+    }
     if (config_.world_node) {
       const canopen::NmtEffect w = world_.apply(m.value());
       if (w == canopen::NmtEffect::kResetApplication) reset_world_node();

@@ -1,0 +1,111 @@
+// The object dictionary of a joint drive (nodes 1..6) as a table: what an SDO
+// client can read and write, and what hal/eds/ilc_servo_drive.eds describes
+// (tests/canopen/check_eds.py checks the two against each other both ways).
+// The values are the drive's (drive_slave.hpp). Units are the project's, not
+// a factor group: positions 1e-6 rad, velocities 1e-6 rad/s (0x60FF, 0x606C),
+// so no 0x608F/0x6091/0x6092 objects.
+//
+// The PDO objects describe the project's set-point and feedback layout
+// (docs/can.md, "The bus contract"), which carries the SYNC counter and a
+// control byte in manufacturer objects 0x2000 / 0x2001; the mapping is fixed
+// (const): this drive cannot be remapped.
+#pragma once
+
+#include <array>
+
+#include "ilc/canopen/communication_objects.hpp"
+#include "ilc/canopen/object_dictionary.hpp"
+
+namespace ilc::canopen {
+
+namespace drive_od {
+// CiA 402 device type: profile 402 (0x0192), additional information 0x0002 (servo drive).
+inline constexpr std::uint32_t kDeviceType = 0x00020192;
+inline constexpr char kName[] = "ilc-servo joint drive";
+inline constexpr std::uint32_t kProductCode = 0x00000001;
+inline constexpr std::uint32_t kRevision = 0x00010000;
+// 0x6502 supported drive modes: bit 8, cyclic synchronous velocity.
+inline constexpr std::uint32_t kSupportedModes = 0x00000100;
+inline constexpr std::int8_t kModeCyclicSynchronousVelocity = 9;
+// 0x6007 abort connection option codes.
+inline constexpr std::int16_t kAbortNoAction = 0;
+inline constexpr std::int16_t kAbortFault = 1;
+inline constexpr std::int16_t kAbortDisableVoltage = 2;
+inline constexpr std::int16_t kAbortQuickStop = 3;
+
+inline constexpr SlaveIdentity kIdentity{kDeviceType, kName, sizeof(kName) - 1, 0, kProductCode, kRevision};
+
+using od::u32_const;
+using od::u8_const;
+constexpr ObjectEntry ro_pdo(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size, const char* name) {
+  return {index, sub, t, Access::kReadOnly, true, size, 0, 0, name};
+}
+
+inline constexpr std::array<ObjectEntry, 50> kTable{{
+    od::kDeviceType,
+    od::kErrorRegister,
+    u32_const(0x1005, 0, "COB-ID SYNC"),
+    od::device_name(sizeof(kName) - 1),
+    od::kCobIdEmcy,
+    u8_const(0x1016, 0, "Highest sub-index supported"),
+    // Consumer heartbeat time: node id in bits 16-23, ms in bits 0-15; the master 0x7F only, or 0 (off).
+    {0x1016, 1, DataType::kUnsigned32, Access::kReadWrite, false, 4, 0, 0x00FFFFFF, "Consumer heartbeat time"},
+    od::kProducerHeartbeat,
+    od::kIdentityCount,
+    od::kVendorId,
+    od::kProductCode,
+    od::kRevision,
+    od::kSerial,
+    u8_const(0x1019, 0, "Synchronous counter overflow value"),
+    u8_const(0x1400, 0, "Highest sub-index supported"),
+    u32_const(0x1400, 1, "COB-ID used by RPDO"),
+    u8_const(0x1400, 2, "Transmission type"),
+    // The RPDO timeout (CiA 301 event timer of an RPDO: deadline monitoring), ms; 0 = off.
+    {0x1400, 5, DataType::kUnsigned16, Access::kReadWrite, false, 2, 0, 0xFFFF, "Event timer"},
+    u8_const(0x1600, 0, "Number of mapped objects"),
+    u32_const(0x1600, 1, "Mapped object 1"),
+    u32_const(0x1600, 2, "Mapped object 2"),
+    u32_const(0x1600, 3, "Mapped object 3"),
+    u8_const(0x1800, 0, "Highest sub-index supported"),
+    u32_const(0x1800, 1, "COB-ID used by TPDO"),
+    u8_const(0x1800, 2, "Transmission type"),
+    u8_const(0x1A00, 0, "Number of mapped objects"),
+    u32_const(0x1A00, 1, "Mapped object 1"),
+    u32_const(0x1A00, 2, "Mapped object 2"),
+    u32_const(0x1A00, 3, "Mapped object 3"),
+    u32_const(0x1A00, 4, "Mapped object 4"),
+    u8_const(0x2000, 0, "Highest sub-index supported"),
+    ro_pdo(0x2000, 1, DataType::kUnsigned8, 1, "Set-point SYNC counter"),
+    ro_pdo(0x2000, 2, DataType::kUnsigned8, 1, "Set-point control byte"),
+    u8_const(0x2001, 0, "Highest sub-index supported"),
+    ro_pdo(0x2001, 1, DataType::kInteger16, 2, "Velocity actual (1e-3 rad/s)"),
+    ro_pdo(0x2001, 2, DataType::kUnsigned8, 1, "Statusword bits 0-7"),
+    ro_pdo(0x2001, 3, DataType::kUnsigned8, 1, "Feedback SYNC counter"),
+    {0x6007, 0, DataType::kInteger16, Access::kReadWrite, false, 2, 0, 3, "Abort connection option code"},
+    {0x603F, 0, DataType::kUnsigned16, Access::kReadOnly, false, 2, 0, 0xFFFF, "Error code"},
+    {0x6040, 0, DataType::kUnsigned16, Access::kReadWrite, true, 2, 0, 0xFFFF, "Controlword"},
+    ro_pdo(0x6041, 0, DataType::kUnsigned16, 2, "Statusword"),
+    {0x6060, 0, DataType::kInteger8, Access::kReadWrite, false, 1, -128, 127, "Modes of operation"},
+    {0x6061, 0, DataType::kInteger8, Access::kReadOnly, false, 1, -128, 127, "Modes of operation display"},
+    ro_pdo(0x6064, 0, DataType::kInteger32, 4, "Position actual value (1e-6 rad)"),
+    ro_pdo(0x606C, 0, DataType::kInteger32, 4, "Velocity actual value (1e-6 rad/s)"),
+    u8_const(0x60C2, 0, "Highest sub-index supported"),
+    {0x60C2, 1, DataType::kUnsigned8, Access::kReadWrite, false, 1, 0, 255, "Interpolation time period value"},
+    {0x60C2, 2, DataType::kInteger8, Access::kReadWrite, false, 1, -128, 63, "Interpolation time index"},
+    {0x60FF, 0, DataType::kInteger32, Access::kReadWrite, true, 4, -32'000'000, 32'000'000,
+     "Target velocity (1e-6 rad/s)"},
+    u32_const(0x6502, 0, "Supported drive modes"),
+}};
+static_assert(od::sorted(kTable), "the drive's dictionary is sorted by index and sub-index");
+
+// PDO mapping entries: index << 16 | sub-index << 8 | bit length.
+constexpr std::uint32_t mapping(std::uint16_t index, std::uint8_t sub, std::uint8_t bits) {
+  return static_cast<std::uint32_t>(index) << 16 | static_cast<std::uint32_t>(sub) << 8 | bits;
+}
+inline constexpr std::array<std::uint32_t, 3> kRpdo1Mapping{mapping(0x60FF, 0, 32), mapping(0x2000, 1, 8),
+                                                            mapping(0x2000, 2, 8)};
+inline constexpr std::array<std::uint32_t, 4> kTpdo1Mapping{mapping(0x6064, 0, 32), mapping(0x2001, 1, 16),
+                                                            mapping(0x2001, 2, 8), mapping(0x2001, 3, 8)};
+}  // namespace drive_od
+
+}  // namespace ilc::canopen

@@ -1,0 +1,439 @@
+// The CiA 402 drive and the camera as SDO servers: the power state machine
+// transition by transition, the drive's dictionary (identity, mode, heartbeat
+// times, RPDO timeout, 0x6007 reactions to a lost master, the controlword),
+// resets restoring the configuration, and the camera's dictionary. Expected
+// values come from CiA 301 / 402, not from the code under test.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ilc/canopen/camera_slave.hpp"
+#include "ilc/canopen/cia402_power_state.hpp"
+#include "ilc/canopen/drive_slave.hpp"
+#include "ilc/canopen/sdo_client.hpp"
+#include "ilc/hal/emcy_codec.hpp"
+#include "ilc/hal/static_bus.hpp"
+#include "ilc/hal/sync_codec.hpp"
+
+namespace co = ilc::canopen;
+namespace hal = ilc::hal;
+namespace dict = ilc::hal::dict;
+using co::cia402::PowerState;
+using co::SdoAbort;
+using hal::milliseconds;
+using hal::Nanos;
+
+namespace {
+hal::SyncCounter sc(std::uint8_t c) { return hal::SyncCounter::from_raw(c).value(); }
+}  // namespace
+
+// ------------------------------------------------------------------ the power state machine
+
+TEST(Cia402PowerStateMachine, EveryTransitionOfTheStandard) {
+  co::cia402::PowerStateMachine m;
+  EXPECT_EQ(m.state(), PowerState::kNotReadyToSwitchOn);
+  m.reset();  // 1: initialisation done
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  EXPECT_EQ(m.statusword(), 0x50);
+  m.apply(0x000F);  // enable operation is not a transition from here
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  m.apply(0x0006);  // 2 shutdown
+  EXPECT_EQ(m.state(), PowerState::kReadyToSwitchOn);
+  EXPECT_EQ(m.statusword(), 0x31);
+  m.apply(0x0007);  // 3 switch on
+  EXPECT_EQ(m.state(), PowerState::kSwitchedOn);
+  EXPECT_EQ(m.statusword(), 0x33);
+  m.apply(0x000F);  // 4 enable operation
+  EXPECT_EQ(m.state(), PowerState::kOperationEnabled);
+  EXPECT_EQ(m.statusword(), 0x37);
+  m.apply(0x0007);  // 5 disable operation
+  EXPECT_EQ(m.state(), PowerState::kSwitchedOn);
+  m.apply(0x0006);  // 6 shutdown
+  EXPECT_EQ(m.state(), PowerState::kReadyToSwitchOn);
+  m.apply(0x0000);  // 7 disable voltage
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  m.apply(0x0006);
+  m.apply(0x000F);  // 3 + 4 at once from Ready to switch on
+  EXPECT_EQ(m.state(), PowerState::kOperationEnabled);
+  m.apply(0x0006);  // 8 shutdown from Operation enabled
+  EXPECT_EQ(m.state(), PowerState::kReadyToSwitchOn);
+  m.apply(0x000F);
+  m.apply(0x0000);  // 9 disable voltage from Operation enabled
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  m.apply(0x0006);
+  m.apply(0x0007);
+  m.apply(0x0002);  // 10 quick stop from Switched on
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  m.apply(0x0006);
+  m.apply(0x000F);
+  m.apply(0x0002);  // 11 quick stop
+  EXPECT_EQ(m.state(), PowerState::kQuickStopActive);
+  EXPECT_EQ(m.statusword(), 0x17) << "bit 5 (quick stop) is active low";
+  m.apply(0x0006);  // shutdown does not leave Quick stop active
+  EXPECT_EQ(m.state(), PowerState::kQuickStopActive);
+  m.apply(0x000F);  // 16 enable operation
+  EXPECT_EQ(m.state(), PowerState::kOperationEnabled);
+  m.apply(0x0002);
+  m.apply(0x0000);  // 12 disable voltage
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+}
+
+TEST(Cia402PowerStateMachine, AFaultIsLeftOnlyByTheRisingEdgeOfBit7) {
+  co::cia402::PowerStateMachine m;
+  m.reset();
+  m.apply(0x0006);
+  m.apply(0x000F);
+  m.fault();  // 13 + 14
+  EXPECT_EQ(m.state(), PowerState::kFault);
+  EXPECT_EQ(m.statusword(), 0x18);
+  EXPECT_FALSE(m.apply(0x000F));
+  EXPECT_FALSE(m.apply(0x0000));
+  EXPECT_EQ(m.state(), PowerState::kFault);
+  EXPECT_TRUE(m.apply(0x0080));  // 15 fault reset
+  EXPECT_EQ(m.state(), PowerState::kSwitchOnDisabled);
+  m.fault();
+  EXPECT_FALSE(m.apply(0x0080)) << "bit 7 held high is not an edge";
+  EXPECT_EQ(m.state(), PowerState::kFault);
+  m.apply(0x0000);
+  EXPECT_TRUE(m.apply(0x0080));
+}
+
+TEST(Cia402PowerStateMachine, CommandsAreDecodedFromTheirBitPatterns) {
+  using co::cia402::Command;
+  using co::cia402::command_of;
+  EXPECT_EQ(command_of(0x0006), Command::kShutdown);
+  EXPECT_EQ(command_of(0x000E), Command::kShutdown);  // bit 3 is "don't care" for shutdown
+  EXPECT_EQ(command_of(0x0007), Command::kSwitchOn);
+  EXPECT_EQ(command_of(0x000F), Command::kEnableOperation);
+  EXPECT_EQ(command_of(0x010F), Command::kEnableOperation) << "halt (bit 8) is not a command";
+  EXPECT_EQ(command_of(0x0000), Command::kDisableVoltage);
+  EXPECT_EQ(command_of(0x000D), Command::kDisableVoltage);  // bit 1 low
+  EXPECT_EQ(command_of(0x0002), Command::kQuickStop);
+  EXPECT_EQ(command_of(0x000B), Command::kQuickStop);
+}
+
+// ------------------------------------------------------------------ the drive over SDO
+
+namespace {
+
+constexpr std::uint8_t kDrive = 3;
+
+struct DriveFixture : ::testing::Test {
+  hal::StaticMedium<128, 2> medium{{"master", "drive"}};
+  co::Transmitter master_tx{medium.endpoint(0)};
+  co::Transmitter drive_tx{medium.endpoint(1)};
+  co::DriveSlave drive{kDrive, co::DriveSlaveConfig{}};
+  co::SdoClient client;
+  std::vector<hal::CanFrame> other;  // what the drive sent besides SDO responses
+
+  void SetUp() override {
+    drive.reset_application();
+    drive.nmt().boot(0);
+    pump();
+    other.clear();
+  }
+  void nmt(dict::NmtCommand c) { (void)drive.nmt().apply({c, kDrive}); }
+  void pump() {
+    for (int i = 0; i < 50; ++i) {
+      bool any = false;
+      hal::ReceivedFrame rx;
+      while (medium.endpoint(1).receive(rx, 0) == hal::Status::kOk) {
+        any = true;
+        if (rx.frame.id() == 0x600U + kDrive) drive.on_sdo_request(rx, drive_tx);
+      }
+      while (medium.endpoint(0).receive(rx, 0) == hal::Status::kOk) {
+        any = true;
+        if (!client.on_frame(rx, master_tx)) other.push_back(rx.frame);
+      }
+      if (!any) return;
+    }
+  }
+  // An upload's value, or the abort.
+  std::int64_t upload(std::uint16_t index, std::uint8_t sub, co::DataType t, SdoAbort* abort = nullptr) {
+    client.acknowledge();
+    EXPECT_TRUE(client.start_upload(kDrive, index, sub, medium.now(), master_tx));
+    pump();
+    if (abort != nullptr) *abort = client.abort();
+    if (client.state() != co::SdoTransferState::kDone) return -1;
+    return co::decode_integer(t, client.data());
+  }
+  SdoAbort download(std::uint16_t index, std::uint8_t sub, std::int64_t value, std::size_t size) {
+    client.acknowledge();
+    std::array<std::uint8_t, 4> b{};
+    co::encode_integer(value, std::span<std::uint8_t>(b.data(), size));
+    EXPECT_TRUE(client.start_download(kDrive, index, sub, std::span<const std::uint8_t>(b.data(), size),
+                                      medium.now(), master_tx));
+    pump();
+    if (client.state() == co::SdoTransferState::kBusy) return SdoAbort::kProtocolTimedOut;
+    return client.abort();
+  }
+  std::vector<hal::Emcy> emcys() {
+    std::vector<hal::Emcy> out;
+    for (const hal::CanFrame& f : other)
+      if (const auto e = hal::decode_emcy(f)) out.push_back(e.value());
+    other.clear();
+    return out;
+  }
+  // Operational, enabled through a set-point of the project's layout, moving at 1 rad/s.
+  void run_enabled() {
+    nmt(dict::NmtCommand::Start);
+    (void)drive.on_sync(sc(1), milliseconds(1), drive_tx);
+    const auto sp = hal::encode_drive_setpoint(kDrive, {1.0, sc(1), {true, false, false, false}});
+    drive.on_setpoint({sp.value(), milliseconds(2)});
+    EXPECT_DOUBLE_EQ(drive.on_sync(sc(2), milliseconds(20), drive_tx), 1.0);
+    EXPECT_EQ(drive.statusword(), 0x37);
+  }
+};
+
+}  // namespace
+
+TEST_F(DriveFixture, IdentityAndProfileObjects) {
+  EXPECT_EQ(upload(0x1000, 0, co::DataType::kUnsigned32), 0x00020192) << "CiA 402, servo drive";
+  EXPECT_EQ(upload(0x1018, 0, co::DataType::kUnsigned8), 4);
+  EXPECT_EQ(upload(0x1018, 4, co::DataType::kUnsigned32), kDrive) << "serial number = node id";
+  EXPECT_EQ(upload(0x1014, 0, co::DataType::kUnsigned32), 0x80 + kDrive);
+  EXPECT_EQ(upload(0x1400, 1, co::DataType::kUnsigned32), 0x200 + kDrive);
+  EXPECT_EQ(upload(0x1800, 1, co::DataType::kUnsigned32), 0x180 + kDrive);
+  EXPECT_EQ(upload(0x1A00, 1, co::DataType::kUnsigned32), 0x60640020) << "position actual, 32 bits";
+  EXPECT_EQ(upload(0x1600, 1, co::DataType::kUnsigned32), 0x60FF0020) << "target velocity, 32 bits";
+  EXPECT_EQ(upload(0x6502, 0, co::DataType::kUnsigned32), 0x100) << "bit 8: cyclic synchronous velocity";
+  EXPECT_EQ(upload(0x6061, 0, co::DataType::kInteger8), 9);
+  EXPECT_EQ(upload(0x1017, 0, co::DataType::kUnsigned16), 50);
+  EXPECT_EQ(upload(0x1016, 1, co::DataType::kUnsigned32), 0x007F0096) << "master 0x7F, 150 ms";
+  EXPECT_EQ(upload(0x1400, 5, co::DataType::kUnsigned16), 60);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0250) << "switch on disabled, remote";
+  client.acknowledge();
+  ASSERT_TRUE(client.start_upload(kDrive, 0x1008, 0, 0, master_tx));
+  pump();
+  ASSERT_EQ(client.state(), co::SdoTransferState::kDone);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(client.data().data()), client.data().size()),
+            "ilc-servo joint drive");
+}
+
+TEST_F(DriveFixture, OnlyCyclicSynchronousVelocityIsAccepted) {
+  EXPECT_EQ(download(0x6060, 0, 3, 1), SdoAbort::kInvalidValue);  // profile velocity
+  EXPECT_EQ(download(0x6060, 0, 8, 1), SdoAbort::kInvalidValue);  // CSP
+  EXPECT_EQ(download(0x6060, 0, 9, 1), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6061, 0, co::DataType::kInteger8), 9);
+  EXPECT_EQ(download(0x6064, 0, 0, 4), SdoAbort::kReadOnly);
+  EXPECT_EQ(download(0x6041, 0, 0, 2), SdoAbort::kReadOnly);
+  EXPECT_EQ(download(0x60FF, 0, 32'000'001, 4), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(download(0x6007, 0, 4, 2), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(download(0x6007, 0, -1, 2), SdoAbort::kValueTooLow);
+  EXPECT_EQ(download(0x6007, 0, 1, 1), SdoAbort::kLengthTooLow);
+  EXPECT_EQ(download(0x6500, 0, 1, 1), SdoAbort::kObjectDoesNotExist);
+  EXPECT_EQ(download(0x1400, 3, 1, 1), SdoAbort::kSubIndexDoesNotExist);
+}
+
+TEST_F(DriveFixture, HeartbeatTimesAreConfigurable) {
+  EXPECT_EQ(download(0x1017, 0, 100, 2), SdoAbort::kNone);
+  EXPECT_EQ(drive.nmt().heartbeat_period(), milliseconds(100));
+  EXPECT_EQ(download(0x1016, 1, 0x00050064, 4), SdoAbort::kInvalidValue) << "only the master's heartbeat is consumed";
+  EXPECT_EQ(download(0x1016, 1, 0x007F0000, 4), SdoAbort::kInvalidValue) << "a producer with 0 ms";
+  EXPECT_EQ(download(0x1016, 1, 0x007F0064, 4), SdoAbort::kNone);
+  EXPECT_EQ(drive.config().master_heartbeat_timeout, milliseconds(100));
+  EXPECT_EQ(download(0x1016, 1, 0, 4), SdoAbort::kNone);
+  EXPECT_EQ(drive.config().master_heartbeat_timeout, 0);
+  // Supervision off: a silent master is never lost (RPDO timeout off too, so only supervision could act).
+  EXPECT_EQ(download(0x1400, 5, 0, 2), SdoAbort::kNone);
+  run_enabled();
+  drive.on_master_heartbeat(milliseconds(20));
+  (void)drive.process(hal::seconds(10), drive_tx);
+  EXPECT_FALSE(drive.faulted());
+  EXPECT_EQ(drive.counters().heartbeat_faults, 0U);
+}
+
+TEST_F(DriveFixture, RpdoTimeoutIsTheRpdoEventTimer) {
+  EXPECT_EQ(download(0x1400, 5, 0, 2), SdoAbort::kNone);
+  run_enabled();
+  (void)drive.process(hal::seconds(5), drive_tx);
+  EXPECT_FALSE(drive.faulted()) << "0 = no RPDO deadline monitoring";
+  EXPECT_EQ(download(0x1400, 5, 40, 2), SdoAbort::kNone);
+  const auto sp = hal::encode_drive_setpoint(kDrive, {1.0, sc(2), {true, false, false, false}});
+  drive.on_setpoint({sp.value(), hal::seconds(6)});
+  (void)drive.process(hal::seconds(6) + milliseconds(40), drive_tx);
+  EXPECT_FALSE(drive.faulted());
+  (void)drive.process(hal::seconds(6) + milliseconds(41), drive_tx);
+  EXPECT_EQ(drive.fault_code(), dict::emcy_code::kRpdoTimeout);
+}
+
+namespace {
+// The drive's reaction to a lost master for one 0x6007 value: the state it is left in, its velocity, its EMCY.
+struct LostMaster {
+  PowerState state;
+  double velocity;
+  std::uint8_t statusword;
+  std::uint8_t error_register;
+};
+}  // namespace
+
+class AbortConnection : public DriveFixture, public ::testing::WithParamInterface<std::pair<int, LostMaster>> {};
+
+TEST_P(AbortConnection, ALostMasterGetsTheConfiguredReaction) {
+  const auto [option, expected] = GetParam();
+  EXPECT_EQ(download(0x6007, 0, option, 2), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1400, 5, 0, 2), SdoAbort::kNone);  // no RPDO timeout: only the master's loss acts
+  run_enabled();
+  drive.on_master_heartbeat(milliseconds(20));
+  (void)emcys();
+  (void)drive.process(milliseconds(170), drive_tx);
+  EXPECT_EQ(drive.power_state(), PowerState::kOperationEnabled) << "150 ms exactly is not lost";
+  (void)drive.process(milliseconds(171), drive_tx);
+  EXPECT_EQ(drive.power_state(), expected.state);
+  EXPECT_DOUBLE_EQ(drive.commanded_velocity(), expected.velocity);
+  EXPECT_EQ(drive.statusword(), expected.statusword);
+  pump();
+  const auto e = emcys();
+  ASSERT_EQ(e.size(), 1U) << "the heartbeat consumer's EMCY, whatever the reaction";
+  EXPECT_EQ(e[0].code, dict::emcy_code::kHeartbeatLost);
+  EXPECT_EQ(e[0].error_register, expected.error_register);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, AbortConnection,
+    ::testing::Values(std::pair{0, LostMaster{PowerState::kOperationEnabled, 1.0, 0x37, 0x10}},
+                      std::pair{1, LostMaster{PowerState::kFault, 0.0, 0x18, 0x11}},
+                      std::pair{2, LostMaster{PowerState::kSwitchOnDisabled, 0.0, 0x50, 0x10}},
+                      std::pair{3, LostMaster{PowerState::kQuickStopActive, 0.0, 0x17, 0x10}}));
+
+TEST_F(DriveFixture, TheControlwordRunsThePowerStateMachine) {
+  nmt(dict::NmtCommand::Start);
+  EXPECT_EQ(download(0x6040, 0, 0x000F, 2), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0250) << "enable operation is no step from here";
+  EXPECT_EQ(download(0x6040, 0, 0x0006, 2), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0231);
+  EXPECT_EQ(download(0x6040, 0, 0x0007, 2), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0233);
+  EXPECT_EQ(download(0x6040, 0, 0x000F, 2), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0237);
+  EXPECT_EQ(upload(0x6040, 0, co::DataType::kUnsigned16), 0x000F);
+  // A target velocity over SDO is commanded from now on (the drive samples it at SYNC).
+  EXPECT_EQ(download(0x60FF, 0, 500'000, 4), SdoAbort::kNone);
+  EXPECT_DOUBLE_EQ(drive.commanded_velocity(), 0.5);
+  EXPECT_EQ(download(0x6040, 0, 0x010F, 2), SdoAbort::kNone);
+  EXPECT_DOUBLE_EQ(drive.commanded_velocity(), 0.0) << "halt";
+  EXPECT_EQ(download(0x6040, 0, 0x0002, 2), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0217);
+  // A fault, then its reset by the controlword's bit 7 (EMCY 0x0000).
+  drive.report_fault(0x2310, 0x03, drive_tx);
+  EXPECT_EQ(upload(0x603F, 0, co::DataType::kUnsigned16), 0x2310);
+  EXPECT_EQ(upload(0x1001, 0, co::DataType::kUnsigned8), 0x11);
+  (void)emcys();
+  EXPECT_EQ(download(0x6040, 0, 0x0080, 2), SdoAbort::kNone);
+  EXPECT_FALSE(drive.faulted());
+  EXPECT_EQ(upload(0x6041, 0, co::DataType::kUnsigned16), 0x0250);
+  const auto e = emcys();
+  ASSERT_EQ(e.size(), 1U);
+  EXPECT_EQ(e[0].code, dict::emcy_code::kErrorReset);
+}
+
+TEST_F(DriveFixture, ActualValuesAreTheLastFeedbacks) {
+  run_enabled();
+  drive.send_feedback(sc(2), -1.234567, 0.75, drive_tx);
+  EXPECT_EQ(upload(0x6064, 0, co::DataType::kInteger32), -1'234'567);
+  EXPECT_EQ(upload(0x606C, 0, co::DataType::kInteger32), 750'000);
+  EXPECT_EQ(upload(0x2001, 1, co::DataType::kInteger16), 750);
+  EXPECT_EQ(upload(0x2001, 3, co::DataType::kUnsigned8), 2);
+  EXPECT_EQ(upload(0x2000, 1, co::DataType::kUnsigned8), 1) << "the set-point's counter";
+  EXPECT_EQ(upload(0x2000, 2, co::DataType::kUnsigned8), 0x01) << "its control byte";
+}
+
+TEST_F(DriveFixture, NoSdoWhileStoppedAndResetsRestoreTheConfiguration) {
+  EXPECT_EQ(download(0x1017, 0, 200, 2), SdoAbort::kNone);
+  EXPECT_EQ(download(0x6007, 0, 3, 2), SdoAbort::kNone);
+  nmt(dict::NmtCommand::Stop);
+  client.acknowledge();
+  ASSERT_TRUE(client.start_upload(kDrive, 0x1000, 0, 0, master_tx));
+  pump();
+  EXPECT_TRUE(client.busy()) << "a stopped node does not answer SDO";
+  EXPECT_EQ(drive.counters().sdo_refused, 1U);
+  (void)client.process(hal::seconds(1), master_tx);
+  EXPECT_EQ(client.abort(), SdoAbort::kProtocolTimedOut);
+  // Reset communication: 0x1017 back to 50 ms, 0x6007 (an application object) kept.
+  drive.reset_communication();
+  drive.nmt().boot(0);
+  EXPECT_EQ(upload(0x1017, 0, co::DataType::kUnsigned16), 50);
+  EXPECT_EQ(upload(0x6007, 0, co::DataType::kInteger16), 3);
+  drive.reset_application();
+  EXPECT_EQ(upload(0x6007, 0, co::DataType::kInteger16), 1);
+}
+
+TEST_F(DriveFixture, TheProjectLayoutKeepsItsStatuswordValues) {
+  // The set-point layout's control byte through the power state machine gives
+  // the values docs/can.md lists: 0x50, 0x37, 0x18 (+0x80 warning).
+  EXPECT_EQ(drive.statusword(), 0x50);
+  run_enabled();
+  const auto halt = hal::encode_drive_setpoint(kDrive, {1.0, sc(2), {true, true, false, false}});
+  drive.on_setpoint({halt.value(), milliseconds(21)});
+  EXPECT_DOUBLE_EQ(drive.on_sync(sc(3), milliseconds(40), drive_tx), 0.0);
+  EXPECT_EQ(drive.statusword(), 0x37) << "halted, still enabled";
+  drive.set_velocity_clamped(true);
+  EXPECT_EQ(drive.statusword(), 0xB7);
+  drive.report_fault(0x2310, 0x03, drive_tx);
+  EXPECT_EQ(drive.statusword(), 0x18);
+  const auto reset = hal::encode_drive_setpoint(kDrive, {0.0, sc(3), {true, true, true, true}});
+  drive.on_setpoint({reset.value(), milliseconds(41)});
+  (void)drive.on_sync(sc(4), milliseconds(60), drive_tx);
+  EXPECT_FALSE(drive.faulted());
+  EXPECT_EQ(drive.statusword(), 0x37) << "fault reset and enable in one set-point";
+  const auto off = hal::encode_drive_setpoint(kDrive, {0.0, sc(4), {false, false, false, false}});
+  drive.on_setpoint({off.value(), milliseconds(61)});
+  (void)drive.on_sync(sc(5), milliseconds(80), drive_tx);
+  EXPECT_EQ(drive.statusword(), 0x50);
+}
+
+// ------------------------------------------------------------------ the camera over SDO
+
+TEST(CameraDictionary, IdentityMappingAndTheLastPoints) {
+  hal::StaticMedium<64, 2> medium{{"master", "camera"}};
+  co::Transmitter master_tx{medium.endpoint(0)};
+  co::Transmitter camera_tx{medium.endpoint(1)};
+  co::CameraSlave camera(milliseconds(50), false);
+  camera.nmt().boot(0);
+  (void)camera.nmt().apply({dict::NmtCommand::Start, dict::kCameraNode});
+  std::array<double, 8> features{1e-3, -2e-3, 0, 0, 0, 0, 0, 0};
+  camera.publish(features, true, sc(7), camera_tx);
+  co::SdoClient client;
+  auto transfer = [&]() {
+    for (int i = 0; i < 20; ++i) {
+      hal::ReceivedFrame rx;
+      while (medium.endpoint(1).receive(rx, 0) == hal::Status::kOk)
+        if (rx.frame.id() == 0x610) camera.on_sdo_request(rx, camera_tx);
+      while (medium.endpoint(0).receive(rx, 0) == hal::Status::kOk) (void)client.on_frame(rx, master_tx);
+    }
+  };
+  auto upload = [&](std::uint16_t index, std::uint8_t sub, co::DataType t) -> std::int64_t {
+    client.acknowledge();
+    EXPECT_TRUE(client.start_upload(dict::kCameraNode, index, sub, 0, master_tx));
+    transfer();
+    EXPECT_EQ(client.state(), co::SdoTransferState::kDone) << co::to_string(client.abort());
+    return co::decode_integer(t, client.data());
+  };
+  EXPECT_EQ(upload(0x1000, 0, co::DataType::kUnsigned32), 0) << "no device profile";
+  EXPECT_EQ(upload(0x1800, 1, co::DataType::kUnsigned32), 0x190);
+  EXPECT_EQ(upload(0x1803, 1, co::DataType::kUnsigned32), 0x490);
+  EXPECT_EQ(upload(0x1A02, 1, co::DataType::kUnsigned32), 0x21020118) << "0x2102:1, 24 bits";
+  EXPECT_EQ(upload(0x1A02, 4, co::DataType::kUnsigned32), 0x21020408);
+  EXPECT_EQ(upload(0x2100, 1, co::DataType::kInteger24), 1'000'000) << "1 mm in 1e-9 m";
+  EXPECT_EQ(upload(0x2100, 2, co::DataType::kInteger24), -2'000'000);
+  EXPECT_EQ(upload(0x2100, 3, co::DataType::kUnsigned8), 7);
+  EXPECT_EQ(upload(0x2100, 4, co::DataType::kUnsigned8), 0x80);
+  EXPECT_EQ(upload(0x2103, 4, co::DataType::kUnsigned8), 0x83);
+  client.acknowledge();
+  const std::array<std::uint8_t, 2> hb{0x64, 0};
+  ASSERT_TRUE(client.start_download(dict::kCameraNode, 0x1017, 0, hb, 0, master_tx));
+  transfer();
+  EXPECT_EQ(client.state(), co::SdoTransferState::kDone);
+  EXPECT_EQ(camera.nmt().heartbeat_period(), milliseconds(100));
+  client.acknowledge();
+  ASSERT_TRUE(client.start_download(dict::kCameraNode, 0x2100, 1, std::span<const std::uint8_t>(hb.data(), 2), 0,
+                                    master_tx));
+  transfer();
+  EXPECT_EQ(client.abort(), SdoAbort::kReadOnly);
+  camera.reset_communication();
+  EXPECT_EQ(camera.nmt().heartbeat_period(), milliseconds(50));
+}

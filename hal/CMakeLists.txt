@@ -40,6 +40,7 @@ else()
     src/candump_reader.cpp
     src/canopen/describe.cpp
     src/canopen/log_check.cpp
+    src/canopen/cell_file.cpp
     src/logging_bus.cpp)
 endif()
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -12,11 +12,13 @@ FilterList consumed_filters(NodeRole role, std::uint8_t node) {
       list.add(CanFilter::standard(dict::kCobSync));
       list.add(CanFilter::standard(dict::drive_setpoint_cob(node)));
       list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+      list.add(CanFilter::standard(dict::cob_id(dict::kCobSdoRequestBase, node)));
       break;
     case NodeRole::Camera:
       list.add(CanFilter::standard(dict::kCobNmt));
       list.add(CanFilter::standard(dict::kCobSync));
       list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
+      list.add(CanFilter::standard(dict::cob_id(dict::kCobSdoRequestBase, dict::kCameraNode)));
       break;
     case NodeRole::World:
       list.add(CanFilter::standard(dict::kCobNmt));
@@ -32,6 +34,7 @@ FilterList consumed_filters(NodeRole role, std::uint8_t node) {
       list.add(CanFilter::standard(dict::kCobTrialStatus));
       list.add(CanFilter::standard(dict::kCobHeartbeatBase, 0x780));  // 0x700..0x77F
       list.add(CanFilter::standard(dict::kCobEmcyBase, 0x780));       // 0x080..0x0FF (SYNC included, harmless)
+      list.add(CanFilter::standard(dict::kCobSdoResponseBase, 0x780));  // 0x580..0x5FF: SDO responses
       break;
   }
   return list;
@@ -44,6 +47,9 @@ FilterList cell_filters(bool world_node) {
   list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
   for (std::uint8_t d = dict::kFirstDriveNode; d <= dict::kLastDriveNode; ++d)
     list.add(CanFilter::standard(dict::drive_setpoint_cob(d)));
+  // SDO requests of drives 1..6 in one filter (0x600..0x607: 0x600 and 0x607 address no node of the cell).
+  list.add(CanFilter::standard(dict::kCobSdoRequestBase, 0x7F8));
+  list.add(CanFilter::standard(dict::cob_id(dict::kCobSdoRequestBase, dict::kCameraNode)));
   if (world_node) list.add(CanFilter::standard(dict::kCobTrialControl));
   return list;
 }

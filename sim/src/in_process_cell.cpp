@@ -21,7 +21,11 @@ hal::LoopbackBusOptions tap_options() {
 }
 
 InProcessCellOptions agreed(InProcessCellOptions o) {
-  o.master = canopen::MasterConfig::cell(o.world_node);
+  // The slave list follows world_node; the rest of the master's configuration
+  // (timeouts, the boot configuration) is the caller's.
+  const canopen::MasterConfig cell = canopen::MasterConfig::cell(o.world_node);
+  o.master.slaves = cell.slaves;
+  o.master.slave_count = cell.slave_count;
   o.cell.world_node = o.world_node;
   o.slaves.world_node = o.world_node;
   return o;

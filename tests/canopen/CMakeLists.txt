@@ -16,6 +16,12 @@ add_executable(test_sdo test_sdo.cpp test_cia402_drive.cpp)
 target_link_libraries(test_sdo PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
 gtest_discover_tests(test_sdo TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
+# The cell file (hosted): the shipped one and every refusal.
+add_executable(test_cell_file test_cell_file.cpp)
+target_link_libraries(test_cell_file PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
+target_compile_definitions(test_cell_file PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_cell_file TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
+
 add_executable(test_canopen_cell test_canopen_cell.cpp test_log_check.cpp)
 target_link_libraries(test_canopen_cell PRIVATE ilc_experiment ilc::timing GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

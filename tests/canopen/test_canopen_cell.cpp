@@ -16,7 +16,9 @@
 #include <string>
 #include <thread>
 
+#include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/describe.hpp"
+#include "ilc/canopen/log_check.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
@@ -448,4 +450,126 @@ TEST(CanopenCell, AStallOfTheMasterIsNotMistakenForLostNodes) {
   EXPECT_NE(co::describe(master.fault()).find("world: heartbeat lost"), std::string::npos) << co::describe(master.fault());
   hw.shut_down();
   sim.stop();
+}
+
+// ------------------------------------------------------------------ boot configuration over SDO
+
+namespace {
+
+// The master configuration of hal/cells/ilc-sim.cell, for a cell with or without the world node.
+co::MasterConfig cell_file_master(bool world_node) {
+  const co::CellFile f = co::load_cell_file(ILC_SOURCE_DIR "/hal/cells/ilc-sim.cell", world_node);
+  EXPECT_TRUE(f.ok()) << f.error;
+  return f.master;
+}
+
+}  // namespace
+
+TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
+  const ie::ExperimentConfig cfg = config("improved.conf", 3);
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  ilc::sim::World reference(wc);
+  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);
+  // Two values other than the nodes' own defaults, to see they arrive.
+  ASSERT_TRUE(o.master.boot.write(2, 0x6007, 0, 2, 3));
+  ASSERT_TRUE(o.master.boot.write(dict::kCameraNode, 0x1017, 0, 2, 40));
+  std::FILE* log = std::tmpfile();
+  o.log = log;
+  ilc::sim::InProcessCell cell(wc, o);
+  ASSERT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
+  EXPECT_EQ(cell.master().counters().boot_steps, o.master.boot.count);
+  EXPECT_EQ(cell.slaves().drive(1).config().abort_connection, 3);
+  EXPECT_EQ(cell.slaves().drive(0).config().abort_connection, 1);
+  EXPECT_EQ(cell.slaves().camera().nmt().heartbeat_period(), hal::milliseconds(40));
+  EXPECT_FALSE(cell.master().fault().any()) << co::describe(cell.master().fault());
+  const ie::MethodRun with_boot = ie::run_in_process(runner, "ilc", cell);
+
+  ilc::sim::InProcessCellOptions plain;
+  plain.world_node = false;
+  ilc::sim::InProcessCell reference_cell(wc, plain);
+  ASSERT_TRUE(reference_cell.bring_up());
+  expect_same_runs(with_boot, ie::run_in_process(runner, "ilc", reference_cell));
+
+  // The SDO exchange is in the log, before the NMT start, and checks clean.
+  cell.shut_down();
+  ASSERT_TRUE(cell.finish_log());
+  std::fflush(log);
+  std::rewind(log);
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, log)) > 0;) text.append(buf, n);
+  std::fclose(log);
+  const auto first_sdo = text.find(" 601#40001000");  // the upload of drive 1's device type
+  const auto start = text.find(" 000#0100");         // NMT start, all nodes
+  ASSERT_NE(first_sdo, std::string::npos);
+  ASSERT_NE(start, std::string::npos);
+  EXPECT_LT(first_sdo, start);
+  std::istringstream in(text);
+  co::LogCheckOptions lo;
+  lo.world_node = false;
+  const co::LogCheckReport r = co::check_log(in, lo);
+  EXPECT_EQ(r.problem_count, 0U) << r.summary();
+  EXPECT_EQ(r.sdo, 2 * o.master.boot.count) << "a request and a response per step";
+}
+
+TEST(CanopenCell, ABootCheckFailsTheBringUpNamingTheNodeAndTheObject) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.expect(4, 0x1000, 0, 4, 0x00020193));
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().network_state(), co::NetworkState::kFailed);
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kBootCheckFailed);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 4: 0x1000:0 is 0x00020192, the cell file expects 0x00020193 (another device at this node id?)");
+  EXPECT_FALSE(cell.slaves().all_operational()) << "nothing is started";
+}
+
+TEST(CanopenCell, AnSdoAbortFailsTheBringUpWithTheSlavesReason) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.write(5, 0x6060, 0, 1, 3));  // profile velocity: not supported
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kSdoAborted);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 5: SDO to 0x6060:0 failed: the slave aborted with 0x06090030 (invalid value for parameter)");
+}
+
+TEST(CanopenCell, ASilentSdoServerTimesOutAfterEveryAttempt) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  cell.medium().set_faults(drop_all(0x583));  // drive 3's SDO responses
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kSdoAborted);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 3: SDO to 0x1000:0 failed: the master aborted with 0x05040000 (SDO protocol timed out)");
+  EXPECT_EQ(cell.master().counters().ack_retries, static_cast<std::uint64_t>(o.master.ack_attempts - 1));
+  EXPECT_EQ(cell.master().counters().boot_steps, 20U) << "drives 1 and 2 were configured";
+}
+
+TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.write(2, 0x6007, 0, 2, 3));
+  UpCell c(o);
+  ASSERT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
+  const std::uint64_t steps = c.master().counters().boot_steps;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  hal::LoopbackBus intruder(c.cell.shared_medium(), "tool");
+  ASSERT_EQ(intruder.send(hal::encode_nmt({dict::NmtCommand::ResetNode, 2}).value()), hal::Status::kOk);
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  (void)c.cell.clock().sleep_until(c.cell.clock().now());
+  EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 1) << "the reset restored the power-on value";
+  c.hw().idle_for(hal::milliseconds(100));
+  EXPECT_EQ(c.master().counters().nodes_reconfigured, 1U);
+  EXPECT_EQ(c.master().counters().boot_steps, steps + 11U) << "drive 2's ten steps of the file and the extra one";
+  EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
+  EXPECT_TRUE(c.cell.slaves().all_operational());
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kNodeRebooted);
 }

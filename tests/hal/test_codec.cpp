@@ -457,6 +457,9 @@ TEST(MessageId, IdentifiesEveryDictionaryMessage) {
   EXPECT_EQ(identify(encode_trial_control({}).value()).kind, MessageKind::TrialControl);
   EXPECT_EQ(identify(encode_trial_status({}).value()).kind, MessageKind::TrialStatus);
   EXPECT_EQ(identify(CanFrame::classic(0x207, {}).value()).kind, MessageKind::Unknown);  // no drive 7
+  EXPECT_EQ(identify(CanFrame::classic(0x605, {}).value()), (MessageId{MessageKind::SdoRequest, 5, 0}));
+  EXPECT_EQ(identify(CanFrame::classic(0x590, {}).value()), (MessageId{MessageKind::SdoResponse, 0x10, 0}));
+  EXPECT_EQ(identify(CanFrame::classic(0x600, {}).value()).kind, MessageKind::Unknown);  // no node 0
   EXPECT_EQ(identify(CanFrame::classic(0x181, {}, IdFormat::Extended).value()).kind, MessageKind::Unknown);
   EXPECT_EQ(identify(CanFrame::remote(0x701, 1).value()).kind, MessageKind::Unknown);
   EXPECT_EQ(identify(CanFrame::fd(0x181, {}).value()).kind, MessageKind::Unknown);
@@ -471,6 +474,10 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(drive3.view(), encode_heartbeat({d::kMasterNode, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_heartbeat({1, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_feedback(3, {}).value()));
+  const std::array<std::uint8_t, 8> sdo{0x40, 0x00, 0x10, 0, 0, 0, 0, 0};
+  EXPECT_TRUE(passes_filters(drive3.view(), CanFrame::classic(0x603, sdo).value())) << "its SDO requests";
+  EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x604, sdo).value()));
+  EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x583, sdo).value()));
   const auto master = consumed_filters(NodeRole::Master);
   for (std::uint8_t n = 1; n <= 6; ++n) EXPECT_TRUE(passes_filters(master.view(), encode_drive_feedback(n, {}).value()));
   for (std::size_t p = 0; p < 4; ++p) EXPECT_TRUE(passes_filters(master.view(), encode_camera_point(p, {}, sc(1)).value()));
@@ -480,10 +487,17 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(master.view(), encode_heartbeat({d::kCameraNode, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(master.view(), encode_drive_setpoint(1, {}).value()));
   EXPECT_FALSE(passes_filters(master.view(), encode_trial_control({}).value()));
+  EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x583, sdo).value())) << "SDO responses";
+  EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x590, sdo).value()));
+  EXPECT_FALSE(passes_filters(master.view(), CanFrame::classic(0x603, sdo).value()));
   const auto world = consumed_filters(NodeRole::World);
   EXPECT_TRUE(passes_filters(world.view(), encode_trial_control({}).value()));
   EXPECT_FALSE(passes_filters(world.view(), encode_trial_status({}).value()));
   const auto camera = consumed_filters(NodeRole::Camera);
   EXPECT_TRUE(passes_filters(camera.view(), encode_sync(sc(3))));
   EXPECT_FALSE(passes_filters(camera.view(), encode_camera_point(0, {}, sc(1)).value()));
+  EXPECT_TRUE(passes_filters(camera.view(), CanFrame::classic(0x610, sdo).value()));
+  const auto cell = cell_filters(false);
+  for (std::uint32_t id : {0x601U, 0x606U, 0x610U}) EXPECT_TRUE(passes_filters(cell.view(), CanFrame::classic(id, sdo).value()));
+  EXPECT_FALSE(passes_filters(cell.view(), CanFrame::classic(0x611, sdo).value())) << "no world node SDO";
 }

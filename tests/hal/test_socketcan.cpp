@@ -304,7 +304,7 @@ TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
     EXPECT_FALSE(r.frame.is_extended() || r.frame.is_remote());
     ids.push_back(r.frame.id());
   }
-  EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x000, 0x080, 0x203, 0x77F}));
+  EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x000, 0x080, 0x203, 0x77F, 0x603}));  // 0x603: its SDO requests
   // Filters can be replaced at run time.
   const std::array<CanFilter, 1> only_feedback{CanFilter::standard(0x183)};
   ASSERT_EQ(drive.set_filters(only_feedback), Status::kOk);

@@ -31,6 +31,10 @@ expect 2 "whole number" "$train" --loopback --period -1
 expect 2 "whole number" "$train" --loopback --period 20ms
 expect 2 "sim.noise_px" "$train" --loopback --noise-px -1 --out "$work/never"
 expect 2 "needs --loopback" "$train" --can vcan0 --sim-timing x.csv
+# A cell file that cannot be read or does not parse is refused before the bus is touched.
+printf '[drive 1]\nmode = 3\n' > "$work/bad.cell"
+expect 2 "bad.cell: line 2: mode: only csv" "$train" --can vcan0 --cell "$work/bad.cell"
+expect 2 "cannot read $work/none.cell" "$train" --can vcan0 --cell "$work/none.cell"
 # A teacher file that does not parse, or a teacher the drives cannot follow, is refused before the bus is touched.
 printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,1.6,0.3,0.35\n' > "$work/short_row.csv"
 printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,0.5,1.2,0,0,0,0,0\n' > "$work/too_fast.csv"

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/cell_hardware.hpp"
 #include "ilc/canopen/describe.hpp"
 #include "ilc/canopen/return_move.hpp"
@@ -59,6 +60,9 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                       complete (default; tests), 20 = real time with absolute deadlines\n"
       "  --reply-timeout MS   how long a SYNC's replies may take (default 200)\n"
       "  --bringup-timeout S  how long to wait for the nodes' first heartbeats (default 10)\n"
+      "  --cell FILE          the cell file: the devices expected at the nodes and what the master\n"
+      "                       writes to them over SDO after the NMT reset, before the start\n"
+      "                       (hal/cells/ilc-sim.cell; format: docs/can.md); without it no SDO\n"
       "  --log FILE           candump -L format log of every frame this process sent or received\n"
       "  --timing FILE        the loop's per-cycle records as CSV (SYNC -> replies, read, update,\n"
       "                       write, wake-up, jitter; tools/hil-bench)\n"
@@ -135,7 +139,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path;
+  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path, cell_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -164,6 +168,8 @@ int main(int argc, char** argv) {
         cc.reply_budget = hal::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
       } else if (a == "--bringup-timeout") {
         mc.bringup_timeout = hal::seconds(ie::parse_whole_number(a, value(), 1, 3600));
+      } else if (a == "--cell") {
+        cell_path = value();
       } else if (a == "--log") {
         log_path = value();
       } else if (a == "--timing") {
@@ -184,6 +190,12 @@ int main(int argc, char** argv) {
     }
   }
   if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
+  // The cell file is read before anything else happens: a bad one is refused at once (exit 2).
+  std::optional<co::CellFile> cell_file;
+  if (!cell_path.empty()) {
+    cell_file = co::load_cell_file(cell_path, world_node);
+    if (!cell_file->ok()) return fail(cell_file->error);
+  }
   if (!sim_timing_path.empty() && !loopback) return fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
@@ -262,7 +274,7 @@ int main(int argc, char** argv) {
 
     // The master and the cell as the loop's hardware.
     mc = [&] {
-      co::MasterConfig m = co::MasterConfig::cell(world_node);
+      co::MasterConfig m = cell_file ? cell_file->master : co::MasterConfig::cell(world_node);
       m.bringup_timeout = mc.bringup_timeout;
       return m;
     }();
@@ -274,6 +286,9 @@ int main(int argc, char** argv) {
     if (!quiet) std::printf("ilc-train: waiting for the cell's nodes on %s ...\n", iface.c_str());
     std::fflush(stdout);
     if (!hardware.bring_up()) return fail("network bring-up failed: " + co::describe(master->fault()), 3);
+    if (!quiet && cell_file)
+      std::printf("ilc-train: %zu SDO steps of %s done (identity checked, configuration written)\n",
+                  mc.boot.count, cell_path.c_str());
     if (!quiet)
       std::printf("ilc-train: drives 1-6, camera 0x10%s operational; period %s\n",
                   world_node ? ", world 0x11" : " (reset through the drives)",

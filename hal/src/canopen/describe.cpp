@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "ilc/canopen/sdo_abort.hpp"
 #include "ilc/hal/dictionary.hpp"
 
 namespace ilc::canopen {
@@ -40,6 +41,12 @@ const char* emcy_meaning(std::uint32_t code) {
     case 0xF: return (code >> 8) == 0xFF ? "device-specific" : "additional functions";
     default: return "manufacturer-specific";
   }
+}
+
+std::string object_name(std::uint32_t object) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%04X:%u", static_cast<unsigned>(object >> 8), static_cast<unsigned>(object & 0xFF));
+  return b;
 }
 
 }  // namespace
@@ -94,6 +101,13 @@ std::string describe(const Fault& f) {
     case FaultCode::kNotOperational: return "the network is not operational";
     case FaultCode::kReturnMoveFailed:
       return "the return to the start did not arrive within " + std::to_string(f.value) + " cycles";
+    case FaultCode::kSdoAborted:
+      return node_name(f.node) + ": SDO to " + object_name(f.object) + " failed: " +
+             (f.expected != 0 ? "the slave aborted with " : "the master aborted with ") + hex(f.value, 8) + " (" +
+             abort_name(f.value) + ")";
+    case FaultCode::kBootCheckFailed:
+      return node_name(f.node) + ": " + object_name(f.object) + " is " + hex(f.value, 8) + ", the cell file expects " +
+             hex(f.expected, 8) + " (another device at this node id?)";
   }
   return to_string(f.code);
 }

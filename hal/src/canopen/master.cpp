@@ -18,7 +18,7 @@ constexpr int kMaxFramesPerProcess = 256;
 }  // namespace
 
 Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
-    : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period) {
+    : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period), sdo_(config.ack_timeout) {
   if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
   for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
 }
@@ -124,6 +124,9 @@ void Master::on_frame(const hal::ReceivedFrame& rx) noexcept {
       }
       return;
     case hal::MessageKind::TrialStatus: on_trial_status(rx); return;
+    case hal::MessageKind::SdoResponse:
+      if (!sdo_.on_frame(rx, tx_)) ++counters_.unexpected_frames;  // not for the transfer in progress
+      return;
     default: ++counters_.unexpected_frames; return;
   }
 }
@@ -143,13 +146,18 @@ void Master::on_heartbeat(const hal::ReceivedFrame& rx) noexcept {
   s->reported = boot_up ? dict::NmtState::PreOperational : hb.value().state;
   (void)consumer_.on_heartbeat(hb.value(), rx.timestamp);
   if (state_ == NetworkState::kOperational && boot_up) {
-    // The node reset itself: it is pre-operational now and would stay silent.
+    // The node reset itself: it is pre-operational now, with its power-on
+    // values, and would stay silent. Configured again first if it has boot steps.
     ++counters_.nodes_restarted;
     Fault f;
     f.code = FaultCode::kNodeRebooted;
     f.node = s->node;
     raise(f);
-    (void)send_nmt(dict::NmtCommand::Start, s->node);
+    if (config_.boot.has_steps_for(s->node)) {
+      reconfigure_.set(s->node);
+    } else {
+      (void)send_nmt(dict::NmtCommand::Start, s->node);
+    }
   }
 }
 
@@ -173,6 +181,13 @@ void Master::on_trial_status(const hal::ReceivedFrame& rx) noexcept {
 void Master::enter(NetworkState s, Nanos now) noexcept {
   state_ = s;
   attempts_ = 0;
+  if (s != NetworkState::kOperational) {
+    // A transfer of another phase is given up (the nodes are reset or stopped supervising).
+    sdo_.cancel(SdoAbort::kGeneralError, tx_);
+    sdo_.acknowledge();
+    reconfiguring_ = 0;
+    reconfigure_ = NodeSet{};
+  }
   for (std::size_t i = 0; i < config_.slave_count; ++i) {
     slaves_[i].heard = false;
     slaves_[i].booted = false;
@@ -186,6 +201,12 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
       ++attempts_;
       phase_deadline_ = hal::add_saturating(now, config_.ack_timeout);
       (void)send_nmt(dict::NmtCommand::ResetNode, dict::kNmtAllNodes);
+      break;
+    case NetworkState::kConfiguring:
+      phase_deadline_ = hal::kNever;  // each SDO transfer has its own timeout
+      step_ = 0;
+      step_attempts_ = 0;
+      step_failed_ = false;
       break;
     case NetworkState::kStarting:
       ++attempts_;
@@ -247,7 +268,14 @@ void Master::run_network(Nanos now) noexcept {
                                              s.expected == dict::NmtState::Operational;
                                     });
       if (done) {
-        enter(resetting ? NetworkState::kStarting : NetworkState::kOperational, now);
+        if (!resetting) {
+          enter(NetworkState::kOperational, now);
+        } else if (config_.boot.count > 0) {
+          enter(NetworkState::kConfiguring, now);
+          run_network(now);  // the first step goes out now
+        } else {
+          enter(NetworkState::kStarting, now);
+        }
         break;
       }
       if (now < phase_deadline_) break;
@@ -267,7 +295,102 @@ void Master::run_network(Nanos now) noexcept {
       enter(NetworkState::kFailed, now);
       break;
     }
+    case NetworkState::kConfiguring:
+      if (run_boot_steps(0, now)) {
+        enter(NetworkState::kStarting, now);
+      } else if (step_failed_) {
+        enter(NetworkState::kFailed, now);
+      }
+      break;
     default: break;
+  }
+}
+
+// --------------------------------------------------------------- boot configuration (SDO)
+
+bool Master::start_boot_step(Nanos now) noexcept {
+  const BootStep& s = config_.boot.steps[step_];
+  ++step_attempts_;
+  if (s.kind == BootStepKind::kExpect) return sdo_.start_upload(s.node, s.index, s.sub, now, tx_);
+  std::array<std::uint8_t, 4> b{};
+  encode_integer(s.value, b);
+  return sdo_.start_download(s.node, s.index, s.sub, std::span<const std::uint8_t>(b.data(), s.size), now, tx_);
+}
+
+bool Master::run_boot_steps(std::uint8_t node, Nanos now) noexcept {
+  const BootConfiguration& boot = config_.boot;
+  for (;;) {
+    while (step_ < boot.count && node != 0 && boot.steps[step_].node != node) ++step_;
+    if (step_ >= boot.count) return true;
+    const BootStep& s = boot.steps[step_];
+    Fault f;
+    f.node = s.node;
+    f.object = object_of(s.index, s.sub);
+    switch (sdo_.state()) {
+      case SdoTransferState::kBusy: return false;
+      case SdoTransferState::kIdle:
+        if (!start_boot_step(now)) {  // a step the client cannot carry (node 0, ...): a bad configuration
+          f.code = FaultCode::kSdoAborted;
+          f.value = static_cast<std::uint32_t>(SdoAbort::kGeneralError);
+          raise(f);
+          step_failed_ = true;
+        }
+        return false;
+      case SdoTransferState::kDone: {
+        sdo_.acknowledge();
+        if (s.kind == BootStepKind::kExpect) {
+          const auto got = static_cast<std::uint32_t>(decode_integer(DataType::kUnsigned32, sdo_.data()));
+          const std::uint32_t mask = s.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * s.size)) - 1;
+          if (sdo_.data().size() != s.size || (got & mask) != s.value) {
+            f.code = FaultCode::kBootCheckFailed;
+            f.value = got;
+            f.expected = s.value;
+            raise(f);
+            step_failed_ = true;
+            return false;
+          }
+        }
+        ++counters_.boot_steps;
+        ++step_;
+        step_attempts_ = 0;
+        continue;
+      }
+      case SdoTransferState::kAborted: {
+        sdo_.acknowledge();
+        const bool timed_out = !sdo_.aborted_by_server() && sdo_.abort() == SdoAbort::kProtocolTimedOut;
+        if (timed_out && step_attempts_ < config_.ack_attempts) {
+          ++counters_.ack_retries;
+          (void)start_boot_step(now);
+          return false;
+        }
+        if (timed_out) ++counters_.ack_timeouts;
+        f.code = FaultCode::kSdoAborted;
+        f.value = sdo_.abort_code();
+        f.expected = sdo_.aborted_by_server() ? 1 : 0;
+        raise(f);
+        step_failed_ = true;
+        return false;
+      }
+    }
+  }
+}
+
+void Master::run_reconfiguration(Nanos now) noexcept {
+  if (reconfiguring_ == 0) {
+    if (reconfigure_.none() || sdo_.busy()) return;
+    reconfiguring_ = reconfigure_.first();
+    reconfigure_.reset(reconfiguring_);
+    step_ = 0;
+    step_attempts_ = 0;
+    step_failed_ = false;
+  }
+  if (run_boot_steps(reconfiguring_, now)) {
+    ++counters_.nodes_reconfigured;
+    (void)send_nmt(dict::NmtCommand::Start, reconfiguring_);
+    reconfiguring_ = 0;
+  } else if (step_failed_) {
+    reconfiguring_ = 0;  // the fault is raised; the node stays pre-operational and the cycle fails for it
+    step_failed_ = false;
   }
 }
 
@@ -397,10 +520,13 @@ Nanos Master::process(Nanos now) noexcept {
     const dict::NmtState own = dict::NmtState::Operational;
     if (heartbeat_.due(now, own, hb) && send(hb)) ++counters_.heartbeats_sent;
   }
+  (void)sdo_.process(now, tx_);  // a timed-out transfer is ended before the network acts on it
   run_network(now);
+  if (state_ == NetworkState::kOperational) run_reconfiguration(now);
   run_trial_request(now);
 
   Nanos next = heartbeat_.next_due();
+  if (sdo_.next_timer() < next) next = sdo_.next_timer();
   if (state_ == NetworkState::kOperational) {
     const Nanos d = consumer_.next_deadline();
     if (d < next) next = d;

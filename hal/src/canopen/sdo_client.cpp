@@ -176,7 +176,7 @@ Nanos SdoClient::process(Nanos now, Transmitter& tx) noexcept {
     ++counters_.timeouts;
     fail(SdoAbort::kProtocolTimedOut, tx);
   }
-  return busy() ? hal::add_saturating(deadline_, 1) : hal::kNever;
+  return next_timer();
 }
 
 }  // namespace ilc::canopen

@@ -30,6 +30,10 @@ enum class FaultCode : std::uint8_t {
   kTrialControlTimeout,   // the world node did not acknowledge (trial index in `value`), after retries
   kNotOperational,        // a cycle was asked for while the network is not operational
   kReturnMoveFailed,      // the return to the demonstration's start did not converge (cycles in `value`)
+  kSdoAborted,            // a boot step's SDO transfer to `node` failed: abort code in `value` (0x05040000 after
+                          // every attempt timed out), `object` = index << 8 | sub; `expected` = 1 when the
+                          // slave sent the abort, 0 when the master did
+  kBootCheckFailed,       // `node`'s object (`object`) holds `value`, the cell file expects `expected`
 };
 
 struct Fault {
@@ -39,6 +43,8 @@ struct Fault {
   std::uint32_t value = 0;                  // see the codes
   hal::Status bus = hal::Status::kOk;       // the bus status, for bus faults
   NodeSet nodes;                            // the nodes concerned, for several at once
+  std::uint32_t object = 0;                 // SDO faults: index << 8 | sub-index
+  std::uint32_t expected = 0;               // see the codes
   [[nodiscard]] constexpr bool any() const noexcept { return code != FaultCode::kNone; }
 };
 
@@ -60,6 +66,8 @@ constexpr const char* to_string(FaultCode c) noexcept {
     case FaultCode::kTrialControlTimeout: return "trial control timeout";
     case FaultCode::kNotOperational: return "network not operational";
     case FaultCode::kReturnMoveFailed: return "return to start failed";
+    case FaultCode::kSdoAborted: return "SDO configuration failed";
+    case FaultCode::kBootCheckFailed: return "boot check failed";
   }
   return "unknown";
 }

@@ -26,6 +26,11 @@
 //   trial control     request_trial(): TrialControl to the world node and its
 //                     TrialStatus acknowledgement, retried (simulator only:
 //                     a real cell has no world node).
+//   SDO client        the boot configuration (boot_configuration.hpp): after
+//                     every boot-up of the reset and before NMT start, each
+//                     step in turn (a timeout is retried ack_attempts times);
+//                     a slave that reboots while operational is configured
+//                     again before it is started.
 //
 // Fixed storage, no allocation, no exceptions, no text: what went wrong is a
 // Fault (fault.hpp), the first since clear_fault(), and counters.
@@ -34,12 +39,14 @@
 #include <array>
 #include <cstdint>
 
+#include "ilc/canopen/boot_configuration.hpp"
 #include "ilc/canopen/emcy_consumer.hpp"
 #include "ilc/canopen/fault.hpp"
 #include "ilc/canopen/heartbeat_consumer.hpp"
 #include "ilc/canopen/heartbeat_producer.hpp"
 #include "ilc/canopen/node_set.hpp"
 #include "ilc/canopen/pdo_collector.hpp"
+#include "ilc/canopen/sdo_client.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
 #include "ilc/hal/dictionary.hpp"
@@ -60,6 +67,8 @@ struct MasterConfig {
   Nanos ack_timeout = hal::milliseconds(200);                   // NMT and trial-control answers, per attempt
   int ack_attempts = 3;
   bool produce_heartbeat = true;
+  // SDO steps between the reset and the start (empty: none).
+  BootConfiguration boot{};
 
   // The experiment's cell: drives 1..6 and the camera 0x10, plus the world
   // node 0x11 when the simulator's trial supervisor is used.
@@ -76,6 +85,7 @@ enum class NetworkState : std::uint8_t {
   kDown,                  // nothing done yet
   kWaitingForHeartbeats,  // bring-up: until every slave has been heard
   kResetting,             // NMT reset node sent: until every slave's boot-up
+  kConfiguring,           // the boot configuration's SDO steps, one after the other
   kStarting,              // NMT start sent: until every slave reports Operational
   kOperational,           // supervised; PDOs flow
   kPreOperational,        // after enter_pre_operational() (a safe stop or the end)
@@ -103,6 +113,8 @@ struct MasterCounters {
   std::uint64_t nodes_restarted = 0;
   std::uint64_t emcy_received = 0;
   std::uint64_t faults = 0;              // every fault raised (the first is kept in fault())
+  std::uint64_t boot_steps = 0;          // SDO steps of the boot configuration completed
+  std::uint64_t nodes_reconfigured = 0;  // rebooted slaves configured again before their start
 };
 
 class Master {
@@ -126,7 +138,7 @@ class Master {
   [[nodiscard]] bool operational() const noexcept { return state_ == NetworkState::kOperational; }
   [[nodiscard]] bool network_busy() const noexcept {
     return state_ == NetworkState::kWaitingForHeartbeats || state_ == NetworkState::kResetting ||
-           state_ == NetworkState::kStarting;
+           state_ == NetworkState::kConfiguring || state_ == NetworkState::kStarting;
   }
 
   // SYNC and the PDOs of its cycle.
@@ -152,6 +164,7 @@ class Master {
   [[nodiscard]] const MasterCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const EmcyConsumer& emcys() const noexcept { return emcys_; }
   [[nodiscard]] const HeartbeatConsumer& heartbeats() const noexcept { return consumer_; }
+  [[nodiscard]] const SdoClient& sdo() const noexcept { return sdo_; }
   // The slaves whose heartbeat is overdue (lost, not heard since); empty
   // outside Operational, where no heartbeat is supervised.
   [[nodiscard]] NodeSet lost_slaves() const noexcept;
@@ -182,6 +195,10 @@ class Master {
   void enter(NetworkState s, Nanos now) noexcept;
   void run_network(Nanos now) noexcept;
   void run_trial_request(Nanos now) noexcept;
+  // The boot steps for `node` (0: every node) from step_ on; true when all are done.
+  bool run_boot_steps(std::uint8_t node, Nanos now) noexcept;
+  bool start_boot_step(Nanos now) noexcept;
+  void run_reconfiguration(Nanos now) noexcept;
   void supervise(Nanos at) noexcept;
   Slave* slave(std::uint8_t node) noexcept;
   [[nodiscard]] NodeSet slaves_where(bool (*pred)(const Slave&)) const noexcept;
@@ -200,6 +217,12 @@ class Master {
   hal::SyncCounter next_counter_{};
   bool have_sync_ = false;
   TrialRequest trial_{};
+  SdoClient sdo_;
+  std::size_t step_ = 0;             // the boot step in progress (or the next to start)
+  int step_attempts_ = 0;
+  bool step_failed_ = false;
+  std::uint8_t reconfiguring_ = 0;   // a rebooted node being configured again (0: none)
+  NodeSet reconfigure_;              // rebooted nodes waiting for it
   Fault fault_{};
   MasterCounters counters_{};
 };

@@ -52,6 +52,7 @@ class SdoClient {
   bool on_frame(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept;
   // Ends an overdue transfer. Returns the next instant to look (kNever if none).
   Nanos process(Nanos now, Transmitter& tx) noexcept;
+  [[nodiscard]] Nanos next_timer() const noexcept { return busy() ? hal::add_saturating(deadline_, 1) : hal::kNever; }
   // Gives up a running transfer (abort `why` to the server).
   void cancel(SdoAbort why, Transmitter& tx) noexcept;
   // kDone / kAborted back to kIdle (the result stays readable).

@@ -23,17 +23,18 @@ struct FilterList {
   }
 };
 
-// Drive n:  NMT, SYNC, its RPDO1 (0x200+n), the master heartbeat.
-// Camera:   NMT, SYNC, the master heartbeat.
+// Drive n:  NMT, SYNC, its RPDO1 (0x200+n), the master heartbeat, its SDO requests (0x600+n).
+// Camera:   NMT, SYNC, the master heartbeat, its SDO requests (0x610).
 // World:    NMT, SYNC, trial control (0x211), the master heartbeat.
 // Master:   drive TPDO1s, camera TPDO1..4 (and the FD frame), trial status, every
-//           heartbeat (0x700-0x77F) and every EMCY (0x081-0x0FF).
+//           heartbeat (0x700-0x77F), every EMCY (0x081-0x0FF) and every SDO
+//           response (0x580-0x5FF).
 // `node` is only used for Drive.
 [[nodiscard]] FilterList consumed_filters(NodeRole role, std::uint8_t node = 0);
 
 // What a process that runs the whole simulated cell (drives 1..6, the camera
 // and, with world_node, the world node) on one socket consumes: NMT, SYNC, the
-// master heartbeat, the six drive RPDOs and trial control.
+// master heartbeat, the six drive RPDOs, the SDO requests of the drives and the camera and trial control.
 [[nodiscard]] FilterList cell_filters(bool world_node);
 
 }  // namespace ilc::hal

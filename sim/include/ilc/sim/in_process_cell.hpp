@@ -40,7 +40,7 @@ namespace ilc::sim {
 struct InProcessCellOptions {
   bool world_node = true;  // the simulator's trial supervisor resets the world; false: the return move does
   Nanos period = hal::dict::kControlPeriod;  // the master's SYNC period (simulated time: free)
-  canopen::MasterConfig master = canopen::MasterConfig::cell(true);  // its slave list follows world_node
+  canopen::MasterConfig master = canopen::MasterConfig::cell(true);  // its slave list follows world_node (the rest is kept)
   canopen::CellConfig cell{};                                        // its world_node follows world_node
   SimulatedCellConfig slaves{};                                      // its world_node follows world_node
   std::FILE* log = nullptr;  // candump log of all traffic (the caller owns the stream)

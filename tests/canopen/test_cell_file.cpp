@@ -1,0 +1,95 @@
+// The cell file: the shipped one for ilc-sim gives exactly the boot steps its
+// comments state (checks first, then writes, drive 1..6 then the camera), and
+// every kind of mistake is refused naming its line.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "ilc/canopen/cell_file.hpp"
+
+namespace co = ilc::canopen;
+using co::BootStep;
+using co::BootStepKind;
+
+namespace {
+
+const std::string kMinimal =
+    "[drive 1]\n[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n[camera]\n";
+
+std::string error_of(const std::string& text) { return co::parse_cell_file(text, false).error; }
+
+}  // namespace
+
+TEST(CellFile, TheSimulatedCellsFileGivesItsDocumentedSteps) {
+  const co::CellFile f = co::load_cell_file(ILC_SOURCE_DIR "/hal/cells/ilc-sim.cell", true);
+  ASSERT_TRUE(f.ok()) << f.error;
+  EXPECT_EQ(f.master.slave_count, 8) << "six drives, the camera and the world node asked for";
+  EXPECT_EQ(f.master.heartbeat_period, ilc::hal::milliseconds(50));
+  EXPECT_EQ(f.master.slave_heartbeat_timeout, ilc::hal::milliseconds(150));
+  EXPECT_EQ(f.master.ack_timeout, ilc::hal::milliseconds(200));
+  ASSERT_EQ(f.master.boot.count, 6U * 10U + 4U);
+  const BootStep drive1[] = {
+      {BootStepKind::kExpect, 1, 0x1000, 0, 4, 0x00020192}, {BootStepKind::kExpect, 1, 0x1018, 1, 4, 0},
+      {BootStepKind::kExpect, 1, 0x1018, 2, 4, 1},          {BootStepKind::kWrite, 1, 0x1017, 0, 2, 50},
+      {BootStepKind::kWrite, 1, 0x1016, 1, 4, 0x007F0096},  {BootStepKind::kWrite, 1, 0x1400, 5, 2, 60},
+      {BootStepKind::kWrite, 1, 0x6007, 0, 2, 1},           {BootStepKind::kWrite, 1, 0x6060, 0, 1, 9},
+      {BootStepKind::kWrite, 1, 0x60C2, 1, 1, 20},          {BootStepKind::kWrite, 1, 0x60C2, 2, 1, 0xFD},
+  };
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(f.master.boot.steps[i], drive1[i]) << "step " << i;
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(f.master.boot.steps[10 * j].node, j + 1);
+  const BootStep camera[] = {{BootStepKind::kExpect, 0x10, 0x1000, 0, 4, 0},
+                             {BootStepKind::kExpect, 0x10, 0x1018, 1, 4, 0},
+                             {BootStepKind::kExpect, 0x10, 0x1018, 2, 4, 2},
+                             {BootStepKind::kWrite, 0x10, 0x1017, 0, 2, 50}};
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[60 + i], camera[i]) << "camera step " << i;
+}
+
+TEST(CellFile, ChecksComeBeforeWritesAndGenericStepsKeepTheirOrder) {
+  const co::CellFile f = co::parse_cell_file(
+      "[drive 1]\nwrite = 0x2000:1 i8 -3\nheartbeat_ms = 20\nexpect = 0x6502:0 u32 0x100\n"
+      "[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n[camera]\nwrite = 0x1017:0 u16 0x64  ; comment\n",
+      false);
+  ASSERT_TRUE(f.ok()) << f.error;
+  ASSERT_EQ(f.master.boot.count, 4U);
+  EXPECT_EQ(f.master.boot.steps[0], (BootStep{BootStepKind::kExpect, 1, 0x6502, 0, 4, 0x100}));
+  EXPECT_EQ(f.master.boot.steps[1], (BootStep{BootStepKind::kWrite, 1, 0x2000, 1, 1, 0xFD}));
+  EXPECT_EQ(f.master.boot.steps[2], (BootStep{BootStepKind::kWrite, 1, 0x1017, 0, 2, 20}));
+  EXPECT_EQ(f.master.boot.steps[3], (BootStep{BootStepKind::kWrite, 0x10, 0x1017, 0, 2, 100}));
+  EXPECT_EQ(f.master.slave_count, 7) << "no world node";
+  // A file with nothing to do: the nodes only, no SDO at all.
+  const co::CellFile empty = co::parse_cell_file(kMinimal, false);
+  ASSERT_TRUE(empty.ok()) << empty.error;
+  EXPECT_EQ(empty.master.boot.count, 0U);
+}
+
+TEST(CellFile, MistakesAreRefusedWithTheirLine) {
+  EXPECT_EQ(error_of("[drive 7]\n"), "line 1: unknown section [drive 7] (expected [cell], [drive 1] .. [drive 6], [camera])");
+  EXPECT_EQ(error_of("heartbeat_ms = 5\n"), "line 1: heartbeat_ms before any section");
+  EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms = 5\nheartbeat_ms = 6\n"), "line 3: heartbeat_ms is given twice in this section");
+  EXPECT_EQ(error_of("[drive 1]\n[drive 1]\n"), "line 2: [drive 1] is given twice");
+  EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms = fast\n"), "line 2: heartbeat_ms: 'fast' is not a whole number");
+  EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms = 70000\n"), "line 2: heartbeat_ms: 70000 is outside 0..65535");
+  EXPECT_EQ(error_of("[drive 1]\nspeed = 3\n").substr(0, 37), "line 2: unknown key 'speed' in a driv");
+  EXPECT_EQ(error_of("[camera]\nrpdo_timeout_ms = 3\n").substr(0, 45), "line 2: unknown key 'rpdo_timeout_ms' in [cam");
+  EXPECT_EQ(error_of("[drive 1]\nmode = 3\n"), "line 2: mode: only csv (9, cyclic synchronous velocity) is what the master drives");
+  EXPECT_EQ(error_of("[drive 1]\nabort_connection = stop\n"),
+            "line 2: abort_connection: 'stop' (none, fault, disable-voltage, quick-stop)");
+  EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060 i8 9\n"),
+            "line 2: write: '0x6060' is not INDEX:SUB (index 0x0001..0xFFFF, sub-index 0..255)");
+  EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 f32 9\n"), "line 2: write: unknown type 'f32' (u8 i8 u16 i16 u32 i32)");
+  EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 i8 200\n"), "line 2: write: 200 is outside -128..127");
+  EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 i8\n"), "line 2: write expects 'INDEX:SUB TYPE VALUE', e.g. 0x6060:0 i8 9");
+  EXPECT_EQ(error_of("[cell]\nlayout = standard\n"),
+            "line 2: layout: only 'project' (the counter layout of docs/can.md) is implemented");
+  EXPECT_EQ(error_of("[cell]\n[cell]\n"), "line 2: [cell] is given twice");
+  EXPECT_EQ(error_of("[drive 1\n"), "line 1: a section header ends with ']'");
+  EXPECT_EQ(error_of("[drive 1]\njust words\n"), "line 2: expected KEY = VALUE or [section]");
+  EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms =\n"), "line 2: heartbeat_ms has no value");
+  EXPECT_EQ(error_of("[drive 1]\n"), "[drive 2] is missing (a cell has six drives)");
+  EXPECT_EQ(error_of("[drive 1]\n[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n"), "[camera] is missing");
+  std::string many = kMinimal;
+  for (int i = 0; i < 129; ++i) many += "write = 0x2000:1 u8 1\n";
+  EXPECT_EQ(error_of(many), "more than 128 SDO steps in all");
+  EXPECT_NE(co::load_cell_file("/nonexistent/x.cell", false).error.find("cannot read /nonexistent/x.cell"),
+            std::string::npos);
+}

@@ -16,6 +16,17 @@ add_executable(test_sdo test_sdo.cpp test_cia402_drive.cpp)
 target_link_libraries(test_sdo PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
 gtest_discover_tests(test_sdo TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
+# The EDS files of hal/eds/ against the C++ dictionaries, both ways: every
+# object of one is in the other with the same type, access, PDO mapping,
+# default value, limits and name.
+add_executable(dump_dictionary dump_dictionary.cpp)
+target_link_libraries(dump_dictionary PRIVATE ilc::hal ilc_warnings)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME canopen.eds_matches_the_dictionary
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_eds.py $<TARGET_FILE:dump_dictionary>
+                 ${PROJECT_SOURCE_DIR}/hal/eds/ilc_servo_drive.eds ${PROJECT_SOURCE_DIR}/hal/eds/ilc_servo_camera.eds)
+set_tests_properties(canopen.eds_matches_the_dictionary PROPERTIES LABELS "canopen")
+
 # The cell file (hosted): the shipped one and every refusal.
 add_executable(test_cell_file test_cell_file.cpp)
 target_link_libraries(test_cell_file PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
@@ -36,7 +47,7 @@ gtest_discover_tests(test_canopen_no_heap TEST_PREFIX "canopen." PROPERTIES LABE
 
 # Every portable ilc/canopen header compiles alone for a Cortex-M4F (warnings as errors), and
 # the master with the simulated cell over the in-image bus references no heap, exception or
-# libatomic symbol (describe.hpp and log_check.hpp are the hosted part: std::string, streams).
+# libatomic symbol (describe.hpp, log_check.hpp and cell_file.hpp are the hosted part: std::string, streams).
 if(NOT CMAKE_CROSSCOMPILING)
   find_program(ILC_ARM_NONE_EABI_GXX arm-none-eabi-g++)
   find_program(ILC_ARM_NONE_EABI_NM arm-none-eabi-nm)
@@ -45,7 +56,7 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/canopen_cortex_m4"
               "-DCXX=${ILC_ARM_NONE_EABI_GXX}" "-DNM=${ILC_ARM_NONE_EABI_NM}" "-DEIGEN_INCLUDE_DIR=${EIGEN3_INCLUDE_DIR}"
               -DINCLUDE_ROOT=hal/include -DHEADER_DIR=ilc/canopen "-DEXTRA_INCLUDE_ROOTS=sim/include"
-              "-DEXCLUDE_REGEX=describe\\.hpp|log_check\\.hpp"
+              "-DEXCLUDE_REGEX=describe\\.hpp|log_check\\.hpp|cell_file\\.hpp"
               "-DINSTANTIATION_TU=${CMAKE_CURRENT_SOURCE_DIR}/canopen_cortex_m_instantiation.cpp"
               -DREQUIRED_SYMBOL=fw_canopen_cycle
               "-DCPU_FLAGS=-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"

@@ -11,6 +11,11 @@ set_tests_properties(hil.vm_smoke.candump_roundtrip PROPERTIES
   LABELS "vm;hil"
   TIMEOUT 420)
 
+# tools/vcan-vm from a checkout reached through a symlink under /tmp (hidden in the VM).
+add_test(NAME hil.vm_smoke.symlinked_checkout
+  COMMAND bash "${ILC_VM_SMOKE_DIR}/symlinked_checkout.sh" "${PROJECT_SOURCE_DIR}" --timeout 300)
+set_tests_properties(hil.vm_smoke.symlinked_checkout PROPERTIES LABELS "vm;hil" TIMEOUT 660)
+
 # The log checker must reject wrong logs, or the smoke test could not fail.
 # It runs on the host alone (no vcan, no VM): label "cell".
 add_test(NAME hil.vm_smoke.checker_rejects_bad_logs

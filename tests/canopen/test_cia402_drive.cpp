@@ -437,3 +437,131 @@ TEST(CameraDictionary, IdentityMappingAndTheLastPoints) {
   camera.reset_communication();
   EXPECT_EQ(camera.nmt().heartbeat_period(), milliseconds(50));
 }
+
+// ------------------------------------------------------------------ PDO mapping over SDO
+
+TEST_F(DriveFixture, RemappingFollowsTheCia301Rules) {
+  // While RPDO1 is valid its mapping cannot change.
+  EXPECT_EQ(download(0x1600, 0, 0, 1), SdoAbort::kNotInPresentDeviceState);
+  EXPECT_EQ(download(0x1600, 1, 0x60400010, 4), SdoAbort::kNotInPresentDeviceState);
+  // The CAN-ID is the node's own; only bit 31 changes; no 29-bit ids.
+  EXPECT_EQ(download(0x1400, 1, 0x00000210, 4), SdoAbort::kInvalidValue);
+  EXPECT_EQ(download(0x1400, 1, 0xA0000203, 4), SdoAbort::kInvalidValue);
+  EXPECT_EQ(download(0x1400, 1, 0x80000203, 4), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x1400, 1, co::DataType::kUnsigned32), 0x80000203);
+  // Entries only while the count is 0.
+  EXPECT_EQ(download(0x1600, 1, 0x60400010, 4), SdoAbort::kNotInPresentDeviceState);
+  EXPECT_EQ(download(0x1600, 0, 0, 1), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1600, 1, 0x70000010, 4), SdoAbort::kObjectDoesNotExist);
+  EXPECT_EQ(download(0x1600, 1, 0x60410010, 4), SdoAbort::kNotMappable) << "the statusword is not an RPDO's";
+  EXPECT_EQ(download(0x1600, 1, 0x60600008, 4), SdoAbort::kNotMappable) << "0x6060 is not PDO-mappable";
+  EXPECT_EQ(download(0x1600, 1, 0x60400008, 4), SdoAbort::kNotMappable) << "not the object's length";
+  EXPECT_EQ(download(0x1600, 1, 0x20000108, 4), SdoAbort::kNotMappable) << "the project's counter is read-only";
+  EXPECT_EQ(download(0x1600, 9, 0x60400010, 4), SdoAbort::kSubIndexDoesNotExist);
+  for (std::uint8_t s = 1; s <= 3; ++s) EXPECT_EQ(download(0x1600, s, 0x60FF0020, 4), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1600, 0, 3, 1), SdoAbort::kPdoLengthExceeded) << "96 bits";
+  EXPECT_EQ(download(0x1600, 0, 9, 1), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(download(0x1600, 1, 0x60400010, 4), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1600, 0, 2, 1), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1400, 2, 241, 1), SdoAbort::kInvalidValue) << "event-driven RPDOs are not supported";
+  EXPECT_EQ(download(0x1400, 1, 0x00000203, 4), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1600, 0, 0, 1), SdoAbort::kNotInPresentDeviceState) << "valid again";
+  // TPDOs: readable objects only, synchronous transmission types 1..240.
+  EXPECT_EQ(download(0x1801, 2, 0, 1), SdoAbort::kInvalidValue);
+  EXPECT_EQ(download(0x1801, 2, 255, 1), SdoAbort::kInvalidValue);
+  EXPECT_EQ(download(0x1A01, 1, 0x606C0020, 4), SdoAbort::kNone) << "TPDO2 is not valid after a reset";
+  EXPECT_EQ(download(0x1A01, 0, 1, 1), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1A00, 0, 0, 1), SdoAbort::kNotInPresentDeviceState);
+  // A reset restores the power-on (project) layout.
+  drive.reset_communication();
+  drive.nmt().boot(0);
+  EXPECT_EQ(upload(0x1600, 0, co::DataType::kUnsigned8), 3);
+  EXPECT_EQ(upload(0x1600, 1, co::DataType::kUnsigned32), 0x60FF0020);
+  EXPECT_EQ(upload(0x1801, 1, co::DataType::kUnsigned32), 0x80000283);
+  EXPECT_EQ(upload(0x1A01, 0, co::DataType::kUnsigned8), 0);
+}
+
+namespace {
+// Maps `pdo` (0x1400/0x1800-based communication index, 0x1600/0x1A00-based mapping index) to `entries`, CiA-style.
+void map(DriveFixture& f, std::uint16_t comm, std::uint16_t mapping, std::uint32_t cob,
+         std::initializer_list<std::uint32_t> entries) {
+  EXPECT_EQ(f.download(comm, 1, 0x80000000U | cob, 4), SdoAbort::kNone);
+  EXPECT_EQ(f.download(mapping, 0, 0, 1), SdoAbort::kNone);
+  std::uint8_t s = 1;
+  for (std::uint32_t e : entries) EXPECT_EQ(f.download(mapping, s++, e, 4), SdoAbort::kNone);
+  EXPECT_EQ(f.download(mapping, 0, static_cast<std::int64_t>(entries.size()), 1), SdoAbort::kNone);
+  EXPECT_EQ(f.download(comm, 1, cob, 4), SdoAbort::kNone);
+}
+}  // namespace
+
+TEST_F(DriveFixture, TheStandardLayoutRunsTheDriveThroughItsControlword) {
+  map(*this, 0x1400, 0x1600, 0x203, {0x60400010, 0x60FF0020});
+  map(*this, 0x1800, 0x1A00, 0x183, {0x60410010, 0x60640020});
+  map(*this, 0x1801, 0x1A01, 0x283, {0x606C0020});
+  nmt(dict::NmtCommand::Start);
+  // Controlword and target velocity in one RPDO, effective at the next SYNC.
+  auto rpdo = [&](std::uint16_t controlword, std::int32_t velocity, Nanos at) {
+    std::array<std::uint8_t, 6> b{};
+    co::encode_integer(controlword, std::span<std::uint8_t>(b.data(), 2));
+    co::encode_integer(velocity, std::span<std::uint8_t>(b.data() + 2, 4));
+    drive.on_setpoint({hal::CanFrame::classic(0x203, b).value(), at});
+  };
+  Nanos t = milliseconds(20);
+  auto sync = [&](std::uint8_t c) {
+    const double v = drive.on_sync(sc(c), t, drive_tx);
+    drive.send_feedback(sc(c), 0.25 * c, v, drive_tx);
+    t += milliseconds(20);
+    pump();
+    return v;
+  };
+  rpdo(0x0006, 0, t - milliseconds(5));
+  EXPECT_EQ(drive.power_state(), PowerState::kSwitchOnDisabled) << "not before the SYNC";
+  EXPECT_DOUBLE_EQ(sync(1), 0.0);
+  EXPECT_EQ(drive.power_state(), PowerState::kReadyToSwitchOn);
+  rpdo(0x0007, 0, t - milliseconds(5));
+  (void)sync(2);
+  EXPECT_EQ(drive.power_state(), PowerState::kSwitchedOn);
+  rpdo(0x000F, 1'500'000, t - milliseconds(5));
+  EXPECT_DOUBLE_EQ(sync(3), 1.5);
+  EXPECT_EQ(drive.power_state(), PowerState::kOperationEnabled);
+  // TPDO1: statusword + position; TPDO2: velocity actual; no counter byte.
+  std::optional<hal::CanFrame> tpdo1, tpdo2;
+  for (const hal::CanFrame& f : other) {
+    if (f.id() == 0x183) tpdo1 = f;
+    if (f.id() == 0x283) tpdo2 = f;
+  }
+  ASSERT_TRUE(tpdo1 && tpdo2);
+  ASSERT_EQ(tpdo1->size(), 6U);
+  ASSERT_EQ(tpdo2->size(), 4U);
+  EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned16, tpdo1->data().first(2)), 0x0237);
+  EXPECT_EQ(co::decode_integer(co::DataType::kInteger32, tpdo1->data().subspan(2, 4)), 750'000) << "0.75 rad";
+  EXPECT_EQ(co::decode_integer(co::DataType::kInteger32, tpdo2->data()), 1'500'000);
+  // Halt (bit 8), then a target beyond the range: refused and counted, the last value held.
+  rpdo(0x010F, 1'500'000, t - milliseconds(5));
+  EXPECT_DOUBLE_EQ(sync(4), 0.0);
+  rpdo(0x000F, 40'000'000, t - milliseconds(5));
+  EXPECT_DOUBLE_EQ(sync(5), 1.5);
+  EXPECT_EQ(drive.counters().mapped_values_refused, 1U);
+  // A PDO shorter than its mapping is not processed.
+  drive.on_setpoint({hal::CanFrame::classic(0x203, std::array<std::uint8_t, 3>{0, 0, 0}).value(), t});
+  EXPECT_EQ(drive.counters().setpoints_malformed, 1U);
+  // The RPDO event timer: no RPDO for 60 ms while enabled -> fault 0x8250.
+  (void)drive.process(t + milliseconds(100), drive_tx);
+  EXPECT_EQ(drive.fault_code(), dict::emcy_code::kRpdoTimeout);
+  EXPECT_EQ(drive.power_state(), PowerState::kFault);
+}
+
+TEST_F(DriveFixture, ATransmissionTypeAboveOneSendsAfterEveryNthSync) {
+  map(*this, 0x1801, 0x1A01, 0x283, {0x60410010});
+  EXPECT_EQ(download(0x1801, 2, 3, 1), SdoAbort::kNone);
+  nmt(dict::NmtCommand::Start);
+  int sent = 0;
+  for (std::uint8_t c = 1; c <= 9; ++c) {
+    (void)drive.on_sync(sc(c), milliseconds(20) * c, drive_tx);
+    drive.send_feedback(sc(c), 0.0, 0.0, drive_tx);
+    pump();
+    for (const hal::CanFrame& f : other) sent += f.id() == 0x283 ? 1 : 0;
+    other.clear();
+  }
+  EXPECT_EQ(sent, 3);
+}

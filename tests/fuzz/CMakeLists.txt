@@ -69,3 +69,6 @@ ilc_fuzz_target(broyden_controller SOURCES fuzz_broyden_controller.cpp LIBS ilc:
 ilc_fuzz_target(demonstration_file SOURCES fuzz_demonstration_file.cpp LIBS ilc_experiment)
 ilc_fuzz_target(bounds_file SOURCES fuzz_bounds_file.cpp LIBS ilc_experiment)
 ilc_fuzz_target(learned_state SOURCES fuzz_learned_state.cpp LIBS ilc::core)
+ilc_fuzz_target(sdo_server SOURCES fuzz_sdo_server.cpp LIBS ilc::hal)
+ilc_fuzz_target(sdo_client SOURCES fuzz_sdo_client.cpp LIBS ilc::hal)
+ilc_fuzz_target(cell_file SOURCES fuzz_cell_file.cpp LIBS ilc::hal)

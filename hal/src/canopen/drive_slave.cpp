@@ -1,5 +1,6 @@
 #include "ilc/canopen/drive_slave.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ilc/hal/drive_feedback_codec.hpp"
@@ -27,9 +28,35 @@ std::int32_t to_raw(double v, double resolution) {
 DriveSlave::DriveSlave(std::uint8_t node, const DriveSlaveConfig& config) noexcept
     : nmt_(node, config.heartbeat_period), built_(config), config_(config), sdo_(node) {
   power_.reset();
+  reset_pdos();
+}
+
+void DriveSlave::reset_pdos() noexcept {
+  // The power-on mapping: the project layout (RPDO1, TPDO1); TPDO2 not valid.
+  rpdo_ = PdoChannel{};
+  rpdo_.direction = PdoDirection::kReceive;
+  rpdo_.can_id = hal::dict::drive_setpoint_cob(node());
+  rpdo_.valid = true;
+  rpdo_.count = static_cast<std::uint8_t>(drive_od::kRpdo1Mapping.size());
+  std::copy(drive_od::kRpdo1Mapping.begin(), drive_od::kRpdo1Mapping.end(), rpdo_.entries.begin());
+  for (std::size_t t = 0; t < tpdo_.size(); ++t) {
+    tpdo_[t] = PdoChannel{};
+    tpdo_[t].direction = PdoDirection::kTransmit;
+    tpdo_[t].can_id = hal::dict::cob_id(t == 0 ? hal::dict::kCobTpdo1Base : hal::dict::kCobTpdo2Base, node());
+  }
+  tpdo_[0].valid = true;
+  tpdo_[0].count = static_cast<std::uint8_t>(drive_od::kTpdo1Mapping.size());
+  std::copy(drive_od::kTpdo1Mapping.begin(), drive_od::kTpdo1Mapping.end(), tpdo_[0].entries.begin());
+  have_mapped_pending_ = false;
+}
+
+bool DriveSlave::project_rpdo() const noexcept { return rpdo_.valid && rpdo_.maps(drive_od::kRpdo1Mapping); }
+bool DriveSlave::project_tpdo() const noexcept {
+  return tpdo_[0].valid && tpdo_[0].transmission_type == 1 && tpdo_[0].maps(drive_od::kTpdo1Mapping);
 }
 
 void DriveSlave::reset_communication() noexcept {
+  reset_pdos();
   config_.heartbeat_period = built_.heartbeat_period;
   config_.master_heartbeat_timeout = built_.master_heartbeat_timeout;
   config_.rpdo_timeout = built_.rpdo_timeout;
@@ -58,6 +85,7 @@ void DriveSlave::reset_application() noexcept {
 
 void DriveSlave::on_left_operational() noexcept {
   have_pending_ = false;
+  have_mapped_pending_ = false;
   if (!power_.faulted()) {
     // Disable voltage, without touching the fault reset's edge memory: a fault
     // stays until a fault reset, whose edge counts from the last set-point.
@@ -70,6 +98,10 @@ void DriveSlave::on_left_operational() noexcept {
 void DriveSlave::on_setpoint(const hal::ReceivedFrame& rx) noexcept {
   if (!nmt_.operational()) {
     ++counters_.setpoints_not_operational;
+    return;
+  }
+  if (!project_rpdo()) {
+    on_mapped_rpdo(rx);
     return;
   }
   if (!have_sync_) {  // nothing to have been computed for yet
@@ -133,11 +165,57 @@ void DriveSlave::take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noex
   ++counters_.setpoints_applied;
 }
 
+void DriveSlave::on_mapped_rpdo(const hal::ReceivedFrame& rx) noexcept {
+  const hal::CanFrame& f = rx.frame;
+  if (!rpdo_.valid || f.is_extended() || f.is_remote() || f.is_fd() || f.size() < rpdo_.bytes()) {
+    ++counters_.setpoints_malformed;  // not a PDO, or shorter than its mapping (CiA 301: not processed)
+    return;
+  }
+  if (have_mapped_pending_) ++counters_.setpoints_replaced;
+  for (std::size_t i = 0; i < rpdo_.bytes(); ++i) mapped_rpdo_[i] = f[i];
+  have_mapped_pending_ = true;
+  ++counters_.setpoints_accepted;
+  rpdo_deadline_ = config_.rpdo_timeout > 0 ? hal::add_saturating(rx.timestamp, config_.rpdo_timeout) : hal::kNever;
+}
+
+void DriveSlave::apply_mapped_rpdo(Transmitter& tx) noexcept {
+  ObjectDictionary od = dictionary();
+  sdo_tx_ = &tx;  // a controlword may reset a fault (EMCY)
+  std::size_t at = 0;
+  for (std::uint32_t e : rpdo_.mapping()) {
+    const std::size_t n = mapped_bits(e) / 8U;
+    if (od.download(mapped_index(e), mapped_sub(e), std::span<const std::uint8_t>(mapped_rpdo_.data() + at, n)) !=
+        SdoAbort::kNone)
+      ++counters_.mapped_values_refused;
+    at += n;
+  }
+  sdo_tx_ = nullptr;
+  ++counters_.setpoints_applied;
+}
+
+void DriveSlave::send_mapped_tpdo(const PdoChannel& pdo, Transmitter& tx) noexcept {
+  if (!pdo.valid || pdo.count == 0 || syncs_seen_ % pdo.transmission_type != 0) return;
+  std::array<std::uint8_t, hal::kMaxClassicLength> b{};
+  ObjectDictionary od = dictionary();
+  const std::size_t n = pdo.pack(od, b);
+  const auto frame = hal::CanFrame::classic(pdo.can_id, std::span<const std::uint8_t>(b.data(), n));
+  if (n == 0 || !frame) {
+    ++counters_.feedback_encode_failures;
+    return;
+  }
+  if (tx.send(frame.value()) == hal::Status::kOk) ++counters_.feedback_sent;
+}
+
 double DriveSlave::on_sync(hal::SyncCounter counter, Nanos now, Transmitter& tx) noexcept {
   (void)process(now, tx);  // a timeout that expired before this SYNC counts first
+  ++syncs_seen_;
   if (have_pending_) {
     take_effect(pending_, tx);
     have_pending_ = false;
+  }
+  if (have_mapped_pending_) {
+    apply_mapped_rpdo(tx);
+    have_mapped_pending_ = false;
   }
   last_sync_ = counter;
   have_sync_ = true;
@@ -166,12 +244,18 @@ void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double
   velocity_raw_ = to_raw(velocity, hal::dict::kTargetVelocityResolution);
   velocity_pdo_raw_ = to_raw(velocity, hal::dict::kVelocityActualResolution);
   feedback_counter_ = counter.value();
-  const auto frame = hal::encode_drive_feedback(node(), {position, velocity, statusword(), counter});
-  if (!frame) {  // |q| > 100 rad or |qdot| > 32 rad/s cannot be reported; the master times out and says so
-    ++counters_.feedback_encode_failures;
-    return;
+  velocity_pdo_raw_ = std::clamp(velocity_pdo_raw_, -32768, 32767);  // 0x2001:1 is an INTEGER16
+  if (project_tpdo()) {
+    const auto frame = hal::encode_drive_feedback(node(), {position, velocity, statusword(), counter});
+    if (!frame) {  // |q| > 100 rad or |qdot| > 32 rad/s cannot be reported; the master times out and says so
+      ++counters_.feedback_encode_failures;
+    } else if (tx.send(frame.value()) == hal::Status::kOk) {
+      ++counters_.feedback_sent;
+    }
+  } else {
+    send_mapped_tpdo(tpdo_[0], tx);
   }
-  if (tx.send(frame.value()) == hal::Status::kOk) ++counters_.feedback_sent;
+  send_mapped_tpdo(tpdo_[1], tx);
 }
 
 void DriveSlave::on_master_lost(Transmitter& tx) noexcept {
@@ -228,6 +312,7 @@ void DriveSlave::enter_fault(std::uint16_t code, std::uint8_t error_register, Tr
   fault_code_ = code;
   power_.fault();
   have_pending_ = false;
+  have_mapped_pending_ = false;
   rpdo_deadline_ = hal::kNever;
   send_emcy(code, error_register, tx);
 }
@@ -258,8 +343,9 @@ void DriveSlave::on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) n
 void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept {
   const std::uint8_t error_register = faulted() ? kCommunicationFault : 0;
   if (read_communication_object(e, out, drive_od::kIdentity, node(), error_register, config_.heartbeat_period)) return;
-  auto mapping_entry = [&](std::span<const std::uint32_t> m) {
-    encode_integer(e.sub == 0 ? static_cast<std::int64_t>(m.size()) : static_cast<std::int64_t>(m[e.sub - 1]), out);
+  auto mapping_entry = [&](const PdoChannel& p) {
+    encode_integer(e.sub == 0 ? static_cast<std::int64_t>(p.count) : static_cast<std::int64_t>(p.entries[e.sub - 1U]),
+                   out);
   };
   switch (e.index) {
     case 0x1005: encode_integer(hal::dict::kCobSync, out); return;
@@ -274,17 +360,21 @@ void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const n
     case 0x1019: encode_integer(hal::dict::kSyncCounterMax, out); return;
     case 0x1400:
       if (e.sub == 0) encode_integer(5, out);
-      if (e.sub == 1) encode_integer(hal::dict::drive_setpoint_cob(node()), out);
-      if (e.sub == 2) encode_integer(1, out);  // synchronous: takes effect at the next SYNC
+      if (e.sub == 1) encode_integer(rpdo_.cob_id(), out);
+      if (e.sub == 2) encode_integer(rpdo_.transmission_type, out);
       if (e.sub == 5) encode_integer(config_.rpdo_timeout / kMs, out);
       return;
-    case 0x1600: mapping_entry(drive_od::kRpdo1Mapping); return;
+    case 0x1600: mapping_entry(rpdo_); return;
     case 0x1800:
+    case 0x1801: {
+      const PdoChannel& t = tpdo_[e.index - 0x1800U];
       if (e.sub == 0) encode_integer(2, out);
-      if (e.sub == 1) encode_integer(hal::dict::drive_feedback_cob(node()), out);
-      if (e.sub == 2) encode_integer(1, out);  // after every SYNC
+      if (e.sub == 1) encode_integer(t.cob_id(), out);
+      if (e.sub == 2) encode_integer(t.transmission_type, out);
       return;
-    case 0x1A00: mapping_entry(drive_od::kTpdo1Mapping); return;
+    }
+    case 0x1A00:
+    case 0x1A01: mapping_entry(tpdo_[e.index - 0x1A00U]); return;
     case 0x2000:
       if (e.sub == 0) encode_integer(2, out);
       if (e.sub == 1) encode_integer(setpoint_counter_, out);
@@ -315,6 +405,34 @@ void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const n
   }
 }
 
+SdoAbort DriveSlave::write_pdo_object(const ObjectEntry& e, std::int64_t v) noexcept {
+  const auto u32 = static_cast<std::uint32_t>(v);
+  const auto u8 = static_cast<std::uint8_t>(v);
+  switch (e.index) {
+    case 0x1400:
+      if (e.sub == 1) return rpdo_.write_cob_id(u32);
+      if (e.sub == 2) return rpdo_.write_transmission_type(u8);
+      config_.rpdo_timeout = v * kMs;  // sub 5, the event timer
+      if (config_.rpdo_timeout == 0) rpdo_deadline_ = hal::kNever;
+      return SdoAbort::kNone;
+    case 0x1800:
+    case 0x1801: {
+      PdoChannel& t = tpdo_[e.index - 0x1800U];
+      return e.sub == 1 ? t.write_cob_id(u32) : t.write_transmission_type(u8);
+    }
+    default: {  // 0x1600, 0x1A00, 0x1A01: the mapping
+      PdoChannel& p = e.index == 0x1600 ? rpdo_ : tpdo_[e.index - 0x1A00U];
+      const ObjectDictionary od = dictionary();
+      if (e.sub == 0) {
+        const SdoAbort a = p.write_count(u8, od);
+        if (a == SdoAbort::kNone && &p == &rpdo_) have_mapped_pending_ = false;  // a latched PDO of the old mapping
+        return a;
+      }
+      return p.write_entry(e.sub, u32, od);
+    }
+  }
+}
+
 SdoAbort DriveSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept {
   const std::int64_t v = decode_integer(e.type, value);
   switch (e.index) {
@@ -331,10 +449,12 @@ SdoAbort DriveSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> v
       config_.heartbeat_period = v * kMs;
       nmt_.set_heartbeat_period(config_.heartbeat_period);
       return SdoAbort::kNone;
-    case 0x1400:  // sub 5 (the only writable sub-index)
-      config_.rpdo_timeout = v * kMs;
-      if (config_.rpdo_timeout == 0) rpdo_deadline_ = hal::kNever;
-      return SdoAbort::kNone;
+    case 0x1400:
+    case 0x1600:
+    case 0x1800:
+    case 0x1801:
+    case 0x1A00:
+    case 0x1A01: return write_pdo_object(e, v);
     case 0x6007: config_.abort_connection = static_cast<std::int16_t>(v); return SdoAbort::kNone;
     case 0x6040:
       if (sdo_tx_ == nullptr) return SdoAbort::kGeneralError;

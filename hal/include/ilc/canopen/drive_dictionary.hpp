@@ -5,13 +5,19 @@
 // a factor group: positions 1e-6 rad, velocities 1e-6 rad/s (0x60FF, 0x606C),
 // so no 0x608F/0x6091/0x6092 objects.
 //
-// The PDO objects describe the project's set-point and feedback layout
-// (docs/can.md, "The bus contract"), which carries the SYNC counter and a
-// control byte in manufacturer objects 0x2000 / 0x2001; the mapping is fixed
-// (const): this drive cannot be remapped.
+// PDOs: RPDO1 (0x1400/0x1600), TPDO1 and TPDO2 (0x1800/0x1A00, 0x1801/0x1A01),
+// mapped over SDO with the CiA 301 rules (pdo_channel.hpp). After a reset they
+// hold the project's set-point and feedback layout (docs/can.md, "The bus
+// contract"), which carries the SYNC counter and a control byte in the
+// manufacturer objects 0x2000 / 0x2001 (read-only: a master cannot map them
+// again, only the reset restores that layout); TPDO2 is not valid. The
+// standard layout a master maps instead: RPDO1 = controlword 0x6040 + target
+// velocity 0x60FF, TPDO1 = statusword 0x6041 + position actual 0x6064, TPDO2 =
+// velocity actual 0x606C.
 #pragma once
 
 #include <array>
+#include <initializer_list>
 
 #include "ilc/canopen/communication_objects.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
@@ -41,61 +47,87 @@ constexpr ObjectEntry ro_pdo(std::uint16_t index, std::uint8_t sub, DataType t, 
   return {index, sub, t, Access::kReadOnly, true, size, 0, 0, name};
 }
 
-inline constexpr std::array<ObjectEntry, 50> kTable{{
-    od::kDeviceType,
-    od::kErrorRegister,
-    u32_const(0x1005, 0, "COB-ID SYNC"),
-    od::device_name(sizeof(kName) - 1),
-    od::kCobIdEmcy,
-    u8_const(0x1016, 0, "Highest sub-index supported"),
-    // Consumer heartbeat time: node id in bits 16-23, ms in bits 0-15; the master 0x7F only, or 0 (off).
-    {0x1016, 1, DataType::kUnsigned32, Access::kReadWrite, false, 4, 0, 0x00FFFFFF, "Consumer heartbeat time"},
-    od::kProducerHeartbeat,
-    od::kIdentityCount,
-    od::kVendorId,
-    od::kProductCode,
-    od::kRevision,
-    od::kSerial,
-    u8_const(0x1019, 0, "Synchronous counter overflow value"),
-    u8_const(0x1400, 0, "Highest sub-index supported"),
-    u32_const(0x1400, 1, "COB-ID used by RPDO"),
-    u8_const(0x1400, 2, "Transmission type"),
-    // The RPDO timeout (CiA 301 event timer of an RPDO: deadline monitoring), ms; 0 = off.
-    {0x1400, 5, DataType::kUnsigned16, Access::kReadWrite, false, 2, 0, 0xFFFF, "Event timer"},
-    u8_const(0x1600, 0, "Number of mapped objects"),
-    u32_const(0x1600, 1, "Mapped object 1"),
-    u32_const(0x1600, 2, "Mapped object 2"),
-    u32_const(0x1600, 3, "Mapped object 3"),
-    u8_const(0x1800, 0, "Highest sub-index supported"),
-    u32_const(0x1800, 1, "COB-ID used by TPDO"),
-    u8_const(0x1800, 2, "Transmission type"),
-    u8_const(0x1A00, 0, "Number of mapped objects"),
-    u32_const(0x1A00, 1, "Mapped object 1"),
-    u32_const(0x1A00, 2, "Mapped object 2"),
-    u32_const(0x1A00, 3, "Mapped object 3"),
-    u32_const(0x1A00, 4, "Mapped object 4"),
-    u8_const(0x2000, 0, "Highest sub-index supported"),
-    ro_pdo(0x2000, 1, DataType::kUnsigned8, 1, "Set-point SYNC counter"),
-    ro_pdo(0x2000, 2, DataType::kUnsigned8, 1, "Set-point control byte"),
-    u8_const(0x2001, 0, "Highest sub-index supported"),
-    ro_pdo(0x2001, 1, DataType::kInteger16, 2, "Velocity actual (1e-3 rad/s)"),
-    ro_pdo(0x2001, 2, DataType::kUnsigned8, 1, "Statusword bits 0-7"),
-    ro_pdo(0x2001, 3, DataType::kUnsigned8, 1, "Feedback SYNC counter"),
-    {0x6007, 0, DataType::kInteger16, Access::kReadWrite, false, 2, 0, 3, "Abort connection option code"},
-    {0x603F, 0, DataType::kUnsigned16, Access::kReadOnly, false, 2, 0, 0xFFFF, "Error code"},
-    {0x6040, 0, DataType::kUnsigned16, Access::kReadWrite, true, 2, 0, 0xFFFF, "Controlword"},
-    ro_pdo(0x6041, 0, DataType::kUnsigned16, 2, "Statusword"),
-    {0x6060, 0, DataType::kInteger8, Access::kReadWrite, false, 1, -128, 127, "Modes of operation"},
-    {0x6061, 0, DataType::kInteger8, Access::kReadOnly, false, 1, -128, 127, "Modes of operation display"},
-    ro_pdo(0x6064, 0, DataType::kInteger32, 4, "Position actual value (1e-6 rad)"),
-    ro_pdo(0x606C, 0, DataType::kInteger32, 4, "Velocity actual value (1e-6 rad/s)"),
-    u8_const(0x60C2, 0, "Highest sub-index supported"),
-    {0x60C2, 1, DataType::kUnsigned8, Access::kReadWrite, false, 1, 0, 255, "Interpolation time period value"},
-    {0x60C2, 2, DataType::kInteger8, Access::kReadWrite, false, 1, -128, 63, "Interpolation time index"},
-    {0x60FF, 0, DataType::kInteger32, Access::kReadWrite, true, 4, -32'000'000, 32'000'000,
-     "Target velocity (1e-6 rad/s)"},
-    u32_const(0x6502, 0, "Supported drive modes"),
-}};
+constexpr ObjectEntry rw(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size, std::int64_t lo,
+                         std::int64_t hi, const char* name, bool pdo = false) {
+  return {index, sub, t, Access::kReadWrite, pdo, size, lo, hi, name};
+}
+
+inline constexpr std::array<const char*, 8> kMappedObjectNames{"Mapped object 1", "Mapped object 2", "Mapped object 3",
+                                                               "Mapped object 4", "Mapped object 5", "Mapped object 6",
+                                                               "Mapped object 7", "Mapped object 8"};
+inline constexpr std::size_t kEntries = 71;
+
+// A PDO's mapping parameter: sub 0 the count (0..8), subs 1..8 the entries.
+constexpr void add_mapping(std::array<ObjectEntry, kEntries>& t, std::size_t& i, std::uint16_t index) {
+  t[i++] = rw(index, 0, DataType::kUnsigned8, 1, 0, 8, "Number of mapped objects");
+  for (std::uint8_t s = 1; s <= 8; ++s)
+    t[i++] = rw(index, s, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, kMappedObjectNames[s - 1U]);
+}
+// A TPDO's communication parameter: the COB-ID (bit 31: not valid) and the transmission type.
+constexpr void add_tpdo(std::array<ObjectEntry, kEntries>& t, std::size_t& i, std::uint16_t index) {
+  t[i++] = u8_const(index, 0, "Highest sub-index supported");
+  t[i++] = rw(index, 1, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "COB-ID used by TPDO");
+  t[i++] = rw(index, 2, DataType::kUnsigned8, 1, 0, 255, "Transmission type");
+}
+
+constexpr std::array<ObjectEntry, kEntries> make_table() {
+  std::array<ObjectEntry, kEntries> t{};
+  std::size_t i = 0;
+  for (const ObjectEntry& e : {
+           od::kDeviceType,
+           od::kErrorRegister,
+           u32_const(0x1005, 0, "COB-ID SYNC"),
+           od::device_name(sizeof(kName) - 1),
+           od::kCobIdEmcy,
+           u8_const(0x1016, 0, "Highest sub-index supported"),
+           // Consumer heartbeat time: node id in bits 16-23, ms in bits 0-15; the master 0x7F only, or 0 (off).
+           rw(0x1016, 1, DataType::kUnsigned32, 4, 0, 0x00FFFFFF, "Consumer heartbeat time"),
+           od::kProducerHeartbeat,
+           od::kIdentityCount,
+           od::kVendorId,
+           od::kProductCode,
+           od::kRevision,
+           od::kSerial,
+           u8_const(0x1019, 0, "Synchronous counter overflow value"),
+           u8_const(0x1400, 0, "Highest sub-index supported"),
+           rw(0x1400, 1, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "COB-ID used by RPDO"),
+           rw(0x1400, 2, DataType::kUnsigned8, 1, 0, 255, "Transmission type"),
+           // The RPDO timeout (CiA 301 event timer of an RPDO: deadline monitoring), ms; 0 = off.
+           rw(0x1400, 5, DataType::kUnsigned16, 2, 0, 0xFFFF, "Event timer"),
+       })
+    t[i++] = e;
+  add_mapping(t, i, 0x1600);
+  add_tpdo(t, i, 0x1800);
+  add_tpdo(t, i, 0x1801);
+  add_mapping(t, i, 0x1A00);
+  add_mapping(t, i, 0x1A01);
+  for (const ObjectEntry& e : {
+           u8_const(0x2000, 0, "Highest sub-index supported"),
+           ro_pdo(0x2000, 1, DataType::kUnsigned8, 1, "Set-point SYNC counter"),
+           ro_pdo(0x2000, 2, DataType::kUnsigned8, 1, "Set-point control byte"),
+           u8_const(0x2001, 0, "Highest sub-index supported"),
+           ro_pdo(0x2001, 1, DataType::kInteger16, 2, "Velocity actual (1e-3 rad/s)"),
+           ro_pdo(0x2001, 2, DataType::kUnsigned8, 1, "Statusword bits 0-7"),
+           ro_pdo(0x2001, 3, DataType::kUnsigned8, 1, "Feedback SYNC counter"),
+           rw(0x6007, 0, DataType::kInteger16, 2, 0, 3, "Abort connection option code"),
+           ObjectEntry{0x603F, 0, DataType::kUnsigned16, Access::kReadOnly, false, 2, 0, 0xFFFF, "Error code"},
+           rw(0x6040, 0, DataType::kUnsigned16, 2, 0, 0xFFFF, "Controlword", true),
+           ro_pdo(0x6041, 0, DataType::kUnsigned16, 2, "Statusword"),
+           rw(0x6060, 0, DataType::kInteger8, 1, -128, 127, "Modes of operation"),
+           ObjectEntry{0x6061, 0, DataType::kInteger8, Access::kReadOnly, false, 1, -128, 127,
+                       "Modes of operation display"},
+           ro_pdo(0x6064, 0, DataType::kInteger32, 4, "Position actual value (1e-6 rad)"),
+           ro_pdo(0x606C, 0, DataType::kInteger32, 4, "Velocity actual value (1e-6 rad/s)"),
+           u8_const(0x60C2, 0, "Highest sub-index supported"),
+           rw(0x60C2, 1, DataType::kUnsigned8, 1, 0, 255, "Interpolation time period value"),
+           rw(0x60C2, 2, DataType::kInteger8, 1, -128, 63, "Interpolation time index"),
+           rw(0x60FF, 0, DataType::kInteger32, 4, -32'000'000, 32'000'000, "Target velocity (1e-6 rad/s)", true),
+           u32_const(0x6502, 0, "Supported drive modes"),
+       })
+    t[i++] = e;
+  return t;
+}
+inline constexpr std::array<ObjectEntry, kEntries> kTable = make_table();
 static_assert(od::sorted(kTable), "the drive's dictionary is sorted by index and sub-index");
 
 // PDO mapping entries: index << 16 | sub-index << 8 | bit length.
@@ -106,6 +138,10 @@ inline constexpr std::array<std::uint32_t, 3> kRpdo1Mapping{mapping(0x60FF, 0, 3
                                                             mapping(0x2000, 2, 8)};
 inline constexpr std::array<std::uint32_t, 4> kTpdo1Mapping{mapping(0x6064, 0, 32), mapping(0x2001, 1, 16),
                                                             mapping(0x2001, 2, 8), mapping(0x2001, 3, 8)};
+// The standard CiA 402 layout of a cyclic synchronous velocity drive.
+inline constexpr std::array<std::uint32_t, 2> kStandardRpdo1{mapping(0x6040, 0, 16), mapping(0x60FF, 0, 32)};
+inline constexpr std::array<std::uint32_t, 2> kStandardTpdo1{mapping(0x6041, 0, 16), mapping(0x6064, 0, 32)};
+inline constexpr std::array<std::uint32_t, 1> kStandardTpdo2{mapping(0x606C, 0, 32)};
 }  // namespace drive_od
 
 }  // namespace ilc::canopen

@@ -36,6 +36,14 @@
 //    velocity, only), 0x60C2, 0x60FF; the actual values 0x6041, 0x6064, 0x606C.
 //    NMT reset node restores every object to the configuration it was built
 //    with, reset communication the 0x1000-0x1FFF ones (CiA 301).
+//  - PDO mapping (pdo_channel.hpp): RPDO1, TPDO1, TPDO2 mapped over SDO. While
+//    they hold the project layout (after a reset) the set-point and feedback
+//    codecs of hal/ do the work, exactly as above; any other mapping is packed
+//    and unpacked through the dictionary: a mapped RPDO is latched whole and
+//    its objects are written at the next SYNC (a controlword runs the power
+//    state machine, 0x60FF becomes the commanded velocity; a value out of range
+//    is counted and dropped), with no counter to check (the master's
+//    reception window does that); a TPDO is sent after every n-th SYNC.
 // The motion itself is the owner's (a simulated arm, a motor): the drive
 // decides the velocity it commands (on_sync) and reports what it is told.
 #pragma once
@@ -46,6 +54,7 @@
 #include "ilc/canopen/drive_dictionary.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
+#include "ilc/canopen/pdo_channel.hpp"
 #include "ilc/canopen/sdo_server.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
@@ -75,6 +84,7 @@ struct DriveCounters {
   std::uint64_t fault_resets = 0;
   std::uint64_t master_heartbeats = 0;
   std::uint64_t sdo_refused = 0;             // SDO requests outside PreOperational / Operational
+  std::uint64_t mapped_values_refused = 0;   // a mapped RPDO's object value the dictionary refused (range)
 };
 
 class DriveSlave final : private ObjectValues {
@@ -141,6 +151,13 @@ class DriveSlave final : private ObjectValues {
   void send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept;
   void apply_controlword(std::uint16_t cw, Transmitter& tx) noexcept;
+  void reset_pdos() noexcept;
+  [[nodiscard]] bool project_rpdo() const noexcept;
+  [[nodiscard]] bool project_tpdo() const noexcept;
+  void on_mapped_rpdo(const hal::ReceivedFrame& rx) noexcept;
+  void apply_mapped_rpdo(Transmitter& tx) noexcept;
+  void send_mapped_tpdo(const PdoChannel& pdo, Transmitter& tx) noexcept;
+  SdoAbort write_pdo_object(const ObjectEntry& e, std::int64_t v) noexcept;
   void on_master_lost(Transmitter& tx) noexcept;
   // ObjectValues: the dictionary's values.
   void read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept override;
@@ -168,6 +185,11 @@ class DriveSlave final : private ObjectValues {
   std::uint8_t setpoint_counter_ = 0;   // 0x2000: the last accepted set-point's counter and control byte
   std::uint8_t setpoint_control_ = 0;
   std::uint8_t feedback_counter_ = 0;   // 0x2001:3
+  PdoChannel rpdo_{};                   // RPDO1
+  std::array<PdoChannel, 2> tpdo_{};    // TPDO1, TPDO2
+  std::array<std::uint8_t, hal::kMaxClassicLength> mapped_rpdo_{};  // a mapped RPDO latched for the next SYNC
+  bool have_mapped_pending_ = false;
+  std::uint32_t syncs_seen_ = 0;        // for TPDO transmission types n > 1
   bool clamped_ = false;
   std::uint16_t fault_code_ = 0;  // 0 = no fault
   Nanos rpdo_deadline_ = hal::kNever;

@@ -49,7 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   data += 2;
   size -= 2;
   hal::Nanos now = 0;
-  std::uint32_t announced = 0;
+  std::uint32_t announced = 0;  // the size in the server's initiate response (its first well-formed answer)
+  bool initiate_answered = false;
   while (size > 0 && client.busy()) {
     const std::uint8_t control = data[0];
     ++data;
@@ -64,12 +65,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!client.busy()) break;
     const std::size_t dlc = (control & 0x80) != 0 ? 7 : 8;
     const std::uint16_t cob = (control & 0x40) != 0 ? 0x586 : 0x585;
-    if ((bytes[0] >> 5) == 2 && (bytes[0] & 0x03) == 0x01) {
-      announced = static_cast<std::uint32_t>(bytes[4]) | (static_cast<std::uint32_t>(bytes[5]) << 8) |
-                  (static_cast<std::uint32_t>(bytes[6]) << 16) | (static_cast<std::uint32_t>(bytes[7]) << 24);
-    }
     const auto f = hal::CanFrame::classic(cob, std::span<const std::uint8_t>(bytes, dlc));
-    if (f) (void)client.on_frame({f.value(), now}, tx);
+    const bool consumed = f && client.on_frame({f.value(), now}, tx);
+    if (consumed && dlc == 8 && !initiate_answered) {
+      initiate_answered = true;
+      if ((bytes[0] >> 5) == 2 && (bytes[0] & 0x03) == 0x01)
+        announced = static_cast<std::uint32_t>(bytes[4]) | (static_cast<std::uint32_t>(bytes[5]) << 8) |
+                    (static_cast<std::uint32_t>(bytes[6]) << 16) | (static_cast<std::uint32_t>(bytes[7]) << 24);
+    }
     check_sent(medium);
   }
   ILC_FUZZ_CHECK(client.data().size() <= co::kMaxObjectSize);

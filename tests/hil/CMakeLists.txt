@@ -23,6 +23,13 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
     set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
   endforeach()
 
+  # The independent test master (Python, python-can + the EDS file, CiA 301/402 only)
+  # brings up drive 1 of ilc-sim: identity, remap, mode 9, enable sequence, set-points.
+  add_test(NAME hil.vcan.eds_test_master
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_eds_master.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+            ${CMAKE_CURRENT_BINARY_DIR}/vcan_eds_test_master ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} --timeout 300)
+  set_tests_properties(hil.vcan.eds_test_master PROPERTIES LABELS "hil;vm" TIMEOUT 420 RUN_SERIAL TRUE)
+
   # Teach over the bus: ilc-sim plays the teacher, ilc-train --record-demo records it
   # over vcan0, ilc-train --demo trains from the file (2 trials, one VM boot).
   add_test(NAME hil.vcan.record_then_train

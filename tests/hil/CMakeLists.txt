@@ -11,7 +11,8 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
   #   training_equals_loopback   the world node resets the world between trials
   #   reset_through_drives       no world node: six drives and a camera, the master
   #                              returns the arm to the start through the drives
-  foreach(variant IN ITEMS "training_equals_loopback;world" "reset_through_drives;drives")
+  #   boot_from_cell_file        the same, configured over SDO by ilc-train --cell
+  foreach(variant IN ITEMS "training_equals_loopback;world" "reset_through_drives;drives" "boot_from_cell_file;cell")
     list(GET variant 0 name)
     list(GET variant 1 reset)
     add_test(NAME hil.vcan.${name}

@@ -16,6 +16,11 @@
 # ilc-demo --reset drives. The candump checks then also require that no world
 # node and no trial control appear on the bus.
 #
+# With RESET = cell the same cell is configured over SDO at bring-up from the
+# simulated cell's cell file (ilc-train --cell, hal/cells/ilc-sim.cell with the
+# VM's timeouts below): the capture must show its 64 SDO exchanges before the
+# NMT start, and the results must still equal ilc-demo --reset drives.
+#
 # Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -33,6 +38,8 @@ case "$reset" in
          export ILC_HIL_SIM_ARGS="--rpdo-timeout-ms 1000 --master-timeout-ms 1000" ;;
   drives) demo_reset=(--reset drives) check_args=(--no-world-node)
           export ILC_HIL_SIM_ARGS="--no-world-node --rpdo-timeout-ms 1000 --master-timeout-ms 1000" ILC_HIL_TRAIN_ARGS="--reset drives" ;;
+  cell) demo_reset=(--reset drives) check_args=(--no-world-node)
+        export ILC_HIL_SIM_ARGS="--no-world-node" ILC_HIL_TRAIN_ARGS="--reset drives --cell $work/cell.cell" ;;
   *) echo "FAIL: RESET must be world or drives, not '$reset'"; exit 2 ;;
 esac
 demo=$bin/tools/experiment/ilc-demo
@@ -46,6 +53,13 @@ mkdir -p "$work"
 cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
 run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}")
+if [ "$reset" = cell ]; then
+  # The cell file writes the drives' timeouts at boot: the VM's 1 s instead of 150 / 60 ms (see above).
+  sed -e 's/^master_timeout_ms = 150/master_timeout_ms = 1000/' -e 's/^rpdo_timeout_ms = 60/rpdo_timeout_ms = 1000/' \
+    "$here/../../hal/cells/ilc-sim.cell" > "$work/cell.cell"
+  grep -q '^rpdo_timeout_ms = 1000' "$work/cell.cell" || { echo "FAIL: could not adapt the cell file"; exit 1; }
+  run_args+=(--cell "$work/cell.cell")
+fi
 
 echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
@@ -78,6 +92,16 @@ fi
 "$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log"
 echo "== checking ilc-train's own log"
 "$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/train.log"
+if [ "$reset" = cell ]; then
+  echo "== the SDO boot-up in candump's capture"
+  "$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log" | grep -q "SDO 128," \
+    || { echo "FAIL: the capture does not hold the cell file's 64 SDO exchanges"; exit 1; }
+  first_sdo=$(grep -n ' 601#40001000' "$work/vcan.log" | head -1 | cut -d: -f1)
+  first_start=$(grep -n ' 000#0100' "$work/vcan.log" | head -1 | cut -d: -f1)
+  [ -n "$first_sdo" ] && [ -n "$first_start" ] && [ "$first_sdo" -lt "$first_start" ] \
+    || { echo "FAIL: the SDO boot-up (line ${first_sdo:-none}) is not before the NMT start (line ${first_start:-none})"; exit 1; }
+  echo "64 SDO exchanges (device type, identity, heartbeat, timeouts, 0x6007, mode, 0x60C2) before the NMT start"
+fi
 
 echo "== a cell with another configuration is refused"
 if [ "$(cat "$work/mismatch.rc" 2>/dev/null)" != 1 ] || ! grep -q "same --config" "$work/mismatch.out"; then

@@ -17,6 +17,7 @@ set(ILC_HAL_SOURCES
   src/emcy_codec.cpp
   src/drive_setpoint_codec.cpp
   src/drive_feedback_codec.cpp
+  src/cia402_pdo_codec.cpp
   src/camera_codec.cpp
   src/camera_feature_assembler.cpp
   src/trial_codec.cpp

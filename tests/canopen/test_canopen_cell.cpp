@@ -483,6 +483,7 @@ TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
   EXPECT_EQ(cell.master().counters().boot_steps, o.master.boot.count);
   EXPECT_EQ(cell.slaves().drive(1).config().abort_connection, 3);
   EXPECT_EQ(cell.slaves().drive(0).config().abort_connection, 1);
+  EXPECT_EQ(cell.master().config().layout, co::PdoLayout::kStandard);
   EXPECT_EQ(cell.slaves().camera().nmt().heartbeat_period(), hal::milliseconds(40));
   EXPECT_FALSE(cell.master().fault().any()) << co::describe(cell.master().fault());
   const ie::MethodRun with_boot = ie::run_in_process(runner, "ilc", cell);
@@ -503,16 +504,24 @@ TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
   for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, log)) > 0;) text.append(buf, n);
   std::fclose(log);
   const auto first_sdo = text.find(" 601#40001000");  // the upload of drive 1's device type
+  const auto remap = text.find(" 601#2F00160000");   // RPDO1's mapping count set to 0
   const auto start = text.find(" 000#0100");         // NMT start, all nodes
+  const auto enable = text.find(" 601#2B4060000F00");  // controlword: enable operation, over SDO
   ASSERT_NE(first_sdo, std::string::npos);
+  ASSERT_NE(remap, std::string::npos);
   ASSERT_NE(start, std::string::npos);
-  EXPECT_LT(first_sdo, start);
+  ASSERT_NE(enable, std::string::npos);
+  EXPECT_LT(first_sdo, remap);
+  EXPECT_LT(remap, start);
+  EXPECT_LT(start, enable) << "the CiA 402 enable sequence comes after the NMT start";
+  // Every drive PDO on the bus is the standard layout's (6 bytes, no counter): the check decodes them so.
   std::istringstream in(text);
   co::LogCheckOptions lo;
   lo.world_node = false;
+  lo.standard_layout = true;
   const co::LogCheckReport r = co::check_log(in, lo);
   EXPECT_EQ(r.problem_count, 0U) << r.summary();
-  EXPECT_EQ(r.sdo, 2 * o.master.boot.count) << "a request and a response per step";
+  EXPECT_GT(r.sdo, 2 * o.master.boot.count) << "a request and a response per boot step, then the enable sequences";
 }
 
 TEST(CanopenCell, ABootCheckFailsTheBringUpNamingTheNodeAndTheObject) {
@@ -549,7 +558,7 @@ TEST(CanopenCell, ASilentSdoServerTimesOutAfterEveryAttempt) {
   EXPECT_EQ(co::describe(cell.master().fault()),
             "drive 3: SDO to 0x1000:0 failed: the master aborted with 0x05040000 (SDO protocol timed out)");
   EXPECT_EQ(cell.master().counters().ack_retries, static_cast<std::uint64_t>(o.master.ack_attempts - 1));
-  EXPECT_EQ(cell.master().counters().boot_steps, 20U) << "drives 1 and 2 were configured";
+  EXPECT_EQ(cell.master().counters().boot_steps, 44U) << "drives 1 and 2 were configured (22 steps each)";
 }
 
 TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
@@ -566,10 +575,14 @@ TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
   ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
   (void)c.cell.clock().sleep_until(c.cell.clock().now());
   EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 1) << "the reset restored the power-on value";
-  c.hw().idle_for(hal::milliseconds(100));
+  c.hw().idle_for(hal::milliseconds(20));  // within the other drives' RPDO timeout
   EXPECT_EQ(c.master().counters().nodes_reconfigured, 1U);
-  EXPECT_EQ(c.master().counters().boot_steps, steps + 11U) << "drive 2's ten steps of the file and the extra one";
+  // Before the trial the enable sequence of the six drives (6 x 6 steps); after the reboot drive 2's 22
+  // steps of the file and the extra one, then its own enable sequence (6): it is Switch on disabled.
+  EXPECT_EQ(c.master().counters().boot_steps, steps + 36U + 23U + 6U);
   EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
+  EXPECT_TRUE(c.cell.slaves().drive(1).enabled()) << "enabled again through its controlword";
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
   EXPECT_TRUE(c.cell.slaves().all_operational());
   EXPECT_EQ(c.master().fault().code, co::FaultCode::kNodeRebooted);
 }

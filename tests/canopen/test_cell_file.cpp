@@ -3,9 +3,12 @@
 // every kind of mistake is refused naming its line.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "ilc/canopen/cell_file.hpp"
+#include "ilc/canopen/simulated_cell_boot.hpp"
 
 namespace co = ilc::canopen;
 using co::BootStep;
@@ -27,7 +30,8 @@ TEST(CellFile, TheSimulatedCellsFileGivesItsDocumentedSteps) {
   EXPECT_EQ(f.master.heartbeat_period, ilc::hal::milliseconds(50));
   EXPECT_EQ(f.master.slave_heartbeat_timeout, ilc::hal::milliseconds(150));
   EXPECT_EQ(f.master.ack_timeout, ilc::hal::milliseconds(200));
-  ASSERT_EQ(f.master.boot.count, 6U * 10U + 4U);
+  EXPECT_EQ(f.master.layout, co::PdoLayout::kStandard);
+  ASSERT_EQ(f.master.boot.count, 6U * 22U + 4U);
   const BootStep drive1[] = {
       {BootStepKind::kExpect, 1, 0x1000, 0, 4, 0x00020192}, {BootStepKind::kExpect, 1, 0x1018, 1, 4, 0},
       {BootStepKind::kExpect, 1, 0x1018, 2, 4, 1},          {BootStepKind::kWrite, 1, 0x1017, 0, 2, 50},
@@ -36,17 +40,41 @@ TEST(CellFile, TheSimulatedCellsFileGivesItsDocumentedSteps) {
       {BootStepKind::kWrite, 1, 0x60C2, 1, 1, 20},          {BootStepKind::kWrite, 1, 0x60C2, 2, 1, 0xFD},
   };
   for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(f.master.boot.steps[i], drive1[i]) << "step " << i;
-  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(f.master.boot.steps[10 * j].node, j + 1);
+  // Then the CiA 301 remapping to the standard layout: not valid, count 0, entries, count, valid.
+  const BootStep remap1[] = {
+      {BootStepKind::kWrite, 1, 0x1400, 1, 4, 0x80000201}, {BootStepKind::kWrite, 1, 0x1600, 0, 1, 0},
+      {BootStepKind::kWrite, 1, 0x1600, 1, 4, 0x60400010}, {BootStepKind::kWrite, 1, 0x1600, 2, 4, 0x60FF0020},
+      {BootStepKind::kWrite, 1, 0x1600, 0, 1, 2},          {BootStepKind::kWrite, 1, 0x1400, 1, 4, 0x201},
+      {BootStepKind::kWrite, 1, 0x1800, 1, 4, 0x80000181}, {BootStepKind::kWrite, 1, 0x1A00, 0, 1, 0},
+      {BootStepKind::kWrite, 1, 0x1A00, 1, 4, 0x60410010}, {BootStepKind::kWrite, 1, 0x1A00, 2, 4, 0x60640020},
+      {BootStepKind::kWrite, 1, 0x1A00, 0, 1, 2},          {BootStepKind::kWrite, 1, 0x1800, 1, 4, 0x181},
+  };
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(f.master.boot.steps[10 + i], remap1[i]) << "remap step " << i;
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(f.master.boot.steps[22 * j].node, j + 1);
   const BootStep camera[] = {{BootStepKind::kExpect, 0x10, 0x1000, 0, 4, 0},
                              {BootStepKind::kExpect, 0x10, 0x1018, 1, 4, 0},
                              {BootStepKind::kExpect, 0x10, 0x1018, 2, 4, 2},
                              {BootStepKind::kWrite, 0x10, 0x1017, 0, 2, 50}};
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[60 + i], camera[i]) << "camera step " << i;
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[132 + i], camera[i]) << "camera step " << i;
+}
+
+TEST(CellFile, TheFirmwaresConstantBootConfigurationIsTheSimulatedCellsFileInTheProjectLayout) {
+  std::ifstream in(ILC_SOURCE_DIR "/hal/cells/ilc-sim.cell");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("layout = standard");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "layout = project");
+  const co::CellFile f = co::parse_cell_file(text, false);
+  ASSERT_TRUE(f.ok()) << f.error;
+  EXPECT_EQ(f.master.layout, co::PdoLayout::kProject);
+  constexpr co::BootConfiguration kBoot = co::simulated_cell_boot();
+  ASSERT_EQ(kBoot.count, f.master.boot.count);
+  for (std::size_t i = 0; i < kBoot.count; ++i) EXPECT_EQ(kBoot.steps[i], f.master.boot.steps[i]) << "step " << i;
 }
 
 TEST(CellFile, ChecksComeBeforeWritesAndGenericStepsKeepTheirOrder) {
   const co::CellFile f = co::parse_cell_file(
-      "[drive 1]\nwrite = 0x2000:1 i8 -3\nheartbeat_ms = 20\nexpect = 0x6502:0 u32 0x100\n"
+      "[cell]\nlayout = project\n[drive 1]\nwrite = 0x2000:1 i8 -3\nheartbeat_ms = 20\nexpect = 0x6502:0 u32 0x100\n"
       "[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n[camera]\nwrite = 0x1017:0 u16 0x64  ; comment\n",
       false);
   ASSERT_TRUE(f.ok()) << f.error;
@@ -56,10 +84,15 @@ TEST(CellFile, ChecksComeBeforeWritesAndGenericStepsKeepTheirOrder) {
   EXPECT_EQ(f.master.boot.steps[2], (BootStep{BootStepKind::kWrite, 1, 0x1017, 0, 2, 20}));
   EXPECT_EQ(f.master.boot.steps[3], (BootStep{BootStepKind::kWrite, 0x10, 0x1017, 0, 2, 100}));
   EXPECT_EQ(f.master.slave_count, 7) << "no world node";
-  // A file with nothing to do: the nodes only, no SDO at all.
-  const co::CellFile empty = co::parse_cell_file(kMinimal, false);
+  // A file with nothing to do: the nodes only, no SDO at all in the project layout.
+  const co::CellFile empty = co::parse_cell_file("[cell]\nlayout = project\n" + kMinimal, false);
   ASSERT_TRUE(empty.ok()) << empty.error;
   EXPECT_EQ(empty.master.boot.count, 0U);
+  // The default layout is the standard one: the two remappings of every drive.
+  const co::CellFile standard = co::parse_cell_file(kMinimal, false);
+  ASSERT_TRUE(standard.ok()) << standard.error;
+  EXPECT_EQ(standard.master.layout, co::PdoLayout::kStandard);
+  EXPECT_EQ(standard.master.boot.count, 6U * 12U);
 }
 
 TEST(CellFile, MistakesAreRefusedWithTheirLine) {
@@ -79,8 +112,8 @@ TEST(CellFile, MistakesAreRefusedWithTheirLine) {
   EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 f32 9\n"), "line 2: write: unknown type 'f32' (u8 i8 u16 i16 u32 i32)");
   EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 i8 200\n"), "line 2: write: 200 is outside -128..127");
   EXPECT_EQ(error_of("[drive 1]\nwrite = 0x6060:0 i8\n"), "line 2: write expects 'INDEX:SUB TYPE VALUE', e.g. 0x6060:0 i8 9");
-  EXPECT_EQ(error_of("[cell]\nlayout = standard\n"),
-            "line 2: layout: only 'project' (the counter layout of docs/can.md) is implemented");
+  EXPECT_EQ(error_of("[cell]\nlayout = dcf\n"),
+            "line 2: layout: 'dcf' (standard: CiA 402 PDOs mapped at boot; project: the counter layout)");
   EXPECT_EQ(error_of("[cell]\n[cell]\n"), "line 2: [cell] is given twice");
   EXPECT_EQ(error_of("[drive 1\n"), "line 1: a section header ends with ']'");
   EXPECT_EQ(error_of("[drive 1]\njust words\n"), "line 2: expected KEY = VALUE or [section]");
@@ -88,8 +121,8 @@ TEST(CellFile, MistakesAreRefusedWithTheirLine) {
   EXPECT_EQ(error_of("[drive 1]\n"), "[drive 2] is missing (a cell has six drives)");
   EXPECT_EQ(error_of("[drive 1]\n[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n"), "[camera] is missing");
   std::string many = kMinimal;
-  for (int i = 0; i < 129; ++i) many += "write = 0x2000:1 u8 1\n";
-  EXPECT_EQ(error_of(many), "more than 128 SDO steps in all");
+  for (int i = 0; i < 193; ++i) many += "write = 0x2000:1 u8 1\n";
+  EXPECT_EQ(error_of(many), "more than 192 SDO steps in all");
   EXPECT_NE(co::load_cell_file("/nonexistent/x.cell", false).error.find("cannot read /nonexistent/x.cell"),
             std::string::npos);
 }

@@ -10,7 +10,8 @@
 #   firmware_no_heap_symbols   nm: no malloc/free/_sbrk/operator new/delete/__cxa_* in the images
 #                              (and the same check flags a heap-using probe object); the
 #                              experiment images contain the CANopen master, the drive slave, the
-#                              codecs and the cycle executor
+#                              codecs, the cycle executor and the SDO client and server (the
+#                              master configures the in-image cell over SDO at bring-up)
 #   firmware_heap_link_guard   linking a heap-using probe with the firmware options fails
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
@@ -77,7 +78,8 @@ add_test(NAME firmware_no_heap_symbols
           --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_build}/ilc_firmware_small.elf" --experiment-elf "${fw_build}/ilc_firmware_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
-          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
+          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request")
 
 add_test(NAME firmware_heap_link_guard
   COMMAND Python3::Interpreter "${here}/check_heap_link_guard.py"
@@ -132,7 +134,8 @@ add_test(NAME firmware_m7_no_heap_symbols
           --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
-          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint")
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
+          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request")
 
 add_test(NAME firmware_m7_stack_and_size
   COMMAND Python3::Interpreter "${here}/check_stack_and_size.py" --runner "${fw_runner}" --machine mps2-an500

@@ -26,7 +26,10 @@ import firmware_output  # noqa: E402
 # Reset_Handler calls these in sequence, each with SP at the top of the stack. Indirect calls:
 # the static constructors and the print sink (function pointers), and the CAN bus interface
 # (virtual): the master's side calls the co-simulation's bus, whose waits run the cell; the
-# cell's side (and the co-simulation's bus itself) calls the in-image bus's endpoints.
+# cell's side (and the co-simulation's bus itself) calls the in-image bus's endpoints; the
+# slaves' object dictionaries (virtual ObjectValues) call the drive's and the camera's values;
+# the SDO server answers through the slaves' endpoint, the master's SDO client through the
+# co-simulation's bus.
 PROGRAM_ROOTS = ["^ilc_firmware_init$", "^main$", "^ilc_firmware_exit$"]
 # A fault can happen at any depth: its report needs the exception frame (8 core + 18 FP
 # words, lazy FP stacking reserves them) plus the handler's own stack, on top of the deepest
@@ -38,8 +41,14 @@ RAM_ORIGIN = 0x20000000
 INDIRECT = "_GLOBAL__sub_I_|print_line"
 CO_BUS = r"CoSimulation<.*>::Bus::\w+\("
 ENDPOINT = r"StaticMedium<.*>::Endpoint::\w+\("
+OD_VALUES = r"canopen::(DriveSlave|CameraSlave)::(read|write)\("
 INDIRECT_MAP = [
     rf"CoSimulation<.*>::Bus::=>{ENDPOINT}",
+    rf"canopen::SdoServer::|canopen::PdoChannel::|canopen::ObjectDictionary::=>{ENDPOINT}|{OD_VALUES}",
+    rf"canopen::SdoClient::=>{CO_BUS}|{ENDPOINT}",
+    # (the slaves' functions that go through their dictionary; their read/write themselves do not)
+    rf"canopen::DriveSlave::(apply_mapped_rpdo|send_mapped_tpdo|on_sdo_request)|canopen::CameraSlave::on_sdo_request"
+    rf"=>{ENDPOINT}|{OD_VALUES}",
     rf"SimulatedCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
     rf"|Hardware = ilc::sim::SimulatedCell=>{ENDPOINT}",
     rf"canopen::Master::|canopen::CellHardware<|Hardware = ilc::canopen::CellHardware|TrialSequencer<=>{CO_BUS}",

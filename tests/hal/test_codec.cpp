@@ -10,6 +10,7 @@
 
 #include "ilc/hal/camera_codec.hpp"
 #include "ilc/hal/camera_feature_assembler.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/dictionary.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
@@ -500,4 +501,29 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   const auto cell = cell_filters(false);
   for (std::uint32_t id : {0x601U, 0x606U, 0x610U}) EXPECT_TRUE(passes_filters(cell.view(), CanFrame::classic(id, sdo).value()));
   EXPECT_FALSE(passes_filters(cell.view(), CanFrame::classic(0x611, sdo).value())) << "no world node SDO";
+}
+
+// The standard CiA 402 layout (cia402_pdo_codec.hpp): controlword + target velocity, statusword + position.
+TEST(Cia402PdoCodec, RoundTripsAndRefusals) {
+  const auto sp = encode_cia402_setpoint(3, {0x010F, -1.25});
+  ASSERT_TRUE(sp.ok());
+  EXPECT_EQ(sp.value().id(), 0x203U);
+  ASSERT_EQ(sp.value().size(), 6U);
+  const std::array<std::uint8_t, 6> sp_bytes{0x0F, 0x01, 0x30, 0xED, 0xEC, 0xFF};  // -1 250 000 = 0xFFECED30 LE
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(sp.value()[i], sp_bytes[i]) << i;
+  EXPECT_EQ(decode_cia402_setpoint(sp.value(), 3).value(), (Cia402Setpoint{0x010F, -1.25}));
+  EXPECT_EQ(decode_cia402_setpoint(sp.value(), 4).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(encode_cia402_setpoint(3, {0x000F, 32.0000006}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_cia402_setpoint(3, {0x000F, std::nan("")}).status(), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode_cia402_setpoint(7, {}).status(), CodecStatus::kInvalidNode);
+  const std::array<std::uint8_t, 6> too_fast{0x0F, 0x00, 0x01, 0x48, 0xE8, 0x01};  // 32 000 001
+  EXPECT_EQ(decode_cia402_setpoint(CanFrame::classic(0x203, too_fast).value(), 3).status(), CodecStatus::kOutOfRange);
+  const std::array<std::uint8_t, 8> project{};  // the project layout's 8-byte feedback is not this layout
+  EXPECT_EQ(decode_cia402_feedback(CanFrame::classic(0x183, project).value(), 3).status(), CodecStatus::kWrongLength);
+  const auto fb = encode_cia402_feedback(6, {0x0237, 123.456789});
+  ASSERT_TRUE(fb.ok());
+  EXPECT_EQ(fb.value().id(), 0x186U);
+  EXPECT_EQ(decode_cia402_feedback(fb.value(), 6).value(), (Cia402Feedback{0x0237, 123.456789}))
+      << "a stock drive's position is not limited to the project codec's 100 rad";
+  EXPECT_EQ(decode_cia402_feedback(CanFrame::remote(0x186, 6).value(), 6).status(), CodecStatus::kWrongFormat);
 }

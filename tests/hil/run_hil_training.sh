@@ -18,8 +18,11 @@
 #
 # With RESET = cell the same cell is configured over SDO at bring-up from the
 # simulated cell's cell file (ilc-train --cell, hal/cells/ilc-sim.cell with the
-# VM's timeouts below): the capture must show its 64 SDO exchanges before the
-# NMT start, and the results must still equal ilc-demo --reset drives.
+# VM's timeouts below), in the standard CiA 402 PDO layout: the capture must
+# show the identity checks and the remapping before the NMT start, the CiA 402
+# enable sequence (controlword 6, 7, 15 over SDO) after it, only standard drive
+# PDOs (6 bytes, no counter: ilc-log-check --standard-layout), and the results
+# must still equal ilc-demo --reset drives (the project layout, in-process).
 #
 # Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
@@ -33,12 +36,13 @@ shift 6
 # tested in-process (tests/sim, tests/canopen), so here the drives wait 1 s for a
 # set-point and for the master's heartbeat. What this test checks is the bus traffic
 # and the equality with loopback.
+ref_check_args=()
 case "$reset" in
   world) demo_reset=(--reset world) check_args=()
          export ILC_HIL_SIM_ARGS="--rpdo-timeout-ms 1000 --master-timeout-ms 1000" ;;
-  drives) demo_reset=(--reset drives) check_args=(--no-world-node)
+  drives) demo_reset=(--reset drives) check_args=(--no-world-node) ref_check_args=(--no-world-node)
           export ILC_HIL_SIM_ARGS="--no-world-node --rpdo-timeout-ms 1000 --master-timeout-ms 1000" ILC_HIL_TRAIN_ARGS="--reset drives" ;;
-  cell) demo_reset=(--reset drives) check_args=(--no-world-node)
+  cell) demo_reset=(--reset drives) check_args=(--no-world-node --standard-layout) ref_check_args=(--no-world-node)
         export ILC_HIL_SIM_ARGS="--no-world-node" ILC_HIL_TRAIN_ARGS="--reset drives --cell $work/cell.cell" ;;
   *) echo "FAIL: RESET must be world or drives, not '$reset'"; exit 2 ;;
 esac
@@ -65,7 +69,8 @@ echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
 "$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet "${demo_reset[@]}" \
   --out "$work/loopback" --log "$work/loopback.log" > "$work/loopback.out"
-"$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/loopback.log"
+# (the in-process reference runs the project layout)
+"$check" --quiet --max-heartbeat-gap 150 "${ref_check_args[@]+"${ref_check_args[@]}"}" "$work/loopback.log"
 
 echo "== vcan: ilc-sim + ilc-train as two processes"
 t1=$(date +%s%N)
@@ -93,14 +98,20 @@ fi
 echo "== checking ilc-train's own log"
 "$check" --quiet --max-heartbeat-gap 150 "${check_args[@]}" "$work/train.log"
 if [ "$reset" = cell ]; then
-  echo "== the SDO boot-up in candump's capture"
-  "$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log" | grep -q "SDO 128," \
-    || { echo "FAIL: the capture does not hold the cell file's 64 SDO exchanges"; exit 1; }
-  first_sdo=$(grep -n ' 601#40001000' "$work/vcan.log" | head -1 | cut -d: -f1)
-  first_start=$(grep -n ' 000#0100' "$work/vcan.log" | head -1 | cut -d: -f1)
-  [ -n "$first_sdo" ] && [ -n "$first_start" ] && [ "$first_sdo" -lt "$first_start" ] \
-    || { echo "FAIL: the SDO boot-up (line ${first_sdo:-none}) is not before the NMT start (line ${first_start:-none})"; exit 1; }
-  echo "64 SDO exchanges (device type, identity, heartbeat, timeouts, 0x6007, mode, 0x60C2) before the NMT start"
+  echo "== the SDO boot-up and the CiA 402 enable sequence in candump's capture"
+  sdo=$("$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log" | sed -n 's/.*, SDO \([0-9]*\),.*/\1/p')
+  [ "${sdo:-0}" -gt 272 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 136 exchanges and the enable sequences"; exit 1; }
+  line_of() { grep -n "$1" "$work/vcan.log" | head -1 | cut -d: -f1; }
+  identity=$(line_of ' 601#40001000') remap=$(line_of ' 601#2F00160000') start=$(line_of ' 000#0100')
+  enable=$(line_of ' 601#2B4060000F00')
+  [ -n "$identity" ] && [ -n "$remap" ] && [ -n "$start" ] && [ -n "$enable" ] && [ "$identity" -lt "$remap" ] \
+    && [ "$remap" -lt "$start" ] && [ "$start" -lt "$enable" ] \
+    || { echo "FAIL: identity (line ${identity:-none}), remap (${remap:-none}), NMT start (${start:-none}), enable (${enable:-none}) out of order"; exit 1; }
+  for cw in 0000 8000 0600 0700 0F00; do
+    grep -q " 601#2B406000$cw" "$work/vcan.log" || { echo "FAIL: no controlword $cw written to drive 1"; exit 1; }
+  done
+  if grep -Eq ' 18[1-6]#[0-9A-F]{16}$' "$work/vcan.log"; then echo "FAIL: an 8-byte (project layout) drive feedback"; exit 1; fi
+  echo "$sdo SDO frames: identity, remap before the NMT start, the enable sequence after it; only standard drive PDOs"
 fi
 
 echo "== a cell with another configuration is refused"

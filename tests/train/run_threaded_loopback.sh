@@ -4,7 +4,8 @@
 # table as ilc-demo's single-threaded in-process bus: the cycle does not depend
 # on timing. Also runs it at a 20 ms period (absolute deadlines) for one trial,
 # and without the world node (the return through the drives), lockstep, also
-# configured over SDO by the simulated cell's cell file (hal/cells/ilc-sim.cell).
+# configured over SDO by the simulated cell's cell file (hal/cells/ilc-sim.cell:
+# the standard CiA 402 PDO layout, mapped at boot).
 #
 # Usage: run_threaded_loopback.sh BIN_DIR CONFIG WORK [EMULATOR...]
 # (a cross build passes its CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu)
@@ -39,9 +40,10 @@ echo "reset through the drives over the threaded loopback bus: identical results
 cell_file=$(cd "$(dirname "$conf")/../.." && pwd)/hal/cells/ilc-sim.cell
 ${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback "${run[@]}" --reset drives --cell "$cell_file" \
   --out "$work/threads_cell" --log "$work/threads_cell.log" > "$work/threads_cell.out"
-${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --max-heartbeat-gap 150 --no-world-node "$work/threads_cell.log" \
-  > "$work/threads_cell.check"
-grep -q "SDO 128," "$work/threads_cell.check" || { echo "FAIL: not the 64 SDO exchanges of the cell file"; cat "$work/threads_cell.check"; exit 1; }
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --max-heartbeat-gap 150 --no-world-node --standard-layout \
+  "$work/threads_cell.log" > "$work/threads_cell.check"
+sdo=$(sed -n 's/.*, SDO \([0-9]*\),.*/\1/p' "$work/threads_cell.check")
+[ "${sdo:-0}" -gt 272 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 136 exchanges and the enable sequences"; cat "$work/threads_cell.check"; exit 1; }
 for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; do
   cmp "$f" "$work/threads_cell/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (configured by the cell file)"; exit 1; }
 done

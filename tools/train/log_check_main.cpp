@@ -24,6 +24,8 @@ void usage() {
       "  --allow-emcy            EMCY messages are reported, not failures\n"
       "  --no-setpoints          do not require six set-points per SYNC (a log without the controller's RPDOs)\n"
       "  --no-world-node         a cell of six drives and a camera: no heartbeat of 0x11, no trial control\n"
+      "  --standard-layout       the drives' PDOs are CiA 402's (controlword + target velocity, statusword +\n"
+      "                          position, 6 bytes, no counter): each counts for the last SYNC before it\n"
       "  --max-problems N        problems listed (default 20; all are counted)\n"
       "  --quiet                 print only the verdict\n"
       "  --help                  this text\n");
@@ -65,6 +67,8 @@ int main(int argc, char** argv) {
         o.require_setpoints = false;
       } else if (a == "--no-world-node") {
         o.world_node = false;
+      } else if (a == "--standard-layout") {
+        o.standard_layout = true;
       } else if (a == "--max-problems") {
         o.max_problems = static_cast<std::size_t>(number(0, 1'000'000));
       } else if (a == "--quiet") {

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "ilc/canopen/drive_dictionary.hpp"
+
 namespace ilc::canopen {
 
 namespace dict = hal::dict;
@@ -166,7 +168,13 @@ class Parser {
     long long x = 0;
     if (in_cell_) {
       if (key == "layout") {
-        if (v != "project") return "layout: only 'project' (the counter layout of docs/can.md) is implemented";
+        if (v == "standard") {
+          layout_ = PdoLayout::kStandard;
+        } else if (v == "project") {
+          layout_ = PdoLayout::kProject;
+        } else {
+          return "layout: '" + std::string(v) + "' (standard: CiA 402 PDOs mapped at boot; project: the counter layout)";
+        }
         return "";
       }
       if (key == "heartbeat_ms" || key == "slave_timeout_ms" || key == "sdo_timeout_ms") {
@@ -239,11 +247,23 @@ class Parser {
     if (heartbeat_ > 0) m.heartbeat_period = heartbeat_;
     if (slave_timeout_ > 0) m.slave_heartbeat_timeout = slave_timeout_;
     if (sdo_timeout_ > 0) m.ack_timeout = sdo_timeout_;
-    for (NodeSection* s : {&drives_[0], &drives_[1], &drives_[2], &drives_[3], &drives_[4], &drives_[5], &camera_}) {
-      for (const std::vector<BootStep>* list : {&s->checks, &s->writes})
+    m.layout = layout_;
+    const std::string full = "more than " + std::to_string(BootConfiguration::kMaxSteps) + " SDO steps in all";
+    for (std::size_t n = 0; n < drives_.size() + 1; ++n) {
+      const NodeSection& s = n < drives_.size() ? drives_[n] : camera_;
+      for (const std::vector<BootStep>* list : {&s.checks, &s.writes})
         for (const BootStep& b : *list)
-          if (!m.boot.add(b))
-            return "more than " + std::to_string(BootConfiguration::kMaxSteps) + " SDO steps in all";
+          if (!m.boot.add(b)) return full;
+      if (n < drives_.size() && layout_ == PdoLayout::kStandard) {
+        // The standard CiA 402 layout, after the file's own writes: RPDO1 controlword +
+        // target velocity, TPDO1 statusword + position actual (docs/can.md).
+        const auto node = static_cast<std::uint8_t>(n + 1);
+        if (!m.boot.map_pdo(node, 0x1400, 0x1600, dict::drive_setpoint_cob(node), drive_od::kStandardRpdo1.data(),
+                            static_cast<std::uint8_t>(drive_od::kStandardRpdo1.size())) ||
+            !m.boot.map_pdo(node, 0x1800, 0x1A00, dict::drive_feedback_cob(node), drive_od::kStandardTpdo1.data(),
+                            static_cast<std::uint8_t>(drive_od::kStandardTpdo1.size())))
+          return full;
+      }
     }
     return "";
   }
@@ -257,6 +277,7 @@ class Parser {
   std::array<NodeSection, dict::kDriveCount> drives_{};
   NodeSection camera_{};
   Nanos heartbeat_ = 0, slave_timeout_ = 0, sdo_timeout_ = 0;
+  PdoLayout layout_ = PdoLayout::kStandard;  // the default: what a stock CiA 402 drive speaks
 };
 
 }  // namespace

@@ -244,7 +244,7 @@ void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double
   velocity_raw_ = to_raw(velocity, hal::dict::kTargetVelocityResolution);
   velocity_pdo_raw_ = to_raw(velocity, hal::dict::kVelocityActualResolution);
   feedback_counter_ = counter.value();
-  velocity_pdo_raw_ = std::clamp(velocity_pdo_raw_, -32768, 32767);  // 0x2001:1 is an INTEGER16
+  velocity_pdo_raw_ = std::clamp<std::int32_t>(velocity_pdo_raw_, -32768, 32767);  // 0x2001:1 is an INTEGER16
   if (project_tpdo()) {
     const auto frame = hal::encode_drive_feedback(node(), {position, velocity, statusword(), counter});
     if (!frame) {  // |q| > 100 rad or |qdot| > 32 rad/s cannot be reported; the master times out and says so

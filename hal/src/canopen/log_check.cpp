@@ -4,6 +4,7 @@
 
 #include "ilc/hal/camera_codec.hpp"
 #include "ilc/hal/candump_reader.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
 #include "ilc/hal/emcy_codec.hpp"
@@ -18,6 +19,10 @@ namespace ilc::canopen {
 namespace dict = hal::dict;
 
 namespace {
+
+// decode_pdo's counter byte for a layout without one.
+constexpr std::size_t kNoCounter = 64;
+
 
 // The nodes whose heartbeat must appear.
 constexpr std::array<std::uint8_t, 9> kHeartbeatNodes{1, 2, 3, 4, 5, 6, dict::kCameraNode, dict::kWorldNode,
@@ -164,7 +169,11 @@ class Checker {
       return false;
     }
     (setpoint ? r_.setpoints_wrong_sync : r_.replies_wrong_sync)++;
-    const unsigned carried = counter_byte < f.size() ? f[counter_byte] : 0;
+    if (counter_byte >= f.size()) {  // the standard layout carries no counter
+      problem(line, std::string(what) + " " + hex3(f.id()) + " before any SYNC");
+      return false;
+    }
+    const unsigned carried = f[counter_byte];
     problem(line, std::string(what) + " " + hex3(f.id()) + " carries SYNC counter " + std::to_string(carried) +
                       (in_cycle_ ? ", the last SYNC was " + std::to_string(sync_.value()) : std::string(" before any SYNC")));
     return false;
@@ -176,7 +185,10 @@ class Checker {
       undecodable(f, line, "drive feedback", hal::CodecStatus::kInvalidNode);
       return;
     }
-    if (!decode_pdo(hal::decode_drive_feedback(f, node, sync_), f, 7, line, "drive feedback", false)) return;
+    const bool ok = o_.standard_layout
+                        ? decode_pdo(hal::decode_cia402_feedback(f, node), f, kNoCounter, line, "drive feedback", false)
+                        : decode_pdo(hal::decode_drive_feedback(f, node, sync_), f, 7, line, "drive feedback", false);
+    if (!ok) return;
     const auto bit = static_cast<std::uint8_t>(1U << dict::joint_of(node));
     if (drives_ & bit) {
       ++r_.replies_duplicate;
@@ -212,7 +224,10 @@ class Checker {
       undecodable(f, line, "set-point", hal::CodecStatus::kInvalidNode);
       return;
     }
-    if (!decode_pdo(hal::decode_drive_setpoint(f, node, sync_), f, 4, line, "set-point", true)) return;
+    const bool ok = o_.standard_layout
+                        ? decode_pdo(hal::decode_cia402_setpoint(f, node), f, kNoCounter, line, "set-point", true)
+                        : decode_pdo(hal::decode_drive_setpoint(f, node, sync_), f, 4, line, "set-point", true);
+    if (!ok) return;
     const auto bit = static_cast<std::uint8_t>(1U << dict::joint_of(node));
     if (setpoints_ & bit) {
       ++r_.setpoints_duplicate;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "ilc/hal/cia402_pdo_codec.hpp"
+#include "ilc/canopen/cia402_power_state.hpp"
 #include "ilc/hal/emcy_codec.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
 #include "ilc/hal/message_id.hpp"
@@ -21,6 +23,8 @@ Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
     : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period), sdo_(config.ack_timeout) {
   if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
   for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
+  collector_.set_layout(config_.layout);
+  steps_ = &config_.boot;
 }
 
 bool Master::manages(std::uint8_t node) const noexcept {
@@ -187,6 +191,7 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
     sdo_.acknowledge();
     reconfiguring_ = 0;
     reconfigure_ = NodeSet{};
+    if (enable_state_ == RequestState::kPending) enable_state_ = RequestState::kFailed;
   }
   for (std::size_t i = 0; i < config_.slave_count; ++i) {
     slaves_[i].heard = false;
@@ -204,6 +209,7 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
       break;
     case NetworkState::kConfiguring:
       phase_deadline_ = hal::kNever;  // each SDO transfer has its own timeout
+      steps_ = &config_.boot;
       step_ = 0;
       step_attempts_ = 0;
       step_failed_ = false;
@@ -272,7 +278,7 @@ void Master::run_network(Nanos now) noexcept {
           enter(NetworkState::kOperational, now);
         } else if (config_.boot.count > 0) {
           enter(NetworkState::kConfiguring, now);
-          run_network(now);  // the first step goes out now
+          configure(now);  // the first step goes out now
         } else {
           enter(NetworkState::kStarting, now);
         }
@@ -295,21 +301,23 @@ void Master::run_network(Nanos now) noexcept {
       enter(NetworkState::kFailed, now);
       break;
     }
-    case NetworkState::kConfiguring:
-      if (run_boot_steps(0, now)) {
-        enter(NetworkState::kStarting, now);
-      } else if (step_failed_) {
-        enter(NetworkState::kFailed, now);
-      }
-      break;
+    case NetworkState::kConfiguring: configure(now); break;
     default: break;
   }
 }
 
 // --------------------------------------------------------------- boot configuration (SDO)
 
+void Master::configure(Nanos now) noexcept {
+  if (run_boot_steps(0, now)) {
+    enter(NetworkState::kStarting, now);
+  } else if (step_failed_) {
+    enter(NetworkState::kFailed, now);
+  }
+}
+
 bool Master::start_boot_step(Nanos now) noexcept {
-  const BootStep& s = config_.boot.steps[step_];
+  const BootStep& s = steps_->steps[step_];
   ++step_attempts_;
   if (s.kind == BootStepKind::kExpect) return sdo_.start_upload(s.node, s.index, s.sub, now, tx_);
   std::array<std::uint8_t, 4> b{};
@@ -318,7 +326,7 @@ bool Master::start_boot_step(Nanos now) noexcept {
 }
 
 bool Master::run_boot_steps(std::uint8_t node, Nanos now) noexcept {
-  const BootConfiguration& boot = config_.boot;
+  const BootConfiguration& boot = *steps_;
   for (;;) {
     while (step_ < boot.count && node != 0 && boot.steps[step_].node != node) ++step_;
     if (step_ >= boot.count) return true;
@@ -340,8 +348,8 @@ bool Master::run_boot_steps(std::uint8_t node, Nanos now) noexcept {
         sdo_.acknowledge();
         if (s.kind == BootStepKind::kExpect) {
           const auto got = static_cast<std::uint32_t>(decode_integer(DataType::kUnsigned32, sdo_.data()));
-          const std::uint32_t mask = s.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * s.size)) - 1;
-          if (sdo_.data().size() != s.size || (got & mask) != s.value) {
+          const std::uint32_t mask = (s.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * s.size)) - 1) & s.mask;
+          if (sdo_.data().size() != s.size || (got & mask) != (s.value & mask)) {
             f.code = FaultCode::kBootCheckFailed;
             f.value = got;
             f.expected = s.value;
@@ -375,9 +383,52 @@ bool Master::run_boot_steps(std::uint8_t node, Nanos now) noexcept {
   }
 }
 
+void Master::enable_drives(Nanos now, std::uint8_t drive) noexcept {
+  namespace cw = cia402::controlword;
+  enable_node_ = drive;
+  enable_steps_ = BootConfiguration{};
+  for (std::uint8_t n = dict::kFirstDriveNode; n <= dict::kLastDriveNode; ++n) {
+    // Bit 7 low first, so that the fault reset is a rising edge whatever was written before.
+    for (const std::uint16_t word : {cw::kCmdDisableVoltage, cw::kFaultReset, cw::kCmdShutdown, cw::kCmdSwitchOn,
+                                     cw::kCmdEnableOperation})
+      (void)enable_steps_.write(n, 0x6040, 0, 2, word);
+    (void)enable_steps_.expect(n, 0x6041, 0, 2, 0x0027, 0x006F);  // Operation enabled
+  }
+  enable_state_ = RequestState::kPending;
+  if (reconfiguring_ == 0 && !sdo_.busy()) {
+    steps_ = &enable_steps_;
+    step_ = 0;
+    step_attempts_ = 0;
+    step_failed_ = false;
+  }
+  run_enable(now);
+}
+
+void Master::run_enable(Nanos now) noexcept {
+  if (enable_state_ != RequestState::kPending || state_ != NetworkState::kOperational) return;
+  if (steps_ != &enable_steps_) {  // a reconfiguration was running: start once it is done
+    if (reconfiguring_ != 0 || sdo_.busy()) return;
+    steps_ = &enable_steps_;
+    step_ = 0;
+    step_attempts_ = 0;
+    step_failed_ = false;
+  }
+  if (run_boot_steps(enable_node_, now)) {
+    enable_state_ = RequestState::kDone;
+  } else if (step_failed_) {
+    enable_state_ = RequestState::kFailed;
+    step_failed_ = false;
+  } else {
+    return;
+  }
+  steps_ = &config_.boot;
+}
+
 void Master::run_reconfiguration(Nanos now) noexcept {
+  if (enable_state_ == RequestState::kPending) return;  // one SDO user at a time
   if (reconfiguring_ == 0) {
     if (reconfigure_.none() || sdo_.busy()) return;
+    steps_ = &config_.boot;
     reconfiguring_ = reconfigure_.first();
     reconfigure_.reset(reconfiguring_);
     step_ = 0;
@@ -387,7 +438,11 @@ void Master::run_reconfiguration(Nanos now) noexcept {
   if (run_boot_steps(reconfiguring_, now)) {
     ++counters_.nodes_reconfigured;
     (void)send_nmt(dict::NmtCommand::Start, reconfiguring_);
+    const std::uint8_t node = reconfiguring_;
     reconfiguring_ = 0;
+    // In the standard layout a rebooted drive is Switch on disabled: the set-points'
+    // enable operation alone does not move it (CiA 402), the sequence does.
+    if (config_.layout == PdoLayout::kStandard && dict::is_drive_node(node)) enable_drives(now, node);
   } else if (step_failed_) {
     reconfiguring_ = 0;  // the fault is raised; the node stays pre-operational and the cycle fails for it
     step_failed_ = false;
@@ -439,7 +494,15 @@ bool Master::send_setpoints(const std::array<double, dict::kDriveCount>& velocit
       v = std::copysign(dict::kTargetVelocityMax, v);
       ++saturated;
     }
-    const auto f = hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
+    // The standard layout: the controlword of the enable sequence's end state
+    // (enable operation; halt bit 8; enable 0 = shutdown). The control byte's
+    // trial and fault reset have no place there: enable_drives() resets faults.
+    const std::uint16_t word = !control.enable ? cia402::controlword::kCmdShutdown
+                               : control.halt  ? cia402::controlword::kCmdEnableOperation | cia402::controlword::kHalt
+                                               : cia402::controlword::kCmdEnableOperation;
+    const auto f = config_.layout == PdoLayout::kStandard
+                       ? hal::encode_cia402_setpoint(dict::drive_node(j), {word, v})
+                       : hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
     if (!f) {
       ++counters_.setpoints_rejected;
       Fault fault;
@@ -522,7 +585,10 @@ Nanos Master::process(Nanos now) noexcept {
   }
   (void)sdo_.process(now, tx_);  // a timed-out transfer is ended before the network acts on it
   run_network(now);
-  if (state_ == NetworkState::kOperational) run_reconfiguration(now);
+  if (state_ == NetworkState::kOperational) {
+    run_enable(now);
+    run_reconfiguration(now);
+  }
   run_trial_request(now);
 
   Nanos next = heartbeat_.next_due();

@@ -1,5 +1,6 @@
 #include "ilc/canopen/pdo_collector.hpp"
 
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 
 namespace ilc::canopen {
@@ -16,15 +17,27 @@ void PdoCollector::begin(hal::SyncCounter counter, Nanos sent_at) noexcept {
 PdoVerdict PdoCollector::accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept {
   if (id.kind == hal::MessageKind::DriveFeedback && hal::dict::is_drive_node(id.node)) {
     if (!active_) return PdoVerdict::kStale;
-    const auto fb = hal::decode_drive_feedback(rx.frame, id.node, counter_);
-    if (!fb) return fb.status() == hal::CodecStatus::kWrongSyncCounter ? PdoVerdict::kStale : PdoVerdict::kMalformed;
+    double position = 0.0, velocity = 0.0;
+    std::uint8_t statusword = 0;
+    if (layout_ == PdoLayout::kStandard) {
+      const auto fb = hal::decode_cia402_feedback(rx.frame, id.node);
+      if (!fb) return PdoVerdict::kMalformed;
+      position = fb.value().position;
+      statusword = static_cast<std::uint8_t>(fb.value().statusword);  // the state bits and the fault bit are in 0-7
+    } else {
+      const auto fb = hal::decode_drive_feedback(rx.frame, id.node, counter_);
+      if (!fb) return fb.status() == hal::CodecStatus::kWrongSyncCounter ? PdoVerdict::kStale : PdoVerdict::kMalformed;
+      position = fb.value().position;
+      velocity = fb.value().velocity;
+      statusword = fb.value().statusword;
+    }
     const std::size_t j = hal::dict::joint_of(id.node);
     const auto bit = static_cast<std::uint8_t>(1U << j);
     if ((drives_missing_ & bit) == 0) return PdoVerdict::kDuplicate;
     drives_missing_ = static_cast<std::uint8_t>(drives_missing_ & ~bit);
-    positions_[j] = fb.value().position;
-    velocities_[j] = fb.value().velocity;
-    statuswords_[j] = fb.value().statusword;
+    positions_[j] = position;
+    velocities_[j] = velocity;
+    statuswords_[j] = statusword;
     if (rx.timestamp > last_rx_) last_rx_ = rx.timestamp;
     return PdoVerdict::kTaken;
   }

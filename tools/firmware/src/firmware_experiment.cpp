@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "ilc/canopen/simulated_cell_boot.hpp"
 #include "line_buffer.hpp"
 
 namespace ilc::firmware {
@@ -16,9 +17,14 @@ constexpr int kN = vs::kFeatures;  // 8 image coordinates: 4 cube corners
 constexpr int kM = vs::kJoints;    // 6 joint velocities
 using Line = LineBuffer<192>;
 
-canopen::MasterConfig master_config() {
-  return canopen::MasterConfig::cell(false);  // six drives and a camera: no world node
-}
+// Six drives and a camera (no world node), configured over SDO at bring-up
+// (identity checked, heartbeat, timeouts, 0x6007, mode 9) as a cell file would:
+// constant data, built by the compiler, copied once into the master.
+constexpr canopen::MasterConfig kMasterConfig = [] {
+  canopen::MasterConfig c = canopen::MasterConfig::cell(false);
+  c.boot = canopen::simulated_cell_boot();
+  return c;
+}();
 
 sim::SimulatedCellConfig cell_config() {
   sim::SimulatedCellConfig c;
@@ -105,7 +111,7 @@ void RecordingUpdate<Controller>::annotate(SampleError& e) const noexcept {
 template <typename Profile>
 ExperimentRig<Profile>::ExperimentRig(Controller& controller) noexcept
     : cell(plant, cell_bus, medium_clock, cell_config(), 0),
-      master(bus, master_config()),
+      master(bus, kMasterConfig),
       hardware(master, clock, image, canopen::CellConfig{}),
       update(controller, image),
       mover(image, canopen::ReturnMoveConfig{}),

@@ -2,8 +2,9 @@
 // reset (every node back to its power-on values, CiA 301) and NMT start: a
 // fixed-capacity list of steps, run in order, one SDO transfer at a time.
 //   write   an expedited download of `size` bytes of `value` (little-endian);
-//   expect  an upload whose value must equal `value` (the device type, the
-//           identity: the right device is at that node id).
+//   expect  an upload whose value, its bits in `mask`, must equal `value` (the
+//           device type, the identity: the right device is at that node id; a
+//           statusword's state bits).
 // A step that the slave aborts, that times out after the master's attempts,
 // or whose value differs fails the bring-up with the node, the object and
 // the reason (Fault kSdoAborted / kBootCheckFailed). An empty list: no SDO at
@@ -25,6 +26,7 @@ struct BootStep {
   std::uint8_t sub = 0;
   std::uint8_t size = 0;  // 1..4 bytes
   std::uint32_t value = 0;
+  std::uint32_t mask = 0xFFFFFFFFU;  // expect: the bits compared
   constexpr bool operator==(const BootStep&) const = default;
 };
 
@@ -34,7 +36,9 @@ struct BootStep {
 }
 
 struct BootConfiguration {
-  static constexpr std::size_t kMaxSteps = 128;
+  // Six drives with identity checks, settings and the standard PDO mapping (22
+  // steps each), the camera, and room for a file's own writes.
+  static constexpr std::size_t kMaxSteps = 192;
   std::array<BootStep, kMaxSteps> steps{};
   std::size_t count = 0;
 
@@ -49,8 +53,15 @@ struct BootConfiguration {
     return add({BootStepKind::kWrite, node, index, sub, size, value});
   }
   constexpr bool expect(std::uint8_t node, std::uint16_t index, std::uint8_t sub, std::uint8_t size,
-                        std::uint32_t value) noexcept {
-    return add({BootStepKind::kExpect, node, index, sub, size, value});
+                        std::uint32_t value, std::uint32_t mask = 0xFFFFFFFFU) noexcept {
+    return add({BootStepKind::kExpect, node, index, sub, size, value, mask});
+  }
+  // CiA 301 remapping of a PDO: not valid, count 0, the entries, the count, valid again.
+  constexpr bool map_pdo(std::uint8_t node, std::uint16_t communication, std::uint16_t mapping, std::uint32_t cob,
+                         const std::uint32_t* entries, std::uint8_t n) noexcept {
+    bool ok = write(node, communication, 1, 4, 0x80000000U | cob) && write(node, mapping, 0, 1, 0);
+    for (std::uint8_t i = 0; i < n; ++i) ok = ok && write(node, mapping, static_cast<std::uint8_t>(i + 1), 4, entries[i]);
+    return ok && write(node, mapping, 0, 1, n) && write(node, communication, 1, 4, cob);
   }
   [[nodiscard]] constexpr bool has_steps_for(std::uint8_t node) const noexcept {
     for (std::size_t i = 0; i < count; ++i)

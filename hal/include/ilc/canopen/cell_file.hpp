@@ -7,7 +7,8 @@
 //
 //   # comment (also ';'); blank lines are ignored; keys are unique per section
 //   [cell]
-//   layout = project              # the PDO layout; only "project" (docs/can.md)
+//   layout = standard             # the drives' PDOs: standard (CiA 402, mapped at boot: the
+//                                 # default) or project (the counter layout, as after a reset)
 //   heartbeat_ms = 50             # the master's own heartbeat (0x77F)
 //   slave_timeout_ms = 150        # the master's consumer time for every slave
 //   sdo_timeout_ms = 200          # per SDO transfer (retried as the NMT steps are)
@@ -24,7 +25,9 @@
 //   expect = 0x6502:0 u32 0x100   # any further check
 //   [camera]                      # node 0x10, required: the identity keys, heartbeat_ms, write, expect
 // Per node the checks come first (the right device), then the writes in the
-// file's order; nodes in the order drive 1..6, camera.
+// file's order, then (layout = standard, drives) the CiA 301 remapping of RPDO1
+// to controlword 0x6040 + target velocity 0x60FF and of TPDO1 to statusword
+// 0x6041 + position actual 0x6064; nodes in the order drive 1..6, camera.
 #pragma once
 
 #include <string>

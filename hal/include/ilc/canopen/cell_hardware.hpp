@@ -23,7 +23,9 @@
 //   between trials  begin_return_move() or prepare_trial(i): restart the
 //                   network if a safe stop left it pre-operational, and after a
 //                   fault reset the drives (recover_drives: one SYNC, halt
-//                   set-points with the fault-reset bit, one more SYNC); with the
+//                   set-points with the fault-reset bit, one more SYNC; in the
+//                   standard PDO layout instead, every time, the CiA 402 enable
+//                   sequence over SDO, Master::enable_drives); with the
 //                   world node prepare_trial(i) then sends TrialControl
 //                   ResetWorld{i} -> Ready{i}, StartTrial{i} -> Running{i}, and
 //                   end_trial() StopTrial{i} -> Idle (world node only);
@@ -357,7 +359,21 @@ class CellHardware {
       master_.start_network(clock_.now());
       if (!serve_until([&] { return !master_.network_busy(); }, hal::kNever) || !master_.operational()) return false;
     }
+    if (master_.config().layout == PdoLayout::kStandard) return enable_drives();
     return !needs_recovery_ || recover_drives();
+  }
+
+  // The standard layout: before every trial and return move the CiA 402 enable
+  // sequence over SDO (a fault reset included), instead of the control byte's
+  // enable and fault reset. No SYNC is sent meanwhile: the plant does not move.
+  bool enable_drives() noexcept {
+    master_.enable_drives(clock_.now());
+    if (!serve_until([&] { return master_.drive_enable() != RequestState::kPending; }, hal::kNever) ||
+        master_.drive_enable() != RequestState::kDone)
+      return false;
+    if (needs_recovery_) ++counters_.recoveries;
+    needs_recovery_ = false;
+    return true;
   }
 
   bool trial_request(hal::dict::TrialCommand command, hal::dict::TrialState expected) noexcept {

@@ -33,6 +33,9 @@ struct LogCheckOptions {
   // false: a cell of six drives and a camera - a heartbeat of 0x11 or trial
   // control traffic is a problem.
   bool world_node = true;
+  // The drives' PDOs are the standard CiA 402 layout (cia402_pdo_codec.hpp): no
+  // counter, so a feedback or set-point counts for the last SYNC before it.
+  bool standard_layout = false;
   std::size_t max_problems = 20;  // problems kept with their line numbers (all are counted)
 };
 

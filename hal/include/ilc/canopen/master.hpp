@@ -31,6 +31,12 @@
 //                     step in turn (a timeout is retried ack_attempts times);
 //                     a slave that reboots while operational is configured
 //                     again before it is started.
+//   PDO layout        the project's (counter in every PDO) or CiA 402's
+//                     (pdo_layout.hpp): the set-points are encoded, the
+//                     feedback decoded, for the one configured; with the
+//                     standard layout enable_drives() runs the CiA 402 enable
+//                     sequence over SDO (fault reset, shutdown, switch on,
+//                     enable operation, then the statusword checked).
 //
 // Fixed storage, no allocation, no exceptions, no text: what went wrong is a
 // Fault (fault.hpp), the first since clear_fault(), and counters.
@@ -46,6 +52,7 @@
 #include "ilc/canopen/heartbeat_producer.hpp"
 #include "ilc/canopen/node_set.hpp"
 #include "ilc/canopen/pdo_collector.hpp"
+#include "ilc/canopen/pdo_layout.hpp"
 #include "ilc/canopen/sdo_client.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
@@ -69,10 +76,12 @@ struct MasterConfig {
   bool produce_heartbeat = true;
   // SDO steps between the reset and the start (empty: none).
   BootConfiguration boot{};
+  // The drives' PDO layout (the boot configuration maps the standard one).
+  PdoLayout layout = PdoLayout::kProject;
 
   // The experiment's cell: drives 1..6 and the camera 0x10, plus the world
   // node 0x11 when the simulator's trial supervisor is used.
-  static MasterConfig cell(bool with_world_node) noexcept {
+  static constexpr MasterConfig cell(bool with_world_node) noexcept {
     MasterConfig c;
     for (std::uint8_t d = hal::dict::kFirstDriveNode; d <= hal::dict::kLastDriveNode; ++d) c.slaves[c.slave_count++] = d;
     c.slaves[c.slave_count++] = hal::dict::kCameraNode;
@@ -153,6 +162,14 @@ class Master {
   [[nodiscard]] hal::SyncCounter last_sync() const noexcept { return counter_; }
   [[nodiscard]] bool sync_sent() const noexcept { return have_sync_; }
 
+  // The CiA 402 enable sequence of every drive over SDO (standard layout): per
+  // drive controlword 0x0000, 0x0080 (a fault reset on its rising edge), 0x0006,
+  // 0x0007, 0x000F, then the statusword must show Operation enabled. Only while
+  // operational; kDone, or kFailed with the fault (node, object, abort or value).
+  // `drive` 0: every drive; else that drive alone (a rebooted one, after its reconfiguration).
+  void enable_drives(Nanos now, std::uint8_t drive = 0) noexcept;
+  [[nodiscard]] RequestState drive_enable() const noexcept { return enable_state_; }
+
   // Trial control with the world node (simulator only).
   void request_trial(std::uint16_t index, hal::dict::TrialCommand command, hal::dict::TrialState expected,
                      Nanos now) noexcept;
@@ -195,8 +212,11 @@ class Master {
   void enter(NetworkState s, Nanos now) noexcept;
   void run_network(Nanos now) noexcept;
   void run_trial_request(Nanos now) noexcept;
-  // The boot steps for `node` (0: every node) from step_ on; true when all are done.
+  // The steps of `steps_` for `node` (0: every node) from step_ on; true when all are done.
   bool run_boot_steps(std::uint8_t node, Nanos now) noexcept;
+  // kConfiguring: the next boot step, then the start (or kFailed).
+  void configure(Nanos now) noexcept;
+  void run_enable(Nanos now) noexcept;
   bool start_boot_step(Nanos now) noexcept;
   void run_reconfiguration(Nanos now) noexcept;
   void supervise(Nanos at) noexcept;
@@ -218,6 +238,10 @@ class Master {
   bool have_sync_ = false;
   TrialRequest trial_{};
   SdoClient sdo_;
+  const BootConfiguration* steps_ = nullptr;  // what run_boot_steps runs: the boot configuration or enable_steps_
+  BootConfiguration enable_steps_{};
+  RequestState enable_state_ = RequestState::kIdle;
+  std::uint8_t enable_node_ = 0;     // the drive enable_drives() was asked for (0: all)
   std::size_t step_ = 0;             // the boot step in progress (or the next to start)
   int step_attempts_ = 0;
   bool step_failed_ = false;

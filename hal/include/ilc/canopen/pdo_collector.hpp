@@ -1,13 +1,19 @@
 // Collects the TPDOs answering one SYNC: the six drives' feedback and the
-// camera's four points (or its FD frame). Every PDO carries the counter it
-// answers; a PDO of another SYNC (late, early), a second one of a node for the
-// same SYNC, or a malformed one is rejected with its reason and does not
-// disturb what was gathered.
+// camera's four points (or its FD frame). In the project layout every PDO
+// carries the counter it answers; a PDO of another SYNC (late, early), a
+// second one of a node for the same SYNC, or a malformed one is rejected with
+// its reason and does not disturb what was gathered. In the standard layout
+// (pdo_layout.hpp) the drives' TPDOs carry no counter: one counts for the SYNC
+// whose collection is open when it arrives (the reception window, from the
+// SYNC until end()); outside a window it is stale. (A TPDO so late that it
+// arrives in the next SYNC's window cannot be told from that SYNC's: the
+// counter layout can.)
 #pragma once
 
 #include <array>
 #include <cstdint>
 
+#include "ilc/canopen/pdo_layout.hpp"
 #include "ilc/hal/camera_feature_assembler.hpp"
 #include "ilc/hal/can_bus.hpp"
 #include "ilc/hal/dictionary.hpp"
@@ -31,6 +37,8 @@ class PdoCollector {
   static constexpr std::size_t kDrives = hal::dict::kDriveCount;
   static constexpr std::uint8_t kAllDrives = (1U << kDrives) - 1U;
 
+  void set_layout(PdoLayout layout) noexcept { layout_ = layout; }
+  [[nodiscard]] PdoLayout layout() const noexcept { return layout_; }
   // Starts collecting the answers to SYNC `counter`, sent at `sent_at`.
   void begin(hal::SyncCounter counter, Nanos sent_at) noexcept;
   // Stops collecting: every PDO from now on is stale.
@@ -46,13 +54,14 @@ class PdoCollector {
   // Receive time of the newest PDO taken (sent_at when none).
   [[nodiscard]] Nanos last_rx() const noexcept { return last_rx_; }
 
-  // Valid once complete().
+  // Valid once complete(). (The standard layout carries no velocity: zeros.)
   [[nodiscard]] const std::array<double, kDrives>& positions() const noexcept { return positions_; }
   [[nodiscard]] const std::array<double, kDrives>& velocities() const noexcept { return velocities_; }
   [[nodiscard]] const std::array<std::uint8_t, kDrives>& statuswords() const noexcept { return statuswords_; }
   [[nodiscard]] const hal::CameraFeatures& camera() const noexcept { return camera_.features(); }
 
  private:
+  PdoLayout layout_ = PdoLayout::kProject;
   bool active_ = false;
   hal::SyncCounter counter_{};
   Nanos sent_at_ = 0;

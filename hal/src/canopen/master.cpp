@@ -209,10 +209,7 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
       break;
     case NetworkState::kConfiguring:
       phase_deadline_ = hal::kNever;  // each SDO transfer has its own timeout
-      steps_ = &config_.boot;
-      step_ = 0;
-      step_attempts_ = 0;
-      step_failed_ = false;
+      begin_steps(config_.boot);
       break;
     case NetworkState::kStarting:
       ++attempts_;
@@ -308,6 +305,13 @@ void Master::run_network(Nanos now) noexcept {
 
 // --------------------------------------------------------------- boot configuration (SDO)
 
+void Master::begin_steps(const BootConfiguration& steps) noexcept {
+  steps_ = &steps;
+  step_ = 0;
+  step_attempts_ = 0;
+  step_failed_ = false;
+}
+
 void Master::configure(Nanos now) noexcept {
   if (run_boot_steps(0, now)) {
     enter(NetworkState::kStarting, now);
@@ -395,12 +399,7 @@ void Master::enable_drives(Nanos now, std::uint8_t drive) noexcept {
     (void)enable_steps_.expect(n, 0x6041, 0, 2, 0x0027, 0x006F);  // Operation enabled
   }
   enable_state_ = RequestState::kPending;
-  if (reconfiguring_ == 0 && !sdo_.busy()) {
-    steps_ = &enable_steps_;
-    step_ = 0;
-    step_attempts_ = 0;
-    step_failed_ = false;
-  }
+  if (reconfiguring_ == 0 && !sdo_.busy()) begin_steps(enable_steps_);
   run_enable(now);
 }
 
@@ -408,10 +407,7 @@ void Master::run_enable(Nanos now) noexcept {
   if (enable_state_ != RequestState::kPending || state_ != NetworkState::kOperational) return;
   if (steps_ != &enable_steps_) {  // a reconfiguration was running: start once it is done
     if (reconfiguring_ != 0 || sdo_.busy()) return;
-    steps_ = &enable_steps_;
-    step_ = 0;
-    step_attempts_ = 0;
-    step_failed_ = false;
+    begin_steps(enable_steps_);
   }
   if (run_boot_steps(enable_node_, now)) {
     enable_state_ = RequestState::kDone;
@@ -428,12 +424,9 @@ void Master::run_reconfiguration(Nanos now) noexcept {
   if (enable_state_ == RequestState::kPending) return;  // one SDO user at a time
   if (reconfiguring_ == 0) {
     if (reconfigure_.none() || sdo_.busy()) return;
-    steps_ = &config_.boot;
     reconfiguring_ = reconfigure_.first();
     reconfigure_.reset(reconfiguring_);
-    step_ = 0;
-    step_attempts_ = 0;
-    step_failed_ = false;
+    begin_steps(config_.boot);
   }
   if (run_boot_steps(reconfiguring_, now)) {
     ++counters_.nodes_reconfigured;

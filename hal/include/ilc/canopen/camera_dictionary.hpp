@@ -23,12 +23,9 @@ inline constexpr std::uint32_t kProductCode = 0x00000002;
 inline constexpr std::uint32_t kRevision = 0x00010000;
 inline constexpr SlaveIdentity kIdentity{kDeviceType, kName, sizeof(kName) - 1, 0, kProductCode, kRevision};
 
+using od::ro_pdo;
 using od::u32_const;
 using od::u8_const;
-constexpr ObjectEntry point_value(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size,
-                                  const char* name) {
-  return {index, sub, t, Access::kReadOnly, true, size, 0, 0, name};
-}
 
 inline constexpr std::size_t kEntries = 10 + 4 * 3 + 4 * 5 + 4 * 5;
 
@@ -56,10 +53,10 @@ constexpr std::array<ObjectEntry, kEntries> make_table() {
   for (std::uint16_t p = 0; p < 4; ++p) {  // image point p
     const auto x = static_cast<std::uint16_t>(0x2100 + p);
     t[i++] = u8_const(x, 0, "Highest sub-index supported");
-    t[i++] = point_value(x, 1, DataType::kInteger24, 3, "Image u (1e-9 m)");
-    t[i++] = point_value(x, 2, DataType::kInteger24, 3, "Image v (1e-9 m)");
-    t[i++] = point_value(x, 3, DataType::kUnsigned8, 1, "SYNC counter answered");
-    t[i++] = point_value(x, 4, DataType::kUnsigned8, 1, "Point byte");
+    t[i++] = ro_pdo(x, 1, DataType::kInteger24, 3, "Image u (1e-9 m)");
+    t[i++] = ro_pdo(x, 2, DataType::kInteger24, 3, "Image v (1e-9 m)");
+    t[i++] = ro_pdo(x, 3, DataType::kUnsigned8, 1, "SYNC counter answered");
+    t[i++] = ro_pdo(x, 4, DataType::kUnsigned8, 1, "Point byte");
   }
   return t;
 }

@@ -33,6 +33,10 @@ constexpr ObjectEntry u8_const(std::uint16_t index, std::uint8_t sub, const char
 constexpr ObjectEntry u32_const(std::uint16_t index, std::uint8_t sub, const char* name) {
   return {index, sub, DataType::kUnsigned32, Access::kConstant, false, 4, 0, 0xFFFFFFFF, name};
 }
+// A read-only value a TPDO may carry (an actual value, a statusword).
+constexpr ObjectEntry ro_pdo(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size, const char* name) {
+  return {index, sub, t, Access::kReadOnly, true, size, 0, 0, name};
+}
 constexpr ObjectEntry kDeviceType = u32_const(0x1000, 0, "Device type");
 constexpr ObjectEntry kErrorRegister{0x1001, 0, DataType::kUnsigned8, Access::kReadOnly, false, 1, 0, 0xFF,
                                      "Error register"};

@@ -41,11 +41,9 @@ inline constexpr std::int16_t kAbortQuickStop = 3;
 
 inline constexpr SlaveIdentity kIdentity{kDeviceType, kName, sizeof(kName) - 1, 0, kProductCode, kRevision};
 
+using od::ro_pdo;
 using od::u32_const;
 using od::u8_const;
-constexpr ObjectEntry ro_pdo(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size, const char* name) {
-  return {index, sub, t, Access::kReadOnly, true, size, 0, 0, name};
-}
 
 constexpr ObjectEntry rw(std::uint16_t index, std::uint8_t sub, DataType t, std::uint8_t size, std::int64_t lo,
                          std::int64_t hi, const char* name, bool pdo = false) {

@@ -214,6 +214,8 @@ class Master {
   void run_trial_request(Nanos now) noexcept;
   // The steps of `steps_` for `node` (0: every node) from step_ on; true when all are done.
   bool run_boot_steps(std::uint8_t node, Nanos now) noexcept;
+  // run_boot_steps() on `steps` from their first.
+  void begin_steps(const BootConfiguration& steps) noexcept;
   // kConfiguring: the next boot step, then the start (or kFailed).
   void configure(Nanos now) noexcept;
   void run_enable(Nanos now) noexcept;

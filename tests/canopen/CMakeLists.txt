@@ -22,8 +22,10 @@ gtest_discover_tests(test_sdo TEST_PREFIX "canopen." PROPERTIES LABELS "canopen"
 add_executable(dump_dictionary dump_dictionary.cpp)
 target_link_libraries(dump_dictionary PRIVATE ilc::hal ilc_warnings)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+string(JOIN " " _ilc_dump_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})  # a cross build runs the dump through it
 add_test(NAME canopen.eds_matches_the_dictionary
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_eds.py $<TARGET_FILE:dump_dictionary>
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_eds.py
+                 "${_ilc_dump_emulator} $<TARGET_FILE:dump_dictionary>"
                  ${PROJECT_SOURCE_DIR}/hal/eds/ilc_servo_drive.eds ${PROJECT_SOURCE_DIR}/hal/eds/ilc_servo_camera.eds)
 set_tests_properties(canopen.eds_matches_the_dictionary PROPERTIES LABELS "canopen")
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """The EDS files of hal/eds/ against the C++ object dictionaries, both ways.
 
-Usage: check_eds.py DUMP_DICTIONARY EDS...
+Usage: check_eds.py "DUMP_DICTIONARY" EDS...
 
-DUMP_DICTIONARY is the tests/canopen/dump_dictionary program: it prints every
+DUMP_DICTIONARY is the command line of the tests/canopen/dump_dictionary
+program (in a cross build its emulator first, split at spaces): it prints every
 entry of the drive's and the camera's table with the value the node holds after
 its reset (for two drive node ids). Each EDS (CiA 306) is read with configparser
 and must describe exactly those entries: the same (index, sub-index) set, and
@@ -17,6 +18,7 @@ the comparison itself is known to work. Python standard library only.
 """
 import configparser
 import copy
+import shlex
 import subprocess
 import sys
 
@@ -26,7 +28,7 @@ MANDATORY = {0x1000, 0x1001, 0x1018}
 
 def load_dump(program):
     """{device: {node: {(index, sub): entry}}} from the dump program."""
-    out = subprocess.run([program], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(shlex.split(program), check=True, capture_output=True, text=True).stdout
     devices = {}
     for line in out.splitlines():
         dev, node, index, sub, dtype, access, pdo, size, lo, hi, value, name = line.split("\t")

@@ -30,6 +30,7 @@ set(ILC_HAL_SOURCES
   src/canopen/camera_slave.cpp
   src/canopen/sdo_server.cpp
   src/canopen/sdo_client.cpp
+  src/canopen/sdo_request_queue.cpp
   src/canopen/pdo_channel.cpp)
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(ILC_HAL_HOSTED OFF)

@@ -10,9 +10,9 @@ add_executable(test_canopen_nodes test_canopen_nodes.cpp)
 target_link_libraries(test_canopen_nodes PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
 gtest_discover_tests(test_canopen_nodes TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
-# The SDO layer: dictionary checks, server and client, every abort path; the
-# CiA 402 drive and the camera as SDO servers.
-add_executable(test_sdo test_sdo.cpp test_cia402_drive.cpp)
+# The SDO layer: dictionary checks, server and client, every abort path, the
+# master's request queue; the CiA 402 drive and the camera as SDO servers.
+add_executable(test_sdo test_sdo.cpp test_sdo_request_queue.cpp test_cia402_drive.cpp)
 target_link_libraries(test_sdo PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
 gtest_discover_tests(test_sdo TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 

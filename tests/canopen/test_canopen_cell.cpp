@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/describe.hpp"
@@ -514,6 +515,14 @@ TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
   EXPECT_LT(first_sdo, remap);
   EXPECT_LT(remap, start);
   EXPECT_LT(start, enable) << "the CiA 402 enable sequence comes after the NMT start";
+  // One transfer per node at a time, the nodes in parallel: drive 6's first request goes out before
+  // drive 1's remapping, and the enable sequences of the six drives overlap as well.
+  const auto drive6 = text.find(" 606#40001000");
+  ASSERT_NE(drive6, std::string::npos);
+  EXPECT_LT(drive6, remap);
+  EXPECT_LT(text.find(" 606#2B4060000000", start), text.find(" 601#2B4060000F00", start));
+  EXPECT_EQ(cell.master().sdo().counters().most_in_parallel, 7U) << "six drives and the camera";
+  EXPECT_EQ(cell.master().sdo().held(), 0U);
   // Every drive PDO on the bus is the standard layout's (6 bytes, no counter): the check decodes them so.
   std::istringstream in(text);
   co::LogCheckOptions lo;
@@ -558,7 +567,8 @@ TEST(CanopenCell, ASilentSdoServerTimesOutAfterEveryAttempt) {
   EXPECT_EQ(co::describe(cell.master().fault()),
             "drive 3: SDO to 0x1000:0 failed: the master aborted with 0x05040000 (SDO protocol timed out)");
   EXPECT_EQ(cell.master().counters().ack_retries, static_cast<std::uint64_t>(o.master.ack_attempts - 1));
-  EXPECT_EQ(cell.master().counters().boot_steps, 44U) << "drives 1 and 2 were configured (22 steps each)";
+  EXPECT_EQ(cell.master().counters().boot_steps, 5U * 22U + 4U)
+      << "the other drives (22 steps each) and the camera (4) were configured meanwhile, in parallel";
 }
 
 TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
@@ -585,4 +595,34 @@ TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
   EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
   EXPECT_TRUE(c.cell.slaves().all_operational());
   EXPECT_EQ(c.master().fault().code, co::FaultCode::kNodeRebooted);
+}
+
+TEST(CanopenCell, AFullSdoQueueFailsTheEnableSequenceNamingTheDriveAndTheOwnersRequestsAreKept) {
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);
+  UpCell c(o);
+  // The owner's own requests (to the camera, one at a time) hold every slot of the queue.
+  std::vector<co::SdoRequestQueue::Ticket> held;
+  const hal::Nanos now = c.cell.clock().now();
+  for (std::size_t i = 0; i < co::SdoRequestQueue::kCapacity; ++i) {
+    co::SdoRequestQueue::Ticket t = 0;
+    ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(dict::kCameraNode, 0x1018, 2), now, t), co::SdoQueueStatus::kOk);
+    held.push_back(t);
+  }
+  co::SdoRequestQueue::Ticket extra = 0;
+  EXPECT_EQ(c.master().submit_sdo(co::SdoRequest::read(1, 0x1000, 0), now, extra), co::SdoQueueStatus::kFull);
+  EXPECT_EQ(c.hw().begin_return_move(), HardwareStatus::kError) << "the enable sequence cannot be queued";
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kSdoQueueFull);
+  EXPECT_EQ(c.fault(), "drive 1: SDO to 0x6040:0 not sent: the master's SDO queue is full (requests submitted and not "
+                       "released)");
+  c.hw().idle_for(hal::milliseconds(1));
+  for (const auto t : held) {
+    ASSERT_EQ(c.master().sdo().state(t), co::SdoTransferState::kDone) << "every request of the owner was carried out";
+    EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned32, c.master().sdo().result(t).data()), 2);  // product code
+    c.master().release_sdo(t);
+  }
+  c.master().clear_fault();
+  EXPECT_EQ(c.hw().begin_return_move(), HardwareStatus::kOk) << c.fault();
+  EXPECT_TRUE(c.cell.slaves().drive(0).enabled());
 }

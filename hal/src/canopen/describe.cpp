@@ -108,6 +108,9 @@ std::string describe(const Fault& f) {
     case FaultCode::kBootCheckFailed:
       return node_name(f.node) + ": " + object_name(f.object) + " is " + hex(f.value, 8) + ", the cell file expects " +
              hex(f.expected, 8) + " (another device at this node id?)";
+    case FaultCode::kSdoQueueFull:
+      return node_name(f.node) + ": SDO to " + object_name(f.object) +
+             " not sent: the master's SDO queue is full (requests submitted and not released)";
   }
   return to_string(f.code);
 }

@@ -24,7 +24,6 @@ Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
   if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
   for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
   collector_.set_layout(config_.layout);
-  steps_ = &config_.boot;
 }
 
 bool Master::manages(std::uint8_t node) const noexcept {
@@ -129,7 +128,7 @@ void Master::on_frame(const hal::ReceivedFrame& rx) noexcept {
       return;
     case hal::MessageKind::TrialStatus: on_trial_status(rx); return;
     case hal::MessageKind::SdoResponse:
-      if (!sdo_.on_frame(rx, tx_)) ++counters_.unexpected_frames;  // not for the transfer in progress
+      if (!sdo_.on_frame(rx, tx_)) ++counters_.unexpected_frames;  // no transfer of that node is running
       return;
     default: ++counters_.unexpected_frames; return;
   }
@@ -158,7 +157,11 @@ void Master::on_heartbeat(const hal::ReceivedFrame& rx) noexcept {
     f.node = s->node;
     raise(f);
     if (config_.boot.has_steps_for(s->node)) {
-      reconfigure_.set(s->node);
+      // Whatever it was doing over SDO is void: it starts again from its power-on values.
+      const bool was_enabling = s->program == Program::kEnable || s->enable_due;
+      abandon(*s);
+      s->reconfigure_due = true;
+      s->enable_due = was_enabling;
     } else {
       (void)send_nmt(dict::NmtCommand::Start, s->node);
     }
@@ -186,11 +189,13 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
   state_ = s;
   attempts_ = 0;
   if (s != NetworkState::kOperational) {
-    // A transfer of another phase is given up (the nodes are reset or stopped supervising).
-    sdo_.cancel(SdoAbort::kGeneralError, tx_);
-    sdo_.acknowledge();
-    reconfiguring_ = 0;
-    reconfigure_ = NodeSet{};
+    // The transfers of another phase are given up (the nodes are reset or stopped supervising).
+    for (std::size_t i = 0; i < config_.slave_count; ++i) {
+      abandon(slaves_[i]);
+      slaves_[i].reconfigure_due = false;
+      slaves_[i].enable_due = false;
+    }
+    sdo_.clear(SdoAbort::kGeneralError, tx_);
     if (enable_state_ == RequestState::kPending) enable_state_ = RequestState::kFailed;
   }
   for (std::size_t i = 0; i < config_.slave_count; ++i) {
@@ -209,7 +214,8 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
       break;
     case NetworkState::kConfiguring:
       phase_deadline_ = hal::kNever;  // each SDO transfer has its own timeout
-      begin_steps(config_.boot);
+      for (std::size_t i = 0; i < config_.slave_count; ++i)
+        if (config_.boot.has_steps_for(slaves_[i].node)) begin(slaves_[i], Program::kBoot);
       break;
     case NetworkState::kStarting:
       ++attempts_;
@@ -303,142 +309,189 @@ void Master::run_network(Nanos now) noexcept {
   }
 }
 
-// --------------------------------------------------------------- boot configuration (SDO)
+// --------------------------------------------------------------- SDO programs
 
-void Master::begin_steps(const BootConfiguration& steps) noexcept {
-  steps_ = &steps;
-  step_ = 0;
-  step_attempts_ = 0;
-  step_failed_ = false;
-}
-
-void Master::configure(Nanos now) noexcept {
-  if (run_boot_steps(0, now)) {
-    enter(NetworkState::kStarting, now);
-  } else if (step_failed_) {
-    enter(NetworkState::kFailed, now);
-  }
-}
-
-bool Master::start_boot_step(Nanos now) noexcept {
-  const BootStep& s = steps_->steps[step_];
-  ++step_attempts_;
-  if (s.kind == BootStepKind::kExpect) return sdo_.start_upload(s.node, s.index, s.sub, now, tx_);
-  std::array<std::uint8_t, 4> b{};
-  encode_integer(s.value, b);
-  return sdo_.start_download(s.node, s.index, s.sub, std::span<const std::uint8_t>(b.data(), s.size), now, tx_);
-}
-
-bool Master::run_boot_steps(std::uint8_t node, Nanos now) noexcept {
-  const BootConfiguration& boot = *steps_;
-  for (;;) {
-    while (step_ < boot.count && node != 0 && boot.steps[step_].node != node) ++step_;
-    if (step_ >= boot.count) return true;
-    const BootStep& s = boot.steps[step_];
-    Fault f;
-    f.node = s.node;
-    f.object = object_of(s.index, s.sub);
-    switch (sdo_.state()) {
-      case SdoTransferState::kBusy: return false;
-      case SdoTransferState::kIdle:
-        if (!start_boot_step(now)) {  // a step the client cannot carry (node 0, ...): a bad configuration
-          f.code = FaultCode::kSdoAborted;
-          f.value = static_cast<std::uint32_t>(SdoAbort::kGeneralError);
-          raise(f);
-          step_failed_ = true;
-        }
-        return false;
-      case SdoTransferState::kDone: {
-        sdo_.acknowledge();
-        if (s.kind == BootStepKind::kExpect) {
-          const auto got = static_cast<std::uint32_t>(decode_integer(DataType::kUnsigned32, sdo_.data()));
-          const std::uint32_t mask = (s.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * s.size)) - 1) & s.mask;
-          if (sdo_.data().size() != s.size || (got & mask) != (s.value & mask)) {
-            f.code = FaultCode::kBootCheckFailed;
-            f.value = got;
-            f.expected = s.value;
-            raise(f);
-            step_failed_ = true;
-            return false;
-          }
-        }
-        ++counters_.boot_steps;
-        ++step_;
-        step_attempts_ = 0;
-        continue;
-      }
-      case SdoTransferState::kAborted: {
-        sdo_.acknowledge();
-        const bool timed_out = !sdo_.aborted_by_server() && sdo_.abort() == SdoAbort::kProtocolTimedOut;
-        if (timed_out && step_attempts_ < config_.ack_attempts) {
-          ++counters_.ack_retries;
-          (void)start_boot_step(now);
-          return false;
-        }
-        if (timed_out) ++counters_.ack_timeouts;
-        f.code = FaultCode::kSdoAborted;
-        f.value = sdo_.abort_code();
-        f.expected = sdo_.aborted_by_server() ? 1 : 0;
-        raise(f);
-        step_failed_ = true;
-        return false;
-      }
-    }
-  }
-}
-
-void Master::enable_drives(Nanos now, std::uint8_t drive) noexcept {
+namespace {
+// Every drive's CiA 402 enable sequence (constant data: a program of each drive
+// picks its own steps).
+constexpr BootConfiguration make_enable_sequence() noexcept {
   namespace cw = cia402::controlword;
-  enable_node_ = drive;
-  enable_steps_ = BootConfiguration{};
+  BootConfiguration b;
   for (std::uint8_t n = dict::kFirstDriveNode; n <= dict::kLastDriveNode; ++n) {
     // Bit 7 low first, so that the fault reset is a rising edge whatever was written before.
     for (const std::uint16_t word : {cw::kCmdDisableVoltage, cw::kFaultReset, cw::kCmdShutdown, cw::kCmdSwitchOn,
                                      cw::kCmdEnableOperation})
-      (void)enable_steps_.write(n, 0x6040, 0, 2, word);
-    (void)enable_steps_.expect(n, 0x6041, 0, 2, 0x0027, 0x006F);  // Operation enabled
+      (void)b.write(n, 0x6040, 0, 2, word);
+    (void)b.expect(n, 0x6041, 0, 2, 0x0027, 0x006F);  // Operation enabled
+  }
+  return b;
+}
+constexpr BootConfiguration kEnableSequence = make_enable_sequence();
+static_assert(kEnableSequence.count == 6 * dict::kDriveCount, "six steps a drive");
+}  // namespace
+
+const BootConfiguration& Master::steps_of(Program p) const noexcept {
+  return p == Program::kEnable ? kEnableSequence : config_.boot;
+}
+
+void Master::begin(Slave& s, Program p) noexcept {
+  abandon(s);
+  s.program = p;
+  if (p == Program::kEnable) s.enable_due = false;
+  if (p == Program::kReconfigure) s.reconfigure_due = false;
+}
+
+void Master::abandon(Slave& s) noexcept {
+  if (s.step_running) sdo_.release(s.ticket, tx_);
+  s.program = Program::kNone;
+  s.step = 0;
+  s.step_attempts = 0;
+  s.step_running = false;
+}
+
+Master::ProgramStatus Master::run_program(Slave& s, Nanos now) noexcept {
+  const BootConfiguration& list = steps_of(s.program);
+  for (;;) {
+    while (s.step < list.count && list.steps[s.step].node != s.node) ++s.step;
+    if (s.step >= list.count) {
+      s.program = Program::kNone;
+      s.step = 0;
+      return ProgramStatus::kDone;
+    }
+    const BootStep& b = list.steps[s.step];
+    Fault f;
+    f.node = b.node;
+    f.object = object_of(b.index, b.sub);
+    if (!s.step_running) {
+      const SdoRequest r = b.kind == BootStepKind::kExpect ? SdoRequest::read(b.node, b.index, b.sub)
+                                                           : SdoRequest::write(b.node, b.index, b.sub, b.size, b.value);
+      const SdoQueueStatus q = sdo_.submit(r, now, tx_, s.ticket);
+      if (q != SdoQueueStatus::kOk) {
+        // kFull: the owner's requests hold every slot; kInvalid: a step no transfer can carry
+        // (node 0, ...), a bad configuration. Either way the step cannot run: it fails.
+        f.code = q == SdoQueueStatus::kFull ? FaultCode::kSdoQueueFull : FaultCode::kSdoAborted;
+        f.value = static_cast<std::uint32_t>(SdoAbort::kGeneralError);
+        raise(f);
+        abandon(s);
+        return ProgramStatus::kFailed;
+      }
+      s.step_running = true;
+      ++s.step_attempts;
+    }
+    const SdoTransferState state = sdo_.state(s.ticket);
+    if (state == SdoTransferState::kBusy) return ProgramStatus::kRunning;
+    const SdoResult result = sdo_.result(s.ticket);
+    sdo_.release(s.ticket, tx_);
+    s.step_running = false;
+    if (state == SdoTransferState::kDone) {
+      if (b.kind == BootStepKind::kExpect) {
+        const auto got = static_cast<std::uint32_t>(decode_integer(DataType::kUnsigned32, result.data()));
+        const std::uint32_t mask = (b.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * b.size)) - 1) & b.mask;
+        if (result.size != b.size || (got & mask) != (b.value & mask)) {
+          f.code = FaultCode::kBootCheckFailed;
+          f.value = got;
+          f.expected = b.value;
+          raise(f);
+          abandon(s);
+          return ProgramStatus::kFailed;
+        }
+      }
+      ++counters_.boot_steps;
+      ++s.step;
+      s.step_attempts = 0;
+      continue;
+    }
+    const bool timed_out = !result.aborted_by_server && result.abort == SdoAbort::kProtocolTimedOut;
+    if (timed_out && s.step_attempts < config_.ack_attempts) {
+      ++counters_.ack_retries;
+      continue;  // the same step again
+    }
+    if (timed_out) ++counters_.ack_timeouts;
+    f.code = FaultCode::kSdoAborted;
+    f.value = result.abort_code;
+    f.expected = result.aborted_by_server ? 1 : 0;
+    raise(f);
+    abandon(s);
+    return ProgramStatus::kFailed;
+  }
+}
+
+void Master::configure(Nanos now) noexcept {
+  bool running = false;
+  bool failed = false;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    if (s.program != Program::kBoot) continue;
+    const ProgramStatus st = run_program(s, now);
+    running = running || st == ProgramStatus::kRunning;
+    failed = failed || st == ProgramStatus::kFailed;
+  }
+  if (failed) {
+    enter(NetworkState::kFailed, now);  // the other nodes' transfers are given up
+  } else if (!running) {
+    enter(NetworkState::kStarting, now);
+  }
+}
+
+void Master::enable_drives(Nanos now, std::uint8_t drive) noexcept {
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    if (dict::is_drive_node(s.node) && (drive == 0 || s.node == drive)) s.enable_due = true;
   }
   enable_state_ = RequestState::kPending;
-  if (reconfiguring_ == 0 && !sdo_.busy()) begin_steps(enable_steps_);
-  run_enable(now);
+  run_operational_programs(now);
 }
 
-void Master::run_enable(Nanos now) noexcept {
-  if (enable_state_ != RequestState::kPending || state_ != NetworkState::kOperational) return;
-  if (steps_ != &enable_steps_) {  // a reconfiguration was running: start once it is done
-    if (reconfiguring_ != 0 || sdo_.busy()) return;
-    begin_steps(enable_steps_);
+void Master::run_operational_programs(Nanos now) noexcept {
+  if (state_ != NetworkState::kOperational) return;
+  bool enabling = false;
+  bool enable_failed = false;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    for (;;) {
+      if (s.program == Program::kNone) {
+        // A rebooted node is configured before it is enabled (CiA 402: it is Switch on disabled again).
+        if (s.reconfigure_due) {
+          begin(s, Program::kReconfigure);
+        } else if (s.enable_due && enable_state_ == RequestState::kPending) {
+          begin(s, Program::kEnable);
+        } else {
+          break;
+        }
+      }
+      const Program p = s.program;
+      const ProgramStatus st = run_program(s, now);
+      if (st == ProgramStatus::kRunning) {
+        enabling = enabling || p == Program::kEnable || s.enable_due;
+        break;
+      }
+      if (p == Program::kEnable && st == ProgramStatus::kFailed) enable_failed = true;
+      if (p == Program::kReconfigure && st == ProgramStatus::kFailed) {
+        // The fault is raised; the node stays pre-operational and the cycle fails for it.
+        enable_failed = enable_failed || s.enable_due;
+        s.enable_due = false;
+      }
+      if (p == Program::kReconfigure && st == ProgramStatus::kDone) {
+        ++counters_.nodes_reconfigured;
+        (void)send_nmt(dict::NmtCommand::Start, s.node);
+        if (config_.layout == PdoLayout::kStandard && dict::is_drive_node(s.node)) {
+          s.enable_due = true;  // next round of this loop: its enable sequence
+          enable_state_ = RequestState::kPending;
+        }
+      }
+    }
   }
-  if (run_boot_steps(enable_node_, now)) {
-    enable_state_ = RequestState::kDone;
-  } else if (step_failed_) {
+  if (enable_state_ != RequestState::kPending) return;
+  if (enable_failed) {
+    // One drive failed: the sequence as a whole did; the others' are given up.
+    for (std::size_t i = 0; i < config_.slave_count; ++i) {
+      Slave& s = slaves_[i];
+      s.enable_due = false;
+      if (s.program == Program::kEnable) abandon(s);
+    }
     enable_state_ = RequestState::kFailed;
-    step_failed_ = false;
-  } else {
-    return;
-  }
-  steps_ = &config_.boot;
-}
-
-void Master::run_reconfiguration(Nanos now) noexcept {
-  if (enable_state_ == RequestState::kPending) return;  // one SDO user at a time
-  if (reconfiguring_ == 0) {
-    if (reconfigure_.none() || sdo_.busy()) return;
-    reconfiguring_ = reconfigure_.first();
-    reconfigure_.reset(reconfiguring_);
-    begin_steps(config_.boot);
-  }
-  if (run_boot_steps(reconfiguring_, now)) {
-    ++counters_.nodes_reconfigured;
-    (void)send_nmt(dict::NmtCommand::Start, reconfiguring_);
-    const std::uint8_t node = reconfiguring_;
-    reconfiguring_ = 0;
-    // In the standard layout a rebooted drive is Switch on disabled: the set-points'
-    // enable operation alone does not move it (CiA 402), the sequence does.
-    if (config_.layout == PdoLayout::kStandard && dict::is_drive_node(node)) enable_drives(now, node);
-  } else if (step_failed_) {
-    reconfiguring_ = 0;  // the fault is raised; the node stays pre-operational and the cycle fails for it
-    step_failed_ = false;
+  } else if (!enabling) {
+    enable_state_ = RequestState::kDone;
   }
 }
 
@@ -578,10 +631,7 @@ Nanos Master::process(Nanos now) noexcept {
   }
   (void)sdo_.process(now, tx_);  // a timed-out transfer is ended before the network acts on it
   run_network(now);
-  if (state_ == NetworkState::kOperational) {
-    run_enable(now);
-    run_reconfiguration(now);
-  }
+  run_operational_programs(now);
   run_trial_request(now);
 
   Nanos next = heartbeat_.next_due();

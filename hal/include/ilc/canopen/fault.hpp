@@ -34,6 +34,7 @@ enum class FaultCode : std::uint8_t {
                           // every attempt timed out), `object` = index << 8 | sub; `expected` = 1 when the
                           // slave sent the abort, 0 when the master did
   kBootCheckFailed,       // `node`'s object (`object`) holds `value`, the cell file expects `expected`
+  kSdoQueueFull,          // a step's SDO request to `node` (`object`) found the master's SDO queue full
 };
 
 struct Fault {
@@ -68,6 +69,7 @@ constexpr const char* to_string(FaultCode c) noexcept {
     case FaultCode::kReturnMoveFailed: return "return to start failed";
     case FaultCode::kSdoAborted: return "SDO configuration failed";
     case FaultCode::kBootCheckFailed: return "boot check failed";
+    case FaultCode::kSdoQueueFull: return "SDO queue full";
   }
   return "unknown";
 }

@@ -26,17 +26,22 @@
 //   trial control     request_trial(): TrialControl to the world node and its
 //                     TrialStatus acknowledgement, retried (simulator only:
 //                     a real cell has no world node).
-//   SDO client        the boot configuration (boot_configuration.hpp): after
-//                     every boot-up of the reset and before NMT start, each
-//                     step in turn (a timeout is retried ack_attempts times);
-//                     a slave that reboots while operational is configured
-//                     again before it is started.
+//   SDO client        sdo_request_queue.hpp: one transfer per node at a time,
+//                     the nodes in parallel, a bounded queue of requests that
+//                     the owner may use too (submit_sdo()). The boot
+//                     configuration (boot_configuration.hpp): after every
+//                     boot-up of the reset and before NMT start, each node runs
+//                     its steps in turn while the other nodes run theirs (a
+//                     timeout is retried ack_attempts times); a slave that
+//                     reboots while operational is configured again before it
+//                     is started.
 //   PDO layout        the project's (counter in every PDO) or CiA 402's
 //                     (pdo_layout.hpp): the set-points are encoded, the
 //                     feedback decoded, for the one configured; with the
 //                     standard layout enable_drives() runs the CiA 402 enable
 //                     sequence over SDO (fault reset, shutdown, switch on,
-//                     enable operation, then the statusword checked).
+//                     enable operation, then the statusword checked), every
+//                     drive its own, in parallel.
 //
 // Fixed storage, no allocation, no exceptions, no text: what went wrong is a
 // Fault (fault.hpp), the first since clear_fault(), and counters.
@@ -53,7 +58,7 @@
 #include "ilc/canopen/node_set.hpp"
 #include "ilc/canopen/pdo_collector.hpp"
 #include "ilc/canopen/pdo_layout.hpp"
-#include "ilc/canopen/sdo_client.hpp"
+#include "ilc/canopen/sdo_request_queue.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
 #include "ilc/hal/dictionary.hpp"
@@ -122,7 +127,7 @@ struct MasterCounters {
   std::uint64_t nodes_restarted = 0;
   std::uint64_t emcy_received = 0;
   std::uint64_t faults = 0;              // every fault raised (the first is kept in fault())
-  std::uint64_t boot_steps = 0;          // SDO steps of the boot configuration completed
+  std::uint64_t boot_steps = 0;          // SDO steps completed (boot configuration and enable sequences)
   std::uint64_t nodes_reconfigured = 0;  // rebooted slaves configured again before their start
 };
 
@@ -164,11 +169,20 @@ class Master {
 
   // The CiA 402 enable sequence of every drive over SDO (standard layout): per
   // drive controlword 0x0000, 0x0080 (a fault reset on its rising edge), 0x0006,
-  // 0x0007, 0x000F, then the statusword must show Operation enabled. Only while
-  // operational; kDone, or kFailed with the fault (node, object, abort or value).
+  // 0x0007, 0x000F, then the statusword must show Operation enabled; the drives
+  // in parallel. Only while operational; kDone, or kFailed with the fault (node,
+  // object, abort or value) of the first drive that failed.
   // `drive` 0: every drive; else that drive alone (a rebooted one, after its reconfiguration).
   void enable_drives(Nanos now, std::uint8_t drive = 0) noexcept;
   [[nodiscard]] RequestState drive_enable() const noexcept { return enable_state_; }
+
+  // The owner's own SDO requests (reading a drive's 0x1003 error history, say),
+  // queued with the master's: kFull when the queue has no room (nothing queued).
+  // The ticket's state and result are in sdo(); release_sdo() frees its slot.
+  SdoQueueStatus submit_sdo(const SdoRequest& request, Nanos now, SdoRequestQueue::Ticket& ticket) noexcept {
+    return sdo_.submit(request, now, tx_, ticket);
+  }
+  void release_sdo(SdoRequestQueue::Ticket ticket) noexcept { sdo_.release(ticket, tx_); }
 
   // Trial control with the world node (simulator only).
   void request_trial(std::uint16_t index, hal::dict::TrialCommand command, hal::dict::TrialState expected,
@@ -181,7 +195,7 @@ class Master {
   [[nodiscard]] const MasterCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const EmcyConsumer& emcys() const noexcept { return emcys_; }
   [[nodiscard]] const HeartbeatConsumer& heartbeats() const noexcept { return consumer_; }
-  [[nodiscard]] const SdoClient& sdo() const noexcept { return sdo_; }
+  [[nodiscard]] const SdoRequestQueue& sdo() const noexcept { return sdo_; }
   // The slaves whose heartbeat is overdue (lost, not heard since); empty
   // outside Operational, where no heartbeat is supervised.
   [[nodiscard]] NodeSet lost_slaves() const noexcept;
@@ -190,12 +204,27 @@ class Master {
   Transmitter& transmitter() noexcept { return tx_; }
 
  private:
+  // The list of SDO steps a slave is working through.
+  enum class Program : std::uint8_t {
+    kNone,
+    kBoot,         // its steps of the boot configuration, at bring-up
+    kReconfigure,  // the same after it rebooted while operational; then NMT start (and, a drive, kEnable)
+    kEnable,       // its CiA 402 enable sequence
+  };
+  enum class ProgramStatus : std::uint8_t { kRunning, kDone, kFailed };
   struct Slave {
     std::uint8_t node = 0;
     bool heard = false;    // a heartbeat since the current phase began
     bool booted = false;   // a boot-up message since the current phase began
     hal::dict::NmtState reported = hal::dict::NmtState::BootUp;
     hal::dict::NmtState expected = hal::dict::NmtState::PreOperational;
+    Program program = Program::kNone;
+    std::size_t step = 0;          // the program's step in progress, or the next to look at
+    int step_attempts = 0;
+    bool step_running = false;     // `ticket` holds the step's transfer
+    SdoRequestQueue::Ticket ticket = 0;
+    bool reconfigure_due = false;  // rebooted: kReconfigure before anything else
+    bool enable_due = false;       // kEnable wanted
   };
   struct TrialRequest {
     RequestState state = RequestState::kIdle;
@@ -212,15 +241,16 @@ class Master {
   void enter(NetworkState s, Nanos now) noexcept;
   void run_network(Nanos now) noexcept;
   void run_trial_request(Nanos now) noexcept;
-  // The steps of `steps_` for `node` (0: every node) from step_ on; true when all are done.
-  bool run_boot_steps(std::uint8_t node, Nanos now) noexcept;
-  // run_boot_steps() on `steps` from their first.
-  void begin_steps(const BootConfiguration& steps) noexcept;
-  // kConfiguring: the next boot step, then the start (or kFailed).
+  [[nodiscard]] const BootConfiguration& steps_of(Program p) const noexcept;
+  void begin(Slave& s, Program p) noexcept;
+  // Gives up the slave's program (its transfer withdrawn).
+  void abandon(Slave& s) noexcept;
+  // The slave's program from its current step on, as far as the answers allow.
+  ProgramStatus run_program(Slave& s, Nanos now) noexcept;
+  // kConfiguring: every slave's boot steps, then the start (or kFailed).
   void configure(Nanos now) noexcept;
-  void run_enable(Nanos now) noexcept;
-  bool start_boot_step(Nanos now) noexcept;
-  void run_reconfiguration(Nanos now) noexcept;
+  // kOperational: reconfigurations of rebooted slaves and the enable sequences.
+  void run_operational_programs(Nanos now) noexcept;
   void supervise(Nanos at) noexcept;
   Slave* slave(std::uint8_t node) noexcept;
   [[nodiscard]] NodeSet slaves_where(bool (*pred)(const Slave&)) const noexcept;
@@ -239,16 +269,8 @@ class Master {
   hal::SyncCounter next_counter_{};
   bool have_sync_ = false;
   TrialRequest trial_{};
-  SdoClient sdo_;
-  const BootConfiguration* steps_ = nullptr;  // what run_boot_steps runs: the boot configuration or enable_steps_
-  BootConfiguration enable_steps_{};
+  SdoRequestQueue sdo_;
   RequestState enable_state_ = RequestState::kIdle;
-  std::uint8_t enable_node_ = 0;     // the drive enable_drives() was asked for (0: all)
-  std::size_t step_ = 0;             // the boot step in progress (or the next to start)
-  int step_attempts_ = 0;
-  bool step_failed_ = false;
-  std::uint8_t reconfiguring_ = 0;   // a rebooted node being configured again (0: none)
-  NodeSet reconfigure_;              // rebooted nodes waiting for it
   Fault fault_{};
   MasterCounters counters_{};
 };

@@ -40,6 +40,8 @@ class SdoClient {
   static constexpr Nanos kDefaultTimeout = hal::milliseconds(200);
 
   explicit SdoClient(Nanos timeout = kDefaultTimeout) noexcept : timeout_(timeout) {}
+  // The response timeout of the transfers started from now on.
+  void set_timeout(Nanos timeout) noexcept { timeout_ = timeout; }
 
   // Write `data` (1..kMaxObjectSize bytes) to node's index:sub. False (nothing
   // sent) while a transfer is running, for an empty or oversized value, or node 0.

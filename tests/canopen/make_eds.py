@@ -19,7 +19,7 @@ NODEID = {("drive", 0x1014, 0): 0x80, ("drive", 0x1400, 1): 0x200, ("drive", 0x1
           ("camera", 0x1014, 0): 0x80, ("camera", 0x1018, 4): 0}
 for _p in range(4):
     NODEID[("camera", 0x1800 + _p, 1)] = 0x180 + 0x100 * _p
-PARENT = {0x1016: ("Consumer heartbeat time", 0x8), 0x1018: ("Identity object", 0x9),
+PARENT = {0x1003: ("Pre-defined error field", 0x8), 0x1016: ("Consumer heartbeat time", 0x8), 0x1018: ("Identity object", 0x9),
           0x1400: ("RPDO1 communication parameter", 0x9), 0x1600: ("RPDO1 mapping parameter", 0x9),
           0x2000: ("Project set-point layout", 0x9), 0x2001: ("Project feedback layout", 0x9),
           0x60C2: ("Interpolation time period", 0x9)}
@@ -34,7 +34,10 @@ INFO = {
     "drive": dict(file="ilc_servo_drive.eds", product="ilc-servo joint drive", number=1, node=1,
                   desc="Joint drive of the ilc-servo cell (nodes 1..6): CiA 402 cyclic synchronous velocity",
                   comments=["The simulated joint drive of ilc-servo (hal/include/ilc/canopen/drive_dictionary.hpp).",
-                            "Units are the project's: positions 1e-6 rad, velocities 1e-6 rad/s (no factor group).",
+                            "Units (no factor group), all of the joint: 0x6064 position actual 1e-6 rad; 0x606C velocity",
+                            "actual and 0x60FF target velocity 1e-6 rad/s; 0x6083, 0x6084, 0x6085 1e-6 rad/s^2; 0x2001:1",
+                            "1e-3 rad/s; 0x1006 and 0x1007 microseconds; 0x1016, 0x1017, 0x1400:5 milliseconds. A master",
+                            "drives with other units by a per-drive scaling (ilc-servo's cell file: counts_per_rad).",
                             "After a reset RPDO1/TPDO1 hold the project layout of docs/can.md (SYNC counter and control",
                             "byte in 0x2000/0x2001); a master maps the standard one over SDO: RPDO1 0x6040 + 0x60FF,",
                             "TPDO1 0x6041 + 0x6064, TPDO2 0x606C. Vendor-ID 0: not a registered vendor.",

@@ -567,8 +567,8 @@ TEST(CanopenCell, ASilentSdoServerTimesOutAfterEveryAttempt) {
   EXPECT_EQ(co::describe(cell.master().fault()),
             "drive 3: SDO to 0x1000:0 failed: the master aborted with 0x05040000 (SDO protocol timed out)");
   EXPECT_EQ(cell.master().counters().ack_retries, static_cast<std::uint64_t>(o.master.ack_attempts - 1));
-  EXPECT_EQ(cell.master().counters().boot_steps, 5U * 22U + 4U)
-      << "the other drives (22 steps each) and the camera (4) were configured meanwhile, in parallel";
+  EXPECT_EQ(cell.master().counters().boot_steps, 5U * 25U + 4U)
+      << "the other drives (25 steps each) and the camera (4) were configured meanwhile, in parallel";
 }
 
 TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
@@ -587,9 +587,9 @@ TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
   EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 1) << "the reset restored the power-on value";
   c.hw().idle_for(hal::milliseconds(20));  // within the other drives' RPDO timeout
   EXPECT_EQ(c.master().counters().nodes_reconfigured, 1U);
-  // Before the trial the enable sequence of the six drives (6 x 6 steps); after the reboot drive 2's 22
+  // Before the trial the enable sequence of the six drives (6 x 6 steps); after the reboot drive 2's 25
   // steps of the file and the extra one, then its own enable sequence (6): it is Switch on disabled.
-  EXPECT_EQ(c.master().counters().boot_steps, steps + 36U + 23U + 6U);
+  EXPECT_EQ(c.master().counters().boot_steps, steps + 36U + 26U + 6U);
   EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
   EXPECT_TRUE(c.cell.slaves().drive(1).enabled()) << "enabled again through its controlword";
   EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
@@ -625,4 +625,58 @@ TEST(CanopenCell, AFullSdoQueueFailsTheEnableSequenceNamingTheDriveAndTheOwnersR
   c.master().clear_fault();
   EXPECT_EQ(c.hw().begin_return_move(), HardwareStatus::kOk) << c.fault();
   EXPECT_TRUE(c.cell.slaves().drive(0).enabled());
+}
+
+TEST(CanopenCell, AStandardLayoutReplyDelayedPastItsSynchronousWindowIsRejectedAndCounted) {
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);  // the standard layout, the master's and the drives' window 10 ms
+  ASSERT_EQ(o.master.sync_window, hal::milliseconds(10));
+  UpCell c(o);
+  ASSERT_EQ(c.hw().begin_return_move(), HardwareStatus::kOk) << c.fault();  // the drives enabled over SDO
+  ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  c.next_period();
+  // Drive 2's answer to the next SYNC is 15 ms late: after its window, before the SYNC after it (20 ms).
+  hal::LoopbackFaults late;
+  late.applies_to = hal::CanFilter::standard(dict::drive_feedback_cob(2));
+  late.delay_ppm = 1'000'000;
+  late.delay = hal::milliseconds(15);
+  c.cell.medium().set_faults(late);
+  const hal::Nanos sync = c.cell.clock().now();
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  c.cell.medium().clear_faults();
+  EXPECT_EQ(c.cell.clock().now(), sync + hal::milliseconds(10)) << "the wait ends with the window, not the 200 ms budget";
+  EXPECT_NE(c.fault().find("no reply from drive 2 within the synchronous window (10000 us)"), std::string::npos)
+      << c.fault();
+  c.master().clear_fault();
+  for (int k = 0; k < 3; ++k) {  // the late frame arrives before the first of these SYNCs and is not taken
+    ASSERT_EQ(c.write(0.0), HardwareStatus::kOk) << c.fault();
+    c.next_period();
+    ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  }
+  EXPECT_EQ(c.master().counters().replies_outside_window, 1U);
+  EXPECT_EQ(c.master().counters().stale_replies, 1U);
+  EXPECT_EQ(c.hw().counters().reply_timeouts, 1U);
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(c.cell.slaves().drive(j).counters().tpdos_outside_window, 0U);
+}
+
+TEST(CanopenCell, TheOwnerReadsADrivesErrorHistoryThroughTheMastersSdoQueue) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  c.cell.fault_drive(2, 0x2310, 0x03);  // drive 3: over-current
+  c.hw().idle_for(hal::milliseconds(1));
+  co::SdoRequestQueue::Ticket count = 0, newest = 0;
+  const hal::Nanos now = c.cell.clock().now();
+  ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(3, 0x1003, 0), now, count), co::SdoQueueStatus::kOk);
+  ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(3, 0x1003, 1), now, newest), co::SdoQueueStatus::kOk);
+  c.hw().idle_for(hal::milliseconds(1));
+  ASSERT_EQ(c.master().sdo().state(count), co::SdoTransferState::kDone);
+  ASSERT_EQ(c.master().sdo().state(newest), co::SdoTransferState::kDone);
+  EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned8, c.master().sdo().result(count).data()), 1);
+  EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned32, c.master().sdo().result(newest).data()), 0x2310);
+  c.master().release_sdo(count);
+  c.master().release_sdo(newest);
+  EXPECT_EQ(c.master().sdo().held(), 0U);
 }

@@ -12,9 +12,11 @@
 #include "ilc/canopen/heartbeat_producer.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
 #include "ilc/canopen/node_set.hpp"
+#include "ilc/canopen/master.hpp"
 #include "ilc/canopen/pdo_collector.hpp"
 #include "ilc/canopen/return_move.hpp"
 #include "ilc/hal/camera_codec.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
 #include "ilc/hal/message_id.hpp"
@@ -144,6 +146,62 @@ TEST(PdoCollector, TakesOneCycleRejectsOtherSyncsDuplicatesAndMalformedFrames) {
   EXPECT_EQ(feed(hal::encode_sync(s)), co::PdoVerdict::kNotAPdo);
   c.end();
   EXPECT_EQ(feed(hal::encode_drive_feedback(1, {0.1, 0, 0, s}).value()), co::PdoVerdict::kStale);
+}
+
+TEST(PdoCollector, TheStandardLayoutTakesADriveTpdoOnlyInsideItsSynchronousWindow) {
+  co::PdoCollector c;
+  c.set_layout(co::PdoLayout::kStandard);
+  c.set_window(milliseconds(10));
+  std::array<hal::Cia402Units, 6> units{};
+  units[3].position_resolution = 1.0 / 4096;  // drive 4 counts 4096 per rad
+  c.set_units(units);
+  const hal::SyncCounter s = hal::SyncCounter::from_raw(9).value();
+  auto feed = [&](std::uint8_t d, Nanos t, double q = 0.25) {
+    const hal::CanFrame f = hal::encode_cia402_feedback(d, {0x0237, q}, units[d - 1U]).value();
+    return c.accept(rx(f, t), hal::identify(f));
+  };
+  EXPECT_EQ(feed(1, milliseconds(99)), co::PdoVerdict::kOutsideWindow) << "no window open";
+  c.begin(s, milliseconds(100));
+  EXPECT_EQ(c.window_end(), milliseconds(110));
+  EXPECT_EQ(feed(1, milliseconds(100) - 1), co::PdoVerdict::kOutsideWindow) << "received before the SYNC went out";
+  EXPECT_EQ(feed(1, milliseconds(100)), co::PdoVerdict::kTaken);
+  EXPECT_EQ(feed(2, milliseconds(110)), co::PdoVerdict::kTaken) << "the window's last instant";
+  EXPECT_EQ(feed(3, milliseconds(110) + 1), co::PdoVerdict::kOutsideWindow);
+  EXPECT_EQ(feed(4, milliseconds(101), 0.5), co::PdoVerdict::kTaken);
+  EXPECT_EQ(c.positions()[3], 2048 * (1.0 / 4096)) << "drive 4's counts scaled by its units";
+  EXPECT_EQ(c.positions()[0], 250'000 * 1e-6) << "the others in the project's 1e-6 rad";
+  EXPECT_EQ(c.drives_missing(), 0x34) << "drives 3, 5, 6";
+  c.end();
+  EXPECT_EQ(feed(5, milliseconds(102)), co::PdoVerdict::kOutsideWindow) << "the collection is over";
+  // Without a window the collection alone bounds it (until end(), the reply budget).
+  c.set_window(0);
+  c.begin(s.next(), milliseconds(200));
+  EXPECT_EQ(c.window_end(), hal::kNever);
+  EXPECT_EQ(feed(1, milliseconds(390)), co::PdoVerdict::kTaken);
+}
+
+TEST(MasterSetpoints, TheStandardLayoutSendsEachDriveInItsOwnUnits) {
+  hal::StaticMedium<64, 2> medium({"master", "bus"});
+  co::MasterConfig config = co::MasterConfig::cell(false);
+  config.layout = co::PdoLayout::kStandard;
+  config.units[1].velocity_resolution = 1.0 / 4096;  // drive 2: 4096 counts per rad/s
+  config.units[1].velocity_max_raw = 131072;          // 32 rad/s
+  co::Master master(medium.endpoint(0), config);
+  ASSERT_TRUE(master.send_setpoints({0.5, 0.5, 0.5, 0.5, 0.5, 0.5}, {true, false, false, false}, true));
+  std::array<std::int32_t, 6> raw{};
+  hal::ReceivedFrame f;
+  while (medium.endpoint(1).receive(f, 0) == hal::Status::kOk) {
+    ASSERT_EQ(f.frame.size(), 6U);
+    raw[f.frame.id() - 0x201U] = static_cast<std::int32_t>(co::decode_integer(co::DataType::kInteger32, f.frame.data().subspan(2, 4)));
+  }
+  EXPECT_EQ(raw[0], 500'000) << "1e-6 rad/s";
+  EXPECT_EQ(raw[1], 2048) << "drive 2's counts";
+  // Saturated at 32 rad/s in each drive's counts.
+  ASSERT_TRUE(master.send_setpoints({40, 40, 40, 40, 40, 40}, {true, false, false, false}, true));
+  while (medium.endpoint(1).receive(f, 0) == hal::Status::kOk)
+    raw[f.frame.id() - 0x201U] = static_cast<std::int32_t>(co::decode_integer(co::DataType::kInteger32, f.frame.data().subspan(2, 4)));
+  EXPECT_EQ(raw[0], 32'000'000);
+  EXPECT_EQ(raw[1], 131072);
 }
 
 TEST(EmcyConsumer, CountsErrorsAndKeepsTheNewest) {

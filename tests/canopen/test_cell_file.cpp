@@ -9,6 +9,7 @@
 
 #include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/simulated_cell_boot.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 
 namespace co = ilc::canopen;
 using co::BootStep;
@@ -31,15 +32,19 @@ TEST(CellFile, TheSimulatedCellsFileGivesItsDocumentedSteps) {
   EXPECT_EQ(f.master.slave_heartbeat_timeout, ilc::hal::milliseconds(150));
   EXPECT_EQ(f.master.ack_timeout, ilc::hal::milliseconds(200));
   EXPECT_EQ(f.master.layout, co::PdoLayout::kStandard);
-  ASSERT_EQ(f.master.boot.count, 6U * 22U + 4U);
+  EXPECT_EQ(f.master.sync_window, ilc::hal::milliseconds(10));
+  for (const ilc::hal::Cia402Units& u : f.master.units) EXPECT_EQ(u, ilc::hal::Cia402Units{}) << "the project's units";
+  ASSERT_EQ(f.master.boot.count, 6U * 25U + 4U);
   const BootStep drive1[] = {
       {BootStepKind::kExpect, 1, 0x1000, 0, 4, 0x00020192}, {BootStepKind::kExpect, 1, 0x1018, 1, 4, 0},
       {BootStepKind::kExpect, 1, 0x1018, 2, 4, 1},          {BootStepKind::kWrite, 1, 0x1017, 0, 2, 50},
       {BootStepKind::kWrite, 1, 0x1016, 1, 4, 0x007F0096},  {BootStepKind::kWrite, 1, 0x1400, 5, 2, 60},
       {BootStepKind::kWrite, 1, 0x6007, 0, 2, 1},           {BootStepKind::kWrite, 1, 0x6060, 0, 1, 9},
       {BootStepKind::kWrite, 1, 0x60C2, 1, 1, 20},          {BootStepKind::kWrite, 1, 0x60C2, 2, 1, 0xFD},
+      {BootStepKind::kWrite, 1, 0x1019, 0, 1, 240},         {BootStepKind::kWrite, 1, 0x1006, 0, 4, 20000},
+      {BootStepKind::kWrite, 1, 0x1007, 0, 4, 10000},
   };
-  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(f.master.boot.steps[i], drive1[i]) << "step " << i;
+  for (std::size_t i = 0; i < 13; ++i) EXPECT_EQ(f.master.boot.steps[i], drive1[i]) << "step " << i;
   // Then the CiA 301 remapping to the standard layout: not valid, count 0, entries, count, valid.
   const BootStep remap1[] = {
       {BootStepKind::kWrite, 1, 0x1400, 1, 4, 0x80000201}, {BootStepKind::kWrite, 1, 0x1600, 0, 1, 0},
@@ -49,13 +54,45 @@ TEST(CellFile, TheSimulatedCellsFileGivesItsDocumentedSteps) {
       {BootStepKind::kWrite, 1, 0x1A00, 1, 4, 0x60410010}, {BootStepKind::kWrite, 1, 0x1A00, 2, 4, 0x60640020},
       {BootStepKind::kWrite, 1, 0x1A00, 0, 1, 2},          {BootStepKind::kWrite, 1, 0x1800, 1, 4, 0x181},
   };
-  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(f.master.boot.steps[10 + i], remap1[i]) << "remap step " << i;
-  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(f.master.boot.steps[22 * j].node, j + 1);
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(f.master.boot.steps[13 + i], remap1[i]) << "remap step " << i;
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(f.master.boot.steps[25 * j].node, j + 1);
   const BootStep camera[] = {{BootStepKind::kExpect, 0x10, 0x1000, 0, 4, 0},
                              {BootStepKind::kExpect, 0x10, 0x1018, 1, 4, 0},
                              {BootStepKind::kExpect, 0x10, 0x1018, 2, 4, 2},
                              {BootStepKind::kWrite, 0x10, 0x1017, 0, 2, 50}};
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[132 + i], camera[i]) << "camera step " << i;
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[150 + i], camera[i]) << "camera step " << i;
+}
+
+TEST(CellFile, ADrivesCountsPerRadGiveItsUnitsAndTheDefaultIsTheProjectsBitForBit) {
+  const co::CellFile f = co::parse_cell_file(
+      "[drive 1]\ncounts_per_rad = 1000000\n[drive 2]\ncounts_per_rad = 65189.86\n"
+      "[drive 3]\ncounts_per_rad = 4096\nvelocity_counts_per_rad_s = 9.5492966\n[drive 4]\n"
+      "velocity_counts_per_rad_s = 1e3\n[drive 5]\n[drive 6]\n[camera]\n",
+      false);
+  ASSERT_TRUE(f.ok()) << f.error;
+  const auto& u = f.master.units;
+  // 1e6 counts per rad are the project's 1e-6 rad exactly (the double, not nearly), so the
+  // set-points and positions of such a drive are the project layout's to the bit.
+  EXPECT_EQ(u[0], ilc::hal::Cia402Units{});
+  EXPECT_EQ(u[0].position_resolution, ilc::hal::dict::kPositionResolution);
+  EXPECT_EQ(u[0].velocity_max_raw, ilc::hal::dict::kTargetVelocityMaxRaw);
+  EXPECT_EQ(u[1].position_resolution, 1.0 / 65189.86);
+  EXPECT_EQ(u[1].velocity_resolution, 1.0 / 65189.86) << "velocity in the position's counts per second";
+  EXPECT_EQ(u[1].velocity_max_raw, 2'086'076) << "32 rad/s";
+  EXPECT_EQ(u[2].position_resolution, 1.0 / 4096);
+  EXPECT_EQ(u[2].velocity_resolution, 1.0 / 9.5492966) << "rpm of the joint: 60 / (2 pi) per rad/s";
+  EXPECT_EQ(u[2].velocity_max_raw, 306);
+  EXPECT_EQ(u[3].position_resolution, ilc::hal::dict::kPositionResolution);
+  EXPECT_EQ(u[3].velocity_resolution, 1e-3);
+  EXPECT_EQ(u[4], ilc::hal::Cia402Units{});
+  // A set-point in those units: 1 rad/s is 65190 counts/s of drive 2.
+  const auto sp = ilc::hal::encode_cia402_setpoint(2, {0x000F, 1.0}, u[1]);
+  ASSERT_TRUE(sp);
+  EXPECT_EQ(co::decode_integer(co::DataType::kInteger32, sp.value().data().subspan(2, 4)), 65190);
+  EXPECT_EQ(ilc::hal::decode_cia402_feedback(ilc::hal::encode_cia402_feedback(2, {0x37, 0.5}, u[1]).value(), 2, u[1])
+                .value()
+                .position,
+            32595 * (1.0 / 65189.86));
 }
 
 TEST(CellFile, TheFirmwaresConstantBootConfigurationIsTheSimulatedCellsFileInTheProjectLayout) {
@@ -118,6 +155,13 @@ TEST(CellFile, MistakesAreRefusedWithTheirLine) {
   EXPECT_EQ(error_of("[drive 1\n"), "line 1: a section header ends with ']'");
   EXPECT_EQ(error_of("[drive 1]\njust words\n"), "line 2: expected KEY = VALUE or [section]");
   EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms =\n"), "line 2: heartbeat_ms has no value");
+  EXPECT_EQ(error_of("[drive 1]\ncounts_per_rad = -5\n"), "line 2: counts_per_rad: '-5' is not a positive number");
+  EXPECT_EQ(error_of("[drive 1]\ncounts_per_rad = 1e6x\n"), "line 2: counts_per_rad: '1e6x' is not a positive number");
+  EXPECT_EQ(error_of("[drive 1]\nsync_counter_overflow = 241\n"), "line 2: sync_counter_overflow: 241 is outside 0..240");
+  EXPECT_EQ(error_of("[cell]\nsync_window_us = 2000000\n"), "line 2: sync_window_us: 2000000 is outside 0..1000000");
+  EXPECT_EQ(error_of("[cell]\nlayout = project\n[drive 1]\ncounts_per_rad = 4096\n[drive 2]\n[drive 3]\n[drive 4]\n"
+                     "[drive 5]\n[drive 6]\n[camera]\n"),
+            "[drive 1]: counts_per_rad needs layout = standard (the project layout's units are fixed)");
   EXPECT_EQ(error_of("[drive 1]\n"), "[drive 2] is missing (a cell has six drives)");
   EXPECT_EQ(error_of("[drive 1]\n[drive 2]\n[drive 3]\n[drive 4]\n[drive 5]\n[drive 6]\n"), "[camera] is missing");
   std::string many = kMinimal;

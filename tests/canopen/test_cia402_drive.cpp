@@ -1,7 +1,9 @@
 // The CiA 402 drive and the camera as SDO servers: the power state machine
 // transition by transition, the drive's dictionary (identity, mode, heartbeat
-// times, RPDO timeout, 0x6007 reactions to a lost master, the controlword),
-// resets restoring the configuration, and the camera's dictionary. Expected
+// times, RPDO timeout, 0x6007 reactions to a lost master, the controlword, the
+// error history 0x1003, the SYNC objects 0x1005/0x1006/0x1007/0x1019 and the
+// synchronous window, quick stop by 0x605A), resets restoring the
+// configuration, and the camera's dictionary. Expected
 // values come from CiA 301 / 402, not from the code under test.
 #include <gtest/gtest.h>
 
@@ -333,7 +335,7 @@ TEST_F(DriveFixture, TheControlwordRunsThePowerStateMachine) {
 
 TEST_F(DriveFixture, ActualValuesAreTheLastFeedbacks) {
   run_enabled();
-  drive.send_feedback(sc(2), -1.234567, 0.75, drive_tx);
+  drive.send_feedback(sc(2), -1.234567, 0.75, milliseconds(21), drive_tx);
   EXPECT_EQ(upload(0x6064, 0, co::DataType::kInteger32), -1'234'567);
   EXPECT_EQ(upload(0x606C, 0, co::DataType::kInteger32), 750'000);
   EXPECT_EQ(upload(0x2001, 1, co::DataType::kInteger16), 750);
@@ -434,8 +436,12 @@ TEST(CameraDictionary, IdentityMappingAndTheLastPoints) {
                                     master_tx));
   transfer();
   EXPECT_EQ(client.abort(), SdoAbort::kReadOnly);
+  camera.report_communication_error(dict::emcy_code::kCanErrorPassive, camera_tx);
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 1);
+  EXPECT_EQ(upload(0x1003, 1, co::DataType::kUnsigned32), 0x8120) << "the EMCY it sent, in its error history";
   camera.reset_communication();
   EXPECT_EQ(camera.nmt().heartbeat_period(), milliseconds(50));
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 0);
 }
 
 // ------------------------------------------------------------------ PDO mapping over SDO
@@ -509,7 +515,7 @@ TEST_F(DriveFixture, TheStandardLayoutRunsTheDriveThroughItsControlword) {
   Nanos t = milliseconds(20);
   auto sync = [&](std::uint8_t c) {
     const double v = drive.on_sync(sc(c), t, drive_tx);
-    drive.send_feedback(sc(c), 0.25 * c, v, drive_tx);
+    drive.send_feedback(sc(c), 0.25 * c, v, t, drive_tx);
     t += milliseconds(20);
     pump();
     return v;
@@ -558,10 +564,160 @@ TEST_F(DriveFixture, ATransmissionTypeAboveOneSendsAfterEveryNthSync) {
   int sent = 0;
   for (std::uint8_t c = 1; c <= 9; ++c) {
     (void)drive.on_sync(sc(c), milliseconds(20) * c, drive_tx);
-    drive.send_feedback(sc(c), 0.0, 0.0, drive_tx);
+    drive.send_feedback(sc(c), 0.0, 0.0, milliseconds(20) * c, drive_tx);
     pump();
     for (const hal::CanFrame& f : other) sent += f.id() == 0x283 ? 1 : 0;
     other.clear();
   }
   EXPECT_EQ(sent, 3);
+}
+
+// ------------------------------------------------------------------ CiA 301 objects around the SYNC, 0x1003
+
+TEST_F(DriveFixture, TheErrorHistoryHoldsEveryEmcyNewestFirstAndZeroClearsIt) {
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 0);
+  EXPECT_EQ(upload(0x1003, 1, co::DataType::kUnsigned32), 0) << "an empty field reads 0";
+  nmt(dict::NmtCommand::Start);
+  drive.report_fault(0x2310, 0x03, drive_tx);                               // over-current
+  EXPECT_EQ(download(0x6040, 0, 0x0080, 2), SdoAbort::kNone);               // its reset: EMCY 0x0000, not an error
+  drive.report_communication_error(dict::emcy_code::kCanOverrun, drive_tx);  // the shared controller's event
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 2);
+  EXPECT_EQ(upload(0x1003, 1, co::DataType::kUnsigned32), 0x8110) << "the newest first";
+  EXPECT_EQ(upload(0x1003, 2, co::DataType::kUnsigned32), 0x2310);
+  for (int i = 0; i < 9; ++i) drive.report_communication_error(static_cast<std::uint16_t>(0x8120 + i), drive_tx);
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 8) << "eight entries, the oldest forgotten";
+  EXPECT_EQ(upload(0x1003, 1, co::DataType::kUnsigned32), 0x8128);
+  EXPECT_EQ(upload(0x1003, 8, co::DataType::kUnsigned32), 0x8121);
+  EXPECT_EQ(download(0x1003, 0, 1, 1), SdoAbort::kInvalidValue) << "only 0 may be written (CiA 301)";
+  EXPECT_EQ(download(0x1003, 1, 0, 4), SdoAbort::kReadOnly);
+  EXPECT_EQ(download(0x1003, 9, 0, 4), SdoAbort::kSubIndexDoesNotExist);
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 8) << "a refused write changes nothing";
+  EXPECT_EQ(download(0x1003, 0, 0, 1), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 0);
+  EXPECT_EQ(upload(0x1003, 1, co::DataType::kUnsigned32), 0);
+  drive.report_fault(0x8250, 0x11, drive_tx);
+  drive.reset_communication();
+  drive.nmt().boot(0);
+  EXPECT_EQ(upload(0x1003, 0, co::DataType::kUnsigned8), 0) << "a communication reset empties it";
+}
+
+TEST_F(DriveFixture, SyncObjectsFollowCia301AndStayConsistentWithTheCycle) {
+  EXPECT_EQ(upload(0x1005, 0, co::DataType::kUnsigned32), 0x80);
+  EXPECT_EQ(download(0x1005, 0, 0x80, 4), SdoAbort::kNone) << "a master may write what it is";
+  EXPECT_EQ(download(0x1005, 0, 0x40000080, 4), SdoAbort::kInvalidValue) << "the drive produces no SYNC";
+  EXPECT_EQ(download(0x1005, 0, 0x81, 4), SdoAbort::kInvalidValue);
+  EXPECT_EQ(upload(0x1019, 0, co::DataType::kUnsigned8), 240);
+  EXPECT_EQ(download(0x1019, 0, 240, 1), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1019, 0, 0, 1), SdoAbort::kInvalidValue) << "the master's SYNC carries a counter 1..240";
+  EXPECT_EQ(download(0x1019, 0, 241, 1), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(upload(0x1006, 0, co::DataType::kUnsigned32), 0);
+  EXPECT_EQ(upload(0x1007, 0, co::DataType::kUnsigned32), 0);
+  // The cycle: 20 ms, with the RPDO event timer at its 60 ms (three cycles).
+  EXPECT_EQ(download(0x1006, 0, 20'000, 4), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1019, 0, 240, 1), SdoAbort::kNotInPresentDeviceState) << "only while 0x1006 is 0";
+  EXPECT_EQ(download(0x1400, 5, 20, 2), SdoAbort::kParameterIncompatible) << "an RPDO deadline of one cycle";
+  EXPECT_EQ(download(0x1400, 5, 21, 2), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1400, 5, 0, 2), SdoAbort::kNone) << "no deadline at all is consistent";
+  EXPECT_EQ(download(0x1007, 0, 20'001, 4), SdoAbort::kParameterIncompatible) << "a window longer than the cycle";
+  EXPECT_EQ(download(0x1007, 0, 10'000, 4), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1006, 0, 9'999, 4), SdoAbort::kParameterIncompatible) << "a cycle shorter than the window";
+  EXPECT_EQ(upload(0x1006, 0, co::DataType::kUnsigned32), 20'000) << "the refused write changed nothing";
+  EXPECT_EQ(download(0x1400, 5, 60, 2), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1006, 0, 60'000, 4), SdoAbort::kParameterIncompatible) << "the event timer is no longer than it";
+  EXPECT_EQ(download(0x1006, 0, 0, 4), SdoAbort::kNone) << "no cycle: nothing to be consistent with";
+  EXPECT_EQ(download(0x1007, 0, 50'000, 4), SdoAbort::kNone);
+  drive.reset_communication();
+  drive.nmt().boot(0);
+  EXPECT_EQ(upload(0x1007, 0, co::DataType::kUnsigned32), 0) << "reset communication restores 0x1000-0x1FFF";
+}
+
+TEST_F(DriveFixture, ATpdoLaterThanTheSynchronousWindowIsNotSent) {
+  EXPECT_EQ(download(0x1007, 0, 10'000, 4), SdoAbort::kNone);
+  nmt(dict::NmtCommand::Start);
+  auto tpdos = [&] {
+    pump();
+    int n = 0;
+    for (const hal::CanFrame& f : other) n += f.id() == 0x183 ? 1 : 0;
+    other.clear();
+    return n;
+  };
+  (void)drive.on_sync(sc(1), milliseconds(20), drive_tx);
+  drive.send_feedback(sc(1), 0.5, 0.0, milliseconds(30), drive_tx);
+  EXPECT_EQ(tpdos(), 1) << "the window's last instant";
+  (void)drive.on_sync(sc(2), milliseconds(40), drive_tx);
+  drive.send_feedback(sc(2), 0.75, 0.0, milliseconds(50) + 1, drive_tx);
+  EXPECT_EQ(tpdos(), 0) << "too late for SYNC 2: the master would take it for SYNC 3's";
+  EXPECT_EQ(drive.counters().tpdos_outside_window, 1U);
+  EXPECT_EQ(upload(0x6064, 0, co::DataType::kInteger32), 750'000) << "the actual value is current all the same";
+  EXPECT_EQ(download(0x1007, 0, 0, 4), SdoAbort::kNone);
+  (void)drive.on_sync(sc(3), milliseconds(60), drive_tx);
+  drive.send_feedback(sc(3), 0.75, 0.0, hal::seconds(5), drive_tx);
+  EXPECT_EQ(tpdos(), 1) << "no window: no limit";
+}
+
+// ------------------------------------------------------------------ quick stop by 0x605A
+
+namespace {
+struct QuickStopCase {
+  int option;
+  std::uint16_t deceleration_object;  // the ramp's object (0: none)
+  std::vector<double> ramp;           // the commanded velocity at the SYNCs after the quick stop
+  std::uint8_t statusword_at_rest;
+};
+}  // namespace
+
+class QuickStop : public DriveFixture, public ::testing::WithParamInterface<QuickStopCase> {};
+
+TEST_P(QuickStop, TheDriveStopsByItsOptionCode) {
+  const QuickStopCase& q = GetParam();
+  EXPECT_EQ(download(0x605A, 0, q.option, 2), SdoAbort::kNone);
+  EXPECT_EQ(download(0x1400, 5, 0, 2), SdoAbort::kNone);
+  // 10 rad/s^2 on whichever ramp the option uses: 0.2 rad/s per 20 ms period.
+  if (q.deceleration_object != 0) {
+    EXPECT_EQ(download(q.deceleration_object, 0, 10'000'000, 4), SdoAbort::kNone);
+  }
+  run_enabled();
+  drive.send_feedback(sc(2), 0.0, 0.7, milliseconds(21), drive_tx);  // moving at 0.7 rad/s
+  EXPECT_EQ(download(0x6040, 0, 0x0002, 2), SdoAbort::kNone);          // quick stop
+  Nanos t = milliseconds(40);
+  std::uint8_t c = 3;
+  for (double v : q.ramp) {
+    EXPECT_EQ(drive.statusword(), 0x17) << "Quick stop active while it ramps";
+    EXPECT_NEAR(drive.on_sync(sc(c++), t, drive_tx), v, 1e-12);
+    t += milliseconds(20);
+  }
+  EXPECT_EQ(drive.commanded_velocity(), 0.0);
+  EXPECT_EQ(drive.statusword(), q.statusword_at_rest);
+  EXPECT_EQ(drive.on_sync(sc(c++), t, drive_tx), 0.0) << "at rest it stays there";
+  // Enable operation leads back to Operation enabled only from the options that stay in Quick stop active.
+  EXPECT_EQ(download(0x6040, 0, 0x000F, 2), SdoAbort::kNone);
+  EXPECT_EQ(drive.power_state(), q.statusword_at_rest == 0x17 ? PowerState::kOperationEnabled : PowerState::kSwitchOnDisabled);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, QuickStop,
+    ::testing::Values(QuickStopCase{0, 0, {}, 0x50},                                        // disable drive function
+                      QuickStopCase{1, 0x6084, {0.5, 0.3, 0.1, 0.0}, 0x50},                 // slow down, then off
+                      QuickStopCase{2, 0x6085, {0.5, 0.3, 0.1, 0.0}, 0x50},                 // quick stop ramp, then off
+                      QuickStopCase{5, 0x6084, {0.5, 0.3, 0.1, 0.0}, 0x17},                 // slow down, stay
+                      QuickStopCase{6, 0x6085, {0.5, 0.3, 0.1, 0.0}, 0x17},                 // quick stop ramp, stay
+                      QuickStopCase{6, 0, {0.0}, 0x17}));                                   // the default: at the next SYNC
+
+TEST_F(DriveFixture, TheQuickStopObjectsRefuseWhatTheDriveCannotDoAndTheProfileAccelerationIsStoredOnly) {
+  EXPECT_EQ(upload(0x605A, 0, co::DataType::kInteger16), 6);
+  EXPECT_EQ(upload(0x6083, 0, co::DataType::kUnsigned32), 10'000'000) << "10 rad/s^2";
+  EXPECT_EQ(upload(0x6084, 0, co::DataType::kUnsigned32), 10'000'000);
+  EXPECT_EQ(upload(0x6085, 0, co::DataType::kUnsigned32), 1'000'000'000) << "1000 rad/s^2";
+  for (int current_or_voltage_limit : {3, 4, 7, 8})
+    EXPECT_EQ(download(0x605A, 0, current_or_voltage_limit, 2), SdoAbort::kInvalidValue);
+  EXPECT_EQ(download(0x605A, 0, 9, 2), SdoAbort::kValueTooHigh);
+  EXPECT_EQ(download(0x605A, 0, -1, 2), SdoAbort::kValueTooLow);
+  EXPECT_EQ(download(0x6085, 0, 0, 4), SdoAbort::kValueTooLow) << "a ramp that never ends";
+  EXPECT_EQ(upload(0x605A, 0, co::DataType::kInteger16), 6) << "refused writes change nothing";
+  // Cyclic synchronous velocity follows the set-points as they come: 0x6083 does not shape them.
+  EXPECT_EQ(download(0x6083, 0, 1, 4), SdoAbort::kNone);
+  EXPECT_EQ(upload(0x6083, 0, co::DataType::kUnsigned32), 1);
+  run_enabled();  // a step to 1 rad/s at one SYNC, whatever the profile acceleration
+  drive.reset_application();
+  EXPECT_EQ(upload(0x6083, 0, co::DataType::kUnsigned32), 10'000'000) << "a reset restores the default";
 }

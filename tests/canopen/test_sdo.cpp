@@ -190,7 +190,7 @@ TEST(SdoAbortCodes, EveryCodeHasItsOwnName) {
   const SdoAbort all[] = {SdoAbort::kToggleBitNotAlternated, SdoAbort::kProtocolTimedOut,
                           SdoAbort::kCommandSpecifierInvalid, SdoAbort::kOutOfMemory, SdoAbort::kUnsupportedAccess,
                           SdoAbort::kWriteOnly, SdoAbort::kReadOnly, SdoAbort::kObjectDoesNotExist,
-                          SdoAbort::kNotMappable, SdoAbort::kPdoLengthExceeded,
+                          SdoAbort::kNotMappable, SdoAbort::kPdoLengthExceeded, SdoAbort::kParameterIncompatible,
                           SdoAbort::kLengthMismatch, SdoAbort::kLengthTooHigh, SdoAbort::kLengthTooLow,
                           SdoAbort::kSubIndexDoesNotExist, SdoAbort::kInvalidValue, SdoAbort::kValueTooHigh,
                           SdoAbort::kValueTooLow, SdoAbort::kGeneralError, SdoAbort::kNotInPresentDeviceState};

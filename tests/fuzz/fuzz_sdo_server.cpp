@@ -4,7 +4,8 @@
 // 0x580 + node with a server command specifier (0..4), at most one per
 // request; an abort carries a code the project names; the drive's
 // configuration stays inside the ranges its dictionary allows whatever was
-// written.
+// written (a quick stop option it has, at most 8 errors held, a window and an
+// RPDO timeout consistent with the cycle period).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +17,15 @@
 
 namespace co = ilc::canopen;
 namespace hal = ilc::hal;
+
+namespace {
+std::uint32_t read_u32(co::DriveSlave& d, std::uint16_t index, std::uint8_t sub) {
+  std::uint8_t b[co::kMaxObjectSize] = {};
+  std::size_t n = 0;
+  ILC_FUZZ_CHECK(d.dictionary().upload(index, sub, b, n) == co::SdoAbort::kNone && n == 4);
+  return static_cast<std::uint32_t>(co::decode_integer(co::DataType::kUnsigned32, std::span<const std::uint8_t>(b, n)));
+}
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static hal::StaticMedium<64, 2> medium({"client", "slaves"});
@@ -77,6 +87,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ILC_FUZZ_CHECK(c.heartbeat_period >= 0 && c.heartbeat_period <= 65535 * hal::milliseconds(1));
     ILC_FUZZ_CHECK(c.rpdo_timeout >= 0 && c.rpdo_timeout <= 65535 * hal::milliseconds(1));
     ILC_FUZZ_CHECK(std::abs(drive.commanded_velocity()) <= 32.0);
+    const std::int16_t q = drive.quick_stop_option();
+    ILC_FUZZ_CHECK(q == 0 || q == 1 || q == 2 || q == 5 || q == 6);
+    ILC_FUZZ_CHECK(drive.errors().count() <= co::ErrorHistory::kDepth);
+    // The cycle objects stay consistent whatever order they were written in.
+    const std::uint32_t period = read_u32(drive, 0x1006, 0), window = read_u32(drive, 0x1007, 0);
+    if (period != 0) {
+      ILC_FUZZ_CHECK(window <= period);
+      ILC_FUZZ_CHECK(c.rpdo_timeout == 0 || c.rpdo_timeout > hal::microseconds(period));
+    }
   }
   return 0;
 }

@@ -58,10 +58,12 @@ cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
 run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}")
 if [ "$reset" = cell ]; then
-  # The cell file writes the drives' timeouts at boot: the VM's 1 s instead of 150 / 60 ms (see above).
+  # The cell file writes the drives' timeouts at boot: the VM's 1 s instead of 150 / 60 ms (see above),
+  # and no synchronous window (a TCG stall beyond 10 ms would drop a TPDO; the window is tested in-process).
   sed -e 's/^master_timeout_ms = 150/master_timeout_ms = 1000/' -e 's/^rpdo_timeout_ms = 60/rpdo_timeout_ms = 1000/' \
-    "$here/../../hal/cells/ilc-sim.cell" > "$work/cell.cell"
-  grep -q '^rpdo_timeout_ms = 1000' "$work/cell.cell" || { echo "FAIL: could not adapt the cell file"; exit 1; }
+    -e 's/^sync_window_us = 10000/sync_window_us = 0/' "$here/../../hal/cells/ilc-sim.cell" > "$work/cell.cell"
+  grep -q '^rpdo_timeout_ms = 1000' "$work/cell.cell" && grep -q '^sync_window_us = 0' "$work/cell.cell" \
+    || { echo "FAIL: could not adapt the cell file"; exit 1; }
   run_args+=(--cell "$work/cell.cell")
 fi
 
@@ -100,7 +102,7 @@ echo "== checking ilc-train's own log"
 if [ "$reset" = cell ]; then
   echo "== the SDO boot-up and the CiA 402 enable sequence in candump's capture"
   sdo=$("$check" --max-heartbeat-gap 150 "${check_args[@]}" "$work/vcan.log" | sed -n 's/.*, SDO \([0-9]*\),.*/\1/p')
-  [ "${sdo:-0}" -gt 272 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 136 exchanges and the enable sequences"; exit 1; }
+  [ "${sdo:-0}" -gt 308 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 154 exchanges and the enable sequences"; exit 1; }
   line_of() { grep -n "$1" "$work/vcan.log" | head -1 | cut -d: -f1; }
   identity=$(line_of ' 601#40001000') remap=$(line_of ' 601#2F00160000') start=$(line_of ' 000#0100')
   enable=$(line_of ' 601#2B4060000F00')

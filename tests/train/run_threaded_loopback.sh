@@ -37,13 +37,18 @@ for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; 
   cmp "$f" "$work/threads_drives/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (reset through the drives)"; exit 1; }
 done
 echo "reset through the drives over the threaded loopback bus: identical results"
-cell_file=$(cd "$(dirname "$conf")/../.." && pwd)/hal/cells/ilc-sim.cell
+# The simulated cell's file without its 10 ms synchronous window: on this shared machine the cell's
+# thread can be held up that long, and what this checks is the equality, not timing (the window
+# itself is tested in-process, canopen.CanopenCell.AStandardLayoutReplyDelayed...).
+cell_file=$work/ilc-sim.cell
+sed -e 's/^sync_window_us = 10000/sync_window_us = 0/' "$(cd "$(dirname "$conf")/../.." && pwd)/hal/cells/ilc-sim.cell" > "$cell_file"
+grep -q '^sync_window_us = 0' "$cell_file" || { echo "FAIL: could not adapt the cell file"; exit 1; }
 ${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback "${run[@]}" --reset drives --cell "$cell_file" \
   --out "$work/threads_cell" --log "$work/threads_cell.log" > "$work/threads_cell.out"
 ${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --max-heartbeat-gap 150 --no-world-node --standard-layout \
   "$work/threads_cell.log" > "$work/threads_cell.check"
 sdo=$(sed -n 's/.*, SDO \([0-9]*\),.*/\1/p' "$work/threads_cell.check")
-[ "${sdo:-0}" -gt 272 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 136 exchanges and the enable sequences"; cat "$work/threads_cell.check"; exit 1; }
+[ "${sdo:-0}" -gt 308 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 154 exchanges and the enable sequences"; cat "$work/threads_cell.check"; exit 1; }
 for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; do
   cmp "$f" "$work/threads_cell/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (configured by the cell file)"; exit 1; }
 done

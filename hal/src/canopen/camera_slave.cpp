@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ilc/hal/emcy_codec.hpp"
+
 namespace ilc::canopen {
 
 void CameraSlave::publish(const std::array<double, kCoordinates>& features, bool measured, hal::SyncCounter counter,
@@ -48,10 +50,22 @@ void CameraSlave::on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) 
   sdo_.on_request(rx, od, tx);
 }
 
+void CameraSlave::report_communication_error(std::uint16_t code, Transmitter& tx) noexcept {
+  if (!nmt_.emcy_allowed()) return;
+  errors_.record(code);
+  hal::Emcy e;
+  e.node = nmt_.node();
+  e.code = code;
+  e.error_register = hal::dict::error_register::kCommunication;
+  if (const auto f = hal::encode_emcy(e)) (void)tx.send(f.value());
+}
+
 void CameraSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept {
   if (read_communication_object(e, out, camera_od::kIdentity, nmt_.node(), 0, nmt_.heartbeat_period())) return;
   const std::size_t p = e.index & 0x3U;
-  if (e.index >= 0x1800 && e.index <= 0x1803) {
+  if (e.index == 0x1003) {
+    errors_.read(e, out);
+  } else if (e.index >= 0x1800 && e.index <= 0x1803) {
     if (e.sub == 0) encode_integer(2, out);
     if (e.sub == 1) encode_integer(hal::dict::camera_point_cob(p), out);
     if (e.sub == 2) encode_integer(1, out);  // after every SYNC
@@ -73,6 +87,7 @@ void CameraSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const 
 }
 
 SdoAbort CameraSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept {
+  if (e.index == 0x1003) return errors_.write(decode_integer(e.type, value));
   if (e.index != 0x1017) return SdoAbort::kReadOnly;
   nmt_.set_heartbeat_period(decode_integer(e.type, value) * hal::milliseconds(1));
   return SdoAbort::kNone;

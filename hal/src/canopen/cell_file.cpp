@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -49,6 +51,34 @@ bool parse_integer(std::string_view s, long long& out) {
   return true;
 }
 
+// A positive, finite decimal number ("1000000", "65189.86", "1e6").
+bool parse_positive(std::string_view s, double& out) {
+  if (s.empty() || s.size() > 40) return false;
+  const std::string text(s);
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno != 0 || !std::isfinite(v) || !(v > 0.0)) return false;
+  out = v;
+  return true;
+}
+
+// A drive's units from its counts per rad (position) and per rad/s (velocity;
+// 0: the position's per second); 0 keeps the project's unit. 1e6 counts give
+// exactly the project's resolution (1.0 / 1e6 rounds to the double 1e-6 is).
+hal::Cia402Units units_of(double position_counts, double velocity_counts) {
+  hal::Cia402Units u;
+  if (position_counts > 0.0) u.position_resolution = 1.0 / position_counts;
+  if (velocity_counts == 0.0) velocity_counts = position_counts;
+  if (velocity_counts > 0.0) {
+    u.velocity_resolution = 1.0 / velocity_counts;
+    // The largest 0x60FF sent is the master's saturation, 32 rad/s, in these counts (rounded as the codec does).
+    const double max_raw = std::round(hal::dict::kTargetVelocityMax / u.velocity_resolution);
+    u.velocity_max_raw = max_raw < 2147483647.0 ? static_cast<std::int32_t>(max_raw) : 2147483647;
+  }
+  return u;
+}
+
 struct Type {
   const char* name;
   std::uint8_t size;
@@ -64,6 +94,8 @@ constexpr std::array<Type, 6> kTypes{{{"u8", 1, 0, 0xFF},
 // One node's section as read: its checks and writes, kept apart so the checks go first.
 struct NodeSection {
   bool present = false;
+  double counts_per_rad = 0.0;             // 0: the project's units
+  double velocity_counts_per_rad_s = 0.0;  // 0: counts_per_rad
   std::vector<BootStep> checks;
   std::vector<BootStep> writes;
   std::vector<std::string> keys;  // seen, for duplicates
@@ -177,6 +209,11 @@ class Parser {
         }
         return "";
       }
+      if (key == "sync_window_us") {
+        if (const std::string e = number(key, v, 0, 1000000, x); !e.empty()) return e;
+        sync_window_ = hal::microseconds(x);
+        return "";
+      }
       if (key == "heartbeat_ms" || key == "slave_timeout_ms" || key == "sdo_timeout_ms") {
         if (const std::string e = number(key, v, 1, 60000, x); !e.empty()) return e;
         const Nanos d = hal::milliseconds(x);
@@ -185,7 +222,7 @@ class Parser {
         if (key == "sdo_timeout_ms") sdo_timeout_ = d;
         return "";
       }
-      return "unknown key '" + key + "' in [cell] (layout, heartbeat_ms, slave_timeout_ms, sdo_timeout_ms)";
+      return "unknown key '" + key + "' in [cell] (layout, heartbeat_ms, slave_timeout_ms, sdo_timeout_ms, sync_window_us)";
     }
     const bool drive = node_ != dict::kCameraNode;
     if (key == "device_type" || key == "vendor_id" || key == "product_code" || key == "revision") {
@@ -228,6 +265,22 @@ class Parser {
       add(BootStepKind::kWrite, 0x6060, 0, 1, 9);
       return "";
     }
+    if (key == "sync_counter_overflow") {
+      if (const std::string e = number(key, v, 0, 240, x); !e.empty()) return e;
+      add(BootStepKind::kWrite, 0x1019, 0, 1, x);
+      return "";
+    }
+    if (key == "cycle_period_us" || key == "sync_window_us") {
+      if (const std::string e = number(key, v, 0, 0xFFFFFFFFLL, x); !e.empty()) return e;
+      add(BootStepKind::kWrite, key == "cycle_period_us" ? 0x1006 : 0x1007, 0, 4, x);
+      return "";
+    }
+    if (key == "counts_per_rad" || key == "velocity_counts_per_rad_s") {
+      double c = 0.0;
+      if (!parse_positive(v, c)) return key + ": '" + std::string(v) + "' is not a positive number";
+      (key == "counts_per_rad" ? current_->counts_per_rad : current_->velocity_counts_per_rad_s) = c;
+      return "";
+    }
     if (key == "interpolation_period_ms") {
       if (const std::string e = number(key, v, 1, 255, x); !e.empty()) return e;
       add(BootStepKind::kWrite, 0x60C2, 1, 1, x);
@@ -236,7 +289,8 @@ class Parser {
     }
     return "unknown key '" + key + "' in a drive section (device_type, vendor_id, product_code, revision, "
                                    "heartbeat_ms, master_timeout_ms, rpdo_timeout_ms, abort_connection, mode, "
-                                   "interpolation_period_ms, write, expect)";
+                                   "interpolation_period_ms, sync_counter_overflow, cycle_period_us, sync_window_us, "
+                                   "counts_per_rad, velocity_counts_per_rad_s, write, expect)";
   }
 
   std::string finish(MasterConfig& m) {
@@ -248,6 +302,15 @@ class Parser {
     if (slave_timeout_ > 0) m.slave_heartbeat_timeout = slave_timeout_;
     if (sdo_timeout_ > 0) m.ack_timeout = sdo_timeout_;
     m.layout = layout_;
+    m.sync_window = sync_window_;
+    for (std::size_t j = 0; j < drives_.size(); ++j) {
+      const NodeSection& d = drives_[j];
+      if (d.counts_per_rad == 0.0 && d.velocity_counts_per_rad_s == 0.0) continue;  // the project's units, untouched
+      if (layout_ != PdoLayout::kStandard)
+        return "[drive " + std::to_string(j + 1) + "]: counts_per_rad needs layout = standard (the project layout's "
+               "units are fixed)";
+      m.units[j] = units_of(d.counts_per_rad, d.velocity_counts_per_rad_s);
+    }
     const std::string full = "more than " + std::to_string(BootConfiguration::kMaxSteps) + " SDO steps in all";
     for (std::size_t n = 0; n < drives_.size() + 1; ++n) {
       const NodeSection& s = n < drives_.size() ? drives_[n] : camera_;
@@ -276,7 +339,7 @@ class Parser {
   std::uint8_t node_ = 0;
   std::array<NodeSection, dict::kDriveCount> drives_{};
   NodeSection camera_{};
-  Nanos heartbeat_ = 0, slave_timeout_ = 0, sdo_timeout_ = 0;
+  Nanos heartbeat_ = 0, slave_timeout_ = 0, sdo_timeout_ = 0, sync_window_ = 0;
   PdoLayout layout_ = PdoLayout::kStandard;  // the default: what a stock CiA 402 drive speaks
 };
 

@@ -80,6 +80,9 @@ std::string describe(const Fault& f) {
       std::string missing = node_names(drives);
       for (std::uint32_t p = 0; p < dict::kCameraPointCount; ++p)
         if ((f.value & (1U << p)) != 0) missing += (missing.empty() ? "camera point " : ", camera point ") + std::to_string(p + 1);
+      if (f.expected != 0)
+        return sync + "no reply from " + missing + " within the synchronous window (" + std::to_string(f.expected) +
+               " us)";
       return sync + "no reply from " + missing + " within the reply budget";
     }
     case FaultCode::kHeartbeatLost: return node_name(f.node) + ": heartbeat lost";
@@ -118,10 +121,12 @@ std::string describe(const Fault& f) {
 std::string describe(const MasterCounters& c) {
   char b[512];
   std::snprintf(b, sizeof b,
-                "%llu SYNCs, %llu stale and %llu duplicate replies, %llu malformed, %llu unexpected, %llu EMCY, "
+                "%llu SYNCs, %llu stale (%llu outside the synchronous window) and %llu duplicate replies, %llu "
+                "malformed, %llu unexpected, %llu EMCY, "
                 "%llu retries, %llu ack timeouts, %llu lost nodes, %llu restarted, %llu send failures, %llu receive "
                 "errors, %llu error frames, %llu set-point components saturated at 32 rad/s, %llu heartbeats sent",
                 (unsigned long long)c.syncs_sent, (unsigned long long)c.stale_replies,
+                (unsigned long long)c.replies_outside_window,
                 (unsigned long long)c.duplicate_replies, (unsigned long long)c.malformed_frames,
                 (unsigned long long)c.unexpected_frames, (unsigned long long)c.emcy_received,
                 (unsigned long long)c.ack_retries, (unsigned long long)c.ack_timeouts,

@@ -57,6 +57,9 @@ bool DriveSlave::project_tpdo() const noexcept {
 
 void DriveSlave::reset_communication() noexcept {
   reset_pdos();
+  errors_.clear();
+  cycle_period_us_ = 0;
+  sync_window_us_ = 0;
   config_.heartbeat_period = built_.heartbeat_period;
   config_.master_heartbeat_timeout = built_.master_heartbeat_timeout;
   config_.rpdo_timeout = built_.rpdo_timeout;
@@ -77,6 +80,13 @@ void DriveSlave::reset_application() noexcept {
   mode_ = drive_od::kModeCyclicSynchronousVelocity;
   interpolation_value_ = 20;
   interpolation_index_ = -3;
+  quick_stop_option_ = drive_od::kDefaultQuickStopOption;
+  power_.set_quick_stop_returns(quick_stop_option_ >= drive_od::kQuickStopSlowDownStay);
+  profile_acceleration_ = drive_od::kDefaultProfileAcceleration;
+  profile_deceleration_ = drive_od::kDefaultProfileAcceleration;
+  quick_stop_deceleration_ = drive_od::kDefaultQuickStopDeceleration;
+  actual_velocity_ = 0.0;
+  stopping_velocity_ = 0.0;
   fault_code_ = 0;
   rpdo_deadline_ = hal::kNever;
   master_watched_ = false;
@@ -138,12 +148,45 @@ void DriveSlave::on_master_heartbeat(Nanos at) noexcept {
 
 void DriveSlave::apply_controlword(std::uint16_t word, Transmitter& tx) noexcept {
   controlword_ = word;
+  const bool stopping = power_.state() == cia402::PowerState::kQuickStopActive;
   if (power_.apply(word)) {  // a fault reset (rising edge of bit 7 while in Fault)
     fault_code_ = 0;
     ++counters_.fault_resets;
     send_emcy(hal::dict::emcy_code::kErrorReset, 0, tx);
   }
   halted_ = (word & cw::kHalt) != 0;
+  if (!stopping && power_.state() == cia402::PowerState::kQuickStopActive) begin_quick_stop();
+}
+
+void DriveSlave::begin_quick_stop() noexcept {
+  stopping_velocity_ = actual_velocity_;
+  if (quick_stop_option_ == drive_od::kQuickStopDisable) {
+    stopping_velocity_ = 0.0;
+    power_.end_quick_stop();  // disable drive function: no ramp
+  }
+}
+
+double DriveSlave::interpolation_period() const noexcept {
+  // value x 10^index s, without libm (the firmware images link none but sqrt and round).
+  double p = interpolation_value_;
+  for (int i = 0; i < interpolation_index_; ++i) p *= 10.0;
+  for (int i = interpolation_index_; i < 0; ++i) p /= 10.0;
+  return p;
+}
+
+void DriveSlave::ramp_quick_stop() noexcept {
+  const bool slow_down = quick_stop_option_ == drive_od::kQuickStopSlowDown ||
+                         quick_stop_option_ == drive_od::kQuickStopSlowDownStay;
+  const std::uint32_t a = slow_down ? profile_deceleration_ : quick_stop_deceleration_;
+  const double step = static_cast<double>(a) * 1e-6 * interpolation_period();
+  // A period of 0 s (0x60C2 value 0) leaves no time to ramp in: stop at once.
+  if (!(step > 0.0) || std::fabs(stopping_velocity_) <= step) {
+    stopping_velocity_ = 0.0;
+  } else {
+    stopping_velocity_ -= std::copysign(step, stopping_velocity_);
+  }
+  const bool leaves = quick_stop_option_ == drive_od::kQuickStopSlowDown || quick_stop_option_ == drive_od::kQuickStopRamp;
+  if (stopping_velocity_ == 0.0 && leaves) power_.end_quick_stop();
 }
 
 void DriveSlave::take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept {
@@ -217,13 +260,17 @@ double DriveSlave::on_sync(hal::SyncCounter counter, Nanos now, Transmitter& tx)
     apply_mapped_rpdo(tx);
     have_mapped_pending_ = false;
   }
+  if (power_.state() == cia402::PowerState::kQuickStopActive) ramp_quick_stop();
   last_sync_ = counter;
+  sync_at_ = now;
   have_sync_ = true;
   return commanded_velocity();
 }
 
 double DriveSlave::commanded_velocity() const noexcept {
-  if (!nmt_.operational() || !power_.operation_enabled() || halted_ || faulted()) return 0.0;
+  if (!nmt_.operational() || faulted()) return 0.0;
+  if (power_.state() == cia402::PowerState::kQuickStopActive) return stopping_velocity_;
+  if (!power_.operation_enabled() || halted_) return 0.0;
   return held_velocity_;
 }
 
@@ -238,13 +285,20 @@ std::uint16_t DriveSlave::statusword_object() const noexcept {
   return static_cast<std::uint16_t>(statusword() | cia402::statusword::kRemote);
 }
 
-void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double velocity, Transmitter& tx) noexcept {
+void DriveSlave::send_feedback(hal::SyncCounter counter, double position, double velocity, Nanos now,
+                               Transmitter& tx) noexcept {
   if (!nmt_.operational()) return;
+  actual_velocity_ = velocity;
   position_raw_ = to_raw(position, hal::dict::kPositionResolution);
   velocity_raw_ = to_raw(velocity, hal::dict::kTargetVelocityResolution);
   velocity_pdo_raw_ = to_raw(velocity, hal::dict::kVelocityActualResolution);
   feedback_counter_ = counter.value();
   velocity_pdo_raw_ = std::clamp<std::int32_t>(velocity_pdo_raw_, -32768, 32767);  // 0x2001:1 is an INTEGER16
+  if (sync_window_us_ != 0 && now > hal::add_saturating(sync_at_, hal::microseconds(sync_window_us_))) {
+    // Too late for the SYNC it answers (CiA 301: not sent after the window); the actual values are updated.
+    ++counters_.tpdos_outside_window;
+    return;
+  }
   if (project_tpdo()) {
     const auto frame = hal::encode_drive_feedback(node(), {position, velocity, statusword(), counter});
     if (!frame) {  // |q| > 100 rad or |qdot| > 32 rad/s cannot be reported; the master times out and says so
@@ -317,8 +371,13 @@ void DriveSlave::enter_fault(std::uint16_t code, std::uint8_t error_register, Tr
   send_emcy(code, error_register, tx);
 }
 
+void DriveSlave::report_communication_error(std::uint16_t code, Transmitter& tx) noexcept {
+  send_emcy(code, hal::dict::error_register::kCommunication, tx);
+}
+
 void DriveSlave::send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept {
   if (!nmt_.emcy_allowed()) return;
+  errors_.record(code);  // what the EMCY signals is history (0x1003); an error reset is not recorded
   hal::Emcy e;
   e.node = node();
   e.code = code;
@@ -348,7 +407,10 @@ void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const n
                    out);
   };
   switch (e.index) {
+    case 0x1003: errors_.read(e, out); return;
     case 0x1005: encode_integer(hal::dict::kCobSync, out); return;
+    case 0x1006: encode_integer(cycle_period_us_, out); return;
+    case 0x1007: encode_integer(sync_window_us_, out); return;
     case 0x1016:
       if (e.sub == 0) {
         encode_integer(1, out);
@@ -357,7 +419,7 @@ void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const n
         encode_integer(ms == 0 ? 0 : (std::int64_t{hal::dict::kMasterNode} << 16 | ms), out);
       }
       return;
-    case 0x1019: encode_integer(hal::dict::kSyncCounterMax, out); return;
+    case 0x1019: encode_integer(drive_od::kSyncCounterOverflow, out); return;
     case 0x1400:
       if (e.sub == 0) encode_integer(5, out);
       if (e.sub == 1) encode_integer(rpdo_.cob_id(), out);
@@ -390,10 +452,14 @@ void DriveSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const n
     case 0x603F: encode_integer(fault_code_, out); return;
     case 0x6040: encode_integer(controlword_, out); return;
     case 0x6041: encode_integer(statusword_object(), out); return;
+    case 0x605A: encode_integer(quick_stop_option_, out); return;
     case 0x6060:
     case 0x6061: encode_integer(mode_, out); return;
     case 0x6064: encode_integer(position_raw_, out); return;
     case 0x606C: encode_integer(velocity_raw_, out); return;
+    case 0x6083: encode_integer(profile_acceleration_, out); return;
+    case 0x6084: encode_integer(profile_deceleration_, out); return;
+    case 0x6085: encode_integer(quick_stop_deceleration_, out); return;
     case 0x60C2:
       if (e.sub == 0) encode_integer(2, out);
       if (e.sub == 1) encode_integer(interpolation_value_, out);
@@ -412,6 +478,7 @@ SdoAbort DriveSlave::write_pdo_object(const ObjectEntry& e, std::int64_t v) noex
     case 0x1400:
       if (e.sub == 1) return rpdo_.write_cob_id(u32);
       if (e.sub == 2) return rpdo_.write_transmission_type(u8);
+      if (const SdoAbort a = check_cycle(v * kMs, cycle_period_us_, sync_window_us_); a != SdoAbort::kNone) return a;
       config_.rpdo_timeout = v * kMs;  // sub 5, the event timer
       if (config_.rpdo_timeout == 0) rpdo_deadline_ = hal::kNever;
       return SdoAbort::kNone;
@@ -433,9 +500,34 @@ SdoAbort DriveSlave::write_pdo_object(const ObjectEntry& e, std::int64_t v) noex
   }
 }
 
+SdoAbort DriveSlave::check_cycle(Nanos rpdo_timeout, std::uint32_t period_us, std::uint32_t window_us) const noexcept {
+  if (period_us == 0) return SdoAbort::kNone;  // no cycle given: nothing to be consistent with
+  const Nanos period = hal::microseconds(period_us);
+  // An RPDO deadline not longer than the cycle expires between two set-points; a window is part of the cycle.
+  if ((rpdo_timeout != 0 && rpdo_timeout <= period) || window_us > period_us) return SdoAbort::kParameterIncompatible;
+  return SdoAbort::kNone;
+}
+
 SdoAbort DriveSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept {
   const std::int64_t v = decode_integer(e.type, value);
+  const auto u32 = static_cast<std::uint32_t>(v);
   switch (e.index) {
+    case 0x1003: return errors_.write(v);
+    case 0x1005:
+      // The SYNC this drive consumes is the master's on 0x80; it produces none (bit 30).
+      return u32 == hal::dict::kCobSync ? SdoAbort::kNone : SdoAbort::kInvalidValue;
+    case 0x1006:
+      if (const SdoAbort a = check_cycle(config_.rpdo_timeout, u32, sync_window_us_); a != SdoAbort::kNone) return a;
+      cycle_period_us_ = u32;
+      return SdoAbort::kNone;
+    case 0x1007:
+      if (const SdoAbort a = check_cycle(config_.rpdo_timeout, cycle_period_us_, u32); a != SdoAbort::kNone) return a;
+      sync_window_us_ = u32;
+      return SdoAbort::kNone;
+    case 0x1019:
+      // CiA 301: changed only while no cycle period is set; the counter the master sends runs to 240.
+      if (cycle_period_us_ != 0) return SdoAbort::kNotInPresentDeviceState;
+      return v == drive_od::kSyncCounterOverflow ? SdoAbort::kNone : SdoAbort::kInvalidValue;
     case 0x1016: {
       // Only the master's heartbeat is consumed (node 0x7F), or none (0).
       const auto producer = static_cast<std::uint8_t>((v >> 16) & 0xFF);
@@ -456,6 +548,16 @@ SdoAbort DriveSlave::write(const ObjectEntry& e, std::span<const std::uint8_t> v
     case 0x1A00:
     case 0x1A01: return write_pdo_object(e, v);
     case 0x6007: config_.abort_connection = static_cast<std::int16_t>(v); return SdoAbort::kNone;
+    case 0x605A:
+      if (v != drive_od::kQuickStopDisable && v != drive_od::kQuickStopSlowDown && v != drive_od::kQuickStopRamp &&
+          v != drive_od::kQuickStopSlowDownStay && v != drive_od::kQuickStopRampStay)
+        return SdoAbort::kInvalidValue;  // 3, 4, 7, 8: a current or voltage limit the drive does not model
+      quick_stop_option_ = static_cast<std::int16_t>(v);
+      power_.set_quick_stop_returns(quick_stop_option_ >= drive_od::kQuickStopSlowDownStay);
+      return SdoAbort::kNone;
+    case 0x6083: profile_acceleration_ = u32; return SdoAbort::kNone;
+    case 0x6084: profile_deceleration_ = u32; return SdoAbort::kNone;
+    case 0x6085: quick_stop_deceleration_ = u32; return SdoAbort::kNone;
     case 0x6040:
       if (sdo_tx_ == nullptr) return SdoAbort::kGeneralError;
       apply_controlword(static_cast<std::uint16_t>(v), *sdo_tx_);

@@ -24,6 +24,8 @@ Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
   if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
   for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
   collector_.set_layout(config_.layout);
+  collector_.set_units(config_.units);
+  collector_.set_window(config_.sync_window);
 }
 
 bool Master::manages(std::uint8_t node) const noexcept {
@@ -121,6 +123,10 @@ void Master::on_frame(const hal::ReceivedFrame& rx) noexcept {
       switch (collector_.accept(rx, id)) {
         case PdoVerdict::kTaken: break;
         case PdoVerdict::kStale: ++counters_.stale_replies; break;
+        case PdoVerdict::kOutsideWindow:
+          ++counters_.stale_replies;
+          ++counters_.replies_outside_window;
+          break;
         case PdoVerdict::kDuplicate: ++counters_.duplicate_replies; break;
         case PdoVerdict::kMalformed: ++counters_.malformed_frames; break;
         case PdoVerdict::kNotAPdo: ++counters_.unexpected_frames; break;
@@ -547,7 +553,7 @@ bool Master::send_setpoints(const std::array<double, dict::kDriveCount>& velocit
                                : control.halt  ? cia402::controlword::kCmdEnableOperation | cia402::controlword::kHalt
                                                : cia402::controlword::kCmdEnableOperation;
     const auto f = config_.layout == PdoLayout::kStandard
-                       ? hal::encode_cia402_setpoint(dict::drive_node(j), {word, v})
+                       ? hal::encode_cia402_setpoint(dict::drive_node(j), {word, v}, config_.units[j])
                        : hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
     if (!f) {
       ++counters_.setpoints_rejected;

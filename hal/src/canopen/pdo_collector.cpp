@@ -16,12 +16,13 @@ void PdoCollector::begin(hal::SyncCounter counter, Nanos sent_at) noexcept {
 
 PdoVerdict PdoCollector::accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept {
   if (id.kind == hal::MessageKind::DriveFeedback && hal::dict::is_drive_node(id.node)) {
-    if (!active_) return PdoVerdict::kStale;
+    if (!active_) return layout_ == PdoLayout::kStandard ? PdoVerdict::kOutsideWindow : PdoVerdict::kStale;
     double position = 0.0, velocity = 0.0;
     std::uint8_t statusword = 0;
     if (layout_ == PdoLayout::kStandard) {
-      const auto fb = hal::decode_cia402_feedback(rx.frame, id.node);
+      const auto fb = hal::decode_cia402_feedback(rx.frame, id.node, units_[hal::dict::joint_of(id.node)]);
       if (!fb) return PdoVerdict::kMalformed;
+      if (rx.timestamp < sent_at_ || rx.timestamp > window_end()) return PdoVerdict::kOutsideWindow;
       position = fb.value().position;
       statusword = static_cast<std::uint8_t>(fb.value().statusword);  // the state bits and the fault bit are in 0-7
     } else {

@@ -12,6 +12,7 @@
 #include <initializer_list>
 
 #include "ilc/canopen/communication_objects.hpp"
+#include "ilc/canopen/error_history.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
 
 namespace ilc::canopen {
@@ -27,14 +28,15 @@ using od::ro_pdo;
 using od::u32_const;
 using od::u8_const;
 
-inline constexpr std::size_t kEntries = 10 + 4 * 3 + 4 * 5 + 4 * 5;
+inline constexpr std::size_t kEntries = 10 + (ErrorHistory::kDepth + 1) + 4 * 3 + 4 * 5 + 4 * 5;
 
 constexpr std::array<ObjectEntry, kEntries> make_table() {
   std::array<ObjectEntry, kEntries> t{};
   std::size_t i = 0;
-  for (const ObjectEntry& e : {od::kDeviceType, od::kErrorRegister, od::device_name(sizeof(kName) - 1),
-                               od::kCobIdEmcy, od::kProducerHeartbeat, od::kIdentityCount, od::kVendorId,
-                               od::kProductCode, od::kRevision, od::kSerial})
+  for (const ObjectEntry& e : {od::kDeviceType, od::kErrorRegister}) t[i++] = e;
+  for (const ObjectEntry& e : od::error_field_entries()) t[i++] = e;
+  for (const ObjectEntry& e : {od::device_name(sizeof(kName) - 1), od::kCobIdEmcy, od::kProducerHeartbeat,
+                               od::kIdentityCount, od::kVendorId, od::kProductCode, od::kRevision, od::kSerial})
     t[i++] = e;
   for (std::uint16_t p = 0; p < 4; ++p) {  // TPDO1..4 communication parameters
     const auto x = static_cast<std::uint16_t>(0x1800 + p);

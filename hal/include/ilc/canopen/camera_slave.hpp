@@ -9,14 +9,16 @@
 // Operational. The camera does not supervise the master.
 // Its object dictionary (camera_dictionary.hpp) is served by an SDO server in
 // PreOperational and Operational: 0x1017 is writable; the last points sent
-// can be read from 0x2100 + p. NMT reset node and reset communication restore
-// 0x1017 to the configuration.
+// can be read from 0x2100 + p; 0x1003 holds the EMCYs it sent (the shared CAN
+// controller's events). NMT reset node and reset communication restore 0x1017
+// to the configuration and clear 0x1003.
 #pragma once
 
 #include <array>
 #include <cstdint>
 
 #include "ilc/canopen/camera_dictionary.hpp"
+#include "ilc/canopen/error_history.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
 #include "ilc/canopen/sdo_server.hpp"
@@ -46,11 +48,16 @@ class CameraSlave final : private ObjectValues {
   void publish(const std::array<double, kCoordinates>& features, bool measured, hal::SyncCounter counter,
                Transmitter& tx) noexcept;
 
-  // NMT reset node or reset communication: 0x1017 back to the configuration.
+  // NMT reset node or reset communication: 0x1017 back to the configuration, 0x1003 empty.
   void reset_communication() noexcept {
     nmt_.set_heartbeat_period(built_heartbeat_);
+    errors_.clear();
     sdo_.reset();
   }
+  // An event of the CAN controller the camera shares (overrun, error passive, bus-off
+  // recovered): EMCY `code` with the communication error register, recorded in 0x1003.
+  void report_communication_error(std::uint16_t code, Transmitter& tx) noexcept;
+  [[nodiscard]] const ErrorHistory& errors() const noexcept { return errors_; }
   // An SDO request (0x610), served from the camera's dictionary.
   void on_sdo_request(const hal::ReceivedFrame& rx, Transmitter& tx) noexcept;
   [[nodiscard]] ObjectDictionary dictionary() noexcept { return ObjectDictionary(camera_od::kTable, *this); }
@@ -69,6 +76,7 @@ class CameraSlave final : private ObjectValues {
   Nanos built_heartbeat_;
   bool use_fd_;
   SdoServer sdo_;
+  ErrorHistory errors_;  // 0x1003
   // The last classic point frames' payloads (0x2100 + p).
   std::array<std::array<std::uint8_t, hal::dict::kCameraPointDlc>, hal::dict::kCameraPointCount> last_points_{};
   CameraCounters counters_{};

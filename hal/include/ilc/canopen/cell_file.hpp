@@ -12,6 +12,8 @@
 //   heartbeat_ms = 50             # the master's own heartbeat (0x77F)
 //   slave_timeout_ms = 150        # the master's consumer time for every slave
 //   sdo_timeout_ms = 200          # per SDO transfer (retried as the NMT steps are)
+//   sync_window_us = 10000        # standard layout: a drive TPDO counts for its SYNC only within this
+//                                 # after it (0 or absent: until the reply budget ends)
 //   [drive 1]                     # drives 1..6: node = joint, all six required
 //   device_type = 0x00020192      # checked: 0x1000 (upload, must be equal)
 //   vendor_id = 0 / product_code = 1 / revision = 0x10000   # checked: 0x1018:1..3
@@ -21,6 +23,12 @@
 //   abort_connection = fault      # written: 0x6007 (none | fault | disable-voltage | quick-stop)
 //   mode = csv                    # written: 0x6060 = 9 (cyclic synchronous velocity; the only mode)
 //   interpolation_period_ms = 20  # written: 0x60C2:1 = ms, 0x60C2:2 = -3
+//   sync_counter_overflow = 240   # written: 0x1019 (before cycle_period_us: CiA 301 refuses it after)
+//   cycle_period_us = 20000       # written: 0x1006
+//   sync_window_us = 10000        # written: 0x1007
+//   counts_per_rad = 1000000      # the drive's 0x6064 counts per rad of the joint (standard layout;
+//                                 # absent: 1e6, the project's 1e-6 rad); not written
+//   velocity_counts_per_rad_s = 1000000  # 0x60FF counts per rad/s (absent: counts_per_rad, per second)
 //   write = 0x2000:1 u8 5         # any further write: index:sub type value (u8 i8 u16 i16 u32 i32)
 //   expect = 0x6502:0 u32 0x100   # any further check
 //   [camera]                      # node 0x10, required: the identity keys, heartbeat_ms, write, expect

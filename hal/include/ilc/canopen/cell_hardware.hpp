@@ -4,7 +4,8 @@
 //
 //   read(t)         SYNC, then the master collects the ten TPDOs answering it
 //                   (six drive feedbacks, four camera points, or the FD frame)
-//                   within the reply budget, serving every other frame and
+//                   within the reply budget (the drives' within the
+//                   synchronous window, when one is set), serving every other frame and
 //                   its own timers (heartbeat) meanwhile; fills the process
 //                   image. Fails (and the executor stops safely) when a reply
 //                   is missing, a slave's heartbeat is overdue (before the
@@ -256,7 +257,7 @@ class CellHardware {
     if (!slaves_supervised()) return false;
     if (!master_.send_sync(now)) return false;
     sync_sent_ = now;
-    const Nanos deadline = hal::add_saturating(now, config_.reply_budget);
+    const Nanos budget_end = hal::add_saturating(now, config_.reply_budget);
     const PdoCollector& c = master_.collector();
     bool complete = false;
     bool lost = false;
@@ -271,6 +272,8 @@ class CellHardware {
         lost = true;
         break;
       }
+      // A drive that has not answered when the synchronous window closes will not be taken later.
+      const Nanos deadline = c.drives_missing() != 0 && c.window_end() < budget_end ? c.window_end() : budget_end;
       if (now >= deadline) break;
       (void)wait_for_frame(now, next < deadline ? next : deadline);
     }
@@ -283,6 +286,8 @@ class CellHardware {
     Fault f;
     f.code = FaultCode::kReplyTimeout;
     f.sync = counter_;
+    if (c.drives_missing() != 0 && c.window_end() < budget_end)
+      f.expected = static_cast<std::uint32_t>(c.window() / 1000);  // closed by the synchronous window [us]
     for (std::size_t j = 0; j < kDrives; ++j)
       if ((c.drives_missing() & (1U << j)) != 0) f.nodes.set(hal::dict::drive_node(j));
     f.value = static_cast<std::uint32_t>(~c.camera_received() & 0x0FU);

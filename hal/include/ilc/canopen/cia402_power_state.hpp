@@ -11,6 +11,8 @@
 //   Ready to switch on --switch on + enable operation--> Operation enabled (3 then 4)
 //   Operation enabled --disable operation--> Switched on, --shutdown--> Ready to switch on
 //   Operation enabled --quick stop--> Quick stop active --enable operation--> Operation enabled
+//                                      (only when the quick stop option code lets the drive stay there)
+//   Quick stop active --(standstill, option 0..4)--> Switch on disabled   (end_quick_stop())
 //   Ready / Switched on / Operation enabled / Quick stop --disable voltage--> Switch on disabled
 //   Ready / Switched on --quick stop--> Switch on disabled
 //   Quick stop active --disable voltage--> Switch on disabled
@@ -121,7 +123,7 @@ class PowerStateMachine {
         break;
       case Command::kEnableOperation:
         if (state_ == PowerState::kReadyToSwitchOn || state_ == PowerState::kSwitchedOn ||
-            state_ == PowerState::kQuickStopActive)
+            (state_ == PowerState::kQuickStopActive && quick_stop_returns_))
           state_ = PowerState::kOperationEnabled;  // 3+4, 4, 16
         break;
       case Command::kNone: break;
@@ -131,6 +133,15 @@ class PowerStateMachine {
 
   // A fault: the reaction (zero velocity) is immediate, so straight to Fault (13, 14).
   constexpr void fault() noexcept { state_ = PowerState::kFault; }
+
+  // The quick stop is complete and the option code asks the drive to leave Quick
+  // stop active (0x605A 0..4): transition 12 to Switch on disabled.
+  constexpr void end_quick_stop() noexcept {
+    if (state_ == PowerState::kQuickStopActive) state_ = PowerState::kSwitchOnDisabled;
+  }
+  // Whether enable operation leads back from Quick stop active (transition 16:
+  // CiA 402 allows it for the option codes 5..8, which stay there).
+  constexpr void set_quick_stop_returns(bool allowed) noexcept { quick_stop_returns_ = allowed; }
 
   [[nodiscard]] constexpr PowerState state() const noexcept { return state_; }
   [[nodiscard]] constexpr bool operation_enabled() const noexcept { return state_ == PowerState::kOperationEnabled; }
@@ -162,6 +173,7 @@ class PowerStateMachine {
  private:
   PowerState state_ = PowerState::kNotReadyToSwitchOn;
   bool fault_reset_bit_ = false;
+  bool quick_stop_returns_ = true;
 };
 
 }  // namespace ilc::canopen::cia402

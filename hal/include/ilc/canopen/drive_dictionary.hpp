@@ -2,8 +2,11 @@
 // client can read and write, and what hal/eds/ilc_servo_drive.eds describes
 // (tests/canopen/check_eds.py checks the two against each other both ways).
 // The values are the drive's (drive_slave.hpp). Units are the project's, not
-// a factor group: positions 1e-6 rad, velocities 1e-6 rad/s (0x60FF, 0x606C),
-// so no 0x608F/0x6091/0x6092 objects.
+// a factor group (no 0x608F/0x6091/0x6092 objects): positions 1e-6 rad
+// (0x6064), velocities 1e-6 rad/s (0x606C, 0x60FF), accelerations 1e-6 rad/s^2
+// (0x6083, 0x6084, 0x6085), all of the joint; every such object's name says
+// its unit. A master with drives of other units scales per drive (the cell
+// file's counts_per_rad, cell_file.hpp).
 //
 // PDOs: RPDO1 (0x1400/0x1600), TPDO1 and TPDO2 (0x1800/0x1A00, 0x1801/0x1A01),
 // mapped over SDO with the CiA 301 rules (pdo_channel.hpp). After a reset they
@@ -20,6 +23,7 @@
 #include <initializer_list>
 
 #include "ilc/canopen/communication_objects.hpp"
+#include "ilc/canopen/error_history.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
 
 namespace ilc::canopen {
@@ -38,6 +42,23 @@ inline constexpr std::int16_t kAbortNoAction = 0;
 inline constexpr std::int16_t kAbortFault = 1;
 inline constexpr std::int16_t kAbortDisableVoltage = 2;
 inline constexpr std::int16_t kAbortQuickStop = 3;
+// 0x605A quick stop option codes the drive has (CiA 402; 3, 4, 7, 8 brake on a
+// current or voltage limit, which a velocity-level simulated drive does not model).
+inline constexpr std::int16_t kQuickStopDisable = 0;        // disable drive function: Switch on disabled at once
+inline constexpr std::int16_t kQuickStopSlowDown = 1;       // 0x6084 ramp, then Switch on disabled
+inline constexpr std::int16_t kQuickStopRamp = 2;           // 0x6085 ramp, then Switch on disabled
+inline constexpr std::int16_t kQuickStopSlowDownStay = 5;   // 0x6084 ramp, stay in Quick stop active
+inline constexpr std::int16_t kQuickStopRampStay = 6;       // 0x6085 ramp, stay in Quick stop active
+// The drive's default: stay in Quick stop active at standstill, as the drive did
+// before 0x605A existed (CiA 402 suggests 2); with the default quick stop
+// deceleration the ramp reaches zero within one 20 ms period from any velocity
+// the simulated joints reach (<= 3 rad/s), so a quick stop still stops at the next SYNC.
+inline constexpr std::int16_t kDefaultQuickStopOption = kQuickStopRampStay;
+// Accelerations in 1e-6 rad/s^2 (UNSIGNED32: at most ~4295 rad/s^2).
+inline constexpr std::uint32_t kDefaultProfileAcceleration = 10'000'000;  // 10 rad/s^2 (0x6083, 0x6084)
+inline constexpr std::uint32_t kDefaultQuickStopDeceleration = 1'000'000'000;  // 1000 rad/s^2 (0x6085)
+// 0x1019: the SYNC counter's overflow, the master's (hal/sync_counter.hpp: 1..240).
+inline constexpr std::uint8_t kSyncCounterOverflow = 240;
 
 inline constexpr SlaveIdentity kIdentity{kDeviceType, kName, sizeof(kName) - 1, 0, kProductCode, kRevision};
 
@@ -53,7 +74,7 @@ constexpr ObjectEntry rw(std::uint16_t index, std::uint8_t sub, DataType t, std:
 inline constexpr std::array<const char*, 8> kMappedObjectNames{"Mapped object 1", "Mapped object 2", "Mapped object 3",
                                                                "Mapped object 4", "Mapped object 5", "Mapped object 6",
                                                                "Mapped object 7", "Mapped object 8"};
-inline constexpr std::size_t kEntries = 71;
+inline constexpr std::size_t kEntries = 86;
 
 // A PDO's mapping parameter: sub 0 the count (0..8), subs 1..8 the entries.
 constexpr void add_mapping(std::array<ObjectEntry, kEntries>& t, std::size_t& i, std::uint16_t index) {
@@ -71,10 +92,14 @@ constexpr void add_tpdo(std::array<ObjectEntry, kEntries>& t, std::size_t& i, st
 constexpr std::array<ObjectEntry, kEntries> make_table() {
   std::array<ObjectEntry, kEntries> t{};
   std::size_t i = 0;
+  for (const ObjectEntry& e : {od::kDeviceType, od::kErrorRegister}) t[i++] = e;
+  for (const ObjectEntry& e : od::error_field_entries()) t[i++] = e;
   for (const ObjectEntry& e : {
-           od::kDeviceType,
-           od::kErrorRegister,
-           u32_const(0x1005, 0, "COB-ID SYNC"),
+           // COB-ID SYNC: the drive consumes the SYNC on 0x80 only (bit 30 clear: it does not produce one).
+           rw(0x1005, 0, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "COB-ID SYNC"),
+           // Communication cycle period and synchronous window length, microseconds (0: not used).
+           rw(0x1006, 0, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "Communication cycle period (us)"),
+           rw(0x1007, 0, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "Synchronous window length (us)"),
            od::device_name(sizeof(kName) - 1),
            od::kCobIdEmcy,
            u8_const(0x1016, 0, "Highest sub-index supported"),
@@ -86,7 +111,7 @@ constexpr std::array<ObjectEntry, kEntries> make_table() {
            od::kProductCode,
            od::kRevision,
            od::kSerial,
-           u8_const(0x1019, 0, "Synchronous counter overflow value"),
+           rw(0x1019, 0, DataType::kUnsigned8, 1, 0, 240, "Synchronous counter overflow value"),
            u8_const(0x1400, 0, "Highest sub-index supported"),
            rw(0x1400, 1, DataType::kUnsigned32, 4, 0, 0xFFFFFFFF, "COB-ID used by RPDO"),
            rw(0x1400, 2, DataType::kUnsigned8, 1, 0, 255, "Transmission type"),
@@ -111,11 +136,15 @@ constexpr std::array<ObjectEntry, kEntries> make_table() {
            ObjectEntry{0x603F, 0, DataType::kUnsigned16, Access::kReadOnly, false, 2, 0, 0xFFFF, "Error code"},
            rw(0x6040, 0, DataType::kUnsigned16, 2, 0, 0xFFFF, "Controlword", true),
            ro_pdo(0x6041, 0, DataType::kUnsigned16, 2, "Statusword"),
+           rw(0x605A, 0, DataType::kInteger16, 2, 0, 8, "Quick stop option code"),
            rw(0x6060, 0, DataType::kInteger8, 1, -128, 127, "Modes of operation"),
            ObjectEntry{0x6061, 0, DataType::kInteger8, Access::kReadOnly, false, 1, -128, 127,
                        "Modes of operation display"},
            ro_pdo(0x6064, 0, DataType::kInteger32, 4, "Position actual value (1e-6 rad)"),
            ro_pdo(0x606C, 0, DataType::kInteger32, 4, "Velocity actual value (1e-6 rad/s)"),
+           rw(0x6083, 0, DataType::kUnsigned32, 4, 1, 0xFFFFFFFF, "Profile acceleration (1e-6 rad/s^2)"),
+           rw(0x6084, 0, DataType::kUnsigned32, 4, 1, 0xFFFFFFFF, "Profile deceleration (1e-6 rad/s^2)"),
+           rw(0x6085, 0, DataType::kUnsigned32, 4, 1, 0xFFFFFFFF, "Quick stop deceleration (1e-6 rad/s^2)"),
            u8_const(0x60C2, 0, "Highest sub-index supported"),
            rw(0x60C2, 1, DataType::kUnsigned8, 1, 0, 255, "Interpolation time period value"),
            rw(0x60C2, 2, DataType::kInteger8, 1, -128, 63, "Interpolation time index"),

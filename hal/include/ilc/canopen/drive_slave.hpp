@@ -36,6 +36,25 @@
 //    velocity, only), 0x60C2, 0x60FF; the actual values 0x6041, 0x6064, 0x606C.
 //    NMT reset node restores every object to the configuration it was built
 //    with, reset communication the 0x1000-0x1FFF ones (CiA 301).
+//  - CiA 301 around the SYNC: 0x1005 (the SYNC's COB-ID, 0x80 only), 0x1006
+//    communication cycle period and 0x1007 synchronous window length (us,
+//    0 = not used), 0x1019 the SYNC counter's overflow (240, the master's;
+//    changed only while 0x1006 is 0). The drive keeps its supervision
+//    consistent with the cycle: a window longer than the cycle, or an RPDO
+//    event timer not longer than it (it would trip every cycle), is refused
+//    with 0x06040043. With a window, a synchronous TPDO that would go out
+//    later than the window after its SYNC is not sent (CiA 301: the master
+//    could not tell it from the next SYNC's answer) and counted.
+//  - 0x1003, the pre-defined error field (error_history.hpp): every EMCY with
+//    an error code the drive sends, newest first; 0 written to sub 0 clears it.
+//  - Quick stop (controlword, or 0x6007 = 3 for a lost master) by 0x605A: 0
+//    Switch on disabled at once; 1 / 5 ramp down on 0x6084, 2 / 6 on 0x6085
+//    (1e-6 rad/s^2, one step per SYNC over the 0x60C2 interpolation period,
+//    from the last actual velocity), then 1 / 2 Switch on disabled, 5 / 6 stay
+//    in Quick stop active (enable operation leads back only from these).
+//    0x6083 (profile acceleration) is stored only: in cyclic synchronous
+//    velocity the master's set-points shape the motion (CiA 402: profile
+//    accelerations belong to the profile modes, which this drive does not have).
 //  - PDO mapping (pdo_channel.hpp): RPDO1, TPDO1, TPDO2 mapped over SDO. While
 //    they hold the project layout (after a reset) the set-point and feedback
 //    codecs of hal/ do the work, exactly as above; any other mapping is packed
@@ -52,6 +71,7 @@
 
 #include "ilc/canopen/cia402_power_state.hpp"
 #include "ilc/canopen/drive_dictionary.hpp"
+#include "ilc/canopen/error_history.hpp"
 #include "ilc/canopen/nmt_slave.hpp"
 #include "ilc/canopen/object_dictionary.hpp"
 #include "ilc/canopen/pdo_channel.hpp"
@@ -85,6 +105,7 @@ struct DriveCounters {
   std::uint64_t master_heartbeats = 0;
   std::uint64_t sdo_refused = 0;             // SDO requests outside PreOperational / Operational
   std::uint64_t mapped_values_refused = 0;   // a mapped RPDO's object value the dictionary refused (range)
+  std::uint64_t tpdos_outside_window = 0;    // synchronous TPDOs not sent: the window (0x1007) had passed
 };
 
 class DriveSlave final : private ObjectValues {
@@ -119,14 +140,20 @@ class DriveSlave final : private ObjectValues {
   // (EMCY `code` with `error_register` once, zero velocity, statusword 0x18
   // until a fault reset). Ignored while already faulted and for code 0.
   void report_fault(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
+  // An event of the CAN controller the drive shares (overrun, error passive, bus-off
+  // recovered): EMCY `code` with the communication error register, recorded in 0x1003;
+  // the drive's state does not change.
+  void report_communication_error(std::uint16_t code, Transmitter& tx) noexcept;
   void on_master_heartbeat(Nanos at) noexcept;
-  // SYNC `counter` at `now`: the latched set-point takes effect. Returns the
-  // joint velocity the drive commands from this SYNC on [rad/s].
-  double on_sync(hal::SyncCounter counter, Nanos now, Transmitter& tx) noexcept;
+  // SYNC `counter` received at `at`: the latched set-point takes effect (and a
+  // quick stop ramps down one step). Returns the joint velocity the drive
+  // commands from this SYNC on [rad/s].
+  double on_sync(hal::SyncCounter counter, Nanos at, Transmitter& tx) noexcept;
   // The owner clamped this joint's set-point in the last period (statusword warning).
   void set_velocity_clamped(bool clamped) noexcept { clamped_ = clamped; }
-  // TPDO1 answering `counter` (Operational only).
-  void send_feedback(hal::SyncCounter counter, double position, double velocity, Transmitter& tx) noexcept;
+  // The TPDOs answering `counter`, sent at `now` (Operational only; not after
+  // the synchronous window, when one is set).
+  void send_feedback(hal::SyncCounter counter, double position, double velocity, Nanos now, Transmitter& tx) noexcept;
 
   // Timers at `now`: RPDO timeout, master heartbeat supervision. Returns the
   // next instant it has something to check (kNever if none).
@@ -144,6 +171,8 @@ class DriveSlave final : private ObjectValues {
   // The whole statusword 0x6041 (bit 9 remote: the drive follows the network).
   [[nodiscard]] std::uint16_t statusword_object() const noexcept;
   [[nodiscard]] const DriveSlaveConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const ErrorHistory& errors() const noexcept { return errors_; }
+  [[nodiscard]] std::int16_t quick_stop_option() const noexcept { return quick_stop_option_; }
   [[nodiscard]] const DriveCounters& counters() const noexcept { return counters_; }
 
  private:
@@ -151,6 +180,11 @@ class DriveSlave final : private ObjectValues {
   void send_emcy(std::uint16_t code, std::uint8_t error_register, Transmitter& tx) noexcept;
   void take_effect(const hal::DriveSetpoint& sp, Transmitter& tx) noexcept;
   void apply_controlword(std::uint16_t cw, Transmitter& tx) noexcept;
+  void begin_quick_stop() noexcept;
+  // One SYNC's step of the quick stop ramp.
+  void ramp_quick_stop() noexcept;
+  [[nodiscard]] double interpolation_period() const noexcept;  // 0x60C2 [s]
+  [[nodiscard]] SdoAbort check_cycle(Nanos rpdo_timeout, std::uint32_t period_us, std::uint32_t window_us) const noexcept;
   void reset_pdos() noexcept;
   [[nodiscard]] bool project_rpdo() const noexcept;
   [[nodiscard]] bool project_tpdo() const noexcept;
@@ -191,6 +225,16 @@ class DriveSlave final : private ObjectValues {
   bool have_mapped_pending_ = false;
   std::uint32_t syncs_seen_ = 0;        // for TPDO transmission types n > 1
   bool clamped_ = false;
+  ErrorHistory errors_;                  // 0x1003
+  std::uint32_t cycle_period_us_ = 0;    // 0x1006
+  std::uint32_t sync_window_us_ = 0;     // 0x1007
+  Nanos sync_at_ = 0;                    // the last SYNC's receive time: its window's start
+  std::int16_t quick_stop_option_ = drive_od::kDefaultQuickStopOption;               // 0x605A
+  std::uint32_t profile_acceleration_ = drive_od::kDefaultProfileAcceleration;        // 0x6083
+  std::uint32_t profile_deceleration_ = drive_od::kDefaultProfileAcceleration;        // 0x6084
+  std::uint32_t quick_stop_deceleration_ = drive_od::kDefaultQuickStopDeceleration;   // 0x6085
+  double actual_velocity_ = 0.0;    // the last feedback's [rad/s]: where a quick stop ramp starts
+  double stopping_velocity_ = 0.0;  // commanded while Quick stop active
   std::uint16_t fault_code_ = 0;  // 0 = no fault
   Nanos rpdo_deadline_ = hal::kNever;
   bool master_watched_ = false;   // a master heartbeat has been received since the reset

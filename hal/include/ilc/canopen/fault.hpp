@@ -17,7 +17,8 @@ enum class FaultCode : std::uint8_t {
   kReceiveFailed,         // bus: receive() reported LinkDown, IoError, ... (`bus`)
   kBusOff,                // bus: our controller went bus-off
   kReplyTimeout,          // a SYNC's TPDOs did not all arrive within the reply budget (`nodes`: missing
-                          // drives, `value`: bit p = camera point p+1 missing, `sync`)
+                          // drives, `value`: bit p = camera point p+1 missing, `sync`; `expected`: the
+                          // synchronous window in us when it closed the wait for a drive, else 0)
   kHeartbeatLost,         // a slave's heartbeat is overdue (`node`)
   kNodeRebooted,          // a slave sent a boot-up message while operational and was started again (`node`)
   kEmcy,                  // a slave reported an emergency (`node`, error code in `value`)

@@ -19,8 +19,9 @@
 //                     lost nodes).
 //   EMCY consumer     emcy_consumer.hpp.
 //   PDO collection    pdo_collector.hpp, for the cycle of the last SYNC; a PDO
-//                     of another SYNC, a duplicate or a malformed one is
-//                     counted and dropped.
+//                     of another SYNC (in the standard layout: received
+//                     outside the SYNC's window), a duplicate or a malformed
+//                     one is counted and dropped.
 //   RPDO producer     send_setpoints(): all six encoded before any is sent, so
 //                     a set-point that cannot be carried (NaN) sends nothing.
 //   trial control     request_trial(): TrialControl to the world node and its
@@ -61,6 +62,7 @@
 #include "ilc/canopen/sdo_request_queue.hpp"
 #include "ilc/canopen/transmitter.hpp"
 #include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/dictionary.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
 #include "ilc/hal/nmt_codec.hpp"
@@ -83,6 +85,14 @@ struct MasterConfig {
   BootConfiguration boot{};
   // The drives' PDO layout (the boot configuration maps the standard one).
   PdoLayout layout = PdoLayout::kProject;
+  // Standard layout: each drive's units (joint j at j; the default: the
+  // project's 1e-6 rad and 1e-6 rad/s, exactly as in the project layout).
+  std::array<hal::Cia402Units, hal::dict::kDriveCount> units{};
+  // Standard layout: the synchronous window after each SYNC (CiA 301 0x1007
+  // on the master's side): a drive TPDO received later (or before the SYNC) is
+  // not that SYNC's and is rejected, and the cycle fails when a drive has not
+  // answered within it. 0: the window is the reply budget.
+  Nanos sync_window = 0;
 
   // The experiment's cell: drives 1..6 and the camera 0x10, plus the world
   // node 0x11 when the simulator's trial supervisor is used.
@@ -111,6 +121,7 @@ enum class RequestState : std::uint8_t { kIdle, kPending, kDone, kFailed };
 struct MasterCounters {
   std::uint64_t syncs_sent = 0;
   std::uint64_t stale_replies = 0;       // PDO answering another SYNC / a trial status of another request
+  std::uint64_t replies_outside_window = 0;  // standard layout: a drive TPDO received outside its SYNC's window
   std::uint64_t duplicate_replies = 0;   // a second TPDO of one node for the same SYNC
   std::uint64_t malformed_frames = 0;    // a dictionary id that does not decode
   std::uint64_t unexpected_frames = 0;   // not a message the master consumes

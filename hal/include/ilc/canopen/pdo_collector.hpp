@@ -4,10 +4,13 @@
 // second one of a node for the same SYNC, or a malformed one is rejected with
 // its reason and does not disturb what was gathered. In the standard layout
 // (pdo_layout.hpp) the drives' TPDOs carry no counter: one counts for the SYNC
-// whose collection is open when it arrives (the reception window, from the
-// SYNC until end()); outside a window it is stale. (A TPDO so late that it
-// arrives in the next SYNC's window cannot be told from that SYNC's: the
-// counter layout can.)
+// whose reception window it was received in, by its receive time: from the
+// SYNC's send time until the synchronous window (set_window, CiA 301 0x1007;
+// 0: none) has passed, and while the collection is open (until end(), at the
+// latest the reply budget); a TPDO received outside it is rejected
+// (kOutsideWindow). With a window shorter than the SYNC period, and drives
+// that do not send after it (their own 0x1007), no late answer can be taken
+// for the next SYNC's. The drives' positions are scaled by their units.
 #pragma once
 
 #include <array>
@@ -16,6 +19,7 @@
 #include "ilc/canopen/pdo_layout.hpp"
 #include "ilc/hal/camera_feature_assembler.hpp"
 #include "ilc/hal/can_bus.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/dictionary.hpp"
 #include "ilc/hal/message_id.hpp"
 #include "ilc/hal/sync_counter.hpp"
@@ -26,7 +30,8 @@ using hal::Nanos;
 
 enum class PdoVerdict : std::uint8_t {
   kTaken,      // belongs to this cycle and was new
-  kStale,      // answers another SYNC
+  kStale,      // answers another SYNC (its counter says so)
+  kOutsideWindow,  // standard layout: received outside the SYNC's reception window
   kDuplicate,  // this node/point was already received for this SYNC
   kMalformed,  // a dictionary id whose payload does not decode
   kNotAPdo,    // not a drive feedback / camera frame
@@ -38,6 +43,14 @@ class PdoCollector {
   static constexpr std::uint8_t kAllDrives = (1U << kDrives) - 1U;
 
   void set_layout(PdoLayout layout) noexcept { layout_ = layout; }
+  void set_units(const std::array<hal::Cia402Units, kDrives>& units) noexcept { units_ = units; }
+  // The synchronous window after the SYNC (0: until end()).
+  void set_window(Nanos window) noexcept { window_ = window; }
+  [[nodiscard]] Nanos window() const noexcept { return window_; }
+  // The end of the current SYNC's window (kNever without one).
+  [[nodiscard]] Nanos window_end() const noexcept {
+    return window_ > 0 ? hal::add_saturating(sent_at_, window_) : hal::kNever;
+  }
   [[nodiscard]] PdoLayout layout() const noexcept { return layout_; }
   // Starts collecting the answers to SYNC `counter`, sent at `sent_at`.
   void begin(hal::SyncCounter counter, Nanos sent_at) noexcept;
@@ -62,6 +75,8 @@ class PdoCollector {
 
  private:
   PdoLayout layout_ = PdoLayout::kProject;
+  std::array<hal::Cia402Units, kDrives> units_{};
+  Nanos window_ = 0;
   bool active_ = false;
   hal::SyncCounter counter_{};
   Nanos sent_at_ = 0;

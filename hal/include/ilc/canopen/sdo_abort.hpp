@@ -19,6 +19,7 @@ enum class SdoAbort : std::uint32_t {
   kObjectDoesNotExist = 0x06020000,
   kNotMappable = 0x06040041,              // the object cannot be mapped to the PDO (or not with this length)
   kPdoLengthExceeded = 0x06040042,        // the number and length of the mapped objects exceed the PDO (64 bits)
+  kParameterIncompatible = 0x06040043,    // the value does not fit another parameter (a window longer than the cycle)
   kLengthMismatch = 0x06070010,           // data type does not match: length of the parameter differs
   kLengthTooHigh = 0x06070012,
   kLengthTooLow = 0x06070013,
@@ -43,6 +44,7 @@ enum class SdoAbort : std::uint32_t {
     case SdoAbort::kObjectDoesNotExist: return "object does not exist in the object dictionary";
     case SdoAbort::kNotMappable: return "object cannot be mapped to the PDO";
     case SdoAbort::kPdoLengthExceeded: return "the number and length of the objects to be mapped would exceed PDO length";
+    case SdoAbort::kParameterIncompatible: return "general parameter incompatibility reason";
     case SdoAbort::kLengthMismatch: return "data type does not match, length of service parameter does not match";
     case SdoAbort::kLengthTooHigh: return "data type does not match, length of service parameter too high";
     case SdoAbort::kLengthTooLow: return "data type does not match, length of service parameter too low";

@@ -3,7 +3,8 @@
 // gives, in its order (tests/canopen check that the two are equal). Each drive:
 // device type and identity checked, then 0x1017 = 50 ms, 0x1016:1 = master
 // 0x7F / 150 ms, 0x1400:5 = 60 ms, 0x6007 = 1 (fault), 0x6060 = 9, 0x60C2 =
-// 20 x 10^-3 s; the camera: device type, identity, 0x1017 = 50 ms.
+// 20 x 10^-3 s, 0x1019 = 240, 0x1006 = 20 ms, 0x1007 = 10 ms; the camera:
+// device type, identity, 0x1017 = 50 ms.
 #pragma once
 
 #include "ilc/canopen/boot_configuration.hpp"
@@ -29,6 +30,9 @@ namespace ilc::canopen {
     b.write(n, 0x6060, 0, 1, static_cast<std::uint32_t>(drive_od::kModeCyclicSynchronousVelocity));
     b.write(n, 0x60C2, 1, 1, static_cast<std::uint32_t>(d::kControlPeriod / hal::milliseconds(1)));
     b.write(n, 0x60C2, 2, 1, 0xFD);  // 10^-3 s (INTEGER8 -3)
+    b.write(n, 0x1019, 0, 1, drive_od::kSyncCounterOverflow);
+    b.write(n, 0x1006, 0, 4, static_cast<std::uint32_t>(d::kControlPeriod / hal::microseconds(1)));
+    b.write(n, 0x1007, 0, 4, static_cast<std::uint32_t>(d::kControlPeriod / hal::microseconds(1) / 2));
   }
   b.expect(d::kCameraNode, 0x1000, 0, 4, camera_od::kDeviceType);
   b.expect(d::kCameraNode, 0x1018, 1, 4, camera_od::kIdentity.vendor_id);

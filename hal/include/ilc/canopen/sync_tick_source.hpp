@@ -8,7 +8,9 @@
 //   Node:  void on_frame(const hal::ReceivedFrame&) noexcept
 //          void on_receive_status(hal::Status) noexcept      error frames, link down
 //          void on_malformed_sync() noexcept                 a SYNC that does not decode (e.g. DLC 0)
-//          void on_sync(hal::SyncCounter, Nanos at) noexcept the SYNC about to be returned as the tick
+//          void on_sync(hal::SyncCounter, Nanos at, Nanos now) noexcept
+//                                                            the SYNC about to be returned as the tick,
+//                                                            received at `at`, handled at `now`
 //          Nanos process(Nanos now) noexcept
 //   Clock: Nanos now() noexcept, bool sleep_until(Nanos) noexcept
 //
@@ -69,7 +71,7 @@ class SyncTickSource {
         counter_ = c.value();
         have_counter_ = true;
         ++ticks_;
-        node_.on_sync(counter_, rx.timestamp);
+        node_.on_sync(counter_, rx.timestamp, clock_.now());
         return t;
       }
       if (s == hal::Status::kWouldBlock || s == hal::Status::kTimeout) {

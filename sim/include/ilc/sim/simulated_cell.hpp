@@ -190,10 +190,13 @@ class SimulatedCell {
   // ---- the cell loop: hardware and update step, one cycle per SYNC -------
 
   // The SYNC the tick source is about to return as the tick (the cycle's
-  // read() then acts on it).
-  void on_sync(hal::SyncCounter counter, Nanos at) noexcept {
+  // read() then acts on it), received at `at` and handled at `now`: the
+  // cycle's TPDOs go out microseconds after `now`, and the drives judge by it
+  // whether they are still within their synchronous window (0x1007).
+  void on_sync(hal::SyncCounter counter, Nanos at, Nanos now) noexcept {
     sync_ = counter;
     sync_rx_ = at;
+    sync_handled_ = now;
   }
 
   loop::HardwareStatus read(Nanos, Nanos) noexcept {
@@ -238,7 +241,7 @@ class SimulatedCell {
     // Drives first: lower COB-IDs win arbitration on a real bus too.
     const std::array<double, kDrives> q = plant_.joints();
     const std::array<double, kDrives> qd = plant_.joint_velocities();
-    for (std::size_t j = 0; j < kDrives; ++j) drives_[j].send_feedback(sync_, q[j], qd[j], tx_);
+    for (std::size_t j = 0; j < kDrives; ++j) drives_[j].send_feedback(sync_, q[j], qd[j], sync_handled_, tx_);
     camera_.publish(plant_.features(), plant_.features_measured(), sync_, tx_);
     return loop::HardwareStatus::kOk;
   }
@@ -403,18 +406,17 @@ class SimulatedCell {
       controller_state_ = cs;
     }
   }
+  // Through the drives and the camera, so that their 0x1003 error history holds it too.
   void emcy_from_all(std::uint16_t code) noexcept {
-    auto send_from = [&](const canopen::NmtSlave& n) {
-      if (!n.emcy_allowed()) return;
+    for (canopen::DriveSlave& d : drives_) d.report_communication_error(code, tx_);
+    camera_.report_communication_error(code, tx_);
+    if (config_.world_node && world_.emcy_allowed()) {
       hal::Emcy e;
-      e.node = n.node();
+      e.node = world_.node();
       e.code = code;
       e.error_register = hal::dict::error_register::kCommunication;
       if (const auto f = hal::encode_emcy(e)) (void)tx_.send(f.value());
-    };
-    for (const canopen::DriveSlave& d : drives_) send_from(d.nmt());
-    send_from(camera_.nmt());
-    if (config_.world_node) send_from(world_);
+    }
   }
 
   Plant& plant_;
@@ -429,6 +431,7 @@ class SimulatedCell {
   std::array<double, kDrives> velocity_{};
   hal::SyncCounter sync_{};
   Nanos sync_rx_ = 0;
+  Nanos sync_handled_ = 0;
   hal::SyncCounter tracked_{};
   Nanos tracked_rx_ = 0;
   std::uint8_t setpoints_for_tracked_ = 0;

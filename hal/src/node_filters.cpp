@@ -4,8 +4,27 @@
 
 namespace ilc::hal {
 
-FilterList consumed_filters(NodeRole role, std::uint8_t node) {
-  FilterList list;
+namespace {
+// Adds filters until one does not fit and keeps that failure: a list that could
+// not take every filter is never handed out as if it were complete.
+class ListBuilder {
+ public:
+  void add(CanFilter f) {
+    if (status_ == Status::kOk) status_ = list_.add(f);
+  }
+  [[nodiscard]] Result<FilterList, Status> result() const {
+    if (status_ != Status::kOk) return status_;
+    return list_;
+  }
+
+ private:
+  FilterList list_;
+  Status status_ = Status::kOk;
+};
+}  // namespace
+
+Result<FilterList, Status> consumed_filters(NodeRole role, std::uint8_t node) {
+  ListBuilder list;
   switch (role) {
     case NodeRole::Drive:
       list.add(CanFilter::standard(dict::kCobNmt));
@@ -37,11 +56,11 @@ FilterList consumed_filters(NodeRole role, std::uint8_t node) {
       list.add(CanFilter::standard(dict::kCobSdoResponseBase, 0x780));  // 0x580..0x5FF: SDO responses
       break;
   }
-  return list;
+  return list.result();
 }
 
-FilterList cell_filters(bool world_node) {
-  FilterList list;
+Result<FilterList, Status> cell_filters(bool world_node) {
+  ListBuilder list;
   list.add(CanFilter::standard(dict::kCobNmt));
   list.add(CanFilter::standard(dict::kCobSync));
   list.add(CanFilter::standard(dict::heartbeat_cob(dict::kMasterNode)));
@@ -51,7 +70,7 @@ FilterList cell_filters(bool world_node) {
   list.add(CanFilter::standard(dict::kCobSdoRequestBase, 0x7F8));
   list.add(CanFilter::standard(dict::cob_id(dict::kCobSdoRequestBase, dict::kCameraNode)));
   if (world_node) list.add(CanFilter::standard(dict::kCobTrialControl));
-  return list;
+  return list.result();
 }
 
 }  // namespace ilc::hal

@@ -1,6 +1,7 @@
 #include "ilc/sim/cell_thread.hpp"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "ilc/hal/clock.hpp"
 #include "ilc/hal/node_filters.hpp"
@@ -24,7 +25,9 @@ bool CellThread::SteadyClock::sleep_until(Nanos t) noexcept {
 CellThread::CellThread(std::shared_ptr<hal::LoopbackMedium> medium, const WorldConfig& world_config,
                        const SimulatedCellConfig& config)
     : bus_(std::move(medium), "sim"), world_(world_config), plant_(world_) {
-  (void)bus_.set_filters(hal::cell_filters(config.world_node).view());
+  const auto filters = hal::cell_filters(config.world_node);
+  if (!filters || bus_.set_filters(filters.value().view()) != hal::Status::kOk)
+    throw std::logic_error("cell thread: filters rejected");
   loop_ = std::make_unique<Loop>(plant_, bus_, clock_, config, loop::seconds(3600), &stop_);
   ring_ = std::make_unique<Records>();
   thread_ = std::thread([this] { (void)loop_->run_until_stopped(*ring_); });

@@ -70,9 +70,10 @@ InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptio
       master_(bus_, options_.master),
       hardware_(master_, clock_, image_, options_.cell),
       trigger_(clock_) {
-  const hal::FilterList master = hal::consumed_filters(hal::NodeRole::Master);
-  if (master_bus_.set_filters(master.view()) != hal::Status::kOk ||
-      cell_bus_.set_filters(hal::cell_filters(options_.world_node).view()) != hal::Status::kOk)
+  const auto master = hal::consumed_filters(hal::NodeRole::Master);
+  const auto cell = hal::cell_filters(options_.world_node);
+  if (!master || !cell || master_bus_.set_filters(master.value().view()) != hal::Status::kOk ||
+      cell_bus_.set_filters(cell.value().view()) != hal::Status::kOk)
     throw std::logic_error("in-process cell: filters rejected");
   if (options_.log != nullptr) {
     tap_.emplace(medium_, "tap", tap_options());

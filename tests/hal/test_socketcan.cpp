@@ -283,7 +283,9 @@ TEST_F(SocketCan, MtuChangeWhileDownIsPickedUp) {
 TEST_F(SocketCan, KernelFiltersDeliverOnlyMatchingIds) {
   SocketCanBus tx(options(kIface));
   SocketCanOptions drive_opts = options(kIface);
-  const FilterList drive3 = consumed_filters(NodeRole::Drive, 3);
+  const auto filters = consumed_filters(NodeRole::Drive, 3);
+  ASSERT_TRUE(filters.ok());
+  const FilterList& drive3 = filters.value();
   drive_opts.filters.assign(drive3.view().begin(), drive3.view().end());
   SocketCanBus drive(drive_opts);
   SocketCanBus all(options(kIface));

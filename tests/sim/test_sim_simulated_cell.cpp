@@ -54,7 +54,9 @@ class Cell : public ::testing::Test {
         world_(ilc::sim::WorldConfig{}),
         plant_(world_),
         loop_(plant_, node_bus_, clock_, options, 0) {
-    EXPECT_EQ(node_bus_.set_filters(hal::cell_filters(options.world_node).view()), hal::Status::kOk);
+    const auto filters = hal::cell_filters(options.world_node);
+    EXPECT_TRUE(filters.ok());
+    EXPECT_EQ(node_bus_.set_filters(filters.value().view()), hal::Status::kOk);
   }
   const Loop::Cell& nodes() const { return loop_.cell(); }
 

@@ -132,7 +132,9 @@ int main(int argc, char** argv) {
     ilc::sim::WorldPlant plant(world);
     hal::SocketCanOptions bo;
     bo.interface = iface;
-    const hal::FilterList filters = hal::cell_filters(so.world_node);
+    const auto cell_filters = hal::cell_filters(so.world_node);
+    if (!cell_filters) return fail("the cell's CAN filters: " + std::string(hal::to_string(cell_filters.status())), 3);
+    const hal::FilterList& filters = cell_filters.value();
     bo.filters.assign(filters.view().begin(), filters.view().end());
     hal::SocketCanBus socket_bus(bo);
     if (const hal::Status s = socket_bus.open(); s != hal::Status::kOk) {

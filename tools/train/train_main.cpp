@@ -240,7 +240,10 @@ int main(int argc, char** argv) {
     if (record_path.empty()) runner.prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
-    const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
+    const auto master_filters = hal::consumed_filters(hal::NodeRole::Master);
+    if (!master_filters)
+      return fail("the master's CAN filters: " + std::string(hal::to_string(master_filters.status())), 3);
+    const hal::FilterList& filters = master_filters.value();
     std::optional<hal::SocketCanBus> socket_bus;
     std::shared_ptr<hal::LoopbackMedium> medium;
     std::optional<hal::LoopbackBus> loop_bus;
@@ -249,7 +252,8 @@ int main(int argc, char** argv) {
     if (loopback) {
       medium = hal::LoopbackMedium::create();
       loop_bus.emplace(medium, "master");
-      (void)loop_bus->set_filters(filters.view());
+      if (const hal::Status s = loop_bus->set_filters(filters.view()); s != hal::Status::kOk)
+        return fail("the loopback bus refused the master's filters: " + std::string(hal::to_string(s)), 3);
       ilc::sim::SimulatedCellConfig so;
       so.world_node = world_node;
       cell_thread = std::make_unique<ilc::sim::CellThread>(medium, ie::world_config_for(cfg), so);

@@ -8,6 +8,8 @@
 #include <span>
 
 #include "ilc/hal/can_filter.hpp"
+#include "ilc/hal/result.hpp"
+#include "ilc/hal/status.hpp"
 
 namespace ilc::hal {
 
@@ -15,11 +17,16 @@ enum class NodeRole : std::uint8_t { Drive, Camera, World, Master };
 
 // Fixed-capacity list (no allocation).
 struct FilterList {
-  std::array<CanFilter, 16> items{};
+  static constexpr std::size_t kCapacity = 16;
+  std::array<CanFilter, kCapacity> items{};
   std::size_t count = 0;
   [[nodiscard]] std::span<const CanFilter> view() const { return {items.data(), count}; }
-  void add(CanFilter f) {
-    if (count < items.size()) items[count++] = f;
+  // Appends `f`; kInvalidArgument, and the list unchanged, when it is full (a
+  // node would otherwise lose some of its traffic without anybody knowing).
+  [[nodiscard]] Status add(CanFilter f) {
+    if (count >= items.size()) return Status::kInvalidArgument;
+    items[count++] = f;
+    return Status::kOk;
   }
 };
 
@@ -29,12 +36,13 @@ struct FilterList {
 // Master:   drive TPDO1s, camera TPDO1..4 (and the FD frame), trial status, every
 //           heartbeat (0x700-0x77F), every EMCY (0x081-0x0FF) and every SDO
 //           response (0x580-0x5FF).
-// `node` is only used for Drive.
-[[nodiscard]] FilterList consumed_filters(NodeRole role, std::uint8_t node = 0);
+// `node` is only used for Drive. kInvalidArgument if the list cannot hold them
+// (a programming error here, reported rather than hidden).
+[[nodiscard]] Result<FilterList, Status> consumed_filters(NodeRole role, std::uint8_t node = 0);
 
 // What a process that runs the whole simulated cell (drives 1..6, the camera
 // and, with world_node, the world node) on one socket consumes: NMT, SYNC, the
 // master heartbeat, the six drive RPDOs, the SDO requests of the drives and the camera and trial control.
-[[nodiscard]] FilterList cell_filters(bool world_node);
+[[nodiscard]] Result<FilterList, Status> cell_filters(bool world_node);
 
 }  // namespace ilc::hal

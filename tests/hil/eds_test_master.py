@@ -17,10 +17,16 @@ It reads the drive's EDS with configparser and then, on the bus (python-can):
   5. NMT start, then the CiA 402 enable sequence through the RPDO, one command a
      SYNC: shutdown (6), switch on (7), enable operation (15), each checked in the
      statusword of TPDO1 (CiA 402 state patterns);
-  6. velocity set-points: RPDO before each SYNC, the drive's velocity actual
-     (TPDO2) equal to the set-point from the next SYNC on, its position rising by
-     velocity x period per SYNC; then halt (bit 8): velocity 0;
-  7. NMT enter pre-operational.
+  6. velocity set-points in the units the EDS names for 0x60FF and 0x6064: RPDO
+     before each SYNC, the drive's velocity actual (TPDO2) equal to the
+     set-point from the next SYNC on, its position rising by velocity x period
+     per SYNC; then halt (bit 8): velocity 0;
+  7. quick stop by the option code the EDS lists (0x605A = 5: slow down on the
+     profile deceleration 0x6084 and stay in Quick stop active): the velocity
+     actual falls by 0x6084 x the interpolation period 0x60C2 per SYNC to 0,
+     statusword Quick stop active; enable operation leads back; the error
+     history 0x1003 is empty (no EMCY was sent);
+  8. NMT enter pre-operational.
 Prints a line per step; exits 0 when every check held, 1 otherwise.
 """
 import argparse
@@ -78,6 +84,14 @@ class Eds:
             rest = text[len("$NODEID"):].lstrip("+").strip()
             return self.node + (int(rest, 0) if rest else 0)
         return int(text, 0)
+
+    def unit(self, index, sub):
+        """The unit the EDS's ParameterName gives in parentheses, e.g. (1e-6 rad/s) -> (1e-6, 'rad/s')."""
+        name = self.section(index, sub)["ParameterName"]
+        if "(" not in name or not name.endswith(")"):
+            raise Failed(f"0x{index:04X}:{sub} '{name}' names no unit")
+        scale, _, what = name[name.rindex("(") + 1:-1].partition(" ")
+        return float(scale), what
 
     def mapping_entry(self, index, sub, direction):
         s = self.section(index, sub)
@@ -244,7 +258,12 @@ def main():
             status, _, _ = m.cycle(cw, 0, tpdo1, tpdo2)
             check(status & mask == pattern, f"controlword 0x{cw:04X} -> statusword 0x{status:04X}: {state}")
 
-        v = 500_000  # 0.5 rad/s in the EDS's units (1e-6 rad/s)
+        v_unit, v_what = eds.unit(0x60FF, 0)
+        p_unit, p_what = eds.unit(0x6064, 0)
+        check(v_what == "rad/s" and p_what == "rad" and eds.unit(0x606C, 0) == (v_unit, v_what),
+              f"units from the EDS: 0x60FF / 0x606C {v_unit:g} {v_what}, 0x6064 {p_unit:g} {p_what}")
+        v = round(0.5 / v_unit)  # 0.5 rad/s
+        step = round(0.5 * 0.020 / p_unit)  # the position per 20 ms period
         _, p0, _ = m.cycle(0x0F, v, tpdo1, tpdo2)
         positions, velocities = [], []
         for _ in range(5):
@@ -253,10 +272,36 @@ def main():
             velocities.append(va)
         check(all(va == v for va in velocities), f"velocity actual {velocities} = the set-point from the next SYNC on")
         steps = [b - a for a, b in zip([p0] + positions, positions)]
-        check(all(abs(s - 10_000) <= 1 for s in steps), f"position steps {steps} = 0.5 rad/s x 20 ms (1e-6 rad, +-1 LSB of rounding)")
+        check(all(abs(s - step) <= 1 for s in steps), f"position steps {steps} = 0.5 rad/s x 20 ms (+-1 count of rounding)")
         m.cycle(0x010F, v, tpdo1, tpdo2)
         status, _, va = m.cycle(0x010F, v, tpdo1, tpdo2)
         check(va == 0 and status & 0x6F == 0x27, f"halt (bit 8): velocity {va}, still Operation enabled")
+
+        # Quick stop by 0x605A = 5 (CiA 402: slow down on the slow down ramp, stay in Quick stop active).
+        a_unit, a_what = eds.unit(0x6084, 0)
+        check(a_what == "rad/s^2" and eds.default(0x605A, 0) in range(0, 9), f"0x6084 in {a_unit:g} {a_what}")
+        qs = eds.section(0x605A, 0)
+        check(int(qs["LowLimit"], 0) <= 5 <= int(qs["HighLimit"], 0), "0x605A = 5 lies in the EDS's limits")
+        m.download(0x605A, 0, 5)
+        m.download(0x6084, 0, round(5.0 / a_unit))  # 5 rad/s^2
+        period = m.upload_int(0x60C2, 1) * 10.0 ** m.upload_int(0x60C2, 2)
+        decrement = round(5.0 * period / v_unit)
+        m.cycle(0x0F, v, tpdo1, tpdo2)
+        _, _, va = m.cycle(0x0F, v, tpdo1, tpdo2)
+        check(va == v, f"moving again at {va}")
+        ramp, states = [], []
+        for _ in range(round(v / decrement) + 1):
+            status, _, va = m.cycle(0x0002, v, tpdo1, tpdo2)  # quick stop (x01x), held
+            ramp.append(va)
+            states.append(status & 0x6F)
+        want = [max(0, v - k * decrement) for k in range(1, len(ramp) + 1)]
+        check(all(abs(a - b) <= 1 for a, b in zip(ramp, want)),
+              f"quick stop ramp {ramp}: {decrement} per {period * 1000:g} ms period (0x6084 x 0x60C2)")
+        check(all(st == 0x07 for st in states), f"statusword state bits {[hex(x) for x in states]}: Quick stop active")
+        m.cycle(0x0F, 0, tpdo1, tpdo2)
+        status, _, _ = m.cycle(0x0F, 0, tpdo1, tpdo2)
+        check(status & 0x6F == 0x27, f"enable operation from Quick stop active (option 5): statusword 0x{status:04X}")
+        check(m.upload_int(0x1003, 0) == 0, "0x1003 pre-defined error field: no error signalled")
         m.nmt(128)
         print(f"test master: drive {args.node} brought up from the EDS, remapped, enabled and run in mode 9")
         return 0

@@ -2,7 +2,8 @@
 # HIL test: the independent test master (eds_test_master.py: python-can and the
 # EDS file, CiA 301/402 only) brings up drive 1 of ilc-sim on a real vcan0 (the
 # host's, or the QEMU VM's via tools/with-vcan): identity, remap, mode 9, the
-# CiA 402 enable sequence, synchronous velocity set-points. Then, on the host,
+# CiA 402 enable sequence, synchronous velocity set-points, a quick stop by
+# 0x605A. Then, on the host,
 # candump's capture must show the SDO exchange and the standard PDOs: RPDO1
 # 0x201 as controlword + target velocity (6 bytes: 06 00, 07 00, 0F 00 ...),
 # TPDO1 0x181 as statusword + position (6 bytes), TPDO2 0x281 (4 bytes).
@@ -58,6 +59,9 @@ need "RPDO1 with switch on (0x0007)" ' 201#0700[0-9A-F]{8}$'
 need "RPDO1 with enable operation (0x000F) and 0.5 rad/s" ' 201#0F0020A10700$'
 need "TPDO1: statusword Operation enabled (0x0237) + position" ' 181#3702[0-9A-F]{8}$'
 need "TPDO2: velocity actual 0.5 rad/s" ' 281#20A10700$'
+need "quick stop option code 5 written" ' 601#2B5A600005000000$'
+need "RPDO1 with quick stop (0x0002)" ' 201#0200[0-9A-F]{8}$'
+need "TPDO1: statusword Quick stop active (0x0217)" ' 181#1702[0-9A-F]{8}$'
 # After the remap no RPDO1 of the project layout (6 bytes, control byte 0x01 enable) and no 8-byte TPDO1.
 after=$(awk '/ 601#2F001600/ { seen = 1 } seen' "$work/vcan.log")
 if grep -Eq ' 181#[0-9A-F]{16}$' <<<"$after"; then echo "FAIL: an 8-byte (project layout) TPDO1 after the remap"; fails=$((fails + 1)); fi

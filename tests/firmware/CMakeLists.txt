@@ -10,8 +10,9 @@
 #   firmware_no_heap_symbols   nm: no malloc/free/_sbrk/operator new/delete/__cxa_* in the images
 #                              (and the same check flags a heap-using probe object); the
 #                              experiment images contain the CANopen master, the drive slave, the
-#                              codecs, the cycle executor and the SDO client and server (the
-#                              master configures the in-image cell over SDO at bring-up)
+#                              codecs, the cycle executor and the SDO client, its request queue
+#                              and the server (the master configures the in-image cell over SDO
+#                              at bring-up)
 #   firmware_heap_link_guard   linking a heap-using probe with the firmware options fails
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
@@ -79,7 +80,8 @@ add_test(NAME firmware_no_heap_symbols
           --experiment-elf "${fw_build}/ilc_firmware_small.elf" --experiment-elf "${fw_build}/ilc_firmware_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
           --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
-          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request")
+          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request"
+          --require "^ilc::canopen::SdoRequestQueue::submit")
 
 add_test(NAME firmware_heap_link_guard
   COMMAND Python3::Interpreter "${here}/check_heap_link_guard.py"
@@ -135,7 +137,8 @@ add_test(NAME firmware_m7_no_heap_symbols
           --experiment-elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
           --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
-          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request")
+          --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request"
+          --require "^ilc::canopen::SdoRequestQueue::submit")
 
 add_test(NAME firmware_m7_stack_and_size
   COMMAND Python3::Interpreter "${here}/check_stack_and_size.py" --runner "${fw_runner}" --machine mps2-an500

@@ -466,10 +466,16 @@ TEST(MessageId, IdentifiesEveryDictionaryMessage) {
   EXPECT_EQ(identify(CanFrame::fd(0x181, {}).value()).kind, MessageKind::Unknown);
 }
 
+namespace {
+// A role's list, which must have been built whole.
+FilterList built(const Result<FilterList, Status>& r) {
+  EXPECT_TRUE(r.ok()) << to_string(r.status());
+  return r.value_or(FilterList{});
+}
+}  // namespace
+
 TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
-  const auto drive3_list = consumed_filters(NodeRole::Drive, 3);
-  ASSERT_TRUE(drive3_list.ok());
-  const FilterList& drive3 = drive3_list.value();
+  const FilterList drive3 = built(consumed_filters(NodeRole::Drive, 3));
   EXPECT_TRUE(passes_filters(drive3.view(), encode_drive_setpoint(3, {}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_setpoint(4, {}).value()));
   EXPECT_TRUE(passes_filters(drive3.view(), encode_sync(sc(1))));
@@ -481,9 +487,7 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(drive3.view(), CanFrame::classic(0x603, sdo).value())) << "its SDO requests";
   EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x604, sdo).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x583, sdo).value()));
-  const auto master_list = consumed_filters(NodeRole::Master);
-  ASSERT_TRUE(master_list.ok());
-  const FilterList& master = master_list.value();
+  const FilterList master = built(consumed_filters(NodeRole::Master));
   for (std::uint8_t n = 1; n <= 6; ++n) EXPECT_TRUE(passes_filters(master.view(), encode_drive_feedback(n, {}).value()));
   for (std::size_t p = 0; p < 4; ++p) EXPECT_TRUE(passes_filters(master.view(), encode_camera_point(p, {}, sc(1)).value()));
   EXPECT_TRUE(passes_filters(master.view(), encode_camera_features_fd({}).value()));
@@ -495,20 +499,14 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x583, sdo).value())) << "SDO responses";
   EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x590, sdo).value()));
   EXPECT_FALSE(passes_filters(master.view(), CanFrame::classic(0x603, sdo).value()));
-  const auto world_list = consumed_filters(NodeRole::World);
-  ASSERT_TRUE(world_list.ok());
-  const FilterList& world = world_list.value();
+  const FilterList world = built(consumed_filters(NodeRole::World));
   EXPECT_TRUE(passes_filters(world.view(), encode_trial_control({}).value()));
   EXPECT_FALSE(passes_filters(world.view(), encode_trial_status({}).value()));
-  const auto camera_list = consumed_filters(NodeRole::Camera);
-  ASSERT_TRUE(camera_list.ok());
-  const FilterList& camera = camera_list.value();
+  const FilterList camera = built(consumed_filters(NodeRole::Camera));
   EXPECT_TRUE(passes_filters(camera.view(), encode_sync(sc(3))));
   EXPECT_FALSE(passes_filters(camera.view(), encode_camera_point(0, {}, sc(1)).value()));
   EXPECT_TRUE(passes_filters(camera.view(), CanFrame::classic(0x610, sdo).value()));
-  const auto cell_list = cell_filters(false);
-  ASSERT_TRUE(cell_list.ok());
-  const FilterList& cell = cell_list.value();
+  const FilterList cell = built(cell_filters(false));
   for (std::uint32_t id : {0x601U, 0x606U, 0x610U}) EXPECT_TRUE(passes_filters(cell.view(), CanFrame::classic(id, sdo).value()));
   EXPECT_FALSE(passes_filters(cell.view(), CanFrame::classic(0x611, sdo).value())) << "no world node SDO";
 }
@@ -522,8 +520,8 @@ TEST(NodeFilters, AFullListRefusesAFilterAndKeepsWhatItHad) {
   EXPECT_EQ(list.view().back(), CanFilter::standard(0x10F)) << "the list is unchanged";
   EXPECT_FALSE(passes_filters(list.view(), CanFrame::classic(0x200, {}).value()));
   // The roles' lists fit with room to spare (a change that outgrows the list fails here first).
-  EXPECT_LT(consumed_filters(NodeRole::Master).value().count, FilterList::kCapacity);
-  EXPECT_LT(cell_filters(true).value().count, FilterList::kCapacity);
+  EXPECT_LT(built(consumed_filters(NodeRole::Master)).count, FilterList::kCapacity);
+  EXPECT_LT(built(cell_filters(true)).count, FilterList::kCapacity);
 }
 
 // The standard CiA 402 layout (cia402_pdo_codec.hpp): controlword + target velocity, statusword + position.

@@ -5,6 +5,9 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
+# Every test here is the CANopen layer's. (Given to the directory: gtest_discover_tests
+# flattens a list-valued LABELS property, so "canopen;cell" there gave only "canopen".)
+set_property(DIRECTORY PROPERTY LABELS canopen)
 
 add_executable(test_canopen_nodes test_canopen_nodes.cpp)
 target_link_libraries(test_canopen_nodes PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
@@ -38,14 +41,14 @@ gtest_discover_tests(test_cell_file TEST_PREFIX "canopen." PROPERTIES LABELS "ca
 add_executable(test_canopen_cell test_canopen_cell.cpp test_log_check.cpp)
 target_link_libraries(test_canopen_cell PRIVATE ilc_experiment ilc::timing GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_canopen_cell TEST_PREFIX "canopen." PROPERTIES LABELS "canopen;cell" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_canopen_cell TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
 
 # No operator new / malloc across the master path: master, slaves, codecs,
 # co-simulation and the controller in the cycle executor.
 ilc_no_heap_test(test_canopen_no_heap test_canopen_no_heap.cpp)
 target_link_libraries(test_canopen_no_heap PRIVATE ilc_experiment)
 target_compile_definitions(test_canopen_no_heap PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_canopen_no_heap TEST_PREFIX "canopen." PROPERTIES LABELS "canopen;cell" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_canopen_no_heap TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
 
 # Every portable ilc/canopen header compiles alone for a Cortex-M4F (warnings as errors), and
 # the master with the simulated cell over the in-image bus references no heap, exception or

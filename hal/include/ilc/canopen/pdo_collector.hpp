@@ -47,9 +47,10 @@ class PdoCollector {
   // The synchronous window after the SYNC (0: until end()).
   void set_window(Nanos window) noexcept { window_ = window; }
   [[nodiscard]] Nanos window() const noexcept { return window_; }
-  // The end of the current SYNC's window (kNever without one).
+  // The end of the current SYNC's window for the drives' TPDOs (kNever without
+  // one, and in the project layout, whose counter needs none).
   [[nodiscard]] Nanos window_end() const noexcept {
-    return window_ > 0 ? hal::add_saturating(sent_at_, window_) : hal::kNever;
+    return window_ > 0 && layout_ == PdoLayout::kStandard ? hal::add_saturating(sent_at_, window_) : hal::kNever;
   }
   [[nodiscard]] PdoLayout layout() const noexcept { return layout_; }
   // Starts collecting the answers to SYNC `counter`, sent at `sent_at`.

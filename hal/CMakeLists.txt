@@ -17,6 +17,7 @@ set(ILC_HAL_SOURCES
   src/emcy_codec.cpp
   src/drive_setpoint_codec.cpp
   src/drive_feedback_codec.cpp
+  src/cia402_pdo_codec.cpp
   src/camera_codec.cpp
   src/camera_feature_assembler.cpp
   src/trial_codec.cpp
@@ -26,7 +27,11 @@ set(ILC_HAL_SOURCES
   src/canopen/pdo_collector.cpp
   src/canopen/master.cpp
   src/canopen/drive_slave.cpp
-  src/canopen/camera_slave.cpp)
+  src/canopen/camera_slave.cpp
+  src/canopen/sdo_server.cpp
+  src/canopen/sdo_client.cpp
+  src/canopen/sdo_request_queue.cpp
+  src/canopen/pdo_channel.cpp)
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(ILC_HAL_HOSTED OFF)
 else()
@@ -38,6 +43,7 @@ else()
     src/candump_reader.cpp
     src/canopen/describe.cpp
     src/canopen/log_check.cpp
+    src/canopen/cell_file.cpp
     src/logging_bus.cpp)
 endif()
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

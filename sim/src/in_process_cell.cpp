@@ -21,7 +21,11 @@ hal::LoopbackBusOptions tap_options() {
 }
 
 InProcessCellOptions agreed(InProcessCellOptions o) {
-  o.master = canopen::MasterConfig::cell(o.world_node);
+  // The slave list follows world_node; the rest of the master's configuration
+  // (timeouts, the boot configuration) is the caller's.
+  const canopen::MasterConfig cell = canopen::MasterConfig::cell(o.world_node);
+  o.master.slaves = cell.slaves;
+  o.master.slave_count = cell.slave_count;
   o.cell.world_node = o.world_node;
   o.slaves.world_node = o.world_node;
   return o;
@@ -66,9 +70,10 @@ InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptio
       master_(bus_, options_.master),
       hardware_(master_, clock_, image_, options_.cell),
       trigger_(clock_) {
-  const hal::FilterList master = hal::consumed_filters(hal::NodeRole::Master);
-  if (master_bus_.set_filters(master.view()) != hal::Status::kOk ||
-      cell_bus_.set_filters(hal::cell_filters(options_.world_node).view()) != hal::Status::kOk)
+  const auto master = hal::consumed_filters(hal::NodeRole::Master);
+  const auto cell = hal::cell_filters(options_.world_node);
+  if (!master || !cell || master_bus_.set_filters(master.value().view()) != hal::Status::kOk ||
+      cell_bus_.set_filters(cell.value().view()) != hal::Status::kOk)
     throw std::logic_error("in-process cell: filters rejected");
   if (options_.log != nullptr) {
     tap_.emplace(medium_, "tap", tap_options());

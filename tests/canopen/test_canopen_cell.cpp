@@ -15,8 +15,11 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/describe.hpp"
+#include "ilc/canopen/log_check.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
@@ -448,4 +451,232 @@ TEST(CanopenCell, AStallOfTheMasterIsNotMistakenForLostNodes) {
   EXPECT_NE(co::describe(master.fault()).find("world: heartbeat lost"), std::string::npos) << co::describe(master.fault());
   hw.shut_down();
   sim.stop();
+}
+
+// ------------------------------------------------------------------ boot configuration over SDO
+
+namespace {
+
+// The master configuration of hal/cells/ilc-sim.cell, for a cell with or without the world node.
+co::MasterConfig cell_file_master(bool world_node) {
+  const co::CellFile f = co::load_cell_file(ILC_SOURCE_DIR "/hal/cells/ilc-sim.cell", world_node);
+  EXPECT_TRUE(f.ok()) << f.error;
+  return f.master;
+}
+
+}  // namespace
+
+TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
+  const ie::ExperimentConfig cfg = config("improved.conf", 3);
+  const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+  ilc::sim::World reference(wc);
+  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);
+  // Two values other than the nodes' own defaults, to see they arrive.
+  ASSERT_TRUE(o.master.boot.write(2, 0x6007, 0, 2, 3));
+  ASSERT_TRUE(o.master.boot.write(dict::kCameraNode, 0x1017, 0, 2, 40));
+  std::FILE* log = std::tmpfile();
+  o.log = log;
+  ilc::sim::InProcessCell cell(wc, o);
+  ASSERT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
+  EXPECT_EQ(cell.master().counters().boot_steps, o.master.boot.count);
+  EXPECT_EQ(cell.slaves().drive(1).config().abort_connection, 3);
+  EXPECT_EQ(cell.slaves().drive(0).config().abort_connection, 1);
+  EXPECT_EQ(cell.master().config().layout, co::PdoLayout::kStandard);
+  EXPECT_EQ(cell.slaves().camera().nmt().heartbeat_period(), hal::milliseconds(40));
+  EXPECT_FALSE(cell.master().fault().any()) << co::describe(cell.master().fault());
+  const ie::MethodRun with_boot = ie::run_in_process(runner, "ilc", cell);
+
+  ilc::sim::InProcessCellOptions plain;
+  plain.world_node = false;
+  ilc::sim::InProcessCell reference_cell(wc, plain);
+  ASSERT_TRUE(reference_cell.bring_up());
+  expect_same_runs(with_boot, ie::run_in_process(runner, "ilc", reference_cell));
+
+  // The SDO exchange is in the log, before the NMT start, and checks clean.
+  cell.shut_down();
+  ASSERT_TRUE(cell.finish_log());
+  std::fflush(log);
+  std::rewind(log);
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, log)) > 0;) text.append(buf, n);
+  std::fclose(log);
+  const auto first_sdo = text.find(" 601#40001000");  // the upload of drive 1's device type
+  const auto remap = text.find(" 601#2F00160000");   // RPDO1's mapping count set to 0
+  const auto start = text.find(" 000#0100");         // NMT start, all nodes
+  const auto enable = text.find(" 601#2B4060000F00");  // controlword: enable operation, over SDO
+  ASSERT_NE(first_sdo, std::string::npos);
+  ASSERT_NE(remap, std::string::npos);
+  ASSERT_NE(start, std::string::npos);
+  ASSERT_NE(enable, std::string::npos);
+  EXPECT_LT(first_sdo, remap);
+  EXPECT_LT(remap, start);
+  EXPECT_LT(start, enable) << "the CiA 402 enable sequence comes after the NMT start";
+  // One transfer per node at a time, the nodes in parallel: drive 6's first request goes out before
+  // drive 1's remapping, and the enable sequences of the six drives overlap as well.
+  const auto drive6 = text.find(" 606#40001000");
+  ASSERT_NE(drive6, std::string::npos);
+  EXPECT_LT(drive6, remap);
+  EXPECT_LT(text.find(" 606#2B4060000000", start), text.find(" 601#2B4060000F00", start));
+  EXPECT_EQ(cell.master().sdo().counters().most_in_parallel, 7U) << "six drives and the camera";
+  EXPECT_EQ(cell.master().sdo().held(), 0U);
+  // Every drive PDO on the bus is the standard layout's (6 bytes, no counter): the check decodes them so.
+  std::istringstream in(text);
+  co::LogCheckOptions lo;
+  lo.world_node = false;
+  lo.standard_layout = true;
+  const co::LogCheckReport r = co::check_log(in, lo);
+  EXPECT_EQ(r.problem_count, 0U) << r.summary();
+  EXPECT_GT(r.sdo, 2 * o.master.boot.count) << "a request and a response per boot step, then the enable sequences";
+}
+
+TEST(CanopenCell, ABootCheckFailsTheBringUpNamingTheNodeAndTheObject) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.expect(4, 0x1000, 0, 4, 0x00020193));
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().network_state(), co::NetworkState::kFailed);
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kBootCheckFailed);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 4: 0x1000:0 is 0x00020192, the cell file expects 0x00020193 (another device at this node id?)");
+  EXPECT_FALSE(cell.slaves().all_operational()) << "nothing is started";
+}
+
+TEST(CanopenCell, AnSdoAbortFailsTheBringUpWithTheSlavesReason) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.write(5, 0x6060, 0, 1, 3));  // profile velocity: not supported
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kSdoAborted);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 5: SDO to 0x6060:0 failed: the slave aborted with 0x06090030 (invalid value for parameter)");
+}
+
+TEST(CanopenCell, ASilentSdoServerTimesOutAfterEveryAttempt) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ilc::sim::InProcessCell cell(ilc::sim::WorldConfig{}, o);
+  cell.medium().set_faults(drop_all(0x583));  // drive 3's SDO responses
+  EXPECT_FALSE(cell.bring_up());
+  EXPECT_EQ(cell.master().fault().code, co::FaultCode::kSdoAborted);
+  EXPECT_EQ(co::describe(cell.master().fault()),
+            "drive 3: SDO to 0x1000:0 failed: the master aborted with 0x05040000 (SDO protocol timed out)");
+  EXPECT_EQ(cell.master().counters().ack_retries, static_cast<std::uint64_t>(o.master.ack_attempts - 1));
+  EXPECT_EQ(cell.master().counters().boot_steps, 5U * 25U + 4U)
+      << "the other drives (25 steps each) and the camera (4) were configured meanwhile, in parallel";
+}
+
+TEST(CanopenCell, ARebootedNodeIsConfiguredAgainBeforeItsStart) {
+  ilc::sim::InProcessCellOptions o;
+  o.master = cell_file_master(true);
+  ASSERT_TRUE(o.master.boot.write(2, 0x6007, 0, 2, 3));
+  UpCell c(o);
+  ASSERT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
+  const std::uint64_t steps = c.master().counters().boot_steps;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  hal::LoopbackBus intruder(c.cell.shared_medium(), "tool");
+  ASSERT_EQ(intruder.send(hal::encode_nmt({dict::NmtCommand::ResetNode, 2}).value()), hal::Status::kOk);
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  (void)c.cell.clock().sleep_until(c.cell.clock().now());
+  EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 1) << "the reset restored the power-on value";
+  c.hw().idle_for(hal::milliseconds(20));  // within the other drives' RPDO timeout
+  EXPECT_EQ(c.master().counters().nodes_reconfigured, 1U);
+  // Before the trial the enable sequence of the six drives (6 x 6 steps); after the reboot drive 2's 25
+  // steps of the file and the extra one, then its own enable sequence (6): it is Switch on disabled.
+  EXPECT_EQ(c.master().counters().boot_steps, steps + 36U + 26U + 6U);
+  EXPECT_EQ(c.cell.slaves().drive(1).config().abort_connection, 3);
+  EXPECT_TRUE(c.cell.slaves().drive(1).enabled()) << "enabled again through its controlword";
+  EXPECT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  EXPECT_TRUE(c.cell.slaves().all_operational());
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kNodeRebooted);
+}
+
+TEST(CanopenCell, AFullSdoQueueFailsTheEnableSequenceNamingTheDriveAndTheOwnersRequestsAreKept) {
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);
+  UpCell c(o);
+  // The owner's own requests (to the camera, one at a time) hold every slot of the queue.
+  std::vector<co::SdoRequestQueue::Ticket> held;
+  const hal::Nanos now = c.cell.clock().now();
+  for (std::size_t i = 0; i < co::SdoRequestQueue::kCapacity; ++i) {
+    co::SdoRequestQueue::Ticket t = 0;
+    ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(dict::kCameraNode, 0x1018, 2), now, t), co::SdoQueueStatus::kOk);
+    held.push_back(t);
+  }
+  co::SdoRequestQueue::Ticket extra = 0;
+  EXPECT_EQ(c.master().submit_sdo(co::SdoRequest::read(1, 0x1000, 0), now, extra), co::SdoQueueStatus::kFull);
+  EXPECT_EQ(c.hw().begin_return_move(), HardwareStatus::kError) << "the enable sequence cannot be queued";
+  EXPECT_EQ(c.master().fault().code, co::FaultCode::kSdoQueueFull);
+  EXPECT_EQ(c.fault(), "drive 1: SDO to 0x6040:0 not sent: the master's SDO queue is full (requests submitted and not "
+                       "released)");
+  c.hw().idle_for(hal::milliseconds(1));
+  for (const auto t : held) {
+    ASSERT_EQ(c.master().sdo().state(t), co::SdoTransferState::kDone) << "every request of the owner was carried out";
+    EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned32, c.master().sdo().result(t).data()), 2);  // product code
+    c.master().release_sdo(t);
+  }
+  c.master().clear_fault();
+  EXPECT_EQ(c.hw().begin_return_move(), HardwareStatus::kOk) << c.fault();
+  EXPECT_TRUE(c.cell.slaves().drive(0).enabled());
+}
+
+TEST(CanopenCell, AStandardLayoutReplyDelayedPastItsSynchronousWindowIsRejectedAndCounted) {
+  ilc::sim::InProcessCellOptions o;
+  o.world_node = false;
+  o.master = cell_file_master(false);  // the standard layout, the master's and the drives' window 10 ms
+  ASSERT_EQ(o.master.sync_window, hal::milliseconds(10));
+  UpCell c(o);
+  ASSERT_EQ(c.hw().begin_return_move(), HardwareStatus::kOk) << c.fault();  // the drives enabled over SDO
+  ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+  c.next_period();
+  // Drive 2's answer to the next SYNC is 15 ms late: after its window, before the SYNC after it (20 ms).
+  hal::LoopbackFaults late;
+  late.applies_to = hal::CanFilter::standard(dict::drive_feedback_cob(2));
+  late.delay_ppm = 1'000'000;
+  late.delay = hal::milliseconds(15);
+  c.cell.medium().set_faults(late);
+  const hal::Nanos sync = c.cell.clock().now();
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  c.cell.medium().clear_faults();
+  EXPECT_EQ(c.cell.clock().now(), sync + hal::milliseconds(10)) << "the wait ends with the window, not the 200 ms budget";
+  EXPECT_NE(c.fault().find("no reply from drive 2 within the synchronous window (10000 us)"), std::string::npos)
+      << c.fault();
+  c.master().clear_fault();
+  for (int k = 0; k < 3; ++k) {  // the late frame arrives before the first of these SYNCs and is not taken
+    ASSERT_EQ(c.write(0.0), HardwareStatus::kOk) << c.fault();
+    c.next_period();
+    ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+  }
+  EXPECT_EQ(c.master().counters().replies_outside_window, 1U);
+  EXPECT_EQ(c.master().counters().stale_replies, 1U);
+  EXPECT_EQ(c.hw().counters().reply_timeouts, 1U);
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(c.cell.slaves().drive(j).counters().tpdos_outside_window, 0U);
+}
+
+TEST(CanopenCell, TheOwnerReadsADrivesErrorHistoryThroughTheMastersSdoQueue) {
+  UpCell c;
+  ASSERT_EQ(c.hw().prepare_trial(0), HardwareStatus::kOk);
+  ASSERT_EQ(c.read(), HardwareStatus::kOk);
+  c.cell.fault_drive(2, 0x2310, 0x03);  // drive 3: over-current
+  c.hw().idle_for(hal::milliseconds(1));
+  co::SdoRequestQueue::Ticket count = 0, newest = 0;
+  const hal::Nanos now = c.cell.clock().now();
+  ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(3, 0x1003, 0), now, count), co::SdoQueueStatus::kOk);
+  ASSERT_EQ(c.master().submit_sdo(co::SdoRequest::read(3, 0x1003, 1), now, newest), co::SdoQueueStatus::kOk);
+  c.hw().idle_for(hal::milliseconds(1));
+  ASSERT_EQ(c.master().sdo().state(count), co::SdoTransferState::kDone);
+  ASSERT_EQ(c.master().sdo().state(newest), co::SdoTransferState::kDone);
+  EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned8, c.master().sdo().result(count).data()), 1);
+  EXPECT_EQ(co::decode_integer(co::DataType::kUnsigned32, c.master().sdo().result(newest).data()), 0x2310);
+  c.master().release_sdo(count);
+  c.master().release_sdo(newest);
+  EXPECT_EQ(c.master().sdo().held(), 0U);
 }

@@ -10,6 +10,7 @@
 
 #include "ilc/hal/camera_codec.hpp"
 #include "ilc/hal/camera_feature_assembler.hpp"
+#include "ilc/hal/cia402_pdo_codec.hpp"
 #include "ilc/hal/dictionary.hpp"
 #include "ilc/hal/drive_feedback_codec.hpp"
 #include "ilc/hal/drive_setpoint_codec.hpp"
@@ -457,13 +458,24 @@ TEST(MessageId, IdentifiesEveryDictionaryMessage) {
   EXPECT_EQ(identify(encode_trial_control({}).value()).kind, MessageKind::TrialControl);
   EXPECT_EQ(identify(encode_trial_status({}).value()).kind, MessageKind::TrialStatus);
   EXPECT_EQ(identify(CanFrame::classic(0x207, {}).value()).kind, MessageKind::Unknown);  // no drive 7
+  EXPECT_EQ(identify(CanFrame::classic(0x605, {}).value()), (MessageId{MessageKind::SdoRequest, 5, 0}));
+  EXPECT_EQ(identify(CanFrame::classic(0x590, {}).value()), (MessageId{MessageKind::SdoResponse, 0x10, 0}));
+  EXPECT_EQ(identify(CanFrame::classic(0x600, {}).value()).kind, MessageKind::Unknown);  // no node 0
   EXPECT_EQ(identify(CanFrame::classic(0x181, {}, IdFormat::Extended).value()).kind, MessageKind::Unknown);
   EXPECT_EQ(identify(CanFrame::remote(0x701, 1).value()).kind, MessageKind::Unknown);
   EXPECT_EQ(identify(CanFrame::fd(0x181, {}).value()).kind, MessageKind::Unknown);
 }
 
+namespace {
+// A role's list, which must have been built whole.
+FilterList built(const Result<FilterList, Status>& r) {
+  EXPECT_TRUE(r.ok()) << to_string(r.status());
+  return r.value_or(FilterList{});
+}
+}  // namespace
+
 TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
-  const auto drive3 = consumed_filters(NodeRole::Drive, 3);
+  const FilterList drive3 = built(consumed_filters(NodeRole::Drive, 3));
   EXPECT_TRUE(passes_filters(drive3.view(), encode_drive_setpoint(3, {}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_setpoint(4, {}).value()));
   EXPECT_TRUE(passes_filters(drive3.view(), encode_sync(sc(1))));
@@ -471,7 +483,11 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(drive3.view(), encode_heartbeat({d::kMasterNode, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_heartbeat({1, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(drive3.view(), encode_drive_feedback(3, {}).value()));
-  const auto master = consumed_filters(NodeRole::Master);
+  const std::array<std::uint8_t, 8> sdo{0x40, 0x00, 0x10, 0, 0, 0, 0, 0};
+  EXPECT_TRUE(passes_filters(drive3.view(), CanFrame::classic(0x603, sdo).value())) << "its SDO requests";
+  EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x604, sdo).value()));
+  EXPECT_FALSE(passes_filters(drive3.view(), CanFrame::classic(0x583, sdo).value()));
+  const FilterList master = built(consumed_filters(NodeRole::Master));
   for (std::uint8_t n = 1; n <= 6; ++n) EXPECT_TRUE(passes_filters(master.view(), encode_drive_feedback(n, {}).value()));
   for (std::size_t p = 0; p < 4; ++p) EXPECT_TRUE(passes_filters(master.view(), encode_camera_point(p, {}, sc(1)).value()));
   EXPECT_TRUE(passes_filters(master.view(), encode_camera_features_fd({}).value()));
@@ -480,10 +496,55 @@ TEST(NodeFilters, EachRoleGetsExactlyItsTraffic) {
   EXPECT_TRUE(passes_filters(master.view(), encode_heartbeat({d::kCameraNode, d::NmtState::Operational}).value()));
   EXPECT_FALSE(passes_filters(master.view(), encode_drive_setpoint(1, {}).value()));
   EXPECT_FALSE(passes_filters(master.view(), encode_trial_control({}).value()));
-  const auto world = consumed_filters(NodeRole::World);
+  EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x583, sdo).value())) << "SDO responses";
+  EXPECT_TRUE(passes_filters(master.view(), CanFrame::classic(0x590, sdo).value()));
+  EXPECT_FALSE(passes_filters(master.view(), CanFrame::classic(0x603, sdo).value()));
+  const FilterList world = built(consumed_filters(NodeRole::World));
   EXPECT_TRUE(passes_filters(world.view(), encode_trial_control({}).value()));
   EXPECT_FALSE(passes_filters(world.view(), encode_trial_status({}).value()));
-  const auto camera = consumed_filters(NodeRole::Camera);
+  const FilterList camera = built(consumed_filters(NodeRole::Camera));
   EXPECT_TRUE(passes_filters(camera.view(), encode_sync(sc(3))));
   EXPECT_FALSE(passes_filters(camera.view(), encode_camera_point(0, {}, sc(1)).value()));
+  EXPECT_TRUE(passes_filters(camera.view(), CanFrame::classic(0x610, sdo).value()));
+  const FilterList cell = built(cell_filters(false));
+  for (std::uint32_t id : {0x601U, 0x606U, 0x610U}) EXPECT_TRUE(passes_filters(cell.view(), CanFrame::classic(id, sdo).value()));
+  EXPECT_FALSE(passes_filters(cell.view(), CanFrame::classic(0x611, sdo).value())) << "no world node SDO";
+}
+
+TEST(NodeFilters, AFullListRefusesAFilterAndKeepsWhatItHad) {
+  FilterList list;
+  for (std::size_t i = 0; i < FilterList::kCapacity; ++i)
+    ASSERT_EQ(list.add(CanFilter::standard(static_cast<std::uint32_t>(0x100 + i))), Status::kOk);
+  EXPECT_EQ(list.add(CanFilter::standard(0x200)), Status::kInvalidArgument) << "full: refused, not dropped silently";
+  ASSERT_EQ(list.count, FilterList::kCapacity);
+  EXPECT_EQ(list.view().back(), CanFilter::standard(0x10F)) << "the list is unchanged";
+  EXPECT_FALSE(passes_filters(list.view(), CanFrame::classic(0x200, {}).value()));
+  // The roles' lists fit with room to spare (a change that outgrows the list fails here first).
+  EXPECT_LT(built(consumed_filters(NodeRole::Master)).count, FilterList::kCapacity);
+  EXPECT_LT(built(cell_filters(true)).count, FilterList::kCapacity);
+}
+
+// The standard CiA 402 layout (cia402_pdo_codec.hpp): controlword + target velocity, statusword + position.
+TEST(Cia402PdoCodec, RoundTripsAndRefusals) {
+  const auto sp = encode_cia402_setpoint(3, {0x010F, -1.25});
+  ASSERT_TRUE(sp.ok());
+  EXPECT_EQ(sp.value().id(), 0x203U);
+  ASSERT_EQ(sp.value().size(), 6U);
+  const std::array<std::uint8_t, 6> sp_bytes{0x0F, 0x01, 0x30, 0xED, 0xEC, 0xFF};  // -1 250 000 = 0xFFECED30 LE
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(sp.value()[i], sp_bytes[i]) << i;
+  EXPECT_EQ(decode_cia402_setpoint(sp.value(), 3).value(), (Cia402Setpoint{0x010F, -1.25}));
+  EXPECT_EQ(decode_cia402_setpoint(sp.value(), 4).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(encode_cia402_setpoint(3, {0x000F, 32.0000006}).status(), CodecStatus::kOutOfRange);
+  EXPECT_EQ(encode_cia402_setpoint(3, {0x000F, std::nan("")}).status(), CodecStatus::kNotFinite);
+  EXPECT_EQ(encode_cia402_setpoint(7, {}).status(), CodecStatus::kInvalidNode);
+  const std::array<std::uint8_t, 6> too_fast{0x0F, 0x00, 0x01, 0x48, 0xE8, 0x01};  // 32 000 001
+  EXPECT_EQ(decode_cia402_setpoint(CanFrame::classic(0x203, too_fast).value(), 3).status(), CodecStatus::kOutOfRange);
+  const std::array<std::uint8_t, 8> project{};  // the project layout's 8-byte feedback is not this layout
+  EXPECT_EQ(decode_cia402_feedback(CanFrame::classic(0x183, project).value(), 3).status(), CodecStatus::kWrongLength);
+  const auto fb = encode_cia402_feedback(6, {0x0237, 123.456789});
+  ASSERT_TRUE(fb.ok());
+  EXPECT_EQ(fb.value().id(), 0x186U);
+  EXPECT_EQ(decode_cia402_feedback(fb.value(), 6).value(), (Cia402Feedback{0x0237, 123.456789}))
+      << "a stock drive's position is not limited to the project codec's 100 rad";
+  EXPECT_EQ(decode_cia402_feedback(CanFrame::remote(0x186, 6).value(), 6).status(), CodecStatus::kWrongFormat);
 }

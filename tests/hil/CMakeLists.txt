@@ -11,7 +11,8 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
   #   training_equals_loopback   the world node resets the world between trials
   #   reset_through_drives       no world node: six drives and a camera, the master
   #                              returns the arm to the start through the drives
-  foreach(variant IN ITEMS "training_equals_loopback;world" "reset_through_drives;drives")
+  #   boot_from_cell_file        the same, configured over SDO by ilc-train --cell
+  foreach(variant IN ITEMS "training_equals_loopback;world" "reset_through_drives;drives" "boot_from_cell_file;cell")
     list(GET variant 0 name)
     list(GET variant 1 reset)
     add_test(NAME hil.vcan.${name}
@@ -32,6 +33,13 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
             ${CMAKE_CURRENT_BINARY_DIR}/vcan_probe_through_drives ${CMAKE_BINARY_DIR}
             ${PROJECT_SOURCE_DIR}/tools/experiment/real-cell.conf 2 drives --timeout 700)
   set_tests_properties(hil.vcan.probe_through_drives PROPERTIES LABELS "hil;vm" TIMEOUT 800 RUN_SERIAL TRUE)
+
+  # The independent test master (Python, python-can + the EDS file, CiA 301/402 only)
+  # brings up drive 1 of ilc-sim: identity, remap, mode 9, enable sequence, set-points.
+  add_test(NAME hil.vcan.eds_test_master
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_eds_master.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+            ${CMAKE_CURRENT_BINARY_DIR}/vcan_eds_test_master ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} --timeout 300)
+  set_tests_properties(hil.vcan.eds_test_master PROPERTIES LABELS "hil;vm" TIMEOUT 420 RUN_SERIAL TRUE)
 
   # Teach over the bus: ilc-sim plays the teacher, ilc-train --record-demo records it
   # over vcan0, ilc-train --demo trains from the file (2 trials, one VM boot).

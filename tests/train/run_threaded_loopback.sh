@@ -3,7 +3,9 @@
 # two sides woken by the bus like two processes) must produce the same trial
 # table as ilc-demo's single-threaded in-process bus: the cycle does not depend
 # on timing. Also runs it at a 20 ms period (absolute deadlines) for one trial,
-# and without the world node (the return through the drives), lockstep.
+# and without the world node (the return through the drives), lockstep, also
+# configured over SDO by the simulated cell's cell file (hal/cells/ilc-sim.cell:
+# the standard CiA 402 PDO layout, mapped at boot).
 #
 # Usage: run_threaded_loopback.sh BIN_DIR CONFIG WORK [EMULATOR...]
 # (a cross build passes its CMAKE_CROSSCOMPILING_EMULATOR, e.g. qemu-aarch64 -L /usr/aarch64-linux-gnu)
@@ -35,3 +37,19 @@ for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; 
   cmp "$f" "$work/threads_drives/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (reset through the drives)"; exit 1; }
 done
 echo "reset through the drives over the threaded loopback bus: identical results"
+# The simulated cell's file without its 10 ms synchronous window: on this shared machine the cell's
+# thread can be held up that long, and what this checks is the equality, not timing (the window
+# itself is tested in-process, canopen.CanopenCell.AStandardLayoutReplyDelayed...).
+cell_file=$work/ilc-sim.cell
+sed -e 's/^sync_window_us = 10000/sync_window_us = 0/' "$(cd "$(dirname "$conf")/../.." && pwd)/hal/cells/ilc-sim.cell" > "$cell_file"
+grep -q '^sync_window_us = 0' "$cell_file" || { echo "FAIL: could not adapt the cell file"; exit 1; }
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-train" --loopback "${run[@]}" --reset drives --cell "$cell_file" \
+  --out "$work/threads_cell" --log "$work/threads_cell.log" > "$work/threads_cell.out"
+${emu[@]+"${emu[@]}"} "$bin/tools/train/ilc-log-check" --max-heartbeat-gap 150 --no-world-node --standard-layout \
+  "$work/threads_cell.log" > "$work/threads_cell.check"
+sdo=$(sed -n 's/.*, SDO \([0-9]*\),.*/\1/p' "$work/threads_cell.check")
+[ "${sdo:-0}" -gt 308 ] || { echo "FAIL: ${sdo:-no} SDO frames: not the cell file's 154 exchanges and the enable sequences"; cat "$work/threads_cell.check"; exit 1; }
+for f in "$work"/in_process_drives/*.csv "$work/in_process_drives/summary.txt"; do
+  cmp "$f" "$work/threads_cell/$(basename "$f")" || { echo "FAIL: $(basename "$f") differs (configured by the cell file)"; exit 1; }
+done
+echo "configured by the cell file over SDO: identical results"

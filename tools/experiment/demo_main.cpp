@@ -193,9 +193,11 @@ int main(int argc, char** argv) {
       ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
       probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), &world.demonstration(), &world.model());
       if (!quiet)
-        std::printf("ilc-demo: the probe measured the Jacobian at %d waypoints in %llu cycles (%.1f s of robot time); wrote %s\n",
-                    probe.probe->waypoint_count(), static_cast<unsigned long long>(probe.cycles),
-                    probe.cycles * probe.period_s, probe_path.c_str());
+        std::printf("ilc-demo: the probe measured the Jacobian at %d waypoints (and passed %d guides) in %llu cycles (%.1f s of "
+                    "robot time); wrote %s\n",
+                    probe.probe->waypoint_count() - probe.probe->guide_count(), probe.probe->guide_count(),
+                    static_cast<unsigned long long>(probe.cycles), static_cast<double>(probe.cycles) * probe.period_s,
+                    probe_path.c_str());
     }
     const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, world.demonstration());  // docs/teach.md
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());

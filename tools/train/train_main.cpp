@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 
+#include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/cell_hardware.hpp"
 #include "ilc/canopen/describe.hpp"
 #include "ilc/canopen/return_move.hpp"
@@ -63,6 +64,9 @@ void usage(const ie::ExperimentConfig& defaults) {
       "                       complete (default; tests), 20 = real time with absolute deadlines\n"
       "  --reply-timeout MS   how long a SYNC's replies may take (default 200)\n"
       "  --bringup-timeout S  how long to wait for the nodes' first heartbeats (default 10)\n"
+      "  --cell FILE          the cell file: the devices expected at the nodes and what the master\n"
+      "                       writes to them over SDO after the NMT reset, before the start\n"
+      "                       (hal/cells/ilc-sim.cell; format: docs/can.md); without it no SDO\n"
       "  --log FILE           candump -L format log of every frame this process sent or received\n"
       "  --timing FILE        the loop's per-cycle records as CSV (SYNC -> replies, read, update,\n"
       "                       write, wake-up, jitter; tools/hil-bench)\n"
@@ -145,7 +149,7 @@ int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::Experiment
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path, probe_path;
+  std::string iface, log_path, timing_path, sim_timing_path, record_path, state_path, probe_path, cell_path;
   bool loopback = false, quiet = false, world_node = true;
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
@@ -174,6 +178,8 @@ int main(int argc, char** argv) {
         cc.reply_budget = hal::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
       } else if (a == "--bringup-timeout") {
         mc.bringup_timeout = hal::seconds(ie::parse_whole_number(a, value(), 1, 3600));
+      } else if (a == "--cell") {
+        cell_path = value();
       } else if (a == "--log") {
         log_path = value();
       } else if (a == "--timing") {
@@ -196,6 +202,12 @@ int main(int argc, char** argv) {
     }
   }
   if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
+  // The cell file is read before anything else happens: a bad one is refused at once (exit 2).
+  std::optional<co::CellFile> cell_file;
+  if (!cell_path.empty()) {
+    cell_file = co::load_cell_file(cell_path, world_node);
+    if (!cell_file->ok()) return fail(cell_file->error);
+  }
   if (!sim_timing_path.empty() && !loopback) return fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
@@ -255,7 +267,10 @@ int main(int argc, char** argv) {
       if (const int e = make_runner(); e != 0) return e;
 
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
-    const hal::FilterList filters = hal::consumed_filters(hal::NodeRole::Master);
+    const auto master_filters = hal::consumed_filters(hal::NodeRole::Master);
+    if (!master_filters)
+      return fail("the master's CAN filters: " + std::string(hal::to_string(master_filters.status())), 3);
+    const hal::FilterList& filters = master_filters.value();
     std::optional<hal::SocketCanBus> socket_bus;
     std::shared_ptr<hal::LoopbackMedium> medium;
     std::optional<hal::LoopbackBus> loop_bus;
@@ -264,7 +279,8 @@ int main(int argc, char** argv) {
     if (loopback) {
       medium = hal::LoopbackMedium::create();
       loop_bus.emplace(medium, "master");
-      (void)loop_bus->set_filters(filters.view());
+      if (const hal::Status s = loop_bus->set_filters(filters.view()); s != hal::Status::kOk)
+        return fail("the loopback bus refused the master's filters: " + std::string(hal::to_string(s)), 3);
       ilc::sim::SimulatedCellConfig so;
       so.world_node = world_node;
       cell_thread = std::make_unique<ilc::sim::CellThread>(medium, ie::world_config_for(cfg), so);
@@ -289,7 +305,7 @@ int main(int argc, char** argv) {
 
     // The master and the cell as the loop's hardware.
     mc = [&] {
-      co::MasterConfig m = co::MasterConfig::cell(world_node);
+      co::MasterConfig m = cell_file ? cell_file->master : co::MasterConfig::cell(world_node);
       m.bringup_timeout = mc.bringup_timeout;
       return m;
     }();
@@ -301,6 +317,9 @@ int main(int argc, char** argv) {
     if (!quiet) std::printf("ilc-train: waiting for the cell's nodes on %s ...\n", iface.c_str());
     std::fflush(stdout);
     if (!hardware.bring_up()) return fail("network bring-up failed: " + co::describe(master->fault()), 3);
+    if (!quiet && cell_file)
+      std::printf("ilc-train: %zu SDO steps of %s done (identity checked, configuration written)\n",
+                  mc.boot.count, cell_path.c_str());
     if (!quiet)
       std::printf("ilc-train: drives 1-6, camera 0x10%s operational; period %s\n",
                   world_node ? ", world 0x11" : " (reset through the drives)",
@@ -387,9 +406,11 @@ int main(int argc, char** argv) {
       if (prepare_error) std::rethrow_exception(prepare_error);
       if (prepare_result != 0) return prepare_result;
       if (!quiet)
-        std::printf("ilc-train: the probe measured the Jacobian at %d waypoints in %llu cycles (%.1f s of robot time); wrote %s\n",
-                    probe.probe->waypoint_count(), static_cast<unsigned long long>(probe.cycles),
-                    probe.cycles * probe.period_s, probe_path.c_str());
+        std::printf("ilc-train: the probe measured the Jacobian at %d waypoints (and passed %d guides) in %llu cycles (%.1f s of "
+                    "robot time); wrote %s\n",
+                    probe.probe->waypoint_count() - probe.probe->guide_count(), probe.probe->guide_count(),
+                    static_cast<unsigned long long>(probe.cycles), static_cast<double>(probe.cycles) * probe.period_s,
+                    probe_path.c_str());
     }
     ie::ExperimentRunner& run = *runner;
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());

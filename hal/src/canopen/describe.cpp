@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "ilc/canopen/sdo_abort.hpp"
 #include "ilc/hal/dictionary.hpp"
 
 namespace ilc::canopen {
@@ -42,6 +43,12 @@ const char* emcy_meaning(std::uint32_t code) {
   }
 }
 
+std::string object_name(std::uint32_t object) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%04X:%u", static_cast<unsigned>(object >> 8), static_cast<unsigned>(object & 0xFF));
+  return b;
+}
+
 }  // namespace
 
 std::string node_name(std::uint8_t n) {
@@ -73,6 +80,9 @@ std::string describe(const Fault& f) {
       std::string missing = node_names(drives);
       for (std::uint32_t p = 0; p < dict::kCameraPointCount; ++p)
         if ((f.value & (1U << p)) != 0) missing += (missing.empty() ? "camera point " : ", camera point ") + std::to_string(p + 1);
+      if (f.expected != 0)
+        return sync + "no reply from " + missing + " within the synchronous window (" + std::to_string(f.expected) +
+               " us)";
       return sync + "no reply from " + missing + " within the reply budget";
     }
     case FaultCode::kHeartbeatLost: return node_name(f.node) + ": heartbeat lost";
@@ -94,6 +104,16 @@ std::string describe(const Fault& f) {
     case FaultCode::kNotOperational: return "the network is not operational";
     case FaultCode::kReturnMoveFailed:
       return "the return to the start did not arrive within " + std::to_string(f.value) + " cycles";
+    case FaultCode::kSdoAborted:
+      return node_name(f.node) + ": SDO to " + object_name(f.object) + " failed: " +
+             (f.expected != 0 ? "the slave aborted with " : "the master aborted with ") + hex(f.value, 8) + " (" +
+             abort_name(f.value) + ")";
+    case FaultCode::kBootCheckFailed:
+      return node_name(f.node) + ": " + object_name(f.object) + " is " + hex(f.value, 8) + ", the cell file expects " +
+             hex(f.expected, 8) + " (another device at this node id?)";
+    case FaultCode::kSdoQueueFull:
+      return node_name(f.node) + ": SDO to " + object_name(f.object) +
+             " not sent: the master's SDO queue is full (requests submitted and not released)";
   }
   return to_string(f.code);
 }
@@ -101,10 +121,12 @@ std::string describe(const Fault& f) {
 std::string describe(const MasterCounters& c) {
   char b[512];
   std::snprintf(b, sizeof b,
-                "%llu SYNCs, %llu stale and %llu duplicate replies, %llu malformed, %llu unexpected, %llu EMCY, "
+                "%llu SYNCs, %llu stale (%llu outside the synchronous window) and %llu duplicate replies, %llu "
+                "malformed, %llu unexpected, %llu EMCY, "
                 "%llu retries, %llu ack timeouts, %llu lost nodes, %llu restarted, %llu send failures, %llu receive "
                 "errors, %llu error frames, %llu set-point components saturated at 32 rad/s, %llu heartbeats sent",
                 (unsigned long long)c.syncs_sent, (unsigned long long)c.stale_replies,
+                (unsigned long long)c.replies_outside_window,
                 (unsigned long long)c.duplicate_replies, (unsigned long long)c.malformed_frames,
                 (unsigned long long)c.unexpected_frames, (unsigned long long)c.emcy_received,
                 (unsigned long long)c.ack_retries, (unsigned long long)c.ack_timeouts,

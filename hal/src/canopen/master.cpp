@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "ilc/hal/cia402_pdo_codec.hpp"
+#include "ilc/canopen/cia402_power_state.hpp"
 #include "ilc/hal/emcy_codec.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
 #include "ilc/hal/message_id.hpp"
@@ -18,9 +20,12 @@ constexpr int kMaxFramesPerProcess = 256;
 }  // namespace
 
 Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
-    : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period) {
+    : tx_(bus), config_(config), heartbeat_(dict::kMasterNode, config.heartbeat_period), sdo_(config.ack_timeout) {
   if (config_.slave_count > MasterConfig::kMaxSlaves) config_.slave_count = MasterConfig::kMaxSlaves;
   for (std::size_t i = 0; i < config_.slave_count; ++i) slaves_[i].node = config_.slaves[i];
+  collector_.set_layout(config_.layout);
+  collector_.set_units(config_.units);
+  collector_.set_window(config_.sync_window);
 }
 
 bool Master::manages(std::uint8_t node) const noexcept {
@@ -118,12 +123,19 @@ void Master::on_frame(const hal::ReceivedFrame& rx) noexcept {
       switch (collector_.accept(rx, id)) {
         case PdoVerdict::kTaken: break;
         case PdoVerdict::kStale: ++counters_.stale_replies; break;
+        case PdoVerdict::kOutsideWindow:
+          ++counters_.stale_replies;
+          ++counters_.replies_outside_window;
+          break;
         case PdoVerdict::kDuplicate: ++counters_.duplicate_replies; break;
         case PdoVerdict::kMalformed: ++counters_.malformed_frames; break;
         case PdoVerdict::kNotAPdo: ++counters_.unexpected_frames; break;
       }
       return;
     case hal::MessageKind::TrialStatus: on_trial_status(rx); return;
+    case hal::MessageKind::SdoResponse:
+      if (!sdo_.on_frame(rx, tx_)) ++counters_.unexpected_frames;  // no transfer of that node is running
+      return;
     default: ++counters_.unexpected_frames; return;
   }
 }
@@ -143,13 +155,22 @@ void Master::on_heartbeat(const hal::ReceivedFrame& rx) noexcept {
   s->reported = boot_up ? dict::NmtState::PreOperational : hb.value().state;
   (void)consumer_.on_heartbeat(hb.value(), rx.timestamp);
   if (state_ == NetworkState::kOperational && boot_up) {
-    // The node reset itself: it is pre-operational now and would stay silent.
+    // The node reset itself: it is pre-operational now, with its power-on
+    // values, and would stay silent. Configured again first if it has boot steps.
     ++counters_.nodes_restarted;
     Fault f;
     f.code = FaultCode::kNodeRebooted;
     f.node = s->node;
     raise(f);
-    (void)send_nmt(dict::NmtCommand::Start, s->node);
+    if (config_.boot.has_steps_for(s->node)) {
+      // Whatever it was doing over SDO is void: it starts again from its power-on values.
+      const bool was_enabling = s->program == Program::kEnable || s->enable_due;
+      abandon(*s);
+      s->reconfigure_due = true;
+      s->enable_due = was_enabling;
+    } else {
+      (void)send_nmt(dict::NmtCommand::Start, s->node);
+    }
   }
 }
 
@@ -173,6 +194,16 @@ void Master::on_trial_status(const hal::ReceivedFrame& rx) noexcept {
 void Master::enter(NetworkState s, Nanos now) noexcept {
   state_ = s;
   attempts_ = 0;
+  if (s != NetworkState::kOperational) {
+    // The transfers of another phase are given up (the nodes are reset or stopped supervising).
+    for (std::size_t i = 0; i < config_.slave_count; ++i) {
+      abandon(slaves_[i]);
+      slaves_[i].reconfigure_due = false;
+      slaves_[i].enable_due = false;
+    }
+    sdo_.clear(SdoAbort::kGeneralError, tx_);
+    if (enable_state_ == RequestState::kPending) enable_state_ = RequestState::kFailed;
+  }
   for (std::size_t i = 0; i < config_.slave_count; ++i) {
     slaves_[i].heard = false;
     slaves_[i].booted = false;
@@ -186,6 +217,11 @@ void Master::enter(NetworkState s, Nanos now) noexcept {
       ++attempts_;
       phase_deadline_ = hal::add_saturating(now, config_.ack_timeout);
       (void)send_nmt(dict::NmtCommand::ResetNode, dict::kNmtAllNodes);
+      break;
+    case NetworkState::kConfiguring:
+      phase_deadline_ = hal::kNever;  // each SDO transfer has its own timeout
+      for (std::size_t i = 0; i < config_.slave_count; ++i)
+        if (config_.boot.has_steps_for(slaves_[i].node)) begin(slaves_[i], Program::kBoot);
       break;
     case NetworkState::kStarting:
       ++attempts_;
@@ -247,7 +283,14 @@ void Master::run_network(Nanos now) noexcept {
                                              s.expected == dict::NmtState::Operational;
                                     });
       if (done) {
-        enter(resetting ? NetworkState::kStarting : NetworkState::kOperational, now);
+        if (!resetting) {
+          enter(NetworkState::kOperational, now);
+        } else if (config_.boot.count > 0) {
+          enter(NetworkState::kConfiguring, now);
+          configure(now);  // the first step goes out now
+        } else {
+          enter(NetworkState::kStarting, now);
+        }
         break;
       }
       if (now < phase_deadline_) break;
@@ -267,7 +310,194 @@ void Master::run_network(Nanos now) noexcept {
       enter(NetworkState::kFailed, now);
       break;
     }
+    case NetworkState::kConfiguring: configure(now); break;
     default: break;
+  }
+}
+
+// --------------------------------------------------------------- SDO programs
+
+namespace {
+// Every drive's CiA 402 enable sequence (constant data: a program of each drive
+// picks its own steps).
+constexpr BootConfiguration make_enable_sequence() noexcept {
+  namespace cw = cia402::controlword;
+  BootConfiguration b;
+  for (std::uint8_t n = dict::kFirstDriveNode; n <= dict::kLastDriveNode; ++n) {
+    // Bit 7 low first, so that the fault reset is a rising edge whatever was written before.
+    for (const std::uint16_t word : {cw::kCmdDisableVoltage, cw::kFaultReset, cw::kCmdShutdown, cw::kCmdSwitchOn,
+                                     cw::kCmdEnableOperation})
+      (void)b.write(n, 0x6040, 0, 2, word);
+    (void)b.expect(n, 0x6041, 0, 2, 0x0027, 0x006F);  // Operation enabled
+  }
+  return b;
+}
+constexpr BootConfiguration kEnableSequence = make_enable_sequence();
+static_assert(kEnableSequence.count == 6 * dict::kDriveCount, "six steps a drive");
+}  // namespace
+
+const BootConfiguration& Master::steps_of(Program p) const noexcept {
+  return p == Program::kEnable ? kEnableSequence : config_.boot;
+}
+
+void Master::begin(Slave& s, Program p) noexcept {
+  abandon(s);
+  s.program = p;
+  if (p == Program::kEnable) s.enable_due = false;
+  if (p == Program::kReconfigure) s.reconfigure_due = false;
+}
+
+void Master::abandon(Slave& s) noexcept {
+  if (s.step_running) sdo_.release(s.ticket, tx_);
+  s.program = Program::kNone;
+  s.step = 0;
+  s.step_attempts = 0;
+  s.step_running = false;
+}
+
+Master::ProgramStatus Master::run_program(Slave& s, Nanos now) noexcept {
+  const BootConfiguration& list = steps_of(s.program);
+  for (;;) {
+    while (s.step < list.count && list.steps[s.step].node != s.node) ++s.step;
+    if (s.step >= list.count) {
+      s.program = Program::kNone;
+      s.step = 0;
+      return ProgramStatus::kDone;
+    }
+    const BootStep& b = list.steps[s.step];
+    Fault f;
+    f.node = b.node;
+    f.object = object_of(b.index, b.sub);
+    if (!s.step_running) {
+      const SdoRequest r = b.kind == BootStepKind::kExpect ? SdoRequest::read(b.node, b.index, b.sub)
+                                                           : SdoRequest::write(b.node, b.index, b.sub, b.size, b.value);
+      const SdoQueueStatus q = sdo_.submit(r, now, tx_, s.ticket);
+      if (q != SdoQueueStatus::kOk) {
+        // kFull: the owner's requests hold every slot; kInvalid: a step no transfer can carry
+        // (node 0, ...), a bad configuration. Either way the step cannot run: it fails.
+        f.code = q == SdoQueueStatus::kFull ? FaultCode::kSdoQueueFull : FaultCode::kSdoAborted;
+        f.value = static_cast<std::uint32_t>(SdoAbort::kGeneralError);
+        raise(f);
+        abandon(s);
+        return ProgramStatus::kFailed;
+      }
+      s.step_running = true;
+      ++s.step_attempts;
+    }
+    const SdoTransferState state = sdo_.state(s.ticket);
+    if (state == SdoTransferState::kBusy) return ProgramStatus::kRunning;
+    const SdoResult result = sdo_.result(s.ticket);
+    sdo_.release(s.ticket, tx_);
+    s.step_running = false;
+    if (state == SdoTransferState::kDone) {
+      if (b.kind == BootStepKind::kExpect) {
+        const auto got = static_cast<std::uint32_t>(decode_integer(DataType::kUnsigned32, result.data()));
+        const std::uint32_t mask = (b.size >= 4 ? 0xFFFFFFFFU : (1U << (8 * b.size)) - 1) & b.mask;
+        if (result.size != b.size || (got & mask) != (b.value & mask)) {
+          f.code = FaultCode::kBootCheckFailed;
+          f.value = got;
+          f.expected = b.value;
+          raise(f);
+          abandon(s);
+          return ProgramStatus::kFailed;
+        }
+      }
+      ++counters_.boot_steps;
+      ++s.step;
+      s.step_attempts = 0;
+      continue;
+    }
+    const bool timed_out = !result.aborted_by_server && result.abort == SdoAbort::kProtocolTimedOut;
+    if (timed_out && s.step_attempts < config_.ack_attempts) {
+      ++counters_.ack_retries;
+      continue;  // the same step again
+    }
+    if (timed_out) ++counters_.ack_timeouts;
+    f.code = FaultCode::kSdoAborted;
+    f.value = result.abort_code;
+    f.expected = result.aborted_by_server ? 1 : 0;
+    raise(f);
+    abandon(s);
+    return ProgramStatus::kFailed;
+  }
+}
+
+void Master::configure(Nanos now) noexcept {
+  bool running = false;
+  bool failed = false;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    if (s.program != Program::kBoot) continue;
+    const ProgramStatus st = run_program(s, now);
+    running = running || st == ProgramStatus::kRunning;
+    failed = failed || st == ProgramStatus::kFailed;
+  }
+  if (failed) {
+    enter(NetworkState::kFailed, now);  // the other nodes' transfers are given up
+  } else if (!running) {
+    enter(NetworkState::kStarting, now);
+  }
+}
+
+void Master::enable_drives(Nanos now, std::uint8_t drive) noexcept {
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    if (dict::is_drive_node(s.node) && (drive == 0 || s.node == drive)) s.enable_due = true;
+  }
+  enable_state_ = RequestState::kPending;
+  run_operational_programs(now);
+}
+
+void Master::run_operational_programs(Nanos now) noexcept {
+  if (state_ != NetworkState::kOperational) return;
+  bool enabling = false;
+  bool enable_failed = false;
+  for (std::size_t i = 0; i < config_.slave_count; ++i) {
+    Slave& s = slaves_[i];
+    for (;;) {
+      if (s.program == Program::kNone) {
+        // A rebooted node is configured before it is enabled (CiA 402: it is Switch on disabled again).
+        if (s.reconfigure_due) {
+          begin(s, Program::kReconfigure);
+        } else if (s.enable_due && enable_state_ == RequestState::kPending) {
+          begin(s, Program::kEnable);
+        } else {
+          break;
+        }
+      }
+      const Program p = s.program;
+      const ProgramStatus st = run_program(s, now);
+      if (st == ProgramStatus::kRunning) {
+        enabling = enabling || p == Program::kEnable || s.enable_due;
+        break;
+      }
+      if (p == Program::kEnable && st == ProgramStatus::kFailed) enable_failed = true;
+      if (p == Program::kReconfigure && st == ProgramStatus::kFailed) {
+        // The fault is raised; the node stays pre-operational and the cycle fails for it.
+        enable_failed = enable_failed || s.enable_due;
+        s.enable_due = false;
+      }
+      if (p == Program::kReconfigure && st == ProgramStatus::kDone) {
+        ++counters_.nodes_reconfigured;
+        (void)send_nmt(dict::NmtCommand::Start, s.node);
+        if (config_.layout == PdoLayout::kStandard && dict::is_drive_node(s.node)) {
+          s.enable_due = true;  // next round of this loop: its enable sequence
+          enable_state_ = RequestState::kPending;
+        }
+      }
+    }
+  }
+  if (enable_state_ != RequestState::kPending) return;
+  if (enable_failed) {
+    // One drive failed: the sequence as a whole did; the others' are given up.
+    for (std::size_t i = 0; i < config_.slave_count; ++i) {
+      Slave& s = slaves_[i];
+      s.enable_due = false;
+      if (s.program == Program::kEnable) abandon(s);
+    }
+    enable_state_ = RequestState::kFailed;
+  } else if (!enabling) {
+    enable_state_ = RequestState::kDone;
   }
 }
 
@@ -316,7 +546,15 @@ bool Master::send_setpoints(const std::array<double, dict::kDriveCount>& velocit
       v = std::copysign(dict::kTargetVelocityMax, v);
       ++saturated;
     }
-    const auto f = hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
+    // The standard layout: the controlword of the enable sequence's end state
+    // (enable operation; halt bit 8; enable 0 = shutdown). The control byte's
+    // trial and fault reset have no place there: enable_drives() resets faults.
+    const std::uint16_t word = !control.enable ? cia402::controlword::kCmdShutdown
+                               : control.halt  ? cia402::controlword::kCmdEnableOperation | cia402::controlword::kHalt
+                                               : cia402::controlword::kCmdEnableOperation;
+    const auto f = config_.layout == PdoLayout::kStandard
+                       ? hal::encode_cia402_setpoint(dict::drive_node(j), {word, v}, config_.units[j])
+                       : hal::encode_drive_setpoint(dict::drive_node(j), {v, counter_, control});
     if (!f) {
       ++counters_.setpoints_rejected;
       Fault fault;
@@ -397,10 +635,13 @@ Nanos Master::process(Nanos now) noexcept {
     const dict::NmtState own = dict::NmtState::Operational;
     if (heartbeat_.due(now, own, hb) && send(hb)) ++counters_.heartbeats_sent;
   }
+  (void)sdo_.process(now, tx_);  // a timed-out transfer is ended before the network acts on it
   run_network(now);
+  run_operational_programs(now);
   run_trial_request(now);
 
   Nanos next = heartbeat_.next_due();
+  if (sdo_.next_timer() < next) next = sdo_.next_timer();
   if (state_ == NetworkState::kOperational) {
     const Nanos d = consumer_.next_deadline();
     if (d < next) next = d;

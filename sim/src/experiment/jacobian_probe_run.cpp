@@ -151,7 +151,7 @@ JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSe
     sim::ImageJacobian h;
     for (int l = 0; l < 8; ++l) {
       const double floor = settings.bound_floor * j.row(l).cwiseAbs().maxCoeff();
-      for (int m = 0; m < 6; ++m) h(l, m) = std::max(settings.bound_sigmas * se(l, m), floor);
+      for (int c = 0; c < 6; ++c) h(l, c) = std::max(settings.bound_sigmas * se(l, c), floor);
     }
     const auto uk = static_cast<std::size_t>(k);
     t.estimate[uk] = j;
@@ -234,15 +234,16 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
   std::string o;
   char b[320];
   std::snprintf(b, sizeof b,
-                "probe: %d waypoints every %.2f s along the demonstration; design %s, delta %.4f rad, %d frames per pose; "
-                "moves at most %.2f rad/s, %.2f rad/s^2\n",
-                p.waypoint_count(), cfg.probe.spacing_s, probe::to_string(p.settings().design), cfg.probe.delta,
+                "probe: %d waypoints every %.2f s along the demonstration and %d guides between them; design %s, delta %.4f "
+                "rad, %d frames per pose; moves at most %.2f rad/s, %.2f rad/s^2\n",
+                p.waypoint_count() - p.guide_count(), cfg.probe.spacing_s, p.guide_count(), probe::to_string(p.settings().design), cfg.probe.delta,
                 cfg.probe.frames, cfg.probe.max_velocity, cfg.probe.max_acceleration);
   o += b;
   std::snprintf(b, sizeof b,
                 "robot time: %llu cycles = %.1f s = %.2f min (limit probe.max_cycles = %d); the return to the start "
                 "before it: %llu cycles\n",
-                static_cast<unsigned long long>(run.cycles), run.cycles * tau, run.cycles * tau / 60.0,
+                static_cast<unsigned long long>(run.cycles), static_cast<double>(run.cycles) * tau,
+                static_cast<double>(run.cycles) * tau / 60.0,
                 cfg.probe.max_cycles, static_cast<unsigned long long>(run.return_cycles));
   o += b;
   std::snprintf(b, sizeof b, "cycles moving %u, waiting for the arm to stand still %u, averaging %u\n",

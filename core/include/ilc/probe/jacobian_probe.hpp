@@ -298,6 +298,12 @@ class JacobianProbe {
   // ---- results ---------------------------------------------------------
 
   [[nodiscard]] int waypoint_count() const noexcept { return count_; }
+  // Of them, the guides (passed through, not measured).
+  [[nodiscard]] int guide_count() const noexcept {
+    int g = 0;
+    for (int i = 0; i < count_; ++i) g += waypoints_[static_cast<std::size_t>(i)].guide ? 1 : 0;
+    return g;
+  }
   [[nodiscard]] const Waypoint& waypoint(int w) const noexcept { return waypoints_[static_cast<std::size_t>(w)]; }
   [[nodiscard]] const Fit& pilot_fit() const noexcept { return pilot_fit_; }
   [[nodiscard]] const Vec<S, N>& start_features() const noexcept { return start_features_; }

@@ -4,7 +4,8 @@
 //
 //   read(t)         SYNC, then the master collects the ten TPDOs answering it
 //                   (six drive feedbacks, four camera points, or the FD frame)
-//                   within the reply budget, serving every other frame and
+//                   within the reply budget (the drives' within the
+//                   synchronous window, when one is set), serving every other frame and
 //                   its own timers (heartbeat) meanwhile; fills the process
 //                   image. Fails (and the executor stops safely) when a reply
 //                   is missing, a slave's heartbeat is overdue (before the
@@ -23,7 +24,9 @@
 //   between trials  begin_return_move() or prepare_trial(i): restart the
 //                   network if a safe stop left it pre-operational, and after a
 //                   fault reset the drives (recover_drives: one SYNC, halt
-//                   set-points with the fault-reset bit, one more SYNC); with the
+//                   set-points with the fault-reset bit, one more SYNC; in the
+//                   standard PDO layout instead, every time, the CiA 402 enable
+//                   sequence over SDO, Master::enable_drives); with the
 //                   world node prepare_trial(i) then sends TrialControl
 //                   ResetWorld{i} -> Ready{i}, StartTrial{i} -> Running{i}, and
 //                   end_trial() StopTrial{i} -> Idle (world node only);
@@ -254,7 +257,7 @@ class CellHardware {
     if (!slaves_supervised()) return false;
     if (!master_.send_sync(now)) return false;
     sync_sent_ = now;
-    const Nanos deadline = hal::add_saturating(now, config_.reply_budget);
+    const Nanos budget_end = hal::add_saturating(now, config_.reply_budget);
     const PdoCollector& c = master_.collector();
     bool complete = false;
     bool lost = false;
@@ -269,6 +272,8 @@ class CellHardware {
         lost = true;
         break;
       }
+      // A drive that has not answered when the synchronous window closes will not be taken later.
+      const Nanos deadline = c.drives_missing() != 0 && c.window_end() < budget_end ? c.window_end() : budget_end;
       if (now >= deadline) break;
       (void)wait_for_frame(now, next < deadline ? next : deadline);
     }
@@ -281,6 +286,8 @@ class CellHardware {
     Fault f;
     f.code = FaultCode::kReplyTimeout;
     f.sync = counter_;
+    if (c.drives_missing() != 0 && c.window_end() < budget_end)
+      f.expected = static_cast<std::uint32_t>(c.window() / 1000);  // closed by the synchronous window [us]
     for (std::size_t j = 0; j < kDrives; ++j)
       if ((c.drives_missing() & (1U << j)) != 0) f.nodes.set(hal::dict::drive_node(j));
     f.value = static_cast<std::uint32_t>(~c.camera_received() & 0x0FU);
@@ -357,7 +364,21 @@ class CellHardware {
       master_.start_network(clock_.now());
       if (!serve_until([&] { return !master_.network_busy(); }, hal::kNever) || !master_.operational()) return false;
     }
+    if (master_.config().layout == PdoLayout::kStandard) return enable_drives();
     return !needs_recovery_ || recover_drives();
+  }
+
+  // The standard layout: before every trial and return move the CiA 402 enable
+  // sequence over SDO (a fault reset included), instead of the control byte's
+  // enable and fault reset. No SYNC is sent meanwhile: the plant does not move.
+  bool enable_drives() noexcept {
+    master_.enable_drives(clock_.now());
+    if (!serve_until([&] { return master_.drive_enable() != RequestState::kPending; }, hal::kNever) ||
+        master_.drive_enable() != RequestState::kDone)
+      return false;
+    if (needs_recovery_) ++counters_.recoveries;
+    needs_recovery_ = false;
+    return true;
   }
 
   bool trial_request(hal::dict::TrialCommand command, hal::dict::TrialState expected) noexcept {

@@ -33,6 +33,9 @@ struct LogCheckOptions {
   // false: a cell of six drives and a camera - a heartbeat of 0x11 or trial
   // control traffic is a problem.
   bool world_node = true;
+  // The drives' PDOs are the standard CiA 402 layout (cia402_pdo_codec.hpp): no
+  // counter, so a feedback or set-point counts for the last SYNC before it.
+  bool standard_layout = false;
   std::size_t max_problems = 20;  // problems kept with their line numbers (all are counted)
 };
 
@@ -63,6 +66,7 @@ struct LogCheckReport {
   std::size_t nmt = 0;
   std::size_t trial_control = 0;
   std::size_t trial_status = 0;
+  std::size_t sdo = 0;          // SDO requests and responses (the master's configuration at bring-up)
   std::size_t emcy = 0;
   std::size_t emcy_errors = 0;  // EMCY other than 0x0000 error reset
   std::size_t timestamps_backwards = 0;

@@ -31,6 +31,8 @@
 //
 // NMT reset node resets each node's application: the drives forget set-points
 // and faults, the world node goes Idle and resets the plant to trial 0's start.
+// The drives and the camera serve their object dictionaries over SDO
+// (0x600 + node); the world node has none.
 #pragma once
 
 #include <array>
@@ -121,6 +123,15 @@ class SimulatedCell {
           ++counters_.frames_ignored;
         }
         break;
+      case hal::MessageKind::SdoRequest:
+        if (hal::dict::is_drive_node(id.node)) {
+          drives_[hal::dict::joint_of(id.node)].on_sdo_request(rx, tx_);
+        } else if (id.node == hal::dict::kCameraNode) {
+          camera_.on_sdo_request(rx, tx_);
+        } else {
+          ++counters_.frames_ignored;
+        }
+        break;
       case hal::MessageKind::TrialControl:
         if (config_.world_node) {
           on_trial_control(rx);
@@ -156,6 +167,7 @@ class SimulatedCell {
   Nanos process(Nanos now) noexcept {
     watch_controller();
     for (canopen::DriveSlave& d : drives_) (void)d.process(now, tx_);
+    (void)camera_.process(now, tx_);
     hal::CanFrame hb;
     for (canopen::DriveSlave& d : drives_)
       if (d.nmt().heartbeat_due(now, hb)) (void)tx_.send(hb);
@@ -166,6 +178,7 @@ class SimulatedCell {
 
   [[nodiscard]] Nanos next_timer() const noexcept {
     Nanos t = camera_.nmt().next_heartbeat();
+    if (camera_.next_timer() < t) t = camera_.next_timer();
     for (const canopen::DriveSlave& d : drives_) {
       if (d.next_timer() < t) t = d.next_timer();
       if (d.nmt().next_heartbeat() < t) t = d.nmt().next_heartbeat();
@@ -177,10 +190,13 @@ class SimulatedCell {
   // ---- the cell loop: hardware and update step, one cycle per SYNC -------
 
   // The SYNC the tick source is about to return as the tick (the cycle's
-  // read() then acts on it).
-  void on_sync(hal::SyncCounter counter, Nanos at) noexcept {
+  // read() then acts on it), received at `at` and handled at `now`: the
+  // cycle's TPDOs go out microseconds after `now`, and the drives judge by it
+  // whether they are still within their synchronous window (0x1007).
+  void on_sync(hal::SyncCounter counter, Nanos at, Nanos now) noexcept {
     sync_ = counter;
     sync_rx_ = at;
+    sync_handled_ = now;
   }
 
   loop::HardwareStatus read(Nanos, Nanos) noexcept {
@@ -225,7 +241,7 @@ class SimulatedCell {
     // Drives first: lower COB-IDs win arbitration on a real bus too.
     const std::array<double, kDrives> q = plant_.joints();
     const std::array<double, kDrives> qd = plant_.joint_velocities();
-    for (std::size_t j = 0; j < kDrives; ++j) drives_[j].send_feedback(sync_, q[j], qd[j], tx_);
+    for (std::size_t j = 0; j < kDrives; ++j) drives_[j].send_feedback(sync_, q[j], qd[j], sync_handled_, tx_);
     camera_.publish(plant_.features(), plant_.features_measured(), sync_, tx_);
     return loop::HardwareStatus::kOk;
   }
@@ -244,6 +260,7 @@ class SimulatedCell {
   // ---- state ------------------------------------------------------------
 
   [[nodiscard]] const canopen::DriveSlave& drive(std::size_t joint) const noexcept { return drives_[joint]; }
+  [[nodiscard]] canopen::DriveSlave& drive(std::size_t joint) noexcept { return drives_[joint]; }
   [[nodiscard]] const canopen::CameraSlave& camera() const noexcept { return camera_; }
   [[nodiscard]] const canopen::NmtSlave& world_node() const noexcept { return world_; }
   [[nodiscard]] hal::dict::TrialState trial_state() const noexcept { return trial_state_; }
@@ -291,11 +308,14 @@ class SimulatedCell {
       const canopen::NmtEffect e = d.nmt().apply(m.value());
       if (e == canopen::NmtEffect::kStateChanged && !d.nmt().operational()) d.on_left_operational();
       if (e == canopen::NmtEffect::kResetApplication) d.reset_application();
+      if (e == canopen::NmtEffect::kResetCommunication) d.reset_communication();
       if (e == canopen::NmtEffect::kResetApplication || e == canopen::NmtEffect::kResetCommunication) d.nmt().boot(now);
     }
     const canopen::NmtEffect c = camera_.nmt().apply(m.value());
-    if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication)
+    if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication) {
+      camera_.reset_communication();
       camera_.nmt().boot(now);
+    }
     if (config_.world_node) {
       const canopen::NmtEffect w = world_.apply(m.value());
       if (w == canopen::NmtEffect::kResetApplication) reset_world_node();
@@ -386,18 +406,17 @@ class SimulatedCell {
       controller_state_ = cs;
     }
   }
+  // Through the drives and the camera, so that their 0x1003 error history holds it too.
   void emcy_from_all(std::uint16_t code) noexcept {
-    auto send_from = [&](const canopen::NmtSlave& n) {
-      if (!n.emcy_allowed()) return;
+    for (canopen::DriveSlave& d : drives_) d.report_communication_error(code, tx_);
+    camera_.report_communication_error(code, tx_);
+    if (config_.world_node && world_.emcy_allowed()) {
       hal::Emcy e;
-      e.node = n.node();
+      e.node = world_.node();
       e.code = code;
       e.error_register = hal::dict::error_register::kCommunication;
       if (const auto f = hal::encode_emcy(e)) (void)tx_.send(f.value());
-    };
-    for (const canopen::DriveSlave& d : drives_) send_from(d.nmt());
-    send_from(camera_.nmt());
-    if (config_.world_node) send_from(world_);
+    }
   }
 
   Plant& plant_;
@@ -412,6 +431,7 @@ class SimulatedCell {
   std::array<double, kDrives> velocity_{};
   hal::SyncCounter sync_{};
   Nanos sync_rx_ = 0;
+  Nanos sync_handled_ = 0;
   hal::SyncCounter tracked_{};
   Nanos tracked_rx_ = 0;
   std::uint8_t setpoints_for_tracked_ = 0;

@@ -47,6 +47,21 @@ TEST(ExperimentConfig, RejectsBadValuesWithTheReason) {
   EXPECT_EQ(ie::describe(c), before);
 }
 
+// The zero-phase low-passes (the trial filter in core, the demonstration's
+// smoothing) need cutoff x period < 0.25: 12.5 Hz at 20 ms is refused here, not
+// later by the controller's configure().
+TEST(ExperimentConfig, LowpassCutoffsStopBelowAQuarterOfTheSampleRate) {
+  ie::ExperimentConfig c;
+  const std::string before = ie::describe(c);
+  for (const char* key : {"ilc.trial_filter_hz", "demo.smoothing_hz"}) {
+    const std::string e = ie::apply_setting(c, key, "12.5");
+    EXPECT_NE(e.find("below 12.5 Hz"), std::string::npos) << key << ": " << e;
+    EXPECT_EQ(ie::describe(c), before) << key;
+  }
+  EXPECT_EQ(ie::apply_setting(c, "ilc.trial_filter_hz", "12.4"), "");
+  EXPECT_EQ(ie::apply_setting(c, "demo.smoothing_hz", "12.4"), "");
+}
+
 TEST(ExperimentConfig, CrossFieldValidation) {
   ie::ExperimentConfig c;
   ASSERT_EQ(ie::apply_setting(c, "ilc.eps_d", "1e-3"), "");  // larger than eps_m

@@ -214,7 +214,15 @@ const std::map<std::string, Key>& keys() {
                                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.one_step_ahead_correction); },
                                          [](const ExperimentConfig& c) { return num(c.ilc.one_step_ahead_correction); }}},
       {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] (0: off, paper); needs the constant kernel",
-                               [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 12.5, c.ilc.trial_filter_hz); },
+                               [](ExperimentConfig& c, const std::string& v) {
+                                 double d = 0;
+                                 auto e = parse_double(v, 0, 12.5, d);
+                                 if (!e.empty()) return e;
+                                 // the filter's design needs cutoff x period < 0.25 (zero_phase_lowpass.hpp)
+                                 if (d >= 12.5) return std::string("must be below 12.5 Hz (a quarter of the 50 Hz sample rate)");
+                                 c.ilc.trial_filter_hz = d;
+                                 return std::string{};
+                               },
                                [](const ExperimentConfig& c) { return num(c.ilc.trial_filter_hz); }}},
       {"ilc.correction_decay", {"the correction terms ((K1 + K2) e and the one-step-ahead F(0) e_delta) x 1/(1 + decay n) per row (0: paper)",
                                 [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.correction_decay); },
@@ -339,6 +347,7 @@ const std::map<std::string, Key>& keys() {
                                auto e = parse_double(v, 0, 12.5, d);
                                if (!e.empty()) return e;
                                if (d != 0.0 && d < 0.05) return std::string("must be 0 (none) or at least 0.05 Hz");
+                               if (d >= 12.5) return std::string("must be below 12.5 Hz (a quarter of the 50 Hz sample rate)");
                                c.demo_smoothing_hz = d;
                                return std::string{};
                              },

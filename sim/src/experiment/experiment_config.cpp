@@ -178,7 +178,7 @@ const std::map<std::string, Key>& keys() {
       {"ilc.learning_lead", {"delay-aware learning: row k-d learns from e(k); d = the loop delay in samples, 0..6 (0: paper)",
                              [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 6, x); if (e.empty()) c.ilc.learning_lead = int(x); return e; },
                              [](const ExperimentConfig& c) { return std::to_string(c.ilc.learning_lead); }}},
-      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0) or closed-loop (the error change the controller's own corrections do not explain)",
+      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0), closed-loop (the error change the controller's own corrections do not explain) or joint-space (the same change mapped into the joints through each sample's own row, then back: each sample's error is corrected where it was measured)",
                                [](ExperimentConfig& c, const std::string& v) {
                                  if (v == "innovation") c.ilc.learning_signal = LearningSignalChoice::kInnovationPole;
                                  else if (v == "closed-loop") c.ilc.learning_signal = LearningSignalChoice::kClosedLoop;
@@ -213,7 +213,7 @@ const std::map<std::string, Key>& keys() {
       {"ilc.one_step_ahead_correction", {"scale of the one-step-ahead correction term F(0) e_delta, 0..1 (1: paper)",
                                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.one_step_ahead_correction); },
                                          [](const ExperimentConfig& c) { return num(c.ilc.one_step_ahead_correction); }}},
-      {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] (0: off, paper); needs the constant kernel",
+      {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] below 12.5 (0: off, paper); needs the constant kernel",
                                [](ExperimentConfig& c, const std::string& v) {
                                  double d = 0;
                                  auto e = parse_double(v, 0, 12.5, d);
@@ -341,7 +341,7 @@ const std::map<std::string, Key>& keys() {
                                    },
                                    [](const ExperimentConfig& c) { return std::string(c.demonstration_noise ? "camera" : "none"); }}},
       {"demo.smoothing_hz", {"a zero-phase low-pass (second-order Butterworth, forward and backward) of the desired "
-                             "trajectory before training, cutoff [Hz]; 0 = none (docs/teach.md)",
+                             "trajectory before training, cutoff [Hz] below 12.5; 0 = none (docs/teach.md)",
                              [](ExperimentConfig& c, const std::string& v) {
                                double d = 0;
                                auto e = parse_double(v, 0, 12.5, d);

@@ -70,6 +70,11 @@ target_link_libraries(ilc_hal PUBLIC ilc::core)
 target_compile_definitions(ilc_hal PUBLIC $<$<BOOL:${ILC_HAL_HAS_SOCKETCAN}>:ILC_HAL_HAS_SOCKETCAN=1>)
 # Warnings only while building this project (ilc_warnings is not exported).
 target_link_libraries(ilc_hal PRIVATE $<BUILD_INTERFACE:ilc_warnings>)
+if(ILC_HAL_HOSTED)
+  # LoggingBus writes its log from a drain thread of its own (logging_bus.hpp).
+  find_package(Threads REQUIRED)
+  target_link_libraries(ilc_hal PUBLIC Threads::Threads)
+endif()
 
 # The Linux side of the cycle loop (ilc::timing): CLOCK_MONOTONIC with absolute
 # clock_nanosleep, the real-time set-up (mlockall, SCHED_FIFO, affinity, PM QoS)

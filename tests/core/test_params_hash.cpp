@@ -5,7 +5,7 @@
 // law and the earlier options give the same bits. The pinned values were
 // computed with the headers of d731a49 (the commit before the change) by
 // this file's own code on x86-64 (GCC 12, -O3); the determinism rules of
-// README.md, "Determinism" make them the same on every target.
+// docs/timing.md, "2. Determinism", make them the same on every target.
 #include <cstdint>
 
 #include "ilc/core/visual_servo.hpp"

@@ -179,8 +179,10 @@ TEST(ExperimentRealCell, TheIdealCellWithTheProbeEndsBelowHalfAMillimetre) {
 TEST(ExperimentRealCell, AProbeThatCannotKeepALimitStopsSafely) {
   ie::ExperimentConfig cfg = real_cell(1);
   std::string upper;
-  for (int j = 0; j < 6; ++j)
-    upper += (j ? "," : "") + std::to_string(j == 1 ? cfg.start_joints(1) + 0.005 : cfg.probe.joint_upper(j));
+  for (int j = 0; j < 6; ++j) {
+    if (j > 0) upper += ',';
+    upper += std::to_string(j == 1 ? cfg.start_joints(1) + 0.005 : cfg.probe.joint_upper(j));
+  }
   ASSERT_EQ(ie::apply_setting(cfg, "probe.joint_upper", upper), "");
   const ProbedRun r = probe_and_train(cfg, temp_file("probe_refused.csv"));
   ASSERT_FALSE(r.probe.ok);

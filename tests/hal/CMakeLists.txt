@@ -13,13 +13,15 @@ ilc_hal_test(test_hal_codec test_codec.cpp)
 ilc_hal_test(test_hal_candump test_candump.cpp)
 ilc_hal_test(test_hal_loopback test_loopback.cpp)
 ilc_hal_test(test_hal_sync_counter test_sync_counter.cpp)
+ilc_hal_test(test_hal_logging_bus test_logging_bus.cpp)
 
 add_test(NAME hal_frame COMMAND test_hal_frame)
 add_test(NAME hal_codec COMMAND test_hal_codec)
 add_test(NAME hal_candump COMMAND test_hal_candump)
 add_test(NAME hal_loopback COMMAND test_hal_loopback)
 add_test(NAME hal_sync_counter COMMAND test_hal_sync_counter)
-set_tests_properties(hal_frame hal_codec hal_candump hal_loopback hal_sync_counter PROPERTIES LABELS "hal")
+add_test(NAME hal_logging_bus COMMAND test_hal_logging_bus)
+set_tests_properties(hal_frame hal_codec hal_candump hal_loopback hal_sync_counter hal_logging_bus PROPERTIES LABELS "hal" TIMEOUT 120)
 
 # can-utils' own parser (log2long) must accept what CandumpWriter produces.
 find_program(ILC_LOG2LONG log2long)

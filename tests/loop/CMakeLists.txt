@@ -1,6 +1,6 @@
 # Tests of the cycle loop (core/include/ilc/loop, header-only), of its Linux side (hal/:
 # ilc::timing) and of the timing
-# programs (tools/timing). Labels: "timing" (fast, deterministic: fake clocks, exact
+# programs (tools/timing). Labels: "loop" (fast, deterministic: fake clocks, exact
 # hashes), "slow" (valgrind, a 2 s run next to cyclictest), "cross" (arm-none-eabi compile).
 #
 #   test_timing_loop              GoogleTest: rings (incl. two-thread stress), histogram,
@@ -22,7 +22,7 @@ function(ilc_timing_gtest name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ilc::core ilc_warnings GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} PROPERTIES LABELS "timing" DISCOVERY_TIMEOUT 120)
+  gtest_discover_tests(${name} PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
 endfunction()
 
 # Header-only parts: need nothing but ilc::core.
@@ -64,7 +64,7 @@ target_link_libraries(test_timing_determinism PRIVATE ilc::timing ilc_synthetic_
 ilc_no_heap_test(test_timing_no_heap test_loop_no_heap.cpp)
 target_link_libraries(test_timing_no_heap PRIVATE ilc::timing ilc_synthetic_plant)
 target_include_directories(test_timing_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(test_timing_no_heap PROPERTIES LABELS "timing" DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(test_timing_no_heap PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
 
 # Determinism across builds. add_test with a target name prefixes the cross
 # emulator itself; the comparison script gets it passed explicitly.
@@ -78,7 +78,7 @@ add_test(NAME timing_determinism_opt_levels
   COMMAND "${CMAKE_COMMAND}"
           "-DPROGRAMS=$<TARGET_FILE:ilc-determinism>|$<TARGET_FILE:ilc-determinism-O0>|$<TARGET_FILE:ilc-determinism-O2>"
           "-DEMULATOR=${_ilc_emulator}" -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_determinism_builds.cmake)
-set_tests_properties(timing_determinism_expected_hashes timing_determinism_opt_levels PROPERTIES LABELS "timing" TIMEOUT 300)
+set_tests_properties(timing_determinism_expected_hashes timing_determinism_opt_levels PROPERTIES LABELS "loop" TIMEOUT 300)
 
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(Python3 COMPONENTS Interpreter)

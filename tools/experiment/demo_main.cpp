@@ -11,7 +11,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -120,12 +119,7 @@ int main(int argc, char** argv) {
   }
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
-  if (!probe_path.empty() && !record_path.empty()) return fail("--probe and --record-demo exclude each other");
-  if (!probe_path.empty() && !cfg.bounds_file.empty())
-    return fail("--probe measures the bounds (23); --bounds / bounds.file gives them: use one");
-  if (!probe_path.empty() && !state_path.empty() && std::filesystem::exists(state_path))
-    return fail("--probe measures new bounds, which the learned state in " + state_path +
-                " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)");
+  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return fail(e);
   if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
     if (!over_bus || !world_node)
       return fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");

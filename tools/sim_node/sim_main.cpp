@@ -175,10 +175,14 @@ int main(int argc, char** argv) {
     drain.stop();
 
     const ilc::sim::SimulatedCellCounters& c = cell->cell().counters();
+    bus.finish_log();  // every frame still in the log ring to the writer, before its last flush
     if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0)) {
       return fail("cannot write the log " + log_path + ": " + std::to_string(log_writer->lines_lost()) +
                   " lines could not be written", 4);
     }
+    if (log_writer && bus.frames_dropped() > 0)
+      return fail("the log " + log_path + " is not complete: " + std::to_string(bus.frames_dropped()) +
+                  " frames were not logged (the log ring was full: the writer fell behind)", 4);
     if (!timing_path.empty()) {
       std::string csv = "counter,setpoints,sync_to_last_setpoint_us\n";
       for (const ilc::sim::CellLoopSample& r : rows) {

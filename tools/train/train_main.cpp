@@ -12,7 +12,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -212,12 +211,7 @@ int main(int argc, char** argv) {
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
     return fail("--record-demo does not take --timing or --sim-timing");
-  if (!probe_path.empty() && !record_path.empty()) return fail("--probe and --record-demo exclude each other");
-  if (!probe_path.empty() && !cfg.bounds_file.empty())
-    return fail("--probe measures the bounds (23); --bounds / bounds.file gives them: use one");
-  if (!probe_path.empty() && !state_path.empty() && std::filesystem::exists(state_path))
-    return fail("--probe measures new bounds, which the learned state in " + state_path +
-                " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)");
+  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return fail(e);
   // The simulator's truth is no bound for a real cell (docs/teach.md).
   if (!cfg.demo_features_file.empty() && ie::bounds_from_simulator(cfg) && probe_path.empty() && !world_node && !loopback)
     return fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
@@ -343,7 +337,8 @@ int main(int argc, char** argv) {
       hardware.shut_down();
       if (cell_thread) cell_thread->stop();
       ie::write_demonstration_file(record_path, features, reference.config().tau, reference.config().camera);
-      if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
+      bus.finish_log();
+      if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0 || bus.frames_dropped() > 0))
         return fail("the demonstration is written, the log " + log_path + " is not complete", kExitOutput);
       if (!quiet) std::printf("ilc-train: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
       return 0;
@@ -432,9 +427,13 @@ int main(int argc, char** argv) {
     hardware.shut_down();
     if (cell_thread) cell_thread->stop();
     std::string log_error;
+    bus.finish_log();  // every frame still in the log ring to the writer, before its last flush
     if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0))
       log_error = std::to_string(log_writer->lines_lost()) + " of " +
                   std::to_string(log_writer->lines_written() + log_writer->lines_lost()) + " lines could not be written";
+    if (log_writer && bus.frames_dropped() > 0)
+      log_error += (log_error.empty() ? "" : "; ") + std::to_string(bus.frames_dropped()) +
+                   " frames were not logged (the log ring was full: the writer fell behind)";
     if (log && std::fclose(log.release()) != 0 && log_error.empty()) log_error = std::string("close: ") + std::strerror(errno);
     if (!log_error.empty()) std::fprintf(stderr, "ilc-train: cannot write the log %s: %s\n", log_path.c_str(), log_error.c_str());
     if (ie::stop_signal() != 0) {

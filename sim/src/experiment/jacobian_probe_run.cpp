@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "ilc/experiment/teach_geometry.hpp"
@@ -329,6 +330,17 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
     o += b;
   }
   return o;
+}
+
+std::string probe_option_conflict(const ExperimentConfig& cfg, const std::string& probe_path,
+                                  const std::string& record_path, const std::string& state_path) {
+  if (probe_path.empty()) return {};
+  if (!record_path.empty()) return "--probe and --record-demo exclude each other";
+  if (!cfg.bounds_file.empty()) return "--probe measures the bounds (23); --bounds / bounds.file gives them: use one";
+  if (!state_path.empty() && std::filesystem::exists(state_path))
+    return "--probe measures new bounds, which the learned state in " + state_path +
+           " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)";
+  return {};
 }
 
 }  // namespace ilc::experiment

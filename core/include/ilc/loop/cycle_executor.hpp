@@ -14,14 +14,18 @@
 // or resume(); longer after skipped releases, so a controller that integrates
 // over time sees it).
 //
-// Template parameters (all static: no virtual calls in the loop):
+// Template parameters (all static: the executor calls its parts without
+// virtual dispatch; a part may make virtual calls of its own, e.g.
+// canopen::CellHardware's read() and write() go through the virtual
+// hal::CanBus send()/receive()):
 //   Hardware    read(Nanos time, Nanos period) -> HardwareStatus
 //               write(Nanos time, Nanos period) -> HardwareStatus
 //               safe_stop() -> HardwareStatus       command zero / hold, brakes, ...
 //   Controller  update(Nanos time, Nanos period) -> UpdateResult
 //   (both optionally: void annotate(Payload&) noexcept, called before a
 //   record with that payload is pushed)
-//   Trigger     CycleTrigger (wake.hpp): ClockTrigger or ExternalTrigger
+//   Trigger     CycleTrigger (wake.hpp): ClockTrigger, ExternalTrigger or
+//               ImmediateTrigger (lockstep)
 //   Bins        histogram bins of the statistics (1 us each by default)
 // Hardware and controller share the process image (measurements, commands)
 // the user wires into both, like ros2_control's state/command interfaces.

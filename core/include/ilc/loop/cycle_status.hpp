@@ -25,18 +25,18 @@ enum class WaitStatus : std::uint8_t {
   kError,    // the clock or the tick source failed
 };
 
-// Why CycleExecutor::run() returned.
+// Why CycleExecutor::run() / resume() returned.
 enum class LoopExit : std::uint8_t {
   kCycleLimit,     // ran the requested number of cycles (hardware keeps its last command)
   kFinished,       // the update step reported kFinished (its last command was written)
-  kStopRequested,  // request_stop() from another thread            -> safe_stop()
+  kStopRequested,  // request_stop(), or ExecutorConfig::stop_flag set -> safe_stop()
   kReadError,      // hardware read() failed                        -> safe_stop()
   kUpdateError,    // the update step failed                        -> safe_stop()
   kWriteError,     // hardware write() failed                       -> safe_stop()
   kOverrun,        // a cycle overran under OverrunPolicy::kStop    -> safe_stop()
   kTriggerTimeout, // no tick from an external trigger              -> safe_stop()
   kTriggerError,   // the clock / tick source reported an error     -> safe_stop()
-  kInvalidConfig,  // period <= 0: nothing was run
+  kInvalidConfig,  // period <= 0 or start_delay < 0: nothing was run
 };
 
 constexpr bool is_fault(LoopExit e) noexcept {

@@ -2,8 +2,10 @@
 // hardware delivers (a CANopen SYNC frame, a drive's interrupt, a camera's
 // frame), not by the clock. The executor is the same; only the wait differs.
 //
-// A tick source (for instance a CAN bus process that receives SYNC; written
-// elsewhere) provides
+// A tick source (canopen::SyncTickSource, hal/include/ilc/canopen/
+// sync_tick_source.hpp, serves a CAN bus and ticks on each SYNC: the simulated
+// cell's loop, sim/include/ilc/sim/cell_loop.hpp; tests/loop/test_external_trigger.cpp
+// has a fake one) provides
 //     Tick wait_for_tick(Nanos timeout) noexcept;
 // which blocks for at most `timeout` ns (relative) and returns
 //   - status kOk and the tick's time stamp on the trigger's clock (the time the

@@ -1,7 +1,8 @@
 // What a trigger's wait returns to the executor, and the concept a trigger
-// satisfies. Two triggers exist: ClockTrigger (absolute-time sleeps on a
-// monotonic clock, clock_trigger.hpp) and ExternalTrigger (the hardware
-// delivers the tick, e.g. a CANopen SYNC, external_trigger.hpp).
+// satisfies. Three triggers exist: ClockTrigger (absolute-time sleeps on a
+// monotonic clock, clock_trigger.hpp), ExternalTrigger (the hardware
+// delivers the tick, e.g. a CANopen SYNC, external_trigger.hpp) and
+// ImmediateTrigger (lockstep: every release at once, immediate_trigger.hpp).
 #pragma once
 
 #include <concepts>
@@ -29,7 +30,8 @@ struct Wake {
 //   kReleasesFollowSchedule    true when the release is always `expected`
 //                              (ClockTrigger): then the releases the skip
 //                              policy drops are counted from the schedule. False
-//                              when the trigger decides (ExternalTrigger): then
+//                              when the trigger decides (ExternalTrigger,
+//                              ImmediateTrigger): then
 //                              only the ticks it really dropped are counted, in
 //                              Wake::missed, so that nothing is counted twice.
 template <typename T>

@@ -1,6 +1,7 @@
 // What the master does to the slaves over SDO at bring-up, between the NMT
 // reset (every node back to its power-on values, CiA 301) and NMT start: a
-// fixed-capacity list of steps, run in order, one SDO transfer at a time.
+// fixed-capacity list of steps, each node's run in order, one SDO transfer
+// per node at a time (the nodes in parallel: master.hpp).
 //   write   an expedited download of `size` bytes of `value` (little-endian);
 //   expect  an upload whose value, its bits in `mask`, must equal `value` (the
 //           device type, the identity: the right device is at that node id; a
@@ -36,8 +37,9 @@ struct BootStep {
 }
 
 struct BootConfiguration {
-  // Six drives with identity checks, settings and the standard PDO mapping (22
-  // steps each), the camera, and room for a file's own writes.
+  // Six drives with identity checks, settings and the standard PDO mapping (25
+  // steps each in hal/cells/ilc-sim.cell), the camera, and room for a file's
+  // own writes.
   static constexpr std::size_t kMaxSteps = 192;
   std::array<BootStep, kMaxSteps> steps{};
   std::size_t count = 0;

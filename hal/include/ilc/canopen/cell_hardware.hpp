@@ -69,13 +69,13 @@ struct CellConfig {
 struct CellCounters {
   std::uint64_t cycles_complete = 0;
   std::uint64_t reply_timeouts = 0;
-  std::uint64_t heartbeat_losses = 0;  // cycles failed because a slave's heartbeat was overdue
+  std::uint64_t heartbeat_losses = 0;  // SYNC exchanges (a cycle's or a recovery's) failed: a slave's heartbeat was overdue
   std::uint64_t drive_faults = 0;
   std::uint64_t camera_points_lost = 0;
   std::uint64_t safe_stops = 0;
   std::uint64_t trials_prepared = 0;
   std::uint64_t return_moves = 0;
-  std::uint64_t recoveries = 0;  // fault-reset exchanges after a fault (recover_drives)
+  std::uint64_t recoveries = 0;  // fault resets after a fault (recover_drives; standard layout: the enable sequence)
 };
 
 template <typename Clock>

@@ -17,7 +17,9 @@
 //    communication) and answered by zero velocity until a fault reset:
 //    RPDO timeout 0x8250 (enabled, not halted, Operational and no accepted
 //    set-point for rpdo_timeout), master heartbeat lost 0x8130 (Operational;
-//    consumption starts with the first master heartbeat received).
+//    consumption starts with the first master heartbeat received; a fault
+//    only with 0x6007 = 1, the default: with the other option codes below the
+//    drive sends the EMCY with error register 0x10 and reacts as 0x6007 says).
 //  - TPDO1 (0x180 + n) answering each SYNC: position, velocity, statusword
 //    (0x37 operation enabled, 0x50 switch-on disabled, 0x18 fault; bit 7
 //    warning = the velocity was clamped in the last period).

@@ -30,11 +30,15 @@ enum class FaultCode : std::uint8_t {
   kNmtTimeout,            // `nodes` did not answer an NMT command (boot-up / state) in time, after retries
   kTrialControlTimeout,   // the world node did not acknowledge (trial index in `value`), after retries
   kNotOperational,        // a cycle was asked for while the network is not operational
-  kReturnMoveFailed,      // the return to the demonstration's start did not converge (cycles in `value`)
-  kSdoAborted,            // a boot step's SDO transfer to `node` failed: abort code in `value` (0x05040000 after
+  kReturnMoveFailed,      // the return to the demonstration's start did not converge (cycles in `value`);
+                          // nothing in hal/ or sim/ raises it: a return that does not arrive is the
+                          // sequencer's loop::TrialStage::kReturnFailed
+  kSdoAborted,            // an SDO step's transfer to `node` failed (boot configuration, reconfiguration or the
+                          // CiA 402 enable sequence): abort code in `value` (0x05040000 after
                           // every attempt timed out), `object` = index << 8 | sub; `expected` = 1 when the
                           // slave sent the abort, 0 when the master did
-  kBootCheckFailed,       // `node`'s object (`object`) holds `value`, the cell file expects `expected`
+  kBootCheckFailed,       // `node`'s object (`object`) holds `value`, the step expects `expected` (an expect step of
+                          // the boot configuration: the cell file's or constant data; the enable sequence's statusword)
   kSdoQueueFull,          // a step's SDO request to `node` (`object`) found the master's SDO queue full
 };
 

@@ -109,11 +109,11 @@ enum class NetworkState : std::uint8_t {
   kDown,                  // nothing done yet
   kWaitingForHeartbeats,  // bring-up: until every slave has been heard
   kResetting,             // NMT reset node sent: until every slave's boot-up
-  kConfiguring,           // the boot configuration's SDO steps, one after the other
+  kConfiguring,           // the boot configuration's SDO steps: each node's in order, the nodes in parallel
   kStarting,              // NMT start sent: until every slave reports Operational
   kOperational,           // supervised; PDOs flow
   kPreOperational,        // after enter_pre_operational() (a safe stop or the end)
-  kFailed,                // a bring-up or start step timed out (fault() says which nodes)
+  kFailed,                // a bring-up, reset or start step timed out, or a boot step failed (fault() says which)
 };
 
 enum class RequestState : std::uint8_t { kIdle, kPending, kDone, kFailed };

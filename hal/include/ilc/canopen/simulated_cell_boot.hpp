@@ -1,6 +1,8 @@
 // The boot configuration of the simulated cell as constant data, for a master
 // without a file system (the firmware images): the steps hal/cells/ilc-sim.cell
-// gives, in its order (tests/canopen check that the two are equal). Each drive:
+// gives with its `layout = standard` read as `project` (the firmware keeps the
+// project PDO layout, so none of the file's remapping steps), in its order
+// (tests/canopen/test_cell_file.cpp checks that the two are equal). Each drive:
 // device type and identity checked, then 0x1017 = 50 ms, 0x1016:1 = master
 // 0x7F / 150 ms, 0x1400:5 = 60 ms, 0x6007 = 1 (fault), 0x6060 = 9, 0x60C2 =
 // 20 x 10^-3 s, 0x1019 = 240, 0x1006 = 20 ms, 0x1007 = 10 ms; the camera:

@@ -29,8 +29,7 @@ enum class VelocityPrior { kZero, kDesired };
 struct IlcSettings {
   double k2 = 3.0;          // K2 in (24)
   double f = 10.0;          // F, desired-velocity kernel gain, law (9)
-  double f_j = 2.0;         // F_J, Jacobian kernel gain, law (20) (constant term, bounded)
-  double f_jprime = 2.0;    // gain of law (13) for the first-order terms J' (unbounded in the paper)
+  double f_j = 2.0;         // F_J, the W_l kernel's gain: law (20) for the bounded constant terms, law (13) for the first-order terms J'
   double eps_m = 3e-4;      // permitted region Omega_M [m on the sensor, 8-vector norm]
   double eps_d = 3e-5;      // desired region Omega_D
   double eps_f = 5e-7;      // deadzone width, every component

@@ -14,8 +14,8 @@
 // feature point 1 from the joint positions through the simulator's kinematics
 // (ground truth for reporting only; the controllers never see it).
 //
-// The controllers are placed statically (one ILC-NN per kernel and one
-// Broyden, sized for the paper's K = 251, in double): prepare() configures a
+// The controllers are placed statically (one ILC-NN per kernel and two
+// Broydens, the tuned and the paper's, sized for K = 251, in double): prepare() configures a
 // method's controller afresh, O(K) work that must come before a real-time bus
 // is brought up (the loop would not serve the bus meanwhile); run() uses it,
 // and re-prepares when it was used already.

@@ -62,6 +62,11 @@ probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg);
 std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const sim::Demonstration& trained);
 // What stopped it, in words.
 std::string describe_probe_failure(const JacobianProbe& probe, double period_s);
+// Why --probe FILE cannot go with the other options a program was given, or ""
+// when it can: not with --record-demo, not with given bounds (bounds.file),
+// not with an existing learned state (it was trained with other bounds).
+std::string probe_option_conflict(const ExperimentConfig& cfg, const std::string& probe_path,
+                                  const std::string& record_path, const std::string& state_path);
 
 template <typename Hardware, typename Trigger>
 ProbeRun run_probe(const ExperimentConfig& cfg, const sim::Demonstration& trained, Hardware& hw, Trigger& trigger,

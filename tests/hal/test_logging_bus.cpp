@@ -106,8 +106,10 @@ TEST(LoggingBus, AWriterThatFallsBehindDropsFramesAndNeverBlocksTheSender) {
   {
     CandumpWriter writer(out, "vcan0");
     LoggingBus bus(raw, &writer, wall_clock_offset());
-    for (int i = 0; i < kFrames; ++i)  // the caller: it would hang here if a send waited for the log
-      ASSERT_EQ(bus.send(frame(0x180, static_cast<std::uint8_t>(i))), Status::kOk);
+    for (int i = 0; i < kFrames; ++i) {  // the caller: it would hang here if a send waited for the log
+      const std::array<std::uint8_t, 2> index{static_cast<std::uint8_t>(i & 0xFF), static_cast<std::uint8_t>(i >> 8)};
+      ASSERT_EQ(bus.send(CanFrame::classic(0x180, index).value()), Status::kOk);
+    }
     EXPECT_GT(bus.frames_dropped(), 0u) << "the stalled writer should have filled the ring";
     EXPECT_LE(bus.frames_dropped(), static_cast<std::uint64_t>(kFrames) - LoggingBus::kLogRecords);
 
@@ -127,13 +129,14 @@ TEST(LoggingBus, AWriterThatFallsBehindDropsFramesAndNeverBlocksTheSender) {
     reader.join();
     const std::vector<CandumpRecord> lines = parse(text);
     ASSERT_EQ(lines.size(), logged);
-    // Drop-newest: the frames logged are the first ones sent, in order (the
-    // ring refused the rest while the writer stood still).
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      ASSERT_EQ(lines[i].frame.data()[0], static_cast<std::uint8_t>(i)) << i;
-      if (i > 0) {
-        EXPECT_LE(lines[i - 1].timestamp, lines[i].timestamp) << i;
-      }
+    // The frames logged are in the order they were sent, each once; the
+    // ones the full ring refused are missing (a frame sent after the drain
+    // made room again is logged after the gap).
+    const auto index = [](const CandumpRecord& r) { return r.frame.data()[0] | (r.frame.data()[1] << 8); };
+    EXPECT_EQ(index(lines.front()), 0);
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      ASSERT_LT(index(lines[i - 1]), index(lines[i])) << i;
+      EXPECT_LE(lines[i - 1].timestamp, lines[i].timestamp) << i;
     }
   }
   ::close(fds[0]);

@@ -10,6 +10,7 @@
 #include "ilc/core/constant_kernel.hpp"
 #include "ilc/core/first_order_kernel.hpp"
 #include "ilc/core/ilc_controller.hpp"
+#include "ilc/core/jacobian_prior.hpp"
 #include "ilc/core/taylor_basis.hpp"
 #include "ilc/experiment/learned_state_file.hpp"
 
@@ -152,18 +153,17 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
       const auto v = c->desired_velocity(k);
       for (int h = 0; h < kN; ++h) w.xdot_d_hat(h) = std::min(std::max(v(h), lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
     }
-    for (int l = 0; l < kN; ++l)
-      for (int m = 0; m < kM; ++m) {
-        if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
-          lo.W_l[l](0, m) = demo_.jacobian_min(uk)(l, m);
-          hi.W_l[l](0, m) = demo_.jacobian_max(uk)(l, m);
-        } else {  // the simulator's truth
-          lo.W_l[l](0, m) = J(l, m) - config_.bound_fraction * std::abs(J(l, m));
-          hi.W_l[l](0, m) = J(l, m) + config_.bound_fraction * std::abs(J(l, m));
-        }
-        // initial weights: the measured Jacobian if there is one, else the minimum bound (the paper)
-        w.W_l[l](0, m) = demo_.has_jacobian_prior() ? demo_.jacobian_start(uk)(l, m) : lo.W_l[l](0, m);
-      }
+    if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
+      set_input_matrix(lo, [&](int l, int m) { return demo_.jacobian_min(uk)(l, m); });
+      set_input_matrix(hi, [&](int l, int m) { return demo_.jacobian_max(uk)(l, m); });
+    } else {  // the simulator's truth, as the paper
+      set_input_matrix(lo, [&](int l, int m) { return paper_element_prior(J(l, m), config_.bound_fraction).lower; });
+      set_input_matrix(hi, [&](int l, int m) { return paper_element_prior(J(l, m), config_.bound_fraction).upper; });
+    }
+    // initial weights: the measured Jacobian if there is one, else the lower bound (the paper's start)
+    set_input_matrix(w, [&](int l, int m) {
+      return demo_.has_jacobian_prior() ? demo_.jacobian_start(uk)(l, m) : lo.W_l[static_cast<std::size_t>(l)](0, m);
+    });
     check(c->set_row_bounds(k, lo, hi), "ILC set_row_bounds");
     check(c->set_row_weights(k, w), "ILC set_row_weights");
   }

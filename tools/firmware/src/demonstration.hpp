@@ -11,10 +11,10 @@
 #pragma once
 
 #include <array>
-#include <bit>
 #include <cstddef>
 #include <cstdint>
 
+#include "ilc/core/jacobian_prior.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 
 namespace ilc::firmware {
@@ -59,7 +59,7 @@ constexpr StoredParams experiment_params(int samples) noexcept {
 // One sample of the demonstration: the features the camera recorded, x_d(k), and the bounds
 // (23) of the zeroth-order Jacobian weights W_l(0, c), element l * m + c (the order of
 // JacobianTermBounded), within +-margin_ratio |J| of the true J(q_d(t_k)). The experiment
-// starts the weights at their lower bounds (paper section 5).
+// starts the weights at their lower bounds (paper section 5; ilc/core/jacobian_prior.hpp).
 struct DemonstrationSample {
   static constexpr int kBounded = kFeatureCount * kJointCount;
   std::array<float, static_cast<std::size_t>(kFeatureCount)> desired{};
@@ -69,11 +69,6 @@ struct DemonstrationSample {
 
 // The bounds' half-width relative to |J| in the paper's experiment: +-50 %.
 inline constexpr float kBoundMarginRatio = 0.5f;
-
-// |v| as std::fabs computes it (the sign bit cleared), usable at compile time.
-constexpr float magnitude(float v) noexcept {
-  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(v) & 0x7FFFFFFFU);
-}
 
 // The demonstration's `samples` samples (the teacher's motion played through the true plant,
 // as the camera recorded it), in order: calls sink(k, sample) and stops at the first false.
@@ -89,9 +84,10 @@ constexpr bool for_each_demonstration_sample(int samples, float margin_ratio, Si
     for (int l = 0; l < kFeatureCount; ++l) {
       for (int c = 0; c < kJointCount; ++c) {
         const float j = static_cast<float>(J[static_cast<std::size_t>(l)][static_cast<std::size_t>(c)]);
-        const float margin = margin_ratio * magnitude(j);
-        d.lower[static_cast<std::size_t>(l * kJointCount + c)] = j - margin;
-        d.upper[static_cast<std::size_t>(l * kJointCount + c)] = j + margin;
+        const ElementPrior<float> prior = paper_element_prior(j, margin_ratio);
+        const auto e = static_cast<std::size_t>(l * kJointCount + c);
+        d.lower[e] = prior.lower;  // prior.start is the same: the controllers start at the lower bound
+        d.upper[e] = prior.upper;
       }
     }
     if (!sink(k, d)) return false;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "ilc/canopen/simulated_cell_boot.hpp"
+#include "ilc/core/jacobian_prior.hpp"
 #include "line_buffer.hpp"
 
 namespace ilc::firmware {
@@ -57,14 +58,10 @@ bool prepare(vs::IlcNn<float, K>& controller, int samples) {
     Row lower = Row::constant(-std::numeric_limits<float>::infinity());
     Row upper = Row::constant(std::numeric_limits<float>::infinity());
     Row initial;
-    for (int l = 0; l < kN; ++l) {
-      for (int c = 0; c < kM; ++c) {
-        const std::size_t e = static_cast<std::size_t>(l * kM + c);
-        lower.W_l[static_cast<std::size_t>(l)](0, c) = d.lower[e];
-        upper.W_l[static_cast<std::size_t>(l)](0, c) = d.upper[e];
-        initial.W_l[static_cast<std::size_t>(l)](0, c) = d.lower[e];
-      }
-    }
+    const auto at = [](int l, int c) { return static_cast<std::size_t>(l * kM + c); };
+    set_input_matrix(lower, [&](int l, int c) { return d.lower[at(l, c)]; });
+    set_input_matrix(upper, [&](int l, int c) { return d.upper[at(l, c)]; });
+    set_input_matrix(initial, [&](int l, int c) { return d.lower[at(l, c)]; });  // the paper's start (paper_element_prior)
     if (!ok(controller.set_row_bounds(k, lower, upper))) return false;
     return ok(controller.set_row_weights(k, initial));
   });
@@ -79,9 +76,8 @@ bool prepare(IlcTrainer<Model>& trainer, int samples) {
   if (!ok(trainer.reset())) return false;
   for (int k = 0; k < samples; ++k) {
     const float* lower = model.bounds().lower_stored(k);
-    typename Model::Row initial;
-    for (int l = 0; l < kN; ++l)
-      for (int c = 0; c < kM; ++c) initial.W_l[static_cast<std::size_t>(l)](0, c) = lower[l * kM + c];
+    typename Model::Row initial;  // the paper's start: the lower bounds (paper_element_prior)
+    set_input_matrix(initial, [&](int l, int c) { return lower[l * kM + c]; });
     if (!ok(trainer.set_row_weights(k, initial))) return false;
   }
   return true;

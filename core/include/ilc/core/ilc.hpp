@@ -11,6 +11,7 @@
 #include "ilc/core/ilc_controller.hpp"
 #include "ilc/core/ilc_data.hpp"
 #include "ilc/core/ilc_model.hpp"
+#include "ilc/core/jacobian_prior.hpp"
 #include "ilc/core/learned_state_codec.hpp"
 #include "ilc/core/magnitude_limit.hpp"
 #include "ilc/core/taylor_basis.hpp"

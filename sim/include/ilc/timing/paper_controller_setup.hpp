@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "ilc/core/jacobian_prior.hpp"
 #include "ilc/core/status.hpp"
 #include "ilc/core/visual_servo.hpp"
 #include "ilc/timing/synthetic_servo_plant.hpp"
@@ -38,14 +39,9 @@ Status setup_ilc_on_plant(C& c, const SyntheticServoPlant<typename C::Scalar>& p
     if (!ok(s = c.set_desired(k, plant.desired(k)))) return s;
     const typename Plant::Jacobian J = Plant::jacobian(k);
     typename C::Row lo = C::Row::constant(-INFINITY), hi = C::Row::constant(INFINITY), w;
-    for (int l = 0; l < Plant::N; ++l) {
-      for (int m = 0; m < Plant::M; ++m) {
-        const S half = std::abs(J(l, m)) / S(2);
-        lo.W_l[static_cast<std::size_t>(l)](0, m) = J(l, m) - half;
-        hi.W_l[static_cast<std::size_t>(l)](0, m) = J(l, m) + half;
-        w.W_l[static_cast<std::size_t>(l)](0, m) = J(l, m) - half;
-      }
-    }
+    set_input_matrix(lo, [&](int l, int m) { return paper_element_prior(J(l, m), S(1) / S(2)).lower; });
+    set_input_matrix(hi, [&](int l, int m) { return paper_element_prior(J(l, m), S(1) / S(2)).upper; });
+    set_input_matrix(w, [&](int l, int m) { return paper_element_prior(J(l, m), S(1) / S(2)).start; });
     if (!ok(s = c.set_row_bounds(k, lo, hi))) return s;
     if (!ok(s = c.set_row_weights(k, w))) return s;
   }

@@ -12,19 +12,13 @@
 #include "ilc/hal/static_bus.hpp"
 #include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/co_simulation.hpp"
+#include "ilc/sim/medium_clock.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 
 namespace fw {
 
 using Medium = ilc::hal::StaticMedium<16, 2>;
-struct MediumClock {
-  Medium* medium;
-  ilc::loop::Nanos now() noexcept { return medium->now(); }
-  bool sleep_until(ilc::loop::Nanos t) noexcept {
-    if (t > medium->now()) medium->advance(t - medium->now());
-    return true;
-  }
-};
+using MediumClock = ilc::sim::MediumClock<Medium>;
 using Cell = ilc::sim::CellLoop<ilc::sim::PolynomialServoPlant, MediumClock, 8>;
 struct Peer {
   Cell* cell;

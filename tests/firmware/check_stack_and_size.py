@@ -50,7 +50,7 @@ INDIRECT_MAP = [
     rf"canopen::DriveSlave::(apply_mapped_rpdo|send_mapped_tpdo|on_sdo_request)|canopen::CameraSlave::on_sdo_request"
     rf"=>{ENDPOINT}|{OD_VALUES}",
     rf"SimulatedCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
-    rf"|Hardware = ilc::sim::SimulatedCell=>{ENDPOINT}",
+    rf"|Hardware = ilc::sim::SimulatedCell|sim::CellLoop<=>{ENDPOINT}",
     rf"canopen::Master::|canopen::CellHardware<|Hardware = ilc::canopen::CellHardware|TrialSequencer<=>{CO_BUS}",
     rf"canopen::Transmitter::=>{CO_BUS}|{ENDPOINT}",
     rf"run_experiment|ExperimentRig<=>{CO_BUS}|{ENDPOINT}|print_line",

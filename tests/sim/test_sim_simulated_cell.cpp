@@ -21,6 +21,7 @@
 #include "ilc/hal/sync_codec.hpp"
 #include "ilc/hal/trial_codec.hpp"
 #include "ilc/sim/cell_loop.hpp"
+#include "ilc/sim/medium_clock.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
@@ -34,14 +35,7 @@ using hal::kNever;
 
 namespace {
 
-struct MediumClock {
-  hal::LoopbackMedium* medium;
-  Nanos now() noexcept { return medium->now(); }
-  bool sleep_until(Nanos t) noexcept {
-    if (t > medium->now()) medium->advance(t - medium->now());
-    return true;
-  }
-};
+using MediumClock = ilc::sim::MediumClock<hal::LoopbackMedium>;
 using Loop = ilc::sim::CellLoop<ilc::sim::WorldPlant, MediumClock>;
 
 class Cell : public ::testing::Test {

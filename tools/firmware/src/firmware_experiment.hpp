@@ -39,6 +39,7 @@
 #include "ilc/loop/trial_step_update.hpp"
 #include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/co_simulation.hpp"
+#include "ilc/sim/medium_clock.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 #include "line_sink.hpp"
 #include "paper_model.hpp"
@@ -116,14 +117,7 @@ class ExperimentRig {
   static constexpr std::uint32_t kBins = 32;      // 1 ms histogram bins of the loop statistics
   using Controller = ExperimentController<Profile>;
   using Medium = hal::StaticMedium<kQueueDepth, 2>;
-  struct MediumClock {
-    Medium* medium;
-    loop::Nanos now() noexcept { return medium->now(); }
-    bool sleep_until(loop::Nanos t) noexcept {
-      if (t > medium->now()) medium->advance(t - medium->now());
-      return true;
-    }
-  };
+  using MediumClock = sim::MediumClock<Medium>;
   using Cell = sim::CellLoop<sim::PolynomialServoPlant, MediumClock, kBins>;
   struct Peer {
     Cell* cell;

@@ -32,6 +32,7 @@
 #include "ilc/sim/cell_loop.hpp"
 #include "ilc/sim/co_simulation.hpp"
 #include "ilc/sim/disturbance.hpp"
+#include "ilc/sim/medium_clock.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
@@ -50,15 +51,7 @@ struct InProcessCellOptions {
 class InProcessCell {
  public:
   // The cell side's clock: the medium's manual clock.
-  struct MediumClock {
-    hal::LoopbackMedium* medium;
-    Nanos now() noexcept { return medium->now(); }
-    bool sleep_until(Nanos t) noexcept {
-      const Nanos n = medium->now();
-      if (t > n) medium->advance(t - n);
-      return true;
-    }
-  };
+  using MediumClock = sim::MediumClock<hal::LoopbackMedium>;
   using Slaves = CellLoop<WorldPlant, MediumClock>;
 
   // The co-simulation's peer: the cell loop, and the log tap after it.

@@ -5,6 +5,8 @@
 #   cell.loopback_threads_equal_in_process ilc-train --loopback (the cell on a second
 #                                          thread, real time, lockstep and 20 ms) gives
 #                                          ilc-demo's files, with and without the world node
+#   cell.program_conventions               every program of tools/: --help (usage on stdout,
+#                                          exit 0) and an unknown option (one line, exit 2)
 # (A cross build runs the programs through its emulator.)
 if(NOT TARGET ilc-train OR NOT TARGET ilc-sim OR NOT TARGET ilc-demo)
   return()
@@ -19,3 +21,18 @@ add_test(NAME cell.cli_errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli
           ${CMAKE_CROSSCOMPILING_EMULATOR})
 set_tests_properties(cell.cli_errors PROPERTIES LABELS "cell" TIMEOUT 60)
+
+set(_ilc_programs)
+foreach(program ilc-demo ilc-scenario ilc-train ilc-log-check ilc-cycle-report ilc-sim ilc-determinism
+                ilc-step-cost ilc-timing-bench ilc-bench-step)
+  if(TARGET ${program})
+    list(APPEND _ilc_programs "${program}=$<TARGET_FILE:${program}>")
+  endif()
+endforeach()
+set(_ilc_emulator)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(_ilc_emulator ${CMAKE_CROSSCOMPILING_EMULATOR} --)
+endif()
+add_test(NAME cell.program_conventions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_program_conventions.sh ${_ilc_emulator} ${_ilc_programs})
+set_tests_properties(cell.program_conventions PROPERTIES LABELS "cell" TIMEOUT 60)

@@ -9,6 +9,7 @@
 // are excluded from the timing.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include <benchmark/benchmark.h>
@@ -139,6 +140,21 @@ BENCHMARK_TEMPLATE(BM_BroydenStep, double);
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf(
+          "usage: ilc-bench-step [--benchmark_* flags]\n\n"
+          "Google Benchmark of step() for the paper's sizes (ILC-NN and Broyden, float and double), after\n"
+          "the controllers' sizes; tools/bench runs it with repetitions and writes out/bench/. The flags\n"
+          "are Google Benchmark's:\n\n");
+      std::fflush(stdout);
+      break;  // benchmark::Initialize prints them and exits
+    }
+  benchmark::Initialize(&argc, argv);  // takes the --benchmark_* flags
+  if (argc > 1) {  // what Google Benchmark did not take
+    std::fprintf(stderr, "ilc-bench-step: unknown option '%s' (see --help)\n", argv[1]);
+    return 2;
+  }
   using Cf = ilc::vs::IlcNn<float>;
   using Cd = ilc::vs::IlcNn<double>;
   std::printf("sizes for n=8 m=6 L=9 K=251 (%d learned scalars per row, %d of them bounded):\n", Cd::kWeights,
@@ -151,8 +167,6 @@ int main(int argc, char** argv) {
               sizeof(Cd));
   std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::Broyden<float>),
               sizeof(ilc::vs::Broyden<double>));
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -37,13 +37,21 @@ std::vector<std::string> significant_lines(const std::string& text) {
 int main(int argc, char** argv) {
   const char* expect = nullptr;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--expect") == 0 && i + 1 < argc) {
+    if (std::strcmp(argv[i], "--expect") == 0) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ilc-determinism: --expect needs a value\n");
+        return 2;
+      }
       expect = argv[++i];
     } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
-      std::printf("usage: %s [--expect FILE]\n", argv[0]);
+      std::printf(
+          "usage: ilc-determinism [--expect FILE]\n\n"
+          "Runs the determinism scenario (docs/timing.md, \"2. Determinism\") and prints its hashes.\n"
+          "  --expect FILE  compare them with FILE (tests/loop/expected_hashes.txt); exit 1 on a difference\n"
+          "  --help         this text\n");
       return 0;
     } else {
-      std::fprintf(stderr, "ilc-determinism: unknown argument '%s' (usage: %s [--expect FILE])\n", argv[i], argv[0]);
+      std::fprintf(stderr, "ilc-determinism: unknown option '%s' (see --help)\n", argv[i]);
       return 2;
     }
   }

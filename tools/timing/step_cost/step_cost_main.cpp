@@ -26,6 +26,7 @@
 //     normal samples, the last sample (kind last: no solve).
 #include <cinttypes>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -200,7 +201,19 @@ void run_broyden() {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
+      std::printf(
+          "usage: ilc-step-cost\n\n"
+          "Runs step() of the paper-size controllers (ILC-NN and Broyden, float and double) for the\n"
+          "samples of docs/timing.md, \"3.\"; under valgrind --tool=callgrind each sample is one\n"
+          "callgrind dump (tools/bench reads them). It takes no options but --help.\n");
+      return 0;
+    }
+    std::fprintf(stderr, "ilc-step-cost: unknown option '%s' (see --help)\n", argv[i]);
+    return 2;
+  }
   std::printf("ilc-step-cost: %s\n", RUNNING_ON_VALGRIND ? "under valgrind (one callgrind dump per sample)"
                                                           : "not under valgrind (plan only, no counts)");
   run_ilc<float>();

@@ -108,11 +108,13 @@ struct Options {
   std::string out = "out/timing";
 };
 
+constexpr const char* kUsage =
+    "usage: ilc-timing-bench [--cycles N] [--period-us P] [--priority P (0: none)] [--no-mlock] "
+    "[--no-dma-latency] [--no-cycle-log] [--cpu C] [--policy count|skip|stop] [--out DIR]\n";
+
+// A bad command line: the reason, exit 2 (as every program of the project).
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "ilc-timing-bench: %s\nusage: ilc-timing-bench [--cycles N] [--period-us P] [--priority P (0: none)] "
-               "[--no-mlock] [--no-dma-latency] [--no-cycle-log] [--cpu C] [--policy count|skip|stop] [--out DIR]\n",
-               why);
+  std::fprintf(stderr, "ilc-timing-bench: %s\n", why);
   std::exit(2);
 }
 
@@ -151,9 +153,13 @@ Options parse(int argc, char** argv) {
       else if (p == "stop") o.policy = ilc::loop::OverrunPolicy::kStop;
       else usage(("unknown policy '" + p + "'").c_str());
     } else if (a == "-h" || a == "--help") {
-      usage("help");
+      std::fputs(kUsage, stdout);
+      std::fputs("\nThe loop of docs/timing.md, \"4.\", on this machine: the executor at the period, real-time\n"
+                 "set-up as granted, latency histograms and a per-cycle CSV into --out (default out/timing).\n",
+                 stdout);
+      std::exit(0);
     } else {
-      usage(("unknown argument '" + a + "'").c_str());
+      usage(("unknown option '" + a + "' (see --help)").c_str());
     }
   }
   return o;

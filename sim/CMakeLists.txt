@@ -53,6 +53,7 @@ target_link_libraries(ilc_sim PUBLIC ilc_eigen_config ilc_sim_cell ilc::hal Thre
 
 add_library(ilc_experiment STATIC
   src/experiment/experiment_config.cpp
+  src/experiment/command_line.cpp
   src/experiment/experiment_options.cpp
   src/experiment/experiment_runner.cpp
   src/experiment/experiment_session.cpp

@@ -3,7 +3,7 @@
 if(NOT TARGET ilc_experiment)
   return()
 endif()
-add_executable(test_experiment test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
+add_executable(test_experiment test_command_line.cpp test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
                test_output_directory.cpp test_teach_files.cpp)
 target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

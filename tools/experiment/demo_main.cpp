@@ -13,10 +13,12 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
@@ -82,40 +84,24 @@ int main(int argc, char** argv) {
   ie::ExperimentOptions options;
   bool quiet = false, over_bus = true, world_node = true;
   std::string log_path, record_path, state_path, probe_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage(cfg);
-        return 0;
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (a == "--plant") {
-        const std::string p = value();
-        if (p != "bus" && p != "direct") return fail("--plant expects bus or direct, got '" + p + "'");
-        over_bus = p == "bus";
-      } else if (a == "--reset") {
-        const std::string r = value();
-        if (r != "world" && r != "drives") return fail("--reset expects world or drives, got '" + r + "'");
-        world_node = r == "world";
-      } else if (a == "--log") {
-        log_path = value();
-      } else if (a == "--record-demo") {
-        record_path = value();
-      } else if (a == "--state") {
-        state_path = value();
-      } else if (a == "--probe") {
-        probe_path = value();
-      } else if (!options.consume(argc, argv, i)) {
-        return fail("unknown option '" + a + "' (see --help)");
-      }
-    } catch (const std::exception& e) {
-      return fail(e.what());
-    }
+  ie::CommandLine cl;
+  cl.flag("--quiet", [&] { quiet = true; });
+  cl.option("--plant", [&](const std::string& p) {
+    if (p != "bus" && p != "direct") throw std::invalid_argument("--plant expects bus or direct, got '" + p + "'");
+    over_bus = p == "bus";
+  });
+  cl.option("--reset", [&](const std::string& r) {
+    if (r != "world" && r != "drives") throw std::invalid_argument("--reset expects world or drives, got '" + r + "'");
+    world_node = r == "world";
+  });
+  cl.option("--log", [&](const std::string& v) { log_path = v; });
+  cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
+  cl.option("--state", [&](const std::string& v) { state_path = v; });
+  cl.option("--probe", [&](const std::string& v) { probe_path = v; });
+  switch (cl.parse(argc, argv, &options)) {
+    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
+    case ie::CommandLine::Outcome::kError: return fail(cl.error());
+    case ie::CommandLine::Outcome::kRun: break;
   }
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/experiment_config.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
@@ -68,32 +69,20 @@ int main(int argc, char** argv) {
   long count = 0, seed = -1, max_draws = 0;
   std::string out;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage(cfg);
-        return 0;
-      } else if (a == "--count") {
-        count = ie::parse_whole_number(a, value(), 1, 100'000);
-      } else if (a == "--seed") {
-        seed = ie::parse_whole_number(a, value(), 0, std::numeric_limits<long>::max());
-      } else if (a == "--out") {
-        out = value();
-      } else if (a == "--max-draws") {
-        max_draws = ie::parse_whole_number(a, value(), 1, std::numeric_limits<long>::max());
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (!options.consume(argc, argv, i)) {
-        return fail("unknown option '" + a + "' (see --help)");
-      }
-    } catch (const std::exception& e) {
-      return fail(e.what());
-    }
+  ie::CommandLine cl;
+  cl.option("--count", [&](const std::string& v) { count = ie::parse_whole_number("--count", v, 1, 100'000); });
+  cl.option("--seed", [&](const std::string& v) {
+    seed = ie::parse_whole_number("--seed", v, 0, std::numeric_limits<long>::max());
+  });
+  cl.option("--out", [&](const std::string& v) { out = v; });
+  cl.option("--max-draws", [&](const std::string& v) {
+    max_draws = ie::parse_whole_number("--max-draws", v, 1, std::numeric_limits<long>::max());
+  });
+  cl.flag("--quiet", [&] { quiet = true; });
+  switch (cl.parse(argc, argv, &options)) {
+    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
+    case ie::CommandLine::Outcome::kError: return fail(cl.error());
+    case ie::CommandLine::Outcome::kRun: break;
   }
   if (count == 0 || seed < 0 || out.empty()) return fail("--count, --seed and --out are required (see --help)");
   if (std::string e = options.build_settings(cfg); !e.empty()) return fail(e);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/output_directory.hpp"
@@ -84,40 +85,22 @@ int main(int argc, char** argv) {
   ilc::sim::SimulatedCellConfig so;
   std::string iface, log_path, timing_path;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage(cfg);
-        return 0;
-      } else if (a == "--can") {
-        iface = value();
-      } else if (a == "--no-world-node") {
-        so.world_node = false;
-      } else if (a == "--camera-fd") {
-        so.camera_fd = true;
-      } else if (a == "--heartbeat-ms") {
-        so.heartbeat_period = parse_ms(a, value());
-      } else if (a == "--master-timeout-ms") {
-        so.master_heartbeat_timeout = parse_ms(a, value());
-      } else if (a == "--rpdo-timeout-ms") {
-        so.rpdo_timeout = parse_ms(a, value());
-      } else if (a == "--log") {
-        log_path = value();
-      } else if (a == "--timing") {
-        timing_path = value();
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (!experiment_options.consume(argc, argv, i)) {
-        return fail("unknown option '" + a + "' (see --help)");
-      }
-    } catch (const std::exception& e) {
-      return fail(e.what());
-    }
+  ie::CommandLine cl;
+  cl.option("--can", [&](const std::string& v) { iface = v; });
+  cl.flag("--no-world-node", [&] { so.world_node = false; });
+  cl.flag("--camera-fd", [&] { so.camera_fd = true; });
+  cl.option("--heartbeat-ms", [&](const std::string& v) { so.heartbeat_period = parse_ms("--heartbeat-ms", v); });
+  cl.option("--master-timeout-ms", [&](const std::string& v) {
+    so.master_heartbeat_timeout = parse_ms("--master-timeout-ms", v);
+  });
+  cl.option("--rpdo-timeout-ms", [&](const std::string& v) { so.rpdo_timeout = parse_ms("--rpdo-timeout-ms", v); });
+  cl.option("--log", [&](const std::string& v) { log_path = v; });
+  cl.option("--timing", [&](const std::string& v) { timing_path = v; });
+  cl.flag("--quiet", [&] { quiet = true; });
+  switch (cl.parse(argc, argv, &experiment_options)) {
+    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
+    case ie::CommandLine::Outcome::kError: return fail(cl.error());
+    case ie::CommandLine::Outcome::kRun: break;
   }
   if (iface.empty()) return fail("--can IFACE is required (see --help)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);

@@ -21,6 +21,7 @@
 #include "ilc/canopen/cell_hardware.hpp"
 #include "ilc/canopen/describe.hpp"
 #include "ilc/canopen/return_move.hpp"
+#include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_options.hpp"
 #include "ilc/experiment/experiment_session.hpp"
@@ -153,52 +154,34 @@ int main(int argc, char** argv) {
   hal::Nanos period = 0;
   co::MasterConfig mc = co::MasterConfig::cell(true);
   co::CellConfig cc;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage(cfg);
-        return 0;
-      } else if (a == "--can") {
-        iface = value();
-      } else if (a == "--loopback") {
-        loopback = true;
-      } else if (a == "--reset") {
-        const std::string r = value();
-        if (r != "world" && r != "drives") return fail("--reset expects world or drives, got '" + r + "'");
-        world_node = r == "world";
-      } else if (a == "--period") {
-        period = hal::milliseconds(ie::parse_whole_number(a, value(), 0, 10'000));
-      } else if (a == "--reply-timeout") {
-        cc.reply_budget = hal::milliseconds(ie::parse_whole_number(a, value(), 1, 60'000));
-      } else if (a == "--bringup-timeout") {
-        mc.bringup_timeout = hal::seconds(ie::parse_whole_number(a, value(), 1, 3600));
-      } else if (a == "--cell") {
-        cell_path = value();
-      } else if (a == "--log") {
-        log_path = value();
-      } else if (a == "--timing") {
-        timing_path = value();
-      } else if (a == "--sim-timing") {
-        sim_timing_path = value();
-      } else if (a == "--record-demo") {
-        record_path = value();
-      } else if (a == "--state") {
-        state_path = value();
-      } else if (a == "--probe") {
-        probe_path = value();
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (!experiment_options.consume(argc, argv, i)) {
-        return fail("unknown option '" + a + "' (see --help)");
-      }
-    } catch (const std::exception& e) {
-      return fail(e.what());
-    }
+  ie::CommandLine cl;
+  cl.option("--can", [&](const std::string& v) { iface = v; });
+  cl.flag("--loopback", [&] { loopback = true; });
+  cl.option("--reset", [&](const std::string& r) {
+    if (r != "world" && r != "drives") throw std::invalid_argument("--reset expects world or drives, got '" + r + "'");
+    world_node = r == "world";
+  });
+  cl.option("--period", [&](const std::string& v) {
+    period = hal::milliseconds(ie::parse_whole_number("--period", v, 0, 10'000));
+  });
+  cl.option("--reply-timeout", [&](const std::string& v) {
+    cc.reply_budget = hal::milliseconds(ie::parse_whole_number("--reply-timeout", v, 1, 60'000));
+  });
+  cl.option("--bringup-timeout", [&](const std::string& v) {
+    mc.bringup_timeout = hal::seconds(ie::parse_whole_number("--bringup-timeout", v, 1, 3600));
+  });
+  cl.option("--cell", [&](const std::string& v) { cell_path = v; });
+  cl.option("--log", [&](const std::string& v) { log_path = v; });
+  cl.option("--timing", [&](const std::string& v) { timing_path = v; });
+  cl.option("--sim-timing", [&](const std::string& v) { sim_timing_path = v; });
+  cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
+  cl.option("--state", [&](const std::string& v) { state_path = v; });
+  cl.option("--probe", [&](const std::string& v) { probe_path = v; });
+  cl.flag("--quiet", [&] { quiet = true; });
+  switch (cl.parse(argc, argv, &experiment_options)) {
+    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
+    case ie::CommandLine::Outcome::kError: return fail(cl.error());
+    case ie::CommandLine::Outcome::kRun: break;
   }
   if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
   // The cell file is read before anything else happens: a bad one is refused at once (exit 2).

@@ -1,0 +1,50 @@
+#include "ilc/experiment/command_line.hpp"
+
+#include <exception>
+#include <utility>
+
+namespace ilc::experiment {
+
+void CommandLine::flag(std::string name, std::function<void()> handle) {
+  declared_.push_back({std::move(name), false, std::move(handle), {}});
+}
+
+void CommandLine::option(std::string name, std::function<void(const std::string& value)> handle) {
+  declared_.push_back({std::move(name), true, {}, std::move(handle)});
+}
+
+const CommandLine::Declared* CommandLine::find(const std::string& name) const {
+  for (const Declared& d : declared_)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+CommandLine::Outcome CommandLine::parse(int argc, char** argv, ExperimentOptions* experiment) {
+  error_.clear();
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    try {
+      if (a == "--help" || a == "-h") return Outcome::kHelp;
+      if (const Declared* d = find(a)) {
+        if (!d->takes_value) {
+          d->flag();
+        } else {
+          if (i + 1 >= argc) {
+            error_ = a + " needs a value";
+            return Outcome::kError;
+          }
+          d->option(argv[++i]);
+        }
+      } else if (experiment == nullptr || !experiment->consume(argc, argv, i)) {
+        error_ = "unknown option '" + a + "' (see --help)";
+        return Outcome::kError;
+      }
+    } catch (const std::exception& e) {
+      error_ = e.what();
+      return Outcome::kError;
+    }
+  }
+  return Outcome::kRun;
+}
+
+}  // namespace ilc::experiment

@@ -20,8 +20,8 @@ ilc_no_heap_test(test_core_no_heap test_no_heap.cpp)
 target_link_libraries(test_core_no_heap PRIVATE ilc::core)
 target_include_directories(test_core_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_core_no_heap PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
-ilc_core_test(test_core_real_cell test_learning_lead.cpp test_learning_signal.cpp test_in_flight_prediction.cpp
-              test_correction_damping.cpp test_decreasing_gains.cpp test_desired_velocity.cpp)
+ilc_core_test(test_core_real_cell test_learning_lead.cpp test_learning_signal.cpp
+              test_decreasing_gains.cpp test_desired_velocity.cpp)
 # The learning options that average measurement noise (df6418d): the zero-phase low-pass, the
 # trial filter, the joint-space signal, the one-step-ahead correction's scale, and the hashes
 # and bits they keep.

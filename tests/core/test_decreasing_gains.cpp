@@ -1,6 +1,6 @@
 // Decreasing gains (learning_gain_schedule.hpp, IlcParams::gain_decay,
-// gain_floor, correction_decay): per row, the laws' gains are scaled by
-// max(floor, 1 / (1 + decay n)) and the correction terms, (K1 + K2) e and the
+// correction_decay): per row, the laws' gains are scaled by
+// 1 / (1 + decay n) and the correction terms, (K1 + K2) e and the
 // one-step-ahead F(0) e_delta, by 1 / (1 + correction_decay n), n = trials the
 // row has learned in (of the row whose feed-forward the command uses).
 #include <cmath>
@@ -11,11 +11,10 @@ using namespace ilc_test;
 using C = PlantController<>;
 
 TEST(DecreasingGains, FactorHandValues) {
-  EXPECT_EQ(ilc::decreasing_gain_factor(0.0, 0.0, 7), 1.0);  // off: the paper's constant kernels
-  EXPECT_EQ(ilc::decreasing_gain_factor(0.5, 0.0, 0), 1.0);
-  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(0.5, 0.0, 2), 0.5);
-  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(1.0, 0.0, 3), 0.25);
-  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(1.0, 0.4, 3), 0.4);  // the floor
+  EXPECT_EQ(ilc::decreasing_gain_factor(0.0, 7), 1.0);  // off: the paper's constant kernels
+  EXPECT_EQ(ilc::decreasing_gain_factor(0.5, 0), 1.0);
+  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(0.5, 2), 0.5);
+  EXPECT_DOUBLE_EQ(ilc::decreasing_gain_factor(1.0, 3), 0.25);
 }
 
 namespace {
@@ -83,18 +82,21 @@ TEST(DecreasingGains, CorrectionDecayScalesTheOneStepAheadTerm) {
 // k under plain (9). Two-sample trials: rows 0 and 1 learn, row 2 does not,
 // so at sample 1 the two forms read different counts (n(1) = i, n(2) = 0).
 // G_hat = I, K1 = (0.5, 1), K2 = 3, F = 2; the single solve and the split
-// solve (correction_damping = 0) scale the same way.
+// solve (which the closed-loop signal uses) scale the same way.
 TEST(DecreasingGains, CorrectionDecayScalesBothCorrectionTerms) {
   const double decay = 3.0;
   const Eigen::Vector2d e0(0.1, -0.04), e1(0.2, 0.05), k12(3.5, 4.0);
   for (const bool one_step_ahead : {true, false}) {
-    for (const double damping : {-1.0, 0.0}) {
+    for (const bool split : {false, true}) {
       auto c = schedule_controller(0.0, decay);
       C::Params p = c->params();
       p.k2 = 3.0;
       p.k1 << 0.5, 1.0;
       p.one_step_ahead = one_step_ahead;
-      p.correction_damping = damping;
+      if (split) {
+        p.learning_signal = ilc::LearningSignal::kClosedLoop;
+        p.sample_period = 0.02;
+      }
       ASSERT_EQ(c->configure(p), ilc::Status::kOk);
       for (int i = 0; i < 3; ++i) {
         const Eigen::Vector2d next1 = c->row(1).xdot_d_hat, next2 = c->row(2).xdot_d_hat;
@@ -112,8 +114,8 @@ TEST(DecreasingGains, CorrectionDecayScalesBothCorrectionTerms) {
           u1 = c->row(1).xdot_d_hat + n_i * k12.cwiseProduct(e1);
         }
         const char* form = one_step_ahead ? "one-step-ahead" : "plain";
-        EXPECT_NEAR((o0.command - u0).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " damping " << damping << " trial " << i;
-        EXPECT_NEAR((o1.command - u1).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " damping " << damping << " trial " << i;
+        EXPECT_NEAR((o0.command - u0).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " split " << split << " trial " << i;
+        EXPECT_NEAR((o1.command - u1).cwiseAbs().maxCoeff(), 0.0, 1e-12) << form << " split " << split << " trial " << i;
         C::Summary s;
         ASSERT_EQ(c->end_trial(s), ilc::Status::kOk);
       }
@@ -124,14 +126,12 @@ TEST(DecreasingGains, CorrectionDecayScalesBothCorrectionTerms) {
 TEST(DecreasingGainsRejects, BadScheduleParameters) {
   auto c = std::make_unique<C>();
   const std::uint64_t before = c->state_hash();
-  const double bad[][3] = {{-1, 0, 0}, {NAN, 0, 0}, {INFINITY, 0, 0}, {1, -0.1, 0}, {1, 1.5, 0}, {1, NAN, 0},
-                           {0, 0, -2}, {0, 0, NAN}};
+  const double bad[][2] = {{-1, 0}, {NAN, 0}, {INFINITY, 0}, {0, -2}, {0, NAN}, {0, INFINITY}};
   for (const auto& b : bad) {
     C::Params p = plant_params<C>();
     p.gain_decay = b[0];
-    p.gain_floor = b[1];
-    p.correction_decay = b[2];
-    EXPECT_EQ(c->configure(p), ilc::Status::kInvalidParameter) << b[0] << " " << b[1] << " " << b[2];
+    p.correction_decay = b[1];
+    EXPECT_EQ(c->configure(p), ilc::Status::kInvalidParameter) << b[0] << " " << b[1];
     EXPECT_EQ(c->state_hash(), before);
   }
 }

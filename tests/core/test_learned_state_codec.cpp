@@ -54,7 +54,6 @@ void setup(C& c, const Options& o = {}) {
   if (o.extended) {
     p.learning_lead = 1;
     p.gain_decay = S(0.5);
-    p.gain_floor = S(0.1);
   }
   ASSERT_EQ(c.configure(p), ilc::Status::kOk);
   for (int k = 0; k < c.length(); ++k) {

@@ -12,10 +12,14 @@ using C = PlantController<>;
 namespace {
 
 // x_d = 0, G_hat = I, xdot_d_hat(k) = (0.1 k, -0.1 k), F = 2, K2 = 3.
-std::unique_ptr<C> correction_controller(double c, double damping) {
+// split: the correction terms' own solve, as the closed-loop signal has it.
+std::unique_ptr<C> correction_controller(double c, bool split) {
   C::Params p = hand_params<C>();
   p.one_step_ahead_correction = c;
-  p.correction_damping = damping;
+  if (split) {
+    p.learning_signal = ilc::LearningSignal::kClosedLoop;
+    p.sample_period = 0.02;
+  }
   p.k2 = 3.0;
   p.gains.velocity.gain = 2.0;
   return identity_controller<C>(p, [](int k) { return Eigen::Vector2d(0.1 * k, -0.1 * k); });
@@ -27,21 +31,21 @@ std::unique_ptr<C> correction_controller(double c, double damping) {
 // solve and in the split solve; row 0 still learns F e_delta(0).
 TEST(OneStepAheadCorrection, ScalesOnlyTheFZeroTerm) {
   const Eigen::Vector2d e(0.2, -0.05);
-  for (const double damping : {-1.0, 0.0}) {
+  for (const bool split : {false, true}) {
     for (const double c : {0.0, 0.25, 1.0}) {
-      auto ctl = correction_controller(c, damping);
+      auto ctl = correction_controller(c, split);
       ASSERT_EQ(ctl->begin_trial(), ilc::Status::kOk);
       C::StepOutput o;
       ASSERT_EQ(ctl->step(0, -e, o), ilc::Status::kOk);
       const Eigen::Vector2d expected = Eigen::Vector2d(0.1, -0.1) + c * 2.0 * dz(e) + 3.0 * e;
-      EXPECT_NEAR((o.command - expected).cwiseAbs().maxCoeff(), 0.0, 1e-15) << "c " << c << ", damping " << damping;
+      EXPECT_NEAR((o.command - expected).cwiseAbs().maxCoeff(), 0.0, 1e-15) << "c " << c << ", split " << split;
       EXPECT_NEAR((ctl->row(0).xdot_d_hat - 2.0 * dz(e)).cwiseAbs().maxCoeff(), 0.0, 1e-15) << c;
     }
   }
 }
 
 TEST(OneStepAheadCorrectionRejects, OutsideZeroToOne) {
-  auto c = correction_controller(1.0, -1.0);
+  auto c = correction_controller(1.0, false);
   const std::uint64_t state = c->state_hash(), model = c->model_hash();
   for (const double bad : {-0.1, -1e-300, 1.0000001, 2.0, static_cast<double>(NAN), static_cast<double>(INFINITY),
                            -static_cast<double>(INFINITY)}) {

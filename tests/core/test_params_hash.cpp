@@ -17,9 +17,12 @@ using C = PlantController<>;
 namespace {
 
 // The configurations pinned: the paper's law with every law learning, the
-// real-cell options that existed before (closed-loop signal, lead,
-// in-flight prediction, correction damping, decreasing learning gains), and
-// plain (9) with innovation and K1.
+// real-cell options that existed before (closed-loop signal, lead, decreasing
+// learning gains), and plain (9) with innovation and K1. (The real-cell
+// configuration had the in-flight prediction, correction damping and a gain
+// floor too until those options were removed; its values below were computed
+// without them by the code before the removal, so they pin that the removal
+// changed nothing else.)
 C::Params paper() {
   C::Params p = hand_params<C>();
   p.k2 = 3.0;
@@ -34,10 +37,7 @@ C::Params real_cell() {
   p.learning_signal = ilc::LearningSignal::kClosedLoop;
   p.sample_period = 0.02;
   p.learning_lead = 1;
-  p.predict_in_flight = true;
-  p.correction_damping = 1e-3;
   p.gain_decay = 0.5;
-  p.gain_floor = 0.1;
   return p;
 }
 C::Params plain() {
@@ -93,7 +93,7 @@ TEST(ParamsHash, NewFieldsAtTheirDefaultsKeepTheHashOfBefore) {
   EXPECT_EQ(ilc::vs::IlcNn<double>::Model{}.params_hash(), 0xe9255ccc7b2daed6ull);
   EXPECT_EQ(ilc::vs::IlcNn<float>::Model{}.params_hash(), 0x03a9cba1f0a74bf3ull);
   EXPECT_EQ(run(with_new_defaults(paper())).params, 0xe850869fcfa286bfull);
-  EXPECT_EQ(run(with_new_defaults(real_cell())).params, 0x329e6d6f59de64b7ull);
+  EXPECT_EQ(run(with_new_defaults(real_cell())).params, 0x3cbfd9002bd6e94cull);
   EXPECT_EQ(run(with_new_defaults(plain())).params, 0x9a5ed06e6d1888e3ull);
   // -0.0 is an accepted cutoff ("off") and hashes as off.
   C::Params p = paper();
@@ -141,8 +141,8 @@ TEST(ParamsHash, DefaultsKeepTheBitsOfTheLawsBefore) {
   EXPECT_EQ(a.state, 0x1aa765b8b0d83466ull);
   EXPECT_EQ(a.table, 0xce5da8fe0f250b59ull);
   const Hashes b = run(with_new_defaults(real_cell()));
-  EXPECT_EQ(b.state, 0xb75273083dfb80e3ull);
-  EXPECT_EQ(b.table, 0xfd21d64d3e14bc9bull);
+  EXPECT_EQ(b.state, 0x744c07665cc898e5ull);
+  EXPECT_EQ(b.table, 0x6ccbdcc7950aa225ull);
   const Hashes c = run(with_new_defaults(plain()));
   EXPECT_EQ(c.state, 0x53e00e5364e5d83dull);
   EXPECT_EQ(c.table, 0x49c3deea0061ded2ull);

@@ -193,23 +193,9 @@ const std::map<std::string, Key>& keys() {
                                    default: return std::string("innovation");
                                  }
                                }}},
-      {"ilc.predict_in_flight", {"correction terms act on the error minus the corrections still in flight (needs ilc.learning_lead > 0) (true/false)",
-                                 [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.predict_in_flight); },
-                                 [](const ExperimentConfig& c) { return std::string(c.ilc.predict_in_flight ? "true" : "false"); }}},
-      {"ilc.correction_damping", {"relative damping of a separate solve for the correction terms (guard for weakly seen directions); -1: one solve (paper)",
-                                  [](ExperimentConfig& c, const std::string& v) {
-                                    double d = 0;
-                                    auto e = parse_double(v, -1, 1, d);
-                                    if (e.empty()) c.ilc.correction_damping = d < 0 ? -1.0 : d;
-                                    return e;
-                                  },
-                                  [](const ExperimentConfig& c) { return num(c.ilc.correction_damping); }}},
-      {"ilc.gain_decay", {"decreasing gains: each row's learning gains x max(floor, 1/(1 + decay n)), n = trials it learned in (0: paper)",
+      {"ilc.gain_decay", {"decreasing gains: each row's learning gains x 1/(1 + decay n), n = trials it learned in (0: paper)",
                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.gain_decay); },
                           [](const ExperimentConfig& c) { return num(c.ilc.gain_decay); }}},
-      {"ilc.gain_floor", {"lower limit of the decreasing-gain factor, 0..1",
-                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.gain_floor); },
-                          [](const ExperimentConfig& c) { return num(c.ilc.gain_floor); }}},
       {"ilc.one_step_ahead_correction", {"scale of the one-step-ahead correction term F(0) e_delta, 0..1 (1: paper)",
                                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.one_step_ahead_correction); },
                                          [](const ExperimentConfig& c) { return num(c.ilc.one_step_ahead_correction); }}},

@@ -122,10 +122,7 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
     case LearningSignalChoice::kClosedLoop: p.learning_signal = ilc::LearningSignal::kClosedLoop; break;
     case LearningSignalChoice::kJointSpace: p.learning_signal = ilc::LearningSignal::kJointSpace; break;
   }
-  p.predict_in_flight = s.predict_in_flight;
-  p.correction_damping = s.correction_damping;
   p.gain_decay = s.gain_decay;
-  p.gain_floor = s.gain_floor;
   p.correction_decay = s.correction_decay;
   p.trial_filter_hz = s.trial_filter_hz;
   p.one_step_ahead_correction = s.one_step_ahead_correction;

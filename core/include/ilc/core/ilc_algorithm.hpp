@@ -22,14 +22,13 @@
 //           or G_hat(k-d-1) (dq(k) - dq(k-1)) + tau w(k-1-d),
 //              dq = G_hat(k)^+ e_delta                          joint-space signal (ilc_params.hpp)
 //   row k-d <- bounded laws (18)-(20) with eps, phi(k-d), u(k-d-1,i), gains x schedule
-//   e_p      = e   or   e - tau sum_{j=1..d} w(k-j)              in-flight prediction
-//   v        = xdot_d_hat(k+1, i-1) + c F(0) e_delta(e_p)      one-step-ahead (section 5; c = 1 in
+//   v        = xdot_d_hat(k+1, i-1) + c F(0) e_delta           one-step-ahead (section 5; c = 1 in
 //                                                               the paper, one_step_ahead_correction)
 //           or xdot_d_hat(k, i)                                 plain (9)
-//   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e_p + K2 e_p)    eq. (6)/(24); the correction
+//   u        = G_hat(k)^+ (v - W_f(k) phi + K1 e + K2 e)        eq. (6)/(24); the correction
 //                                                               terms x 1/(1 + correction_decay n)
-//              (with correction_damping >= 0 the correction terms get their
-//               own damped solve; w(k) = G_hat(k) u_correction)
+//              (with the closed-loop or joint-space signal the correction terms
+//               get a solve of their own; w(k) = G_hat(k) u_correction)
 // and at the segment's last sample learns and returns u = 0 (trial finished).
 // Fixed work, no allocation, no I/O, no virtual calls, no exceptions.
 // end_trial() optionally low-passes what the trial learned (trial_filter_hz):
@@ -224,10 +223,6 @@ struct IlcAlgorithm {
       const S* row_k = lead == 0 ? table.spare() : table.row(k);
       Eigen::Matrix<S, N, M, Eigen::RowMajor> G;  // row-major: what the solver reads
       input_matrix<S, N, M, L>(phi, row_k, G);
-      Vec<S, N> e_c = e;  // the error the correction terms act on
-      if (p.predict_in_flight)
-        for (int j = 1; j <= lead; ++j) e_c -= p.sample_period * d.history_.correction_velocity(k - j);
-      const Vec<S, N> ed_c = p.predict_in_flight ? deadzone_error<S, N>(e_c, p.eps_f) : ed;
       // The correction terms' decreasing factor (1 without correction_decay:
       // then the gains keep their bits), of the row whose feed-forward this
       // command uses: k + 1 under the one-step-ahead form, k under plain (9).
@@ -255,12 +250,11 @@ struct IlcAlgorithm {
         subtract_feedforward<S, N, M, L>(phi, row_k, v_ff);
         Vec<S, N> c;
         for (int j = 0; j < N; ++j)
-          c(j) = k12[static_cast<std::size_t>(j)] * e_c(j) + (p.one_step_ahead ? f0 * ed_c(j) : S(0));
+          c(j) = k12[static_cast<std::size_t>(j)] * e(j) + (p.one_step_ahead ? f0 * ed(j) : S(0));
         Vec<S, M> u_ff;
         Vec<S, M> u_c;
-        const S damping_c = p.correction_damping >= S(0) ? p.correction_damping : p.solver_damping;
         // One check of G and one Gram matrix for both right-hand sides.
-        const Status s = least_norm_solve_pair(G, v_ff, p.solver_damping, u_ff, c, damping_c, u_c);
+        const Status s = least_norm_solve_pair(G, v_ff, p.solver_damping, u_ff, c, p.solver_damping, u_c);
         if (!ok(s)) return s;  // nothing committed
         u = u_ff + u_c;
         times_command(G, u_c, w);
@@ -322,7 +316,7 @@ struct IlcAlgorithm {
   // The laws' gains for row r under the decreasing-gain schedule.
   static LearningGains<Kernel> scheduled_gains(const StoredParams& p, const Data& d, int r) noexcept {
     if (!(p.gain_decay > S(0))) return p.gains;
-    const S f = decreasing_gain_factor(p.gain_decay, p.gain_floor, d.trials_learned_[static_cast<std::size_t>(r)]);
+    const S f = decreasing_gain_factor(p.gain_decay, d.trials_learned_[static_cast<std::size_t>(r)]);
     LearningGains<Kernel> g;
     g.velocity = Kernel::scaled(p.gains.velocity, f);
     g.f_weights = Kernel::scaled(p.gains.f_weights, f);
@@ -369,7 +363,7 @@ struct IlcAlgorithm {
   static S correction_factor(const StoredParams& p, const Data& d, int row) noexcept {
     if (!(p.correction_decay > S(0))) return S(1);
     const int rr = row < d.training_.length() ? row : d.training_.length() - 1;
-    return decreasing_gain_factor(p.correction_decay, S(0), d.trials_learned_[static_cast<std::size_t>(rr)]);
+    return decreasing_gain_factor(p.correction_decay, d.trials_learned_[static_cast<std::size_t>(rr)]);
   }
   static void generalise(const Model& model, Data& d, int trained_end) noexcept {
     const StoredParams& p = model.params();

@@ -145,8 +145,8 @@ class IlcModel {
 
   // K1(j) + K2 of (6), per coordinate (the same sum the step formed each time).
   constexpr const std::array<S, N>& correction_gains() const noexcept { return k12_; }
-  // The correction terms get a solve of their own (needed for their damping,
-  // for w, the in-flight prediction and the closed-loop signal).
+  // The correction terms get a solve of their own (needed for w, which the
+  // closed-loop and joint-space signals learn from).
   constexpr bool split_solve() const noexcept { return split_solve_; }
   // Anything beyond the paper's law configured (state_hash then covers the
   // history and the per-row counts; the paper's configuration keeps its hash).
@@ -158,8 +158,11 @@ class IlcModel {
  private:
   std::uint64_t hash_params(std::uint64_t h) const noexcept {
     const StoredParams& p = params_;
+    // S(-1), S(0) and the 0 below: the removed options (correction damping,
+    // gain floor, in-flight prediction) at the values they had when off, so
+    // every model keeps the hash it had (and its learned-state files).
     const S scalars[] = {p.eps_m, p.eps_d, p.k2, p.solver_damping, p.innovation_pole, p.sample_period,
-                         p.correction_damping, p.gain_decay, p.gain_floor, p.correction_decay};
+                         S(-1), p.gain_decay, S(0), p.correction_decay};
     h = fnv1a64(scalars, sizeof(scalars), h);
     h = fnv1a64(p.eps_f.data(), sizeof(S) * N, h);
     h = fnv1a64(p.k1.data(), sizeof(S) * N, h);
@@ -170,7 +173,7 @@ class IlcModel {
                          initial_end_,
                          p.learning_lead,
                          static_cast<int>(p.learning_signal),
-                         p.predict_in_flight ? 1 : 0};
+                         0};
     h = fnv1a64(words, sizeof(words), h);
     // Fields added later enter the hash only when they are used, so a model
     // without them keeps the hash it had (and its learned-state files).
@@ -195,8 +198,7 @@ class IlcModel {
     length_ = params_.length == 0 ? K : params_.length;
     initial_end_ = params_.initial_segment_end == -1 ? length_ - 1 : params_.initial_segment_end;
     for (int j = 0; j < N; ++j) k12_[static_cast<std::size_t>(j)] = params_.k1(j) + params_.k2;
-    split_solve_ = params_.correction_damping >= S(0) || params_.predict_in_flight ||
-                   params_.learning_signal != LearningSignal::kInnovationPole;
+    split_solve_ = params_.learning_signal != LearningSignal::kInnovationPole;
     extended_ = params_.learning_lead != 0 || split_solve_ || params_.gain_decay > S(0) ||
                 params_.correction_decay > S(0) || params_.trial_filter_hz > S(0);
   }

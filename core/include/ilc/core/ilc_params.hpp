@@ -48,7 +48,7 @@ enum class LearningSignal : unsigned char {
   // the controller's own corrections do not explain, i.e. what the row's
   // feed-forward got wrong; with a scalar loop e(k) ~ (1 - tau K) e(k-1) + ...
   // it is the innovation with pole b = 1 - tau K, but it needs no pole to be
-  // chosen and follows any correction gain, damping or delay. Needs
+  // chosen and follows any correction gain or delay. Needs
   // sample_period > 0.
   kClosedLoop,
   // The closed-loop signal in joint space (position-domain learning). The
@@ -139,8 +139,8 @@ struct IlcScalarParams {
   S innovation_pole = S(0);
 
   // --- options for a real cell (beyond the paper; the defaults are the paper's law bit for bit) ---
-  // tau [s], the sample period. Needed by LearningSignal::kClosedLoop,
-  // predict_in_flight and Generalisation::kDesiredVelocityOffset; 0 = unknown.
+  // tau [s], the sample period. Needed by LearningSignal::kClosedLoop and kJointSpace
+  // and Generalisation::kDesiredVelocityOffset; 0 = unknown.
   S sample_period = S(0);
   // Delay-aware learning (the ILC lead). With a loop delay of d samples
   // (camera latency plus the CANopen cycle: the set-point computed at sample k
@@ -150,25 +150,11 @@ struct IlcScalarParams {
   // with the error its own command caused. 0 <= learning_lead <= kMaxLearningLead.
   int learning_lead = 0;
   LearningSignal learning_signal = LearningSignal::kInnovationPole;
-  // The correction terms act on the error predicted d samples ahead,
-  //   e_p(k) = e(k) - tau * sum_{j=1..d} w(k-j),
-  // i.e. minus the corrections already commanded but not yet visible (a Smith
-  // predictor for the correction part; the feed-forward needs none because it
-  // is learned with the lead). Without it the correction loop sees d extra
-  // samples of delay. Needs learning_lead > 0 and sample_period > 0.
-  bool predict_in_flight = false;
-  // The guard for the directions the camera barely sees. < 0: the whole
-  // command is one least-norm solve (6)/(24), as in the paper. >= 0: the
-  // correction terms are solved separately with this relative damping (see
-  // least_norm_solver.hpp): u = G^+ v_ff + G_damped^+ (K e + F(0) e_delta).
-  // Damped least squares attenuates directions whose singular value lies far
-  // below the mean, where G_hat^+ turns image noise into large joint
-  // velocities; the learned feed-forward keeps the undamped inverse. The
-  // floor: a direction with singular value sigma is corrected with gain
-  // sigma^2 / (sigma^2 + lambda), lambda = correction_damping * trace(G^T G) / m.
-  S correction_damping = S(-1);
+  // (The in-flight prediction, a separately damped correction solve and a
+  // floor of the decreasing gains were options here; no configuration used
+  // them and they were removed: docs/experiment.md, "The real cell".)
   // Decreasing gains (learning_gain_schedule.hpp): the laws' gains are scaled
-  // per row by max(gain_floor, 1 / (1 + gain_decay * n)), n = trials the row has
+  // per row by 1 / (1 + gain_decay * n), n = trials the row has
   // learned in; the correction terms, (K1 + K2) e and the one-step-ahead
   // F(0) e_delta, by 1 / (1 + correction_decay * n), n of the row whose
   // feed-forward the command uses (strong correction where the feed-forward is
@@ -176,7 +162,6 @@ struct IlcScalarParams {
   // back at full gain: with three samples of loop delay a correction gain
   // g = tau K passes about g / (2 - g) of the noise power into the motion).
   S gain_decay = S(0);
-  S gain_floor = S(0);
   S correction_decay = S(0);
   // A zero-phase low-pass of what each trial learned (beyond the paper; 0 =
   // off). At the trial boundary (end_trial, O(K n) work, outside step()) the
@@ -238,13 +223,10 @@ constexpr Status validate_ilc_params(const P& p, int max_length) noexcept {
       p.generalisation != Generalisation::kAverageVelocityAndWeights &&
       p.generalisation != Generalisation::kDesiredVelocityOffset)
     return Status::kInvalidParameter;
-  const bool needs_tau = p.learning_signal != LearningSignal::kInnovationPole || p.predict_in_flight ||
+  const bool needs_tau = p.learning_signal != LearningSignal::kInnovationPole ||
                          p.generalisation == Generalisation::kDesiredVelocityOffset;
   if (needs_tau && !(p.sample_period > S(0))) return Status::kInvalidParameter;
-  if (p.predict_in_flight && p.learning_lead < 1) return Status::kInvalidParameter;
-  if (!is_finite(p.correction_damping)) return Status::kInvalidParameter;  // < 0 means off
-  if (!is_finite(p.gain_decay) || p.gain_decay < S(0) || !is_finite(p.gain_floor) || p.gain_floor < S(0) ||
-      p.gain_floor > S(1) || !is_finite(p.correction_decay) || p.correction_decay < S(0))
+  if (!is_finite(p.gain_decay) || p.gain_decay < S(0) || !is_finite(p.correction_decay) || p.correction_decay < S(0))
     return Status::kInvalidParameter;
   if (!is_finite(p.one_step_ahead_correction) || p.one_step_ahead_correction < S(0) ||
       p.one_step_ahead_correction > S(1))

@@ -7,21 +7,19 @@
 // schedule, as in Saab's decreasing-gain ILC), so the noise it holds falls
 // with the number of trials instead of staying at the constant-gain floor:
 //
-//   factor(n) = max(floor, 1 / (1 + decay * n)),   n = trials row k has learned in
+//   factor(n) = 1 / (1 + decay * n),   n = trials row k has learned in
 //
 // decay = 0 gives factor 1 (the paper's constant kernels). The count n is
 // reset when the row is initialised anew (set_row_weights, or the
 // generalisation of a segment extension), so new rows learn at full gain.
-// A floor > 0 keeps the ability to follow slow changes of the plant.
 #pragma once
 
 namespace ilc {
 
 template <typename S>
-constexpr S decreasing_gain_factor(S decay, S floor, int trials_learned) noexcept {
+constexpr S decreasing_gain_factor(S decay, int trials_learned) noexcept {
   if (!(decay > S(0))) return S(1);
-  const S f = S(1) / (S(1) + decay * S(trials_learned));
-  return f < floor ? floor : f;
+  return S(1) / (S(1) + decay * S(trials_learned));
 }
 
 }  // namespace ilc

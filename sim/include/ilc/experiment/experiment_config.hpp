@@ -41,10 +41,7 @@ struct IlcSettings {
   // Options for a real cell (ilc_params.hpp; the defaults are the paper's law).
   int learning_lead = 0;
   LearningSignalChoice learning_signal = LearningSignalChoice::kInnovationPole;
-  bool predict_in_flight = false;
-  double correction_damping = -1.0;
   double gain_decay = 0.0;
-  double gain_floor = 0.0;
   double correction_decay = 0.0;
   double trial_filter_hz = 0.0;  // zero-phase low-pass of each trial's increments (0: off)
   double one_step_ahead_correction = 1.0;  // scale of the F(0) e_delta term (1: paper)

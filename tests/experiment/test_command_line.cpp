@@ -94,3 +94,23 @@ TEST(CommandLine, AHandlerThatThrowsStopsTheParse) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CommandLine, ParseForMainGivesTheExitStatusOrRun) {
+  int usages = 0;
+  auto status = [&](std::vector<std::string> args) {
+    ie::CommandLine cl;
+    cl.flag("--quiet", [] {});
+    Argv a(std::move(args));
+    return cl.parse_for_main(a.argc(), a.argv(), nullptr, "prog", [&] { ++usages; });
+  };
+  EXPECT_EQ(status({"--quiet"}), -1);
+  EXPECT_EQ(usages, 0);
+  EXPECT_EQ(status({"--help"}), 0);
+  EXPECT_EQ(usages, 1);
+  EXPECT_EQ(status({"--bogus"}), 2);  // "prog: unknown option '--bogus' (see --help)" on stderr
+  EXPECT_EQ(usages, 1);
+}
+
+}  // namespace

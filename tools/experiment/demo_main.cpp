@@ -98,11 +98,7 @@ int main(int argc, char** argv) {
   cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
   cl.option("--state", [&](const std::string& v) { state_path = v; });
   cl.option("--probe", [&](const std::string& v) { probe_path = v; });
-  switch (cl.parse(argc, argv, &options)) {
-    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
-    case ie::CommandLine::Outcome::kError: return fail(cl.error());
-    case ie::CommandLine::Outcome::kRun: break;
-  }
+  if (const int rc = cl.parse_for_main(argc, argv, &options, "ilc-demo", [&] { usage(cfg); }); rc >= 0) return rc;
   if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
   if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
   if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return fail(e);

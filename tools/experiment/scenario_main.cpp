@@ -79,11 +79,7 @@ int main(int argc, char** argv) {
     max_draws = ie::parse_whole_number("--max-draws", v, 1, std::numeric_limits<long>::max());
   });
   cl.flag("--quiet", [&] { quiet = true; });
-  switch (cl.parse(argc, argv, &options)) {
-    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
-    case ie::CommandLine::Outcome::kError: return fail(cl.error());
-    case ie::CommandLine::Outcome::kRun: break;
-  }
+  if (const int rc = cl.parse_for_main(argc, argv, &options, "ilc-scenario", [&] { usage(cfg); }); rc >= 0) return rc;
   if (count == 0 || seed < 0 || out.empty()) return fail("--count, --seed and --out are required (see --help)");
   if (std::string e = options.build_settings(cfg); !e.empty()) return fail(e);
   if (!cfg.demonstration_file.empty()) return fail("sim.demonstration is what ilc-scenario draws: leave it empty");

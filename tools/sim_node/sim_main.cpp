@@ -97,11 +97,7 @@ int main(int argc, char** argv) {
   cl.option("--log", [&](const std::string& v) { log_path = v; });
   cl.option("--timing", [&](const std::string& v) { timing_path = v; });
   cl.flag("--quiet", [&] { quiet = true; });
-  switch (cl.parse(argc, argv, &experiment_options)) {
-    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
-    case ie::CommandLine::Outcome::kError: return fail(cl.error());
-    case ie::CommandLine::Outcome::kRun: break;
-  }
+  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, "ilc-sim", [&] { usage(cfg); }); rc >= 0) return rc;
   if (iface.empty()) return fail("--can IFACE is required (see --help)");
   if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
 

@@ -178,11 +178,7 @@ int main(int argc, char** argv) {
   cl.option("--state", [&](const std::string& v) { state_path = v; });
   cl.option("--probe", [&](const std::string& v) { probe_path = v; });
   cl.flag("--quiet", [&] { quiet = true; });
-  switch (cl.parse(argc, argv, &experiment_options)) {
-    case ie::CommandLine::Outcome::kHelp: usage(cfg); return 0;
-    case ie::CommandLine::Outcome::kError: return fail(cl.error());
-    case ie::CommandLine::Outcome::kRun: break;
-  }
+  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, "ilc-train", [&] { usage(cfg); }); rc >= 0) return rc;
   if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
   // The cell file is read before anything else happens: a bad one is refused at once (exit 2).
   std::optional<co::CellFile> cell_file;

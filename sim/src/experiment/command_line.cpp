@@ -1,5 +1,6 @@
 #include "ilc/experiment/command_line.hpp"
 
+#include <cstdio>
 #include <exception>
 #include <utility>
 
@@ -45,6 +46,16 @@ CommandLine::Outcome CommandLine::parse(int argc, char** argv, ExperimentOptions
     }
   }
   return Outcome::kRun;
+}
+
+int CommandLine::parse_for_main(int argc, char** argv, ExperimentOptions* experiment, const char* program,
+                                const std::function<void()>& usage) {
+  switch (parse(argc, argv, experiment)) {
+    case Outcome::kHelp: usage(); return 0;
+    case Outcome::kError: std::fprintf(stderr, "%s: %s\n", program, error_.c_str()); return 2;
+    case Outcome::kRun: break;
+  }
+  return -1;
 }
 
 }  // namespace ilc::experiment

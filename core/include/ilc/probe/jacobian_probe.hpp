@@ -372,18 +372,24 @@ class JacobianProbe {
     Waypoint& w = waypoints_[static_cast<std::size_t>(current_)];
     w.fit = fit;
     w.poses = active_design().poses;
-    w.last_cycle = cycles_;
     model_ = fit;
+    // The pose that shows the next waypoint's features: Gauss-Newton steps of
+    // the model just fitted, from its centre.
+    return next_waypoint(fit.q_mean, fit.intercept);
+  }
+
+  // Closes waypoint current_ and starts the way to the next one from the pose
+  // q that shows x (or finishes the probe after the last).
+  bool next_waypoint(const Vec<S, M>& q, const Vec<S, N>& x) noexcept {
+    waypoints_[static_cast<std::size_t>(current_)].last_cycle = cycles_;
     if (current_ + 1 >= count_) {
       finished_ = true;
       return true;
     }
     ++current_;
     waypoints_[static_cast<std::size_t>(current_)].first_cycle = cycles_;
-    // The pose that shows the next waypoint's features: Gauss-Newton steps of
-    // the model just fitted, from its centre.
     center_step_ = 0;
-    return step_towards(fit.q_mean, fit.intercept);
+    return step_towards(q, x);
   }
 
   // Where the steps aim: the current waypoint's x_d, each coordinate pulled
@@ -496,15 +502,7 @@ class JacobianProbe {
     model_.q_mean = best_q_;
     if (here.guide) {  // passed: on to the next waypoint from here
       here.center = best_q_;
-      here.last_cycle = cycles_;
-      if (current_ + 1 >= count_) {
-        finished_ = true;
-        return true;
-      }
-      ++current_;
-      waypoints_[static_cast<std::size_t>(current_)].first_cycle = cycles_;
-      center_step_ = 0;
-      return step_towards(best_q_, best_x_);
+      return next_waypoint(best_q_, best_x_);
     }
     phase_ = Phase::kDesign;
     design_fits_ = true;
@@ -513,16 +511,8 @@ class JacobianProbe {
     failure_ = Failure{};
     Waypoint& w = waypoints_[static_cast<std::size_t>(current_)];
     w.skipped = true;
-    w.last_cycle = cycles_;
     ++skipped_;
-    if (current_ + 1 >= count_) {
-      finished_ = true;
-      return true;
-    }
-    ++current_;
-    waypoints_[static_cast<std::size_t>(current_)].first_cycle = cycles_;
-    center_step_ = 0;
-    return step_towards(best_q_, best_x_);
+    return next_waypoint(best_q_, best_x_);
   }
 
   // Plans the design of waypoint current_ around `center` with the current

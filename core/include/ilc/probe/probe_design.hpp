@@ -52,31 +52,27 @@ struct ProbeDesign {
 
   static constexpr ProbeDesign make(DesignKind kind) noexcept {
     ProbeDesign d;
-    if (kind == DesignKind::kFractionalFactorial) {
-      if constexpr (M == 6) {
+    if constexpr (M == 6) {
+      if (kind == DesignKind::kFractionalFactorial) {  // 1-4 free, 5 = 1 x 2 x 3, 6 = 2 x 3 x 4
         d.poses = 16;
         for (int g = 0; g < 16; ++g) {
-          const int b = g ^ (g >> 1);  // reflected Gray code of joints 1-4
           std::int8_t s[6] = {};
-          for (int j = 0; j < 4; ++j) s[j] = ((b >> (3 - j)) & 1) != 0 ? std::int8_t(1) : std::int8_t(-1);
+          base_levels(g, 4, s);
           s[4] = static_cast<std::int8_t>(s[0] * s[1] * s[2]);
           s[5] = static_cast<std::int8_t>(s[1] * s[2] * s[3]);
-          for (int j = 0; j < 6; ++j) d.signs[static_cast<std::size_t>(g)][static_cast<std::size_t>(j)] = s[j];
+          d.set_pose(g, s);
         }
         return d;
       }
-    }
-    if (kind == DesignKind::kFractionalFactorial8) {
-      if constexpr (M == 6) {
+      if (kind == DesignKind::kFractionalFactorial8) {  // 1-3 free, 4 = 1 x 2, 5 = 1 x 3, 6 = 2 x 3
         d.poses = 8;
         for (int g = 0; g < 8; ++g) {
-          const int b = g ^ (g >> 1);  // reflected Gray code of joints 1-3
           std::int8_t s[6] = {};
-          for (int j = 0; j < 3; ++j) s[j] = ((b >> (2 - j)) & 1) != 0 ? std::int8_t(1) : std::int8_t(-1);
+          base_levels(g, 3, s);
           s[3] = static_cast<std::int8_t>(s[0] * s[1]);
           s[4] = static_cast<std::int8_t>(s[0] * s[2]);
           s[5] = static_cast<std::int8_t>(s[1] * s[2]);
-          for (int j = 0; j < 6; ++j) d.signs[static_cast<std::size_t>(g)][static_cast<std::size_t>(j)] = s[j];
+          d.set_pose(g, s);
         }
         return d;
       }
@@ -88,6 +84,17 @@ struct ProbeDesign {
       d.signs[static_cast<std::size_t>(2 * j + 1)][static_cast<std::size_t>(j)] = -1;
     }
     return d;
+  }
+
+ private:
+  // The levels of the design's `base` free joints at pose g: the reflected
+  // Gray code of g, so that one of them flips from pose to pose.
+  static constexpr void base_levels(int g, int base, std::int8_t* s) noexcept {
+    const int b = g ^ (g >> 1);
+    for (int j = 0; j < base; ++j) s[j] = ((b >> (base - 1 - j)) & 1) != 0 ? std::int8_t(1) : std::int8_t(-1);
+  }
+  constexpr void set_pose(int g, const std::int8_t* s) noexcept {
+    for (int j = 0; j < M; ++j) signs[static_cast<std::size_t>(g)][static_cast<std::size_t>(j)] = s[j];
   }
 };
 

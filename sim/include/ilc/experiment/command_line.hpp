@@ -29,6 +29,10 @@ class CommandLine {
   // bad argument (error() says why), else kRun. `experiment` (may be null)
   // takes the arguments the program does not declare.
   Outcome parse(int argc, char** argv, ExperimentOptions* experiment);
+  // parse() for a program's main: on kHelp calls usage() and returns 0, on
+  // kError prints "PROGRAM: reason" on stderr and returns 2; -1: go on and run.
+  int parse_for_main(int argc, char** argv, ExperimentOptions* experiment, const char* program,
+                     const std::function<void()>& usage);
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
  private:

@@ -87,3 +87,40 @@ TEST(LeastNormSolver, ExactlySingularWithoutDampingIsReported) {
   Eigen::Vector2d u;
   EXPECT_EQ((ilc::least_norm_solve<double, 3, 2>(G, Eigen::Vector3d(1, 1, 1), 0.0, u)), ilc::Status::kRankDeficient);
 }
+
+// One factorisation, several right-hand sides: every result and status is
+// least_norm_solve's, bit for bit, for tall, square and wide G.
+template <int N, int M>
+void expect_factor_equals_solve(double damping) {
+  Eigen::Matrix<double, N, M, Eigen::RowMajor> G;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < M; ++c) G(r, c) = std::sin(1.0 + 3.7 * r + 1.3 * c) + (r == c ? 2.0 : 0.0);
+  const ilc::LeastNormFactor<double, N, M> f(G, damping);
+  for (int t = 0; t < 3; ++t) {
+    ilc::Vec<double, N> v;
+    for (int r = 0; r < N; ++r) v(r) = std::cos(0.3 + t + 0.9 * r);
+    ilc::Vec<double, M> a, b;
+    ASSERT_EQ(f.solve(v, a), ilc::least_norm_solve(G, v, damping, b));
+    for (int c = 0; c < M; ++c) EXPECT_EQ(a(c), b(c)) << N << "x" << M << " rhs " << t << " c " << c;
+  }
+}
+
+TEST(LeastNormFactor, EveryRightHandSideGivesLeastNormSolvesBits) {
+  expect_factor_equals_solve<8, 6>(0.0);
+  expect_factor_equals_solve<8, 6>(3e-6);
+  expect_factor_equals_solve<4, 4>(1e-9);
+  expect_factor_equals_solve<2, 5>(1e-3);
+}
+
+TEST(LeastNormFactor, RejectsWhatLeastNormSolveRejects) {
+  Eigen::Matrix<double, 3, 2, Eigen::RowMajor> G;
+  G << 1, 2, 2, 4, 3, 6;  // rank 1
+  Eigen::Vector2d u(5, 5);
+  const ilc::LeastNormFactor<double, 3, 2> rank1(G, 0.0);
+  EXPECT_EQ(rank1.solve(Eigen::Vector3d(1, 1, 1), u), ilc::Status::kRankDeficient);
+  EXPECT_EQ(rank1.solve(Eigen::Vector3d(NAN, 1, 1), u), ilc::Status::kNonFiniteInput);
+  EXPECT_EQ(u, Eigen::Vector2d::Zero());
+  G(0, 0) = INFINITY;
+  const ilc::LeastNormFactor<double, 3, 2> bad(G, 0.0);
+  EXPECT_EQ(bad.solve(Eigen::Vector3d(1, 1, 1), u), ilc::Status::kNonFiniteInput);
+}

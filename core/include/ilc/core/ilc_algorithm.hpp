@@ -51,6 +51,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "ilc/core/deadzone.hpp"
 #include "ilc/core/finite.hpp"
@@ -169,13 +170,18 @@ struct IlcAlgorithm {
     Table& table = d.table_;
 
     // The joint-space error of this sample, through row k as it stands
-    // before this step (LearningSignal::kJointSpace).
+    // before this step (LearningSignal::kJointSpace). Under a lead row k does
+    // not learn in this step, so the same G_hat(k) and its factorisation also
+    // give the command below.
+    using Factor = LeastNormFactor<S, N, M>;
     Vec<S, M> dq = Vec<S, M>::Zero();
     const bool joint_space = p.learning_signal == LearningSignal::kJointSpace;
+    Eigen::Matrix<S, N, M, Eigen::RowMajor> G;  // row-major: what the solver reads
+    std::optional<Factor> factor;               // of G
     if (joint_space) {
-      Eigen::Matrix<S, N, M, Eigen::RowMajor> Gk;
-      input_matrix<S, N, M, L>(phi, table.row(k), Gk);
-      const Status s = least_norm_solve(Gk, ed, p.solver_damping, dq);
+      input_matrix<S, N, M, L>(phi, table.row(k), G);
+      factor.emplace(G, p.solver_damping);
+      const Status s = factor->solve(ed, dq);
       if (!ok(s)) return s;  // nothing committed
     }
 
@@ -221,8 +227,12 @@ struct IlcAlgorithm {
       // Row k's weights as they are now: just learned when d = 0, else from
       // the last trial in which row k learned.
       const S* row_k = lead == 0 ? table.spare() : table.row(k);
-      Eigen::Matrix<S, N, M, Eigen::RowMajor> G;  // row-major: what the solver reads
-      input_matrix<S, N, M, L>(phi, row_k, G);
+      // Under a lead with the joint-space signal, G and its factor are row k's already.
+      const bool factored = factor.has_value() && lead > 0;
+      if (!factored) {
+        factor.reset();
+        input_matrix<S, N, M, L>(phi, row_k, G);
+      }
       // The correction terms' decreasing factor (1 without correction_decay:
       // then the gains keep their bits), of the row whose feed-forward this
       // command uses: k + 1 under the one-step-ahead form, k under plain (9).
@@ -253,8 +263,10 @@ struct IlcAlgorithm {
           c(j) = k12[static_cast<std::size_t>(j)] * e(j) + (p.one_step_ahead ? f0 * ed(j) : S(0));
         Vec<S, M> u_ff;
         Vec<S, M> u_c;
-        // One check of G and one Gram matrix for both right-hand sides.
-        const Status s = least_norm_solve_pair(G, v_ff, p.solver_damping, u_ff, c, p.solver_damping, u_c);
+        // One check of G and one factorisation for both right-hand sides.
+        if (!factored) factor.emplace(G, p.solver_damping);
+        Status s = factor->solve(v_ff, u_ff);
+        if (ok(s)) s = factor->solve(c, u_c);
         if (!ok(s)) return s;  // nothing committed
         u = u_ff + u_c;
         times_command(G, u_c, w);

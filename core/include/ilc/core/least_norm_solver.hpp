@@ -60,7 +60,7 @@ namespace detail {
 // times its diagonal) is recorded and replaced by 1 so that the work stays the
 // same.
 template <typename S, int D>
-bool cholesky_solve(S (&a)[D][D], S (&b)[D]) noexcept {
+bool cholesky_factor(S (&a)[D][D]) noexcept {
   bool pd = true;
   for (int j = 0; j < D; ++j) {
     const S diag = a[j][j];
@@ -80,6 +80,12 @@ bool cholesky_solve(S (&a)[D][D], S (&b)[D]) noexcept {
       a[j][c] = s / r;
     }
   }
+  return pd;
+}
+
+// The two triangular solves with the factor R of cholesky_factor: A x = b.
+template <typename S, int D>
+void cholesky_substitute(const S (&a)[D][D], S (&b)[D]) noexcept {
   // R^T y = b
   for (int i = 0; i < D; ++i) {
     S s = b[i];
@@ -92,6 +98,12 @@ bool cholesky_solve(S (&a)[D][D], S (&b)[D]) noexcept {
     for (int p = i + 1; p < D; ++p) s -= a[i][p] * b[p];
     b[i] = s / a[i][i];
   }
+}
+
+template <typename S, int D>
+bool cholesky_solve(S (&a)[D][D], S (&b)[D]) noexcept {
+  const bool pd = cholesky_factor<S, D>(a);
+  cholesky_substitute<S, D>(a, b);
   return pd;
 }
 
@@ -111,6 +123,14 @@ bool cholesky_solve(Mat<S, D, D>& A, Vec<S, D>& b) noexcept {
   }
   return pd;
 }
+
+// The rows of a row-major R x C matrix, read in place.
+template <typename S, int R, int C>
+struct RowView {
+  explicit RowView(const Eigen::Matrix<S, R, C, Eigen::RowMajor>& G) noexcept : p(G.data()) {}
+  const S* row(int r) const noexcept { return p + r * C; }
+  const S* p;
+};
 
 // G's rows as a row-major R x C array (no copy when G is row-major already).
 template <typename S, int R, int C, int Options>
@@ -139,7 +159,8 @@ namespace detail {
 template <typename S, int N, int M, int Options>
 struct Gram {
   static constexpr int D = N >= M ? M : N;
-  explicit Gram(const RowMajorView<S, N, M, Options>& g) noexcept {
+  template <typename View>  // RowMajorView or RowView: row(p) gives row p of G
+  explicit Gram(const View& g) noexcept {
     if constexpr (N >= M) {
       for (int r = 0; r < M; ++r) {
         S acc[M];
@@ -168,15 +189,21 @@ struct Gram {
   S tr = S(0);
 };
 
-// Solves with one right-hand side v (already checked finite) on the Gram matrix of G, damped
-// by lambda = damping * tr / D. The matrix is factored in place: `gram` is used up.
+// The damped Gram matrix of G factored in place, lambda = damping * tr / D;
+// false when it is not (numerically) positive definite.
 template <typename S, int N, int M, int Options>
-Status solve_on_gram(const RowMajorView<S, N, M, Options>& g, Gram<S, N, M, Options>& gram, const Vec<S, N>& v,
-                     S damping, Vec<S, M>& u) noexcept {
+bool factor_gram(Gram<S, N, M, Options>& gram, S damping) noexcept {
   constexpr int D = Gram<S, N, M, Options>::D;
-  auto& a = gram.a;
   const S lambda = damping * gram.tr / S(D);
-  for (int r = 0; r < D; ++r) a[r][r] += lambda;
+  for (int r = 0; r < D; ++r) gram.a[r][r] += lambda;
+  return cholesky_factor<S, D>(gram.a);
+}
+
+// Solves with one right-hand side v (already checked finite) on the factored
+// Gram matrix of G (factor_gram; pd its verdict).
+template <typename S, int N, int M, int Options, typename View>
+Status solve_on_factor(const View& g, const Gram<S, N, M, Options>& gram, bool pd,
+                       const Vec<S, N>& v, Vec<S, M>& u) noexcept {
   if constexpr (N >= M) {
     S b[M];
     for (int c = 0; c < M; ++c) b[c] = S(0);
@@ -184,13 +211,13 @@ Status solve_on_gram(const RowMajorView<S, N, M, Options>& g, Gram<S, N, M, Opti
       const S* gp = g.row(p);
       for (int c = 0; c < M; ++c) b[c] += gp[c] * v(p);
     }
-    const bool pd = cholesky_solve<S, M>(a, b);
+    cholesky_substitute<S, M>(gram.a, b);
     if (!pd || !all_finite_fixed_work(b, M)) return Status::kRankDeficient;
     for (int c = 0; c < M; ++c) u(c) = b[c];
   } else {
     S w[N];
     for (int r = 0; r < N; ++r) w[r] = v(r);
-    const bool pd = cholesky_solve<S, N>(a, w);
+    cholesky_substitute<S, N>(gram.a, w);
     if (!pd || !all_finite_fixed_work(w, N)) return Status::kRankDeficient;
     for (int c = 0; c < M; ++c) {
       S s = S(0);
@@ -199,6 +226,15 @@ Status solve_on_gram(const RowMajorView<S, N, M, Options>& g, Gram<S, N, M, Opti
     }
   }
   return Status::kOk;
+}
+
+// Solves with one right-hand side v (already checked finite) on the Gram matrix of G, damped
+// by lambda = damping * tr / D. The matrix is factored in place: `gram` is used up.
+template <typename S, int N, int M, int Options>
+Status solve_on_gram(const RowMajorView<S, N, M, Options>& g, Gram<S, N, M, Options>& gram, const Vec<S, N>& v,
+                     S damping, Vec<S, M>& u) noexcept {
+  const bool pd = factor_gram(gram, damping);
+  return solve_on_factor(g, gram, pd, v, u);
 }
 
 }  // namespace detail
@@ -213,23 +249,32 @@ Status least_norm_solve(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N
   return detail::solve_on_gram(g, gram, v, damping, u);
 }
 
-// Two least-norm solves with the same G (the feed-forward and the correction terms of the
-// split solve): G is checked and its Gram matrix formed once; each right-hand side is then
-// checked and solved with its own damping. The results and statuses are those of two calls
-// of least_norm_solve in turn (v1 first): the same operations in the same order.
-template <typename S, int N, int M, int Options>
-Status least_norm_solve_pair(const Eigen::Matrix<S, N, M, Options>& G, const Vec<S, N>& v1, S damping1,
-                             Vec<S, M>& u1, const Vec<S, N>& v2, S damping2, Vec<S, M>& u2) noexcept {
-  u1.setZero();
-  u2.setZero();
-  if (!all_finite_fixed_work(G.data(), N * M) || !all_finite_fixed_work(v1.data(), N)) return Status::kNonFiniteInput;
-  const detail::RowMajorView<S, N, M, Options> g(G);
-  detail::Gram<S, N, M, Options> gram(g);
-  detail::Gram<S, N, M, Options> first = gram;  // the first solve factors a copy
-  const Status s = detail::solve_on_gram(g, first, v1, damping1, u1);
-  if (!ok(s)) return s;
-  if (!all_finite_fixed_work(v2.data(), N)) return Status::kNonFiniteInput;
-  return detail::solve_on_gram(g, gram, v2, damping2, u2);
-}
+// Least-norm solves of several right-hand sides with one G and one damping
+// (the split solve's feed-forward and correction terms, the joint-space
+// error): G is checked, its Gram matrix formed and factored once, each
+// right-hand side is then checked and solved. Every result and status is that
+// of least_norm_solve(G, v, damping, u) with the same v: the same operations
+// in the same order. Fixed work per solve.
+template <typename S, int N, int M>
+class LeastNormFactor {
+ public:
+  using Matrix = Eigen::Matrix<S, N, M, Eigen::RowMajor>;
+  // G must outlive the factor (its rows are read in place, not copied).
+  LeastNormFactor(const Matrix& G, S damping) noexcept
+      : g_(G), gram_(g_), finite_(all_finite_fixed_work(G.data(), N * M)) {
+    pd_ = detail::factor_gram(gram_, damping);
+  }
+  Status solve(const Vec<S, N>& v, Vec<S, M>& u) const noexcept {
+    u.setZero();
+    if (!finite_ || !all_finite_fixed_work(v.data(), N)) return Status::kNonFiniteInput;
+    return detail::solve_on_factor(g_, gram_, pd_, v, u);
+  }
+
+ private:
+  detail::RowView<S, N, M> g_;
+  detail::Gram<S, N, M, Eigen::RowMajor> gram_;
+  bool finite_;
+  bool pd_ = false;
+};
 
 }  // namespace ilc

@@ -97,6 +97,10 @@ TEST(LoggingBus, AWriterThatFallsBehindDropsFramesAndNeverBlocksTheSender) {
   // once the pipe and its two buffers are full, so its drain thread stalls.
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
+  // The smallest pipe the kernel gives (a page: 4 KiB, or 64 KiB with large
+  // pages), so that what the writer can put into it stays far below the
+  // frames sent, on every machine and page size.
+  (void)::fcntl(fds[1], F_SETPIPE_SZ, 4096);
   std::FILE* out = ::fdopen(fds[1], "w");
   ASSERT_NE(out, nullptr);
   auto medium = LoopbackMedium::create();

@@ -1,6 +1,7 @@
 # sim/: the simulated world of the paper's visual-servoing example (PUMA 560
 # arm holding a cube, static pinhole camera, velocity drives, the teacher's
-# demonstration), the simulated cell on a CAN bus, and the experiment.
+# demonstration) and the simulated cell on a CAN bus. The application that runs
+# trials on a cell (simulated or real) is app/.
 #
 #   ilc_sim_cell (ilc::sim_cell)  header-only, portable (no heap, no exceptions): the
 #                                 simulated cell of CANopen slaves around a plant, its
@@ -8,8 +9,6 @@
 #                                 in one thread. The firmware example uses it.
 #   ilc_sim (ilc::sim)            host: the world itself (heap and exceptions), the world
 #                                 as a plant, the in-process cell, the direct cell
-#   ilc_experiment (ilc::experiment)  host: the paper's experiment (configuration, runner,
-#                                 result files) that ilc-demo, ilc-train and ilc-sim share
 add_library(ilc_sim_cell INTERFACE)
 add_library(ilc::sim_cell ALIAS ilc_sim_cell)
 target_include_directories(ilc_sim_cell INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -50,23 +49,3 @@ target_include_directories(ilc_sim PUBLIC
 target_compile_features(ilc_sim PUBLIC cxx_std_20)
 find_package(Threads REQUIRED)
 target_link_libraries(ilc_sim PUBLIC ilc_eigen_config ilc_sim_cell ilc::hal Threads::Threads PRIVATE ilc_warnings)
-
-add_library(ilc_experiment STATIC
-  src/experiment/experiment_config.cpp
-  src/experiment/command_line.cpp
-  src/experiment/experiment_options.cpp
-  src/experiment/experiment_runner.cpp
-  src/experiment/experiment_session.cpp
-  src/experiment/learned_state_file.cpp
-  src/experiment/output_directory.cpp
-  src/experiment/results_writer.cpp
-  src/experiment/stop_signal.cpp
-  src/experiment/numeric_csv.cpp
-  src/experiment/teach_geometry.cpp
-  src/experiment/demonstration_file.cpp
-  src/experiment/bounds_file.cpp
-  src/experiment/training_inputs.cpp
-  src/experiment/demonstration_recorder.cpp
-  src/experiment/jacobian_probe_run.cpp)
-add_library(ilc::experiment ALIAS ilc_experiment)
-target_link_libraries(ilc_experiment PUBLIC ilc_sim ilc::core PRIVATE ilc::storage ilc_warnings)

@@ -4,9 +4,8 @@
 # trials on a cell (simulated or real) is app/.
 #
 #   ilc_sim_cell (ilc::sim_cell)  header-only, portable (no heap, no exceptions): the
-#                                 simulated cell of CANopen slaves around a plant, its
-#                                 SYNC-driven loop, the co-simulation of master and cell
-#                                 in one thread. The firmware example uses it.
+#                                 firmware's plant (polynomial_servo_plant.hpp) for hal/'s
+#                                 canopen::SlaveCell. The firmware example uses it.
 #   ilc_sim (ilc::sim)            host: the world itself (heap and exceptions), the world
 #                                 as a plant, the in-process cell, the direct cell
 add_library(ilc_sim_cell INTERFACE)

@@ -37,7 +37,7 @@ endfunction()
 
 set(_ilc_area_needs_hal hal canopen hil)
 set(_ilc_area_needs_sim sim canopen experiment train)
-foreach(area core probe hal canopen sim experiment train install cross firmware hil loop fuzz)
+foreach(area core probe hal canopen sim app experiment train install cross firmware hil loop fuzz)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt")
     continue()
   endif()

@@ -3,16 +3,15 @@
 #include <cstdio>
 
 #include "ilc/experiment/numeric_csv.hpp"
-#include "ilc/sim/demonstration.hpp"
 
 namespace ilc::experiment {
 namespace {
 
-constexpr int kElements = sim::kFeatures * sim::kJoints;
+constexpr int kElements = kFeatures * kJoints;
 
 std::string element_name(int i) {
-  const int l = i / sim::kJoints;
-  const int c = i % sim::kJoints;
+  const int l = i / kJoints;
+  const int c = i % kJoints;
   return std::string(l % 2 == 0 ? "u" : "v") + std::to_string(l / 2 + 1) + "_q" + std::to_string(c + 1);
 }
 
@@ -24,7 +23,7 @@ JacobianBoundsTable check(const NumericCsv& csv, const std::string& name, const 
                          std::to_string(rows) + " sample rows, the configured length needs exactly " +
                              std::to_string(g.samples) + " (k = 0 .. " + std::to_string(g.samples - 1) + ")");
   const std::vector<std::string>& cols = estimate ? bounds_file_columns_with_estimate() : bounds_file_columns();
-  const double pitch = g.camera.pixel_pitch;
+  const double pitch = g.sensor.pixel_pitch;
   JacobianBoundsTable t;
   t.file = name;
   t.lower.resize(rows);
@@ -44,15 +43,15 @@ JacobianBoundsTable check(const NumericCsv& csv, const std::string& name, const 
       if (!(lo <= hi))
         throw InputFileError(name, line, hi_col + 1, cols[hi_col],
                              "the upper bound is below the lower bound " + cols[lo_col]);
-      t.lower[k](i / sim::kJoints, i % sim::kJoints) = lo * pitch;
-      t.upper[k](i / sim::kJoints, i % sim::kJoints) = hi * pitch;
+      t.lower[k](i / kJoints, i % kJoints) = lo * pitch;
+      t.upper[k](i / kJoints, i % kJoints) = hi * pitch;
       if (!estimate) continue;
       const auto est_col = static_cast<std::size_t>(1 + 2 * kElements + i);
       const double est = r[est_col];
       if (!(lo <= est && est <= hi))
         throw InputFileError(name, line, est_col + 1, cols[est_col],
                              "the estimate lies outside its bounds " + cols[lo_col] + " .. " + cols[hi_col]);
-      t.estimate[k](i / sim::kJoints, i % sim::kJoints) = est * pitch;
+      t.estimate[k](i / kJoints, i % kJoints) = est * pitch;
     }
   }
   return t;
@@ -106,33 +105,17 @@ JacobianBoundsTable read_bounds_file(const std::string& path, const TeachGeometr
   return parse(read_numeric_csv_text(path), path, geometry);
 }
 
-std::string bounds_file_text(const sim::Demonstration& demonstration, double pixel_pitch) {
-  std::string out = join_header(bounds_file_columns()) + "\n";
-  char buf[40];
-  for (std::size_t k = 0; k < demonstration.samples(); ++k) {
-    out += std::to_string(k);
-    for (const sim::ImageJacobian* j : {&demonstration.jacobian_min(k), &demonstration.jacobian_max(k)}) {
-      for (int i = 0; i < kElements; ++i) {
-        std::snprintf(buf, sizeof buf, ",%.17g", (*j)(i / sim::kJoints, i % sim::kJoints) / pixel_pitch);
-        out += buf;
-      }
-    }
-    out += '\n';
-  }
-  return out;
-}
-
 std::string bounds_file_text(const JacobianBoundsTable& table, double pixel_pitch) {
   const bool estimate = !table.estimate.empty();
   std::string out = join_header(estimate ? bounds_file_columns_with_estimate() : bounds_file_columns()) + "\n";
   char buf[40];
   for (std::size_t k = 0; k < table.lower.size(); ++k) {
     out += std::to_string(k);
-    const sim::ImageJacobian* blocks[] = {&table.lower[k], &table.upper[k], estimate ? &table.estimate[k] : nullptr};
-    for (const sim::ImageJacobian* j : blocks) {
+    const ImageJacobian* blocks[] = {&table.lower[k], &table.upper[k], estimate ? &table.estimate[k] : nullptr};
+    for (const ImageJacobian* j : blocks) {
       if (j == nullptr) continue;
       for (int i = 0; i < kElements; ++i) {
-        std::snprintf(buf, sizeof buf, ",%.17g", (*j)(i / sim::kJoints, i % sim::kJoints) / pixel_pitch);
+        std::snprintf(buf, sizeof buf, ",%.17g", (*j)(i / kJoints, i % kJoints) / pixel_pitch);
         out += buf;
       }
     }

@@ -36,6 +36,8 @@ CommandLine::Outcome CommandLine::parse(int argc, char** argv, ExperimentOptions
           }
           d->option(argv[++i]);
         }
+      } else if (positional_ && (a == "-" || a.empty() || a[0] != '-')) {
+        positional_(a);
       } else if (experiment == nullptr || !experiment->consume(argc, argv, i)) {
         error_ = "unknown option '" + a + "' (see --help)";
         return Outcome::kError;
@@ -48,11 +50,20 @@ CommandLine::Outcome CommandLine::parse(int argc, char** argv, ExperimentOptions
   return Outcome::kRun;
 }
 
-int CommandLine::parse_for_main(int argc, char** argv, ExperimentOptions* experiment, const char* program,
+int Program::fail(const std::string& reason, int status) const {
+  std::fprintf(stderr, "%s: %s\n", name, reason.c_str());
+  return status;
+}
+
+void CommandLine::positional(std::function<void(const std::string& argument)> handle) {
+  positional_ = std::move(handle);
+}
+
+int CommandLine::parse_for_main(int argc, char** argv, ExperimentOptions* experiment, const Program& program,
                                 const std::function<void()>& usage) {
   switch (parse(argc, argv, experiment)) {
     case Outcome::kHelp: usage(); return 0;
-    case Outcome::kError: std::fprintf(stderr, "%s: %s\n", program, error_.c_str()); return 2;
+    case Outcome::kError: return program.fail(error_);
     case Outcome::kRun: break;
   }
   return -1;

@@ -31,9 +31,8 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
     throw InputFileError(name, end_line, 0, "",
                          std::to_string(rows) + " sample rows, the configured length needs exactly " +
                              std::to_string(g.samples) + " (t = 0 .. " + num((g.samples - 1) * g.tau) + " s)");
-  const sim::PinholeCamera camera(g.camera);
-  const double width = static_cast<double>(g.camera.width_px);
-  const double height = static_cast<double>(g.camera.height_px);
+  const double width = static_cast<double>(g.sensor.width_px);
+  const double height = static_cast<double>(g.sensor.height_px);
   RecordedDemonstration d;
   d.file = name;
   d.time.reserve(rows);
@@ -48,8 +47,8 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
                              "the time advances by " + num(step) + " s from the row before, expected the sample period " +
                                  num(g.tau) + " s (within " + num(kTimeStepTolerance) + " s)");
     }
-    sim::FeatureVector px;
-    for (int i = 0; i < sim::kFeatures; ++i) {
+    Features px;
+    for (int i = 0; i < kFeatures; ++i) {
       const double v = r[static_cast<std::size_t>(i) + 1];
       const double limit = i % 2 == 0 ? width : height;
       if (!(v >= 0.0 && v <= limit))
@@ -58,7 +57,7 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
       px(i) = v;
     }
     d.time.push_back(r[0]);
-    d.features.push_back(camera.from_pixels(px));
+    d.features.push_back(g.sensor.from_pixels(px));
   }
   return d;
 }
@@ -74,16 +73,14 @@ RecordedDemonstration read_demonstration_file(const std::string& path, const Tea
   return check(read_numeric_csv(path, header()), path, geometry);
 }
 
-std::string demonstration_file_text(const std::vector<sim::FeatureVector>& features, double tau,
-                                    const sim::CameraParameters& camera) {
-  const sim::PinholeCamera cam(camera);
+std::string demonstration_file_text(const std::vector<Features>& features, double tau, const SensorGeometry& sensor) {
   std::string out = std::string(kDemonstrationFileHeader) + "\n";
   char buf[64];
   for (std::size_t k = 0; k < features.size(); ++k) {
     std::snprintf(buf, sizeof buf, "%.9f", static_cast<double>(k) * tau);
     out += buf;
-    const sim::FeatureVector px = cam.to_pixels(features[k]);
-    for (int i = 0; i < sim::kFeatures; ++i) {
+    const Features px = sensor.to_pixels(features[k]);
+    for (int i = 0; i < kFeatures; ++i) {
       std::snprintf(buf, sizeof buf, ",%.6f", px(i));
       out += buf;
     }

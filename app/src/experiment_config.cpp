@@ -12,8 +12,6 @@
 
 #include "ilc/experiment/bounds_file.hpp"
 #include "ilc/experiment/demonstration_file.hpp"
-#include "ilc/sim/pinhole_camera.hpp"
-#include "ilc/sim/teacher_csv.hpp"
 
 namespace ilc::experiment {
 namespace {
@@ -78,14 +76,14 @@ std::string num(double d) {
 }
 
 // Six comma-separated joint angles a,b,c,d,e,f [rad].
-std::string parse_joints(const std::string& v, sim::JointVector& out) {
+std::string parse_joints(const std::string& v, Joints& out) {
   std::vector<std::string> items;
   std::stringstream ss(v);
   std::string item;
   while (std::getline(ss, item, ',')) items.push_back(trim(item));
   if (!v.empty() && v.back() == ',') items.emplace_back();
   if (items.size() != 6) return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
-  sim::JointVector q;
+  Joints q;
   for (int j = 0; j < 6; ++j) {
     double d = 0;
     const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
@@ -96,7 +94,7 @@ std::string parse_joints(const std::string& v, sim::JointVector& out) {
   return {};
 }
 
-std::string joints_text(const sim::JointVector& q) {
+std::string joints_text(const Joints& q) {
   std::string s = num(q(0));
   for (int j = 1; j < 6; ++j) {
     s += ',';
@@ -149,22 +147,16 @@ const std::map<std::string, Key>& keys() {
       {"ilc.one_step_ahead", {"one-step-ahead modification of section 5 (true/false)",
                               [](ExperimentConfig& c, const std::string& v) { return parse_bool(v, c.ilc.one_step_ahead); },
                               [](const ExperimentConfig& c) { return std::string(c.ilc.one_step_ahead ? "true" : "false"); }}},
-      {"ilc.generalisation", {"initialisation of new segment rows: none, velocity (paper), velocity+weights, desired-velocity-offset",
+      {"ilc.generalisation", {"initialisation of new segment rows: velocity (paper: the mean xdot_d_hat of the last trained rows) or desired-velocity-offset (the desired velocity plus that mean's offset from it)",
                               [](ExperimentConfig& c, const std::string& v) {
-                                if (v == "none") c.ilc.generalisation = GeneralisationChoice::kNone;
-                                else if (v == "velocity") c.ilc.generalisation = GeneralisationChoice::kAverageVelocity;
-                                else if (v == "velocity+weights") c.ilc.generalisation = GeneralisationChoice::kAverageVelocityAndWeights;
-                                else if (v == "desired-velocity-offset") c.ilc.generalisation = GeneralisationChoice::kDesiredVelocityOffset;
-                                else return "'" + v + "' is not one of none, velocity, velocity+weights, desired-velocity-offset";
+                                if (v == "velocity") c.ilc.generalisation = ilc::Generalisation::kAverageVelocity;
+                                else if (v == "desired-velocity-offset") c.ilc.generalisation = ilc::Generalisation::kDesiredVelocityOffset;
+                                else return "'" + v + "' is not one of velocity, desired-velocity-offset";
                                 return std::string{};
                               },
                               [](const ExperimentConfig& c) {
-                                switch (c.ilc.generalisation) {
-                                  case GeneralisationChoice::kNone: return std::string("none");
-                                  case GeneralisationChoice::kAverageVelocity: return std::string("velocity");
-                                  case GeneralisationChoice::kDesiredVelocityOffset: return std::string("desired-velocity-offset");
-                                  default: return std::string("velocity+weights");
-                                }
+                                return std::string(c.ilc.generalisation == ilc::Generalisation::kAverageVelocity ? "velocity"
+                                                                                                             : "desired-velocity-offset");
                               }}},
       {"ilc.generalisation_window", {"rows averaged at the end of the trained segment",
                                      [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 1, 1000, x); if (e.empty()) c.ilc.generalisation_window = int(x); return e; },
@@ -178,20 +170,16 @@ const std::map<std::string, Key>& keys() {
       {"ilc.learning_lead", {"delay-aware learning: row k-d learns from e(k); d = the loop delay in samples, 0..6 (0: paper)",
                              [](ExperimentConfig& c, const std::string& v) { long x; auto e = parse_int(v, 0, 6, x); if (e.empty()) c.ilc.learning_lead = int(x); return e; },
                              [](const ExperimentConfig& c) { return std::to_string(c.ilc.learning_lead); }}},
-      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0), closed-loop (the error change the controller's own corrections do not explain) or joint-space (the same change mapped into the joints through each sample's own row, then back: each sample's error is corrected where it was measured)",
+      {"ilc.learning_signal", {"what the laws learn from: innovation (e_delta(k) - b e_delta(k-1), paper with b = 0) or joint-space (the error change the controller's own corrections do not explain, mapped into the joints through each sample's own row, then back: each sample's error is corrected where it was measured)",
                                [](ExperimentConfig& c, const std::string& v) {
-                                 if (v == "innovation") c.ilc.learning_signal = LearningSignalChoice::kInnovationPole;
-                                 else if (v == "closed-loop") c.ilc.learning_signal = LearningSignalChoice::kClosedLoop;
-                                 else if (v == "joint-space") c.ilc.learning_signal = LearningSignalChoice::kJointSpace;
-                                 else return "'" + v + "' is not one of innovation, closed-loop, joint-space";
+                                 if (v == "innovation") c.ilc.learning_signal = ilc::LearningSignal::kInnovationPole;
+                                 else if (v == "joint-space") c.ilc.learning_signal = ilc::LearningSignal::kJointSpace;
+                                 else return "'" + v + "' is not one of innovation, joint-space";
                                  return std::string{};
                                },
                                [](const ExperimentConfig& c) {
-                                 switch (c.ilc.learning_signal) {
-                                   case LearningSignalChoice::kClosedLoop: return std::string("closed-loop");
-                                   case LearningSignalChoice::kJointSpace: return std::string("joint-space");
-                                   default: return std::string("innovation");
-                                 }
+                                 return std::string(c.ilc.learning_signal == ilc::LearningSignal::kJointSpace ? "joint-space"
+                                                                                                             : "innovation");
                                }}},
       {"ilc.gain_decay", {"decreasing gains: each row's learning gains x 1/(1 + decay n), n = trials it learned in (0: paper)",
                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1000, c.ilc.gain_decay); },
@@ -199,7 +187,7 @@ const std::map<std::string, Key>& keys() {
       {"ilc.one_step_ahead_correction", {"scale of the one-step-ahead correction term F(0) e_delta, 0..1 (1: paper)",
                                          [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.ilc.one_step_ahead_correction); },
                                          [](const ExperimentConfig& c) { return num(c.ilc.one_step_ahead_correction); }}},
-      {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] below 12.5 (0: off, paper); needs the constant kernel",
+      {"ilc.trial_filter_hz", {"zero-phase low-pass of each trial's xdot_d_hat increments along the rows, cutoff [Hz] below 12.5 (0: off, paper)",
                                [](ExperimentConfig& c, const std::string& v) {
                                  double d = 0;
                                  auto e = parse_double(v, 0, 12.5, d);
@@ -221,28 +209,6 @@ const std::map<std::string, Key>& keys() {
                                 return std::string{};
                               },
                               [](const ExperimentConfig& c) { return std::string(c.ilc.velocity_prior == VelocityPrior::kDesired ? "desired" : "zero"); }}},
-      {"ilc.velocity_bound", {"bounds (18) on xdot_d_hat: finite-difference velocity +- this x max|velocity| (-1: unbounded, paper)",
-                              [](ExperimentConfig& c, const std::string& v) {
-                                double d = 0;
-                                auto e = parse_double(v, -1, 100, d);
-                                if (e.empty()) c.ilc.velocity_bound = d < 0 ? -1.0 : d;
-                                return e;
-                              },
-                              [](const ExperimentConfig& c) { return num(c.ilc.velocity_bound); }}},
-      {"broyden.solver_damping", {"relative damping of Broyden's least-norm solve",
-                                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1, c.broyden.solver_damping); },
-                                  [](const ExperimentConfig& c) { return num(c.broyden.solver_damping); }}},
-      {"ilc.kernel", {"learning kernel: constant (paper) or first-order",
-                      [](ExperimentConfig& c, const std::string& v) {
-                        if (v == "constant") c.ilc.kernel = KernelChoice::kConstant;
-                        else if (v == "first-order") c.ilc.kernel = KernelChoice::kFirstOrder;
-                        else return "'" + v + "' is not one of constant, first-order";
-                        return std::string{};
-                      },
-                      [](const ExperimentConfig& c) { return std::string(c.ilc.kernel == KernelChoice::kConstant ? "constant" : "first-order"); }}},
-      {"ilc.kernel_zero", {"zero a of the first-order kernel, -1 < a < 1",
-                           [](ExperimentConfig& c, const std::string& v) { return parse_double(v, -0.999999, 0.999999, c.ilc.kernel_zero); },
-                           [](const ExperimentConfig& c) { return num(c.ilc.kernel_zero); }}},
       {"broyden.s", {"s of the Broyden update (22)",
                      [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 1e-15, 1e6, c.broyden.s); },
                      [](const ExperimentConfig& c) { return num(c.broyden.s); }}},
@@ -265,16 +231,8 @@ const std::map<std::string, Key>& keys() {
                              "sub-movement per row [s, s, rad x 6]; a relative path is relative to the current "
                              "directory; empty = the built-in preset",
                              [](ExperimentConfig& c, const std::string& v) {
-                               if (v.empty()) {
-                                 c.demonstration_file.clear();
-                                 c.demonstration_rows.clear();
-                                 return std::string{};
-                               }
-                               try {
-                                 c.demonstration_rows = sim::read_teacher_csv(v);
-                               } catch (const std::exception& e) {
-                                 return std::string(e.what());
-                               }
+                               // Read and checked by the simulator when it builds the world
+                               // (check_world: before anything runs).
                                c.demonstration_file = v;
                                return std::string{};
                              },
@@ -288,8 +246,8 @@ const std::map<std::string, Key>& keys() {
                                  double d = 0;
                                  auto e = parse_double(v, 0, 1000, d);
                                  if (!e.empty()) return e;
-                                 if (d != 0.0 && !(d > sim::kMinCameraDistance))
-                                   return "'" + v + "' must be 0 (the built-in camera) or > " + num(sim::kMinCameraDistance) + " m";
+                                 if (d != 0.0 && !(d > kSimulatedMinCameraDistance))
+                                   return "'" + v + "' must be 0 (the built-in camera) or > " + num(kSimulatedMinCameraDistance) + " m";
                                  c.camera_distance = d;
                                  return std::string{};
                                },
@@ -300,22 +258,22 @@ const std::map<std::string, Key>& keys() {
       {"sim.transport", {"when a set-point acts: ideal (over [k, k+1], the paper's model) or canopen (cyclic synchronous "
                          "CANopen: the set-point computed from sample k acts over [k+1, k+2])",
                          [](ExperimentConfig& c, const std::string& v) {
-                           if (v == "ideal") c.transport = sim::Transport::kIdeal;
-                           else if (v == "canopen") c.transport = sim::Transport::kCanOpen;
+                           if (v == "ideal") c.canopen_transport = false;
+                           else if (v == "canopen") c.canopen_transport = true;
                            else return "'" + v + "' is not one of ideal, canopen";
                            return std::string{};
                          },
-                         [](const ExperimentConfig& c) { return std::string(c.transport == sim::Transport::kIdeal ? "ideal" : "canopen"); }}},
+                         [](const ExperimentConfig& c) { return std::string(c.canopen_transport ? "canopen" : "ideal"); }}},
       {"sim.demonstration_latency", {"with sim.latency_frames = L > 0: camera (x_d(k) recorded through the same camera, the "
                                      "teacher's image of sample k-L) or none (x_d(k) exact at k)",
                                      [](ExperimentConfig& c, const std::string& v) {
-                                       if (v == "camera") c.demonstration_latency = sim::DemonstrationLatency::kCamera;
-                                       else if (v == "none") c.demonstration_latency = sim::DemonstrationLatency::kNone;
+                                       if (v == "camera") c.demonstration_through_camera = true;
+                                       else if (v == "none") c.demonstration_through_camera = false;
                                        else return "'" + v + "' is not one of camera, none";
                                        return std::string{};
                                      },
                                      [](const ExperimentConfig& c) {
-                                       return std::string(c.demonstration_latency == sim::DemonstrationLatency::kCamera ? "camera" : "none");
+                                       return std::string(c.demonstration_through_camera ? "camera" : "none");
                                      }}},
       {"sim.demonstration_noise", {"the simulator's recording of the teacher: none (exact, the default) or camera (through "
                                    "the camera with its image noise sim.noise_px and latency, as a real teach)",

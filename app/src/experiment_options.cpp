@@ -48,19 +48,15 @@ bool ExperimentOptions::consume(int argc, char** argv, int& i) {
   return false;
 }
 
-std::string ExperimentOptions::build_settings(ExperimentConfig& cfg) const {
+std::string ExperimentOptions::build(ExperimentConfig& cfg, CellCheck check_cell) const {
   if (!config_file_.empty()) {
     if (std::string e = load_config_file(cfg, config_file_); !e.empty()) return e;
   }
   for (const auto& [k, v] : overrides_) {
     if (std::string e = apply_setting(cfg, k, v); !e.empty()) return e;
   }
-  return validate(cfg);
-}
-
-std::string ExperimentOptions::build(ExperimentConfig& cfg) const {
-  if (std::string e = build_settings(cfg); !e.empty()) return e;
-  return check_world(cfg);
+  if (std::string e = validate(cfg); !e.empty()) return e;
+  return check_cell != nullptr ? check_cell(cfg) : std::string();
 }
 
 const char* ExperimentOptions::help() {

@@ -1,6 +1,7 @@
 #include "ilc/experiment/experiment_runner.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <stdexcept>
@@ -8,7 +9,6 @@
 
 #include "ilc/core/broyden_controller.hpp"
 #include "ilc/core/constant_kernel.hpp"
-#include "ilc/core/first_order_kernel.hpp"
 #include "ilc/core/ilc_controller.hpp"
 #include "ilc/core/jacobian_prior.hpp"
 #include "ilc/core/taylor_basis.hpp"
@@ -26,44 +26,36 @@ void check(ilc::Status s, const char* what) {
 }
 
 template <typename Kernel>
-typename Kernel::Params kernel_params(const IlcSettings& s, double gain) {
+typename Kernel::Params kernel_params(double gain) {
   typename Kernel::Params p{};
   p.gain = gain;
-  if constexpr (requires { p.zero; }) p.zero = s.kernel_zero;
   return p;
 }
 
 }  // namespace
 
-ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const sim::Demonstration& demonstration,
-                                   const sim::ImageFeatureModel& model)
-    : config_(config), demo_(demonstration), model_(model), ring_(std::make_unique<Ring>()) {
-  if (demo_.samples() < 2 || demo_.samples() > static_cast<std::size_t>(kMaxSamples))
-    throw std::invalid_argument("demonstration must have 2.." + std::to_string(kMaxSamples) + " samples");
+ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth)
+    : config_(config), trajectory_(trajectory), truth_(truth), ring_(std::make_unique<Ring>()) {
+  if (trajectory_.samples() < 2 || trajectory_.samples() > static_cast<std::size_t>(kMaxSamples))
+    throw std::invalid_argument("the trajectory must have 2.." + std::to_string(kMaxSamples) + " samples");
+  if (!trajectory_.has_bounds()) throw std::invalid_argument("the trajectory has no bounds (23): the controllers need them");
 }
 
-// The image error of sample k, and the Cartesian error of the pose the camera
-// saw at sample k. When the demonstration was recorded through the camera
-// (sim.demonstration_latency = camera, the default), x_d(k) shows the
-// teacher's pose at sample k - L and the camera's frame of sample k shows the
-// robot's pose at k - L, so those two poses are compared: the teacher's last L
-// poses were never recorded, and the robot's last L poses are never seen.
-// Without latency, or with an exact recording (none), the poses at k.
+// The image error of sample k, and the Cartesian error the ground truth gives
+// (NaN without one).
 SampleError ExperimentRunner::measure(int k, const std::vector<Joints>& joints, const Features& features) const {
   SampleError e;
   const auto uk = static_cast<std::size_t>(k);
-  const int seen = config_.demonstration_latency == sim::DemonstrationLatency::kCamera
-                       ? std::max(0, k - config_.latency_frames)
-                       : k;
-  const auto us = static_cast<std::size_t>(seen);
-  e.t = demo_.time(uk);
-  e.cartesian = model_.corners_in_world(joints[us]).col(0) - demo_.point1(us);
-  e.image_norm = (demo_.x_d(uk) - features).norm();
+  e.t = trajectory_.time(uk);
+  e.cartesian = truth_ != nullptr ? truth_->cartesian_error(k, joints)
+                                  : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  e.image_norm = (trajectory_.x_d(uk) - features).norm();
   return e;
 }
 
 void ExperimentRunner::finish(TrialResult& r) const {
   r.samples_tracked = static_cast<int>(r.samples.size());
+  r.has_cartesian = truth_ != nullptr;
   double sq = 0;
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     const SampleError& e = r.samples[i];
@@ -75,6 +67,7 @@ void ExperimentRunner::finish(TrialResult& r) const {
     if (!is_cut && e.image_norm > config_.ilc.eps_m) r.left_permitted_region = true;
   }
   r.rms_mm = r.samples.empty() ? 0 : std::sqrt(sq / static_cast<double>(r.samples.size()));
+  if (!r.has_cartesian) r.rms_mm = r.max_mm = std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {
@@ -90,38 +83,27 @@ C& fresh(C& storage) {
 
 template <typename Kernel>
 void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfig& config_,
-                   const sim::Demonstration& demo_) {
+                   const Trajectory& trajectory) {
   using C = ExperimentRunner::Ilc<Kernel>;
   C* c = &fresh(storage);
-  const int K = static_cast<int>(demo_.samples());
+  const int K = static_cast<int>(trajectory.samples());
   const IlcSettings& s = config_.ilc;
   typename C::Params p;
   p.eps_f.setConstant(s.eps_f);
   p.eps_m = s.eps_m;
   p.eps_d = s.eps_d;
   p.k2 = s.k2;
-  p.gains.velocity = kernel_params<Kernel>(s, s.f);
-  p.gains.f_weights = kernel_params<Kernel>(s, 0.0);  // f = 0 in visual servoing (21)
-  p.gains.g_weights = kernel_params<Kernel>(s, s.f_j);
+  p.gains.velocity = kernel_params<Kernel>(s.f);
+  p.gains.f_weights = kernel_params<Kernel>(0.0);  // f = 0 in visual servoing (21)
+  p.gains.g_weights = kernel_params<Kernel>(s.f_j);
   p.one_step_ahead = s.one_step_ahead;
-  switch (s.generalisation) {
-    case GeneralisationChoice::kNone: p.generalisation = ilc::Generalisation::kNone; break;
-    case GeneralisationChoice::kAverageVelocity: p.generalisation = ilc::Generalisation::kAverageVelocity; break;
-    case GeneralisationChoice::kAverageVelocityAndWeights:
-      p.generalisation = ilc::Generalisation::kAverageVelocityAndWeights;
-      break;
-    case GeneralisationChoice::kDesiredVelocityOffset: p.generalisation = ilc::Generalisation::kDesiredVelocityOffset; break;
-  }
+  p.generalisation = s.generalisation;
   p.generalisation_window = s.generalisation_window;
   p.solver_damping = s.solver_damping;
   p.innovation_pole = s.innovation_pole;
-  p.sample_period = demo_.time(1) - demo_.time(0);
+  p.sample_period = trajectory.time(1) - trajectory.time(0);
   p.learning_lead = s.learning_lead;
-  switch (s.learning_signal) {
-    case LearningSignalChoice::kInnovationPole: p.learning_signal = ilc::LearningSignal::kInnovationPole; break;
-    case LearningSignalChoice::kClosedLoop: p.learning_signal = ilc::LearningSignal::kClosedLoop; break;
-    case LearningSignalChoice::kJointSpace: p.learning_signal = ilc::LearningSignal::kJointSpace; break;
-  }
+  p.learning_signal = s.learning_signal;
   p.gain_decay = s.gain_decay;
   p.correction_decay = s.correction_decay;
   p.trial_filter_hz = s.trial_filter_hz;
@@ -129,83 +111,51 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
   p.length = K;
   check(c->configure(p), "ILC configure");
   const double inf = std::numeric_limits<double>::infinity();
-  Eigen::Matrix<double, kN, 1> vmax = Eigen::Matrix<double, kN, 1>::Zero();
-  for (int k = 0; k < K; ++k) vmax = vmax.cwiseMax(demo_.xdot_d(static_cast<std::size_t>(k)).cwiseAbs());
-  for (int k = 0; k < K; ++k) check(c->set_desired(k, demo_.x_d(static_cast<std::size_t>(k))), "ILC set_desired");
+  for (int k = 0; k < K; ++k) check(c->set_desired(k, trajectory.x_d(static_cast<std::size_t>(k))), "ILC set_desired");
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     // Bounds (23) on the Jacobian rows (constant term of the Taylor basis);
     // J' and xdot_d_hat unbounded, as in the paper.
-    const auto& J = demo_.jacobian(uk);
     typename C::Row lo = C::Row::constant(-inf), hi = C::Row::constant(inf), w;
-    if (s.velocity_bound >= 0) {  // bounded identification (18) of the desired velocity
-      for (int h = 0; h < kN; ++h) {
-        const double v = demo_.xdot_d(uk)(h);
-        lo.xdot_d_hat(h) = v - s.velocity_bound * vmax(h);
-        hi.xdot_d_hat(h) = v + s.velocity_bound * vmax(h);
-        w.xdot_d_hat(h) = std::min(std::max(0.0, lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
-      }
-    }
     if (s.velocity_prior == VelocityPrior::kDesired) {  // the desired trajectory's own velocity, inside (18)
       const auto v = c->desired_velocity(k);
       for (int h = 0; h < kN; ++h) w.xdot_d_hat(h) = std::min(std::max(v(h), lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
     }
-    if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
-      set_input_matrix(lo, [&](int l, int m) { return demo_.jacobian_min(uk)(l, m); });
-      set_input_matrix(hi, [&](int l, int m) { return demo_.jacobian_max(uk)(l, m); });
-    } else {  // the simulator's truth, as the paper
-      set_input_matrix(lo, [&](int l, int m) { return paper_element_prior(J(l, m), config_.bound_fraction).lower; });
-      set_input_matrix(hi, [&](int l, int m) { return paper_element_prior(J(l, m), config_.bound_fraction).upper; });
-    }
+    // Bounds (23): a bounds file, a probe's, or the simulator's truth (trajectory.hpp).
+    set_input_matrix(lo, [&](int l, int m) { return trajectory.lower(uk)(l, m); });
+    set_input_matrix(hi, [&](int l, int m) { return trajectory.upper(uk)(l, m); });
     // initial weights: the measured Jacobian if there is one, else the lower bound (the paper's start)
-    set_input_matrix(w, [&](int l, int m) {
-      return demo_.has_jacobian_prior() ? demo_.jacobian_start(uk)(l, m) : lo.W_l[static_cast<std::size_t>(l)](0, m);
-    });
+    set_input_matrix(w, [&](int l, int m) { return trajectory.jacobian_start(uk)(l, m); });
     check(c->set_row_bounds(k, lo, hi), "ILC set_row_bounds");
     check(c->set_row_weights(k, w), "ILC set_row_weights");
   }
 }
 
 void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings& settings,
-                       const ExperimentConfig& config_, const sim::Demonstration& demo_) {
+                       const ExperimentConfig& config_, const Trajectory& trajectory) {
   using Broyden = ExperimentRunner::Broyden;
   Broyden* b = &fresh(storage);
-  const int K = static_cast<int>(demo_.samples());
+  const int K = static_cast<int>(trajectory.samples());
   Broyden::Params p;
   p.s = settings.s;
   p.gain = settings.k;
-  p.tau = demo_.time(1) - demo_.time(0);
+  p.tau = trajectory.time(1) - trajectory.time(0);
   p.eps_m = config_.ilc.eps_m;
   p.length = K;
   p.solver_damping = settings.solver_damping;
   check(b->configure(p), "Broyden configure");
   for (int k = 0; k < K; ++k) {
     const auto uk = static_cast<std::size_t>(k);
-    check(b->set_desired(k, demo_.x_d(uk)), "Broyden set_desired");
-    const auto& J = demo_.jacobian(uk);
-    if (demo_.has_given_bounds()) {  // a bounds file (docs/teach.md)
-      check(b->set_bounds(k, demo_.jacobian_min(uk), demo_.jacobian_max(uk)), "Broyden set_bounds");
-    } else {
-      check(b->set_bounds(k, J - config_.bound_fraction * J.cwiseAbs(), J + config_.bound_fraction * J.cwiseAbs()),
-            "Broyden set_bounds");
-    }
+    check(b->set_desired(k, trajectory.x_d(uk)), "Broyden set_desired");
+    check(b->set_bounds(k, trajectory.lower(uk), trajectory.upper(uk)), "Broyden set_bounds");
   }
-  if (demo_.has_given_bounds()) {
-    check(b->set_jacobian(demo_.jacobian_start(0)), "Broyden set_jacobian");  // the estimate, or the lower bound
-  } else {
-    const auto& J0 = demo_.jacobian(0);
-    check(b->set_jacobian(J0 - config_.bound_fraction * J0.cwiseAbs()), "Broyden set_jacobian");
-  }
+  check(b->set_jacobian(trajectory.jacobian_start(0)), "Broyden set_jacobian");  // the estimate, or the lower bound
 }
 
 }  // namespace
 
 ExperimentRunner::Ilc<ConstantKernel<double>>& ilc_constant_storage() {
   static ExperimentRunner::Ilc<ConstantKernel<double>> c;  // 3.1 MB: static, as on a controller board
-  return c;
-}
-ExperimentRunner::Ilc<FirstOrderKernel<double>>& ilc_first_order_storage() {
-  static ExperimentRunner::Ilc<FirstOrderKernel<double>> c;
   return c;
 }
 ExperimentRunner::Broyden& broyden_storage() {
@@ -227,9 +177,9 @@ namespace {
 // Configure the ILC-NN controller afresh, then resume it from the state file
 // if there is one; returns the trials the file held.
 template <typename Kernel>
-int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config, const sim::Demonstration& demo,
+int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config, const Trajectory& trajectory,
                 const std::string& state_file) {
-  configure_ilc(c, config, demo);
+  configure_ilc(c, config, trajectory);
   if (state_file.empty() || !load_learned_state_file(state_file, c)) return -1;
   return c.training().trials();
 }
@@ -238,26 +188,20 @@ int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config
 
 void ExperimentRunner::prepare(const std::string& method) {
   if (method == "ilc") {
-    int resumed = -1;
-    if (config_.ilc.kernel == KernelChoice::kFirstOrder) {
-      resumed = prepare_ilc(ilc_first_order_storage(), config_, demo_, state_file_);
-      state_table_hash_ = ilc_first_order_storage().table_hash();
-    } else {
-      resumed = prepare_ilc(ilc_constant_storage(), config_, demo_, state_file_);
-      state_table_hash_ = ilc_constant_storage().table_hash();
-    }
+    const int resumed = prepare_ilc(ilc_constant_storage(), config_, trajectory_, state_file_);
+    state_table_hash_ = ilc_constant_storage().table_hash();
     ilc_resumed_trials_ = resumed < 0 ? 0 : resumed;
     state_trial_ = resumed;
     ilc_prepared_ = true;
     return;
   }
   if (method == "broyden") {
-    configure_broyden(broyden_storage(), config_.broyden, config_, demo_);
+    configure_broyden(broyden_storage(), config_.broyden, config_, trajectory_);
     broyden_prepared_ = true;
     return;
   }
   if (method == "broyden-paper") {
-    configure_broyden(broyden_paper_storage(), BroydenSettings{}, config_, demo_);  // s = 0.01, K = 13
+    configure_broyden(broyden_paper_storage(), BroydenSettings{}, config_, trajectory_);  // s = 0.01, K = 13
     broyden_paper_prepared_ = true;
     return;
   }
@@ -306,13 +250,8 @@ std::string ExperimentRunner::abort_reason(const loop::TrialOutcome& o, int samp
 
 void ExperimentRunner::save_state_after_trial(int trial) {
   try {
-    if (config_.ilc.kernel == KernelChoice::kFirstOrder) {
-      save_learned_state_file(state_file_, ilc_first_order_storage());
-      state_table_hash_ = ilc_first_order_storage().table_hash();
-    } else {
-      save_learned_state_file(state_file_, ilc_constant_storage());
-      state_table_hash_ = ilc_constant_storage().table_hash();
-    }
+    save_learned_state_file(state_file_, ilc_constant_storage());
+    state_table_hash_ = ilc_constant_storage().table_hash();
     state_trial_ = trial;
   } catch (const StateFileError& e) {
     state_error_ = std::string(e.what()) + " after ILC-NN trial " + std::to_string(trial) +

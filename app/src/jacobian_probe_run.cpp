@@ -20,20 +20,20 @@ const char* feature_name(int i) {
   return i >= 0 && i < 8 ? n[i] : "?";
 }
 
-Eigen::Matrix<double, 6, 8> pseudo_inverse(const sim::ImageJacobian& g) {
+Eigen::Matrix<double, 6, 8> pseudo_inverse(const ImageJacobian& g) {
   const Eigen::Matrix<double, 6, 6> gram = g.transpose() * g;
   return gram.ldlt().solve(g.transpose());
 }
 
+}  // namespace
+
 // max |lambda - 1| over the eigenvalues of G^+ J.
-double max_eigen_deviation(const sim::ImageJacobian& g, const sim::ImageJacobian& j) {
+double max_eigen_deviation(const ImageJacobian& g, const ImageJacobian& j) {
   const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(pseudo_inverse(g) * j, false);
   double d = 0;
   for (int i = 0; i < 6; ++i) d = std::max(d, std::abs(es.eigenvalues()(i) - 1.0));
   return d;
 }
-
-}  // namespace
 
 probe::ProbeSettings<double> probe_settings(const ExperimentConfig& cfg, double period_s) {
   probe::ProbeSettings<double> s;
@@ -51,7 +51,7 @@ probe::ProbeSettings<double> probe_settings(const ExperimentConfig& cfg, double 
 
 probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg) {
   probe::ProbeLimits<double, 6> l;
-  const sim::CameraParameters cam = builtin_teach_geometry().camera;
+  const SensorGeometry cam = builtin_teach_geometry().sensor;
   l.joint_lower = cfg.probe.joint_lower;
   l.joint_upper = cfg.probe.joint_upper;
   l.max_velocity = cfg.probe.max_velocity;
@@ -63,7 +63,7 @@ probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg) {
   return l;
 }
 
-std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const sim::Demonstration& trained) {
+std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Trajectory& trained) {
   const int samples = static_cast<int>(trained.samples());
   const int step = std::max(1, static_cast<int>(std::lround(cfg.probe.spacing_s / trained.tau())));
   std::vector<int> k;
@@ -74,9 +74,9 @@ std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const sim::
   // within a third of the spacing where the features lie farthest from the
   // edge, if that is closer than the margin plus the design's typical
   // excursion (50 px).
-  const sim::CameraParameters cam = builtin_teach_geometry().camera;
+  const SensorGeometry cam = builtin_teach_geometry().sensor;
   auto edge_px = [&](int s) {
-    const sim::FeatureVector& x = trained.x_d(static_cast<std::size_t>(s));
+    const Features& x = trained.x_d(static_cast<std::size_t>(s));
     double d = 1e300;
     for (int i = 0; i < 8; ++i) {
       const double half = 0.5 * (i % 2 == 0 ? cam.width_px : cam.height_px) * cam.pixel_pitch;
@@ -147,9 +147,9 @@ JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSe
     const auto& b = probe.waypoint(measured[std::min(m + 1, measured.size() - 1)]);
     double alpha = 0.0;
     if (b.sample > a.sample) alpha = std::clamp(static_cast<double>(k - a.sample) / (b.sample - a.sample), 0.0, 1.0);
-    const sim::ImageJacobian j = (1.0 - alpha) * a.fit.jacobian + alpha * b.fit.jacobian;
-    const sim::ImageJacobian se = a.fit.standard_error.cwiseMax(b.fit.standard_error);
-    sim::ImageJacobian h;
+    const ImageJacobian j = (1.0 - alpha) * a.fit.jacobian + alpha * b.fit.jacobian;
+    const ImageJacobian se = a.fit.standard_error.cwiseMax(b.fit.standard_error);
+    ImageJacobian h;
     for (int l = 0; l < 8; ++l) {
       const double floor = settings.bound_floor * j.row(l).cwiseAbs().maxCoeff();
       for (int c = 0; c < 6; ++c) h(l, c) = std::max(settings.bound_sigmas * se(l, c), floor);
@@ -162,7 +162,7 @@ JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSe
   return t;
 }
 
-ProbeQuality probe_quality(const JacobianBoundsTable& table, const sim::Demonstration& truth) {
+ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& truth) {
   ProbeQuality q;
   const std::size_t n = std::min(table.estimate.size(), truth.samples());
   q.rows.resize(n);
@@ -170,8 +170,8 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const sim::Demonstr
   q.min_real = 1e300;
   q.max_real = -1e300;
   for (std::size_t k = 0; k < n; ++k) {
-    const sim::ImageJacobian& g = table.estimate[k];
-    const sim::ImageJacobian& j = truth.jacobian(k);
+    const ImageJacobian& g = table.estimate[k];
+    const ImageJacobian& j = truth.jacobian(k);
     const Eigen::Matrix<double, 6, 6> a = pseudo_inverse(g) * j;
     const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(a, false);
     ProbeRowQuality& r = q.rows[k];
@@ -184,7 +184,7 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const sim::Demonstr
       r.max_deviation = std::max(r.max_deviation, std::abs(l - 1.0));
       r.max_phase_deg = std::max(r.max_phase_deg, std::abs(std::arg(l)) * 180.0 / kPi);
     }
-    const Eigen::JacobiSVD<sim::ImageJacobian> svd(j, Eigen::ComputeFullU);
+    const Eigen::JacobiSVD<ImageJacobian> svd(j, Eigen::ComputeFullU);
     const Eigen::Matrix<double, 8, 1> u = svd.matrixU().col(5);  // the weakest of J's six image directions
     const Eigen::Matrix<double, 6, 1> exact = pseudo_inverse(j) * u;
     r.weakest_error = (pseudo_inverse(g) * u - exact).norm() / exact.norm();
@@ -204,34 +204,11 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const sim::Demonstr
   return q;
 }
 
-ProbePoseTruth probe_pose_truth(const JacobianProbe& probe, const sim::ImageFeatureModel& model) {
-  ProbePoseTruth t;
-  t.min_margin_px = 1e300;
-  t.min_joint_clearance = 1e300;
-  const auto& cam = model.camera().parameters();
-  const auto& lim = model.arm().parameters().limits;
-  for (int w = 0; w < probe.waypoint_count(); ++w) {
-    const auto& wp = probe.waypoint(w);
-    for (int p = 0; p < wp.poses; ++p) {
-      const sim::JointVector q = wp.pose_joints[static_cast<std::size_t>(p)];
-      const sim::FeatureFrame f = model.features(q);
-      for (int i = 0; i < 8; ++i) {
-        const double half = 0.5 * (i % 2 == 0 ? cam.width_px : cam.height_px) * cam.pixel_pitch;
-        t.min_margin_px = std::min(t.min_margin_px, (half - std::abs(f.image(i))) / cam.pixel_pitch);
-      }
-      for (int j = 0; j < 6; ++j)
-        t.min_joint_clearance = std::min(t.min_joint_clearance, std::min(q(j) - lim.lower(j), lim.upper(j) - q(j)));
-      ++t.poses;
-    }
-  }
-  return t;
-}
-
 std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
-                         const sim::Demonstration* truth, const sim::ImageFeatureModel* model) {
+                         const ProbeTruth* truth) {
   const JacobianProbe& p = *run.probe;
   const double tau = run.period_s;
-  const sim::CameraParameters cam = builtin_teach_geometry().camera;
+  const SensorGeometry cam = builtin_teach_geometry().sensor;
   std::string o;
   char b[320];
   std::snprintf(b, sizeof b,
@@ -270,8 +247,8 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
   std::snprintf(b, sizeof b, "poses: %d (and %d of the pilot at the start); smallest margin to the sensor edge: %.1f px measured",
                 poses, 2 * 6, min_measured_margin);
   o += b;
-  if (model != nullptr) {
-    const ProbePoseTruth t = probe_pose_truth(p, *model);
+  if (truth != nullptr) {
+    const ProbePoseTruth t = truth->pose_truth(p);
     std::snprintf(b, sizeof b, ", %.1f px true (simulation); smallest distance to a joint limit %.3f rad (true arm)\n",
                   t.min_margin_px, t.min_joint_clearance);
     o += b;
@@ -282,7 +259,7 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
   // showed at that sample (the seen pose), and how well J(w) matches the true
   // J at its own centre (the estimate) and at the teacher's pose (what the
   // rows use): the two sources of a row's error.
-  o += truth != nullptr && model != nullptr
+  o += truth != nullptr
            ? "waypoint,sample,t_s,design_fraction,cycles,residual_px_max,se_px_per_rad_max,reached_px,centre_from_teacher_rad,"
              "dev_at_centre,dev_at_teacher\n"
            : "waypoint,sample,t_s,design_fraction,cycles,residual_px_max,se_px_per_rad_max,reached_px\n";
@@ -300,12 +277,11 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
                   wp.fit.standard_error.maxCoeff() / cam.pixel_pitch,
                   (wp.fit.intercept - wp.desired).cwiseAbs().maxCoeff() / cam.pixel_pitch);
     o += b;
-    if (truth != nullptr && model != nullptr) {
+    if (truth != nullptr) {
       const auto uk = static_cast<std::size_t>(wp.sample);
-      const int seen = std::max(0, wp.sample - truth->recording_latency_frames());
-      const double off = (wp.fit.q_mean - truth->theta_d(static_cast<std::size_t>(seen))).norm();
+      const double off = (wp.fit.q_mean - truth->seen_pose(uk)).norm();
       std::snprintf(b, sizeof b, ",%.4f,%.3f,%.3f", off,
-                    max_eigen_deviation(wp.fit.jacobian, model->jacobian(wp.fit.q_mean)),
+                    max_eigen_deviation(wp.fit.jacobian, truth->jacobian_at(wp.fit.q_mean)),
                     max_eigen_deviation(wp.fit.jacobian, truth->jacobian(uk)));
       o += b;
     }

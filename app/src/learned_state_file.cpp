@@ -55,13 +55,13 @@ std::string state_field_hint(const char* field) {
   const std::string f = field;
   if (f == "version") return "another format version";
   if (f == "scalar") return "a float controller's state, this one is double (or the other way round)";
-  if (f == "kernel") return "another learning kernel (ilc.kernel)";
+  if (f == "kernel") return "another learning kernel";
   if (f == "n" || f == "m" || f == "L" || f == "K") return "a controller of other dimensions (another program build)";
   if (f == "length") return "a demonstration of another length in samples (the scenario, sim.*)";
   if (f == "params")
     return "other controller parameters (the ilc.* settings, or the demonstration's sample period)";
   if (f == "model")
-    return "another desired trajectory or other bounds (the scenario sim.*, bounds.fraction, ilc.velocity_bound)";
+    return "another desired trajectory or other bounds (the scenario sim.*, bounds.fraction)";
   return "";
 }
 
@@ -126,9 +126,7 @@ void save_learned_state_file(const std::string& path, const Controller& c) {
 }
 
 template bool load_learned_state_file(const std::string&, ExperimentRunner::Ilc<ConstantKernel<double>>&);
-template bool load_learned_state_file(const std::string&, ExperimentRunner::Ilc<FirstOrderKernel<double>>&);
 template void save_learned_state_file(const std::string&, const ExperimentRunner::Ilc<ConstantKernel<double>>&);
-template void save_learned_state_file(const std::string&, const ExperimentRunner::Ilc<FirstOrderKernel<double>>&);
 
 const char* state_option_help() {
   return "  --state FILE      the ILC-NN controller's learned state (docs/persistence.md): if FILE\n"

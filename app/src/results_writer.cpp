@@ -1,5 +1,6 @@
 #include "ilc/experiment/results_writer.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -25,6 +26,10 @@ std::string events_text(const TrialResult& r, double tau) {
   return s;
 }
 
+// A Cartesian figure: printed with `f`, or `missing` when there is no ground
+// truth (NaN: a real cell).
+std::string mm(const char* f, double v, const char* missing) { return std::isnan(v) ? std::string(missing) : fmt(f, v); }
+
 }  // namespace
 
 std::string trials_csv(const std::vector<NamedRun>& runs) {
@@ -32,8 +37,9 @@ std::string trials_csv(const std::vector<NamedRun>& runs) {
   for (const auto& nr : runs)
     for (const auto& t : nr.run.trials) {
       char line[256];
-      std::snprintf(line, sizeof line, "%s,%d,%.2f,%d,%.6f,%.6f,%.9e,%d\n", t.method.c_str(), t.trial, t.segment_end_s,
-                    t.samples_tracked, t.rms_mm, t.max_mm, t.max_feature_err, t.left_permitted_region ? 1 : 0);
+      std::snprintf(line, sizeof line, "%s,%d,%.2f,%d,%s,%s,%.9e,%d\n", t.method.c_str(), t.trial, t.segment_end_s,
+                    t.samples_tracked, mm("%.6f", t.rms_mm, "").c_str(), mm("%.6f", t.max_mm, "").c_str(),
+                    t.max_feature_err, t.left_permitted_region ? 1 : 0);
       f += line;
     }
   return f;
@@ -43,14 +49,15 @@ std::string errors_csv(const TrialResult& trial) {
   std::string f = std::string(kErrorsHeader) + "\n";
   for (const auto& e : trial.samples) {
     char line[192];
-    std::snprintf(line, sizeof line, "%.2f,%.6f,%.6f,%.6f,%.9e\n", e.t, 1000 * e.cartesian(0), 1000 * e.cartesian(1),
-                  1000 * e.cartesian(2), e.image_norm);
+    std::snprintf(line, sizeof line, "%.2f,%s,%s,%s,%.9e\n", e.t, mm("%.6f", 1000 * e.cartesian(0), "").c_str(),
+                  mm("%.6f", 1000 * e.cartesian(1), "").c_str(), mm("%.6f", 1000 * e.cartesian(2), "").c_str(),
+                  e.image_norm);
     f += line;
   }
   return f;
 }
 
-std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch_m) {
+std::string demonstration_csv(const Trajectory& demo, double pixel_pitch_m) {
   std::string f = "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n";
   for (std::size_t k = 0; k < demo.samples(); ++k) {
     char line[256];
@@ -66,9 +73,9 @@ std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch
 std::string progress_line(const TrialResult& r, int trials) {
   char b[256];
   const double tau = r.samples.size() > 1 ? r.samples[1].t - r.samples[0].t : 0.02;
-  std::snprintf(b, sizeof b, "%-7s trial %3d/%d  segment 0-%.2f s  tracked %3d  rms %8.3f mm  max %8.3f mm  max|e| %.2e",
-                r.method.c_str(), r.trial, trials, r.segment_end_s, r.samples_tracked, r.rms_mm, r.max_mm,
-                r.max_feature_err);
+  std::snprintf(b, sizeof b, "%-7s trial %3d/%d  segment 0-%.2f s  tracked %3d  rms %8s mm  max %8s mm  max|e| %.2e",
+                r.method.c_str(), r.trial, trials, r.segment_end_s, r.samples_tracked, mm("%.3f", r.rms_mm, "n/a").c_str(),
+                mm("%.3f", r.max_mm, "n/a").c_str(), r.max_feature_err);
   std::string s = b;
   const std::string ev = events_text(r, tau);
   if (!ev.empty()) s += "  [" + ev + "]";
@@ -94,14 +101,14 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
     std::string right;
     if (ilc && i < static_cast<int>(ilc->trials.size())) {
       const auto& t = ilc->trials[static_cast<std::size_t>(i)];
-      std::snprintf(b, sizeof b, " %10.2f%s  %10.3f  %9.3f", t.segment_end_s, t.cut_at >= 0 ? "*" : " ", t.rms_mm,
-                    t.max_mm);
+      std::snprintf(b, sizeof b, " %10.2f%s  %10s  %9s", t.segment_end_s, t.cut_at >= 0 ? "*" : " ",
+                    mm("%.3f", t.rms_mm, "n/a").c_str(), mm("%.3f", t.max_mm, "n/a").c_str());
       left = b;
       left.resize(43, ' ');
     }
     if (bro && i < static_cast<int>(bro->trials.size())) {
       const auto& t = bro->trials[static_cast<std::size_t>(i)];
-      std::snprintf(b, sizeof b, " %10.3f  %9.3f", t.rms_mm, t.max_mm);
+      std::snprintf(b, sizeof b, " %10s  %9s", mm("%.3f", t.rms_mm, "n/a").c_str(), mm("%.3f", t.max_mm, "n/a").c_str());
       right = b;
     }
     std::snprintf(b, sizeof b, "%5d |%s |%s\n", i + 1, left.c_str(), right.c_str());
@@ -119,17 +126,18 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
     o << "ILC-NN: whole 5 s inside Omega_D first at trial "
       << (ilc->first_trial_all_in_omega_d > 0 ? std::to_string(ilc->first_trial_all_in_omega_d) : std::string("(not reached)"))
       << "\n";
-    o << "ILC-NN: last trial tracked " << last.samples_tracked << " samples, rms " << fmt("%.3f", last.rms_mm)
-      << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
+    o << "ILC-NN: last trial tracked " << last.samples_tracked << " samples, rms " << mm("%.3f", last.rms_mm, "n/a")
+      << " mm, max " << mm("%.3f", last.max_mm, "n/a") << " mm\n";
   }
   if (bro && !bro->trials.empty()) {
     const auto& last = bro->trials.back();
-    o << "Broyden: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max " << fmt("%.3f", last.max_mm) << " mm\n";
+    o << "Broyden: last trial rms " << mm("%.3f", last.rms_mm, "n/a") << " mm, max " << mm("%.3f", last.max_mm, "n/a")
+      << " mm\n";
   }
   if (paper && !paper->trials.empty()) {
     const auto& last = paper->trials.back();
-    o << "Broyden with the paper's s = 0.01, K = 13: last trial rms " << fmt("%.3f", last.rms_mm) << " mm, max "
-      << fmt("%.3f", last.max_mm) << " mm\n";
+    o << "Broyden with the paper's s = 0.01, K = 13: last trial rms " << mm("%.3f", last.rms_mm, "n/a") << " mm, max "
+      << mm("%.3f", last.max_mm, "n/a") << " mm\n";
   }
   if (ilc && bro && !ilc->trials.empty() && !bro->trials.empty() && ilc->trials.back().rms_mm > 0) {
     const bool resumed = ilc->trials.front().trial != 1;
@@ -141,6 +149,13 @@ std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentCon
   if (ilc && paper && !ilc->trials.empty() && !paper->trials.empty() && ilc->trials.back().rms_mm > 0)
     o << "ratio of final RMS, Broyden with the paper's s and K / ILC-NN: "
       << fmt("%.1f", paper->trials.back().rms_mm / ilc->trials.back().rms_mm) << "x\n";
+  bool cartesian = false;
+  for (const auto& nr : runs)
+    for (const auto& t : nr.run.trials) cartesian = cartesian || t.has_cartesian;
+  if (!runs.empty() && !cartesian)
+    o << "n/a: the Cartesian errors (rms and max [mm] here and in trials.csv, ex/ey/ez in errors_*.csv, the Broyden / "
+         "ILC-NN ratio) need the simulator's ground truth, which a real cell does not have; the image errors, the "
+         "regions and the segments are measured\n";
   return o.str();
 }
 

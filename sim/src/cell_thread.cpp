@@ -23,7 +23,7 @@ bool CellThread::SteadyClock::sleep_until(Nanos t) noexcept {
 }
 
 CellThread::CellThread(std::shared_ptr<hal::LoopbackMedium> medium, const WorldConfig& world_config,
-                       const SimulatedCellConfig& config)
+                       const canopen::SlaveCellConfig& config)
     : bus_(std::move(medium), "sim"), world_(world_config), plant_(world_) {
   const auto filters = hal::cell_filters(config.world_node);
   if (!filters || bus_.set_filters(filters.value().view()) != hal::Status::kOk)

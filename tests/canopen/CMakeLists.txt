@@ -2,7 +2,7 @@
 # (label "canopen"), the master in the cycle executor against the simulated cell
 # in-process (label "cell": no vcan, no VM, fast), the candump log checker, and
 # no heap across the whole master path (the counting allocator).
-if(NOT TARGET ilc_experiment)
+if(NOT TARGET ilc_app_simulated)
   return()
 endif()
 # Every test here is the CANopen layer's. (Given to the directory: gtest_discover_tests
@@ -39,14 +39,14 @@ target_compile_definitions(test_cell_file PRIVATE ILC_SOURCE_DIR="${PROJECT_SOUR
 gtest_discover_tests(test_cell_file TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
 add_executable(test_canopen_cell test_canopen_cell.cpp test_log_check.cpp)
-target_link_libraries(test_canopen_cell PRIVATE ilc_experiment ilc::timing GTest::gtest_main ilc_warnings)
+target_link_libraries(test_canopen_cell PRIVATE ilc_app_simulated ilc::timing GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_canopen_cell TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
 
 # No operator new / malloc across the master path: master, slaves, codecs,
 # co-simulation and the controller in the cycle executor.
 ilc_no_heap_test(test_canopen_no_heap test_canopen_no_heap.cpp)
-target_link_libraries(test_canopen_no_heap PRIVATE ilc_experiment)
+target_link_libraries(test_canopen_no_heap PRIVATE ilc_app_simulated)
 target_compile_definitions(test_canopen_no_heap PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_canopen_no_heap TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
 
@@ -75,7 +75,7 @@ endif()
 # cell, co-simulated; the tests write the table into the build tree, and the
 # second test fails when docs/faults.md shows another table (it prints the new one).
 add_executable(test_fault_figures test_fault_figures.cpp)
-target_link_libraries(test_fault_figures PRIVATE ilc_experiment ilc::storage GTest::gtest_main ilc_warnings)
+target_link_libraries(test_fault_figures PRIVATE ilc_app_simulated ilc::storage GTest::gtest_main ilc_warnings)
 target_include_directories(test_fault_figures PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_fault_figures PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ILC_FAULT_TABLE="${CMAKE_CURRENT_BINARY_DIR}/fault_table.md")

@@ -10,27 +10,27 @@
 #include "ilc/canopen/master.hpp"
 #include "ilc/canopen/return_move.hpp"
 #include "ilc/hal/static_bus.hpp"
-#include "ilc/sim/cell_loop.hpp"
-#include "ilc/sim/co_simulation.hpp"
-#include "ilc/sim/medium_clock.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
+#include "ilc/canopen/co_simulation.hpp"
+#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 
 namespace fw {
 
 using Medium = ilc::hal::StaticMedium<16, 2>;
-using MediumClock = ilc::sim::MediumClock<Medium>;
-using Cell = ilc::sim::CellLoop<ilc::sim::PolynomialServoPlant, MediumClock, 8>;
+using MediumClock = canopen::MediumClock<Medium>;
+using Cell = canopen::SlaveCellLoop<ilc::sim::PolynomialServoPlant, MediumClock, 8>;
 struct Peer {
   Cell* cell;
   std::uint64_t service() noexcept { return cell->service(); }
   ilc::loop::Nanos next_timer() const noexcept { return cell->next_timer(); }
 };
-using CoSim = ilc::sim::CoSimulation<Medium, Peer>;
+using CoSim = canopen::CoSimulation<Medium, Peer>;
 
 Medium medium({"master", "cell"});
 MediumClock medium_clock{&medium};
 ilc::sim::PolynomialServoPlant plant;
-Cell cell(plant, medium.endpoint(1), medium_clock, ilc::sim::SimulatedCellConfig{.world_node = false}, 0);
+Cell cell(plant, medium.endpoint(1), medium_clock, canopen::SlaveCellConfig{.world_node = false}, 0);
 Peer peer{&cell};
 CoSim cosim(medium, peer);
 CoSim::Bus bus(cosim, medium.endpoint(0));

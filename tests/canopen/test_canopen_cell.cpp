@@ -20,6 +20,8 @@
 #include "ilc/canopen/cell_file.hpp"
 #include "ilc/canopen/describe.hpp"
 #include "ilc/canopen/log_check.hpp"
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/hal/heartbeat_codec.hpp"
@@ -95,7 +97,7 @@ TEST(CanopenCell, LoopbackRunEqualsTheQuantisedDirectPlantBitForBit) {
     const ie::ExperimentConfig cfg = config(file, 12);
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World reference(wc);
-    ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
     ilc::sim::InProcessCell cell(wc);
     ASSERT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
     ilc::sim::World direct_world(wc);
@@ -363,7 +365,7 @@ TEST(CanopenCell, InProcessRunsAreDeterministicDownToTheLog) {
       ie::ExperimentConfig cfg = config("improved.conf", 3);
       const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
       ilc::sim::World reference(wc);
-      ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+      ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
       ilc::sim::InProcessCellOptions o;
       o.log = mem;
       ilc::sim::InProcessCell cell(wc, o);
@@ -392,7 +394,7 @@ TEST(CanopenCell, TrialsWithoutAWorldNodeReturnToTheStartThroughTheDrives) {
     const ie::ExperimentConfig cfg = config(file, 4);
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World reference(wc);
-    ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+    ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
     ilc::sim::InProcessCellOptions o;
     o.world_node = false;
     ilc::sim::InProcessCell cell(wc, o);
@@ -430,7 +432,7 @@ TEST(CanopenCell, TrialsWithoutAWorldNodeReturnToTheStartThroughTheDrives) {
 TEST(CanopenCell, AStallOfTheMasterIsNotMistakenForLostNodes) {
   // Real time: the cell on a thread keeps sending heartbeats while the master sleeps.
   auto medium = hal::LoopbackMedium::create();
-  ilc::sim::SimulatedCellConfig so;
+  co::SlaveCellConfig so;
   so.master_heartbeat_timeout = hal::seconds(30);  // the drives tolerate the stall here
   ilc::sim::CellThread sim(medium, ilc::sim::WorldConfig{}, so);
   hal::LoopbackBus bus(medium, "master");
@@ -470,7 +472,7 @@ TEST(CanopenCell, TheCellFilesStepsRunBeforeTheStartAndTheTrialsAreUnchanged) {
   const ie::ExperimentConfig cfg = config("improved.conf", 3);
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::sim::InProcessCellOptions o;
   o.world_node = false;
   o.master = cell_file_master(false);

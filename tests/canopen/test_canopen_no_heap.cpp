@@ -17,6 +17,8 @@
 
 #include "allocation_counter.hpp"
 #include "ilc/canopen/return_move.hpp"
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
@@ -49,7 +51,7 @@ Counted run_counted(bool world_node, int trials) {
   EXPECT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   runner.prepare("ilc");  // configures the statically placed controller
   Controller& controller = ie::ilc_constant_storage();
   ilc::sim::InProcessCellOptions o;

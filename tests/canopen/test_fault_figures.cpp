@@ -36,6 +36,8 @@
 #include <unistd.h>
 
 #include "ilc/canopen/describe.hpp"
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/hal/nmt_codec.hpp"
@@ -71,7 +73,6 @@ ie::ExperimentConfig improved(int trials) {
   EXPECT_EQ(ie::load_config_file(cfg, ILC_SOURCE_DIR "/tools/experiment/improved.conf"), "");
   cfg.trials = trials;
   cfg.methods = {"ilc"};
-  EXPECT_EQ(cfg.ilc.kernel, ie::KernelChoice::kConstant) << "the tests read the constant-kernel controller";
   return cfg;
 }
 
@@ -346,7 +347,7 @@ Outcome run_fault(const Fault& fault) {
   const ie::ExperimentConfig cfg = improved(fault.trials);
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   InProcessCell cell(wc);
   EXPECT_TRUE(cell.bring_up()) << co::describe(cell.master().fault());
   Bench bench(cell);

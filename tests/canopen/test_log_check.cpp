@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "ilc/canopen/log_check.hpp"
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/sim/in_process_cell.hpp"
@@ -33,7 +35,7 @@ const std::vector<std::string>& good_log() {
       cfg.trials = 1;
       const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
       ilc::sim::World reference(wc);
-      ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+      ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
       ilc::sim::InProcessCellOptions o;
       o.log = mem;
       ilc::sim::InProcessCell cell(wc, o);

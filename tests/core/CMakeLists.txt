@@ -3,7 +3,7 @@ function(ilc_core_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ilc::core ilc_warnings GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "core." PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 ilc_core_test(test_core_laws test_deadzone.cpp test_kernels.cpp test_projection.cpp test_learning_laws.cpp
@@ -19,7 +19,7 @@ ilc_core_test(test_core_persistence test_crc32_byte_stream.cpp test_learned_stat
 ilc_no_heap_test(test_core_no_heap test_no_heap.cpp)
 target_link_libraries(test_core_no_heap PRIVATE ilc::core)
 target_include_directories(test_core_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(test_core_no_heap PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_core_no_heap TEST_PREFIX "core." PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
 ilc_core_test(test_core_real_cell test_learning_lead.cpp test_learning_signal.cpp
               test_decreasing_gains.cpp test_desired_velocity.cpp)
 # The learning options that average measurement noise (df6418d): the zero-phase low-pass, the

@@ -1,26 +1,33 @@
 # The paper's experiment: configuration handling, the qualitative claims
 # (regression), and the output files a user reads (CSV headers, SVG plots).
-if(NOT TARGET ilc_experiment)
+if(NOT TARGET ilc_app_simulated)
   return()
 endif()
 add_executable(test_experiment test_command_line.cpp test_experiment_config.cpp test_experiment_claims.cpp test_experiment_scenario.cpp
                test_output_directory.cpp test_teach_files.cpp)
-target_link_libraries(test_experiment PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+target_link_libraries(test_experiment PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_experiment PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_experiment TEST_PREFIX "experiment." PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 
 # The same claims over the CANopen master and the in-process loopback cell (what tools/demo runs).
 add_executable(test_experiment_bus test_experiment_claims_bus.cpp test_experiment_scenario_bus.cpp
-               test_experiment_real_cell.cpp test_teach_bus.cpp)
-target_link_libraries(test_experiment_bus PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
+               test_teach_bus.cpp)
+target_link_libraries(test_experiment_bus PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_experiment_bus PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_experiment_bus PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_experiment_bus TEST_PREFIX "experiment." PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+
+# The real cell: whole runs with the probe and 25 trials, about a minute here (label slow:
+# tools/test runs them, --fast does not).
+add_executable(test_experiment_real_cell test_experiment_real_cell.cpp)
+target_link_libraries(test_experiment_real_cell PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
+target_compile_definitions(test_experiment_real_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_experiment_real_cell TEST_PREFIX "experiment." PROPERTIES LABELS "experiment;slow" DISCOVERY_TIMEOUT 60)
 
 # --state: the experiment library's save path under SIGKILL, and its refusals.
 if(NOT CMAKE_CROSSCOMPILING)
   add_executable(test_experiment_state test_learned_state_file.cpp)
-  target_link_libraries(test_experiment_state PRIVATE ilc_experiment ilc_warnings GTest::gtest_main)
-  gtest_discover_tests(test_experiment_state PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
+  target_link_libraries(test_experiment_state PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
+  gtest_discover_tests(test_experiment_state TEST_PREFIX "experiment." PROPERTIES LABELS "experiment" DISCOVERY_TIMEOUT 60)
 endif()
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -57,7 +64,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME experiment_study_outputs
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py ${PROJECT_SOURCE_DIR}/tools/study
             $<TARGET_FILE_DIR:ilc-demo> ${CMAKE_CURRENT_BINARY_DIR}/study)
-  set_tests_properties(experiment_study_outputs PROPERTIES LABELS "experiment" TIMEOUT 300)
+  set_tests_properties(experiment_study_outputs PROPERTIES LABELS "experiment;slow" TIMEOUT 300)
 endif()
 
 # --probe FILE: measure, write, train; reuse with --bounds; refusals; a probe

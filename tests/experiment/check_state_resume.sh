@@ -11,9 +11,9 @@
 #      non-zero exit, a message, no trial run, the results directory and the
 #      state file byte for byte as they were;
 #   3. (unless --no-refusals) a state made with another configuration is refused
-#      naming the field: ilc.k2 (params), bounds.fraction (model), ilc.kernel
-#      (kernel); and files whose header says another trajectory length or
-#      table size K (forged, CRC resealed) name 'length' and 'K';
+#      naming the field: ilc.k2 (params), bounds.fraction (model); and files
+#      whose header says another learning kernel, trajectory length or table
+#      size K (forged, CRC resealed) name 'kernel', 'length' and 'K';
 #   4. (unless --no-refusals) a state file that cannot be written (a file-size
 #      limit: EFBIG) stops the run after that trial with exit 4 and a message,
 #      and a --state in a missing directory is refused before anything runs.
@@ -101,18 +101,17 @@ EOF
   refused params "$work/k2.state" "field 'params' differs"
   run bounds --trials 1 --set bounds.fraction=0.4 --out "$work/bounds" --state "$work/bounds.state" || fail "the bounds run failed"
   refused model "$work/bounds.state" "field 'model' differs"
-  run kernel --trials 1 --set ilc.kernel=first-order --out "$work/kernel" --state "$work/kernel.state" ||
-    fail "the first-order kernel run failed: $(cat "$work/kernel.out")"
-  refused kernel_refused "$work/kernel.state" "field 'kernel' differs (the file has 1, this run 0)"
-  forge() {  # forge OUT OFFSET VALUE: a u32 header field changed, the CRC made to match again
-    python3 - "$good" "$1" "$2" "$3" <<'EOF'
+  forge() {  # forge OUT OFFSET VALUE [FORMAT]: a header field (u32, or FORMAT) changed, the CRC made to match again
+    python3 - "$good" "$1" "$2" "$3" "${4:-<I}" <<'EOF'
 import struct, sys, zlib
 b = bytearray(open(sys.argv[1], 'rb').read())
-struct.pack_into('<I', b, int(sys.argv[3]), int(sys.argv[4]))
+struct.pack_into(sys.argv[5], b, int(sys.argv[3]), int(sys.argv[4]))
 struct.pack_into('<I', b, len(b) - 4, zlib.crc32(bytes(b[:-4])) & 0xFFFFFFFF)
 open(sys.argv[2], 'wb').write(b)
 EOF
   }
+  forge "$work/kernel.state" 11 1 '<B'  # a learning kernel with one word of state
+  refused kernel_refused "$work/kernel.state" "field 'kernel' differs (the file has 1, this run 0)"
   forge "$work/length.state" 28 201
   refused length "$work/length.state" "field 'length' differs (the file has 201, this run 251)"
   forge "$work/k.state" 24 101

@@ -1,4 +1,4 @@
-// The programs' command line (sim/include/ilc/experiment/command_line.hpp): declared
+// The programs' command line (app/include/ilc/experiment/command_line.hpp): declared
 // options and flags, the experiment options after them, --help, and the one error style.
 #include <gtest/gtest.h>
 

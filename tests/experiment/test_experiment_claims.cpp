@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/core/training_events.hpp"
 #include "ilc/sim/world.hpp"
@@ -37,7 +39,7 @@ Runs run(const std::string& conf, int trials, const std::function<void(ie::Exper
   cfg.trials = trials;
   if (adjust) adjust(cfg);
   ilc::sim::World world(ilc::sim::WorldConfig{});
-  ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+  ie::SimulatedRunner runner(cfg, world.demonstration(), world.model());
   Runs r;
   r.ilc = ie::run_direct(runner, "ilc", world);
   r.broyden = ie::run_direct(runner, "broyden", world);

@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/core/training_events.hpp"
 #include "ilc/experiment/experiment_session.hpp"
@@ -33,7 +35,7 @@ Runs run_over_the_bus(const char* conf) {
   EXPECT_EQ(ie::load_config_file(cfg, std::string(ILC_SOURCE_DIR "/tools/experiment/") + conf), "");
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::sim::InProcessCell cell(wc);
   EXPECT_TRUE(cell.bring_up());
   Runs r;

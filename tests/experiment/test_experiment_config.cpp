@@ -39,7 +39,7 @@ TEST(ExperimentConfig, RejectsBadValuesWithTheReason) {
   EXPECT_NE(ie::apply_setting(c, "ilc.f", "-1"), "");
   EXPECT_NE(ie::apply_setting(c, "ilc.eps_m", "inf"), "");
   EXPECT_NE(ie::apply_setting(c, "ilc.one_step_ahead", "maybe"), "");
-  EXPECT_NE(ie::apply_setting(c, "ilc.kernel", "gaussian"), "");
+  EXPECT_NE(ie::apply_setting(c, "ilc.kernel", "constant"), "");  // removed: unused by every shipped configuration
   EXPECT_NE(ie::apply_setting(c, "methods", "ilc,pid"), "");
   EXPECT_NE(ie::apply_setting(c, "sim.latency_frames", "99"), "");
   const std::string e = ie::apply_setting(c, "ilc.nonsense", "1");

@@ -23,6 +23,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/jacobian_probe_run.hpp"
@@ -57,7 +59,7 @@ ProbedRun probe_and_train(ie::ExperimentConfig cfg, const std::string& probe_fil
   ilc::sim::World reference(wc);
   ilc::sim::InProcessCell cell(wc);
   EXPECT_TRUE(cell.bring_up());
-  const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, reference.demonstration());
+  const ie::Trajectory to_probe = ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, reference.demonstration()));
   out.probe = ie::run_probe_in_process(cfg, to_probe, cell);
   if (!out.probe.ok) {
     out.counters = cell.hardware().counters();
@@ -65,10 +67,11 @@ ProbedRun probe_and_train(ie::ExperimentConfig cfg, const std::string& probe_fil
     return out;
   }
   ie::adopt_probe(cfg, out.probe, probe_file, static_cast<int>(to_probe.samples()));
-  out.quality = ie::probe_quality(*cfg.bounds_table, reference.demonstration());
-  out.truth = ie::probe_pose_truth(*out.probe.probe, reference.model());
+  const ie::SimulatedProbeTruth truth(reference.demonstration(), reference.model());
+  out.quality = ie::probe_quality(*cfg.bounds_table, truth);
+  out.truth = truth.pose_truth(*out.probe.probe);
   const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, reference.demonstration());
-  ie::ExperimentRunner runner(cfg, trained, reference.model());
+  ie::SimulatedRunner runner(cfg, trained, reference.model());
   runner.prepare_all();
   out.runs = ie::run_methods_in_process(runner, cell);
   out.counters = cell.hardware().counters();
@@ -79,7 +82,7 @@ ProbedRun probe_and_train(ie::ExperimentConfig cfg, const std::string& probe_fil
 ie::MethodRun train_only(const ie::ExperimentConfig& cfg, const std::string& method) {
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::sim::InProcessCell cell(wc);
   EXPECT_TRUE(cell.bring_up());
   ie::MethodRun r = ie::run_in_process(runner, method, cell);

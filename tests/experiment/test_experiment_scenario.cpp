@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_config.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
@@ -39,7 +41,7 @@ void expect_refused(const std::string& key, const std::string& value, const std:
 
 ie::MethodRun run_direct(const ie::ExperimentConfig& cfg, const sim::WorldConfig& wc, const std::string& method) {
   sim::World world(wc);
-  ie::ExperimentRunner runner(cfg, world.demonstration(), world.model());
+  ie::SimulatedRunner runner(cfg, world.demonstration(), world.model());
   return ie::run_direct(runner, method, world);
 }
 
@@ -126,22 +128,35 @@ TEST(ExperimentScenario, BadScenarioValuesAreRefusedWithTheReason) {
   expect_refused("sim.demonstration_latency", "yes", "not one of camera, none");
 }
 
+// The teacher file is read by the simulator when it builds the world
+// (check_world, before anything runs): its errors name the setting, the file,
+// the line and the column.
+void expect_teacher_refused(const std::string& path, const std::string& why) {
+  ie::ExperimentConfig c;
+  ASSERT_EQ(ie::apply_setting(c, "sim.demonstration", path), "");
+  const std::string e = ie::check_world(c);
+  EXPECT_EQ(e.rfind("sim.demonstration = " + path + ": ", 0), 0u) << e;
+  EXPECT_NE(e.find(why), std::string::npos) << e;
+  EXPECT_THROW((void)ie::world_config_for(c), sim::TeacherCsvError);
+}
+
 TEST(ExperimentScenario, DemonstrationFileErrorsNameFileLineAndColumn) {
   const std::string h = std::string(sim::kTeacherCsvHeader) + "\n";
   const std::string bad_cell = temp_file("bad_cell.csv", h + "0,1.6,0.3,0.35,-0.2,0.3,-0.15,0.15\n1,1.8,0,0,oops,0,0,0\n");
-  expect_refused("sim.demonstration", bad_cell, bad_cell + ":3: column 5 (d3): 'oops' is not a number");
-  expect_refused("sim.demonstration", temp_file("bad_header.csv", "start,duration,d1,d2,d3,d4,d5,d6\n"),
-                 "bad_header.csv:1: the header must be exactly 'start_s,duration_s,d1,d2,d3,d4,d5,d6'");
-  expect_refused("sim.demonstration", temp_file("nan.csv", h + "0,nan,0,0,0,0,0,0\n"), "nan.csv:2: column 2 (duration_s): 'nan' is not finite");
-  expect_refused("sim.demonstration", temp_file("cells.csv", h + "0,1,0,0,0,0,0\n"), "cells.csv:2: 7 cells, expected 8");
-  expect_refused("sim.demonstration", temp_file("zero.csv", h + "0,0,0,0,0,0,0,0\n"), "zero.csv:2: column 2 (duration_s): the duration must be > 0");
-  expect_refused("sim.demonstration", temp_file("empty.csv", h), "empty.csv: no sub-movement rows");
-  expect_refused("sim.demonstration", testing::TempDir() + "/missing_teacher.csv", "missing_teacher.csv: cannot open");
-  // From a config file: the config's line, then the teacher file's line.
+  expect_teacher_refused(bad_cell, bad_cell + ":3: column 5 (d3): 'oops' is not a number");
+  expect_teacher_refused(temp_file("bad_header.csv", "start,duration,d1,d2,d3,d4,d5,d6\n"),
+                         "bad_header.csv:1: the header must be exactly 'start_s,duration_s,d1,d2,d3,d4,d5,d6'");
+  expect_teacher_refused(temp_file("nan.csv", h + "0,nan,0,0,0,0,0,0\n"), "nan.csv:2: column 2 (duration_s): 'nan' is not finite");
+  expect_teacher_refused(temp_file("cells.csv", h + "0,1,0,0,0,0,0\n"), "cells.csv:2: 7 cells, expected 8");
+  expect_teacher_refused(temp_file("zero.csv", h + "0,0,0,0,0,0,0,0\n"), "zero.csv:2: column 2 (duration_s): the duration must be > 0");
+  expect_teacher_refused(temp_file("empty.csv", h), "empty.csv: no sub-movement rows");
+  expect_teacher_refused(testing::TempDir() + "/missing_teacher.csv", "missing_teacher.csv: cannot open");
+  // From a config file: the setting is taken, the world refuses the file.
   const std::string conf = temp_file("teacher.conf", "trials = 3\nsim.demonstration = " + bad_cell + "\n");
   ie::ExperimentConfig c;
-  const std::string e = ie::load_config_file(c, conf);
-  EXPECT_EQ(e.rfind(conf + ":2: sim.demonstration: " + bad_cell + ":3: column 5 (d3)", 0), 0u) << e;
+  ASSERT_EQ(ie::load_config_file(c, conf), "");
+  const std::string e = ie::check_world(c);
+  EXPECT_EQ(e.rfind("sim.demonstration = " + bad_cell + ": " + bad_cell + ":3: column 5 (d3)", 0), 0u) << e;
 }
 
 TEST(ExperimentScenario, ThePresetAsAFileGivesThePresetsTrials) {
@@ -151,14 +166,14 @@ TEST(ExperimentScenario, ThePresetAsAFileGivesThePresetsTrials) {
   ie::ExperimentConfig from_file, built_in;
   ASSERT_EQ(ie::apply_setting(from_file, "sim.demonstration", path), "");
   EXPECT_EQ(from_file.demonstration_file, path);
-  EXPECT_EQ(from_file.demonstration_rows.size(), preset.submovements.size());
+  EXPECT_EQ(ie::world_config_for(from_file).demonstration.submovements.size(), preset.submovements.size());
   from_file.trials = built_in.trials = 2;
   expect_same_trials(run_direct(from_file, ie::world_config_for(from_file), "ilc"),
                      run_direct(built_in, ie::world_config_for(built_in), "ilc"));
   // An empty value goes back to the preset.
   ASSERT_EQ(ie::apply_setting(from_file, "sim.demonstration", ""), "");
   EXPECT_TRUE(from_file.demonstration_file.empty());
-  EXPECT_TRUE(from_file.demonstration_rows.empty());
+  EXPECT_EQ(ie::world_config_for(from_file).demonstration.submovements.size(), preset.submovements.size());
 }
 
 TEST(ExperimentScenario, UnexecutableWorldsAreRefusedNamingTheReason) {

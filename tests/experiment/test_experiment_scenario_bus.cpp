@@ -5,6 +5,8 @@
 // once and both plants see it.
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/sim/in_process_cell.hpp"
@@ -19,13 +21,13 @@ TEST(ExperimentScenarioOverTheBus, CanOpenTransportBusEqualsTheQuantisedDirectPl
   const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
   ASSERT_EQ(wc.transport, ilc::sim::Transport::kCanOpen);
   ilc::sim::World reference(wc);
-  ie::ExperimentRunner runner(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   ilc::sim::InProcessCell cell(wc);
   ASSERT_TRUE(cell.bring_up());
   ilc::sim::World direct_world(wc);
   // The same configuration with the ideal transport, to show the delay changes the trials.
   ie::ExperimentConfig ideal_cfg = cfg;
-  ideal_cfg.transport = ilc::sim::Transport::kIdeal;
+  ideal_cfg.canopen_transport = false;
   ilc::sim::World ideal_world(ie::world_config_for(ideal_cfg));
   for (const char* method : {"ilc", "broyden"}) {
     SCOPED_TRACE(method);

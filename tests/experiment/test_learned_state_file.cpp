@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/learned_state_file.hpp"
@@ -46,7 +48,7 @@ void mark(Ilc& c, int i) {
 struct Experiment {
   ie::ExperimentConfig cfg;
   ilc::sim::World world{ie::world_config_for(cfg)};
-  ie::ExperimentRunner runner{cfg, world.demonstration(), world.model()};
+  ie::SimulatedRunner runner{cfg, world.demonstration(), world.model()};
 };
 
 }  // namespace
@@ -121,7 +123,7 @@ TEST(LearnedStateFile, RefusalsNameTheFieldAndLeaveTheControllerAsItWas) {
   k2.ilc.k2 = 2.5;
   {
     ilc::sim::World world{ie::world_config_for(k2)};
-    ie::ExperimentRunner r{k2, world.demonstration(), world.model()};
+    ie::SimulatedRunner r{k2, world.demonstration(), world.model()};
     r.prepare("ilc");
     ie::save_learned_state_file(path, ie::ilc_constant_storage());
   }

@@ -23,6 +23,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/bounds_file.hpp"
 #include "ilc/experiment/demonstration_recorder.hpp"
 #include "ilc/experiment/experiment_runner.hpp"
@@ -104,7 +106,7 @@ TEST(TeachOverTheBus, RecordedDemonstrationTrainsLikeTheInternalOne) {
 
   // Through the file and the setting.
   const fs::path file = scratch("demo.csv");
-  ie::write_demonstration_file(file.string(), recorded, wc.tau, wc.camera);
+  ie::write_demonstration_file(file.string(), recorded, wc.tau, ie::builtin_teach_geometry().sensor);
   ie::ExperimentConfig taught = cfg;
   ASSERT_EQ(ie::apply_setting(taught, "demo.features", file.string()), "");
   const ilc::sim::Demonstration trained = ie::training_demonstration(taught, reference.demonstration());
@@ -115,10 +117,10 @@ TEST(TeachOverTheBus, RecordedDemonstrationTrainsLikeTheInternalOne) {
   EXPECT_LE(desired, kPdoHalfLsb + kCsvPrecision);
 
   // Train both ways on the same cell (after the demonstration it runs trials again).
-  ie::ExperimentRunner internal(cfg, reference.demonstration(), reference.model());
+  ie::SimulatedRunner internal(cfg, reference.demonstration(), reference.model());
   const ie::MethodRun a_ilc = ie::run_in_process(internal, "ilc", cell);
   const ie::MethodRun a_bro = ie::run_in_process(internal, "broyden", cell);
-  ie::ExperimentRunner from_file(taught, trained, reference.model());
+  ie::SimulatedRunner from_file(taught, trained, reference.model());
   const ie::MethodRun b_ilc = ie::run_in_process(from_file, "ilc", cell);
   const ie::MethodRun b_bro = ie::run_in_process(from_file, "broyden", cell);
   cell.shut_down();
@@ -188,15 +190,15 @@ TEST(TeachBoundsFile, BoundsFileOfTheTruthTrainsLikeTheTruth) {
   ilc::sim::World world(wc);
   const fs::path file = scratch("bounds.csv");
   ie::OutputDirectory::write_file_atomically(file.string(),
-                                             ie::bounds_file_text(world.demonstration(), wc.camera.pixel_pitch));
+                                             ie::bounds_file_text(ie::simulator_bounds_table(world.demonstration()), wc.camera.pixel_pitch));
   ie::ExperimentConfig with_file = cfg;
   ASSERT_EQ(ie::apply_setting(with_file, "bounds.file", file.string()), "");
   const ilc::sim::Demonstration given = ie::training_demonstration(with_file, world.demonstration());
   ASSERT_TRUE(given.has_given_bounds());
-  ie::ExperimentRunner truth(cfg, world.demonstration(), world.model());
+  ie::SimulatedRunner truth(cfg, world.demonstration(), world.model());
   const auto a_ilc = ie::run_direct(truth, "ilc", world);
   const auto a_bro = ie::run_direct(truth, "broyden", world);
-  ie::ExperimentRunner filed(with_file, given, world.model());
+  ie::SimulatedRunner filed(with_file, given, world.model());
   const auto b_ilc = ie::run_direct(filed, "ilc", world);
   const auto b_bro = ie::run_direct(filed, "broyden", world);
   const Differences di = compare(a_ilc, b_ilc, "ilc", a_ilc.trials.size());

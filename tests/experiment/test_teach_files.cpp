@@ -13,6 +13,8 @@
 #include <iterator>
 #include <string>
 
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/bounds_file.hpp"
 #include "ilc/experiment/demonstration_file.hpp"
 #include "ilc/experiment/demonstration_recorder.hpp"
@@ -42,12 +44,12 @@ std::string good_demo() {
   static const std::string t = [] {
     std::vector<ilc::sim::FeatureVector> x;
     for (std::size_t k = 0; k < world().demonstration().samples(); ++k) x.push_back(world().demonstration().x_d(k));
-    return ie::demonstration_file_text(x, geometry().tau, geometry().camera);
+    return ie::demonstration_file_text(x, geometry().tau, geometry().sensor);
   }();
   return t;
 }
 std::string good_bounds() {
-  static const std::string t = ie::bounds_file_text(world().demonstration(), geometry().camera.pixel_pitch);
+  static const std::string t = ie::bounds_file_text(ie::simulator_bounds_table(world().demonstration()), geometry().sensor.pixel_pitch);
   return t;
 }
 std::vector<std::string> lines_of(const std::string& text) {
@@ -130,7 +132,7 @@ TEST(DemonstrationFile, ReadsBackWhatWasWrittenInPixelsOfTheSimulatedCamera) {
     worst = std::max(worst, (d.features[k] - world().demonstration().x_d(k)).cwiseAbs().maxCoeff());
     EXPECT_NEAR(d.time[k], static_cast<double>(k) * geometry().tau, 1e-9);
   }
-  EXPECT_LE(worst, 0.5e-6 * geometry().camera.pixel_pitch + 1e-15);  // 6 decimals of a pixel
+  EXPECT_LE(worst, 0.5e-6 * geometry().sensor.pixel_pitch + 1e-15);  // 6 decimals of a pixel
   // The conversion: px = width/2 + u / pitch (principal point at the sensor centre, 10 um pixels).
   const auto first = lines_of(good_demo())[1];
   const double u1_px = std::stod(first.substr(first.find(',') + 1));
@@ -262,7 +264,7 @@ std::string good_bounds_with_estimate() {
       table.upper.push_back(d.jacobian_max(k));
       table.estimate.push_back(0.25 * d.jacobian_min(k) + 0.75 * d.jacobian_max(k));
     }
-    return ie::bounds_file_text(table, geometry().camera.pixel_pitch);
+    return ie::bounds_file_text(table, geometry().sensor.pixel_pitch);
   }();
   return t;
 }
@@ -282,7 +284,7 @@ TEST(BoundsFile, VersionTwoCarriesTheEstimateAndReadsBackExactly) {
   EXPECT_EQ(c[97], "est_u1_q1");
   EXPECT_EQ(c[144], "est_v4_q6");
   // Written again, the same text; version 1 has no estimate.
-  EXPECT_EQ(ie::bounds_file_text(t, geometry().camera.pixel_pitch), good_bounds_with_estimate());
+  EXPECT_EQ(ie::bounds_file_text(t, geometry().sensor.pixel_pitch), good_bounds_with_estimate());
   EXPECT_TRUE(ie::parse_bounds_file(good_bounds(), "b.csv", geometry()).estimate.empty());
 }
 
@@ -398,7 +400,7 @@ TEST_F(TeachFiles, RecordingsAreCheckedAndWrittenAtomically) {
   std::vector<ilc::sim::FeatureVector> x;
   for (std::size_t k = 0; k < 251; ++k) x.push_back(world().demonstration().x_d(k));
   const std::string path = (dir_ / "rec.csv").string();
-  ie::write_demonstration_file(path, x, geometry().tau, geometry().camera);
+  ie::write_demonstration_file(path, x, geometry().tau, geometry().sensor);
   EXPECT_EQ(ie::read_demonstration_file(path, geometry()).features.size(), 251u);
   const std::string before = [&] {
     std::ifstream in(path);
@@ -406,7 +408,7 @@ TEST_F(TeachFiles, RecordingsAreCheckedAndWrittenAtomically) {
   }();
   x[17](4) = 4e-3;  // u3 at 720 px
   try {
-    ie::write_demonstration_file(path, x, geometry().tau, geometry().camera);
+    ie::write_demonstration_file(path, x, geometry().tau, geometry().sensor);
     ADD_FAILURE() << "an off-sensor recording was written";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path + ":19:6 (u3_px): 720 px is off the sensor"), std::string::npos) << e.what();
@@ -415,6 +417,6 @@ TEST_F(TeachFiles, RecordingsAreCheckedAndWrittenAtomically) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
   x[17](4) = world().demonstration().x_d(17)(4);
   EXPECT_THROW(ie::write_demonstration_file((dir_ / "no_such_dir" / "r.csv").string(), x, geometry().tau,
-                                            geometry().camera),
+                                            geometry().sensor),
                ie::OutputError);
 }

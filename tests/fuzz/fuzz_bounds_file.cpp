@@ -1,4 +1,4 @@
-// Fuzz target: the bounds file's parser (sim/include/ilc/experiment/
+// Fuzz target: the bounds file's parser (app/include/ilc/experiment/
 // bounds_file.hpp) on arbitrary file contents, against a 2-sample geometry
 // (a valid seed stays small). Invariants: it either throws InputFileError
 // whose message starts with the file's name, or returns K finite lower and

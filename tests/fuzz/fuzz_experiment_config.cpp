@@ -28,7 +28,7 @@ void check_sane(const ie::ExperimentConfig& c) {
   ILC_FUZZ_CHECK(c.trials >= 1 && c.trials <= 10000);
   ILC_FUZZ_CHECK(!c.methods.empty());
   for (double v : {c.ilc.k2, c.ilc.f, c.ilc.f_j, c.ilc.eps_m, c.ilc.eps_d, c.ilc.eps_f, c.ilc.solver_damping,
-                   c.ilc.innovation_pole, c.ilc.velocity_bound, c.ilc.kernel_zero, c.broyden.s, c.broyden.k,
+                   c.ilc.innovation_pole, c.broyden.s, c.broyden.k,
                    c.broyden.solver_damping, c.noise_px, c.bound_fraction, c.drive_lag_s})
     ILC_FUZZ_CHECK(std::isfinite(v));
   ILC_FUZZ_CHECK(c.ilc.eps_f >= 1e-15 && c.ilc.eps_m > 0 && c.ilc.eps_d > 0);

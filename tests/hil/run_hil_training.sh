@@ -13,7 +13,13 @@
 # With RESET = drives the cell has no world node (ilc-sim --no-world-node):
 # six drives and a camera, as a real cell; ilc-train --reset drives returns the
 # arm to the start through the drives between trials, and the reference is
-# ilc-demo --reset drives. The candump checks then also require that no world
+# ilc-demo --reset drives. A real cell trains from its teach, and ilc-train
+# builds no simulated world for it: both runs train from a demonstration
+# recorded first (ilc-demo --record-demo) and bounds (23) measured by a probe
+# (the reference's, or with ILC_HIL_PROBE each run's own); ilc-train then has
+# no ground truth, so the Cartesian columns (trials.csv rms_mm, max_mm;
+# errors_*.csv ex, ey, ez) are compared as missing, everything else value for
+# value, and its summary.txt must say which figures need the simulator. The candump checks then also require that no world
 # node and no trial control appear on the bus.
 #
 # With ILC_HIL_PROBE=1 (environment) both runs first measure the Jacobian
@@ -79,10 +85,27 @@ if [ "$reset" = cell ]; then
   run_args+=(--cell "$work/cell.cell")
 fi
 
+teach_args=()
+if [ "$reset" != world ]; then
+  echo "== the teach of the real cell (in-process: the simulated cell plays the teacher)"
+  "$demo" --config "$conf_copy" --record-demo "$work/teach.csv" --quiet
+  teach_args=(--demo "$work/teach.csv")
+  if [ -z "${ILC_HIL_PROBE:-}" ]; then
+    "$demo" --config "$conf_copy" --trials 1 --methods broyden --quiet --reset drives "${teach_args[@]}" \
+      --probe "$work/bounds.csv" --out "$work/probe_only" > /dev/null
+    teach_args+=(--bounds "$work/bounds.csv")
+    ILC_HIL_TRAIN_ARGS+=" --demo $work/teach.csv --bounds $work/bounds.csv"
+  else
+    ILC_HIL_TRAIN_ARGS+=" --demo $work/teach.csv --bounds $work/vcan_probe.csv"
+  fi
+  run_args+=("${teach_args[@]}")
+fi
+
 echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
 "$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet "${demo_reset[@]}" \
-  --out "$work/loopback" --log "$work/loopback.log" ${demo_probe[@]+"${demo_probe[@]}"} > "$work/loopback.out"
+  --out "$work/loopback" --log "$work/loopback.log" ${demo_probe[@]+"${demo_probe[@]}"} \
+  ${teach_args[@]+"${teach_args[@]}"} > "$work/loopback.out"
 # (the in-process reference runs the project layout)
 "$check" --quiet --max-heartbeat-gap 150 "${ref_check_args[@]+"${ref_check_args[@]}"}" "$work/loopback.log"
 
@@ -136,14 +159,37 @@ grep "differs from this configuration" "$work/mismatch.out"
 
 echo "== comparing with the loopback run"
 status=0
-for f in "$work"/loopback/trials.csv "$work"/loopback/errors_*.csv "$work"/loopback/summary.txt; do
+# Without a world node ilc-train has no ground truth: the Cartesian columns are empty there.
+without_truth() {  # FILE KIND: the file with its Cartesian columns emptied (trials: 5-6, errors: 2-4)
+  if [ "$reset" = world ]; then cat "$1"; return; fi
+  case "$2" in
+    trials) awk -F, -v OFS=, 'NR > 1 { $5 = ""; $6 = "" } { print }' "$1" ;;
+    errors) awk -F, -v OFS=, 'NR > 1 { $2 = ""; $3 = ""; $4 = "" } { print }' "$1" ;;
+  esac
+}
+for f in "$work"/loopback/trials.csv "$work"/loopback/errors_*.csv; do
   name=$(basename "$f")
-  if ! cmp -s "$f" "$work/vcan/$name"; then
+  kind=errors; [ "$name" = trials.csv ] && kind=trials
+  if ! cmp -s <(without_truth "$f" "$kind") "$work/vcan/$name"; then
     echo "FAIL: $name differs between loopback and vcan:"
-    diff "$f" "$work/vcan/$name" | head -10
+    diff <(without_truth "$f" "$kind") "$work/vcan/$name" | head -10
     status=1
   fi
 done
+if [ "$reset" = world ]; then
+  cmp -s "$work/loopback/summary.txt" "$work/vcan/summary.txt" ||
+    { echo "FAIL: summary.txt differs:"; diff "$work/loopback/summary.txt" "$work/vcan/summary.txt" | head -10; status=1; }
+else
+  grep -q "^n/a: the Cartesian errors" "$work/vcan/summary.txt" ||
+    { echo "FAIL: ilc-train's summary.txt does not say which figures need the simulator"; status=1; }
+  grep -q "^n/a: the Cartesian errors" "$work/loopback/summary.txt" &&
+    { echo "FAIL: the simulated reference claims to have no ground truth"; status=1; }
+  # Everything the summary says without the truth is the same.
+  for pattern in '^ILC-NN: left the permitted region' '^ILC-NN: whole 5 s inside Omega_D'; do
+    a=$(grep "$pattern" "$work/loopback/summary.txt") b=$(grep "$pattern" "$work/vcan/summary.txt")
+    [ -n "$a" ] && [ "$a" = "$b" ] || { echo "FAIL: summary.txt differs: '$a' / '$b'"; status=1; }
+  done
+fi
 if [ -n "${ILC_HIL_PROBE:-}" ]; then
   cmp -s "$work/loopback_probe.csv" "$work/vcan_probe.csv" || { echo "FAIL: the probe's files differ between loopback and vcan"; status=1; }
   # ilc-train on a cell without a world node cannot know it is simulated: its
@@ -159,7 +205,7 @@ fi
 rows=$(($(wc -l < "$work/vcan/trials.csv") - 1))
 [ "$rows" -eq $((2 * trials)) ] || { echo "FAIL: $rows trial rows, expected $((2 * trials))"; status=1; }
 if [ "$status" -eq 0 ]; then
-  echo "trials.csv, errors_*.csv, summary.txt identical ($rows trial rows)"
+  echo "trials.csv, errors_*.csv, summary.txt identical ($rows trial rows; without the ground truth: $([ "$reset" = world ] && echo no || echo yes))"
 fi
 echo "times: loopback $(((t1 - t0) / 1000000)) ms, vcan run (incl. a VM boot if any) $(((t2 - t1) / 1000000)) ms"
 exit "$status"

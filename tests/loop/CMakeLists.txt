@@ -22,7 +22,7 @@ function(ilc_timing_gtest name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ilc::core ilc_warnings GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
+  gtest_discover_tests(${name} TEST_PREFIX "loop." PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
 endfunction()
 
 # Header-only parts: need nothing but ilc::core.
@@ -64,7 +64,7 @@ target_link_libraries(test_timing_determinism PRIVATE ilc::timing ilc_synthetic_
 ilc_no_heap_test(test_timing_no_heap test_loop_no_heap.cpp)
 target_link_libraries(test_timing_no_heap PRIVATE ilc::timing ilc_synthetic_plant)
 target_include_directories(test_timing_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(test_timing_no_heap PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(test_timing_no_heap TEST_PREFIX "loop." PROPERTIES LABELS "loop" DISCOVERY_TIMEOUT 120)
 
 # Determinism across builds. add_test with a target name prefixes the cross
 # emulator itself; the comparison script gets it passed explicitly.

@@ -9,7 +9,8 @@
 #include "ilc/sim/arm_kinematics.hpp"
 #include "ilc/sim/held_cube.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 constexpr double pi = std::numbers::pi;
@@ -119,4 +120,3 @@ TEST(HeldCube, CornersOfTheFeatureFace) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

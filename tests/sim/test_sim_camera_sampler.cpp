@@ -8,7 +8,8 @@
 #include "ilc/sim/camera_sampler.hpp"
 #include "ilc/sim/world.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 FeatureFrame frame_with(double value) {
@@ -110,4 +111,3 @@ TEST(CameraSampler, WorldLatencyShiftsNoisyFramesByOneSample) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -10,7 +10,8 @@
 
 #include "ilc/sim/world.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 class DemonstrationTest : public ::testing::Test {
@@ -279,4 +280,3 @@ TEST(DemonstrationLatency, TeacherLikeMotionHasNoImageErrorWhenRecordedThroughTh
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -9,7 +9,8 @@
 #include "ilc/sim/jacobian_bounds.hpp"
 #include "ilc/sim/world_config.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 ImageFeatureModel default_model() {
@@ -84,4 +85,3 @@ TEST(JacobianBounds, FiftyPercentAroundTheTrueValue) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

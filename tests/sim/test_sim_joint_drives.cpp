@@ -7,7 +7,8 @@
 
 #include "ilc/sim/joint_drives.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 JointLimits wide_limits() {
@@ -159,4 +160,3 @@ TEST(JointDrives, RejectsBadParameters) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -9,7 +9,8 @@
 
 #include "ilc/sim/world.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 struct TrackingResult {
@@ -79,4 +80,3 @@ TEST(OracleTracking, StaysInsidePermittedRegionWithLatencyLagAndNoise) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

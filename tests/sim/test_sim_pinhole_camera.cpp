@@ -7,7 +7,8 @@
 
 #include "ilc/sim/pinhole_camera.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 // A camera whose frame equals the world frame: at the origin, looking along
@@ -155,4 +156,3 @@ TEST(PinholeCamera, MovesAlongItsOpticalAxis) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -7,7 +7,8 @@
 
 #include "ilc/sim/prng.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 TEST(Prng, SplitMix64ReferenceValues) {
@@ -91,4 +92,3 @@ TEST(Prng, NormalHasGaussianStatistics) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

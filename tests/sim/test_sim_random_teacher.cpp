@@ -11,7 +11,8 @@
 #include "ilc/sim/teacher_csv.hpp"
 #include "ilc/sim/world.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 bool same(const DemonstrationSpec& a, const DemonstrationSpec& b) {
@@ -175,4 +176,3 @@ TEST(RandomTeacher, RejectsBadParameters) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -11,7 +11,8 @@
 
 #include "ilc/sim/world.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 class ScenarioFigures : public ::testing::Test {
@@ -136,4 +137,3 @@ TEST_F(ScenarioFigures, JointSpeedMaxima) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

@@ -1,5 +1,5 @@
-// The simulated cell (sim::SimulatedCell: the CANopen drive and camera slaves
-// and the world node around a sim::World, run by its SYNC-driven CellLoop)
+// The simulated cell (canopen::SlaveCell: the CANopen drive and camera slaves
+// and the world node around a sim::World, run by its SYNC-driven SlaveCellLoop)
 // seen from a test master on an in-process loopback bus with a manual clock:
 // boot-up and heartbeats, NMT, the SYNC cycle (answers, set-points taking
 // effect at the next SYNC, stale set-points), trial control, the failure
@@ -20,13 +20,14 @@
 #include "ilc/hal/node_filters.hpp"
 #include "ilc/hal/sync_codec.hpp"
 #include "ilc/hal/trial_codec.hpp"
-#include "ilc/sim/cell_loop.hpp"
-#include "ilc/sim/medium_clock.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
+#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
 namespace hal = ilc::hal;
 namespace dict = ilc::hal::dict;
+namespace canopen = ilc::canopen;
 using hal::Nanos;
 using hal::milliseconds;
 using hal::seconds;
@@ -35,12 +36,12 @@ using hal::kNever;
 
 namespace {
 
-using MediumClock = ilc::sim::MediumClock<hal::LoopbackMedium>;
-using Loop = ilc::sim::CellLoop<ilc::sim::WorldPlant, MediumClock>;
+using MediumClock = canopen::MediumClock<hal::LoopbackMedium>;
+using Loop = canopen::SlaveCellLoop<ilc::sim::WorldPlant, MediumClock>;
 
 class Cell : public ::testing::Test {
  protected:
-  explicit Cell(ilc::sim::SimulatedCellConfig options = {})
+  explicit Cell(canopen::SlaveCellConfig options = {})
       : medium_(hal::LoopbackMedium::create({.manual_clock = true})),
         clock_{medium_.get()},
         master_(medium_, "master"),

@@ -11,7 +11,8 @@
 
 #include "ilc/sim/teacher_csv.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 const std::string kHeader = kTeacherCsvHeader;
@@ -112,4 +113,3 @@ TEST(TeacherCsv, FileProblemsAreErrors) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

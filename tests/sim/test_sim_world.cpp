@@ -13,7 +13,8 @@
 #include "ilc/sim/world.hpp"
 #include "sim_test_support.hpp"
 
-namespace ilc::sim {
+using namespace ilc::sim;  // the simulator's own names, as its code uses them
+
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -403,4 +404,3 @@ TEST(WorldTransport, BadInputLeavesTheQueueIntact) {
 }
 
 }  // namespace
-}  // namespace ilc::sim

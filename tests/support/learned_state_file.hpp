@@ -1,5 +1,5 @@
 // The learned state of an ILC-NN controller in a file, persisted the way the
-// product does it (sim/src/experiment/learned_state_file.cpp): after every
+// product does it (app/src/learned_state_file.cpp): after every
 // completed trial the controller's learned-state encoding (core's
 // learned_state_codec.hpp: header with sizes and hashes, table, kernel and
 // segment state, CRC-32) replaces the file atomically

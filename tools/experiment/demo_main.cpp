@@ -24,6 +24,8 @@
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/experiment/stop_signal.hpp"
+#include "ilc/experiment/simulated/simulated_cells.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/training_inputs.hpp"
 
 namespace ie = ilc::experiment;
@@ -72,10 +74,7 @@ void usage(const ie::ExperimentConfig& defaults) {
 
 constexpr int kExitOutput = 4;
 
-int fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "ilc-demo: %s\n", msg.c_str());
-  return code;
-}
+constexpr ie::Program kProgram{"ilc-demo"};
 
 }  // namespace
 
@@ -98,28 +97,28 @@ int main(int argc, char** argv) {
   cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
   cl.option("--state", [&](const std::string& v) { state_path = v; });
   cl.option("--probe", [&](const std::string& v) { probe_path = v; });
-  if (const int rc = cl.parse_for_main(argc, argv, &options, "ilc-demo", [&] { usage(cfg); }); rc >= 0) return rc;
-  if (const std::string e = options.build(cfg); !e.empty()) return fail(e);
-  if (!log_path.empty() && !over_bus) return fail("--log needs --plant bus");
-  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return fail(e);
+  if (const int rc = cl.parse_for_main(argc, argv, &options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (const std::string e = options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
+  if (!log_path.empty() && !over_bus) return kProgram.fail("--log needs --plant bus");
+  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return kProgram.fail(e);
   if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
     if (!over_bus || !world_node)
-      return fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
-    if (!log_path.empty()) return fail("--record-demo does not take --log");
-    if (!state_path.empty()) return fail("--state and --record-demo exclude each other: a recording trains nothing");
+      return kProgram.fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
+    if (!log_path.empty()) return kProgram.fail("--record-demo does not take --log");
+    if (!state_path.empty()) return kProgram.fail("--state and --record-demo exclude each other: a recording trains nothing");
     ie::install_stop_handlers();
     try {
       const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
       ilc::sim::InProcessCell cell(wc);
-      if (!cell.bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
+      if (!cell.bring_up()) return kProgram.fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
       const auto features = ie::record_demonstration_in_process(cell, wc.samples, &ie::stop_flag());
       cell.shut_down();
-      ie::write_demonstration_file(record_path, features, wc.tau, wc.camera);
+      ie::write_demonstration_file(record_path, features, wc.tau, ie::builtin_teach_geometry().sensor);
       if (!quiet) std::printf("ilc-demo: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
     } catch (const ie::OutputError& e) {
-      return fail(e.what(), kExitOutput);
+      return kProgram.fail(e.what(), kExitOutput);
     } catch (const std::exception& e) {
-      return fail(ie::stop_signal() != 0 ? std::string("stopped by ") + ie::stop_signal_name() + ": " + e.what() : e.what(),
+      return kProgram.fail(ie::stop_signal() != 0 ? std::string("stopped by ") + ie::stop_signal_name() + ": " + e.what() : e.what(),
                   ie::stop_signal() != 0 ? 128 + ie::stop_signal() : 2);
     }
     return 0;
@@ -130,7 +129,7 @@ int main(int argc, char** argv) {
   try {
     out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
   } catch (const ie::OutputError& e) {
-    return fail(e.what(), kExitOutput);
+    return kProgram.fail(e.what(), kExitOutput);
   }
   ie::install_stop_handlers();
 
@@ -146,7 +145,7 @@ int main(int argc, char** argv) {
     std::FILE* log = nullptr;
     if (!log_path.empty()) {
       log = std::fopen(log_path.c_str(), "w");
-      if (log == nullptr) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
+      if (log == nullptr) return kProgram.fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
     }
     std::optional<ilc::sim::InProcessCell> cell;
     if (over_bus) {
@@ -154,20 +153,21 @@ int main(int argc, char** argv) {
       co.world_node = world_node;
       co.log = log;
       cell.emplace(wc, co);
-      if (!cell->bring_up()) return fail("in-process bus: " + ilc::canopen::describe(cell->master().fault()));
+      if (!cell->bring_up()) return kProgram.fail("in-process bus: " + ilc::canopen::describe(cell->master().fault()));
     }
     // --probe: the robot measures the Jacobian first; the run trains from what it measured.
     std::string probe_text;
     if (!probe_path.empty()) {
-      const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, world.demonstration());
+      const ie::Trajectory to_probe = ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, world.demonstration()));
       const ie::ProbeRun probe = over_bus ? ie::run_probe_in_process(cfg, to_probe, *cell)
                                           : ie::run_probe_direct(cfg, to_probe, world);
       if (!probe.ok) {
-        if (ie::stop_signal() != 0) return fail(std::string("stopped by ") + ie::stop_signal_name() + " during the probe; nothing written", 128 + ie::stop_signal());
-        return fail(probe.failure);
+        if (ie::stop_signal() != 0) return kProgram.fail(std::string("stopped by ") + ie::stop_signal_name() + " during the probe; nothing written", 128 + ie::stop_signal());
+        return kProgram.fail(probe.failure);
       }
       ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
-      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), &world.demonstration(), &world.model());
+      const ie::SimulatedProbeTruth truth(world.demonstration(), world.model());
+      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), &truth);
       if (!quiet)
         std::printf("ilc-demo: the probe measured the Jacobian at %d waypoints (and passed %d guides) in %llu cycles (%.1f s of "
                     "robot time); wrote %s\n",
@@ -177,15 +177,15 @@ int main(int argc, char** argv) {
     }
     const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, world.demonstration());  // docs/teach.md
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
-    ie::ExperimentRunner runner(cfg, trained, world.model());
+    ie::SimulatedRunner runner(cfg, trained, world.model());
     runner.set_stop_flag(&ie::stop_flag());
     if (!state_path.empty()) {
       if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
-        return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
+        return kProgram.fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
       try {
         runner.set_state_file(state_path);
       } catch (const ie::StateFileError& e) {
-        return fail(e.what(), kExitOutput);
+        return kProgram.fail(e.what(), kExitOutput);
       }
     }
     // O(K) configuration before anything runs; with --state ILC-NN resumes from the file, or
@@ -215,19 +215,19 @@ int main(int argc, char** argv) {
       return 128 + ie::stop_signal();
     }
     if (!probe_text.empty()) out->add("probe.txt", probe_text);
-    const std::string summary = ie::write_outputs(*out, cfg, runs, world);
+    const std::string summary = ie::write_outputs(*out, cfg, runs, runner.trajectory());
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt%s\n", summary.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str(),
                 probe_text.empty() ? "" : (", " + cfg.out_dir + "/probe.txt").c_str());
     if (!state_path.empty() && runner.state_trial() >= 0)
       std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
                   runner.state_trial(), static_cast<unsigned long long>(runner.state_table_hash()));
-    if (!runner.state_error().empty()) return fail(runner.state_error(), kExitOutput);  // never silent
+    if (!runner.state_error().empty()) return kProgram.fail(runner.state_error(), kExitOutput);  // never silent
     if (!log_error.empty()) return kExitOutput;  // the results are complete, the log is not
   } catch (const ie::OutputError& e) {
-    return fail(e.what(), kExitOutput);
+    return kProgram.fail(e.what(), kExitOutput);
   } catch (const std::exception& e) {
-    return fail(e.what());
+    return kProgram.fail(e.what());
   }
   return 0;
 }

@@ -11,7 +11,7 @@
 #include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/experiment_config.hpp"
 #include "ilc/experiment/experiment_options.hpp"
-#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/sim/random_teacher.hpp"
 #include "ilc/sim/teacher_csv.hpp"
 
@@ -56,10 +56,7 @@ void usage(const ie::ExperimentConfig& defaults) {
       std::numeric_limits<long>::max(), ie::describe(defaults).c_str());
 }
 
-int fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "ilc-scenario: %s\n", msg.c_str());
-  return code;
-}
+constexpr ie::Program kProgram{"ilc-scenario"};
 
 }  // namespace
 
@@ -79,10 +76,10 @@ int main(int argc, char** argv) {
     max_draws = ie::parse_whole_number("--max-draws", v, 1, std::numeric_limits<long>::max());
   });
   cl.flag("--quiet", [&] { quiet = true; });
-  if (const int rc = cl.parse_for_main(argc, argv, &options, "ilc-scenario", [&] { usage(cfg); }); rc >= 0) return rc;
-  if (count == 0 || seed < 0 || out.empty()) return fail("--count, --seed and --out are required (see --help)");
-  if (std::string e = options.build_settings(cfg); !e.empty()) return fail(e);
-  if (!cfg.demonstration_file.empty()) return fail("sim.demonstration is what ilc-scenario draws: leave it empty");
+  if (const int rc = cl.parse_for_main(argc, argv, &options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (count == 0 || seed < 0 || out.empty()) return kProgram.fail("--count, --seed and --out are required (see --help)");
+  if (std::string e = options.build(cfg); !e.empty()) return kProgram.fail(e);
+  if (!cfg.demonstration_file.empty()) return kProgram.fail("sim.demonstration is what ilc-scenario draws: leave it empty");
   const std::uint64_t draws = max_draws > 0 ? static_cast<std::uint64_t>(max_draws) : 1000u * static_cast<std::uint64_t>(count);
 
   sim::ValidTeachers suite;
@@ -90,7 +87,7 @@ int main(int argc, char** argv) {
     suite = sim::draw_valid_teachers(ie::world_config_for(cfg), static_cast<std::size_t>(count),
                                      static_cast<std::uint64_t>(seed), sim::RandomTeacherParameters{}, draws);
   } catch (const std::exception& e) {
-    return fail(e.what());
+    return kProgram.fail(e.what());
   }
   std::printf("ilc-scenario: seed %ld: %zu valid teachers in %llu candidates (%llu discarded) -> %s\n", seed,
               suite.teachers.size(), static_cast<unsigned long long>(suite.drawn),
@@ -98,7 +95,7 @@ int main(int argc, char** argv) {
   for (sim::DemonstrationFault f : sim::kAllDemonstrationFaults)
     std::printf("discarded %s %llu\n", sim::key(f), static_cast<unsigned long long>(suite.discarded_for(f)));
   if (suite.teachers.size() < static_cast<std::size_t>(count))
-    return fail("only " + std::to_string(suite.teachers.size()) + " of " + std::to_string(count) +
+    return kProgram.fail("only " + std::to_string(suite.teachers.size()) + " of " + std::to_string(count) +
                     " valid teachers within " + std::to_string(draws) + " candidates; nothing written",
                 1);
 
@@ -122,11 +119,11 @@ int main(int argc, char** argv) {
     }
     const std::string index_path = (fs::path(out) / "teachers.csv").string();
     std::FILE* f = std::fopen(index_path.c_str(), "w");
-    if (f == nullptr) return fail("cannot write " + index_path, 3);
+    if (f == nullptr) return kProgram.fail("cannot write " + index_path, 3);
     const bool ok = std::fputs(index.c_str(), f) >= 0;
-    if (std::fclose(f) != 0 || !ok) return fail("cannot write " + index_path, 3);
+    if (std::fclose(f) != 0 || !ok) return kProgram.fail("cannot write " + index_path, 3);
   } catch (const std::exception& e) {
-    return fail(e.what(), 3);
+    return kProgram.fail(e.what(), 3);
   }
   return 0;
 }

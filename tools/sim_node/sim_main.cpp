@@ -1,8 +1,8 @@
 // ilc-sim: the simulated cell of the experiment - six joint drives (nodes
 // 1..6), the camera (0x10) and, unless --no-world-node, the world's trial
-// supervisor (0x11), the CANopen slaves of sim::SimulatedCell around one
+// supervisor (0x11), the CANopen slaves of canopen::SlaveCell around one
 // sim::World - as ONE process on a SocketCAN interface, driven by the
-// master's SYNC through its cycle executor (sim::CellLoop). It reads the same
+// master's SYNC through its cycle executor (canopen::SlaveCellLoop). It reads the same
 // configuration as ilc-demo / ilc-train (only the world's settings matter
 // here) and runs until SIGINT/SIGTERM. docs/can.md describes the cycle.
 #include <atomic>
@@ -17,19 +17,20 @@
 
 #include "ilc/experiment/command_line.hpp"
 #include "ilc/experiment/experiment_options.hpp"
-#include "ilc/experiment/experiment_session.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/output_directory.hpp"
 #include "ilc/hal/clock.hpp"
 #include "ilc/hal/logging_bus.hpp"
 #include "ilc/hal/node_filters.hpp"
 #include "ilc/hal/socketcan_bus.hpp"
 #include "ilc/loop/spsc_ring.hpp"
-#include "ilc/sim/cell_loop.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
 #include "ilc/sim/world_plant.hpp"
 #include "ilc/timing/log_drain.hpp"
 #include "ilc/timing/monotonic_clock.hpp"
 
 namespace ie = ilc::experiment;
+namespace canopen = ilc::canopen;
 namespace hal = ilc::hal;
 
 namespace {
@@ -64,17 +65,14 @@ void usage(const ie::ExperimentConfig& defaults) {
       ie::ExperimentOptions::help(), ie::describe(defaults).c_str());
 }
 
-int fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "ilc-sim: %s\n", msg.c_str());
-  return code;
-}
+constexpr ie::Program kProgram{"ilc-sim"};
 
 hal::Nanos parse_ms(const std::string& option, const std::string& text) {
   return hal::milliseconds(ie::parse_whole_number(option, text, 1, 60'000, "milliseconds"));
 }
 
 using Clock = ilc::timing::MonotonicClock;
-using Loop = ilc::sim::CellLoop<ilc::sim::WorldPlant, Clock>;
+using Loop = canopen::SlaveCellLoop<ilc::sim::WorldPlant, Clock>;
 using Ring = ilc::loop::SpscRing<Loop::Record, 4096>;
 
 }  // namespace
@@ -82,7 +80,7 @@ using Ring = ilc::loop::SpscRing<Loop::Record, 4096>;
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;
-  ilc::sim::SimulatedCellConfig so;
+  canopen::SlaveCellConfig so;
   std::string iface, log_path, timing_path;
   bool quiet = false;
   ie::CommandLine cl;
@@ -97,14 +95,14 @@ int main(int argc, char** argv) {
   cl.option("--log", [&](const std::string& v) { log_path = v; });
   cl.option("--timing", [&](const std::string& v) { timing_path = v; });
   cl.flag("--quiet", [&] { quiet = true; });
-  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, "ilc-sim", [&] { usage(cfg); }); rc >= 0) return rc;
-  if (iface.empty()) return fail("--can IFACE is required (see --help)");
-  if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
+  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (iface.empty()) return kProgram.fail("--can IFACE is required (see --help)");
+  if (std::string e = experiment_options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
 
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
   if (!log_path.empty()) {
     log.reset(std::fopen(log_path.c_str(), "w"));
-    if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno));
+    if (!log) return kProgram.fail("cannot write " + log_path + ": " + std::strerror(errno));
   }
   try {
     ilc::sim::World world(ie::world_config_for(cfg));
@@ -112,7 +110,7 @@ int main(int argc, char** argv) {
     hal::SocketCanOptions bo;
     bo.interface = iface;
     const auto cell_filters = hal::cell_filters(so.world_node);
-    if (!cell_filters) return fail("the cell's CAN filters: " + std::string(hal::to_string(cell_filters.status())), 3);
+    if (!cell_filters) return kProgram.fail("the cell's CAN filters: " + std::string(hal::to_string(cell_filters.status())), 3);
     const hal::FilterList& filters = cell_filters.value();
     bo.filters.assign(filters.view().begin(), filters.view().end());
     hal::SocketCanBus socket_bus(bo);
@@ -120,10 +118,10 @@ int main(int argc, char** argv) {
       const std::string hint = s == hal::Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
                                : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
                                                                     : "";
-      return fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
+      return kProgram.fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
     }
     if (so.camera_fd && !socket_bus.fd_enabled())
-      return fail("--camera-fd needs a CAN FD interface (MTU 72); " + iface + " is classic", 2);
+      return kProgram.fail("--camera-fd needs a CAN FD interface (MTU 72); " + iface + " is classic", 2);
     std::optional<hal::CandumpWriter> log_writer;  // whole records only (hal/candump_format.hpp)
     if (log) log_writer.emplace(log.get(), iface);
     hal::LoggingBus bus(socket_bus, log_writer ? &*log_writer : nullptr, hal::wall_clock_offset());
@@ -140,7 +138,7 @@ int main(int argc, char** argv) {
     auto cell = std::make_unique<Loop>(plant, bus, clock, so, ilc::loop::seconds(3600), &g_stop);
     // The drives' view of every cycle, drained off the loop thread.
     auto ring = std::make_unique<Ring>();
-    std::vector<ilc::sim::CellLoopSample> rows;
+    std::vector<canopen::SlaveCellSample> rows;
     auto sink = [&rows](const Loop::Record& r) { rows.push_back(r.payload); };
     ilc::timing::LogDrain<Ring, decltype(sink)> drain(*ring, sink);
     drain.start();
@@ -153,18 +151,18 @@ int main(int argc, char** argv) {
     (void)cell->run_until_stopped(*ring);
     drain.stop();
 
-    const ilc::sim::SimulatedCellCounters& c = cell->cell().counters();
+    const canopen::SlaveCellCounters& c = cell->cell().counters();
     bus.finish_log();  // every frame still in the log ring to the writer, before its last flush
     if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0)) {
-      return fail("cannot write the log " + log_path + ": " + std::to_string(log_writer->lines_lost()) +
+      return kProgram.fail("cannot write the log " + log_path + ": " + std::to_string(log_writer->lines_lost()) +
                   " lines could not be written", 4);
     }
     if (log_writer && bus.frames_dropped() > 0)
-      return fail("the log " + log_path + " is not complete: " + std::to_string(bus.frames_dropped()) +
+      return kProgram.fail("the log " + log_path + " is not complete: " + std::to_string(bus.frames_dropped()) +
                   " frames were not logged (the log ring was full: the writer fell behind)", 4);
     if (!timing_path.empty()) {
       std::string csv = "counter,setpoints,sync_to_last_setpoint_us\n";
-      for (const ilc::sim::CellLoopSample& r : rows) {
+      for (const canopen::SlaveCellSample& r : rows) {
         if (r.previous_counter == 0) continue;
         char line[96];
         if (r.previous_setpoints > 0) {
@@ -190,9 +188,9 @@ int main(int argc, char** argv) {
           ilc::loop::to_microseconds(st.write_time.max() + st.read_time.max()));
     }
   } catch (const ie::OutputError& e) {
-    return fail(e.what(), 4);
+    return kProgram.fail(e.what(), 4);
   } catch (const std::exception& e) {
-    return fail(e.what());
+    return kProgram.fail(e.what());
   }
   return 0;
 }

@@ -9,9 +9,11 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ilc/experiment/command_line.hpp"
 #include "ilc/loop/latency_histogram.hpp"
 
 namespace {
@@ -85,10 +87,7 @@ void usage() {
       "min, p50, p90, p99, p99.9, max, mean (1 us resolution) and a 1-2-5 histogram in microseconds.\n");
 }
 
-int error(const std::string& m) {
-  std::fprintf(stderr, "ilc-cycle-report: %s\n", m.c_str());
-  return 2;
-}
+constexpr ilc::experiment::Program kProgram{"ilc-cycle-report"};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -167,31 +166,26 @@ int main(int argc, char** argv) {
   std::string out_dir, title = "cycle timing";
   std::vector<std::string> notes;
   std::vector<Input> inputs;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else if (a == "--out" || a == "--title" || a == "--note") {
-      if (i + 1 >= argc) return error(a + " needs a value");
-      (a == "--out" ? out_dir : a == "--title" ? title : notes.emplace_back()) = argv[++i];
-    } else if (!a.empty() && a[0] == '-') {
-      return error("unknown option '" + a + "' (see --help)");
-    } else {
-      const auto eq = a.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == a.size()) return error("expected LABEL=FILE, got '" + a + "'");
-      inputs.push_back({a.substr(0, eq), a.substr(eq + 1), {}, {}});
-    }
-  }
-  if (out_dir.empty()) return error("--out DIR is required");
-  if (inputs.empty()) return error("no LABEL=FILE input given");
+  ilc::experiment::CommandLine cl;
+  cl.option("--out", [&](const std::string& v) { out_dir = v; });
+  cl.option("--title", [&](const std::string& v) { title = v; });
+  cl.option("--note", [&](const std::string& v) { notes.push_back(v); });
+  cl.positional([&](const std::string& a) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw std::invalid_argument("expected LABEL=FILE, got '" + a + "'");
+    inputs.push_back({a.substr(0, eq), a.substr(eq + 1), {}, {}});
+  });
+  if (const int rc = cl.parse_for_main(argc, argv, nullptr, kProgram, usage); rc >= 0) return rc;
+  if (out_dir.empty()) return kProgram.fail("--out DIR is required");
+  if (inputs.empty()) return kProgram.fail("no LABEL=FILE input given");
   for (Input& in : inputs)
-    if (std::string e = read_input(in); !e.empty()) return error(e);
+    if (std::string e = read_input(in); !e.empty()) return kProgram.fail(e);
 
   const std::string txt_path = out_dir + "/latency.txt", csv_path = out_dir + "/latency.csv",
                     json_path = out_dir + "/latency.json";
   std::ofstream txt(txt_path), csv(csv_path), json(json_path);
-  if (!txt || !csv || !json) return error("cannot write to " + out_dir);
+  if (!txt || !csv || !json) return kProgram.fail("cannot write to " + out_dir);
   char b[512];
   txt << title << "\n";
   for (const std::string& n : notes) txt << n << "\n";
@@ -239,7 +233,7 @@ int main(int argc, char** argv) {
   txt.close();
   csv.close();
   json.close();
-  if (!txt || !csv || !json) return error("writing the report in " + out_dir + " failed");
+  if (!txt || !csv || !json) return kProgram.fail("writing the report in " + out_dir + " failed");
   std::printf("%s, %s, %s\n", txt_path.c_str(), csv_path.c_str(), json_path.c_str());
   return 0;
 }

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "ilc/canopen/log_check.hpp"
+#include "ilc/experiment/command_line.hpp"
+#include "ilc/experiment/experiment_options.hpp"
 
 namespace {
 
@@ -31,10 +33,7 @@ void usage() {
       "  --help                  this text\n");
 }
 
-int usage_error(const std::string& m) {
-  std::fprintf(stderr, "ilc-log-check: %s\n", m.c_str());
-  return 2;
-}
+constexpr ilc::experiment::Program kProgram{"ilc-log-check"};
 
 }  // namespace
 
@@ -42,55 +41,33 @@ int main(int argc, char** argv) {
   ilc::canopen::LogCheckOptions o;
   std::string path;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto number = [&](long lo, long hi) -> long {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      const std::string t = argv[++i];
-      char* end = nullptr;
-      errno = 0;
-      const long v = std::strtol(t.c_str(), &end, 10);
-      if (t.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
-        throw std::invalid_argument(a + " expects a whole number in " + std::to_string(lo) + ".." +
-                                    std::to_string(hi) + ", got '" + t + "'");
-      return v;
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--max-heartbeat-gap") {
-        o.max_heartbeat_gap = ilc::hal::milliseconds(number(1, 3'600'000));
-      } else if (a == "--allow-emcy") {
-        o.allow_emcy = true;
-      } else if (a == "--no-setpoints") {
-        o.require_setpoints = false;
-      } else if (a == "--no-world-node") {
-        o.world_node = false;
-      } else if (a == "--standard-layout") {
-        o.standard_layout = true;
-      } else if (a == "--max-problems") {
-        o.max_problems = static_cast<std::size_t>(number(0, 1'000'000));
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (a.size() > 1 && a[0] == '-') {
-        return usage_error("unknown option '" + a + "' (see --help)");
-      } else if (path.empty()) {
-        path = a;
-      } else {
-        return usage_error("more than one log given");
-      }
-    } catch (const std::exception& e) {
-      return usage_error(e.what());
-    }
-  }
-  if (path.empty()) return usage_error("no log given (see --help)");
+  ilc::experiment::CommandLine cl;
+  auto number = [](const char* option, long lo, long hi) {
+    return [=](const std::string& v) { return ilc::experiment::parse_whole_number(option, v, lo, hi); };
+  };
+  cl.option("--max-heartbeat-gap", [&, n = number("--max-heartbeat-gap", 1, 3'600'000)](const std::string& v) {
+    o.max_heartbeat_gap = ilc::hal::milliseconds(n(v));
+  });
+  cl.flag("--allow-emcy", [&] { o.allow_emcy = true; });
+  cl.flag("--no-setpoints", [&] { o.require_setpoints = false; });
+  cl.flag("--no-world-node", [&] { o.world_node = false; });
+  cl.flag("--standard-layout", [&] { o.standard_layout = true; });
+  cl.option("--max-problems", [&, n = number("--max-problems", 0, 1'000'000)](const std::string& v) {
+    o.max_problems = static_cast<std::size_t>(n(v));
+  });
+  cl.flag("--quiet", [&] { quiet = true; });
+  cl.positional([&](const std::string& a) {
+    if (!path.empty()) throw std::invalid_argument("more than one log given");
+    path = a;
+  });
+  if (const int rc = cl.parse_for_main(argc, argv, nullptr, kProgram, usage); rc >= 0) return rc;
+  if (path.empty()) return kProgram.fail("no log given (see --help)");
   ilc::canopen::LogCheckReport r;
   if (path == "-") {
     r = ilc::canopen::check_log(std::cin, o);
   } else {
     std::ifstream in(path);
-    if (!in) return usage_error("cannot read " + path + ": " + std::strerror(errno));
+    if (!in) return kProgram.fail("cannot read " + path + ": " + std::strerror(errno));
     r = ilc::canopen::check_log(in, o);
   }
   if (!quiet) std::fputs(r.summary().c_str(), stdout);

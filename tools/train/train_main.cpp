@@ -3,7 +3,10 @@
 // executor over the CANopen master - against ilc-sim on a SocketCAN
 // interface, a real cell of six drives and a camera (--reset drives), or the
 // simulated cell on a thread over an in-process loopback bus - and writes the
-// same result files as ilc-demo.
+// same result files as ilc-demo. On a cell it cannot know to be simulated
+// (--can with --reset drives) it builds no simulated world: it trains from the
+// teach (demo.features, bounds.file or --probe), and its result files say
+// which figures need the simulator's ground truth.
 #include <sys/prctl.h>
 
 #include <algorithm>
@@ -27,6 +30,7 @@
 #include "ilc/experiment/experiment_session.hpp"
 #include "ilc/experiment/learned_state_file.hpp"
 #include "ilc/experiment/stop_signal.hpp"
+#include "ilc/experiment/simulated/simulated_run.hpp"
 #include "ilc/experiment/training_inputs.hpp"
 #include "ilc/hal/clock.hpp"
 #include "ilc/hal/logging_bus.hpp"
@@ -104,36 +108,52 @@ void usage(const ie::ExperimentConfig& defaults) {
 
 constexpr int kExitOutput = 4;
 
-int fail(const std::string& msg, int code = 2) {
-  std::fprintf(stderr, "ilc-train: %s\n", msg.c_str());
-  return code;
+constexpr ie::Program kProgram{"ilc-train"};
+
+// f(trigger) with the trigger --period selects: absolute deadlines every
+// period, or lockstep (0: the next cycle as soon as one is complete).
+template <typename F>
+auto with_trigger(hal::Nanos period, ilc::timing::MonotonicClock& clock, F&& f) {
+  if (period > 0) {
+    ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
+    return f(trigger);
+  }
+  ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
+  return f(trigger);
 }
 
 // Trials that started from another state than this configuration gives (the
-// cell runs another --config/--set). With the world node the start is this
-// configuration's exactly, within the codec's rounding. Returned through the
-// drives, the joints must be at the demonstration's start within the move's
-// tolerance and the camera must see what this configuration's camera sees
-// there (within its image noise, plus what the joints' tolerance moves).
+// cell runs another --config/--set, or another teach). With the world node the
+// start is this configuration's exactly, within the codec's rounding.
+// Returned through the drives, the joints must be at the trajectory's start
+// within the move's tolerance, and the camera must see there what this
+// configuration's simulated camera sees (within its image noise, plus what the
+// joints' tolerance moves) - or, on a cell with no simulator in this process
+// (`reference` null), what the teach showed at its start, within Omega_M.
 int count_mismatches(const std::vector<ie::NamedRun>& runs, const ie::ExperimentConfig& cfg, bool world_node,
-                     double tolerance) {
-  ilc::sim::World probe(ie::world_config_for(cfg));
-  const double pitch = probe.config().camera.pixel_pitch;
+                     double tolerance, const ilc::sim::World* reference, const ie::Trajectory& trained) {
+  std::optional<ilc::sim::World> probe;
+  if (reference != nullptr) probe.emplace(ie::world_config_for(cfg));
+  const double pitch = ie::builtin_teach_geometry().sensor.pixel_pitch;
   int mismatches = 0;
   for (const auto& nr : runs)
     for (const auto& t : nr.run.trials) {
       if (!t.has_first_sample) continue;
       double dq = 0, df = 0;
       bool ok = false;
-      if (world_node) {
-        probe.reset_trial(static_cast<std::uint64_t>(t.trial - 1));
-        dq = (t.first_joints - probe.joint_positions()).cwiseAbs().maxCoeff();
-        df = (t.first_features - probe.camera_features()).cwiseAbs().maxCoeff();
+      if (world_node && probe) {
+        probe->reset_trial(static_cast<std::uint64_t>(t.trial - 1));
+        dq = (t.first_joints - probe->joint_positions()).cwiseAbs().maxCoeff();
+        df = (t.first_features - probe->camera_features()).cwiseAbs().maxCoeff();
         ok = df <= 0.6 * hal::dict::kImageCoordinateResolution && dq <= 0.6 * hal::dict::kPositionResolution;
-      } else {
-        dq = (t.first_joints - probe.demonstration().theta_d(0)).cwiseAbs().maxCoeff();
-        df = (t.first_features - probe.model().features(t.first_joints).image).cwiseAbs().maxCoeff();
+      } else if (probe) {
+        dq = (t.first_joints - probe->demonstration().theta_d(0)).cwiseAbs().maxCoeff();
+        df = (t.first_features - probe->model().features(t.first_joints).image).cwiseAbs().maxCoeff();
         ok = dq <= tolerance + hal::dict::kPositionResolution && df <= 1e-7 + 6.0 * cfg.noise_px * pitch;
+      } else {
+        dq = (t.first_joints - trained.start_joints()).cwiseAbs().maxCoeff();
+        df = (t.first_features - trained.x_d(0)).norm();
+        ok = dq <= tolerance + hal::dict::kPositionResolution && df <= cfg.ilc.eps_m;
       }
       if (!ok && mismatches++ == 0)
         std::fprintf(stderr,
@@ -178,23 +198,33 @@ int main(int argc, char** argv) {
   cl.option("--state", [&](const std::string& v) { state_path = v; });
   cl.option("--probe", [&](const std::string& v) { probe_path = v; });
   cl.flag("--quiet", [&] { quiet = true; });
-  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, "ilc-train", [&] { usage(cfg); }); rc >= 0) return rc;
-  if (iface.empty() == !loopback) return fail("give exactly one of --can IFACE and --loopback (see --help)");
+  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (iface.empty() == !loopback) return kProgram.fail("give exactly one of --can IFACE and --loopback (see --help)");
   // The cell file is read before anything else happens: a bad one is refused at once (exit 2).
   std::optional<co::CellFile> cell_file;
   if (!cell_path.empty()) {
     cell_file = co::load_cell_file(cell_path, world_node);
-    if (!cell_file->ok()) return fail(cell_file->error);
+    if (!cell_file->ok()) return kProgram.fail(cell_file->error);
   }
-  if (!sim_timing_path.empty() && !loopback) return fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
-  if (std::string e = experiment_options.build(cfg); !e.empty()) return fail(e);
+  if (!sim_timing_path.empty() && !loopback) return kProgram.fail("--sim-timing needs --loopback (ilc-sim has its own --timing)");
+  // A cell this process cannot know to be simulated: a real one for all it knows
+  // (--can with --reset drives; ilc-sim --no-world-node looks the same). Then no
+  // simulated world is built here, and the training comes from the teach.
+  const bool simulated = world_node || loopback;
+  if (std::string e = experiment_options.build(cfg, simulated ? ie::check_world : nullptr); !e.empty()) return kProgram.fail(e);
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
-    return fail("--record-demo does not take --timing or --sim-timing");
-  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return fail(e);
-  // The simulator's truth is no bound for a real cell (docs/teach.md).
-  if (!cfg.demo_features_file.empty() && ie::bounds_from_simulator(cfg) && probe_path.empty() && !world_node && !loopback)
-    return fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
-                "bounds.file = FILE; the simulator's truth exists only in simulation");
+    return kProgram.fail("--record-demo does not take --timing or --sim-timing");
+  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return kProgram.fail(e);
+  // A real cell trains from its teach: the simulator's recording and truth exist only in simulation (docs/teach.md).
+  if (!simulated && record_path.empty()) {
+    if (cfg.demo_features_file.empty())
+      return kProgram.fail("a cell without a world node (--reset drives) trains from a taught demonstration: give demo.features "
+                  "= FILE (--demo FILE; record it with --record-demo FILE); the simulator's recording exists only in "
+                  "simulation");
+    if (ie::bounds_from_simulator(cfg) && probe_path.empty())
+      return kProgram.fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
+                  "bounds.file = FILE or measure them with --probe FILE; the simulator's truth exists only in simulation");
+  }
   if (period > 0) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
 
   // Locked from here to the end: a second run on the same directory is refused now.
@@ -202,35 +232,52 @@ int main(int argc, char** argv) {
   try {
     if (record_path.empty()) out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);  // a recording writes FILE only
   } catch (const ie::OutputError& e) {
-    return fail(e.what(), kExitOutput);
+    return kProgram.fail(e.what(), kExitOutput);
   }
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
   if (!log_path.empty()) {
     log.reset(std::fopen(log_path.c_str(), "w"));
-    if (!log) return fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
+    if (!log) return kProgram.fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
   }
   ie::install_stop_handlers();
   try {
     // Everything slow is done before any socket is open: the controllers' O(K)
     // configuration would keep the loop from serving the bus.
-    const ilc::sim::World reference(ie::world_config_for(cfg));  // demonstration + kinematics for reporting
+    // In simulation, the reference: the demonstration and the kinematics the
+    // ground truth comes from. None on a real cell.
+    std::optional<ilc::sim::World> reference;
+    if (simulated) reference.emplace(ie::world_config_for(cfg));
     // The runner is made and prepared from what it trains with: before the
     // bus, or, with --probe, once the probe has measured the bounds.
-    std::optional<ilc::sim::Demonstration> trained;
+    std::optional<ilc::sim::Demonstration> trained_demonstration;
+    std::optional<ie::Trajectory> trained;
+    std::optional<ie::SimulatedGroundTruth> truth;
     std::unique_ptr<ie::ExperimentRunner> runner;
+    // What the probe follows, and the training: from the simulator's
+    // recording in simulation, from the teach on a real cell (docs/teach.md).
+    auto path_to_train = [&](bool need_bounds) {
+      if (!reference) return ie::trajectory_from_teach(cfg, need_bounds);
+      return ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, reference->demonstration()));
+    };
     if (!state_path.empty() && !record_path.empty())
-      return fail("--state and --record-demo exclude each other: a recording trains nothing");
+      return kProgram.fail("--state and --record-demo exclude each other: a recording trains nothing");
     if (!state_path.empty() && std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
-      return fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
+      return kProgram.fail("--state keeps ILC-NN's learned state, but the methods do not include ilc");
     auto make_runner = [&]() -> int {
-      trained.emplace(ie::training_demonstration(cfg, reference.demonstration()));  // docs/teach.md
-      runner = std::make_unique<ie::ExperimentRunner>(cfg, *trained, reference.model());
+      if (reference) {
+        trained_demonstration.emplace(ie::training_demonstration(cfg, reference->demonstration()));
+        trained.emplace(ie::simulated_trajectory(cfg, *trained_demonstration));
+        truth.emplace(cfg, *trained_demonstration, reference->model());
+      } else {
+        trained.emplace(path_to_train(true));
+      }
+      runner = std::make_unique<ie::ExperimentRunner>(cfg, *trained, truth ? &*truth : nullptr);
       runner->set_stop_flag(&ie::stop_flag());
       if (!state_path.empty()) {
         try {
           runner->set_state_file(state_path);
         } catch (const ie::StateFileError& e) {
-          return fail(e.what(), kExitOutput);
+          return kProgram.fail(e.what(), kExitOutput);
         }
       }
       runner->prepare_all();  // with --state: ILC-NN resumes from the file, or the file is refused (nothing runs)
@@ -242,7 +289,7 @@ int main(int argc, char** argv) {
     // The bus: SocketCAN, or a real-time loopback medium with the cell on a thread.
     const auto master_filters = hal::consumed_filters(hal::NodeRole::Master);
     if (!master_filters)
-      return fail("the master's CAN filters: " + std::string(hal::to_string(master_filters.status())), 3);
+      return kProgram.fail("the master's CAN filters: " + std::string(hal::to_string(master_filters.status())), 3);
     const hal::FilterList& filters = master_filters.value();
     std::optional<hal::SocketCanBus> socket_bus;
     std::shared_ptr<hal::LoopbackMedium> medium;
@@ -253,8 +300,8 @@ int main(int argc, char** argv) {
       medium = hal::LoopbackMedium::create();
       loop_bus.emplace(medium, "master");
       if (const hal::Status s = loop_bus->set_filters(filters.view()); s != hal::Status::kOk)
-        return fail("the loopback bus refused the master's filters: " + std::string(hal::to_string(s)), 3);
-      ilc::sim::SimulatedCellConfig so;
+        return kProgram.fail("the loopback bus refused the master's filters: " + std::string(hal::to_string(s)), 3);
+      co::SlaveCellConfig so;
       so.world_node = world_node;
       cell_thread = std::make_unique<ilc::sim::CellThread>(medium, ie::world_config_for(cfg), so);
       raw = &*loop_bus;
@@ -268,7 +315,7 @@ int main(int argc, char** argv) {
         std::string hint = s == hal::Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
                            : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
                                                                 : "";
-        return fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
+        return kProgram.fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
       }
       raw = &*socket_bus;
     }
@@ -289,7 +336,7 @@ int main(int argc, char** argv) {
     co::CellHardware<ilc::timing::MonotonicClock> hardware(*master, clock, image, cc);
     if (!quiet) std::printf("ilc-train: waiting for the cell's nodes on %s ...\n", iface.c_str());
     std::fflush(stdout);
-    if (!hardware.bring_up()) return fail("network bring-up failed: " + co::describe(master->fault()), 3);
+    if (!hardware.bring_up()) return kProgram.fail("network bring-up failed: " + co::describe(master->fault()), 3);
     if (!quiet && cell_file)
       std::printf("ilc-train: %zu SDO steps of %s done (identity checked, configuration written)\n",
                   mc.boot.count, cell_path.c_str());
@@ -302,7 +349,7 @@ int main(int argc, char** argv) {
       master->clear_fault();
       std::vector<ilc::sim::FeatureVector> features;
       try {
-        features = ie::record_demonstration_paced(hardware, clock, period, reference.config().samples, &ie::stop_flag(),
+        features = ie::record_demonstration_paced(hardware, clock, period, ie::builtin_teach_geometry().samples, &ie::stop_flag(),
                                                   [&] { return co::describe(master->fault()); });
       } catch (const std::runtime_error& e) {
         hardware.shut_down();
@@ -311,14 +358,15 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "ilc-train: stopped by %s: %s; nothing written\n", ie::stop_signal_name(), e.what());
           return 128 + ie::stop_signal();
         }
-        return fail(std::string(e.what()) + "; nothing written", 1);
+        return kProgram.fail(std::string(e.what()) + "; nothing written", 1);
       }
       hardware.shut_down();
       if (cell_thread) cell_thread->stop();
-      ie::write_demonstration_file(record_path, features, reference.config().tau, reference.config().camera);
+      const ie::TeachGeometry teach = ie::builtin_teach_geometry();
+      ie::write_demonstration_file(record_path, features, teach.tau, teach.sensor);
       bus.finish_log();
       if (log_writer && (!log_writer->flush() || log_writer->lines_lost() > 0 || bus.frames_dropped() > 0))
-        return fail("the demonstration is written, the log " + log_path + " is not complete", kExitOutput);
+        return kProgram.fail("the demonstration is written, the log " + log_path + " is not complete", kExitOutput);
       if (!quiet) std::printf("ilc-train: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
       return 0;
     }
@@ -333,15 +381,9 @@ int main(int argc, char** argv) {
     // --probe: the robot measures the Jacobian over this bus, then the run trains from it.
     std::string probe_text;
     if (!probe_path.empty()) {
-      const ilc::sim::Demonstration to_probe = ie::training_demonstration(cfg, reference.demonstration());
+      const ie::Trajectory to_probe = path_to_train(false);
       ie::ProbeRun probe;
-      if (period > 0) {
-        ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
-        probe = ie::run_probe(cfg, to_probe, hardware, trigger, setup);
-      } else {
-        ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
-        probe = ie::run_probe(cfg, to_probe, hardware, trigger, setup);
-      }
+      probe = with_trigger(period, clock, [&](auto& trigger) { return ie::run_probe(cfg, to_probe, hardware, trigger, setup); });
       if (!probe.ok) {
         hardware.shut_down();
         if (cell_thread) cell_thread->stop();
@@ -349,7 +391,7 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "ilc-train: stopped by %s during the probe; nothing written\n", ie::stop_signal_name());
           return 128 + ie::stop_signal();
         }
-        return fail(probe.failure, 1);
+        return kProgram.fail(probe.failure, 1);
       }
       // What follows the measurement - the bounds table and its file, the
       // report (against the truth in simulation: 251 eigen-decompositions),
@@ -365,10 +407,9 @@ int main(int argc, char** argv) {
         try {
           ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
           // A real cell has no truth: then the report says which figures need the simulator.
-          const bool simulated = world_node || loopback;
-          probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(),
-                                        simulated ? &reference.demonstration() : nullptr,
-                                        simulated ? &reference.model() : nullptr);
+          std::optional<ie::SimulatedProbeTruth> probe_truth;
+          if (reference) probe_truth.emplace(reference->demonstration(), reference->model());
+          probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), probe_truth ? &*probe_truth : nullptr);
           prepare_result = make_runner();
         } catch (...) {
           prepare_error = std::current_exception();
@@ -396,13 +437,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     };
     std::vector<ie::NamedRun> runs;
-    if (period > 0) {
-      ilc::loop::ClockTrigger<ilc::timing::MonotonicClock> trigger(clock);
-      runs = ie::run_methods(run, hardware, trigger, setup, on_trial);
-    } else {
-      ilc::loop::ImmediateTrigger<ilc::timing::MonotonicClock> trigger(clock);
-      runs = ie::run_methods(run, hardware, trigger, setup, on_trial);
-    }
+    runs = with_trigger(period, clock, [&](auto& trigger) { return ie::run_methods(run, hardware, trigger, setup, on_trial); });
     hardware.shut_down();
     if (cell_thread) cell_thread->stop();
     std::string log_error;
@@ -428,11 +463,11 @@ int main(int argc, char** argv) {
       return 128 + ie::stop_signal();
     }
     if (!probe_text.empty()) out->add("probe.txt", probe_text);
-    const std::string summary = ie::write_outputs(*out, cfg, runs, reference);
+    const std::string summary = ie::write_outputs(*out, cfg, runs, *trained);
     if (!timing_path.empty()) ie::OutputDirectory::write_file_atomically(timing_path, ie::cycles_csv(runs, period));
     if (cell_thread && !sim_timing_path.empty()) {
       std::string csv = "counter,setpoints,sync_to_last_setpoint_us\n";
-      for (const ilc::sim::CellLoopSample& r : cell_thread->records()) {
+      for (const co::SlaveCellSample& r : cell_thread->records()) {
         if (r.previous_counter == 0) continue;
         char line[96];
         std::snprintf(line, sizeof line, r.previous_setpoints > 0 ? "%u,%u,%.3f\n" : "%u,%u,\n",
@@ -455,21 +490,22 @@ int main(int argc, char** argv) {
     if (!state_path.empty() && run.state_trial() >= 0)
       std::printf("learned state: %s holds ILC-NN after trial %d, table hash %016llx\n", state_path.c_str(),
                   run.state_trial(), static_cast<unsigned long long>(run.state_table_hash()));
-    if (!run.state_error().empty()) return fail(run.state_error(), kExitOutput);  // never silent
-    const int mismatches = count_mismatches(runs, cfg, world_node, co::ReturnMoveConfig{}.tolerance);
+    if (!run.state_error().empty()) return kProgram.fail(run.state_error(), kExitOutput);  // never silent
+    const int mismatches = count_mismatches(runs, cfg, world_node, co::ReturnMoveConfig{}.tolerance,
+                                            reference ? &*reference : nullptr, *trained);
     if (mismatches > 0)
-      return fail(std::to_string(mismatches) +
+      return kProgram.fail(std::to_string(mismatches) +
                       " trial(s) started from another state than this configuration gives: the cell runs another "
                       "configuration, the results do not describe this one",
                   1);
-    if (!log_error.empty()) return fail("the results are complete, the log is not (see above)", kExitOutput);
+    if (!log_error.empty()) return kProgram.fail("the results are complete, the log is not (see above)", kExitOutput);
     const co::MasterCounters& c = master->counters();
     if (bus_failed || cells.reply_timeouts > 0 || c.ack_timeouts > 0 || c.send_failures > 0 || c.nodes_lost > 0)
-      return fail("the bus failed during the run (see the counters above)", 1);
+      return kProgram.fail("the bus failed during the run (see the counters above)", 1);
   } catch (const ie::OutputError& e) {
-    return fail(e.what(), kExitOutput);
+    return kProgram.fail(e.what(), kExitOutput);
   } catch (const std::exception& e) {
-    return fail(e.what());
+    return kProgram.fail(e.what());
   }
   return 0;
 }

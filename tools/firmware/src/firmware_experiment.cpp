@@ -27,8 +27,8 @@ constexpr canopen::MasterConfig kMasterConfig = [] {
   return c;
 }();
 
-sim::SimulatedCellConfig cell_config() {
-  sim::SimulatedCellConfig c;
+canopen::SlaveCellConfig cell_config() {
+  canopen::SlaveCellConfig c;
   c.world_node = false;
   return c;
 }

@@ -10,7 +10,7 @@
 //   - the cell is simulated in the image: the drive and camera slaves of ilc::canopen around a
 //     polynomial camera-robot plant (sim::PolynomialServoPlant), driven by SYNC through their
 //     own executor, over a static in-image bus (hal::StaticMedium) in a co-simulation with a
-//     manual clock (sim::CoSimulation).
+//     manual clock (canopen::CoSimulation).
 //
 // Three profiles: SmallProfile and PaperProfile (the Cortex-M4 images) hold an IlcController
 // whose model run_experiment() builds at run time from demonstration.hpp; M7PaperProfile (the
@@ -37,9 +37,9 @@
 #include "ilc/loop/spsc_ring.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
-#include "ilc/sim/cell_loop.hpp"
-#include "ilc/sim/co_simulation.hpp"
-#include "ilc/sim/medium_clock.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
+#include "ilc/canopen/co_simulation.hpp"
+#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 #include "line_sink.hpp"
 #include "paper_model.hpp"
@@ -117,14 +117,14 @@ class ExperimentRig {
   static constexpr std::uint32_t kBins = 32;      // 1 ms histogram bins of the loop statistics
   using Controller = ExperimentController<Profile>;
   using Medium = hal::StaticMedium<kQueueDepth, 2>;
-  using MediumClock = sim::MediumClock<Medium>;
-  using Cell = sim::CellLoop<sim::PolynomialServoPlant, MediumClock, kBins>;
+  using MediumClock = canopen::MediumClock<Medium>;
+  using Cell = canopen::SlaveCellLoop<sim::PolynomialServoPlant, MediumClock, kBins>;
   struct Peer {
     Cell* cell;
     std::uint64_t service() noexcept { return cell->service(); }
     [[nodiscard]] loop::Nanos next_timer() const noexcept { return cell->next_timer(); }
   };
-  using CoSim = sim::CoSimulation<Medium, Peer>;
+  using CoSim = canopen::CoSimulation<Medium, Peer>;
   using Hardware = canopen::CellHardware<typename CoSim::Clock>;
   using Trigger = loop::ClockTrigger<typename CoSim::Clock>;
   using Update = RecordingUpdate<Controller>;

@@ -22,19 +22,15 @@
 #include <vector>
 
 #include "ilc/experiment/teach_geometry.hpp"
-#include "ilc/sim/types.hpp"
-
-namespace ilc::sim {
-class Demonstration;
-}
+#include "ilc/experiment/trajectory.hpp"
 
 namespace ilc::experiment {
 
 struct JacobianBoundsTable {
   std::string file;
-  std::vector<sim::ImageJacobian> lower;  // [m on the sensor / rad], one per sample
-  std::vector<sim::ImageJacobian> upper;
-  std::vector<sim::ImageJacobian> estimate;  // version 2 only; empty otherwise
+  std::vector<ImageJacobian> lower;  // [m on the sensor / rad], one per sample
+  std::vector<ImageJacobian> upper;
+  std::vector<ImageJacobian> estimate;  // version 2 only; empty otherwise
 };
 
 // The header's column names: version 1 (k, the 48 lower and the 48 upper
@@ -48,10 +44,8 @@ JacobianBoundsTable parse_bounds_file(std::string_view text, const std::string& 
 // Reads and parses `path`. Throws InputFileError.
 JacobianBoundsTable read_bounds_file(const std::string& path, const TeachGeometry& geometry);
 
-// The file's text for `demonstration`'s bounds (23) (jacobian_min/max), in
-// pixels per radian with 17 significant digits (version 1).
-std::string bounds_file_text(const sim::Demonstration& demonstration, double pixel_pitch);
-// The file's text for a table: version 2 when it has an estimate.
+// The file's text for a table, in pixels per radian with 17 significant
+// digits: version 2 when it has an estimate, else version 1.
 std::string bounds_file_text(const JacobianBoundsTable& table, double pixel_pitch);
 
 }  // namespace ilc::experiment

@@ -9,7 +9,7 @@
 // (0, 0) the top-left corner of the sensor, (width_px, height_px) the
 // bottom-right: u_px = width_px / 2 + u / pixel_pitch, v_px = height_px / 2 +
 // v / pixel_pitch, where (u, v) are the metres on the sensor the camera's
-// PDOs carry (1e-9 m per bit; sim::PinholeCamera::to_pixels / from_pixels).
+// PDOs carry (1e-9 m per bit; SensorGeometry::to_pixels / from_pixels).
 // Every point must lie on the sensor (0 <= u_px <= width_px, 0 <= v_px <=
 // height_px) and the file must have exactly K rows (at least 2).
 #pragma once
@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "ilc/experiment/teach_geometry.hpp"
-#include "ilc/sim/types.hpp"
 
 namespace ilc::experiment {
 
@@ -28,7 +27,7 @@ inline constexpr const char* kDemonstrationFileHeader = "t_s,u1_px,v1_px,u2_px,v
 struct RecordedDemonstration {
   std::string file;                          // where it was read from
   std::vector<double> time;                  // t_s of each sample [s]
-  std::vector<sim::FeatureVector> features;  // x_d(k) [m on the sensor], converted from the file's pixels
+  std::vector<Features> features;    // x_d(k) [m on the sensor], converted from the file's pixels
 };
 
 // Parses a demonstration file's text (`name`: what messages call it) against
@@ -41,7 +40,6 @@ RecordedDemonstration read_demonstration_file(const std::string& path, const Tea
 // The file's text for features [m on the sensor] at t = k tau, pixels with 6
 // decimals (1e-6 px: 1e-11 m at 10 um, a hundredth of the PDO's resolution),
 // t_s with 9.
-std::string demonstration_file_text(const std::vector<sim::FeatureVector>& features, double tau,
-                                    const sim::CameraParameters& camera);
+std::string demonstration_file_text(const std::vector<Features>& features, double tau, const SensorGeometry& sensor);
 
 }  // namespace ilc::experiment

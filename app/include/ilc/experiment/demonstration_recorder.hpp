@@ -30,12 +30,8 @@
 #include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/cycle_executor.hpp"
 #include "ilc/loop/immediate_trigger.hpp"
-#include "ilc/sim/pinhole_camera.hpp"
-#include "ilc/sim/types.hpp"
-
-namespace ilc::sim {
-class InProcessCell;
-}
+#include "ilc/experiment/teach_geometry.hpp"
+#include "ilc/experiment/trajectory.hpp"
 
 namespace ilc::experiment {
 
@@ -43,14 +39,14 @@ namespace ilc::experiment {
 // before the loop (no allocation in it), halt set-points.
 class DemonstrationRecording {
  public:
-  DemonstrationRecording(canopen::CellImage& image, std::vector<sim::FeatureVector>& out, int samples)
+  DemonstrationRecording(canopen::CellImage& image, std::vector<Features>& out, int samples)
       : image_(image), out_(out), samples_(samples) {
     out_.clear();
     out_.reserve(static_cast<std::size_t>(samples));
   }
   loop::UpdateResult update(loop::Nanos, loop::Nanos) noexcept {
-    sim::FeatureVector x;
-    for (int e = 0; e < sim::kFeatures; ++e) x(e) = image_.features[static_cast<std::size_t>(e)];
+    Features x;
+    for (int e = 0; e < kFeatures; ++e) x(e) = image_.features[static_cast<std::size_t>(e)];
     out_.push_back(x);  // capacity reserved: no allocation
     image_.halt = true;
     return static_cast<int>(out_.size()) >= samples_ ? loop::UpdateResult::kFinished : loop::UpdateResult::kContinue;
@@ -58,14 +54,14 @@ class DemonstrationRecording {
 
  private:
   canopen::CellImage& image_;
-  std::vector<sim::FeatureVector>& out_;
+  std::vector<Features>& out_;
   int samples_;
 };
 
 // Records `samples` samples on `hardware` (brought up) released by `trigger`.
 // Throws std::runtime_error naming what failed (with fault_text() if given).
 template <typename Clock, typename Trigger>
-std::vector<sim::FeatureVector> record_demonstration(canopen::CellHardware<Clock>& hardware, Trigger& trigger,
+std::vector<Features> record_demonstration(canopen::CellHardware<Clock>& hardware, Trigger& trigger,
                                                      const loop::ExecutorConfig& executor, int samples,
                                                      const std::function<std::string()>& fault_text = {}) {
   auto why = [&](const std::string& what) {
@@ -73,7 +69,7 @@ std::vector<sim::FeatureVector> record_demonstration(canopen::CellHardware<Clock
     return std::runtime_error("recording the demonstration: " + what + (detail.empty() ? "" : ": " + detail));
   };
   if (samples < 2) throw std::invalid_argument("recording the demonstration: needs at least 2 samples");
-  std::vector<sim::FeatureVector> features;
+  std::vector<Features> features;
   canopen::CellImage& image = hardware.image();
   image.halt = true;
   if (hardware.prepare_demonstration(0) != loop::HardwareStatus::kOk)
@@ -94,7 +90,7 @@ std::vector<sim::FeatureVector> record_demonstration(canopen::CellHardware<Clock
 // deadlines, loop::ClockTrigger); 0, lockstep (the next SYNC as soon as a
 // cycle is complete, loop::ImmediateTrigger), what ilc-train's --period selects.
 template <typename Clock>
-std::vector<sim::FeatureVector> record_demonstration_paced(canopen::CellHardware<Clock>& hardware, Clock& clock,
+std::vector<Features> record_demonstration_paced(canopen::CellHardware<Clock>& hardware, Clock& clock,
                                                            loop::Nanos period, int samples,
                                                            const std::atomic<bool>* stop_flag,
                                                            const std::function<std::string()>& fault_text = {}) {
@@ -110,16 +106,12 @@ std::vector<sim::FeatureVector> record_demonstration_paced(canopen::CellHardware
   return record_demonstration(hardware, trigger, executor, samples, fault_text);
 }
 
-// The same on the in-process cell (brought up), its SYNC period and trigger.
-std::vector<sim::FeatureVector> record_demonstration_in_process(sim::InProcessCell& cell, int samples,
-                                                                const std::atomic<bool>* stop_flag = nullptr);
-
 // Writes the recording as a demonstration file (demonstration_file.hpp) at
 // `path`, atomically (temporary file, checked writes, fsync, rename). Throws
 // std::runtime_error, before writing, if the text would not read back as a
 // demonstration file (e.g. a point off the sensor), and OutputError
 // (output_directory.hpp) if the write fails (the old file is kept).
-void write_demonstration_file(const std::string& path, const std::vector<sim::FeatureVector>& features, double tau,
-                              const sim::CameraParameters& camera);
+void write_demonstration_file(const std::string& path, const std::vector<Features>& features, double tau,
+                              const SensorGeometry& sensor);
 
 }  // namespace ilc::experiment

@@ -12,18 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "ilc/core/ilc_params.hpp"
+#include "ilc/experiment/simulated_cell_defaults.hpp"
+#include "ilc/experiment/trajectory.hpp"
 #include "ilc/probe/probe_design.hpp"
-#include "ilc/sim/demonstration.hpp"
-#include "ilc/sim/world_config.hpp"
 
 namespace ilc::experiment {
 
 struct RecordedDemonstration;  // demonstration_file.hpp
 struct JacobianBoundsTable;    // bounds_file.hpp
 
-enum class KernelChoice { kConstant, kFirstOrder };
-enum class GeneralisationChoice { kNone, kAverageVelocity, kAverageVelocityAndWeights, kDesiredVelocityOffset };
-enum class LearningSignalChoice { kInnovationPole, kClosedLoop, kJointSpace };
 enum class VelocityPrior { kZero, kDesired };
 
 struct IlcSettings {
@@ -34,13 +32,15 @@ struct IlcSettings {
   double eps_d = 3e-5;      // desired region Omega_D
   double eps_f = 5e-7;      // deadzone width, every component
   bool one_step_ahead = true;
-  GeneralisationChoice generalisation = GeneralisationChoice::kAverageVelocity;
+  // The core's options (ilc_params.hpp); the settings take the values a
+  // shipped configuration uses (tools/experiment/*.conf), no others.
+  ilc::Generalisation generalisation = ilc::Generalisation::kAverageVelocity;
   int generalisation_window = 6;  // rows averaged: t = 1.2 .. 1.3 s in the paper
   double solver_damping = 16 * 2.220446049250313e-16;  // relative damping of the least-norm solve
   double innovation_pole = 0.0;  // innovation learning, 0 = the paper's laws (ilc_params.hpp)
   // Options for a real cell (ilc_params.hpp; the defaults are the paper's law).
   int learning_lead = 0;
-  LearningSignalChoice learning_signal = LearningSignalChoice::kInnovationPole;
+  ilc::LearningSignal learning_signal = ilc::LearningSignal::kInnovationPole;
   double gain_decay = 0.0;
   double correction_decay = 0.0;
   double trial_filter_hz = 0.0;  // zero-phase low-pass of each trial's increments (0: off)
@@ -48,12 +48,6 @@ struct IlcSettings {
   // Initial xdot_d_hat: zero (the paper) or the desired trajectory's own
   // velocity for each row (IlcController::desired_velocity).
   VelocityPrior velocity_prior = VelocityPrior::kZero;
-  // Bounded identification (18) of xdot_d_hat: per sample, the recorded
-  // demonstration's finite-difference velocity +- this fraction of each
-  // component's largest |velocity|; negative = unbounded (the paper's choice).
-  double velocity_bound = -1.0;
-  KernelChoice kernel = KernelChoice::kConstant;
-  double kernel_zero = 0.0;  // a of the first-order kernel
 };
 
 // The probe that measures the Jacobian along the demonstration before
@@ -77,8 +71,8 @@ struct ProbeSettings {
   double bound_floor = 0.02;         // ... and at least this fraction of the row's largest |J|
   int max_cycles = 9000;             // robot time (3 min at 20 ms); the probe stops beyond it
   // The joint limits a pose keeps 0.01 rad from; default: the simulated arm's.
-  sim::JointVector joint_lower = sim::puma560_parameters().limits.lower;
-  sim::JointVector joint_upper = sim::puma560_parameters().limits.upper;
+  Joints joint_lower = simulated_arm_lower_limits();
+  Joints joint_upper = simulated_arm_upper_limits();
 };
 
 struct BroydenSettings {
@@ -92,20 +86,20 @@ struct ExperimentConfig {
   std::vector<std::string> methods = {"ilc", "broyden"};
   IlcSettings ilc;
   BroydenSettings broyden;
-  // the simulated world
+  // The simulated cell (sim.*: read by the programs that build one; a run on
+  // a real cell uses only sim.start_joints, the joints every trial starts from).
   double noise_px = 0.0;
   int latency_frames = 0;
   std::uint64_t seed = 1;
   double bound_fraction = 0.5;  // eq. (23)
   double drive_lag_s = 0.0;
   // the scenario (docs/experiment.md, "Scenarios"); the defaults are the built-in one
-  std::string demonstration_file;                     // sim.demonstration; empty = the preset
-  std::vector<sim::Submovement> demonstration_rows;   // the file's rows, read when the key is set
-  sim::JointVector start_joints = sim::demonstration_preset(sim::DemonstrationPreset::kSweepAndLift).start_joints;
+  std::string demonstration_file;  // sim.demonstration: a teacher file (read by the simulator); empty = the preset
+  Joints start_joints = simulated_start_joints();
   double camera_distance = 0.0;    // [m] from the look-at point; 0 = the built-in camera as it is
   double drive_accel_limit = 0.0;  // [rad/s^2], every joint; 0 = no limit
-  sim::Transport transport = sim::Transport::kIdeal;
-  sim::DemonstrationLatency demonstration_latency = sim::DemonstrationLatency::kCamera;
+  bool canopen_transport = false;         // sim.transport = canopen (false: ideal, the paper's model)
+  bool demonstration_through_camera = true;  // sim.demonstration_latency = camera (false: none)
   // sim.demonstration_noise: whether the simulator's own recording of the
   // teacher has the camera's image noise (a real teach goes through it) or
   // is exact (the default, as before). training_inputs.hpp.

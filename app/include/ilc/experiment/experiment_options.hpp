@@ -28,10 +28,11 @@ class ExperimentOptions {
   // --set without '='.
   bool consume(int argc, char** argv, int& i);
   // Empty string on success, else the reason (file:line, key, cross-field
-  // check, or why the world's demonstration cannot be executed: check_world()).
-  [[nodiscard]] std::string build(ExperimentConfig& cfg) const;
-  // The settings only, without check_world() (ilc-scenario, which replaces the demonstration).
-  [[nodiscard]] std::string build_settings(ExperimentConfig& cfg) const;
+  // check, or what `check_cell` says: the cell's own check of the
+  // configuration, e.g. a simulated cell's check_world(), why its
+  // demonstration cannot be executed; none on a real cell).
+  using CellCheck = std::string (*)(const ExperimentConfig&);
+  [[nodiscard]] std::string build(ExperimentConfig& cfg, CellCheck check_cell = nullptr) const;
   // The option lines for --help.
   [[nodiscard]] static const char* help();
 

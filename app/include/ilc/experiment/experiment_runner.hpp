@@ -10,12 +10,13 @@
 // hardware's write() (the set-points) - and ends it. Each cycle's record
 // (measurement, command, timings) goes into a fixed ring; after the trial,
 // outside the loop, the runner drains the ring and computes what it reports:
-// image errors from the features the controller saw, Cartesian errors of
-// feature point 1 from the joint positions through the simulator's kinematics
-// (ground truth for reporting only; the controllers never see it).
+// image errors from the features the controller saw and, when it is given a
+// ground truth (a simulated cell: ground_truth.hpp), the Cartesian errors of
+// feature point 1 from the joint positions (for reporting only; the
+// controllers never see it). On a real cell there is none, and those figures
+// are NaN (TrialResult::has_cartesian false).
 //
-// The controllers are placed statically (one ILC-NN per kernel and two
-// Broydens, the tuned and the paper's, sized for K = 251, in double): prepare() configures a
+// The controllers are placed statically (one ILC-NN and two Broydens, the tuned and the paper's, sized for K = 251, in double): prepare() configures a
 // method's controller afresh, O(K) work that must come before a real-time bus
 // is brought up (the loop would not serve the bus meanwhile); run() uses it,
 // and re-prepares when it was used already.
@@ -34,25 +35,21 @@
 #include "ilc/canopen/return_move.hpp"
 #include "ilc/core/broyden_controller.hpp"
 #include "ilc/core/constant_kernel.hpp"
-#include "ilc/core/first_order_kernel.hpp"
 #include "ilc/core/ilc_controller.hpp"
 #include "ilc/core/taylor_basis.hpp"
 #include "ilc/experiment/experiment_config.hpp"
+#include "ilc/experiment/ground_truth.hpp"
+#include "ilc/experiment/trajectory.hpp"
 #include "ilc/loop/cycle_statistics.hpp"
 #include "ilc/loop/spsc_ring.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
-#include "ilc/sim/demonstration.hpp"
-#include "ilc/sim/image_feature_model.hpp"
 
 namespace ilc::experiment {
 
-using Features = Eigen::Matrix<double, 8, 1>;
-using Joints = Eigen::Matrix<double, 6, 1>;
-
 struct SampleError {
   double t = 0;                                         // [s]
-  Eigen::Vector3d cartesian = Eigen::Vector3d::Zero();  // point 1, robot minus demonstration [m]
+  Eigen::Vector3d cartesian = Eigen::Vector3d::Zero();  // point 1, robot minus demonstration [m]; NaN without a truth
   double image_norm = 0;                                // ||x_d(k) - x(k)|| [m on the sensor]
 };
 
@@ -72,7 +69,8 @@ struct TrialResult {
   int segment_end = 0;        // last sample of the segment this trial tracked
   double segment_end_s = 0;   // ... in seconds
   int samples_tracked = 0;
-  double rms_mm = 0;          // point 1, over the tracked samples
+  bool has_cartesian = false;  // the Cartesian figures below were measured (a ground truth was given)
+  double rms_mm = 0;           // point 1, over the tracked samples (NaN without a ground truth)
   double max_mm = 0;
   double max_feature_err = 0;  // largest image-error norm
   bool left_permitted_region = false;  // a tracked sample other than the cut one had ||e|| > eps_M
@@ -125,10 +123,10 @@ class ExperimentRunner {
   using Record = loop::CycleRecord<canopen::CellSample>;
   using Ring = loop::SpscRing<Record, 512>;
 
-  // Throws std::invalid_argument for a demonstration of a length the
-  // controllers cannot hold.
-  ExperimentRunner(const ExperimentConfig& config, const sim::Demonstration& demonstration,
-                   const sim::ImageFeatureModel& model);
+  // Trains on `trajectory` (kept by reference, as `truth`). `truth` null: a
+  // real cell, no Cartesian figures. Throws std::invalid_argument for a
+  // trajectory of a length the controllers cannot hold.
+  ExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth = nullptr);
 
   // Configures the controller of `method` ("ilc", "broyden" or
   // "broyden-paper": Broyden with the paper's s and K whatever broyden.* says) afresh.
@@ -170,7 +168,8 @@ class ExperimentRunner {
   // Why the last save failed ("" if none did).
   [[nodiscard]] const std::string& state_error() const { return state_error_; }
   [[nodiscard]] const ExperimentConfig& config() const { return config_; }
-  [[nodiscard]] const sim::Demonstration& demonstration() const { return demo_; }
+  [[nodiscard]] const Trajectory& trajectory() const { return trajectory_; }
+  [[nodiscard]] bool has_ground_truth() const { return truth_ != nullptr; }
 
  private:
   template <typename Controller, typename Hardware, typename Trigger>
@@ -182,8 +181,8 @@ class ExperimentRunner {
   bool take_prepared(const std::string& method);
 
   ExperimentConfig config_;
-  const sim::Demonstration& demo_;
-  const sim::ImageFeatureModel& model_;
+  const Trajectory& trajectory_;
+  const GroundTruth* truth_ = nullptr;
   const std::atomic<bool>* stop_ = nullptr;
   std::string state_file_;
   std::string state_error_;
@@ -203,7 +202,6 @@ std::vector<int> trials_to_trace(const MethodRun& run);
 
 // The statically placed controllers (experiment_runner.cpp).
 ExperimentRunner::Ilc<ConstantKernel<double>>& ilc_constant_storage();
-ExperimentRunner::Ilc<FirstOrderKernel<double>>& ilc_first_order_storage();
 ExperimentRunner::Broyden& broyden_storage();
 ExperimentRunner::Broyden& broyden_paper_storage();  // "broyden-paper": the paper's s and K
 
@@ -217,8 +215,6 @@ MethodRun ExperimentRunner::run(const std::string& method, Hardware& hardware, T
   if (method == "broyden") return run_with(broyden_storage(), "broyden", hardware, trigger, setup, progress);
   if (method == "broyden-paper")
     return run_with(broyden_paper_storage(), "broyden-paper", hardware, trigger, setup, progress);
-  if (config_.ilc.kernel == KernelChoice::kFirstOrder)
-    return run_with(ilc_first_order_storage(), "ilc", hardware, trigger, setup, progress);
   return run_with(ilc_constant_storage(), "ilc", hardware, trigger, setup, progress);
 }
 
@@ -226,11 +222,11 @@ template <typename Controller, typename Hardware, typename Trigger>
 MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware& hw, Trigger& trigger,
                                      const RunSetup& setup, const ProgressFn& progress) {
   constexpr bool kIsIlc = !std::is_same_v<Controller, Broyden>;
-  const int K = static_cast<int>(demo_.samples());
+  const int K = static_cast<int>(trajectory_.samples());
   Image& image = hw.image();
   loop::TrialStepUpdate<Controller, Image> update(c, image);
   canopen::ReturnMoveConfig move_config = setup.return_move;
-  for (std::size_t j = 0; j < 6; ++j) move_config.target[j] = demo_.theta_d(0)(static_cast<Eigen::Index>(j));
+  for (std::size_t j = 0; j < 6; ++j) move_config.target[j] = trajectory_.start_joints()(static_cast<Eigen::Index>(j));
   move_config.period = setup.executor.period;
   canopen::ReturnMove<Image> mover(image, move_config);
   loop::ExecutorConfig executor = setup.executor;
@@ -239,7 +235,7 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
   auto sequencer = std::make_unique<Sequencer>(hw, update, mover, trigger, executor);
 
   MethodRun run;
-  // A resumed ILC-NN run numbers its trials on (the world's trial index too);
+  // A resumed ILC-NN run numbers its trials on (a simulated world's trial index too);
   // Broyden always runs trials 1..N.
   const int first = kIsIlc ? ilc_resumed_trials_ : 0;
   for (int i = 0; i < config_.trials && !stop_requested(); ++i) {
@@ -251,7 +247,7 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
     } else {
       r.segment_end = K - 1;
     }
-    r.segment_end_s = demo_.time(static_cast<std::size_t>(r.segment_end));
+    r.segment_end_s = trajectory_.time(static_cast<std::size_t>(r.segment_end));
     if (setup.clear_fault) setup.clear_fault();
     const loop::TrialOutcome o =
         sequencer->run_trial(first + i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_);
@@ -259,7 +255,7 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
 
     // Outside the loop: the trial's records.
     std::vector<Joints> joints;  // this trial's joint positions, for the Cartesian ground truth
-    joints.reserve(demo_.samples());
+    joints.reserve(trajectory_.samples());
     Record rec;
     while (ring_->pop(rec)) {
       const canopen::CellSample& p = rec.payload;

@@ -10,7 +10,7 @@
 //                        J(k), linear between the two waypoints around k, -+
 //                        max(bound_sigmas x standard error, bound_floor x
 //                        the row's largest |J|); a version-2 bounds file
-//   probe_quality()      in simulation, against the truth: per row the
+//   probe_quality()      in simulation, against the truth (ProbeTruth): per row the
 //                        eigenvalues of G_hat^+ J (the six nonzero ones of
 //                        J G_hat^+) and the weakest direction's error of
 //                        G_hat^+
@@ -31,8 +31,7 @@
 #include "ilc/loop/cycle_record.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/probe/jacobian_probe.hpp"
-#include "ilc/sim/demonstration.hpp"
-#include "ilc/sim/image_feature_model.hpp"
+#include "ilc/experiment/trajectory.hpp"
 
 namespace ilc::experiment {
 
@@ -59,7 +58,7 @@ probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg);
 // The waypoint samples: 0, s, 2s, ... and the last sample (s = spacing / tau),
 // each inner one moved by up to s / 3 away from the sensor edge when its
 // features lie near it.
-std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const sim::Demonstration& trained);
+std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Trajectory& trained);
 // What stopped it, in words.
 std::string describe_probe_failure(const JacobianProbe& probe, double period_s);
 // Why --probe FILE cannot go with the other options a program was given, or ""
@@ -69,13 +68,13 @@ std::string probe_option_conflict(const ExperimentConfig& cfg, const std::string
                                   const std::string& record_path, const std::string& state_path);
 
 template <typename Hardware, typename Trigger>
-ProbeRun run_probe(const ExperimentConfig& cfg, const sim::Demonstration& trained, Hardware& hw, Trigger& trigger,
+ProbeRun run_probe(const ExperimentConfig& cfg, const Trajectory& trained, Hardware& hw, Trigger& trigger,
                    const RunSetup& setup) {
   ProbeRun run;
   run.period_s = trained.tau();
   auto& image = hw.image();
   run.probe = std::make_unique<JacobianProbe>(image, probe_settings(cfg, run.period_s), probe_limits(cfg));
-  run.probe->set_start(trained.theta_d(0));
+  run.probe->set_start(trained.start_joints());
   // The measured waypoints, and cfg.probe.guides guide waypoints evenly between each two.
   const std::vector<int> samples = probe_waypoint_samples(cfg, trained);
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -88,7 +87,7 @@ ProbeRun run_probe(const ExperimentConfig& cfg, const sim::Demonstration& traine
     (void)run.probe->add_waypoint(samples[i], trained.x_d(static_cast<std::size_t>(samples[i])));
   }
   canopen::ReturnMoveConfig move_config = setup.return_move;
-  for (std::size_t j = 0; j < 6; ++j) move_config.target[j] = trained.theta_d(0)(static_cast<Eigen::Index>(j));
+  for (std::size_t j = 0; j < 6; ++j) move_config.target[j] = trained.start_joints()(static_cast<Eigen::Index>(j));
   move_config.period = setup.executor.period;
   canopen::ReturnMove<canopen::CellImage> mover(image, move_config);
   loop::ExecutorConfig executor = setup.executor;
@@ -136,9 +135,6 @@ struct ProbeQuality {
   double min_real = 0, max_real = 0, max_deviation = 0, max_phase_deg = 0;
   double median_weakest_error = 0, max_weakest_error = 0;
 };
-// The estimate of `table` against the truth's J(k) (truth.jacobian(k)).
-ProbeQuality probe_quality(const JacobianBoundsTable& table, const sim::Demonstration& truth);
-
 // The truth at the probe's poses (simulation): the smallest margin of the
 // true features to the sensor edge [px] and the smallest distance to a joint
 // limit of the simulated arm [rad].
@@ -147,10 +143,28 @@ struct ProbePoseTruth {
   double min_joint_clearance = 0;
   int poses = 0;
 };
-ProbePoseTruth probe_pose_truth(const JacobianProbe& probe, const sim::ImageFeatureModel& model);
 
-// probe.txt. `truth`/`model` null on a real cell (the figures that need them are said to be missing).
+// What a simulated cell knows that the probe measures (the simulator's side:
+// app/include/ilc/experiment/simulated/simulated_run.hpp). A real cell has none.
+class ProbeTruth {
+ public:
+  virtual ~ProbeTruth() = default;
+  [[nodiscard]] virtual std::size_t samples() const = 0;
+  // The true J(k) at the pose the teacher showed at sample k (the seen pose), and that pose.
+  [[nodiscard]] virtual const ImageJacobian& jacobian(std::size_t k) const = 0;
+  [[nodiscard]] virtual Joints seen_pose(std::size_t k) const = 0;
+  // The true J at any pose.
+  [[nodiscard]] virtual ImageJacobian jacobian_at(const Joints& q) const = 0;
+  [[nodiscard]] virtual ProbePoseTruth pose_truth(const JacobianProbe& probe) const = 0;
+};
+
+// The estimate of `table` against the truth's J(k).
+ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& truth);
+// max |lambda - 1| over the eigenvalues of g^+ j (g a model of the Jacobian j).
+double max_eigen_deviation(const ImageJacobian& g, const ImageJacobian& j);
+
+// probe.txt. `truth` null on a real cell (the figures that need it are said to be missing).
 std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
-                         const sim::Demonstration* truth, const sim::ImageFeatureModel* model);
+                         const ProbeTruth* truth);
 
 }  // namespace ilc::experiment

@@ -5,12 +5,15 @@
 //   errors_<method>_<trial>.csv per-sample errors of the traced trials
 //   demonstration.csv          the desired feature trajectories (pixels), for Fig. 5
 //   summary.txt                the closing summary table
+// Without a ground truth (a real cell) the Cartesian figures are empty cells
+// in the CSV files and "n/a" in the text, and summary.txt says why.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "ilc/experiment/experiment_runner.hpp"
+#include "ilc/experiment/trajectory.hpp"
 
 namespace ilc::experiment {
 
@@ -25,7 +28,7 @@ struct NamedRun {
 
 std::string trials_csv(const std::vector<NamedRun>& runs);
 std::string errors_csv(const TrialResult& trial);
-std::string demonstration_csv(const sim::Demonstration& demo, double pixel_pitch_m);
+std::string demonstration_csv(const Trajectory& demo, double pixel_pitch_m);
 std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentConfig& config);
 std::string progress_line(const TrialResult& r, int trials);
 

@@ -14,22 +14,24 @@
 #include <string>
 
 #include "ilc/experiment/experiment_config.hpp"
-#include "ilc/sim/demonstration.hpp"
+#include "ilc/experiment/trajectory.hpp"
 
 namespace ilc::experiment {
 
-// The demonstration the controllers are configured from: `simulator` (the
-// world's recording, whose ground truth stays for reporting) with the
-// configured files' desired features and bounds in place of its own. Its
-// desired trajectory: a recorded demonstration file (demo.features), or with
-// sim.demonstration_noise = camera the world's teach through its camera
-// (the noise and latency of a trial, its own noise stream: what
-// --record-demo records, unquantised), else the exact recording; then, with
-// demo.smoothing_hz, a zero-phase low-pass along the samples (the filter of
-// core/zero_phase_lowpass.hpp, ends started from the mean of half a cutoff
-// period). Throws std::invalid_argument if a file does not fit (its checks
-// normally ran when the setting was read).
-sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim::Demonstration& simulator);
+// A zero-phase low-pass of each feature along the samples (demo.smoothing_hz:
+// the filter of core/zero_phase_lowpass.hpp, ends started from the mean of
+// half a cutoff period).
+std::vector<Features> smoothed_features(std::vector<Features> x, double cutoff_hz, double tau);
+
+// The trajectory a real cell trains on, from the teach alone: the recorded
+// demonstration (demo.features, smoothed with demo.smoothing_hz), the start
+// joints (sim.start_joints: where the teacher's motion began) and the bounds
+// file or the probe's table (bounds.file; with its estimate). The simulator's
+// recording and truth exist only in simulation (simulated/simulated_run.hpp).
+// Throws std::invalid_argument naming what is missing: no demo.features, or
+// no bounds.file when `need_bounds` (without: the path a probe follows to
+// measure them, a trajectory without bounds).
+Trajectory trajectory_from_teach(const ExperimentConfig& cfg, bool need_bounds = true);
 
 // True when the bounds come from the simulator's truth (no bounds.file).
 bool bounds_from_simulator(const ExperimentConfig& cfg);

@@ -4,7 +4,7 @@
 //
 // A tick source (canopen::SyncTickSource, hal/include/ilc/canopen/
 // sync_tick_source.hpp, serves a CAN bus and ticks on each SYNC: the simulated
-// cell's loop, sim/include/ilc/sim/cell_loop.hpp; tests/loop/test_external_trigger.cpp
+// cell's loop, hal/include/ilc/canopen/slave_cell_loop.hpp; tests/loop/test_external_trigger.cpp
 // has a fake one) provides
 //     Tick wait_for_tick(Nanos timeout) noexcept;
 // which blocks for at most `timeout` ns (relative) and returns

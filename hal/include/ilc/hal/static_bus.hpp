@@ -12,7 +12,7 @@
 // (not at the sender), stamped with the medium's time; a full queue drops the
 // new frame and counts it (rx_dropped), as a kernel would. There are no
 // acceptance filters and no error frames. receive() never waits: nothing else
-// could run meanwhile (sim::CoSimulation does the waiting, by advancing the
+// could run meanwhile (canopen::CoSimulation does the waiting, by advancing the
 // medium's clock); with nothing queued it returns kWouldBlock for a zero
 // timeout and kTimeout otherwise. Classic frames only (fd_enabled() false).
 #pragma once

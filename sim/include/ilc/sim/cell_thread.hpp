@@ -3,7 +3,7 @@
 // --loopback, tools/hil-bench, tests). Unlike InProcessCell nothing is
 // lockstepped: the master's frames wake the cell's thread through the medium,
 // as two processes on a vcan would, without the kernel. The thread runs the
-// same CellLoop as ilc-sim (SYNC-driven cycle executor) until stop().
+// same SlaveCellLoop as ilc-sim (SYNC-driven cycle executor) until stop().
 #pragma once
 
 #include <atomic>
@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "ilc/hal/loopback_bus.hpp"
-#include "ilc/sim/cell_loop.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
 namespace ilc::sim {
+
+using hal::Nanos;
 
 class CellThread {
  public:
@@ -24,11 +26,11 @@ class CellThread {
     Nanos now() noexcept;
     bool sleep_until(Nanos t) noexcept;
   };
-  using Loop = CellLoop<WorldPlant, SteadyClock>;
+  using Loop = canopen::SlaveCellLoop<WorldPlant, SteadyClock>;
 
   // Starts the thread at once. Throws sim::ConfigError for a bad world configuration.
   CellThread(std::shared_ptr<hal::LoopbackMedium> medium, const WorldConfig& world_config,
-             const SimulatedCellConfig& config = {});
+             const canopen::SlaveCellConfig& config = {});
   ~CellThread();  // stops and joins the thread
   CellThread(const CellThread&) = delete;
   CellThread& operator=(const CellThread&) = delete;
@@ -37,7 +39,7 @@ class CellThread {
   // Valid after stop(): the cell, and the drives' view of every cycle.
   [[nodiscard]] const Loop::Cell& cell() const { return loop_->cell(); }
   [[nodiscard]] const Loop& loop() const { return *loop_; }
-  [[nodiscard]] const std::vector<CellLoopSample>& records() const { return records_; }
+  [[nodiscard]] const std::vector<canopen::SlaveCellSample>& records() const { return records_; }
 
  private:
   struct Records;
@@ -48,7 +50,7 @@ class CellThread {
   std::atomic<bool> stop_{false};
   std::unique_ptr<Loop> loop_;
   std::unique_ptr<Records> ring_;
-  std::vector<CellLoopSample> records_;
+  std::vector<canopen::SlaveCellSample> records_;
   std::thread thread_;
 };
 

@@ -1,7 +1,7 @@
 // The whole cell in one process and one thread, through the CAN dictionary:
 // the CANopen master (canopen::Master behind canopen::CellHardware, the
-// cycle executor's hardware) and the simulated cell (SimulatedCell around a
-// sim::World, driven by SYNC through its own CellLoop) on two endpoints of a
+// cycle executor's hardware) and the simulated cell (SlaveCell around a
+// sim::World, driven by SYNC through its own SlaveCellLoop) on two endpoints of a
 // hal::LoopbackMedium with a manual clock, run as a co-simulation
 // (co_simulation.hpp): the cell answers each SYNC at the instant it was sent,
 // and time moves to the next instant either side has work whenever the master
@@ -29,21 +29,23 @@
 #include "ilc/hal/loopback_bus.hpp"
 #include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/cycle_executor.hpp"
-#include "ilc/sim/cell_loop.hpp"
-#include "ilc/sim/co_simulation.hpp"
+#include "ilc/canopen/slave_cell_loop.hpp"
+#include "ilc/canopen/co_simulation.hpp"
 #include "ilc/sim/disturbance.hpp"
-#include "ilc/sim/medium_clock.hpp"
+#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
 namespace ilc::sim {
+
+using hal::Nanos;
 
 struct InProcessCellOptions {
   bool world_node = true;  // the simulator's trial supervisor resets the world; false: the return move does
   Nanos period = hal::dict::kControlPeriod;  // the master's SYNC period (simulated time: free)
   canopen::MasterConfig master = canopen::MasterConfig::cell(true);  // its slave list follows world_node (the rest is kept)
   canopen::CellConfig cell{};                                        // its world_node follows world_node
-  SimulatedCellConfig slaves{};                                      // its world_node follows world_node
+  canopen::SlaveCellConfig slaves{};                                      // its world_node follows world_node
   std::FILE* log = nullptr;  // candump log of all traffic (the caller owns the stream)
   const char* log_interface = "loopback";
 };
@@ -51,8 +53,8 @@ struct InProcessCellOptions {
 class InProcessCell {
  public:
   // The cell side's clock: the medium's manual clock.
-  using MediumClock = sim::MediumClock<hal::LoopbackMedium>;
-  using Slaves = CellLoop<WorldPlant, MediumClock>;
+  using MediumClock = canopen::MediumClock<hal::LoopbackMedium>;
+  using Slaves = canopen::SlaveCellLoop<WorldPlant, MediumClock>;
 
   // The co-simulation's peer: the cell loop, and the log tap after it.
   struct Peer {
@@ -60,7 +62,7 @@ class InProcessCell {
     std::uint64_t service() noexcept;
     [[nodiscard]] Nanos next_timer() const noexcept;
   };
-  using CoSim = CoSimulation<hal::LoopbackMedium, Peer>;
+  using CoSim = canopen::CoSimulation<hal::LoopbackMedium, Peer>;
   using Clock = CoSim::Clock;
   using Hardware = canopen::CellHardware<Clock>;
   using Trigger = loop::ClockTrigger<Clock>;

@@ -52,7 +52,7 @@ class PolynomialServoPlant {
     return J;
   }
 
-  // ---- the SimulatedCell's plant interface --------------------------------
+  // ---- the SlaveCell's plant interface --------------------------------
   [[nodiscard]] JointArray joints() const noexcept { return q_; }
   [[nodiscard]] JointArray joint_velocities() const noexcept { return w_; }
   [[nodiscard]] FeatureArray features() const noexcept { return features_at(q_); }

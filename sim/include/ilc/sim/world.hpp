@@ -28,7 +28,7 @@
 //            set-point: apply_joint_velocity(u) at sample k moves the arm over
 //            [k, k+1] with the set-point of the previous call and keeps u for
 //            the next one; reset_trial() clears the queue to zero (the drives
-//            stand still over [0, 1]). The CAN slaves (simulated_cell.hpp) call
+//            stand still over [0, 1]). The CAN slaves (canopen/slave_cell.hpp) call
 //            the same World at each SYNC, so the in-process plant and the bus
 //            give the same trials (docs/can.md, "The control cycle").
 #pragma once

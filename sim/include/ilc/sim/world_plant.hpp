@@ -1,4 +1,4 @@
-// sim::World as the plant of a SimulatedCell (simulated_cell.hpp): the arm's
+// sim::World as the plant of a SlaveCell (canopen/slave_cell.hpp): the arm's
 // joints and the camera's features in the arrays the CAN slaves speak, one
 // period of integration per step with the drives' commanded velocities, and
 // the trial reset and the teacher's demonstration the world node asks for.

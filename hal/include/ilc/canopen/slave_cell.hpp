@@ -51,11 +51,11 @@
 #include "ilc/hal/trial_codec.hpp"
 #include "ilc/loop/cycle_status.hpp"
 
-namespace ilc::sim {
+namespace ilc::canopen {
 
 using hal::Nanos;
 
-struct SimulatedCellConfig {
+struct SlaveCellConfig {
   Nanos heartbeat_period = hal::dict::kHeartbeatPeriod;
   Nanos master_heartbeat_timeout = hal::dict::kHeartbeatTimeout;
   Nanos rpdo_timeout = hal::dict::kRpdoTimeout;
@@ -63,7 +63,7 @@ struct SimulatedCellConfig {
   bool world_node = true;   // the simulator's trial supervisor 0x11
 };
 
-struct SimulatedCellCounters {
+struct SlaveCellCounters {
   std::uint64_t frames_received = 0;
   std::uint64_t frames_malformed = 0;  // a dictionary id whose payload does not decode (SYNC with DLC 0 included)
   std::uint64_t frames_ignored = 0;    // not addressed to these nodes
@@ -80,7 +80,7 @@ struct SimulatedCellCounters {
 };
 
 // The payload of the cell loop's cycle records: the drives' view of a cycle.
-struct CellLoopSample {
+struct SlaveCellSample {
   std::uint8_t counter = 0;                  // this SYNC's counter
   Nanos sync_rx = 0;                         // its receive time
   std::uint8_t previous_counter = 0;         // the SYNC before
@@ -89,11 +89,11 @@ struct CellLoopSample {
 };
 
 template <typename Plant>
-class SimulatedCell {
+class SlaveCell {
  public:
   static constexpr std::size_t kDrives = hal::dict::kDriveCount;
 
-  SimulatedCell(Plant& plant, hal::CanBus& bus, const SimulatedCellConfig& config, Nanos now) noexcept
+  SlaveCell(Plant& plant, hal::CanBus& bus, const SlaveCellConfig& config, Nanos now) noexcept
       : plant_(plant),
         tx_(bus),
         config_(config),
@@ -202,7 +202,7 @@ class SimulatedCell {
   loop::HardwareStatus read(Nanos, Nanos) noexcept {
     ++counters_.syncs;
     // The drives' view of the cycle before (set-points that arrived for it).
-    sample_ = CellLoopSample{};
+    sample_ = SlaveCellSample{};
     sample_.counter = sync_.value();
     sample_.sync_rx = sync_rx_;
     sample_.previous_counter = tracked_.value();
@@ -250,7 +250,7 @@ class SimulatedCell {
   // lost master by themselves (EMCY 0x8130).
   loop::HardwareStatus safe_stop() noexcept { return loop::HardwareStatus::kOk; }
 
-  void annotate(CellLoopSample& p) const noexcept { p = sample_; }
+  void annotate(SlaveCellSample& p) const noexcept { p = sample_; }
 
   // Drive `joint` detects a fault of its own (canopen::DriveSlave::report_fault).
   void fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) noexcept {
@@ -265,8 +265,8 @@ class SimulatedCell {
   [[nodiscard]] const canopen::NmtSlave& world_node() const noexcept { return world_; }
   [[nodiscard]] hal::dict::TrialState trial_state() const noexcept { return trial_state_; }
   [[nodiscard]] std::uint16_t trial() const noexcept { return trial_; }
-  [[nodiscard]] const SimulatedCellCounters& counters() const noexcept { return counters_; }
-  [[nodiscard]] const SimulatedCellConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const SlaveCellCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const SlaveCellConfig& config() const noexcept { return config_; }
   [[nodiscard]] canopen::Transmitter& transmitter() noexcept { return tx_; }
   [[nodiscard]] bool all_operational() const noexcept {
     bool ok = camera_.nmt().operational() && (!config_.world_node || world_.operational());
@@ -421,7 +421,7 @@ class SimulatedCell {
 
   Plant& plant_;
   canopen::Transmitter tx_;
-  SimulatedCellConfig config_;
+  SlaveCellConfig config_;
   std::array<canopen::DriveSlave, kDrives> drives_;
   canopen::CameraSlave camera_;
   canopen::NmtSlave world_;
@@ -436,10 +436,10 @@ class SimulatedCell {
   Nanos tracked_rx_ = 0;
   std::uint8_t setpoints_for_tracked_ = 0;
   Nanos last_setpoint_rx_ = 0;
-  CellLoopSample sample_{};
+  SlaveCellSample sample_{};
   std::uint64_t rx_dropped_seen_ = 0;
   hal::ControllerState controller_state_ = hal::ControllerState::ErrorActive;
-  SimulatedCellCounters counters_{};
+  SlaveCellCounters counters_{};
 };
 
-}  // namespace ilc::sim
+}  // namespace ilc::canopen

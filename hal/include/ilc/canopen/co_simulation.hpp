@@ -11,7 +11,7 @@
 //
 //   Medium: Nanos now() const; void advance(Nanos)
 //   Peer:   std::uint64_t service() (non-blocking: all it has queued and its
-//           due timers, e.g. CellLoop::service); Nanos next_timer() const
+//           due timers, e.g. SlaveCellLoop::service); Nanos next_timer() const
 //
 // CoSimulation::Clock is the master's clock (now, sleep_until), and
 // CoSimulation::Bus the master's CanBus, wrapping its endpoint on the medium.
@@ -20,7 +20,7 @@
 #include "ilc/hal/can_bus.hpp"
 #include "ilc/hal/time.hpp"
 
-namespace ilc::sim {
+namespace ilc::canopen {
 
 template <typename Medium, typename Peer>
 class CoSimulation {
@@ -89,4 +89,4 @@ class CoSimulation {
   Peer& peer_;
 };
 
-}  // namespace ilc::sim
+}  // namespace ilc::canopen

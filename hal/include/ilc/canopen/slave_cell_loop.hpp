@@ -1,6 +1,6 @@
 // The simulated cell's own loop: a CycleExecutor released by the master's
 // SYNC (loop::ExternalTrigger over canopen::SyncTickSource), with the
-// SimulatedCell as its hardware and update step. One cycle per SYNC; between
+// SlaveCell as its hardware and update step. One cycle per SYNC; between
 // SYNCs the tick source serves every other frame and the slaves' timers.
 //
 //   run_until_stopped(log)  ilc-sim and the cell on a thread: blocks on the
@@ -20,22 +20,22 @@
 #include "ilc/loop/cycle_executor.hpp"
 #include "ilc/loop/cycle_record.hpp"
 #include "ilc/loop/external_trigger.hpp"
-#include "ilc/sim/simulated_cell.hpp"
+#include "ilc/canopen/slave_cell.hpp"
 
-namespace ilc::sim {
+namespace ilc::canopen {
 
 template <typename Plant, typename Clock, std::uint32_t Bins = 1000>
-class CellLoop {
+class SlaveCellLoop {
  public:
-  using Cell = SimulatedCell<Plant>;
+  using Cell = SlaveCell<Plant>;
   using Source = canopen::SyncTickSource<Cell, Clock>;
   using Trigger = loop::ExternalTrigger<Clock, Source>;
   using Executor = loop::CycleExecutor<Cell, Cell, Trigger, Bins>;
-  using Record = loop::CycleRecord<CellLoopSample>;
+  using Record = loop::CycleRecord<SlaveCellSample>;
 
   // The world's period as the executor's nominal period (overruns are cycles
   // longer than it). stop: ends run_until_stopped().
-  CellLoop(Plant& plant, hal::CanBus& bus, Clock& clock, const SimulatedCellConfig& config, Nanos tick_margin,
+  SlaveCellLoop(Plant& plant, hal::CanBus& bus, Clock& clock, const SlaveCellConfig& config, Nanos tick_margin,
            const std::atomic<bool>* stop = nullptr, Nanos period = hal::dict::kControlPeriod) noexcept
       : clock_(clock),
         cell_(plant, bus, config, clock.now()),
@@ -94,4 +94,4 @@ class CellLoop {
   Executor executor_;
 };
 
-}  // namespace ilc::sim
+}  // namespace ilc::canopen

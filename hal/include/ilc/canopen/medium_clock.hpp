@@ -6,7 +6,7 @@
 
 #include "ilc/loop/loop_time.hpp"
 
-namespace ilc::sim {
+namespace ilc::canopen {
 
 template <typename Medium>
 struct MediumClock {
@@ -19,4 +19,4 @@ struct MediumClock {
   }
 };
 
-}  // namespace ilc::sim
+}  // namespace ilc::canopen

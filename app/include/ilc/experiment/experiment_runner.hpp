@@ -9,7 +9,8 @@
 // (SYNC and the replies), the controller's step (loop::TrialStepUpdate), the
 // hardware's write() (the set-points) - and ends it. Each cycle's record
 // (measurement, command, timings) goes into a fixed ring; after the trial,
-// outside the loop, the runner drains the ring and computes what it reports:
+// outside the loop, loop::run_trial_loop (the trial loop the firmware images
+// run too) drains the ring into the runner, which computes what it reports:
 // image errors from the features the controller saw and, when it is given a
 // ground truth (a simulated cell: ground_truth.hpp), the Cartesian errors of
 // feature point 1 from the joint positions (for reporting only; the
@@ -42,6 +43,7 @@
 #include "ilc/experiment/trajectory.hpp"
 #include "ilc/loop/cycle_statistics.hpp"
 #include "ilc/loop/spsc_ring.hpp"
+#include "ilc/loop/trial_loop.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
 
@@ -249,49 +251,49 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
     }
     r.segment_end_s = trajectory_.time(static_cast<std::size_t>(r.segment_end));
     if (setup.clear_fault) setup.clear_fault();
-    const loop::TrialOutcome o =
-        sequencer->run_trial(first + i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_);
-    r.return_cycles = o.move.cycles;
-
-    // Outside the loop: the trial's records.
+    // The trial, then its records outside the loop (the one trial loop of every
+    // program, host and firmware: loop/trial_loop.hpp).
     std::vector<Joints> joints;  // this trial's joint positions, for the Cartesian ground truth
     joints.reserve(trajectory_.samples());
-    Record rec;
-    while (ring_->pop(rec)) {
-      const canopen::CellSample& p = rec.payload;
-      Features x;
-      Joints q;
-      for (int e = 0; e < kN; ++e) x(e) = p.features[static_cast<std::size_t>(e)];
-      for (int j = 0; j < kM; ++j) q(j) = p.joints[static_cast<std::size_t>(j)];
-      if (!r.has_first_sample) {
-        r.has_first_sample = true;
-        r.first_features = x;
-        r.first_joints = q;
-      }
-      joints.push_back(q);
-      r.samples.push_back(measure(p.sample, joints, x));
-      if (setup.keep_cycles) {
-        CycleRow row;
-        row.trial = r.trial;
-        row.sample = p.sample;
-        row.sync_counter = p.sync_counter;
-        row.halted = p.halted != 0;
-        row.release = rec.release;
-        row.wake_latency = rec.wake_latency;
-        row.read_time = rec.read_time;
-        row.update_time = rec.update_time;
-        row.write_time = rec.write_time;
-        row.work_time = rec.work_time;
-        row.sync_sent = p.sync_sent;
-        row.last_reply_rx = p.last_reply_rx;
-        run.cycles.push_back(row);
-      }
-    }
+    const auto report = loop::run_trial_loop(
+        *sequencer, first + i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_,
+        [&](const Record& rec) {
+          const canopen::CellSample& p = rec.payload;
+          Features x;
+          Joints q;
+          for (int e = 0; e < kN; ++e) x(e) = p.features[static_cast<std::size_t>(e)];
+          for (int j = 0; j < kM; ++j) q(j) = p.joints[static_cast<std::size_t>(j)];
+          if (!r.has_first_sample) {
+            r.has_first_sample = true;
+            r.first_features = x;
+            r.first_joints = q;
+          }
+          joints.push_back(q);
+          r.samples.push_back(measure(p.sample, joints, x));
+          if (setup.keep_cycles) {
+            CycleRow row;
+            row.trial = r.trial;
+            row.sample = p.sample;
+            row.sync_counter = p.sync_counter;
+            row.halted = p.halted != 0;
+            row.release = rec.release;
+            row.wake_latency = rec.wake_latency;
+            row.read_time = rec.read_time;
+            row.update_time = rec.update_time;
+            row.write_time = rec.write_time;
+            row.work_time = rec.work_time;
+            row.sync_sent = p.sync_sent;
+            row.last_reply_rx = p.last_reply_rx;
+            run.cycles.push_back(row);
+          }
+        });
+    const loop::TrialOutcome& o = report.outcome;
+    r.return_cycles = o.move.cycles;
     if (o.stage != loop::TrialStage::kDone) {
       r.aborted = true;
       r.abort_reason = abort_reason(o, update.next_sample(), update.last_status(), setup);
     }
-    const typename Controller::Summary& sum = update.summary();
+    const typename Controller::Summary& sum = report.summary;
     if constexpr (kIsIlc) {
       r.events = sum.events;
       r.cut_at = sum.cut_at;

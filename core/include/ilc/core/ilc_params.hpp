@@ -101,11 +101,20 @@ constexpr S eigen_order_norm(const V& v) noexcept {
 // The scalar parameters and their defaults (see IlcParams for eps_f and k1).
 template <typename S, typename Kernel>
 struct IlcScalarParams {
+  // --- the paper's law (the defaults are its values) ---
   S eps_m = S(3e-4);                               // permitted region Omega_M
   S eps_d = S(3e-5);                               // desired region Omega_D
   S k2 = S(3);                                     // K_2 of (6)/(24)
   LearningGains<Kernel> gains{};                   // F, F_f, F_l (kernel parameters)
   bool one_step_ahead = true;                      // section 5 modification of (9)
+  Generalisation generalisation = Generalisation::kAverageVelocity;
+  int generalisation_window = 6;                   // rows averaged (paper: t = 1.2 .. 1.3 s)
+  int length = 0;                                  // samples in the trajectory (0: use K)
+  int initial_segment_end = -1;                    // first segment end (-1: length - 1, the paper's whole trajectory)
+  // --- beyond the paper (numerics, and the options a real cell's configuration uses:
+  // tools/experiment/*.conf, docs/experiment.md); every default is the paper's law bit for bit ---
+  // Relative damping of the least-norm solve: a numerical guard, ~16 eps by default.
+  S solver_damping = default_solver_damping<S>();  // see least_norm_solver.hpp
   // The one-step-ahead correction term is one_step_ahead_correction * F(0)
   // e_delta (1: the paper's). Beyond the paper, < 1 keeps the one-step-ahead
   // feed-forward (xdot_d_hat(k+1), the row whose command the error of k+1+d
@@ -113,11 +122,6 @@ struct IlcScalarParams {
   // learning gains tau F near 1 (averaging schedules) F(0) e_delta would be a
   // dead-beat correction, unstable with two samples of loop delay. 0..1.
   S one_step_ahead_correction = S(1);
-  Generalisation generalisation = Generalisation::kAverageVelocity;
-  int generalisation_window = 6;                   // rows averaged (paper: t = 1.2 .. 1.3 s)
-  int length = 0;                                  // samples in the trajectory (0: use K)
-  int initial_segment_end = -1;                    // first segment end (-1: length - 1)
-  S solver_damping = default_solver_damping<S>();  // see least_norm_solver.hpp
   // Innovation learning (beyond the paper; 0 = the paper's laws). The laws
   // (9)/(11)/(13) learn from
   //   eps(k, i) = e_delta(k, i) - innovation_pole * e_delta(k-1, i)
@@ -138,7 +142,6 @@ struct IlcScalarParams {
   // docs/experiment.md.) 0 <= innovation_pole < 1.
   S innovation_pole = S(0);
 
-  // --- options for a real cell (beyond the paper; the defaults are the paper's law bit for bit) ---
   // tau [s], the sample period. Needed by LearningSignal::kClosedLoop and kJointSpace
   // and Generalisation::kDesiredVelocityOffset; 0 = unknown.
   S sample_period = S(0);

@@ -4,7 +4,8 @@
 # hashes), "slow" (valgrind, a 2 s run next to cyclictest), "cross" (arm-none-eabi compile).
 #
 #   test_timing_loop              GoogleTest: rings (incl. two-thread stress), histogram,
-#                                 overrun policies, executor with fake clock / tick source
+#                                 overrun policies, executor with fake clock / tick source,
+#                                 trial sequencer, trial loop (run_trial_loop)
 #   test_timing_no_heap           GoogleTest: no operator new / malloc in whole ILC trials run
 #                                 by the executor (built without NDEBUG, malloc wrapped)
 #   test_timing_linux             GoogleTest: CLOCK_MONOTONIC sleeps, real-time set-up reports
@@ -28,7 +29,7 @@ endfunction()
 # Header-only parts: need nothing but ilc::core.
 ilc_timing_gtest(test_timing_loop
   test_spsc_ring.cpp test_overwriting_ring.cpp test_latency_histogram.cpp test_overrun_policy.cpp
-  test_cycle_executor.cpp test_external_trigger.cpp test_trial_sequencer.cpp)
+  test_cycle_executor.cpp test_external_trigger.cpp test_trial_sequencer.cpp test_trial_loop.cpp)
 
 if(NOT CMAKE_CROSSCOMPILING)
   find_program(ILC_ARM_NONE_EABI_GXX arm-none-eabi-g++)

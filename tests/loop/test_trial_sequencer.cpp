@@ -20,138 +20,14 @@
 #include "ilc/core/types.hpp"
 #include "ilc/loop/loop.hpp"
 #include "loop_fakes.hpp"
+#include "trial_fakes.hpp"
 
 using namespace loop_test;
 using namespace ilc::loop;
 
-namespace {
-
-struct Payload {
-  int from_hardware = -1;
-  int from_update = -1;
-};
-
-// Hardware with the trial-level calls, recording the order as letters:
-// M begin_return_move, P prepare_trial, E end_trial (plus R, W, S of the cycles).
-class TrialHardwareFake {
- public:
-  TrialHardwareFake(FakeClock& clock, std::string& trace) : clock_(clock), trace_(trace) {}
-  HardwareStatus read(Nanos, Nanos) noexcept {
-    trace_ += 'R';
-    clock_.advance(read_cost);
-    return fail_read_at == reads_++ ? HardwareStatus::kError : HardwareStatus::kOk;
-  }
-  HardwareStatus write(Nanos, Nanos) noexcept {
-    trace_ += 'W';
-    clock_.advance(write_cost);
-    return HardwareStatus::kOk;
-  }
-  HardwareStatus safe_stop() noexcept {
-    trace_ += 'S';
-    return HardwareStatus::kOk;
-  }
-  bool needs_return_move() const noexcept { return return_move; }
-  HardwareStatus begin_return_move() noexcept {
-    trace_ += 'M';
-    return HardwareStatus::kOk;
-  }
-  HardwareStatus prepare_trial(int trial) noexcept {
-    trace_ += 'P';
-    prepared = trial;
-    return fail_prepare ? HardwareStatus::kError : HardwareStatus::kOk;
-  }
-  HardwareStatus end_trial() noexcept {
-    trace_ += 'E';
-    return HardwareStatus::kOk;
-  }
-  void annotate(Payload& p) const noexcept { p.from_hardware = reads_; }
-
-  bool return_move = true;
-  bool fail_prepare = false;
-  int fail_read_at = -1;
-  int prepared = -1;
-  Nanos read_cost = 0;
-  Nanos write_cost = 0;
-
- private:
-  FakeClock& clock_;
-  std::string& trace_;
-  int reads_ = 0;
-};
-
-// An update step that finishes after `length` cycles (B begin, F end).
-class CountingUpdate {
- public:
-  CountingUpdate(std::string& trace, int length) : trace_(trace), length_(length) {}
-  bool begin_trial() noexcept {
-    trace_ += 'B';
-    k_ = 0;
-    return !refuse;
-  }
-  bool end_trial() noexcept {
-    trace_ += 'F';
-    return true;
-  }
-  UpdateResult update(Nanos, Nanos) noexcept {
-    trace_ += 'U';
-    return ++k_ >= length_ ? UpdateResult::kFinished : UpdateResult::kContinue;
-  }
-  void annotate(Payload& p) const noexcept { p.from_update = k_; }
-  bool refuse = false;
-
- private:
-  std::string& trace_;
-  int length_;
-  int k_ = 0;
-};
-
-// A mover that arrives after `cycles` cycles (or never, with -1).
-class CountingMover {
- public:
-  CountingMover(std::string& trace, int cycles) : trace_(trace), cycles_(cycles) {}
-  bool start() noexcept {
-    n_ = 0;
-    return true;
-  }
-  UpdateResult update(Nanos, Nanos) noexcept {
-    trace_ += 'm';
-    return cycles_ >= 0 && ++n_ >= cycles_ ? UpdateResult::kFinished : UpdateResult::kContinue;
-  }
-
- private:
-  std::string& trace_;
-  int cycles_;
-  int n_ = 0;
-};
-
-using Trigger = ClockTrigger<FakeClock>;
-using Sequencer = TrialSequencer<TrialHardwareFake, CountingUpdate, CountingMover, Trigger, 100>;
-
-ExecutorConfig config() {
-  ExecutorConfig c;
-  c.period = kPeriod;
-  c.start_delay = kPeriod;
-  return c;
-}
-
-struct Rig {
-  explicit Rig(int trial_length = 3, int move_cycles = 2)
-      : hw(clock, trace), update(trace, trial_length), mover(trace, move_cycles), trigger(clock),
-        seq(hw, update, mover, trigger, config()) {}
-  FakeClock clock;
-  std::string trace;
-  TrialHardwareFake hw;
-  CountingUpdate update;
-  CountingMover mover;
-  Trigger trigger;
-  Sequencer seq;
-  SpscRing<CycleRecord<Payload>, 16> ring;
-};
-
-}  // namespace
 
 TEST(TrialSequencer, ReturnsPreparesRunsAndEndsInThatOrder) {
-  Rig r;
+  TrialRig r;
   const TrialOutcome o = r.seq.run_trial(4, 100, 100, r.ring);
   EXPECT_EQ(o.stage, TrialStage::kDone);
   EXPECT_EQ(r.trace, "M" "RmWRmW" "P" "B" "RUWRUWRUW" "E" "F");
@@ -173,14 +49,14 @@ TEST(TrialSequencer, ReturnsPreparesRunsAndEndsInThatOrder) {
 }
 
 TEST(TrialSequencer, WithoutAReturnMoveTheTrialStartsAtOnce) {
-  Rig r;
+  TrialRig r;
   r.hw.return_move = false;
   EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kDone);
   EXPECT_EQ(r.trace, "PBRUWRUWRUWEF");
 }
 
 TEST(TrialSequencer, AReturnMoveThatDoesNotArriveStopsSafely) {
-  Rig r(3, -1);
+  TrialRig r(3, -1);
   const TrialOutcome o = r.seq.run_trial(0, 100, 5, r.ring);
   EXPECT_EQ(o.stage, TrialStage::kReturnFailed);
   EXPECT_EQ(o.move.exit, LoopExit::kCycleLimit);
@@ -190,19 +66,19 @@ TEST(TrialSequencer, AReturnMoveThatDoesNotArriveStopsSafely) {
 
 TEST(TrialSequencer, EveryFailureEndsWhereItHappened) {
   {
-    Rig r;
+    TrialRig r;
     r.hw.fail_prepare = true;
     EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kPrepareFailed);
     EXPECT_EQ(r.trace, "MRmWRmWP");
   }
   {
-    Rig r;
+    TrialRig r;
     r.update.refuse = true;
     EXPECT_EQ(r.seq.run_trial(0, 100, 100, r.ring).stage, TrialStage::kBeginFailed);
     EXPECT_EQ(r.trace, "MRmWRmWPBE") << "the hardware's trial is ended, the controller's was not begun";
   }
   {
-    Rig r;
+    TrialRig r;
     r.hw.fail_read_at = 3;  // the trial's second cycle
     const TrialOutcome o = r.seq.run_trial(0, 100, 100, r.ring);
     EXPECT_EQ(o.stage, TrialStage::kRunFailed);
@@ -210,7 +86,7 @@ TEST(TrialSequencer, EveryFailureEndsWhereItHappened) {
     EXPECT_EQ(r.trace, "MRmWRmWPBRUWRSEF") << "safe stop, then the trial is ended and the controller learns";
   }
   {
-    Rig r(50);
+    TrialRig r(50);
     const TrialOutcome o = r.seq.run_trial(0, 4, 100, r.ring);  // a trial longer than its cycle limit
     EXPECT_EQ(o.stage, TrialStage::kRunFailed);
     EXPECT_EQ(o.run.exit, LoopExit::kCycleLimit);
@@ -225,11 +101,11 @@ TEST(TrialSequencer, AStopFlagEndsTheTrialBeforeItsNextCycle) {
   hw.return_move = false;
   CountingUpdate update(trace, 10);
   CountingMover mover(trace, 1);
-  Trigger trigger(clock);
+  TrialTrigger trigger(clock);
   std::atomic<bool> stop{false};
-  ExecutorConfig c = config();
+  ExecutorConfig c = trial_config();
   c.stop_flag = &stop;
-  Sequencer seq(hw, update, mover, trigger, c);
+  FakeSequencer seq(hw, update, mover, trigger, c);
   SpscRing<CycleRecord<Payload>, 16> ring;
   stop.store(true);
   const TrialOutcome o = seq.run_trial(0, 100, 100, ring);
@@ -245,8 +121,8 @@ TEST(CycleExecutor, MeasuresReadUpdateAndWriteTimesApart) {
   hw.read_cost = 7'000;
   hw.write_cost = 3'000;
   CountingUpdate update(trace, 2);
-  Trigger trigger(clock);
-  CycleExecutor<TrialHardwareFake, CountingUpdate, Trigger, 100> exec(hw, update, trigger, config());
+  TrialTrigger trigger(clock);
+  CycleExecutor<TrialHardwareFake, CountingUpdate, TrialTrigger, 100> exec(hw, update, trigger, trial_config());
   SpscRing<CycleRecord<Payload>, 4> ring;
   EXPECT_EQ(exec.run(10, ring).exit, LoopExit::kFinished);
   const auto& st = exec.statistics();
@@ -268,7 +144,7 @@ TEST(ImmediateTrigger, ReleasesEveryCycleAtOnceAndCountsLongOnesAsOverruns) {
   CountingUpdate update(trace, 4);
   ImmediateTrigger<FakeClock> trigger(clock);
   CycleExecutor<TrialHardwareFake, CountingUpdate, ImmediateTrigger<FakeClock>, 100> exec(hw, update, trigger,
-                                                                                          config());
+                                                                                          trial_config());
   const Nanos start = clock.now();
   EXPECT_EQ(exec.run(10).exit, LoopExit::kFinished);
   EXPECT_EQ(clock.sleeps(), 0) << "lockstep: it never sleeps";
@@ -277,7 +153,7 @@ TEST(ImmediateTrigger, ReleasesEveryCycleAtOnceAndCountsLongOnesAsOverruns) {
   hw.read_cost = 2 * kPeriod;
   CountingUpdate slow(trace, 2);
   CycleExecutor<TrialHardwareFake, CountingUpdate, ImmediateTrigger<FakeClock>, 100> late(hw, slow, trigger,
-                                                                                          config());
+                                                                                          trial_config());
   (void)late.run(10);
   EXPECT_EQ(late.statistics().overruns, 2u) << "longer than the nominal period";
 }

@@ -18,6 +18,7 @@
 #include "ilc/loop/servo_image.hpp"
 #include "ilc/loop/servo_sample.hpp"
 #include "ilc/loop/spsc_ring.hpp"
+#include "ilc/loop/trial_loop.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
 #include "ilc/loop/wake.hpp"

@@ -146,6 +146,8 @@ class TrialSequencer {
   [[nodiscard]] bool stop_requested() const noexcept { return trial_exec_.stop_requested(); }
   [[nodiscard]] const TrialExecutor& executor() const noexcept { return trial_exec_; }
   [[nodiscard]] const MoveExecutor& mover_executor() const noexcept { return move_exec_; }
+  // The trial's update step, for what it kept of the last trial (e.g. TrialStepUpdate::summary()).
+  [[nodiscard]] const Update& update() const noexcept { return update_; }
 
  private:
   Hardware& hw_;

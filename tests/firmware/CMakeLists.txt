@@ -10,9 +10,10 @@
 #   firmware_no_heap_symbols   nm: no malloc/free/_sbrk/operator new/delete/__cxa_* in the images
 #                              (and the same check flags a heap-using probe object); the
 #                              experiment images contain the CANopen master, the drive slave, the
-#                              codecs, the cycle executor and the SDO client, its request queue
-#                              and the server (the master configures the in-image cell over SDO
-#                              at bring-up)
+#                              codecs, the cycle executor, the trial loop (run_trial_loop, the one
+#                              the host's experiment runner runs too) and the SDO client, its
+#                              request queue and the server (the master configures the in-image
+#                              cell over SDO at bring-up)
 #   firmware_heap_link_guard   linking a heap-using probe with the firmware options fails
 #   firmware_fault_reported    a crashing image exits with the fault status and a fault report
 #   firmware_stack_and_size    static stack bound (>= measured peak, <= reserved stack), step()
@@ -28,8 +29,8 @@
 #   firmware_m7_matches_runtime_model  its output == the host twin's with the model built by the
 #                              same builder at run time (constant evaluation builds that model)
 #   firmware_m7_no_heap_symbols   no heap symbol in the image; the check flags the heap probe; the
-#                              image contains the master, the drive slave, the codecs and the
-#                              cycle executor
+#                              image contains the master, the drive slave, the codecs, the
+#                              cycle executor and the trial loop
 #   firmware_m7_stack_and_size static stack bound, step() stack, sections; .data + .bss + stack
 #                              <= 1 MiB; the model is read-only data in ROM
 # Needs: gcc-arm-none-eabi, libstdc++-arm-none-eabi-newlib, qemu-system-arm, python3.
@@ -79,7 +80,8 @@ add_test(NAME firmware_no_heap_symbols
           --probe-object "${fw_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_build}/ilc_firmware_small.elf" --experiment-elf "${fw_build}/ilc_firmware_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
-          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require " ilc::loop::run_trial_loop<"
+          --require "ilc::hal::encode_drive_setpoint"
           --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request"
           --require "^ilc::canopen::SdoRequestQueue::submit")
 
@@ -136,7 +138,8 @@ add_test(NAME firmware_m7_no_heap_symbols
           --probe-object "${fw_m7_build}/CMakeFiles/ilc_firmware_heap_probe.dir/probes/heap_probe.cpp.obj"
           --experiment-elf "${fw_m7_build}/ilc_firmware_m7_paper.elf"
           --require "^ilc::canopen::Master::process" --require "^ilc::canopen::DriveSlave::on_sync"
-          --require "ilc::loop::CycleExecutor<.*>::resume" --require "ilc::hal::encode_drive_setpoint"
+          --require "ilc::loop::CycleExecutor<.*>::resume" --require " ilc::loop::run_trial_loop<"
+          --require "ilc::hal::encode_drive_setpoint"
           --require "^ilc::canopen::SdoClient::on_frame" --require "^ilc::canopen::SdoServer::on_request"
           --require "^ilc::canopen::SdoRequestQueue::submit")
 

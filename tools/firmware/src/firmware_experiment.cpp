@@ -139,17 +139,15 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
   int complete_at = 0;  // trial whose summary first reported the whole trajectory in Omega_D
   std::uint64_t return_cycles = 0;
   for (int trial = 0; trial < Profile::kTrials; ++trial) {
-    const loop::TrialOutcome o = rig.sequencer.run_trial(trial, Profile::kSamples + 1, 2000, rig.ring);
-    return_cycles += o.move.cycles;
-    // Outside the loop: the trial's records.
+    // The trial, then, outside the loop, its records: their squared errors summed in cycle order.
     float sum_squares = 0.0f;
-    int tracked = 0;
-    loop::CycleRecord<SampleError> r;
-    while (rig.ring.pop(r)) {
-      sum_squares += r.payload.error_sq;
-      ++tracked;
-    }
-    const TrialSummary<float>& s = rig.update.inner().summary();
+    const auto report = loop::run_trial_loop(
+        rig.sequencer, trial, Profile::kSamples + 1, 2000, rig.ring,
+        [&sum_squares](const loop::CycleRecord<SampleError>& r) noexcept { sum_squares += r.payload.error_sq; });
+    const loop::TrialOutcome& o = report.outcome;
+    return_cycles += o.move.cycles;
+    const int tracked = static_cast<int>(report.records);
+    const TrialSummary<float>& s = report.summary;
     const float rms = tracked > 0 ? std::sqrt(sum_squares / static_cast<float>(tracked)) : 0.0f;
     if (o.stage != loop::TrialStage::kDone || tracked == 0 || !is_finite(rms)) {
       line.append("result=fail reason=trial ").append_unsigned(static_cast<unsigned>(trial + 1));

@@ -2,8 +2,9 @@
 // m = 6, first-order Taylor basis L = 9, constant kernels) learning to replay a demonstrated
 // motion, run the way a controller board runs it:
 //
-//   - the controller's step inside the cycle executor (ilc/loop: TrialSequencer over a
-//     CycleExecutor, 20 ms period),
+//   - the controller's step inside the cycle executor (ilc/loop: run_trial_loop over a
+//     TrialSequencer over a CycleExecutor, 20 ms period; the host's experiment runner runs the
+//     same trial loop),
 //   - the executor's hardware is the CANopen master (ilc::canopen::CellHardware: SYNC, the ten
 //     TPDOs of six drives and a camera, six RPDO set-points), with the return to the start
 //     between trials done through the drives (no world node: a real cell's bus),
@@ -35,6 +36,7 @@
 #include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/cycle_record.hpp"
 #include "ilc/loop/spsc_ring.hpp"
+#include "ilc/loop/trial_loop.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
 #include "ilc/sim/cell_loop.hpp"
@@ -91,6 +93,7 @@ template <typename Controller>
 class RecordingUpdate {
  public:
   using Inner = loop::TrialStepUpdate<Controller, canopen::CellImage>;
+  using Summary = typename Inner::Summary;
   RecordingUpdate(Controller& c, canopen::CellImage& image) noexcept : c_(c), image_(image), inner_(c, image) {}
   bool begin_trial() noexcept { return inner_.begin_trial(); }
   bool end_trial() noexcept { return inner_.end_trial(); }
@@ -99,7 +102,8 @@ class RecordingUpdate {
     return inner_.update(t, p);
   }
   void annotate(SampleError& e) const noexcept;
-  [[nodiscard]] const Inner& inner() const noexcept { return inner_; }
+  // What the controller's end_trial() summarised (loop::run_trial_loop reports it).
+  [[nodiscard]] const Summary& summary() const noexcept { return inner_.summary(); }
 
  private:
   Controller& c_;

@@ -123,8 +123,14 @@ class CycleExecutor {
   // Continue a schedule: the first release is `first_release` (typically the
   // previous RunResult::next_release; if that is already past, the policy
   // decides as for any late release).
+  //
+  // [[gnu::noinline]]: the loop keeps a frame of its own. TrialSequencer::run_trial
+  // calls two executors' resume() (the return move's, then the trial's); inlined
+  // into a small caller such as run_trial_loop, the return move's locals became
+  // part of that caller's frame, which lies under every trial cycle (+328 B on
+  // the Cortex-M7 image's deepest path). The call costs nothing per cycle.
   template <CycleLog Log>
-  RunResult resume(Nanos first_release, std::uint64_t max_cycles, Log& log) noexcept {
+  [[gnu::noinline]] RunResult resume(Nanos first_release, std::uint64_t max_cycles, Log& log) noexcept {
     RunResult result;
     result.next_release = first_release;
     if (config_.period <= 0 || config_.start_delay < 0) {

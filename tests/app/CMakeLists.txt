@@ -14,3 +14,14 @@ if(TARGET ilc_app_simulated)
   target_link_libraries(test_app_simulated PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
   gtest_discover_tests(test_app_simulated TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
 endif()
+
+# The application's trial loop ran against a cell that is not the simulator:
+# test_app holds no symbol of ilc::sim (and links no sim/ library), and it
+# does hold the runner.
+find_program(ILC_NM nm)
+if(ILC_NM AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME app.test_app_has_no_simulator
+    COMMAND bash -c "! '${ILC_NM}' -C \"$1\" | grep -q 'ilc::sim::' && '${ILC_NM}' -C \"$1\" | grep -q 'ilc::experiment::ExperimentRunner::'"
+            check $<TARGET_FILE:test_app>)
+  set_tests_properties(app.test_app_has_no_simulator PROPERTIES LABELS "app")
+endif()

@@ -49,8 +49,8 @@ INDIRECT_MAP = [
     # (the slaves' functions that go through their dictionary; their read/write themselves do not)
     rf"canopen::DriveSlave::(apply_mapped_rpdo|send_mapped_tpdo|on_sdo_request)|canopen::CameraSlave::on_sdo_request"
     rf"=>{ENDPOINT}|{OD_VALUES}",
-    rf"SimulatedCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
-    rf"|Hardware = ilc::sim::SimulatedCell|sim::CellLoop<=>{ENDPOINT}",
+    rf"SlaveCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
+    rf"|Hardware = ilc::canopen::SlaveCell|SlaveCellLoop<=>{ENDPOINT}",
     rf"canopen::Master::|canopen::CellHardware<|Hardware = ilc::canopen::CellHardware|TrialSequencer<=>{CO_BUS}",
     rf"canopen::Transmitter::=>{CO_BUS}|{ENDPOINT}",
     rf"run_experiment|ExperimentRig<=>{CO_BUS}|{ENDPOINT}|print_line",

@@ -24,8 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const ie::RecordedDemonstration d = ie::parse_demonstration_file(text, "fuzz.csv", g);
     ILC_FUZZ_CHECK(d.features.size() == 3 && d.time.size() == 3);
-    const double hw = 0.5 * g.camera.width_px * g.camera.pixel_pitch;
-    const double hh = 0.5 * g.camera.height_px * g.camera.pixel_pitch;
+    const double hw = 0.5 * g.sensor.width_px * g.sensor.pixel_pitch;
+    const double hh = 0.5 * g.sensor.height_px * g.sensor.pixel_pitch;
     for (std::size_t k = 0; k < d.features.size(); ++k) {
       ILC_FUZZ_CHECK(std::isfinite(d.time[k]));
       if (k > 0) ILC_FUZZ_CHECK(std::fabs(d.time[k] - d.time[k - 1] - g.tau) <= ie::kTimeStepTolerance);

@@ -13,6 +13,7 @@
 #include "board.hpp"
 #include "firmware_experiment.hpp"
 #include "line_buffer.hpp"
+#include "resource_line.hpp"
 #include "semihosting.hpp"
 
 namespace {
@@ -35,13 +36,8 @@ void print_line(const char* line) { ilc::firmware::semihosting::write0(line); }
 int main() {
   const int status = ilc::firmware::run_experiment<Profile>(g_trainer, g_rig, &print_line);
 
+  ilc::firmware::print_resource_line(&print_line, sizeof g_data, sizeof g_rig);
   ilc::firmware::LineBuffer<128> line;
-  line.append("# stack_peak_bytes=").append_unsigned(ilc::firmware::stack_peak_bytes());
-  line.append(" stack_size_bytes=").append_unsigned(ilc::firmware::stack_size_bytes());
-  line.append(" controller_bytes=").append_unsigned(sizeof g_data);
-  line.append(" rig_bytes=").append_unsigned(sizeof g_rig).append('\n');
-  print_line(line.c_str());
-  line.clear();
   line.append("# model_bytes=").append_unsigned(sizeof g_model);
   line.append(" model_address=").append_hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&g_model)), 8);
   line.append(" data_address=").append_hex(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&g_data)), 8);

@@ -7,7 +7,7 @@
 // not print them, and the host-vs-firmware comparison skips them.
 #include "board.hpp"
 #include "firmware_experiment.hpp"
-#include "line_buffer.hpp"
+#include "resource_line.hpp"
 #include "semihosting.hpp"
 
 #ifndef ILC_FIRMWARE_PROFILE
@@ -30,11 +30,6 @@ void print_line(const char* line) { ilc::firmware::semihosting::write0(line); }
 int main() {
   const int status = ilc::firmware::run_experiment<Profile>(g_controller, g_rig, &print_line);
 
-  ilc::firmware::LineBuffer<96> line;
-  line.append("# stack_peak_bytes=").append_unsigned(ilc::firmware::stack_peak_bytes());
-  line.append(" stack_size_bytes=").append_unsigned(ilc::firmware::stack_size_bytes());
-  line.append(" controller_bytes=").append_unsigned(sizeof g_controller);
-  line.append(" rig_bytes=").append_unsigned(sizeof g_rig).append('\n');
-  print_line(line.c_str());
+  ilc::firmware::print_resource_line(&print_line, sizeof g_controller, sizeof g_rig);
   return status;
 }

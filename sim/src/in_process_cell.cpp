@@ -33,15 +33,15 @@ InProcessCellOptions agreed(InProcessCellOptions o) {
 
 }  // namespace
 
-std::uint64_t InProcessCell::Peer::service() noexcept {
-  const std::uint64_t cycles = owner->cell_killed_ ? 0 : owner->slaves_.service();
+std::uint64_t InProcessCell::Hooks::service(Slaves& s) noexcept {
+  const std::uint64_t cycles = owner->cell_killed_ ? 0 : s.service();
   if (owner->disturbance_ != nullptr) owner->disturbance_->service(owner->medium_->now());
   owner->flush_log();
   return cycles;
 }
 
-Nanos InProcessCell::Peer::next_timer() const noexcept {
-  Nanos t = owner->cell_killed_ ? hal::kNever : owner->slaves_.next_timer();
+Nanos InProcessCell::Hooks::next_timer(const Slaves& s) const noexcept {
+  Nanos t = owner->cell_killed_ ? hal::kNever : s.next_timer();
   if (owner->disturbance_ != nullptr) {
     const Nanos d = owner->disturbance_->next_timer();
     if (d < t) t = d;
@@ -51,25 +51,17 @@ Nanos InProcessCell::Peer::next_timer() const noexcept {
 
 void InProcessCell::fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) {
   if (joint >= hal::dict::kDriveCount) throw std::out_of_range("in-process cell: no drive " + std::to_string(joint));
-  slaves_.cell().fault_drive(joint, emcy_code, error_register);
+  cell_.slaves().cell().fault_drive(joint, emcy_code, error_register);
 }
 
 InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptions options)
     : options_(agreed(options)),
       medium_(manual_medium()),
-      medium_clock_{medium_.get()},
       master_bus_(medium_, "master"),
       cell_bus_(medium_, "sim"),
       world_(world_config),
       plant_(world_),
-      slaves_(plant_, cell_bus_, medium_clock_, options_.slaves, 0),
-      peer_{this},
-      cosim_(*medium_, peer_),
-      bus_(cosim_, master_bus_),
-      clock_(cosim_),
-      master_(bus_, options_.master),
-      hardware_(master_, clock_, image_, options_.cell),
-      trigger_(clock_) {
+      cell_(*medium_, master_bus_, cell_bus_, plant_, options_.master, options_.cell, options_.slaves, Hooks{this}) {
   const auto master = hal::consumed_filters(hal::NodeRole::Master);
   const auto cell = hal::cell_filters(options_.world_node);
   if (!master || !cell || master_bus_.set_filters(master.value().view()) != hal::Status::kOk ||

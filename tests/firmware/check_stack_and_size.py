@@ -50,10 +50,12 @@ INDIRECT_MAP = [
     rf"canopen::DriveSlave::(apply_mapped_rpdo|send_mapped_tpdo|on_sdo_request)|canopen::CameraSlave::on_sdo_request"
     rf"=>{ENDPOINT}|{OD_VALUES}",
     rf"SlaveCell<|SyncTickSource<|canopen::DriveSlave::|canopen::CameraSlave::"
-    rf"|Hardware = ilc::canopen::SlaveCell|SlaveCellLoop<=>{ENDPOINT}",
+    rf"|Hardware = ilc::canopen::SlaveCell|SlaveCellLoop<"
+    rf"|CoSimulatedCell<.*>::Peer::\w+\(|CoSimulation<.*>::Clock::\w+\(=>{ENDPOINT}",
     rf"canopen::Master::|canopen::CellHardware<|Hardware = ilc::canopen::CellHardware|TrialSequencer<=>{CO_BUS}",
     rf"canopen::Transmitter::=>{CO_BUS}|{ENDPOINT}",
-    rf"run_experiment|ExperimentRig<=>{CO_BUS}|{ENDPOINT}|print_line",
+    # (the co-simulated cell's constructor boots the slaves and builds the master)
+    rf"run_experiment|ExperimentRig<|CoSimulatedCell<.*>::CoSimulatedCell\(=>{CO_BUS}|{ENDPOINT}|print_line",
 ]
 PAINT_MARGIN = 64  # words the startup code leaves unpainted below its own frame
 

@@ -106,12 +106,10 @@ void RecordingUpdate<Controller>::annotate(SampleError& e) const noexcept {
 
 template <typename Profile>
 ExperimentRig<Profile>::ExperimentRig(Controller& controller) noexcept
-    : cell(plant, cell_bus, medium_clock, cell_config(), 0),
-      master(bus, kMasterConfig),
-      hardware(master, clock, image, canopen::CellConfig{}),
-      update(controller, image),
-      mover(image, canopen::ReturnMoveConfig{}),
-      sequencer(hardware, update, mover, trigger, executor_config()) {}
+    : cell(medium, master_bus, cell_bus, plant, kMasterConfig, canopen::CellConfig{}, cell_config()),
+      update(controller, cell.image()),
+      mover(cell.image(), canopen::ReturnMoveConfig{}),
+      sequencer(cell.hardware(), update, mover, cell.trigger(), executor_config()) {}
 
 template <typename Profile>
 int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Profile>& rig, LineSink sink) {
@@ -128,8 +126,8 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
     emit(sink, line);
     return 1;
   }
-  if (!rig.hardware.bring_up()) {
-    line.append("result=fail reason=bring-up fault=").append_unsigned(static_cast<unsigned>(rig.master.fault().code));
+  if (!rig.cell.hardware().bring_up()) {
+    line.append("result=fail reason=bring-up fault=").append_unsigned(static_cast<unsigned>(rig.cell.master().fault().code));
     emit(sink, line);
     return 1;
   }
@@ -153,7 +151,7 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
       line.append("result=fail reason=trial ").append_unsigned(static_cast<unsigned>(trial + 1));
       line.append(" stage=").append_unsigned(static_cast<unsigned>(o.stage));
       line.append(" exit=").append_unsigned(static_cast<unsigned>(o.run.exit));
-      line.append(" fault=").append_unsigned(static_cast<unsigned>(rig.master.fault().code));
+      line.append(" fault=").append_unsigned(static_cast<unsigned>(rig.cell.master().fault().code));
       emit(sink, line);
       return 1;
     }
@@ -168,17 +166,17 @@ int run_experiment(ExperimentController<Profile>& controller, ExperimentRig<Prof
     line.append(" max=").append_float(s.max_error_norm);
     emit(sink, line);
   }
-  rig.hardware.shut_down();
+  rig.cell.hardware().shut_down();
 
   // What ran underneath: the loop's cycles and the bus's, the same on every target.
   const auto& st = rig.sequencer.executor().statistics();
   line.append("loop cycles=").append_unsigned(static_cast<unsigned>(st.cycles));
   line.append(" overruns=").append_unsigned(st.overruns);
   line.append(" return_cycles=").append_unsigned(static_cast<unsigned>(return_cycles));
-  line.append(" syncs=").append_unsigned(static_cast<unsigned>(rig.master.counters().syncs_sent));
+  line.append(" syncs=").append_unsigned(static_cast<unsigned>(rig.cell.master().counters().syncs_sent));
   line.append(" frames=").append_unsigned(static_cast<unsigned>(rig.master_bus.statistics().tx_frames +
                                                                rig.cell_bus.statistics().tx_frames));
-  line.append(" faults=").append_unsigned(static_cast<unsigned>(rig.master.counters().faults));
+  line.append(" faults=").append_unsigned(static_cast<unsigned>(rig.cell.master().counters().faults));
   emit(sink, line);
 
   line.append("table_bytes=").append_unsigned(Controller::Data::table_bytes());

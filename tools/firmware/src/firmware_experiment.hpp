@@ -11,7 +11,8 @@
 //   - the cell is simulated in the image: the drive and camera slaves of ilc::canopen around a
 //     polynomial camera-robot plant (sim::PolynomialServoPlant), driven by SYNC through their
 //     own executor, over a static in-image bus (hal::StaticMedium) in a co-simulation with a
-//     manual clock (canopen::CoSimulation).
+//     manual clock (canopen::CoSimulatedCell, the same template the host's in-process cell is
+//     wired with).
 //
 // Three profiles: SmallProfile and PaperProfile (the Cortex-M4 images) hold an IlcController
 // whose model run_experiment() builds at run time from demonstration.hpp; M7PaperProfile (the
@@ -29,6 +30,7 @@
 #include <cstdint>
 
 #include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/canopen/co_simulated_cell.hpp"
 #include "ilc/canopen/master.hpp"
 #include "ilc/canopen/return_move.hpp"
 #include "ilc/core/visual_servo.hpp"
@@ -39,9 +41,6 @@
 #include "ilc/loop/trial_loop.hpp"
 #include "ilc/loop/trial_sequencer.hpp"
 #include "ilc/loop/trial_step_update.hpp"
-#include "ilc/canopen/slave_cell_loop.hpp"
-#include "ilc/canopen/co_simulation.hpp"
-#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/polynomial_servo_plant.hpp"
 #include "line_sink.hpp"
 #include "paper_model.hpp"
@@ -112,6 +111,16 @@ class RecordingUpdate {
   int sample_ = 0;
 };
 
+// The co-simulated cell's hooks in a profile's rig: the cell loop alone (canopen::CellLoopOnly),
+// but a type of each profile's own, so each profile instantiates its own CoSimulatedCell, as
+// when each rig wired its own cell. All three profiles are compiled into every image (and
+// twin): with one instantiation shared by the three, the cell's, the co-simulation's and
+// CellHardware's functions had three callers each and GCC inlined them differently, which cost
+// several kB of text in every image (4.7 kB in the M7's) and grew the M7's run_experiment frame
+// from 2 552 to 4 448 B. The lines printed are the same either way.
+template <typename Profile>
+struct RigHooks : canopen::CellLoopOnly {};
+
 // Everything the loop runs on, wired once and placed statically by the caller (no heap):
 // the in-image bus and cell, the master, the executors.
 template <typename Profile>
@@ -121,16 +130,10 @@ class ExperimentRig {
   static constexpr std::uint32_t kBins = 32;      // 1 ms histogram bins of the loop statistics
   using Controller = ExperimentController<Profile>;
   using Medium = hal::StaticMedium<kQueueDepth, 2>;
-  using MediumClock = canopen::MediumClock<Medium>;
-  using Cell = canopen::SlaveCellLoop<sim::PolynomialServoPlant, MediumClock, kBins>;
-  struct Peer {
-    Cell* cell;
-    std::uint64_t service() noexcept { return cell->service(); }
-    [[nodiscard]] loop::Nanos next_timer() const noexcept { return cell->next_timer(); }
-  };
-  using CoSim = canopen::CoSimulation<Medium, Peer>;
-  using Hardware = canopen::CellHardware<typename CoSim::Clock>;
-  using Trigger = loop::ClockTrigger<typename CoSim::Clock>;
+  // The hooks: the cell loop alone, as a type of this profile's own (see RigHooks).
+  using Cell = canopen::CoSimulatedCell<Medium, sim::PolynomialServoPlant, kBins, RigHooks<Profile>>;
+  using Hardware = typename Cell::Hardware;
+  using Trigger = typename Cell::Trigger;
   using Update = RecordingUpdate<Controller>;
   using Mover = canopen::ReturnMove<canopen::CellImage>;
   using Sequencer = loop::TrialSequencer<Hardware, Update, Mover, Trigger, kBins>;
@@ -141,17 +144,8 @@ class ExperimentRig {
   Medium medium{{"master", "cell"}};
   hal::CanBus& master_bus = medium.endpoint(0);
   hal::CanBus& cell_bus = medium.endpoint(1);
-  MediumClock medium_clock{&medium};
   sim::PolynomialServoPlant plant;
-  Cell cell;
-  Peer peer{&cell};
-  CoSim cosim{medium, peer};
-  typename CoSim::Bus bus{cosim, master_bus};
-  typename CoSim::Clock clock{cosim};
-  canopen::Master master;
-  canopen::CellImage image{};
-  Hardware hardware;
-  Trigger trigger{clock};
+  Cell cell;  // the cell's loop, the co-simulation and the master's side, on the medium's clock
   Update update;
   Mover mover;
   Sequencer sequencer;

@@ -3,7 +3,8 @@
 // cycle executor's hardware) and the simulated cell (SlaveCell around a
 // sim::World, driven by SYNC through its own SlaveCellLoop) on two endpoints of a
 // hal::LoopbackMedium with a manual clock, run as a co-simulation
-// (co_simulation.hpp): the cell answers each SYNC at the instant it was sent,
+// (canopen::CoSimulatedCell, the template the firmware rig is wired with too;
+// co_simulation.hpp): the cell answers each SYNC at the instant it was sent,
 // and time moves to the next instant either side has work whenever the master
 // waits. A run is therefore exactly reproducible, and with a 20 ms period its
 // log shows the real cycle's spacing. This is what ilc-demo runs; over
@@ -22,17 +23,15 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <type_traits>
 
 #include "ilc/canopen/cell_hardware.hpp"
+#include "ilc/canopen/co_simulated_cell.hpp"
 #include "ilc/canopen/master.hpp"
 #include "ilc/hal/candump_format.hpp"
 #include "ilc/hal/loopback_bus.hpp"
-#include "ilc/loop/clock_trigger.hpp"
 #include "ilc/loop/cycle_executor.hpp"
-#include "ilc/canopen/slave_cell_loop.hpp"
-#include "ilc/canopen/co_simulation.hpp"
 #include "ilc/sim/disturbance.hpp"
-#include "ilc/canopen/medium_clock.hpp"
 #include "ilc/sim/world.hpp"
 #include "ilc/sim/world_plant.hpp"
 
@@ -56,16 +55,18 @@ class InProcessCell {
   using MediumClock = canopen::MediumClock<hal::LoopbackMedium>;
   using Slaves = canopen::SlaveCellLoop<WorldPlant, MediumClock>;
 
-  // The co-simulation's peer: the cell loop, and the log tap after it.
-  struct Peer {
+  // The co-simulation's peer around the cell loop: the loop unless the cell
+  // was killed, then the disturbance, then the log tap.
+  struct Hooks {
     InProcessCell* owner;
-    std::uint64_t service() noexcept;
-    [[nodiscard]] Nanos next_timer() const noexcept;
+    std::uint64_t service(Slaves& s) noexcept;
+    [[nodiscard]] Nanos next_timer(const Slaves& s) const noexcept;
   };
-  using CoSim = canopen::CoSimulation<hal::LoopbackMedium, Peer>;
-  using Clock = CoSim::Clock;
-  using Hardware = canopen::CellHardware<Clock>;
-  using Trigger = loop::ClockTrigger<Clock>;
+  using Cell = canopen::CoSimulatedCell<hal::LoopbackMedium, WorldPlant, 1000, Hooks>;
+  static_assert(std::is_same_v<Cell::Slaves, Slaves>);
+  using Clock = Cell::Clock;
+  using Hardware = Cell::Hardware;
+  using Trigger = Cell::Trigger;
 
   // Throws sim::ConfigError for an invalid world configuration.
   explicit InProcessCell(const WorldConfig& world_config, InProcessCellOptions options = {});
@@ -74,17 +75,17 @@ class InProcessCell {
   InProcessCell& operator=(const InProcessCell&) = delete;
 
   // The master's side.
-  Hardware& hardware() { return hardware_; }
-  Trigger& trigger() { return trigger_; }
-  Clock& clock() { return clock_; }
-  canopen::Master& master() { return master_; }
-  canopen::CellImage& image() { return image_; }
+  Hardware& hardware() { return cell_.hardware(); }
+  Trigger& trigger() { return cell_.trigger(); }
+  Clock& clock() { return cell_.clock(); }
+  canopen::Master& master() { return cell_.master(); }
+  canopen::CellImage& image() { return cell_.image(); }
   [[nodiscard]] loop::ExecutorConfig executor_config() const;
-  bool bring_up() { return hardware_.bring_up(); }
-  void shut_down() { hardware_.shut_down(); }
+  bool bring_up() { return cell_.hardware().bring_up(); }
+  void shut_down() { cell_.hardware().shut_down(); }
 
   // The cell's side.
-  [[nodiscard]] const Slaves::Cell& slaves() const { return slaves_.cell(); }
+  [[nodiscard]] const Slaves::Cell& slaves() const { return cell_.slaves().cell(); }
   // The cell's process dies: from now on its nodes handle no frame, run no
   // timer and send nothing (the frames queued for them stay unread).
   void kill_cell() { cell_killed_ = true; }
@@ -94,7 +95,7 @@ class InProcessCell {
   void fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register);
   // Runs `d` with the cell (nullptr: none). The caller keeps it alive.
   void set_disturbance(Disturbance* d) { disturbance_ = d; }
-  [[nodiscard]] const Slaves& cell_loop() const { return slaves_; }
+  [[nodiscard]] const Slaves& cell_loop() const { return cell_.slaves(); }
   [[nodiscard]] const World& world() const { return world_; }
   hal::LoopbackMedium& medium() { return *medium_; }
   [[nodiscard]] const std::shared_ptr<hal::LoopbackMedium>& shared_medium() const { return medium_; }
@@ -114,22 +115,13 @@ class InProcessCell {
  private:
   InProcessCellOptions options_;
   std::shared_ptr<hal::LoopbackMedium> medium_;
-  MediumClock medium_clock_;
   hal::LoopbackBus master_bus_;
   hal::LoopbackBus cell_bus_;
   std::optional<hal::LoopbackBus> tap_;
   std::optional<hal::CandumpWriter> writer_;
   World world_;
   WorldPlant plant_;
-  Slaves slaves_;
-  Peer peer_;
-  CoSim cosim_;
-  CoSim::Bus bus_;
-  Clock clock_;
-  canopen::Master master_;
-  canopen::CellImage image_{};
-  Hardware hardware_;
-  Trigger trigger_;
+  Cell cell_;  // the cell's loop, the co-simulation and the master's side, on medium_'s clock
   bool cell_killed_ = false;
   Disturbance* disturbance_ = nullptr;
 };

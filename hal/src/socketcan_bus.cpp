@@ -415,4 +415,11 @@ Status SocketCanBus::decode_received(const void* raw, long bytes, const void* he
   return Status::kOk;
 }
 
+std::string describe_open_failure(const std::string& interface, Status s) {
+  const std::string hint = s == Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
+                           : s == Status::kNoSuchInterface ? " (create it: tools/vcan-up " + interface + ")"
+                                                           : "";
+  return "cannot open " + interface + ": " + std::string(to_string(s)) + hint;
+}
+
 }  // namespace ilc::hal

@@ -114,12 +114,8 @@ int main(int argc, char** argv) {
     const hal::FilterList& filters = cell_filters.value();
     bo.filters.assign(filters.view().begin(), filters.view().end());
     hal::SocketCanBus socket_bus(bo);
-    if (const hal::Status s = socket_bus.open(); s != hal::Status::kOk) {
-      const std::string hint = s == hal::Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
-                               : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
-                                                                    : "";
-      return kProgram.fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
-    }
+    if (const hal::Status s = socket_bus.open(); s != hal::Status::kOk)
+      return kProgram.fail(hal::describe_open_failure(iface, s), 3);
     if (so.camera_fd && !socket_bus.fd_enabled())
       return kProgram.fail("--camera-fd needs a CAN FD interface (MTU 72); " + iface + " is classic", 2);
     std::optional<hal::CandumpWriter> log_writer;  // whole records only (hal/candump_format.hpp)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ilc/timing/json_text.hpp"
 #include "ilc/experiment/command_line.hpp"
 #include "ilc/loop/latency_histogram.hpp"
 
@@ -143,22 +144,7 @@ std::string csv_field(const std::string& s) {
   return o + "\"";
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
+using ilc::timing::json_escape;
 
 }  // namespace
 

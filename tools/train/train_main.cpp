@@ -311,12 +311,8 @@ int main(int argc, char** argv) {
       so.interface = iface;
       so.filters.assign(filters.view().begin(), filters.view().end());
       socket_bus.emplace(so);
-      if (const hal::Status s = socket_bus->open(); s != hal::Status::kOk) {
-        std::string hint = s == hal::Status::kNotSupported     ? " (this kernel has no SocketCAN: use tools/with-vcan)"
-                           : s == hal::Status::kNoSuchInterface ? " (create it: tools/vcan-up " + iface + ")"
-                                                                : "";
-        return kProgram.fail("cannot open " + iface + ": " + std::string(hal::to_string(s)) + hint, 3);
-      }
+      if (const hal::Status s = socket_bus->open(); s != hal::Status::kOk)
+        return kProgram.fail(hal::describe_open_failure(iface, s), 3);
       raw = &*socket_bus;
     }
     std::optional<hal::CandumpWriter> log_writer;  // whole records only

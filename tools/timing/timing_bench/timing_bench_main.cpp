@@ -37,6 +37,7 @@
 #include <string>
 #include <thread>
 
+#include "ilc/timing/json_text.hpp"
 #include "ilc/core/visual_servo.hpp"
 #include "ilc/loop/loop.hpp"
 #include "ilc/timing/log_drain.hpp"
@@ -165,15 +166,7 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\', r += c;
-    else if (c == '\n') r += "\\n";
-    else r += c;
-  }
-  return r;
-}
+using ilc::timing::json_escape;
 
 template <typename H>
 void write_stats_json(std::FILE* f, const char* name, const H& h, bool comma) {

@@ -89,4 +89,10 @@ class SocketCanBus final : public CanBus {
   ControllerState state_ = ControllerState::ErrorActive;
 };
 
+// Why `interface` could not be opened, for a program's one-line error:
+// "cannot open IFACE: reason", with what to do when the kernel has no
+// SocketCAN (tools/with-vcan runs the command in the vcan VM) or the interface
+// does not exist (tools/vcan-up creates a vcan one).
+std::string describe_open_failure(const std::string& interface, Status s);
+
 }  // namespace ilc::hal

@@ -1,6 +1,5 @@
 #include "ilc/experiment/experiment_options.hpp"
 
-#include "ilc/experiment/experiment_session.hpp"
 
 #include <cerrno>
 #include <cstdlib>

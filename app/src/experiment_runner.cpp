@@ -25,13 +25,6 @@ void check(ilc::Status s, const char* what) {
   if (s != ilc::Status::kOk) throw std::runtime_error(std::string(what) + ": " + ilc::to_string(s));
 }
 
-template <typename Kernel>
-typename Kernel::Params kernel_params(double gain) {
-  typename Kernel::Params p{};
-  p.gain = gain;
-  return p;
-}
-
 }  // namespace
 
 ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth)
@@ -81,10 +74,8 @@ C& fresh(C& storage) {
   return *std::construct_at(&storage);
 }
 
-template <typename Kernel>
-void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfig& config_,
-                   const Trajectory& trajectory) {
-  using C = ExperimentRunner::Ilc<Kernel>;
+void configure_ilc(ExperimentRunner::Ilc& storage, const ExperimentConfig& config_, const Trajectory& trajectory) {
+  using C = ExperimentRunner::Ilc;
   C* c = &fresh(storage);
   const int K = static_cast<int>(trajectory.samples());
   const IlcSettings& s = config_.ilc;
@@ -93,15 +84,13 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
   p.eps_m = s.eps_m;
   p.eps_d = s.eps_d;
   p.k2 = s.k2;
-  p.gains.velocity = kernel_params<Kernel>(s.f);
-  p.gains.f_weights = kernel_params<Kernel>(0.0);  // f = 0 in visual servoing (21)
-  p.gains.g_weights = kernel_params<Kernel>(s.f_j);
+  p.set_constant_gains(s.f, 0.0, s.f_j);  // F, F_f = 0 (f = 0 in visual servoing (21)), F_J
   p.one_step_ahead = s.one_step_ahead;
   p.generalisation = s.generalisation;
   p.generalisation_window = s.generalisation_window;
   p.solver_damping = s.solver_damping;
   p.innovation_pole = s.innovation_pole;
-  p.sample_period = trajectory.time(1) - trajectory.time(0);
+  p.sample_period = trajectory.tau();
   p.learning_lead = s.learning_lead;
   p.learning_signal = s.learning_signal;
   p.gain_decay = s.gain_decay;
@@ -117,10 +106,7 @@ void configure_ilc(ExperimentRunner::Ilc<Kernel>& storage, const ExperimentConfi
     // Bounds (23) on the Jacobian rows (constant term of the Taylor basis);
     // J' and xdot_d_hat unbounded, as in the paper.
     typename C::Row lo = C::Row::constant(-inf), hi = C::Row::constant(inf), w;
-    if (s.velocity_prior == VelocityPrior::kDesired) {  // the desired trajectory's own velocity, inside (18)
-      const auto v = c->desired_velocity(k);
-      for (int h = 0; h < kN; ++h) w.xdot_d_hat(h) = std::min(std::max(v(h), lo.xdot_d_hat(h)), hi.xdot_d_hat(h));
-    }
+    if (s.velocity_prior == VelocityPrior::kDesired) w.xdot_d_hat = c->desired_velocity(k);  // the trajectory's own velocity
     // Bounds (23): a bounds file, a probe's, or the simulator's truth (trajectory.hpp).
     set_input_matrix(lo, [&](int l, int m) { return trajectory.lower(uk)(l, m); });
     set_input_matrix(hi, [&](int l, int m) { return trajectory.upper(uk)(l, m); });
@@ -139,7 +125,7 @@ void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings
   Broyden::Params p;
   p.s = settings.s;
   p.gain = settings.k;
-  p.tau = trajectory.time(1) - trajectory.time(0);
+  p.tau = trajectory.tau();
   p.eps_m = config_.ilc.eps_m;
   p.length = K;
   p.solver_damping = settings.solver_damping;
@@ -154,8 +140,8 @@ void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings
 
 }  // namespace
 
-ExperimentRunner::Ilc<ConstantKernel<double>>& ilc_constant_storage() {
-  static ExperimentRunner::Ilc<ConstantKernel<double>> c;  // 3.1 MB: static, as on a controller board
+ExperimentRunner::Ilc& ilc_storage() {
+  static ExperimentRunner::Ilc c;  // 3.1 MB: static, as on a controller board
   return c;
 }
 ExperimentRunner::Broyden& broyden_storage() {
@@ -176,8 +162,7 @@ namespace {
 
 // Configure the ILC-NN controller afresh, then resume it from the state file
 // if there is one; returns the trials the file held.
-template <typename Kernel>
-int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config, const Trajectory& trajectory,
+int prepare_ilc(ExperimentRunner::Ilc& c, const ExperimentConfig& config, const Trajectory& trajectory,
                 const std::string& state_file) {
   configure_ilc(c, config, trajectory);
   if (state_file.empty() || !load_learned_state_file(state_file, c)) return -1;
@@ -188,8 +173,8 @@ int prepare_ilc(ExperimentRunner::Ilc<Kernel>& c, const ExperimentConfig& config
 
 void ExperimentRunner::prepare(const std::string& method) {
   if (method == "ilc") {
-    const int resumed = prepare_ilc(ilc_constant_storage(), config_, trajectory_, state_file_);
-    state_table_hash_ = ilc_constant_storage().table_hash();
+    const int resumed = prepare_ilc(ilc_storage(), config_, trajectory_, state_file_);
+    state_table_hash_ = ilc_storage().table_hash();
     ilc_resumed_trials_ = resumed < 0 ? 0 : resumed;
     state_trial_ = resumed;
     ilc_prepared_ = true;
@@ -250,8 +235,8 @@ std::string ExperimentRunner::abort_reason(const loop::TrialOutcome& o, int samp
 
 void ExperimentRunner::save_state_after_trial(int trial) {
   try {
-    save_learned_state_file(state_file_, ilc_constant_storage());
-    state_table_hash_ = ilc_constant_storage().table_hash();
+    save_learned_state_file(state_file_, ilc_storage());
+    state_table_hash_ = ilc_storage().table_hash();
     state_trial_ = trial;
   } catch (const StateFileError& e) {
     state_error_ = std::string(e.what()) + " after ILC-NN trial " + std::to_string(trial) +

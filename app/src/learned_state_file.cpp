@@ -125,8 +125,8 @@ void save_learned_state_file(const std::string& path, const Controller& c) {
     throw StateFileError("--state " + path + ": cannot save the learned state: " + hal::storage::describe(e));
 }
 
-template bool load_learned_state_file(const std::string&, ExperimentRunner::Ilc<ConstantKernel<double>>&);
-template void save_learned_state_file(const std::string&, const ExperimentRunner::Ilc<ConstantKernel<double>>&);
+template bool load_learned_state_file(const std::string&, ExperimentRunner::Ilc&);
+template void save_learned_state_file(const std::string&, const ExperimentRunner::Ilc&);
 
 const char* state_option_help() {
   return "  --state FILE      the ILC-NN controller's learned state (docs/persistence.md): if FILE\n"

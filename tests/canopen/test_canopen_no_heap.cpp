@@ -31,7 +31,7 @@ using namespace ilc::loop;
 
 namespace {
 
-using Controller = ie::ExperimentRunner::Ilc<ilc::ConstantKernel<double>>;
+using Controller = ie::ExperimentRunner::Ilc;
 using Cell = ilc::sim::InProcessCell;
 using Update = TrialStepUpdate<Controller, co::CellImage>;
 using Mover = co::ReturnMove<co::CellImage>;
@@ -53,7 +53,7 @@ Counted run_counted(bool world_node, int trials) {
   ilc::sim::World reference(wc);
   ie::SimulatedRunner runner(cfg, reference.demonstration(), reference.model());
   runner.prepare("ilc");  // configures the statically placed controller
-  Controller& controller = ie::ilc_constant_storage();
+  Controller& controller = ie::ilc_storage();
   ilc::sim::InProcessCellOptions o;
   o.world_node = world_node;
   Cell cell(wc, o);

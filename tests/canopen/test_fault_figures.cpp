@@ -66,7 +66,7 @@ constexpr Nanos kPeriod = dict::kControlPeriod;
 // the heartbeat consumer's 150 ms: the slowest way a fault is detected).
 constexpr Nanos kStopBound = hal::milliseconds(350);
 
-using Controller = ie::ExperimentRunner::Ilc<ilc::ConstantKernel<double>>;
+using Controller = ie::ExperimentRunner::Ilc;
 
 ie::ExperimentConfig improved(int trials) {
   ie::ExperimentConfig cfg;
@@ -364,7 +364,7 @@ Outcome run_fault(const Fault& fault) {
   Outcome out;
   std::vector<unsigned char> last_save;
   int last_saved_trial = 0;
-  Controller& c = ie::ilc_constant_storage();
+  Controller& c = ie::ilc_storage();
   const ie::MethodRun run = runner.run("ilc", hw, cell.trigger(), setup, [&](const ie::TrialResult& r) {
     out.state_hashes.push_back(c.state_hash());
     if (!r.aborted) {  // the product's rule: a completed trial replaces the file
@@ -747,7 +747,7 @@ TEST(FaultFigures, ControllerKilledMidSave) {
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     st::FileError e;
     const std::vector<unsigned char> disk = ilc::test::read_learned_state(path, e);
-    const bool intact = e.status == st::StoreStatus::kOk && ilc::test::learned_state_intact(ie::ilc_constant_storage(), disk);
+    const bool intact = e.status == st::StoreStatus::kOk && ilc::test::learned_state_intact(ie::ilc_storage(), disk);
     const bool changed = intact && disk != (on_disk_is_older ? older : newer);
     if (intact && (disk == older || disk == newer)) {
       changed ? ++new_loads : ++old_loads;

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Ilc = ie::ExperimentRunner::Ilc<ilc::ConstantKernel<double>>;
+using Ilc = ie::ExperimentRunner::Ilc;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("ilc_state_" + name + "_" + std::to_string(::getpid()));
@@ -61,8 +61,8 @@ TEST(LearnedStateFile, SigkillDuringSavesNeverLeavesAnUnloadableState) {
   const fs::path dir = fresh_dir("kill");
   const std::string path = (dir / "ilc.state").string();
   Experiment e;
-  e.runner.prepare("ilc");  // configures ilc_constant_storage() for the paper's experiment
-  Ilc& c = ie::ilc_constant_storage();
+  e.runner.prepare("ilc");  // configures ilc_storage() for the paper's experiment
+  Ilc& c = ie::ilc_storage();
   mark(c, 0);
   ie::save_learned_state_file(path, c);  // the file exists from the start: state 0
   std::mt19937 rng(12345);
@@ -125,11 +125,11 @@ TEST(LearnedStateFile, RefusalsNameTheFieldAndLeaveTheControllerAsItWas) {
     ilc::sim::World world{ie::world_config_for(k2)};
     ie::SimulatedRunner r{k2, world.demonstration(), world.model()};
     r.prepare("ilc");
-    ie::save_learned_state_file(path, ie::ilc_constant_storage());
+    ie::save_learned_state_file(path, ie::ilc_storage());
   }
   Experiment e;
   e.runner.prepare("ilc");
-  Ilc& c = ie::ilc_constant_storage();
+  Ilc& c = ie::ilc_storage();
   const std::uint64_t before = c.state_hash();
   try {
     (void)ie::load_learned_state_file(path, c);

@@ -253,12 +253,6 @@ int main(int argc, char** argv) {
     std::optional<ie::Trajectory> trained;
     std::optional<ie::SimulatedGroundTruth> truth;
     std::unique_ptr<ie::ExperimentRunner> runner;
-    // What the probe follows, and the training: from the simulator's
-    // recording in simulation, from the teach on a real cell (docs/teach.md).
-    auto path_to_train = [&](bool need_bounds) {
-      if (!reference) return ie::trajectory_from_teach(cfg, need_bounds);
-      return ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, reference->demonstration()));
-    };
     if (!state_path.empty() && !record_path.empty())
       return kProgram.fail("--state and --record-demo exclude each other: a recording trains nothing");
     if (!state_path.empty() && std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
@@ -267,9 +261,9 @@ int main(int argc, char** argv) {
       if (reference) {
         trained_demonstration.emplace(ie::training_demonstration(cfg, reference->demonstration()));
         trained.emplace(ie::simulated_trajectory(cfg, *trained_demonstration));
-        truth.emplace(cfg, *trained_demonstration, reference->model());
+        truth.emplace(*trained_demonstration, reference->model());
       } else {
-        trained.emplace(path_to_train(true));
+        trained.emplace(ie::trajectory_from_teach(cfg));  // a real cell: the teach alone (docs/teach.md)
       }
       runner = std::make_unique<ie::ExperimentRunner>(cfg, *trained, truth ? &*truth : nullptr);
       runner->set_stop_flag(&ie::stop_flag());
@@ -377,7 +371,10 @@ int main(int argc, char** argv) {
     // --probe: the robot measures the Jacobian over this bus, then the run trains from it.
     std::string probe_text;
     if (!probe_path.empty()) {
-      const ie::Trajectory to_probe = path_to_train(false);
+      // The path the probe follows: the simulator's recording, or the teach (its bounds are what the probe measures).
+      const ie::Trajectory to_probe =
+          reference ? ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, reference->demonstration()))
+                    : ie::trajectory_from_teach(cfg, false);
       ie::ProbeRun probe;
       probe = with_trigger(period, clock, [&](auto& trigger) { return ie::run_probe(cfg, to_probe, hardware, trigger, setup); });
       if (!probe.ok) {

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "ilc/core/jacobian_prior.hpp"
 #include "ilc/experiment/demonstration_file.hpp"
 #include "ilc/experiment/training_inputs.hpp"
 #include "ilc/sim/pinhole_camera.hpp"
@@ -81,23 +80,19 @@ sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim
 }
 
 Trajectory simulated_trajectory(const ExperimentConfig& cfg, const sim::Demonstration& trained) {
+  // Without given bounds the recording's own are the paper's, J -+ fraction |J|
+  // (sim/jacobian_bounds.hpp), recorded with world_config_for(cfg)'s fraction.
+  if (!trained.has_given_bounds() && trained.jacobian_bound_fraction() != cfg.bound_fraction)
+    throw std::invalid_argument("simulated_trajectory: the demonstration was recorded with bounds.fraction = " +
+                                std::to_string(trained.jacobian_bound_fraction()) + ", the configuration has " +
+                                std::to_string(cfg.bound_fraction));
   const std::size_t n = trained.samples();
   std::vector<Features> x(n);
   std::vector<ImageJacobian> lower(n), upper(n), estimate;
   for (std::size_t k = 0; k < n; ++k) {
     x[k] = trained.x_d(k);
-    if (trained.has_given_bounds()) {  // a bounds file or a probe (docs/teach.md)
-      lower[k] = trained.jacobian_min(k);
-      upper[k] = trained.jacobian_max(k);
-    } else {  // the simulator's truth, as the paper
-      const sim::ImageJacobian& j = trained.jacobian(k);
-      for (int l = 0; l < kFeatures; ++l)
-        for (int m = 0; m < kJoints; ++m) {
-          const auto prior = paper_element_prior(j(l, m), cfg.bound_fraction);
-          lower[k](l, m) = prior.lower;
-          upper[k](l, m) = prior.upper;
-        }
-    }
+    lower[k] = trained.jacobian_min(k);  // a bounds file's or a probe's, or the simulator's truth -+ the fraction
+    upper[k] = trained.jacobian_max(k);
   }
   if (trained.has_jacobian_prior()) {
     estimate.resize(n);
@@ -116,12 +111,8 @@ JacobianBoundsTable simulator_bounds_table(const sim::Demonstration& demonstrati
   return t;
 }
 
-SimulatedGroundTruth::SimulatedGroundTruth(const ExperimentConfig& cfg, const sim::Demonstration& demonstration,
-                                           const sim::ImageFeatureModel& model)
-    : seen_lag_(cfg.demonstration_through_camera ? cfg.latency_frames : 0), demo_(demonstration), model_(model) {}
-
 Eigen::Vector3d SimulatedGroundTruth::cartesian_error(int k, const std::vector<Joints>& joints) const {
-  const auto us = static_cast<std::size_t>(std::max(0, k - seen_lag_));
+  const auto us = static_cast<std::size_t>(std::max(0, k - demo_.recording_latency_frames()));
   return model_.corners_in_world(joints[us]).col(0) - demo_.point1(us);
 }
 

@@ -118,8 +118,7 @@ class ExperimentRunner {
   static constexpr int kN = 8;
   static constexpr int kM = 6;
   static constexpr int kMaxSamples = 251;
-  template <typename Kernel>
-  using Ilc = IlcController<double, kN, kM, kMaxSamples, TaylorBasis<double, kN>, Kernel>;
+  using Ilc = IlcController<double, kN, kM, kMaxSamples, TaylorBasis<double, kN>, ConstantKernel<double>>;
   using Broyden = BroydenController<double, kN, kM, kMaxSamples>;
   using Image = canopen::CellImage;
   using Record = loop::CycleRecord<canopen::CellSample>;
@@ -203,7 +202,7 @@ class ExperimentRunner {
 std::vector<int> trials_to_trace(const MethodRun& run);
 
 // The statically placed controllers (experiment_runner.cpp).
-ExperimentRunner::Ilc<ConstantKernel<double>>& ilc_constant_storage();
+ExperimentRunner::Ilc& ilc_storage();
 ExperimentRunner::Broyden& broyden_storage();
 ExperimentRunner::Broyden& broyden_paper_storage();  // "broyden-paper": the paper's s and K
 
@@ -217,7 +216,7 @@ MethodRun ExperimentRunner::run(const std::string& method, Hardware& hardware, T
   if (method == "broyden") return run_with(broyden_storage(), "broyden", hardware, trigger, setup, progress);
   if (method == "broyden-paper")
     return run_with(broyden_paper_storage(), "broyden-paper", hardware, trigger, setup, progress);
-  return run_with(ilc_constant_storage(), "ilc", hardware, trigger, setup, progress);
+  return run_with(ilc_storage(), "ilc", hardware, trigger, setup, progress);
 }
 
 template <typename Controller, typename Hardware, typename Trigger>

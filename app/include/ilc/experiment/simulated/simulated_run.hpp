@@ -49,8 +49,9 @@ sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim
 
 // `trained` as the application's trajectory: its desired features and start,
 // and its bounds (23) - the given ones (a bounds file or a probe, with the
-// estimate) or the simulator's truth, J(k) -+ bounds.fraction |J(k)|
-// element by element (paper_element_prior).
+// estimate) or the recording's own from the simulator's truth, J(k) -+
+// bounds.fraction |J(k)|. Throws std::invalid_argument when the recording's
+// fraction is not cfg's (it was not recorded with world_config_for(cfg)).
 Trajectory simulated_trajectory(const ExperimentConfig& cfg, const sim::Demonstration& trained);
 
 // The bounds (23) of `demonstration` (jacobian_min/max) as a table (version 1:
@@ -63,15 +64,16 @@ JacobianBoundsTable simulator_bounds_table(const sim::Demonstration& demonstrati
 // the camera's frame of sample k shows the robot's pose at k - L, so those two
 // poses are compared: the teacher's last L poses were never recorded, and the
 // robot's last L poses are never seen. Without latency, or with an exact
-// recording (none), the poses at k. Keeps references to both arguments.
+// recording (none), the poses at k. L is the recording's own
+// (Demonstration::recording_latency_frames), as for SimulatedProbeTruth.
+// Keeps references to both arguments.
 class SimulatedGroundTruth final : public GroundTruth {
  public:
-  SimulatedGroundTruth(const ExperimentConfig& cfg, const sim::Demonstration& demonstration,
-                       const sim::ImageFeatureModel& model);
+  SimulatedGroundTruth(const sim::Demonstration& demonstration, const sim::ImageFeatureModel& model)
+      : demo_(demonstration), model_(model) {}
   [[nodiscard]] Eigen::Vector3d cartesian_error(int k, const std::vector<Joints>& joints) const override;
 
  private:
-  int seen_lag_ = 0;
   const sim::Demonstration& demo_;
   const sim::ImageFeatureModel& model_;
 };
@@ -96,7 +98,7 @@ namespace detail {
 // The trajectory and the truth of a SimulatedRunner, made before its runner.
 struct SimulatedInputs {
   SimulatedInputs(const ExperimentConfig& cfg, const sim::Demonstration& trained, const sim::ImageFeatureModel& model)
-      : simulated_trajectory_(simulated_trajectory(cfg, trained)), simulated_truth_(cfg, trained, model) {}
+      : simulated_trajectory_(simulated_trajectory(cfg, trained)), simulated_truth_(trained, model) {}
   Trajectory simulated_trajectory_;
   SimulatedGroundTruth simulated_truth_;
 };

@@ -9,7 +9,7 @@ endfunction()
 ilc_core_test(test_core_laws test_deadzone.cpp test_kernels.cpp test_projection.cpp test_learning_laws.cpp
               test_least_norm_solver.cpp test_row_kernels.cpp)
 ilc_core_test(test_core_controller test_controller_api.cpp test_segmented_training.cpp test_sizes.cpp
-              test_model_data.cpp test_jacobian_prior.cpp)
+              test_model_data.cpp test_jacobian_prior.cpp test_two_camera.cpp)
 ilc_core_test(test_core_convergence test_convergence.cpp)
 ilc_core_test(test_core_broyden test_broyden.cpp)
 ilc_core_test(test_core_determinism test_determinism.cpp)

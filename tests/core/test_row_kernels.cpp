@@ -196,6 +196,9 @@ void check_learn_row(int rounds) {
 TEST(RowKernels, LearnRowEqualsTheElementwiseLaws) {
   check_learn_row<ilc::ConstantKernel<float>, 8, 6, 9, ilc::JacobianTermBounded<8, 6, 9>>(400);
   check_learn_row<ilc::ConstantKernel<double>, 8, 6, 9, ilc::JacobianTermBounded<8, 6, 9>>(400);
+  // The two-camera configuration (vs::two_camera): 96 bounded weights of 1920.
+  check_learn_row<ilc::ConstantKernel<float>, 16, 6, 17, ilc::JacobianTermBounded<16, 6, 17>>(100);
+  check_learn_row<ilc::ConstantKernel<double>, 16, 6, 17, ilc::JacobianTermBounded<16, 6, 17>>(100);
   check_learn_row<ilc::ConstantKernel<double>, 8, 6, 9, ilc::AllElementsBounded<8, 6, 9>>(200);
   check_learn_row<ilc::FirstOrderKernel<double>, 2, 2, 3, ilc::AllElementsBounded<2, 2, 3>>(400);
   check_learn_row<ilc::FirstOrderKernel<float>, 3, 5, 4, ilc::JacobianTermBounded<3, 5, 4>>(400);

@@ -3,8 +3,13 @@
 //              + (K + 1) * sizeof(Slot), rounded up to alignof(S)   (local_network_table.hpp)
 //   bounds     K * 2 * Pattern::kCount * sizeof(S)                  (parameter_bounds.hpp)
 //   trajectory K * n * sizeof(S) + K flag bytes, rounded up to alignof(S)
-// and the model / data split adds only a small fixed part to them.
+// and the model / data split adds only a small fixed part to them; the same
+// formulas for the one-camera (n = 8) and the two-camera (n = 16) types of
+// visual_servo.hpp, and for the Broyden baseline
+//   Broyden    (2 K + 1) * n * m * sizeof(S) (bounds and estimate) + trajectory
+//              + (n + m) * sizeof(S) + parameters and a few words.
 #include <cstdio>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -66,15 +71,55 @@ TEST(Sizes, FormulasHold) {
   check_formula<float, 2, 2, 17, ilc::FirstOrderKernel<float>, AllElementsBounded<2, 2, 3>>();
   check_formula<double, 3, 5, 40, ilc::ConstantKernel<double>, AllElementsBounded<3, 5, 4>>();
   check_formula<float, 8, 6, 300, ilc::ConstantKernel<float>, JacobianTermBounded<8, 6, 9>>();  // 2-byte slots
+  // The two-camera configuration (vs::two_camera: n = 16, L = 17, 96 bounded weights per row).
+  check_formula<double, 16, 6, 251, ilc::ConstantKernel<double>, JacobianTermBounded<16, 6, 17>>();
+  check_formula<float, 16, 6, 251, ilc::ConstantKernel<float>, JacobianTermBounded<16, 6, 17>>();
 }
 
-TEST(Sizes, JacobianPatternListsTheConstantTermOfEveryInputMatrixRow) {
-  using P = ilc::JacobianTermBounded<8, 6, 9>;
-  using Layout = ilc::LocalNetworkLayout<8, 6, 9>;
+namespace {
+
+// The Broyden baseline: the estimate and the K bound pairs of n x m, the
+// desired trajectory, x(k-1) and q(k-1), then the parameters, the last
+// summary and four words (broyden_controller.hpp's members).
+template <typename S, int N, int M, int K>
+void check_broyden_formula() {
+  using B = ilc::BroydenController<S, N, M, K>;
+  const std::size_t tables = (2 * K + 1) * std::size_t{N} * M * sizeof(S) +
+                             round_up(K * N * sizeof(S) + K, alignof(S)) + (N + M) * sizeof(S);
+  EXPECT_EQ(sizeof(ilc::DesiredTrajectory<S, N, K>), round_up(K * N * sizeof(S) + K, alignof(S)));
+  EXPECT_GE(sizeof(B), tables + sizeof(typename B::Params));
+  EXPECT_LE(sizeof(B), tables + sizeof(typename B::Params) + sizeof(typename B::Summary) + 32);
+}
+
+}  // namespace
+
+TEST(Sizes, BroydenFormulaHolds) {
+  check_broyden_formula<double, 8, 6, 251>();
+  check_broyden_formula<float, 8, 6, 251>();
+  check_broyden_formula<double, 16, 6, 251>();
+  check_broyden_formula<float, 16, 6, 251>();
+  check_broyden_formula<double, 3, 2, 20>();
+}
+
+namespace {
+
+template <int N, int M>
+void check_jacobian_pattern() {
+  constexpr int L = N + 1;
+  using P = ilc::JacobianTermBounded<N, M, L>;
+  using Layout = ilc::LocalNetworkLayout<N, M, L>;
   static_assert(ilc::valid_bound_pattern<P, Layout::kWeights>());
-  EXPECT_EQ(P::kCount, 48);
-  for (int l = 0; l < 8; ++l)
-    for (int c = 0; c < 6; ++c) EXPECT_EQ(P::element(l * 6 + c), Layout::wl_offset(l) + c * 9);  // W_l(0, c)
+  EXPECT_EQ(P::kCount, N * M);
+  for (int l = 0; l < N; ++l)
+    for (int c = 0; c < M; ++c) EXPECT_EQ(P::element(l * M + c), Layout::wl_offset(l) + c * L);  // W_l(0, c)
+}
+
+}  // namespace
+
+TEST(Sizes, JacobianPatternListsTheConstantTermOfEveryInputMatrixRow) {
+  check_jacobian_pattern<8, 6>();  // vs::JacobianBounds: 48 elements
+  check_jacobian_pattern<16, 6>();  // vs::two_camera::JacobianBounds: 96 elements
+  static_assert(ilc::vs::JacobianBounds::kCount == 48 && ilc::vs::two_camera::JacobianBounds::kCount == 96);
 }
 
 // The paper's sizes in float (n = 8, m = 6, L = 9) and the largest K whose
@@ -147,4 +192,43 @@ TEST(Sizes, PaperSizesAndTheLargestTableThatFits192KB) {
   constexpr std::size_t ram_100 = ram_bytes<100, false>(), ram_104 = ram_bytes<104, false>();
   EXPECT_EQ(flash_104 - flash_100, 4u * (2048u + 1u + 2u + 32u));
   EXPECT_EQ(ram_104 - ram_100, 4u * (2048u + 1u + 2u + 32u + 33u + 384u));
+}
+
+// The two-camera configuration (vs::two_camera: n = 16, m = 6, L = 17,
+// K = 251) by the same formulas: kWeights = 16 + 16 * 17 + 16 * 17 * 6 =
+// 1920 per row (3.75 times the one-camera 512: the n L m term grows with
+// n^2 through L = n + 1), 96 bounded. The figures are printed, and the parts
+// that are pure products are checked as numbers.
+TEST(Sizes, TwoCameraSizes) {
+  using Cd = ilc::vs::two_camera::IlcNn<double>;
+  using Cf = ilc::vs::two_camera::IlcNn<float>;
+  static_assert(Cd::kN == 16 && Cd::kM == 6 && Cd::kL == 17 && Cd::kK == 251);
+  static_assert(std::is_same_v<Cf::Model, ilc::vs::two_camera::IlcNnModel<float>> &&
+                std::is_same_v<Cf::Data, ilc::vs::two_camera::IlcNnData<float>>);
+  std::printf("two-camera sizes n=16 m=6 L=17 K=251, %d learned scalars per row, %d bounded\n", Cd::kWeights,
+              Cf::Model::kBounded);
+  std::printf("  double: table %zu B (storage %zu B), bounds %zu B, trajectory %zu B; model %zu B, data %zu B, "
+              "controller %zu B\n",
+              Cd::table_bytes(), sizeof(Cd::Table), Cd::bounds_bytes(), Cd::trajectory_bytes(), sizeof(Cd::Model),
+              sizeof(Cd::Data), sizeof(Cd));
+  std::printf("  float : table %zu B (storage %zu B), bounds %zu B, trajectory %zu B; model %zu B, data %zu B, "
+              "controller %zu B\n",
+              Cf::table_bytes(), sizeof(Cf::Table), Cf::bounds_bytes(), Cf::trajectory_bytes(), sizeof(Cf::Model),
+              sizeof(Cf::Data), sizeof(Cf));
+  std::printf("  broyden double %zu B, float %zu B\n", sizeof(ilc::vs::two_camera::Broyden<double>),
+              sizeof(ilc::vs::two_camera::Broyden<float>));
+  EXPECT_EQ(Cd::kWeights, 1920);
+  EXPECT_EQ(Cf::Model::kBounded, 96);
+  EXPECT_EQ(sizeof(Cd::Table), 252u * 1920u * 8u + 256u);  // 252 rows, 252 one-byte slots (already 8-aligned)
+  EXPECT_EQ(sizeof(Cf::Table), 252u * 1920u * 4u + 252u);
+  EXPECT_EQ(Cd::table_bytes(), 251u * 1920u * 8u);     // 3 855 360 B
+  EXPECT_EQ(Cf::table_bytes(), 251u * 1920u * 4u);     // 1 927 680 B
+  EXPECT_EQ(Cd::bounds_bytes(), 251u * 2u * 96u * 8u);  // 385 536 B
+  EXPECT_EQ(Cf::bounds_bytes(), 251u * 2u * 96u * 4u);  // 192 768 B
+  EXPECT_EQ(Cf::trajectory_bytes(), 251u * 16u * 4u);   // x_d(k); the K flag bytes are storage only
+  EXPECT_EQ(Cf::per_row_state_bytes(), 251u * (2u + 16u * 4u));
+  // Broyden: 8 more feature rows in the estimate and the 2 K bounds, in x_d(k) and in x(k-1);
+  // (2 K + 1) 8 m + K 8 + 8 floats = 96 576 + 8 032 + 32 B.
+  EXPECT_EQ(sizeof(ilc::vs::two_camera::Broyden<float>) - sizeof(ilc::vs::Broyden<float>),
+            (2u * 251u + 1u) * 8u * 6u * 4u + 251u * 8u * 4u + 8u * 4u);
 }

@@ -53,6 +53,12 @@ template <typename S, int N, int M, int K>
   requires ControllerScalar<S>
 class BroydenController {
  public:
+  // The sizes and scalar, named as IlcController names them (generic set-up
+  // and benchmark code takes either controller as a type).
+  using Scalar = S;
+  static constexpr int kN = N;
+  static constexpr int kM = M;
+  static constexpr int kK = K;
   using Params = BroydenParams<S>;
   using Jacobian = Mat<S, N, M>;
   using StepOutput = BroydenStepOutput<S, M>;

@@ -1,6 +1,8 @@
 // ns per step() for the paper's sizes (n = 8, m = 6, L = 9, K = 251), float
-// and double, ILC-NN and Broyden in the same run. Run through tools/bench,
-// which writes Google Benchmark JSON to out/bench/.
+// and double, ILC-NN and Broyden in the same run, and the same for the
+// two-camera configuration (vs::two_camera: n = 16, L = 17; BM_IlcStep16,
+// BM_BroydenStep16), so that tools/bench gives their ratio from one run. Run
+// through tools/bench, which writes Google Benchmark JSON to out/bench/.
 //
 // The measurements fed to the controllers are the desired trajectory plus a
 // small fixed perturbation (inside Omega_M, so no trial is cut): step() does
@@ -18,18 +20,17 @@
 
 namespace {
 
-constexpr int N = ilc::vs::kFeatures;
 constexpr int M = ilc::vs::kJoints;
 constexpr int K = ilc::vs::kSamples;
 
-template <typename S>
+template <typename S, int N>
 Eigen::Matrix<S, N, 1> desired(int k) {
   Eigen::Matrix<S, N, 1> x;
   for (int j = 0; j < N; ++j) x(j) = S(1e-3 * std::sin(0.01 * k + j) + 2e-4 * j);
   return x;
 }
 
-template <typename S>
+template <typename S, int N>
 Eigen::Matrix<S, N, M> jacobian(int k) {
   Eigen::Matrix<S, N, M> J;
   for (int r = 0; r < N; ++r)
@@ -37,23 +38,24 @@ Eigen::Matrix<S, N, M> jacobian(int k) {
   return J;
 }
 
-template <typename S>
+template <typename S, int N>
 Eigen::Matrix<S, N, 1> measurement(int k) {
-  Eigen::Matrix<S, N, 1> x = desired<S>(k);
+  Eigen::Matrix<S, N, 1> x = desired<S, N>(k);
   for (int j = 0; j < N; ++j) x(j) += S(2e-5 * std::sin(0.37 * k + 1.3 * j));
   return x;
 }
 
-template <typename S>
-void BM_IlcStep(benchmark::State& state) {
-  using C = ilc::vs::IlcNn<S>;
+template <typename C>
+void ilc_step(benchmark::State& state) {
+  using S = typename C::Scalar;
+  constexpr int N = C::kN;
   auto c = std::make_unique<C>();
   typename C::Params p;
   p.eps_m = S(1);  // never cut: a full trial every time
   if (c->configure(p) != ilc::Status::kOk) state.SkipWithError("configure failed");
   for (int k = 0; k < K; ++k) {
-    c->set_desired(k, desired<S>(k));
-    const auto J = jacobian<S>(k);
+    c->set_desired(k, desired<S, N>(k));
+    const auto J = jacobian<S, N>(k);
     typename C::Row lo = C::Row::constant(-INFINITY), hi = C::Row::constant(INFINITY), w;
     for (int l = 0; l < N; ++l)
       for (int m = 0; m < M; ++m) {
@@ -65,7 +67,7 @@ void BM_IlcStep(benchmark::State& state) {
     c->set_row_weights(k, w);
   }
   std::array<Eigen::Matrix<S, N, 1>, K> xs;
-  for (int k = 0; k < K; ++k) xs[k] = measurement<S>(k);
+  for (int k = 0; k < K; ++k) xs[k] = measurement<S, N>(k);
   typename C::StepOutput out;
   typename C::Summary summary;
   int k = 0;
@@ -90,24 +92,25 @@ void BM_IlcStep(benchmark::State& state) {
   state.counters["controller_bytes"] = static_cast<double>(sizeof(C));
 }
 
-template <typename S>
-void BM_BroydenStep(benchmark::State& state) {
-  using B = ilc::vs::Broyden<S>;
+template <typename B>
+void broyden_step(benchmark::State& state) {
+  using S = typename B::Scalar;
+  constexpr int N = B::kN;
   auto b = std::make_unique<B>();
   typename B::Params p;
   p.eps_m = S(1);
   if (b->configure(p) != ilc::Status::kOk) state.SkipWithError("configure failed");
   for (int k = 0; k < K; ++k) {
-    b->set_desired(k, desired<S>(k));
-    const auto J = jacobian<S>(k);
+    b->set_desired(k, desired<S, N>(k));
+    const auto J = jacobian<S, N>(k);
     b->set_bounds(k, J - S(0.5) * J.cwiseAbs(), J + S(0.5) * J.cwiseAbs());
   }
-  const auto J0 = jacobian<S>(0);
+  const auto J0 = jacobian<S, N>(0);
   b->set_jacobian(J0 - S(0.5) * J0.cwiseAbs());
   std::array<Eigen::Matrix<S, N, 1>, K> xs;
   std::array<Eigen::Matrix<S, M, 1>, K> qs;
   for (int k = 0; k < K; ++k) {
-    xs[k] = measurement<S>(k);
+    xs[k] = measurement<S, N>(k);
     for (int j = 0; j < M; ++j) qs[k](j) = S(0.01 * k * (j + 1));
   }
   typename B::StepOutput out;
@@ -132,10 +135,33 @@ void BM_BroydenStep(benchmark::State& state) {
   }
 }
 
+// One camera (the paper's n = 8) and two cameras (n = 16); the names are
+// what tools/bench's table reads.
+template <typename S>
+void BM_IlcStep(benchmark::State& state) {
+  ilc_step<ilc::vs::IlcNn<S>>(state);
+}
+template <typename S>
+void BM_BroydenStep(benchmark::State& state) {
+  broyden_step<ilc::vs::Broyden<S>>(state);
+}
+template <typename S>
+void BM_IlcStep16(benchmark::State& state) {
+  ilc_step<ilc::vs::two_camera::IlcNn<S>>(state);
+}
+template <typename S>
+void BM_BroydenStep16(benchmark::State& state) {
+  broyden_step<ilc::vs::two_camera::Broyden<S>>(state);
+}
+
 BENCHMARK_TEMPLATE(BM_IlcStep, float);
 BENCHMARK_TEMPLATE(BM_IlcStep, double);
 BENCHMARK_TEMPLATE(BM_BroydenStep, float);
 BENCHMARK_TEMPLATE(BM_BroydenStep, double);
+BENCHMARK_TEMPLATE(BM_IlcStep16, float);
+BENCHMARK_TEMPLATE(BM_IlcStep16, double);
+BENCHMARK_TEMPLATE(BM_BroydenStep16, float);
+BENCHMARK_TEMPLATE(BM_BroydenStep16, double);
 
 }  // namespace
 
@@ -144,9 +170,9 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::printf(
           "usage: ilc-bench-step [--benchmark_* flags]\n\n"
-          "Google Benchmark of step() for the paper's sizes (ILC-NN and Broyden, float and double), after\n"
-          "the controllers' sizes; tools/bench runs it with repetitions and writes out/bench/. The flags\n"
-          "are Google Benchmark's:\n\n");
+          "Google Benchmark of step() for the paper's sizes (ILC-NN and Broyden, float and double, n = 8)\n"
+          "and for two cameras (n = 16: BM_IlcStep16, BM_BroydenStep16), after the controllers' sizes;\n"
+          "tools/bench runs it with repetitions and writes out/bench/. The flags are Google Benchmark's:\n\n");
       std::fflush(stdout);
       break;  // benchmark::Initialize prints them and exits
     }
@@ -167,6 +193,16 @@ int main(int argc, char** argv) {
               sizeof(Cd));
   std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::Broyden<float>),
               sizeof(ilc::vs::Broyden<double>));
+  using Cf16 = ilc::vs::two_camera::IlcNn<float>;
+  using Cd16 = ilc::vs::two_camera::IlcNn<double>;
+  std::printf("two cameras, n=16 m=6 L=17 K=251 (%d learned scalars per row, %d of them bounded):\n", Cd16::kWeights,
+              Cd16::Model::kBounded);
+  std::printf("  float : table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cf16::table_bytes(),
+              sizeof(Cf16::Model), sizeof(Cf16::Data), sizeof(Cf16));
+  std::printf("  double: table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cd16::table_bytes(),
+              sizeof(Cd16::Model), sizeof(Cd16::Data), sizeof(Cd16));
+  std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::two_camera::Broyden<float>),
+              sizeof(ilc::vs::two_camera::Broyden<double>));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

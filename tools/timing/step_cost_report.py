@@ -70,17 +70,18 @@ def run_once(valgrind, program, work):
 
 
 def analyse(planned, counts, bound):
-    pattern = re.compile(r"^(ilc|broyden)-(float|double) k=(\d+) kind=(\w+)$")
+    # ilc / broyden: one camera (n = 8); ilc16 / broyden16: two cameras (n = 16), the same checks.
+    pattern = re.compile(r"^(ilc|broyden)(16)?-(float|double) k=(\d+) kind=(\w+)$")
     groups = {}
     for label in planned:
         m = pattern.match(label)
         if not m:
             raise SystemExit(f"step_cost_report: unexpected label '{label}'")
-        family, scalar, k, kind = m.group(1), m.group(2), int(m.group(3)), m.group(4)
-        groups.setdefault((family, scalar), []).append({"k": k, "kind": kind, "ir": counts[label]})
+        family, size, scalar, k, kind = m.group(1), m.group(2) or "", m.group(3), int(m.group(4)), m.group(5)
+        groups.setdefault((family, size, scalar), []).append({"k": k, "kind": kind, "ir": counts[label]})
     report, failures = [], []
-    for (family, scalar), samples in sorted(groups.items()):
-        name = f"{family}-{scalar}"
+    for (family, size, scalar), samples in sorted(groups.items()):
+        name = f"{family}{size}-{scalar}"
         kinds = {s["kind"] for s in samples}
         if not REQUIRED_KINDS[family] <= kinds:
             failures.append(f"{name}: sample kinds {sorted(kinds)} miss {sorted(REQUIRED_KINDS[family] - kinds)}")

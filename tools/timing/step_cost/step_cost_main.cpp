@@ -1,6 +1,8 @@
 // ilc-step-cost: the instruction count of single step() calls of the
-// paper-sized controllers, for samples spread along a trial, measured
-// exactly by valgrind's callgrind (tools/timing/step_cost_report.py runs it):
+// paper-sized controllers (one camera, n = 8) and of the two-camera ones
+// (vs::two_camera, n = 16, on SyntheticServoPlant<S, 16>), for samples spread
+// along a trial, measured exactly by valgrind's callgrind
+// (tools/timing/step_cost_report.py runs it):
 //
 //   valgrind --tool=callgrind --collect-atstart=no ... ilc-step-cost
 //
@@ -10,7 +12,8 @@
 // valgrind the client requests are a few no-op instructions and the program
 // just runs the plan and checks every step returned kOk.
 //
-// The plan (labels "<controller> k=<k> kind=<kind>"):
+// The plan (labels "<controller> k=<k> kind=<kind>", controller ilc-<scalar>,
+// broyden-<scalar>, and ilc16-<scalar>, broyden16-<scalar> for two cameras):
 //   ILC-NN float and double, measurements x = x_d + delta, open loop:
 //     trial 0        a whole trial, not measured (warms the table, resolves
 //                    lazy bindings, fills caches: none of which callgrind
@@ -43,16 +46,16 @@ using ilc::Status;
 enum class Band { kInside, kOutside, kCut };
 
 // delta(k): a fixed pattern per band, all basic arithmetic.
-template <typename S>
-ilc::Vec<S, 8> perturbation(int k, Band band, S eps_f, S eps_m) {
-  ilc::Vec<S, 8> d;
-  for (int j = 0; j < 8; ++j) {
+template <typename S, int N>
+ilc::Vec<S, N> perturbation(int k, Band band, S eps_f, S eps_m) {
+  ilc::Vec<S, N> d;
+  for (int j = 0; j < N; ++j) {
     const S sign = ((k + j) % 2 == 0) ? S(1) : S(-1);
     const S frac = S(3 + (k * 5 + j * 3) % 6) / S(10);  // 0.3 .. 0.8
     switch (band) {
       case Band::kInside: d(j) = sign * frac * eps_f; break;                       // |d_j| < eps_f
-      case Band::kOutside: d(j) = sign * (S(2) + frac) * S(5) * eps_f; break;      // 11.5..14 eps_f, ||d|| < eps_M / 2
-      case Band::kCut: d(j) = sign * eps_m; break;                                 // ||d|| = sqrt(8) eps_M
+      case Band::kOutside: d(j) = sign * (S(2) + frac) * S(5) * eps_f; break;      // 11.5..14 eps_f: ||d|| < 0.53 eps_M (n = 8), < 0.75 eps_M (n = 16)
+      case Band::kCut: d(j) = sign * eps_m; break;                                 // ||d|| = sqrt(n) eps_M
     }
   }
   return d;
@@ -65,15 +68,16 @@ const char* scalar_name() {
   return sizeof(S) == 4 ? "float" : "double";
 }
 
-template <typename S>
-void run_ilc() {
-  using C = ilc::vs::IlcNn<S>;
-  using Plant = ilc::timing::SyntheticServoPlant<S>;
+// name: the label's controller ("ilc-float", "ilc16-double", ...).
+template <typename C>
+void run_ilc(const char* family) {
+  using S = typename C::Scalar;
+  using Plant = ilc::timing::SyntheticServoPlant<S, C::kN>;
   auto plant = std::make_unique<Plant>();
   auto c = std::make_unique<C>();
   const typename C::Params p = ilc::timing::scenario_ilc_params<C>();
   if (!ok(ilc::timing::setup_ilc_on_plant(*c, *plant, p))) {
-    std::fprintf(stderr, "ilc-step-cost: setting up the %s controller failed\n", scalar_name<S>());
+    std::fprintf(stderr, "ilc-step-cost: setting up the %s-%s controller failed\n", family, scalar_name<S>());
     ++failures;
     return;
   }
@@ -85,20 +89,21 @@ void run_ilc() {
 
   auto band_of = [](int k) { return (k / 3) % 2 == 0 ? Band::kInside : Band::kOutside; };
   auto step = [&](int k, Band band, bool measure, const char* kind) {
-    const typename Plant::Features x = plant->desired(k) + perturbation<S>(k, band, eps_f, eps_m);
+    const typename Plant::Features x = plant->desired(k) + perturbation<S, C::kN>(k, band, eps_f, eps_m);
     Status s;
     if (measure) {
       CALLGRIND_TOGGLE_COLLECT;
       s = c->step(k, x, out);
       CALLGRIND_TOGGLE_COLLECT;
-      std::snprintf(label, sizeof label, "ilc-%s k=%d kind=%s", scalar_name<S>(), k, kind);
+      std::snprintf(label, sizeof label, "%s-%s k=%d kind=%s", family, scalar_name<S>(), k, kind);
       CALLGRIND_DUMP_STATS_AT(label);
       std::printf("sample %s\n", label);
     } else {
       s = c->step(k, x, out);
     }
     if (!ok(s)) {
-      std::fprintf(stderr, "ilc-step-cost: ilc-%s step(%d) returned '%s'\n", scalar_name<S>(), k, ilc::to_string(s));
+      std::fprintf(stderr, "ilc-step-cost: %s-%s step(%d) returned '%s'\n", family, scalar_name<S>(), k,
+                   ilc::to_string(s));
       ++failures;
     }
     return s;
@@ -127,7 +132,7 @@ void run_ilc() {
   }
   c->end_trial(summary);
   if (next != std::size(spread) || !out.trial_finished || out.stopped) {
-    std::fprintf(stderr, "ilc-step-cost: ilc-%s trial 1 did not run as planned (%zu samples, finished %d)\n",
+    std::fprintf(stderr, "ilc-step-cost: %s-%s trial 1 did not run as planned (%zu samples, finished %d)\n", family,
                  scalar_name<S>(), next, out.trial_finished ? 1 : 0);
     ++failures;
   }
@@ -142,21 +147,21 @@ void run_ilc() {
     if (out.trial_finished) break;
   }
   if (!out.stopped) {
-    std::fprintf(stderr, "ilc-step-cost: ilc-%s trial 2 was not cut at k = 120\n", scalar_name<S>());
+    std::fprintf(stderr, "ilc-step-cost: %s-%s trial 2 was not cut at k = 120\n", family, scalar_name<S>());
     ++failures;
   }
   c->end_trial(summary);
 }
 
-template <typename S>
-void run_broyden() {
-  using B = ilc::vs::Broyden<S>;
-  using Plant = ilc::timing::SyntheticServoPlant<S>;
+template <typename B>
+void run_broyden(const char* family) {
+  using S = typename B::Scalar;
+  using Plant = ilc::timing::SyntheticServoPlant<S, B::kN>;
   auto plant = std::make_unique<Plant>();
   auto b = std::make_unique<B>();
   const auto p = ilc::timing::scenario_broyden_params<S>();
   if (!ok(ilc::timing::setup_broyden_on_plant<S>(*b, *plant, p))) {
-    std::fprintf(stderr, "ilc-step-cost: setting up Broyden %s failed\n", scalar_name<S>());
+    std::fprintf(stderr, "ilc-step-cost: setting up %s-%s failed\n", family, scalar_name<S>());
     ++failures;
     return;
   }
@@ -171,7 +176,7 @@ void run_broyden() {
     std::size_t next = 0;
     for (int k = 0; k < b->length(); ++k) {
       const Band band = (k / 3) % 2 == 0 ? Band::kInside : Band::kOutside;
-      const typename Plant::Features x = plant->desired(k) + perturbation<S>(k, band, eps_f, S(1));
+      const typename Plant::Features x = plant->desired(k) + perturbation<S, B::kN>(k, band, eps_f, S(1));
       const bool measure = trial == 1 && next < std::size(spread) && spread[next] == k;
       Status s;
       if (measure) {
@@ -180,14 +185,14 @@ void run_broyden() {
         s = b->step(k, x, q, out);
         CALLGRIND_TOGGLE_COLLECT;
         const char* kind = k == 0 ? "first" : k == b->length() - 1 ? "last" : "normal";
-        std::snprintf(label, sizeof label, "broyden-%s k=%d kind=%s", scalar_name<S>(), k, kind);
+        std::snprintf(label, sizeof label, "%s-%s k=%d kind=%s", family, scalar_name<S>(), k, kind);
         CALLGRIND_DUMP_STATS_AT(label);
         std::printf("sample %s\n", label);
       } else {
         s = b->step(k, x, q, out);
       }
       if (!ok(s)) {
-        std::fprintf(stderr, "ilc-step-cost: broyden-%s step(%d) returned '%s'\n", scalar_name<S>(), k,
+        std::fprintf(stderr, "ilc-step-cost: %s-%s step(%d) returned '%s'\n", family, scalar_name<S>(), k,
                      ilc::to_string(s));
         ++failures;
         break;
@@ -206,9 +211,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
       std::printf(
           "usage: ilc-step-cost\n\n"
-          "Runs step() of the paper-size controllers (ILC-NN and Broyden, float and double) for the\n"
-          "samples of docs/timing.md, \"3.\"; under valgrind --tool=callgrind each sample is one\n"
-          "callgrind dump (tools/bench reads them). It takes no options but --help.\n");
+          "Runs step() of the paper-size controllers (ILC-NN and Broyden, float and double, n = 8) and\n"
+          "of the two-camera ones (n = 16) for the samples of docs/timing.md, \"3.\"; under valgrind\n"
+          "--tool=callgrind each sample is one callgrind dump (tools/bench reads them). It takes no\n"
+          "options but --help.\n");
       return 0;
     }
     std::fprintf(stderr, "ilc-step-cost: unknown option '%s' (see --help)\n", argv[i]);
@@ -216,10 +222,14 @@ int main(int argc, char** argv) {
   }
   std::printf("ilc-step-cost: %s\n", RUNNING_ON_VALGRIND ? "under valgrind (one callgrind dump per sample)"
                                                           : "not under valgrind (plan only, no counts)");
-  run_ilc<float>();
-  run_ilc<double>();
-  run_broyden<float>();
-  run_broyden<double>();
+  run_ilc<ilc::vs::IlcNn<float>>("ilc");
+  run_ilc<ilc::vs::IlcNn<double>>("ilc");
+  run_broyden<ilc::vs::Broyden<float>>("broyden");
+  run_broyden<ilc::vs::Broyden<double>>("broyden");
+  run_ilc<ilc::vs::two_camera::IlcNn<float>>("ilc16");
+  run_ilc<ilc::vs::two_camera::IlcNn<double>>("ilc16");
+  run_broyden<ilc::vs::two_camera::Broyden<float>>("broyden16");
+  run_broyden<ilc::vs::two_camera::Broyden<double>>("broyden16");
   if (failures) {
     std::fprintf(stderr, "ilc-step-cost: %d failure(s)\n", failures);
     return 1;

@@ -1,5 +1,7 @@
 // Configuration of the paper-sized controllers (ilc::vs::IlcNn<S>,
-// ilc::vs::Broyden<S>) on the synthetic plant, as the paper initialises them
+// ilc::vs::Broyden<S>, and the two-camera ilc::vs::two_camera::IlcNn<S>,
+// ilc::vs::two_camera::Broyden<S> on SyntheticServoPlant<S, 16>: the feature
+// count is the controller's) on the synthetic plant, as the paper initialises them
 // (section 5): bounds +-50 % around the true input matrix along the desired
 // trajectory (eq. (23)), the input-matrix weights at their lower bounds, the
 // first-order terms, W_f and the desired velocity at zero.
@@ -29,9 +31,10 @@ typename C::Params scenario_ilc_params() {
 
 // Configures c on the plant; returns the first failing Status (kOk if all fine).
 template <typename C>
-Status setup_ilc_on_plant(C& c, const SyntheticServoPlant<typename C::Scalar>& plant, const typename C::Params& p) {
+Status setup_ilc_on_plant(C& c, const SyntheticServoPlant<typename C::Scalar, C::kN>& plant,
+                          const typename C::Params& p) {
   using S = typename C::Scalar;
-  using Plant = SyntheticServoPlant<S>;
+  using Plant = SyntheticServoPlant<S, C::kN>;
   static_assert(C::kN == Plant::N && C::kM == Plant::M && C::kK == Plant::K);
   Status s = c.configure(p);
   if (!ok(s)) return s;
@@ -56,9 +59,10 @@ BroydenParams<S> scenario_broyden_params() {
   return p;
 }
 
-template <typename S>
-Status setup_broyden_on_plant(ilc::vs::Broyden<S>& b, const SyntheticServoPlant<S>& plant, const BroydenParams<S>& p) {
-  using Plant = SyntheticServoPlant<S>;
+template <typename S, int N>
+Status setup_broyden_on_plant(BroydenController<S, N, ilc::vs::kJoints, ilc::vs::kSamples>& b,
+                              const SyntheticServoPlant<S, N>& plant, const BroydenParams<S>& p) {
+  using Plant = SyntheticServoPlant<S, N>;
   Status s = b.configure(p);
   if (!ok(s)) return s;
   for (int k = 0; k < Plant::K; ++k) {

@@ -1,13 +1,16 @@
 // A synthetic, bit-reproducible visual-servoing plant of the paper's size
 // (n = 8 image coordinates, m = 6 joint velocities, K = 251 samples of
-// tau = 20 ms), for the determinism, step-cost and timing programs:
+// tau = 20 ms), for the determinism, step-cost and timing programs; with
+// N = 16 (vs::two_camera::kFeatures) the same plant seen by two cameras, for
+// the step cost of the two-camera controller. Every formula below is the
+// same for every N (the N = 8 plant is the same bits as before it took N):
 //
 //   x(k+1) = x(k) + tau * (J(k, x(k)) u(k) + d(k))
 //   J(k, x) = J0 + s J1 + s^2 J2 + C(x - x_d(k)),   s = k / (K - 1)
 //   d(k)    = J(k) w(s)            a drift the feedforward has to learn
 //   x_d(k+1) = x_d(k) + tau J(k) v(s),   v(s) = a h'(s),  h' = 30 s^2 (1 - s)^2
 //
-// Like a real camera looking at a rigid object, the 8 features can only move
+// Like a real camera looking at a rigid object, the n features can only move
 // inside the 6-dimensional range of J: the desired trajectory and the drift
 // are made of joint motions mapped through J, so the trajectory is exactly
 // trackable (u = v - w on x = x_d) and the remaining error is what the
@@ -30,10 +33,10 @@
 
 namespace ilc::timing {
 
-template <typename S>
+template <typename S, int NFeatures = ilc::vs::kFeatures>
 class SyntheticServoPlant {
  public:
-  static constexpr int N = ilc::vs::kFeatures;
+  static constexpr int N = NFeatures;
   static constexpr int M = ilc::vs::kJoints;
   static constexpr int K = ilc::vs::kSamples;
   using Features = Vec<S, N>;
@@ -42,7 +45,7 @@ class SyntheticServoPlant {
 
   SyntheticServoPlant() noexcept {
     Features x;
-    for (int j = 0; j < N; ++j) x(j) = S(j % 2 == 0 ? 1 : -1) * S(2 + j) / S(10);  // corners at +-0.2 .. +-0.9
+    for (int j = 0; j < N; ++j) x(j) = S(j % 2 == 0 ? 1 : -1) * S(2 + j) / S(10);  // corners at +-0.2 .. +-0.9 (.. +-1.7 for n = 16)
     for (int k = 0; k < K; ++k) {
       desired_[static_cast<std::size_t>(k)] = x;
       Features step = jacobian(k) * joint_velocity(k);
@@ -74,7 +77,7 @@ class SyntheticServoPlant {
       for (int c = 0; c < M; ++c) {
         const int q = (3 * r + 5 * c) % 7;  // 0..6, an irregular pattern
         S j0 = S(q - 3) / S(20);            // -0.15 .. 0.15
-        if (r % M == c) j0 += S(1);         // dominant "diagonal" (rows 6, 7 repeat 0, 1)
+        if (r % M == c) j0 += S(1);         // dominant "diagonal" (rows 6, 7, ... repeat 0, 1, ...)
         const S j1 = S((r + 2 * c) % 5 - 2) / S(10);
         const S j2 = S((2 * r + c) % 3 - 1) / S(10);
         J(r, c) = j0 + s * j1 + s * s * j2;

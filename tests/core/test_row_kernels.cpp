@@ -313,8 +313,12 @@ TEST(RowKernels, RowReadsEqualTheEigenExpressions) {
   check_row_reads<double, 8, 2, 8>(1000);   // the GEMV form at depth 8
   check_row_reads<double, 7, 3, 8>(1000);   // a coefficient product at depth 8
   check_row_reads<float, 9, 7, 16>(1000);   // depth 16, m = 7
+  check_row_reads<float, 16, 6, 17>(1000);  // depth 17: vs::two_camera (n = 16, L = 17)
+  check_row_reads<double, 16, 6, 17>(1000);
+  check_row_reads<double, 5, 3, 17>(1000);  // depth 17 with n < 8: v -= W_f phi as pairwise halves
+  check_row_reads<double, 3, 17, 4>(1000);  // w = G u at depth m = 17 (G by Eigen itself, m >= 8)
   check_row_reads<double, 4, 9, 5>(1000);   // m >= 8: G by Eigen itself
-  check_row_reads<double, 9, 9, 20>(300);   // everything by Eigen itself (depth 20 > 16)
+  check_row_reads<double, 9, 9, 20>(300);   // everything by Eigen itself (depth 20 > 17)
 }
 
 TEST(RowKernels, SolverEqualsTheEarlierSolver) {

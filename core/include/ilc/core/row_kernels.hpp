@@ -286,9 +286,13 @@ inline S pairwise_sum(const S* t) noexcept {
 // vector operand) each coefficient is a reduction of its products, unrolled
 // into pairwise halves. The fast forms below follow these two rules for the
 // sizes where they were checked against Eigen (tests/core/test_row_kernels.cpp:
-// depths up to 16) and call the Eigen expression itself otherwise.
+// depths up to 17, the two-camera basis length L = n + 1 of vs::two_camera)
+// and call the Eigen expression itself otherwise. (Eigen unrolls such a
+// reduction while its cost, 3 per product and 1 per addition, stays within
+// EIGEN_UNROLLING_LIMIT, 110: to depth 27; beyond, it sums left to right. The
+// limit is where the bits were checked, not that bound.)
 inline constexpr int kEigenLarge = 8;
-inline constexpr int kPairwiseMaxDepth = 16;
+inline constexpr int kPairwiseMaxDepth = 17;
 
 }  // namespace detail
 

@@ -24,8 +24,9 @@ CodecStatus quantize_point(const ImagePoint& p, std::int32_t& u, std::int32_t& v
 
 }  // namespace
 
-Result<CanFrame, CodecStatus> encode_camera_point(std::size_t point, const ImagePoint& p, SyncCounter sync) {
-  if (point >= dict::kCameraPointCount) return CodecStatus::kInvalidNode;
+Result<CanFrame, CodecStatus> encode_camera_point(std::size_t point, const ImagePoint& p, SyncCounter sync,
+                                                  std::size_t camera) {
+  if (point >= dict::kCameraPointCount || camera >= dict::kMaxCameras) return CodecStatus::kInvalidNode;
   std::int32_t u = 0;
   std::int32_t v = 0;
   if (const CodecStatus s = quantize_point(p, u, v); s != CodecStatus::kOk) return s;
@@ -34,12 +35,13 @@ Result<CanFrame, CodecStatus> encode_camera_point(std::size_t point, const Image
   fixed_point::put_i24(&data[3], v);
   data[6] = sync.value();
   data[7] = static_cast<std::uint8_t>(point | (p.valid ? dict::camera_point_byte::kValid : 0));
-  return CanFrame::classic(dict::camera_point_cob(point), data).value();
+  return CanFrame::classic(dict::camera_point_cob(point, camera), data).value();
 }
 
-Result<ImagePoint, CodecStatus> decode_camera_point(const CanFrame& f, std::size_t point, SyncCounter expected) {
-  if (point >= dict::kCameraPointCount) return CodecStatus::kInvalidNode;
-  if (const CodecStatus s = detail::check_classic(f, dict::camera_point_cob(point), dict::kCameraPointDlc);
+Result<ImagePoint, CodecStatus> decode_camera_point(const CanFrame& f, std::size_t point, SyncCounter expected,
+                                                    std::size_t camera) {
+  if (point >= dict::kCameraPointCount || camera >= dict::kMaxCameras) return CodecStatus::kInvalidNode;
+  if (const CodecStatus s = detail::check_classic(f, dict::camera_point_cob(point, camera), dict::kCameraPointDlc);
       s != CodecStatus::kOk) {
     return s;
   }
@@ -59,6 +61,12 @@ Result<ImagePoint, CodecStatus> decode_camera_point(const CanFrame& f, std::size
 }
 
 Result<CanFrame, CodecStatus> encode_camera_features_fd(const CameraFeatures& features, bool bit_rate_switch) {
+  return encode_camera_features_fd(0, features, bit_rate_switch);
+}
+
+Result<CanFrame, CodecStatus> encode_camera_features_fd(std::size_t camera, const CameraFeatures& features,
+                                                        bool bit_rate_switch) {
+  if (camera >= dict::kMaxCameras) return CodecStatus::kInvalidNode;
   std::array<std::uint8_t, dict::kCameraFdLength> data{};
   std::uint8_t mask = 0;
   for (std::size_t p = 0; p < dict::kCameraPointCount; ++p) {
@@ -71,12 +79,14 @@ Result<CanFrame, CodecStatus> encode_camera_features_fd(const CameraFeatures& fe
   }
   data[24] = features.sync.value();
   data[25] = mask;
-  return CanFrame::fd(dict::kCobCameraFeaturesFd, data, IdFormat::Standard, FdFlags{bit_rate_switch, false}).value();
+  return CanFrame::fd(dict::camera_features_fd_cob(camera), data, IdFormat::Standard, FdFlags{bit_rate_switch, false}).value();
 }
 
-Result<CameraFeatures, CodecStatus> decode_camera_features_fd(const CanFrame& f, SyncCounter expected) {
+Result<CameraFeatures, CodecStatus> decode_camera_features_fd(const CanFrame& f, SyncCounter expected,
+                                                              std::size_t camera) {
+  if (camera >= dict::kMaxCameras) return CodecStatus::kInvalidNode;
   if (!f.is_fd() || f.is_extended() || f.is_error()) return CodecStatus::kWrongFormat;
-  if (f.id() != dict::kCobCameraFeaturesFd) return CodecStatus::kWrongId;
+  if (f.id() != dict::camera_features_fd_cob(camera)) return CodecStatus::kWrongId;
   if (f.size() != dict::kCameraFdLength) return CodecStatus::kWrongLength;
   const std::uint8_t* d = f.data().data();
   CameraFeatures out;

@@ -28,7 +28,8 @@ MessageId identify(const CanFrame& f) {
   if (f.is_error() || f.is_remote() || f.is_extended()) return {};
   const std::uint32_t id = f.id();
   if (f.is_fd()) {
-    if (id == dict::kCobCameraFeaturesFd) return {MessageKind::CameraFeaturesFd, dict::kCameraNode, 0};
+    for (std::size_t c = 0; c < dict::kMaxCameras; ++c)
+      if (id == dict::camera_features_fd_cob(c)) return {MessageKind::CameraFeaturesFd, dict::camera_node(c), 0};
     return {};
   }
   if (id == dict::kCobNmt) return {MessageKind::Nmt, 0, 0};
@@ -38,8 +39,10 @@ MessageId identify(const CanFrame& f) {
   if (node == 0) return {};
   if (function == dict::kCobEmcyBase) return {MessageKind::Emcy, node, 0};
   if (function == dict::kCobHeartbeatBase) return {MessageKind::Heartbeat, node, 0};
-  if (const int p = camera_point_of(id); p >= 0) {
-    return {MessageKind::CameraPoint, dict::kCameraNode, static_cast<std::uint8_t>(p)};
+  for (std::size_t c = 0; c < dict::kMaxCameras; ++c) {
+    if (const int p = camera_point_of(id, c); p >= 0) {
+      return {MessageKind::CameraPoint, dict::camera_node(c), static_cast<std::uint8_t>(p)};
+    }
   }
   if (id == dict::kCobTrialControl) return {MessageKind::TrialControl, dict::kWorldNode, 0};
   if (id == dict::kCobTrialStatus) return {MessageKind::TrialStatus, dict::kWorldNode, 0};

@@ -43,6 +43,12 @@ target_link_libraries(test_canopen_cell PRIVATE ilc_app_simulated ilc::timing GT
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_canopen_cell TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
 
+# A two-camera cell (0x10 and 0x12) co-simulated on a loopback bus: the master, CellHardware<.., 2>
+# and SlaveCell<.., 2> around a test plant; the stacked features and camera 2's faults.
+add_executable(test_canopen_two_cameras test_canopen_two_cameras.cpp)
+target_link_libraries(test_canopen_two_cameras PRIVATE ilc::hal GTest::gtest_main ilc_warnings)
+gtest_discover_tests(test_canopen_two_cameras TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)
+
 # No operator new / malloc across the master path: master, slaves, codecs,
 # co-simulation and the controller in the cycle executor.
 ilc_no_heap_test(test_canopen_no_heap test_canopen_no_heap.cpp)

@@ -133,7 +133,7 @@ TEST(CellFile, ChecksComeBeforeWritesAndGenericStepsKeepTheirOrder) {
 }
 
 TEST(CellFile, MistakesAreRefusedWithTheirLine) {
-  EXPECT_EQ(error_of("[drive 7]\n"), "line 1: unknown section [drive 7] (expected [cell], [drive 1] .. [drive 6], [camera])");
+  EXPECT_EQ(error_of("[drive 7]\n"), "line 1: unknown section [drive 7] (expected [cell], [drive 1] .. [drive 6], [camera], [camera2])");
   EXPECT_EQ(error_of("heartbeat_ms = 5\n"), "line 1: heartbeat_ms before any section");
   EXPECT_EQ(error_of("[drive 1]\nheartbeat_ms = 5\nheartbeat_ms = 6\n"), "line 3: heartbeat_ms is given twice in this section");
   EXPECT_EQ(error_of("[drive 1]\n[drive 1]\n"), "line 2: [drive 1] is given twice");

@@ -22,7 +22,7 @@ void CameraSlave::publish(const std::array<double, kCoordinates>& features, bool
     if (!cf.points[p].valid) ++counters_.points_invalid;
   }
   if (use_fd_) {
-    const auto frame = hal::encode_camera_features_fd(cf);
+    const auto frame = hal::encode_camera_features_fd(camera_, cf);
     if (!frame) {
       ++counters_.encode_failures;
       return;
@@ -31,7 +31,7 @@ void CameraSlave::publish(const std::array<double, kCoordinates>& features, bool
     return;
   }
   for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
-    const auto frame = hal::encode_camera_point(p, cf.points[p], counter);
+    const auto frame = hal::encode_camera_point(p, cf.points[p], counter, camera_);
     if (!frame) {  // only representable values reach the encoder: cannot happen
       ++counters_.encode_failures;
       continue;
@@ -67,7 +67,7 @@ void CameraSlave::read(const ObjectEntry& e, std::span<std::uint8_t> out) const 
     errors_.read(e, out);
   } else if (e.index >= 0x1800 && e.index <= 0x1803) {
     if (e.sub == 0) encode_integer(2, out);
-    if (e.sub == 1) encode_integer(hal::dict::camera_point_cob(p), out);
+    if (e.sub == 1) encode_integer(hal::dict::camera_point_cob(p, camera_), out);
     if (e.sub == 2) encode_integer(1, out);  // after every SYNC
   } else if (e.index >= 0x1A00 && e.index <= 0x1A03) {
     const auto object = static_cast<std::uint32_t>(0x2100 + p) << 16;

@@ -139,11 +139,14 @@ class Parser {
     if (name == "camera") {
       current_ = &camera_;
       node_ = dict::kCameraNode;
+    } else if (name == "camera2") {
+      current_ = &camera2_;
+      node_ = dict::kCamera2Node;
     } else if (name.substr(0, 6) == "drive " && name.size() == 7 && name[6] >= '1' && name[6] <= '6') {
       node_ = static_cast<std::uint8_t>(name[6] - '0');
       current_ = &drives_[node_ - 1];
     } else {
-      return "unknown section " + std::string(line) + " (expected [cell], [drive 1] .. [drive 6], [camera])";
+      return "unknown section " + std::string(line) + " (expected [cell], [drive 1] .. [drive 6], [camera], [camera2])";
     }
     if (current_->present) return std::string(line) + " is given twice";
     current_->present = true;
@@ -224,7 +227,7 @@ class Parser {
       }
       return "unknown key '" + key + "' in [cell] (layout, heartbeat_ms, slave_timeout_ms, sdo_timeout_ms, sync_window_us)";
     }
-    const bool drive = node_ != dict::kCameraNode;
+    const bool drive = dict::is_drive_node(node_);
     if (key == "device_type" || key == "vendor_id" || key == "product_code" || key == "revision") {
       if (const std::string e = number(key, v, 0, 0xFFFFFFFFLL, x); !e.empty()) return e;
       const std::uint8_t sub = key == "vendor_id" ? 1 : key == "product_code" ? 2 : key == "revision" ? 3 : 0;
@@ -238,8 +241,9 @@ class Parser {
     }
     if (key == "write") return sdo_step(key, v, BootStepKind::kWrite);
     if (key == "expect") return sdo_step(key, v, BootStepKind::kExpect);
-    if (!drive) return "unknown key '" + key + "' in [camera] (device_type, vendor_id, product_code, revision, "
-                                               "heartbeat_ms, write, expect)";
+    if (!drive)
+      return "unknown key '" + key + (node_ == dict::kCameraNode ? "' in [camera]" : "' in [camera2]") +
+             " (device_type, vendor_id, product_code, revision, heartbeat_ms, write, expect)";
     if (key == "master_timeout_ms") {
       if (const std::string e = number(key, v, 0, 0xFFFF, x); !e.empty()) return e;
       add(BootStepKind::kWrite, 0x1016, 1, 4, x == 0 ? 0 : (static_cast<long long>(dict::kMasterNode) << 16 | x));
@@ -297,7 +301,8 @@ class Parser {
     for (std::size_t j = 0; j < drives_.size(); ++j)
       if (!drives_[j].present) return "[drive " + std::to_string(j + 1) + "] is missing (a cell has six drives)";
     if (!camera_.present) return "[camera] is missing";
-    m = MasterConfig::cell(world_);
+    // [camera2] makes it a two-camera cell: the second camera 0x12 is a slave too.
+    m = MasterConfig::cell(world_, camera2_.present ? 2 : 1);
     if (heartbeat_ > 0) m.heartbeat_period = heartbeat_;
     if (slave_timeout_ > 0) m.slave_heartbeat_timeout = slave_timeout_;
     if (sdo_timeout_ > 0) m.ack_timeout = sdo_timeout_;
@@ -312,8 +317,8 @@ class Parser {
       m.units[j] = units_of(d.counts_per_rad, d.velocity_counts_per_rad_s);
     }
     const std::string full = "more than " + std::to_string(BootConfiguration::kMaxSteps) + " SDO steps in all";
-    for (std::size_t n = 0; n < drives_.size() + 1; ++n) {
-      const NodeSection& s = n < drives_.size() ? drives_[n] : camera_;
+    for (std::size_t n = 0; n < drives_.size() + 2; ++n) {
+      const NodeSection& s = n < drives_.size() ? drives_[n] : n == drives_.size() ? camera_ : camera2_;
       for (const std::vector<BootStep>* list : {&s.checks, &s.writes})
         for (const BootStep& b : *list)
           if (!m.boot.add(b)) return full;
@@ -339,6 +344,7 @@ class Parser {
   std::uint8_t node_ = 0;
   std::array<NodeSection, dict::kDriveCount> drives_{};
   NodeSection camera_{};
+  NodeSection camera2_{};  // optional: the second camera (0x12) of a two-camera cell
   Nanos heartbeat_ = 0, slave_timeout_ = 0, sdo_timeout_ = 0, sync_window_ = 0;
   PdoLayout layout_ = PdoLayout::kStandard;  // the default: what a stock CiA 402 drive speaks
 };

@@ -54,6 +54,7 @@ std::string object_name(std::uint32_t object) {
 std::string node_name(std::uint8_t n) {
   if (dict::is_drive_node(n)) return "drive " + std::to_string(n);
   if (n == dict::kCameraNode) return "camera";
+  if (n == dict::kCamera2Node) return "camera 2";
   if (n == dict::kWorldNode) return "world";
   if (n == dict::kMasterNode) return "master";
   return "node " + hex(n, 2);
@@ -77,9 +78,14 @@ std::string describe(const Fault& f) {
     case FaultCode::kReplyTimeout: {
       NodeSet drives = f.nodes;
       drives.reset(dict::kCameraNode);
+      drives.reset(dict::kCamera2Node);
       std::string missing = node_names(drives);
-      for (std::uint32_t p = 0; p < dict::kCameraPointCount; ++p)
-        if ((f.value & (1U << p)) != 0) missing += (missing.empty() ? "camera point " : ", camera point ") + std::to_string(p + 1);
+      for (std::uint32_t k = 0; k < dict::kMaxCameras; ++k) {
+        const std::string what = k == 0 ? "camera point " : "camera 2 point ";
+        for (std::uint32_t p = 0; p < dict::kCameraPointCount; ++p)
+          if ((f.value & (1U << (dict::kCameraPointCount * k + p))) != 0)
+            missing += (missing.empty() ? "" : ", ") + what + std::to_string(p + 1);
+      }
       if (f.expected != 0)
         return sync + "no reply from " + missing + " within the synchronous window (" + std::to_string(f.expected) +
                " us)";
@@ -91,7 +97,9 @@ std::string describe(const Fault& f) {
       return node_name(f.node) + ": EMCY " + hex(f.value, 4) + " (" + emcy_meaning(f.value) + ")";
     case FaultCode::kDriveFault:
       return sync + node_name(f.node) + " reports a fault (statusword " + hex(f.value, 2) + ")";
-    case FaultCode::kCameraPointLost: return sync + "the camera lost image point " + std::to_string(f.value);
+    case FaultCode::kCameraPointLost:
+      return sync + (f.node == dict::kCamera2Node ? "camera 2" : "the camera") + " lost image point " +
+             std::to_string(f.value);
     case FaultCode::kSetpointNotEncodable:
       return "the set-point of joint " + std::to_string(f.value) +
              " cannot be sent (not finite, or beyond +-32 rad/s without saturation)";

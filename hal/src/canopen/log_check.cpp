@@ -68,8 +68,18 @@ class Checker {
     switch (id.kind) {
       case hal::MessageKind::Sync: on_sync(f, line); break;
       case hal::MessageKind::DriveFeedback: on_feedback(f, id.node, line); break;
-      case hal::MessageKind::CameraPoint: on_camera_point(f, id.index, line); break;
-      case hal::MessageKind::CameraFeaturesFd: on_camera_fd(f, line); break;
+      case hal::MessageKind::CameraPoint:
+      case hal::MessageKind::CameraFeaturesFd:
+        // The second camera's COB-IDs are the dictionary's only in a two-camera cell.
+        if (static_cast<std::size_t>(dict::camera_of(id.node)) >= o_.cameras) {
+          ++r_.unknown_frames;
+          problem(line, "frame " + hex3(f.id()) + " is not in the dictionary");
+        } else if (id.kind == hal::MessageKind::CameraPoint) {
+          on_camera_point(f, id.index, static_cast<std::size_t>(dict::camera_of(id.node)), line);
+        } else {
+          on_camera_fd(f, static_cast<std::size_t>(dict::camera_of(id.node)), line);
+        }
+        break;
       case hal::MessageKind::DriveSetpoint: on_setpoint(f, id.node, line); break;
       case hal::MessageKind::Heartbeat: on_heartbeat(rec, line); break;
       case hal::MessageKind::Emcy: on_emcy(f, line); break;
@@ -100,6 +110,9 @@ class Checker {
 
   void finish(std::size_t line) {
     close_cycle(line);
+    if (o_.cameras >= 2 && r_.heartbeats[dict::kCamera2Node].count == 0)
+      problem(line, "no heartbeat from node " + hex2(dict::kCamera2Node) + " (" +
+                        hex3(dict::heartbeat_cob(dict::kCamera2Node)) + ")");
     for (std::uint8_t n : kHeartbeatNodes) {
       if (n == dict::kWorldNode && !o_.world_node) {
         if (r_.heartbeats[n].count != 0) problem(line, "heartbeat from the world node 0x11 on a cell without one");
@@ -123,15 +136,16 @@ class Checker {
 
   void close_cycle(std::size_t line) {
     if (!in_cycle_) return;
-    const bool replies = drives_ == 0x3F && camera_ == 0x0F;
+    const unsigned all_points = (1U << (dict::kCameraPointCount * o_.cameras)) - 1U;
+    const bool replies = drives_ == 0x3F && camera_ == all_points;
     if (replies) {
       ++r_.cycles_fully_answered;
     } else {
       ++r_.cycles_missing_replies;
       char b[128];
-      std::snprintf(b, sizeof b, "SYNC %u (line %zu) not answered by every node (drives 0x%02X of 0x3F, camera 0x%X of 0xF)",
+      std::snprintf(b, sizeof b, "SYNC %u (line %zu) not answered by every node (drives 0x%02X of 0x3F, camera 0x%X of 0x%X)",
                     static_cast<unsigned>(sync_.value()), sync_line_, static_cast<unsigned>(drives_),
-                    static_cast<unsigned>(camera_));
+                    static_cast<unsigned>(camera_), all_points);
       problem(line, b);
     }
     if (o_.require_setpoints && setpoints_ != 0x3F) {
@@ -197,25 +211,27 @@ class Checker {
     drives_ |= bit;
   }
 
-  void on_camera_point(const hal::CanFrame& f, std::size_t p, std::size_t line) {
+  // Camera c's points are bits 4c..4c+3 of camera_.
+  void on_camera_point(const hal::CanFrame& f, std::size_t p, std::size_t c, std::size_t line) {
     ++r_.replies;
-    if (!decode_pdo(hal::decode_camera_point(f, p, sync_), f, 6, line, "camera point", false)) return;
-    const auto bit = static_cast<std::uint8_t>(1U << p);
+    if (!decode_pdo(hal::decode_camera_point(f, p, sync_, c), f, 6, line, "camera point", false)) return;
+    const auto bit = static_cast<std::uint8_t>(1U << (dict::kCameraPointCount * c + p));
     if (camera_ & bit) {
       ++r_.replies_duplicate;
-      problem(line, "camera point " + std::to_string(p + 1) + " twice for one SYNC");
+      problem(line, (c == 0 ? "camera point " : "camera 2 point ") + std::to_string(p + 1) + " twice for one SYNC");
     }
     camera_ |= bit;
   }
 
-  void on_camera_fd(const hal::CanFrame& f, std::size_t line) {
+  void on_camera_fd(const hal::CanFrame& f, std::size_t c, std::size_t line) {
     ++r_.replies;
-    if (!decode_pdo(hal::decode_camera_features_fd(f, sync_), f, 24, line, "camera FD frame", false)) return;
-    if (camera_ != 0) {
+    if (!decode_pdo(hal::decode_camera_features_fd(f, sync_, c), f, 24, line, "camera FD frame", false)) return;
+    const auto all = static_cast<std::uint8_t>(0x0FU << (dict::kCameraPointCount * c));
+    if ((camera_ & all) != 0) {
       ++r_.replies_duplicate;
-      problem(line, "camera features twice for one SYNC");
+      problem(line, c == 0 ? "camera features twice for one SYNC" : "camera 2 features twice for one SYNC");
     }
-    camera_ = 0x0F;
+    camera_ |= all;
   }
 
   void on_setpoint(const hal::CanFrame& f, std::uint8_t node, std::size_t line) {

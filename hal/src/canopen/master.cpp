@@ -26,6 +26,7 @@ Master::Master(hal::CanBus& bus, const MasterConfig& config) noexcept
   collector_.set_layout(config_.layout);
   collector_.set_units(config_.units);
   collector_.set_window(config_.sync_window);
+  collector_.set_cameras(config_.cameras);
 }
 
 bool Master::manages(std::uint8_t node) const noexcept {

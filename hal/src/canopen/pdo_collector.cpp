@@ -11,7 +11,7 @@ void PdoCollector::begin(hal::SyncCounter counter, Nanos sent_at) noexcept {
   sent_at_ = sent_at;
   last_rx_ = sent_at;
   drives_missing_ = kAllDrives;
-  camera_.begin(counter);
+  for (hal::CameraFeatureAssembler& c : camera_) c.begin(counter);
 }
 
 PdoVerdict PdoCollector::accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept {
@@ -43,10 +43,13 @@ PdoVerdict PdoCollector::accept(const hal::ReceivedFrame& rx, const hal::Message
     return PdoVerdict::kTaken;
   }
   if (id.kind == hal::MessageKind::CameraPoint || id.kind == hal::MessageKind::CameraFeaturesFd) {
+    const int c = hal::dict::camera_of(id.node);
+    if (c < 0 || static_cast<std::size_t>(c) >= cameras_) return PdoVerdict::kNotAPdo;  // a camera this cell has not
     if (!active_) return PdoVerdict::kStale;
-    const std::uint8_t before = camera_.received_mask();
+    hal::CameraFeatureAssembler& camera = camera_[static_cast<std::size_t>(c)];
+    const std::uint8_t before = camera.received_mask();
     const hal::CodecStatus cs =
-        id.kind == hal::MessageKind::CameraPoint ? camera_.accept(rx.frame) : camera_.accept_fd(rx.frame);
+        id.kind == hal::MessageKind::CameraPoint ? camera.accept(rx.frame) : camera.accept_fd(rx.frame);
     if (cs == hal::CodecStatus::kOk) {
       if (rx.timestamp > last_rx_) last_rx_ = rx.timestamp;
       return PdoVerdict::kTaken;

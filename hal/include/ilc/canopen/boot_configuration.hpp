@@ -38,8 +38,8 @@ struct BootStep {
 
 struct BootConfiguration {
   // Six drives with identity checks, settings and the standard PDO mapping (25
-  // steps each in hal/cells/ilc-sim.cell), the camera, and room for a file's
-  // own writes.
+  // steps each in hal/cells/ilc-sim.cell), the camera (and a second camera:
+  // 4 steps each), and room for a file's own writes.
   static constexpr std::size_t kMaxSteps = 192;
   std::array<BootStep, kMaxSteps> steps{};
   std::size_t count = 0;

@@ -1,4 +1,7 @@
-// The camera as a CANopen slave (node 0x10): on every SYNC its owner hands it
+// The camera as a CANopen slave (node 0x10; the second camera of a two-camera
+// cell is the same slave at node 0x12, on its own COB-IDs: TPDOs 0x192 /
+// 0x292 / 0x392 / 0x492, FD 0x192, SDO 0x612 / 0x592, heartbeat 0x712,
+// EMCY 0x092): on every SYNC its owner hands it
 // the image features of that instant and it answers that SYNC with the four
 // classic TPDOs 0x190 / 0x290 / 0x390 / 0x490 (point p in TPDO p+1) or, when
 // configured for an FD bus, with the one 32-byte FD frame on 0x190.
@@ -38,9 +41,10 @@ class CameraSlave final : private ObjectValues {
  public:
   static constexpr std::size_t kCoordinates = 2 * hal::dict::kCameraPointCount;  // u1, v1, ..., u4, v4 [m]
 
-  CameraSlave(Nanos heartbeat_period, bool use_fd) noexcept
-      : nmt_(hal::dict::kCameraNode, heartbeat_period), built_heartbeat_(heartbeat_period), use_fd_(use_fd),
-        sdo_(hal::dict::kCameraNode) {}
+  // `node`: kCameraNode or kCamera2Node (any other id is taken as kCameraNode).
+  CameraSlave(Nanos heartbeat_period, bool use_fd, std::uint8_t node = hal::dict::kCameraNode) noexcept
+      : nmt_(checked(node), heartbeat_period), built_heartbeat_(heartbeat_period), use_fd_(use_fd),
+        camera_(static_cast<std::size_t>(hal::dict::camera_of(checked(node)))), sdo_(checked(node)) {}
 
   NmtSlave& nmt() noexcept { return nmt_; }
   [[nodiscard]] const NmtSlave& nmt() const noexcept { return nmt_; }
@@ -67,14 +71,22 @@ class CameraSlave final : private ObjectValues {
 
   [[nodiscard]] const CameraCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool uses_fd() const noexcept { return use_fd_; }
+  [[nodiscard]] std::uint8_t node() const noexcept { return nmt_.node(); }
+  // 0 for node 0x10, 1 for 0x12: which camera's COB-IDs it sends on.
+  [[nodiscard]] std::size_t camera_index() const noexcept { return camera_; }
 
  private:
+  static constexpr std::uint8_t checked(std::uint8_t node) noexcept {
+    return hal::dict::camera_of(node) < 0 ? hal::dict::kCameraNode : node;
+  }
+
   void read(const ObjectEntry& e, std::span<std::uint8_t> out) const noexcept override;
   SdoAbort write(const ObjectEntry& e, std::span<const std::uint8_t> value) noexcept override;
 
   NmtSlave nmt_;
   Nanos built_heartbeat_;
   bool use_fd_;
+  std::size_t camera_;
   SdoServer sdo_;
   ErrorHistory errors_;  // 0x1003
   // The last classic point frames' payloads (0x2100 + p).

@@ -32,10 +32,14 @@
 //   write = 0x2000:1 u8 5         # any further write: index:sub type value (u8 i8 u16 i16 u32 i32)
 //   expect = 0x6502:0 u32 0x100   # any further check
 //   [camera]                      # node 0x10, required: the identity keys, heartbeat_ms, write, expect
+//   [camera2]                     # node 0x12, optional, the same keys as [camera]: present, the cell
+//                                 # has two cameras (the master brings up, supervises and collects
+//                                 # 0x12 too: MasterConfig::cameras = 2); absent, one camera
 // Per node the checks come first (the right device), then the writes in the
 // file's order, then (layout = standard, drives) the CiA 301 remapping of RPDO1
 // to controlword 0x6040 + target velocity 0x60FF and of TPDO1 to statusword
-// 0x6041 + position actual 0x6064; nodes in the order drive 1..6, camera.
+// 0x6041 + position actual 0x6064; nodes in the order drive 1..6, camera,
+// camera2. hal/cells/ilc-sim-two-cameras.cell is ilc-sim.cell with [camera2].
 #pragma once
 
 #include <string>
@@ -46,7 +50,8 @@
 namespace ilc::canopen {
 
 struct CellFile {
-  MasterConfig master;  // the cell's slaves (with the world node if asked for) and the boot steps
+  MasterConfig master;  // the cell's slaves (with the world node if asked for; master.cameras: 1, or 2
+                        // with [camera2]) and the boot steps
   std::string error;    // empty when the file was accepted; else "line N: what is wrong"
   [[nodiscard]] bool ok() const { return error.empty(); }
 };

@@ -3,7 +3,8 @@
 // hardware (loop::CycleHardware, loop::TrialHardware):
 //
 //   read(t)         SYNC, then the master collects the ten TPDOs answering it
-//                   (six drive feedbacks, four camera points, or the FD frame)
+//                   (six drive feedbacks, four camera points, or the FD frame;
+//                   four more, or a second FD frame, per further camera)
 //                   within the reply budget (the drives' within the
 //                   synchronous window, when one is set), serving every other frame and
 //                   its own timers (heartbeat) meanwhile; fills the process
@@ -38,6 +39,14 @@
 // same code runs in real time and in a deterministic simulation. Clock gives
 // now() on the bus's clock and sleep_until() (used only to back off while the
 // link is down). Nothing here allocates or throws.
+//
+// Cameras (1 or 2, a compile-time count: the image's size follows it): with 2
+// the cycle needs both cameras' points for the same SYNC (the master's
+// collector waits for both: MasterConfig::cell(world, 2)), and the image's
+// features are stacked [camera 1's u1 v1 .. u4 v4; camera 2's]. A point of
+// either camera missing, answering another SYNC (stale: dropped by the
+// collector, so missing) or flagged not valid fails the cycle exactly as
+// with one camera; the fault names that camera's node (0x10 or 0x12).
 #pragma once
 
 #include <array>
@@ -52,11 +61,17 @@
 
 namespace ilc::canopen {
 
-using CellImage = loop::ServoImage<2 * hal::dict::kCameraPointCount, hal::dict::kDriveCount>;
-using CellSample = loop::ServoSample<2 * hal::dict::kCameraPointCount, hal::dict::kDriveCount>;
+// The process image and cycle record of a cell with `Cameras` cameras: 8
+// features per camera (u, v of its four points), stacked camera by camera.
+template <std::size_t Cameras>
+using CellImageOf = loop::ServoImage<2 * hal::dict::kCameraPointCount * Cameras, hal::dict::kDriveCount>;
+template <std::size_t Cameras>
+using CellSampleOf = loop::ServoSample<2 * hal::dict::kCameraPointCount * Cameras, hal::dict::kDriveCount>;
+using CellImage = CellImageOf<1>;
+using CellSample = CellSampleOf<1>;
 
 struct CellConfig {
-  Nanos reply_budget = hal::milliseconds(200);  // SYNC -> all ten TPDOs
+  Nanos reply_budget = hal::milliseconds(200);  // SYNC -> all ten TPDOs (fourteen with two cameras)
   // A finite set-point beyond the dictionary's +-32 rad/s is sent as +-32 rad/s
   // (the drives clamp to their own 2-3 rad/s anyway); false: refused.
   bool saturate_setpoints = true;
@@ -78,12 +93,20 @@ struct CellCounters {
   std::uint64_t recoveries = 0;  // fault resets after a fault (recover_drives; standard layout: the enable sequence)
 };
 
-template <typename Clock>
+template <typename Clock, std::size_t Cameras = 1>
 class CellHardware {
  public:
+  static_assert(Cameras >= 1 && Cameras <= hal::dict::kMaxCameras, "a cell has one or two cameras");
   static constexpr std::size_t kDrives = hal::dict::kDriveCount;
+  static constexpr std::size_t kCameras = Cameras;
+  using Image = CellImageOf<Cameras>;
+  using Sample = CellSampleOf<Cameras>;
 
-  CellHardware(Master& master, Clock& clock, CellImage& image, const CellConfig& config) noexcept
+  // The master's collection must wait for as many cameras as the image holds
+  // (MasterConfig::cameras, set by MasterConfig::cell(world, Cameras)): a
+  // master that collects only the first camera leaves the second's points
+  // not valid, so every read() fails with kCameraPointLost naming 0x12.
+  CellHardware(Master& master, Clock& clock, Image& image, const CellConfig& config) noexcept
       : master_(master), clock_(clock), image_(image), config_(config) {}
 
   // ---- network (outside the cycles) ------------------------------------
@@ -120,22 +143,28 @@ class CellHardware {
         return loop::HardwareStatus::kError;
       }
     }
-    const hal::CameraFeatures& cam = c.camera();
-    for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
-      if (!cam.points[p].valid) {
-        ++counters_.camera_points_lost;
-        Fault f;
-        f.code = FaultCode::kCameraPointLost;
-        f.node = hal::dict::kCameraNode;
-        f.value = static_cast<std::uint32_t>(p + 1);
-        f.sync = counter_;
-        master_.raise(f);
-        return loop::HardwareStatus::kError;
+    for (std::size_t k = 0; k < Cameras; ++k) {
+      const hal::CameraFeatures& cam = c.camera(k);
+      for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
+        if (!cam.points[p].valid) {
+          ++counters_.camera_points_lost;
+          Fault f;
+          f.code = FaultCode::kCameraPointLost;
+          f.node = hal::dict::camera_node(k);
+          f.value = static_cast<std::uint32_t>(p + 1);
+          f.sync = counter_;
+          master_.raise(f);
+          return loop::HardwareStatus::kError;
+        }
       }
     }
-    for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
-      image_.features[2 * p] = cam.points[p].u;
-      image_.features[2 * p + 1] = cam.points[p].v;
+    for (std::size_t k = 0; k < Cameras; ++k) {
+      const hal::CameraFeatures& cam = c.camera(k);
+      const std::size_t at = 2 * hal::dict::kCameraPointCount * k;
+      for (std::size_t p = 0; p < hal::dict::kCameraPointCount; ++p) {
+        image_.features[at + 2 * p] = cam.points[p].u;
+        image_.features[at + 2 * p + 1] = cam.points[p].v;
+      }
     }
     image_.joints = c.positions();
     ++counters_.cycles_complete;
@@ -230,7 +259,7 @@ class CellHardware {
   }
 
   // The cycle record's bus part.
-  void annotate(CellSample& p) const noexcept {
+  void annotate(Sample& p) const noexcept {
     p.sync_counter = counter_;
     p.sync_sent = sync_sent_;
     p.last_reply_rx = last_reply_rx_;
@@ -239,10 +268,10 @@ class CellHardware {
   [[nodiscard]] const CellCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const CellConfig& config() const noexcept { return config_; }
   [[nodiscard]] Master& master() noexcept { return master_; }
-  [[nodiscard]] CellImage& image() noexcept { return image_; }
+  [[nodiscard]] Image& image() noexcept { return image_; }
 
  private:
-  // SYNC, then the ten TPDOs answering it within the reply budget (serving
+  // SYNC, then the ten (two cameras: fourteen) TPDOs answering it within the reply budget (serving
   // every other frame and the master's timers meanwhile). False, with the
   // master's fault, when the SYNC cannot be sent or a reply is missing.
   bool sync_and_collect() noexcept {
@@ -290,8 +319,13 @@ class CellHardware {
       f.expected = static_cast<std::uint32_t>(c.window() / 1000);  // closed by the synchronous window [us]
     for (std::size_t j = 0; j < kDrives; ++j)
       if ((c.drives_missing() & (1U << j)) != 0) f.nodes.set(hal::dict::drive_node(j));
-    f.value = static_cast<std::uint32_t>(~c.camera_received() & 0x0FU);
-    if (f.value != 0) f.nodes.set(hal::dict::kCameraNode);
+    // Camera k's missing points in bits 4k..4k+3 (one camera: bits 0-3, as ever).
+    f.value = 0;
+    for (std::size_t k = 0; k < Cameras; ++k) {
+      const auto missing = static_cast<std::uint32_t>(~c.camera_received(k) & 0x0FU);
+      f.value |= missing << (hal::dict::kCameraPointCount * k);
+      if (missing != 0) f.nodes.set(hal::dict::camera_node(k));
+    }
     master_.raise(f);
     return false;
   }
@@ -421,7 +455,7 @@ class CellHardware {
 
   Master& master_;
   Clock& clock_;
-  CellImage& image_;
+  Image& image_;
   CellConfig config_;
   bool first_setpoint_ = true;
   std::uint16_t trial_ = 0;

@@ -21,6 +21,11 @@
 // The in-process cell adds a killed cell, a disturbance and the log tap there;
 // the firmware rig runs the loop alone (CellLoopOnly, as a type per profile).
 //
+// Cameras (1 or 2): the cell's cameras, on both sides: the SlaveCell runs that
+// many camera slaves, CellHardware and the image take that many cameras'
+// features. The master's configuration must collect as many
+// (MasterConfig::cell(world, Cameras)).
+//
 // Portable: no heap, no exceptions; the firmware images build it.
 #pragma once
 
@@ -48,11 +53,12 @@ struct CellLoopOnly {
   }
 };
 
-template <typename Medium, typename Plant, std::uint32_t Bins = 1000, typename Hooks = CellLoopOnly>
+template <typename Medium, typename Plant, std::uint32_t Bins = 1000, typename Hooks = CellLoopOnly,
+          std::size_t Cameras = 1>
 class CoSimulatedCell {
  public:
   using MediumClock = canopen::MediumClock<Medium>;
-  using Slaves = SlaveCellLoop<Plant, MediumClock, Bins>;
+  using Slaves = SlaveCellLoop<Plant, MediumClock, Bins, Cameras>;
   // The co-simulation's peer: the hooks around the cell loop.
   struct Peer {
     CoSimulatedCell* owner;
@@ -61,7 +67,8 @@ class CoSimulatedCell {
   };
   using CoSim = CoSimulation<Medium, Peer>;
   using Clock = typename CoSim::Clock;
-  using Hardware = CellHardware<Clock>;
+  using Hardware = CellHardware<Clock, Cameras>;
+  using Image = typename Hardware::Image;
   using Trigger = loop::ClockTrigger<Clock>;
 
   CoSimulatedCell(Medium& medium, hal::CanBus& master_endpoint, hal::CanBus& cell_endpoint, Plant& plant,
@@ -86,7 +93,7 @@ class CoSimulatedCell {
   Clock& clock() noexcept { return clock_; }
   Master& master() noexcept { return master_; }
   [[nodiscard]] const Master& master() const noexcept { return master_; }
-  CellImage& image() noexcept { return image_; }
+  Image& image() noexcept { return image_; }
   Hardware& hardware() noexcept { return hardware_; }
   Trigger& trigger() noexcept { return trigger_; }
 
@@ -99,7 +106,7 @@ class CoSimulatedCell {
   typename CoSim::Bus bus_;
   Clock clock_;
   Master master_;
-  CellImage image_{};
+  Image image_{};
   Hardware hardware_;
   Trigger trigger_;
 };

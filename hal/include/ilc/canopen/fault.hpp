@@ -17,13 +17,15 @@ enum class FaultCode : std::uint8_t {
   kReceiveFailed,         // bus: receive() reported LinkDown, IoError, ... (`bus`)
   kBusOff,                // bus: our controller went bus-off
   kReplyTimeout,          // a SYNC's TPDOs did not all arrive within the reply budget (`nodes`: missing
-                          // drives, `value`: bit p = camera point p+1 missing, `sync`; `expected`: the
+                          // drives and cameras, `value`: bit 4k+p = camera k+1's point p+1 missing
+                          // (one camera: bits 0-3), `sync`; `expected`: the
                           // synchronous window in us when it closed the wait for a drive, else 0)
   kHeartbeatLost,         // a slave's heartbeat is overdue (`node`)
   kNodeRebooted,          // a slave sent a boot-up message while operational and was started again (`node`)
   kEmcy,                  // a slave reported an emergency (`node`, error code in `value`)
   kDriveFault,            // a drive's statusword reports a fault (`node`, statusword in `value`, `sync`)
-  kCameraPointLost,       // the camera flagged a point not valid (point 1..4 in `value`, `sync`)
+  kCameraPointLost,       // a camera (`node`: 0x10, or 0x12) flagged a point not valid (point 1..4 in
+                          // `value`, `sync`)
   kSetpointNotEncodable,  // a commanded velocity cannot be sent (NaN, or beyond +-32 rad/s without
                           // saturation; joint 1..6 in `value`)
   kBringUpTimeout,        // no heartbeat from `nodes` within the bring-up timeout

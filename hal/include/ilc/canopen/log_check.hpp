@@ -3,7 +3,8 @@
 //   - every line is a well-formed record and every frame decodes with its
 //     dictionary codec (no malformed frame, no unknown COB-ID, no error frame);
 //   - every SYNC is answered by every drive (TPDO1 0x181..0x186) and the camera
-//     (0x190..0x490, or its FD frame) with that SYNC's counter, before the next SYNC;
+//     (0x190..0x490, or its FD frame; with two cameras also 0x192..0x492) with
+//     that SYNC's counter, before the next SYNC;
 //   - every SYNC gets the six set-points (0x201..0x206), each carrying the
 //     counter of that SYNC, before the next SYNC (a set-point for another SYNC
 //     is an error: it would take effect in the wrong cycle);
@@ -33,6 +34,9 @@ struct LogCheckOptions {
   // false: a cell of six drives and a camera - a heartbeat of 0x11 or trial
   // control traffic is a problem.
   bool world_node = true;
+  // Cameras on the bus: 1 (node 0x10), or 2 (also 0x12: its TPDOs answer every
+  // SYNC and its heartbeat is required; with 1 its COB-IDs are unknown frames).
+  std::size_t cameras = 1;
   // The drives' PDOs are the standard CiA 402 layout (cia402_pdo_codec.hpp): no
   // counter, so a feedback or set-point counts for the last SYNC before it.
   bool standard_layout = false;

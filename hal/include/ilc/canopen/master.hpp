@@ -93,13 +93,22 @@ struct MasterConfig {
   // not that SYNC's and is rejected, and the cycle fails when a drive has not
   // answered within it. 0: the window is the reply budget.
   Nanos sync_window = 0;
+  // The cameras whose points every SYNC's collection needs (pdo_collector.hpp):
+  // 1 (node 0x10) or 2 (also 0x12). The slaves list names the nodes the master
+  // brings up and supervises; cell() keeps the two consistent.
+  std::uint8_t cameras = 1;
 
-  // The experiment's cell: drives 1..6 and the camera 0x10, plus the world
-  // node 0x11 when the simulator's trial supervisor is used.
-  static constexpr MasterConfig cell(bool with_world_node) noexcept {
+  // The experiment's cell: drives 1..6 and the camera 0x10 (and with
+  // `cameras` = 2 the second camera 0x12), plus the world node 0x11 when the
+  // simulator's trial supervisor is used. Slaves in that order.
+  static constexpr MasterConfig cell(bool with_world_node, std::size_t cameras = 1) noexcept {
     MasterConfig c;
     for (std::uint8_t d = hal::dict::kFirstDriveNode; d <= hal::dict::kLastDriveNode; ++d) c.slaves[c.slave_count++] = d;
     c.slaves[c.slave_count++] = hal::dict::kCameraNode;
+    if (cameras >= 2) {
+      c.slaves[c.slave_count++] = hal::dict::kCamera2Node;
+      c.cameras = 2;
+    }
     if (with_world_node) c.slaves[c.slave_count++] = hal::dict::kWorldNode;
     return c;
   }

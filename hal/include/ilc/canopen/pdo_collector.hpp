@@ -1,5 +1,8 @@
 // Collects the TPDOs answering one SYNC: the six drives' feedback and the
-// camera's four points (or its FD frame). In the project layout every PDO
+// camera's four points (or its FD frame); in a two-camera cell (set_cameras(2))
+// both cameras' points, and the collection is complete only when each camera
+// has sent all four for this SYNC (the second camera's COB-IDs are otherwise
+// no PDO of the cell: kNotAPdo). In the project layout every PDO
 // carries the counter it answers; a PDO of another SYNC (late, early), a
 // second one of a node for the same SYNC, or a malformed one is rejected with
 // its reason and does not disturb what was gathered. In the standard layout
@@ -46,6 +49,12 @@ class PdoCollector {
   void set_units(const std::array<hal::Cia402Units, kDrives>& units) noexcept { units_ = units; }
   // The synchronous window after the SYNC (0: until end()).
   void set_window(Nanos window) noexcept { window_ = window; }
+  // The cameras whose points a cycle needs: 1 (node 0x10) or 2 (also 0x12);
+  // anything else is taken as the nearest of the two.
+  void set_cameras(std::size_t cameras) noexcept {
+    cameras_ = cameras < 1 ? 1 : cameras > hal::dict::kMaxCameras ? hal::dict::kMaxCameras : cameras;
+  }
+  [[nodiscard]] std::size_t cameras() const noexcept { return cameras_; }
   [[nodiscard]] Nanos window() const noexcept { return window_; }
   // The end of the current SYNC's window for the drives' TPDOs (kNever without
   // one, and in the project layout, whose counter needs none).
@@ -60,9 +69,12 @@ class PdoCollector {
   PdoVerdict accept(const hal::ReceivedFrame& rx, const hal::MessageId& id) noexcept;
 
   [[nodiscard]] bool active() const noexcept { return active_; }
-  [[nodiscard]] bool complete() const noexcept { return drives_missing_ == 0 && camera_.complete(); }
+  [[nodiscard]] bool complete() const noexcept { return drives_missing_ == 0 && cameras_complete(); }
   [[nodiscard]] std::uint8_t drives_missing() const noexcept { return drives_missing_; }  // bit j = joint j
-  [[nodiscard]] std::uint8_t camera_received() const noexcept { return camera_.received_mask(); }
+  // Bit p = point p of camera `camera` (0-based) received for this SYNC.
+  [[nodiscard]] std::uint8_t camera_received(std::size_t camera = 0) const noexcept {
+    return camera_[camera].received_mask();
+  }
   [[nodiscard]] hal::SyncCounter counter() const noexcept { return counter_; }
   [[nodiscard]] Nanos sent_at() const noexcept { return sent_at_; }
   // Receive time of the newest PDO taken (sent_at when none).
@@ -72,7 +84,9 @@ class PdoCollector {
   [[nodiscard]] const std::array<double, kDrives>& positions() const noexcept { return positions_; }
   [[nodiscard]] const std::array<double, kDrives>& velocities() const noexcept { return velocities_; }
   [[nodiscard]] const std::array<std::uint8_t, kDrives>& statuswords() const noexcept { return statuswords_; }
-  [[nodiscard]] const hal::CameraFeatures& camera() const noexcept { return camera_.features(); }
+  [[nodiscard]] const hal::CameraFeatures& camera(std::size_t camera = 0) const noexcept {
+    return camera_[camera].features();
+  }
 
  private:
   PdoLayout layout_ = PdoLayout::kProject;
@@ -86,7 +100,15 @@ class PdoCollector {
   std::array<double, kDrives> positions_{};
   std::array<double, kDrives> velocities_{};
   std::array<std::uint8_t, kDrives> statuswords_{};
-  hal::CameraFeatureAssembler camera_;
+  std::size_t cameras_ = 1;
+  std::array<hal::CameraFeatureAssembler, hal::dict::kMaxCameras> camera_{hal::CameraFeatureAssembler(0),
+                                                                          hal::CameraFeatureAssembler(1)};
+
+  [[nodiscard]] bool cameras_complete() const noexcept {
+    for (std::size_t c = 0; c < cameras_; ++c)
+      if (!camera_[c].complete()) return false;
+    return true;
+  }
 };
 
 }  // namespace ilc::canopen

@@ -6,8 +6,11 @@
 // device type and identity checked, then 0x1017 = 50 ms, 0x1016:1 = master
 // 0x7F / 150 ms, 0x1400:5 = 60 ms, 0x6007 = 1 (fault), 0x6060 = 9, 0x60C2 =
 // 20 x 10^-3 s, 0x1019 = 240, 0x1006 = 20 ms, 0x1007 = 10 ms; the camera:
-// device type, identity, 0x1017 = 50 ms.
+// device type, identity, 0x1017 = 50 ms; with `cameras` = 2 the second camera
+// (0x12) the same after it (hal/cells/ilc-sim-two-cameras.cell).
 #pragma once
+
+#include <cstddef>
 
 #include "ilc/canopen/boot_configuration.hpp"
 #include "ilc/canopen/camera_dictionary.hpp"
@@ -16,7 +19,7 @@
 
 namespace ilc::canopen {
 
-[[nodiscard]] constexpr BootConfiguration simulated_cell_boot() noexcept {
+[[nodiscard]] constexpr BootConfiguration simulated_cell_boot(std::size_t cameras = 1) noexcept {
   namespace d = hal::dict;
   BootConfiguration b;
   constexpr std::uint32_t kHeartbeatMs = d::kHeartbeatPeriod / hal::milliseconds(1);
@@ -36,10 +39,13 @@ namespace ilc::canopen {
     b.write(n, 0x1006, 0, 4, static_cast<std::uint32_t>(d::kControlPeriod / hal::microseconds(1)));
     b.write(n, 0x1007, 0, 4, static_cast<std::uint32_t>(d::kControlPeriod / hal::microseconds(1) / 2));
   }
-  b.expect(d::kCameraNode, 0x1000, 0, 4, camera_od::kDeviceType);
-  b.expect(d::kCameraNode, 0x1018, 1, 4, camera_od::kIdentity.vendor_id);
-  b.expect(d::kCameraNode, 0x1018, 2, 4, camera_od::kIdentity.product_code);
-  b.write(d::kCameraNode, 0x1017, 0, 2, kHeartbeatMs);
+  for (std::size_t c = 0; c < cameras && c < d::kMaxCameras; ++c) {
+    const std::uint8_t n = d::camera_node(c);
+    b.expect(n, 0x1000, 0, 4, camera_od::kDeviceType);
+    b.expect(n, 0x1018, 1, 4, camera_od::kIdentity.vendor_id);
+    b.expect(n, 0x1018, 2, 4, camera_od::kIdentity.product_code);
+    b.write(n, 0x1017, 0, 2, kHeartbeatMs);
+  }
   return b;
 }
 

@@ -1,5 +1,5 @@
 // The simulated cell on a CAN bus: six joint drives (nodes 1..6) and the
-// camera (0x10), the slaves of ilc::canopen, around a plant that moves the
+// camera (0x10; with Cameras = 2 a second camera 0x12), the slaves of ilc::canopen, around a plant that moves the
 // arm and sees it; optionally the world node (0x11), the simulator's trial
 // supervisor (a real cell has none: the master brings the arm back to the
 // start through the drives). Portable (no heap, no exceptions): ilc-sim and
@@ -23,11 +23,17 @@
 // holds the handed-over set-point for one more period: world.hpp.)
 //
 // Plant: std::array<double,6> joints(), joint_velocities(); std::array<double,8>
-// features(); bool features_measured(); std::array<bool,6> step(const
+// features(); bool features_measured() (Cameras = 2 instead: std::array<double,8>
+// features(std::size_t camera) and bool features_measured(std::size_t camera),
+// camera 0 and 1, each camera's u1 v1 .. u4 v4); std::array<bool,6> step(const
 // std::array<double,6>& u) (one period; returns which joints were clamped);
 // and, for the world node, void reset_trial(std::uint16_t) and optionally
 // void start_demonstration() and void demonstration_step() (the world plays
 // the teacher: PlayDemonstration; without them that command is refused).
+//
+// Both cameras answer the same SYNC (camera 1's TPDOs first, then camera 2's),
+// each has its own NMT state, heartbeat and SDO server (0x610 / 0x612); an
+// NMT command to all nodes or to a camera's id reaches that camera.
 //
 // NMT reset node resets each node's application: the drives forget set-points
 // and faults, the world node goes Idle and resets the plant to trial 0's start.
@@ -36,7 +42,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "ilc/canopen/camera_slave.hpp"
 #include "ilc/canopen/drive_slave.hpp"
@@ -88,22 +96,24 @@ struct SlaveCellSample {
   Nanos previous_sync_to_last_setpoint = 0;  // its SYNC -> the last of them, as the drives received them
 };
 
-template <typename Plant>
+template <typename Plant, std::size_t Cameras = 1>
 class SlaveCell {
  public:
+  static_assert(Cameras >= 1 && Cameras <= hal::dict::kMaxCameras, "a cell has one or two cameras");
   static constexpr std::size_t kDrives = hal::dict::kDriveCount;
+  static constexpr std::size_t kCameras = Cameras;
 
   SlaveCell(Plant& plant, hal::CanBus& bus, const SlaveCellConfig& config, Nanos now) noexcept
       : plant_(plant),
         tx_(bus),
         config_(config),
         drives_{make_drive(1), make_drive(2), make_drive(3), make_drive(4), make_drive(5), make_drive(6)},
-        camera_(config.heartbeat_period, config.camera_fd),
+        cameras_(make_cameras(config, std::make_index_sequence<Cameras>{})),
         world_(hal::dict::kWorldNode, config.heartbeat_period) {
     for (canopen::DriveSlave& d : drives_) d.reset_application();
     reset_world_node();
     for (canopen::DriveSlave& d : drives_) d.nmt().boot(now);
-    camera_.nmt().boot(now);
+    for (canopen::CameraSlave& c : cameras_) c.nmt().boot(now);
     if (config_.world_node) world_.boot(now);
     rx_dropped_seen_ = bus.statistics().rx_dropped;
   }
@@ -126,8 +136,8 @@ class SlaveCell {
       case hal::MessageKind::SdoRequest:
         if (hal::dict::is_drive_node(id.node)) {
           drives_[hal::dict::joint_of(id.node)].on_sdo_request(rx, tx_);
-        } else if (id.node == hal::dict::kCameraNode) {
-          camera_.on_sdo_request(rx, tx_);
+        } else if (canopen::CameraSlave* c = camera_at(id.node)) {
+          c->on_sdo_request(rx, tx_);
         } else {
           ++counters_.frames_ignored;
         }
@@ -167,18 +177,22 @@ class SlaveCell {
   Nanos process(Nanos now) noexcept {
     watch_controller();
     for (canopen::DriveSlave& d : drives_) (void)d.process(now, tx_);
-    (void)camera_.process(now, tx_);
+    for (canopen::CameraSlave& c : cameras_) (void)c.process(now, tx_);
     hal::CanFrame hb;
     for (canopen::DriveSlave& d : drives_)
       if (d.nmt().heartbeat_due(now, hb)) (void)tx_.send(hb);
-    if (camera_.nmt().heartbeat_due(now, hb)) (void)tx_.send(hb);
+    for (canopen::CameraSlave& c : cameras_)
+      if (c.nmt().heartbeat_due(now, hb)) (void)tx_.send(hb);
     if (config_.world_node && world_.heartbeat_due(now, hb)) (void)tx_.send(hb);
     return next_timer();
   }
 
   [[nodiscard]] Nanos next_timer() const noexcept {
-    Nanos t = camera_.nmt().next_heartbeat();
-    if (camera_.next_timer() < t) t = camera_.next_timer();
+    Nanos t = cameras_[0].nmt().next_heartbeat();
+    for (const canopen::CameraSlave& c : cameras_) {
+      if (c.nmt().next_heartbeat() < t) t = c.nmt().next_heartbeat();
+      if (c.next_timer() < t) t = c.next_timer();
+    }
     for (const canopen::DriveSlave& d : drives_) {
       if (d.next_timer() < t) t = d.next_timer();
       if (d.nmt().next_heartbeat() < t) t = d.nmt().next_heartbeat();
@@ -242,7 +256,11 @@ class SlaveCell {
     const std::array<double, kDrives> q = plant_.joints();
     const std::array<double, kDrives> qd = plant_.joint_velocities();
     for (std::size_t j = 0; j < kDrives; ++j) drives_[j].send_feedback(sync_, q[j], qd[j], sync_handled_, tx_);
-    camera_.publish(plant_.features(), plant_.features_measured(), sync_, tx_);
+    if constexpr (Cameras == 1) {
+      cameras_[0].publish(plant_.features(), plant_.features_measured(), sync_, tx_);
+    } else {
+      for (std::size_t k = 0; k < Cameras; ++k) cameras_[k].publish(plant_.features(k), plant_.features_measured(k), sync_, tx_);
+    }
     return loop::HardwareStatus::kOk;
   }
 
@@ -261,7 +279,8 @@ class SlaveCell {
 
   [[nodiscard]] const canopen::DriveSlave& drive(std::size_t joint) const noexcept { return drives_[joint]; }
   [[nodiscard]] canopen::DriveSlave& drive(std::size_t joint) noexcept { return drives_[joint]; }
-  [[nodiscard]] const canopen::CameraSlave& camera() const noexcept { return camera_; }
+  // Camera k (0-based: 0 is node 0x10, 1 is 0x12).
+  [[nodiscard]] const canopen::CameraSlave& camera(std::size_t k = 0) const noexcept { return cameras_[k]; }
   [[nodiscard]] const canopen::NmtSlave& world_node() const noexcept { return world_; }
   [[nodiscard]] hal::dict::TrialState trial_state() const noexcept { return trial_state_; }
   [[nodiscard]] std::uint16_t trial() const noexcept { return trial_; }
@@ -269,7 +288,8 @@ class SlaveCell {
   [[nodiscard]] const SlaveCellConfig& config() const noexcept { return config_; }
   [[nodiscard]] canopen::Transmitter& transmitter() noexcept { return tx_; }
   [[nodiscard]] bool all_operational() const noexcept {
-    bool ok = camera_.nmt().operational() && (!config_.world_node || world_.operational());
+    bool ok = !config_.world_node || world_.operational();
+    for (const canopen::CameraSlave& c : cameras_) ok = ok && c.nmt().operational();
     for (const canopen::DriveSlave& d : drives_) ok = ok && d.nmt().operational();
     return ok;
   }
@@ -277,6 +297,17 @@ class SlaveCell {
  private:
   canopen::DriveSlave make_drive(std::uint8_t n) const noexcept {
     return canopen::DriveSlave(n, {config_.heartbeat_period, config_.master_heartbeat_timeout, config_.rpdo_timeout});
+  }
+
+  template <std::size_t... K>
+  static std::array<canopen::CameraSlave, Cameras> make_cameras(const SlaveCellConfig& c,
+                                                                std::index_sequence<K...>) noexcept {
+    return {canopen::CameraSlave(c.heartbeat_period, c.camera_fd, hal::dict::camera_node(K))...};
+  }
+  // The camera at `node`, or nullptr (0x12 is no node of a one-camera cell).
+  canopen::CameraSlave* camera_at(std::uint8_t node) noexcept {
+    const int k = hal::dict::camera_of(node);
+    return k >= 0 && static_cast<std::size_t>(k) < Cameras ? &cameras_[static_cast<std::size_t>(k)] : nullptr;
   }
 
   bool step_due() noexcept {
@@ -311,10 +342,12 @@ class SlaveCell {
       if (e == canopen::NmtEffect::kResetCommunication) d.reset_communication();
       if (e == canopen::NmtEffect::kResetApplication || e == canopen::NmtEffect::kResetCommunication) d.nmt().boot(now);
     }
-    const canopen::NmtEffect c = camera_.nmt().apply(m.value());
-    if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication) {
-      camera_.reset_communication();
-      camera_.nmt().boot(now);
+    for (canopen::CameraSlave& cam : cameras_) {
+      const canopen::NmtEffect c = cam.nmt().apply(m.value());
+      if (c == canopen::NmtEffect::kResetApplication || c == canopen::NmtEffect::kResetCommunication) {
+        cam.reset_communication();
+        cam.nmt().boot(now);
+      }
     }
     if (config_.world_node) {
       const canopen::NmtEffect w = world_.apply(m.value());
@@ -409,7 +442,7 @@ class SlaveCell {
   // Through the drives and the camera, so that their 0x1003 error history holds it too.
   void emcy_from_all(std::uint16_t code) noexcept {
     for (canopen::DriveSlave& d : drives_) d.report_communication_error(code, tx_);
-    camera_.report_communication_error(code, tx_);
+    for (canopen::CameraSlave& c : cameras_) c.report_communication_error(code, tx_);
     if (config_.world_node && world_.emcy_allowed()) {
       hal::Emcy e;
       e.node = world_.node();
@@ -423,7 +456,7 @@ class SlaveCell {
   canopen::Transmitter tx_;
   SlaveCellConfig config_;
   std::array<canopen::DriveSlave, kDrives> drives_;
-  canopen::CameraSlave camera_;
+  std::array<canopen::CameraSlave, Cameras> cameras_;
   canopen::NmtSlave world_;
   hal::dict::TrialState trial_state_ = hal::dict::TrialState::Idle;
   std::uint16_t trial_ = 0;

@@ -24,10 +24,11 @@
 
 namespace ilc::canopen {
 
-template <typename Plant, typename Clock, std::uint32_t Bins = 1000>
+// Cameras: the cell's (SlaveCell's) camera count, 1 or 2.
+template <typename Plant, typename Clock, std::uint32_t Bins = 1000, std::size_t Cameras = 1>
 class SlaveCellLoop {
  public:
-  using Cell = SlaveCell<Plant>;
+  using Cell = SlaveCell<Plant, Cameras>;
   using Source = canopen::SyncTickSource<Cell, Clock>;
   using Trigger = loop::ExternalTrigger<Clock, Source>;
   using Executor = loop::CycleExecutor<Cell, Cell, Trigger, Bins>;

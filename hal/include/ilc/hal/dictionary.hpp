@@ -6,6 +6,7 @@
 // Nodes
 //   1..6   joint drives (CiA 402, cyclic synchronous velocity)
 //   0x10   camera: 4 image points of the cube
+//   0x12   second camera (a two-camera cell only): the same device, its own 4 points
 //   0x11   world: the simulated world's trial supervisor (resets arm + scene between
 //          trials; simulator only: a real cell of six drives and a camera has none, and
 //          the master returns the arm to the start through the drives)
@@ -42,6 +43,10 @@ inline constexpr std::uint8_t kFirstDriveNode = 1;  // drives are nodes 1..6
 inline constexpr std::uint8_t kLastDriveNode = kFirstDriveNode + kDriveCount - 1;
 inline constexpr std::uint8_t kCameraNode = 0x10;
 inline constexpr std::uint8_t kWorldNode = 0x11;
+// The second camera of a two-camera cell: 0x11 is the world node's, so the
+// next free id. The same device model as 0x10 (hal/eds/ilc_servo_camera.eds).
+inline constexpr std::uint8_t kCamera2Node = 0x12;
+inline constexpr std::size_t kMaxCameras = 2;
 inline constexpr std::uint8_t kMasterNode = 0x7F;
 inline constexpr std::uint8_t kMaxNodeId = 127;  // CANopen node ids are 1..127
 
@@ -50,6 +55,11 @@ inline constexpr std::uint8_t kMaxNodeId = 127;  // CANopen node ids are 1..127
 // Drive node id of joint j (0-based) and back.
 [[nodiscard]] constexpr std::uint8_t drive_node(std::size_t joint) { return static_cast<std::uint8_t>(kFirstDriveNode + joint); }
 [[nodiscard]] constexpr std::size_t joint_of(std::uint8_t drive) { return static_cast<std::size_t>(drive - kFirstDriveNode); }
+// Node id of camera c (0-based: 0 -> 0x10, 1 -> 0x12) and back (-1: not a camera).
+[[nodiscard]] constexpr std::uint8_t camera_node(std::size_t camera) { return camera == 0 ? kCameraNode : kCamera2Node; }
+[[nodiscard]] constexpr int camera_of(std::uint8_t node) {
+  return node == kCameraNode ? 0 : node == kCamera2Node ? 1 : -1;
+}
 
 // Every node of the simulated experiment (heartbeat producers; 0x11 only with the world node).
 inline constexpr std::array<std::uint8_t, 9> kAllNodes{1, 2, 3, 4, 5, 6, kCameraNode, kWorldNode, kMasterNode};
@@ -78,13 +88,20 @@ inline constexpr std::array<std::uint16_t, 4> kCobTpdoBases{kCobTpdo1Base, kCobT
 [[nodiscard]] constexpr std::uint16_t heartbeat_cob(std::uint8_t node) { return cob_id(kCobHeartbeatBase, node); }
 [[nodiscard]] constexpr std::uint16_t drive_setpoint_cob(std::uint8_t drive) { return cob_id(kCobRpdo1Base, drive); }
 [[nodiscard]] constexpr std::uint16_t drive_feedback_cob(std::uint8_t drive) { return cob_id(kCobTpdo1Base, drive); }
-// Camera image point p (0..3) travels in the camera's TPDO(p+1).
-[[nodiscard]] constexpr std::uint16_t camera_point_cob(std::size_t point) {
-  return cob_id(kCobTpdoBases[point], kCameraNode);
+// Camera image point p (0..3) travels in the camera's TPDO(p+1); camera c's
+// (0-based) in that camera's: 0x190 + 0x100 p for the first, 0x192 + 0x100 p
+// for the second.
+[[nodiscard]] constexpr std::uint16_t camera_point_cob(std::size_t point, std::size_t camera = 0) {
+  return cob_id(kCobTpdoBases[point], camera_node(camera));
 }
-inline constexpr std::uint16_t kCobCameraFeaturesFd = cob_id(kCobTpdo1Base, kCameraNode);  // FD layout (0x190)
+// FD layout: all four points on the camera's TPDO1 COB-ID (0x190; the second camera's 0x192).
+[[nodiscard]] constexpr std::uint16_t camera_features_fd_cob(std::size_t camera) {
+  return cob_id(kCobTpdo1Base, camera_node(camera));
+}
+inline constexpr std::uint16_t kCobCameraFeaturesFd = camera_features_fd_cob(0);  // 0x190
 inline constexpr std::uint16_t kCobTrialControl = cob_id(kCobRpdo1Base, kWorldNode);        // 0x211
 inline constexpr std::uint16_t kCobTrialStatus = cob_id(kCobTpdo1Base, kWorldNode);         // 0x191
+
 
 // ---------------------------------------------------------------- timing
 inline constexpr Nanos kControlPeriod = milliseconds(20);   // SYNC period tau
@@ -218,5 +235,45 @@ enum class TrialState : std::uint8_t {
   Running = 3,
   Demonstrating = 4,  // PlayDemonstration acknowledged: the world moves along the teacher's motion
 };
+
+// ---------------------------------------------------------------- COB-ID uniqueness
+// No two messages of the dictionary share a COB-ID (the FD frame of a camera
+// is its TPDO1, so it is not counted twice): every node's EMCY, heartbeat and
+// SDO pair, the drives' RPDO1 and TPDO1, both cameras' TPDO1..4, the world
+// node's RPDO1 and TPDO1, NMT and SYNC.
+namespace detail {
+inline constexpr std::size_t kCobCount = 2 + 4 * 10 + 2 * kDriveCount + 4 * kMaxCameras + 2;
+[[nodiscard]] constexpr std::array<std::uint16_t, kCobCount> every_cob_id() {
+  std::array<std::uint16_t, kCobCount> ids{};
+  std::size_t i = 0;
+  ids[i++] = kCobNmt;
+  ids[i++] = kCobSync;
+  constexpr std::array<std::uint8_t, 10> nodes{1, 2, 3, 4, 5, 6, kCameraNode, kWorldNode, kCamera2Node, kMasterNode};
+  for (std::uint8_t n : nodes) {
+    ids[i++] = emcy_cob(n);
+    ids[i++] = heartbeat_cob(n);
+    ids[i++] = cob_id(kCobSdoResponseBase, n);
+    ids[i++] = cob_id(kCobSdoRequestBase, n);
+  }
+  for (std::uint8_t d = kFirstDriveNode; d <= kLastDriveNode; ++d) {
+    ids[i++] = drive_setpoint_cob(d);
+    ids[i++] = drive_feedback_cob(d);
+  }
+  for (std::size_t c = 0; c < kMaxCameras; ++c)
+    for (std::size_t p = 0; p < kCameraPointCount; ++p) ids[i++] = camera_point_cob(p, c);
+  ids[i++] = kCobTrialControl;
+  ids[i++] = kCobTrialStatus;
+  return ids;
+}
+[[nodiscard]] constexpr bool cob_ids_unique() {
+  constexpr auto ids = every_cob_id();
+  for (std::size_t a = 0; a < ids.size(); ++a)
+    for (std::size_t b = a + 1; b < ids.size(); ++b)
+      if (ids[a] == ids[b]) return false;
+  return true;
+}
+}  // namespace detail
+static_assert(detail::cob_ids_unique(), "two messages of the dictionary share a COB-ID");
+static_assert(camera_point_cob(0, 1) == 0x192 && camera_point_cob(3, 1) == 0x492 && camera_features_fd_cob(1) == 0x192);
 
 }  // namespace ilc::hal::dict

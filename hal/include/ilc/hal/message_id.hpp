@@ -18,8 +18,8 @@ enum class MessageKind : std::uint8_t {
   Heartbeat,
   DriveSetpoint,
   DriveFeedback,
-  CameraPoint,       // index = point 0..3
-  CameraFeaturesFd,  // FD frame on 0x190
+  CameraPoint,       // index = point 0..3; node = the camera (0x10, or 0x12 in a two-camera cell)
+  CameraFeaturesFd,  // FD frame on 0x190 (the second camera's on 0x192)
   TrialControl,
   TrialStatus,
   SdoRequest,   // client -> server, 0x600 + node (node = the server)

@@ -30,7 +30,7 @@ VAL_RE = re.compile(r'^VAL_\s+(\d+)\s+(\w+)\s+(.*);')
 LOG_RE = re.compile(r'^\((\d+)\.(\d{6}|\d{9})\)\s+(\S+)\s+([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#(.*?)(\s+[TR])?$')
 FD_LENGTHS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64)
 # Cyclic messages (one per SYNC period) by name pattern.
-CYCLIC_20MS = re.compile(r'^(SYNC|DriveSetpoint\d|DriveFeedback\d|CameraPoint\d|CameraFeaturesFd)$')
+CYCLIC_20MS = re.compile(r'^(SYNC|DriveSetpoint\d|DriveFeedback\d|Camera2?Point\d|Camera2?FeaturesFd)$')
 
 
 class Signal:

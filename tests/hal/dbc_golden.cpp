@@ -7,6 +7,7 @@
 //       decodes every frame of the log with the C++ codecs and compares with the
 //       values (written by dbc_check.py from the DBC); exit 1 on any mismatch.
 // Message and signal names are the DBC's (hal/dbc/ilc_servo*.dbc).
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -42,6 +43,7 @@ using Signals = std::vector<std::pair<std::string, double>>;
 std::string node_name(std::uint8_t n) {
   if (d::is_drive_node(n)) return "Drive" + std::to_string(n);
   if (n == d::kCameraNode) return "Camera";
+  if (n == d::kCamera2Node) return "Camera2";
   if (n == d::kWorldNode) return "World";
   if (n == d::kMasterNode) return "Master";
   return "Node" + std::to_string(n);
@@ -156,18 +158,19 @@ std::vector<Encoded> encode_round(Generator& g) {
     auto f = encode_drive_feedback(n, fb);
     if (must(f.ok(), "DriveFeedback")) out.push_back({"DriveFeedback" + std::to_string(n), f.value(), feedback_signals(fb)});
   }
-  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
-    const ImagePoint pt{g.value(d::kImageCoordinateMax), g.value(d::kImageCoordinateMax), g.coin()};
-    const SyncCounter s = g.sync();
-    auto f = encode_camera_point(p, pt, s);
-    if (must(f.ok(), "CameraPoint")) out.push_back({"CameraPoint" + std::to_string(p + 1), f.value(), point_signals(p, pt, s)});
-  }
-  {
+  for (std::size_t c = 0; c < d::kMaxCameras; ++c) {  // the camera (0x10) and the second camera (0x12)
+    const std::string camera = c == 0 ? "Camera" : "Camera2";
+    for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+      const ImagePoint pt{g.value(d::kImageCoordinateMax), g.value(d::kImageCoordinateMax), g.coin()};
+      const SyncCounter s = g.sync();
+      auto f = encode_camera_point(p, pt, s, c);
+      if (must(f.ok(), "CameraPoint")) out.push_back({camera + "Point" + std::to_string(p + 1), f.value(), point_signals(p, pt, s)});
+    }
     CameraFeatures cf;
     for (auto& pt : cf.points) pt = {g.value(d::kImageCoordinateMax), g.value(d::kImageCoordinateMax), g.coin()};
     cf.sync = g.sync();
-    auto f = encode_camera_features_fd(cf, g.coin());
-    if (must(f.ok(), "CameraFeaturesFd")) out.push_back({"CameraFeaturesFd", f.value(), features_signals(cf)});
+    auto f = encode_camera_features_fd(c, cf, g.coin());
+    if (must(f.ok(), "CameraFeaturesFd")) out.push_back({camera + "FeaturesFd", f.value(), features_signals(cf)});
   }
   {
     const TrialControl tc{static_cast<std::uint16_t>(g.below(65536)), static_cast<d::TrialCommand>(1 + g.below(4))};
@@ -183,14 +186,16 @@ std::vector<Encoded> encode_round(Generator& g) {
   }
   constexpr d::NmtState states[] = {d::NmtState::BootUp, d::NmtState::Stopped, d::NmtState::Operational,
                                     d::NmtState::PreOperational};
-  for (std::uint8_t n : d::kAllNodes) {
+  constexpr std::array<std::uint8_t, d::kAllNodes.size() + 1> nodes{1, 2, 3, 4, 5, 6, d::kCameraNode, d::kWorldNode,
+                                                                   d::kMasterNode, d::kCamera2Node};
+  for (std::uint8_t n : nodes) {
     const Heartbeat hb{n, states[g.below(4)]};
     auto f = encode_heartbeat(hb);
     if (must(f.ok(), "Heartbeat")) {
       out.push_back({"Heartbeat_" + node_name(n), f.value(), {{"NmtState", static_cast<double>(hb.state)}}});
     }
   }
-  for (std::uint8_t n : d::kAllNodes) {
+  for (std::uint8_t n : nodes) {
     Emcy e{n, static_cast<std::uint16_t>(g.below(65536)), static_cast<std::uint8_t>(g.below(256)), {}};
     for (auto& m : e.manufacturer) m = static_cast<std::uint8_t>(g.below(256));
     auto f = encode_emcy(e);
@@ -228,7 +233,7 @@ int encode(std::uint64_t seed, int rounds, const char* log_path, const char* val
   }
   std::fclose(log);
   std::fclose(values);
-  const std::size_t per_round = 39;  // messages per round, see encode_round()
+  const std::size_t per_round = 46;  // messages per round, see encode_round()
   if (expected != per_round * static_cast<std::size_t>(rounds)) {
     std::fprintf(stderr, "hal_dbc_golden: an encoder refused a value in range\n");
     return 1;
@@ -274,16 +279,18 @@ bool decode_frame(const CanFrame& f, SyncCounter expected_sync, std::string& mes
       return true;
     }
     case MessageKind::CameraPoint: {
-      auto r = decode_camera_point(f, id.index, expected_sync);
+      const auto c = static_cast<std::size_t>(d::camera_of(id.node));
+      auto r = decode_camera_point(f, id.index, expected_sync, c);
       if (!r.ok()) return fail("CameraPoint", r.status());
-      message = "CameraPoint" + std::to_string(id.index + 1);
+      message = (c == 0 ? "CameraPoint" : "Camera2Point") + std::to_string(id.index + 1);
       s = point_signals(id.index, r.value(), expected_sync);
       return true;
     }
     case MessageKind::CameraFeaturesFd: {
-      auto r = decode_camera_features_fd(f, expected_sync);
+      const auto c = static_cast<std::size_t>(d::camera_of(id.node));
+      auto r = decode_camera_features_fd(f, expected_sync, c);
       if (!r.ok()) return fail("CameraFeaturesFd", r.status());
-      message = "CameraFeaturesFd";
+      message = c == 0 ? "CameraFeaturesFd" : "Camera2FeaturesFd";
       s = features_signals(r.value());
       return true;
     }

@@ -170,3 +170,46 @@ TEST(CellFile, MistakesAreRefusedWithTheirLine) {
   EXPECT_NE(co::load_cell_file("/nonexistent/x.cell", false).error.find("cannot read /nonexistent/x.cell"),
             std::string::npos);
 }
+
+TEST(CellFile, ACamera2SectionMakesATwoCameraCellWithItsStepsAfterTheFirstCameras) {
+  const co::CellFile f = co::load_cell_file(ILC_SOURCE_DIR "/hal/cells/ilc-sim-two-cameras.cell", true);
+  ASSERT_TRUE(f.ok()) << f.error;
+  EXPECT_EQ(f.master.cameras, 2);
+  ASSERT_EQ(f.master.slave_count, 9) << "six drives, both cameras and the world node";
+  EXPECT_EQ(f.master.slaves[6], ilc::hal::dict::kCameraNode);
+  EXPECT_EQ(f.master.slaves[7], ilc::hal::dict::kCamera2Node);
+  EXPECT_EQ(f.master.slaves[8], ilc::hal::dict::kWorldNode);
+  ASSERT_EQ(f.master.boot.count, 6U * 25U + 4U + 4U);
+  const BootStep camera2[] = {{BootStepKind::kExpect, 0x12, 0x1000, 0, 4, 0},
+                              {BootStepKind::kExpect, 0x12, 0x1018, 1, 4, 0},
+                              {BootStepKind::kExpect, 0x12, 0x1018, 2, 4, 2},
+                              {BootStepKind::kWrite, 0x12, 0x1017, 0, 2, 50}};
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(f.master.boot.steps[154 + i], camera2[i]) << "camera 2 step " << i;
+  // Without [camera2] the cell is the one-camera cell.
+  const co::CellFile one = co::load_cell_file(ILC_SOURCE_DIR "/hal/cells/ilc-sim.cell", true);
+  ASSERT_TRUE(one.ok()) << one.error;
+  EXPECT_EQ(one.master.cameras, 1);
+  ASSERT_EQ(one.master.slave_count, 8);
+  EXPECT_EQ(one.master.slaves[7], ilc::hal::dict::kWorldNode) << "no 0x12";
+}
+
+TEST(CellFile, TheFirmwaresTwoCameraBootConfigurationIsTheTwoCameraFileInTheProjectLayout) {
+  std::ifstream in(ILC_SOURCE_DIR "/hal/cells/ilc-sim-two-cameras.cell");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("layout = standard");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "layout = project");
+  const co::CellFile f = co::parse_cell_file(text, false);
+  ASSERT_TRUE(f.ok()) << f.error;
+  constexpr co::BootConfiguration kBoot = co::simulated_cell_boot(2);
+  ASSERT_EQ(kBoot.count, f.master.boot.count);
+  for (std::size_t i = 0; i < kBoot.count; ++i) EXPECT_EQ(kBoot.steps[i], f.master.boot.steps[i]) << "step " << i;
+  EXPECT_EQ(co::simulated_cell_boot(1).count, co::simulated_cell_boot().count);
+}
+
+TEST(CellFile, Camera2MistakesAreRefusedWithTheirLine) {
+  EXPECT_EQ(error_of(kMinimal + "[camera2]\n[camera2]\n"), "line 9: [camera2] is given twice");
+  EXPECT_EQ(error_of(kMinimal + "[camera2]\nmode = csv\n"),
+            "line 9: unknown key 'mode' in [camera2] (device_type, vendor_id, product_code, revision, heartbeat_ms, "
+            "write, expect)");
+}

@@ -2,6 +2,7 @@
 // every decoder rejection (wrong id, DLC, format, range, reserved bits, SYNC counter).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -547,4 +548,95 @@ TEST(Cia402PdoCodec, RoundTripsAndRefusals) {
   EXPECT_EQ(decode_cia402_feedback(fb.value(), 6).value(), (Cia402Feedback{0x0237, 123.456789}))
       << "a stock drive's position is not limited to the project codec's 100 rad";
   EXPECT_EQ(decode_cia402_feedback(CanFrame::remote(0x186, 6).value(), 6).status(), CodecStatus::kWrongFormat);
+}
+
+// ------------------------------------------------------------------ the second camera (node 0x12)
+
+TEST(SecondCamera, ItsCobIdsAreCamera1sOnNode0x12AndCollideWithNothing) {
+  EXPECT_EQ(d::camera_node(0), d::kCameraNode);
+  EXPECT_EQ(d::camera_node(1), d::kCamera2Node);
+  EXPECT_EQ(d::kCamera2Node, 0x12);
+  EXPECT_EQ(d::camera_of(d::kCameraNode), 0);
+  EXPECT_EQ(d::camera_of(d::kCamera2Node), 1);
+  EXPECT_EQ(d::camera_of(d::kWorldNode), -1);
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+    EXPECT_EQ(d::camera_point_cob(p, 1), 0x192 + 0x100 * p);
+    EXPECT_EQ(d::camera_point_cob(p, 0), d::camera_point_cob(p)) << "the first camera's are unchanged";
+  }
+  EXPECT_EQ(d::camera_features_fd_cob(1), 0x192);
+  EXPECT_EQ(d::kCobCameraFeaturesFd, 0x190);
+  // The dictionary's own compile-time check, at run time: every COB-ID of both cameras, the drives,
+  // the world node and every node's EMCY / heartbeat / SDO pair is distinct.
+  const auto all = d::detail::every_cob_id();
+  std::vector<std::uint16_t> ids(all.begin(), all.end());
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end());
+  EXPECT_NE(std::find(ids.begin(), ids.end(), d::heartbeat_cob(d::kCamera2Node)), ids.end());
+  EXPECT_NE(std::find(ids.begin(), ids.end(), std::uint16_t{0x492}), ids.end());
+}
+
+TEST(SecondCamera, PointsAndTheFdFrameRoundTripOnItsIdsAndAreNotTheFirstCamerasFrames) {
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+    const ImagePoint pt{1.25e-3, -2.5e-3, true};
+    const auto f = encode_camera_point(p, pt, sc(9), 1);
+    ASSERT_TRUE(f.ok());
+    EXPECT_EQ(f.value().id(), d::camera_point_cob(p, 1));
+    const auto back = decode_camera_point(f.value(), p, sc(9), 1);
+    ASSERT_TRUE(back.ok());
+    EXPECT_NEAR(back.value().u, pt.u, d::kImageCoordinateResolution / 2);
+    EXPECT_EQ(decode_camera_point(f.value(), p, sc(9)).status(), CodecStatus::kWrongId) << "not camera 1's point";
+    EXPECT_EQ(identify(f.value()), (MessageId{MessageKind::CameraPoint, d::kCamera2Node, static_cast<std::uint8_t>(p)}));
+    // Byte for byte camera 1's frame but for the COB-ID.
+    const auto first = encode_camera_point(p, pt, sc(9)).value();
+    for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(f.value()[i], first[i]);
+  }
+  EXPECT_EQ(encode_camera_point(0, {}, sc(1), 2).status(), CodecStatus::kInvalidNode);
+  CameraFeatures cf;
+  cf.sync = sc(33);
+  cf.points[2] = {1e-3, 2e-3, true};
+  const auto fd = encode_camera_features_fd(1, cf);
+  ASSERT_TRUE(fd.ok());
+  EXPECT_EQ(fd.value().id(), 0x192U);
+  EXPECT_EQ(identify(fd.value()), (MessageId{MessageKind::CameraFeaturesFd, d::kCamera2Node, 0}));
+  EXPECT_TRUE(decode_camera_features_fd(fd.value(), sc(33), 1).ok());
+  EXPECT_EQ(decode_camera_features_fd(fd.value(), sc(33)).status(), CodecStatus::kWrongId);
+  EXPECT_EQ(decode_camera_features_fd(encode_camera_features_fd(cf).value(), sc(33), 1).status(), CodecStatus::kWrongId);
+}
+
+TEST(SecondCamera, TheAssemblerOfEachCameraTakesOnlyItsOwnFrames) {
+  CameraFeatureAssembler first;
+  CameraFeatureAssembler second(1);
+  first.begin(sc(4));
+  second.begin(sc(4));
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+    const auto f2 = encode_camera_point(p, {1e-6 * static_cast<double>(p), 0.0, true}, sc(4), 1).value();
+    EXPECT_EQ(first.accept(f2), CodecStatus::kWrongId);
+    EXPECT_EQ(second.accept(f2), CodecStatus::kOk);
+  }
+  EXPECT_FALSE(first.complete());
+  EXPECT_TRUE(second.complete());
+  EXPECT_NEAR(second.features().points[3].u, 3e-6, 1e-12);
+}
+
+TEST(SecondCamera, FiltersOfATwoCameraMasterAndCellTakeIt) {
+  const std::array<std::uint8_t, 8> sdo{0x40, 0x00, 0x10, 0, 0, 0, 0, 0};
+  const FilterList one = built(consumed_filters(NodeRole::Master));
+  const FilterList two = built(consumed_filters(NodeRole::Master, 0, 2));
+  EXPECT_EQ(two.count, one.count) << "TPDO p of both cameras in one filter";
+  for (std::size_t p = 0; p < d::kCameraPointCount; ++p) {
+    EXPECT_FALSE(passes_filters(one.view(), encode_camera_point(p, {}, sc(1), 1).value()));
+    EXPECT_TRUE(passes_filters(two.view(), encode_camera_point(p, {}, sc(1), 1).value()));
+    EXPECT_TRUE(passes_filters(two.view(), encode_camera_point(p, {}, sc(1), 0).value()));
+    if (p > 0)  // the filter leaves bit 1 free, not bit 0: 0x291..0x491 are no camera's
+      EXPECT_FALSE(passes_filters(two.view(), CanFrame::classic(static_cast<std::uint32_t>(0x191 + 0x100 * p), sdo).value()));
+  }
+  EXPECT_TRUE(passes_filters(two.view(), encode_camera_features_fd(1, {}).value()));
+  EXPECT_TRUE(passes_filters(two.view(), encode_trial_status({}).value()));
+  const FilterList camera2 = built(consumed_filters(NodeRole::Camera, d::kCamera2Node));
+  EXPECT_TRUE(passes_filters(camera2.view(), CanFrame::classic(0x612, sdo).value()));
+  EXPECT_FALSE(passes_filters(camera2.view(), CanFrame::classic(0x610, sdo).value()));
+  const FilterList cell = built(cell_filters(false, 2));
+  EXPECT_TRUE(passes_filters(cell.view(), CanFrame::classic(0x612, sdo).value()));
+  EXPECT_FALSE(passes_filters(built(cell_filters(false)).view(), CanFrame::classic(0x612, sdo).value()));
+  EXPECT_LT(built(cell_filters(true, 2)).count, FilterList::kCapacity);
 }

@@ -49,7 +49,10 @@ int main() {
     d.reset_application();
     dump("drive", node, d.dictionary());
   }
-  co::CameraSlave c(ilc::hal::dict::kHeartbeatPeriod, false);
-  dump("camera", ilc::hal::dict::kCameraNode, c.dictionary());
+  // The second camera (0x12) is the same device: the one EDS, with $NODEID, describes both.
+  for (std::uint8_t node : {ilc::hal::dict::kCameraNode, ilc::hal::dict::kCamera2Node}) {
+    co::CameraSlave c(ilc::hal::dict::kHeartbeatPeriod, false, node);
+    dump("camera", node, c.dictionary());
+  }
   return 0;
 }

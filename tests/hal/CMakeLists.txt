@@ -64,6 +64,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME hal_dbc_dbc_to_cpp COMMAND ${_ilc_py} dbc-to-cpp ${_ilc_dbc_args} ${_ilc_golden}
            --workdir ${CMAKE_CURRENT_BINARY_DIR}/dbc_dbc_to_cpp)
   set_tests_properties(hal_dbc_structure hal_dbc_cpp_to_dbc hal_dbc_dbc_to_cpp PROPERTIES LABELS "hal")
+  # docs/can.md's bus load table (one and two cameras, classic and FD) from the DBC's frame lengths.
+  add_test(NAME hal_bus_load_in_docs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bus_load.py
+           ${_ilc_dbc_args} --doc ${PROJECT_SOURCE_DIR}/docs/can.md)
+  set_tests_properties(hal_bus_load_in_docs PROPERTIES LABELS "hal")
 endif()
 
 # Counts operator new across a steady-state control cycle (must stay zero).

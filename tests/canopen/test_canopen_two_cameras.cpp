@@ -4,18 +4,23 @@
 // SlaveCell<Plant, 2> around a small plant whose features are known numbers
 // per camera and per step. The 16 features arrive stacked [camera 1; camera 2]
 // for every SYNC; a missing, late (stale) or not-valid camera-2 point, or
-// camera 2's lost heartbeat, fails the cycle naming node 0x12. No world node
-// (a real cell's bring-up: no trial control).
+// camera 2's lost heartbeat, fails the cycle naming node 0x12; an NMT command
+// to 0x12 reaches camera 2 alone; with FD frames each camera sends one; the
+// log checker passes the run's candump log as a two-camera cell's. No world
+// node (a real cell's bring-up: no trial control).
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <type_traits>
 
 #include "ilc/canopen/co_simulated_cell.hpp"
 #include "ilc/canopen/describe.hpp"
+#include "ilc/canopen/log_check.hpp"
+#include "ilc/hal/candump_format.hpp"
 #include "ilc/hal/camera_codec.hpp"
 #include "ilc/hal/loopback_bus.hpp"
 #include "ilc/hal/nmt_codec.hpp"
@@ -103,10 +108,17 @@ co::CellConfig cell_config(hal::Nanos reply_budget) {
   return c;
 }
 
-co::SlaveCellConfig slave_config() {
+co::SlaveCellConfig slave_config(bool camera_fd) {
   co::SlaveCellConfig c;
   c.world_node = false;
+  c.camera_fd = camera_fd;
   return c;
+}
+
+hal::LoopbackBusOptions tap_options() {
+  hal::LoopbackBusOptions o;
+  o.queue_capacity = 4096;  // the whole of a short run
+  return o;
 }
 
 hal::LoopbackFaults drop_all(std::uint32_t id) {
@@ -118,14 +130,15 @@ hal::LoopbackFaults drop_all(std::uint32_t id) {
 
 // The two-camera cell brought up, ready for a trial, driven cycle by cycle.
 struct TwoCameraCell {
-  explicit TwoCameraCell(hal::Nanos reply_budget = hal::milliseconds(200))
+  explicit TwoCameraCell(hal::Nanos reply_budget = hal::milliseconds(200), bool camera_fd = false)
       : medium(manual_medium()),
         master_bus(medium, "master"),
         cell_bus(medium, "cell"),
         injector_bus(medium, "injector"),
+        tap(medium, "tap", tap_options()),
         injection{medium.get(), &injector_bus},
         cell(*medium, master_bus, cell_bus, plant, co::MasterConfig::cell(false, 2), cell_config(reply_budget),
-             slave_config(), InjectingHooks{&injection}) {
+             slave_config(camera_fd), InjectingHooks{&injection}) {
     const auto m = hal::consumed_filters(hal::NodeRole::Master, 0, 2);
     const auto s = hal::cell_filters(false, 2);
     const std::array<hal::CanFilter, 1> nothing{hal::CanFilter::standard(0x7FF)};  // the injector only sends
@@ -145,12 +158,32 @@ struct TwoCameraCell {
   }
   void next_period() { (void)cell.clock().sleep_until(cell.clock().now() + dict::kControlPeriod); }
   const co::SlaveCell<TwoCameraPlant, 2>& slaves() { return cell.slaves().cell(); }
+  // Everything on the bus so far, as a candump log (medium time).
+  std::string log() {
+    std::string text;
+    hal::ReceivedFrame rx;
+    std::array<char, 256> line{};
+    while (tap.receive(rx, 0) == hal::Status::kOk) {
+      const std::size_t n = hal::format_candump_line(line, rx.timestamp, "vcan0", rx.frame);
+      text.append(line.data(), n);
+      text += '\n';
+    }
+    return text;
+  }
+  void run_cycles(int n) {
+    for (int k = 0; k < n; ++k) {
+      ASSERT_EQ(read(), HardwareStatus::kOk) << fault();
+      ASSERT_EQ(write(0.0), HardwareStatus::kOk) << fault();
+      next_period();
+    }
+  }
 
   TwoCameraPlant plant;
   std::shared_ptr<hal::LoopbackMedium> medium;
   hal::LoopbackBus master_bus;
   hal::LoopbackBus cell_bus;
   hal::LoopbackBus injector_bus;
+  hal::LoopbackBus tap;
   Injection injection;
   Cell cell;
 };
@@ -290,4 +323,43 @@ TEST(TwoCameraCell, NmtToNode0x12ReachesCamera2Only) {
   EXPECT_EQ(f.code, co::FaultCode::kReplyTimeout) << c.fault();
   EXPECT_TRUE(f.nodes.test(dict::kCamera2Node));
   EXPECT_EQ(f.value, 0xF0u) << "all four of camera 2's points, none of camera 1's";
+}
+
+TEST(TwoCameraCell, WithFdFramesEachCameraSendsOneFrameOnItsTpdo1) {
+  TwoCameraCell c(hal::milliseconds(30), true);  // 30 ms: the reply timeout comes before the drives' RPDO timeout
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(c.read(), HardwareStatus::kOk) << c.fault();
+    for (std::size_t cam = 0; cam < 2; ++cam)
+      for (std::size_t i = 0; i < 8; ++i)
+        EXPECT_NEAR(c.cell.image().features[8 * cam + i], feature(cam, i, c.plant.steps), 0.5e-9);
+    ASSERT_EQ(c.write(0.0), HardwareStatus::kOk);
+    c.next_period();
+  }
+  EXPECT_EQ(c.slaves().camera(0).counters().frames_sent, 3u);
+  EXPECT_EQ(c.slaves().camera(1).counters().frames_sent, 3u);
+  // Camera 2's FD frame lost: the cycle fails naming 0x12, all four of its points missing.
+  c.medium->set_faults(drop_all(dict::camera_features_fd_cob(1)));
+  EXPECT_EQ(c.read(), HardwareStatus::kError);
+  EXPECT_TRUE(c.cell.master().fault().nodes.test(dict::kCamera2Node)) << c.fault();
+  EXPECT_EQ(c.cell.master().fault().value, 0xF0u);
+}
+
+TEST(TwoCameraCell, TheLogCheckerPassesTheTwoCameraLogOnlyAsATwoCameraCell) {
+  TwoCameraCell c;
+  c.run_cycles(12);  // more than one heartbeat period of every node
+  const std::string text = c.log();
+  co::LogCheckOptions two;
+  two.world_node = false;
+  two.cameras = 2;
+  std::istringstream in2(text);
+  const co::LogCheckReport r2 = co::check_log(in2, two);
+  EXPECT_TRUE(r2.ok()) << r2.summary();
+  EXPECT_EQ(r2.cycles_fully_answered, 12u);
+  EXPECT_GT(r2.heartbeats[dict::kCamera2Node].count, 0u);
+  co::LogCheckOptions one = two;
+  one.cameras = 1;
+  std::istringstream in1(text);
+  const co::LogCheckReport r1 = co::check_log(in1, one);
+  EXPECT_FALSE(r1.ok());
+  EXPECT_GT(r1.unknown_frames, 0u) << "camera 2's frames are no one-camera cell's";
 }

@@ -61,7 +61,8 @@ inline constexpr std::uint8_t kMaxNodeId = 127;  // CANopen node ids are 1..127
   return node == kCameraNode ? 0 : node == kCamera2Node ? 1 : -1;
 }
 
-// Every node of the simulated experiment (heartbeat producers; 0x11 only with the world node).
+// Every node of the simulated one-camera experiment (heartbeat producers; 0x11 only with
+// the world node). A two-camera cell has kCamera2Node too.
 inline constexpr std::array<std::uint8_t, 9> kAllNodes{1, 2, 3, 4, 5, 6, kCameraNode, kWorldNode, kMasterNode};
 
 // ---------------------------------------------------------------- COB-IDs (CiA 301 predefined connection set)

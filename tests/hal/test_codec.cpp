@@ -627,8 +627,10 @@ TEST(SecondCamera, FiltersOfATwoCameraMasterAndCellTakeIt) {
     EXPECT_FALSE(passes_filters(one.view(), encode_camera_point(p, {}, sc(1), 1).value()));
     EXPECT_TRUE(passes_filters(two.view(), encode_camera_point(p, {}, sc(1), 1).value()));
     EXPECT_TRUE(passes_filters(two.view(), encode_camera_point(p, {}, sc(1), 0).value()));
-    if (p > 0)  // the filter leaves bit 1 free, not bit 0: 0x291..0x491 are no camera's
-      EXPECT_FALSE(passes_filters(two.view(), CanFrame::classic(static_cast<std::uint32_t>(0x191 + 0x100 * p), sdo).value()));
+    if (p > 0) {  // the filter leaves bit 1 free, not bit 0: 0x291..0x491 are no camera's
+      const auto other = CanFrame::classic(static_cast<std::uint32_t>(0x191 + 0x100 * p), sdo).value();
+      EXPECT_FALSE(passes_filters(two.view(), other));
+    }
   }
   EXPECT_TRUE(passes_filters(two.view(), encode_camera_features_fd(1, {}).value()));
   EXPECT_TRUE(passes_filters(two.view(), encode_trial_status({}).value()));

@@ -1,5 +1,7 @@
-// The object dictionary of the camera (node 0x10) as a table: what an SDO
-// client can read and write, and what hal/eds/ilc_servo_camera.eds describes.
+// The object dictionary of the camera (node 0x10, and the second camera 0x12
+// of a two-camera cell: the same device) as a table: what an SDO client can
+// read and write, and what hal/eds/ilc_servo_camera.eds describes (its COB-IDs
+// relative to $NODEID, so for either node).
 // The camera follows no CiA device profile (device type 0). Its four classic
 // TPDOs carry image point p in manufacturer object 0x2100 + p: u and v
 // (INTEGER24, 1e-9 m on the sensor), the SYNC counter answered and the point

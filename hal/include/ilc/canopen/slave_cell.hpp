@@ -1,10 +1,11 @@
 // The simulated cell on a CAN bus: six joint drives (nodes 1..6) and the
-// camera (0x10; with Cameras = 2 a second camera 0x12), the slaves of ilc::canopen, around a plant that moves the
-// arm and sees it; optionally the world node (0x11), the simulator's trial
-// supervisor (a real cell has none: the master brings the arm back to the
-// start through the drives). Portable (no heap, no exceptions): ilc-sim and
-// ilc-demo run it around sim::World (world_plant.hpp), the firmware example
-// around the plant compiled into its image.
+// camera (0x10; with Cameras = 2 also a second camera, 0x12), the slaves of
+// ilc::canopen, around a plant that moves the arm and sees it; optionally the
+// world node (0x11), the simulator's trial supervisor (a real cell has none:
+// the master brings the arm back to the start through the drives). Portable
+// (no heap, no exceptions): ilc-sim and ilc-demo run it around sim::World
+// (world_plant.hpp), the firmware example around the plant compiled into its
+// image.
 //
 // It is driven by SYNC through the loop parts: canopen::SyncTickSource is the
 // trigger's tick source (the cell is its Node: every frame but SYNC, and the
@@ -259,7 +260,8 @@ class SlaveCell {
     if constexpr (Cameras == 1) {
       cameras_[0].publish(plant_.features(), plant_.features_measured(), sync_, tx_);
     } else {
-      for (std::size_t k = 0; k < Cameras; ++k) cameras_[k].publish(plant_.features(k), plant_.features_measured(k), sync_, tx_);
+      for (std::size_t k = 0; k < Cameras; ++k)
+        cameras_[k].publish(plant_.features(k), plant_.features_measured(k), sync_, tx_);
     }
     return loop::HardwareStatus::kOk;
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "ilc/sim/image_feature_model.hpp"
 
@@ -16,7 +17,7 @@ std::string number(double v) {
 }
 
 DemonstrationProblem problem(DemonstrationFault fault, std::size_t k, double tau, int joint, double value,
-                             double limit, const std::string& detail) {
+                             double limit, const std::string& detail, const std::string& camera = {}) {
   DemonstrationProblem p;
   p.fault = fault;
   p.sample = k;
@@ -24,7 +25,7 @@ DemonstrationProblem problem(DemonstrationFault fault, std::size_t k, double tau
   p.value = value;
   p.limit = limit;
   p.message = "demonstration sample " + std::to_string(k) + " (t = " + number(static_cast<double>(k) * tau) +
-              " s): " + describe(fault) + ": " + detail;
+              " s): " + camera + describe(fault) + ": " + detail;
   return p;
 }
 
@@ -56,8 +57,12 @@ const char* key(DemonstrationFault fault) {
 
 std::optional<DemonstrationProblem> find_demonstration_problem(const WorldConfig& c) {
   validate_fields(c);
+  // One view per camera: camera 1, then camera 2 if configured. The corners
+  // come from camera 1's model (the cube is the same for both).
   const ImageFeatureModel model(ArmKinematics(c.arm), HeldCube(c.cube), PinholeCamera(c.camera));
-  const PinholeCamera& camera = model.camera();
+  std::vector<PinholeCamera> cameras{model.camera()};
+  if (c.camera2) cameras.emplace_back(*c.camera2);
+  const bool name_camera = cameras.size() > 1;
   const JointLimits& lim = c.arm.limits;
   for (std::size_t k = 0; k < static_cast<std::size_t>(c.samples); ++k) {
     const JointMotion m = evaluate_demonstration(c.demonstration, static_cast<double>(k) * c.tau);
@@ -70,24 +75,40 @@ std::optional<DemonstrationProblem> find_demonstration_problem(const WorldConfig
                            number(lim.lower(j)) + ", " + number(lim.upper(j)) + "] rad");
       }
     }
-    const FeatureFrame f = model.features(m.theta);
-    if (!f.in_front) {
-      return problem(DemonstrationFault::kNotInFront, k, c.tau, -1, f.depth.minCoeff(), c.camera.focal_length,
-                     "a corner lies " + number(f.depth.minCoeff()) + " m along the optical axis (the focal length is " +
-                         number(c.camera.focal_length) + " m)");
-    }
-    if (!camera.inside_sensor(f.image, c.view_margin_px)) {
-      const FeatureVector px = camera.to_pixels(f.image);
-      std::string where;
-      for (int i = 0; i < kFeaturePoints; ++i) where += " (" + number(px(2 * i)) + ", " + number(px(2 * i + 1)) + ")";
-      return problem(DemonstrationFault::kOffSensorMargin, k, c.tau, -1, 0.0, c.view_margin_px,
-                     "a feature is closer than " + number(c.view_margin_px) + " px to the edge of the " +
-                         std::to_string(c.camera.width_px) + " x " + std::to_string(c.camera.height_px) +
-                         " px sensor; feature pixels" + where);
-    }
-    if (!f.facing_camera) {
-      return problem(DemonstrationFault::kFaceTurnedAway, k, c.tau, -1, 0.0, 0.0,
-                     "the camera sees the back of the feature face");
+    const CornerMatrix corners = model.corners_in_world(m.theta);
+    for (std::size_t ci = 0; ci < cameras.size(); ++ci) {
+      const PinholeCamera& camera = cameras[ci];
+      const CameraParameters& cp = camera.parameters();
+      const FeatureFrame f = camera.project(corners);
+      // With two cameras the message says which one ("camera 2: off the sensor
+      // margin: ..."); a one-camera world's messages are as they always were.
+      auto camera_problem = [&](DemonstrationFault fault, double value, double limit, const std::string& detail) {
+        const std::string which = name_camera ? "camera " + std::to_string(ci + 1) + ": " : std::string();
+        DemonstrationProblem p = problem(fault, k, c.tau, -1, value, limit, detail, which);
+        p.camera = static_cast<int>(ci);
+        return p;
+      };
+      if (!f.in_front) {
+        return camera_problem(DemonstrationFault::kNotInFront, f.depth.minCoeff(), cp.focal_length,
+                              "a corner lies " + number(f.depth.minCoeff()) +
+                                  " m along the optical axis (the focal length is " + number(cp.focal_length) +
+                                  " m)");
+      }
+      if (!camera.inside_sensor(f.image, c.view_margin_px)) {
+        const FeatureVector px = camera.to_pixels(f.image);
+        std::string where;
+        for (int i = 0; i < kFeaturePoints; ++i) {
+          where += " (" + number(px(2 * i)) + ", " + number(px(2 * i + 1)) + ")";
+        }
+        return camera_problem(DemonstrationFault::kOffSensorMargin, 0.0, c.view_margin_px,
+                              "a feature is closer than " + number(c.view_margin_px) + " px to the edge of the " +
+                                  std::to_string(cp.width_px) + " x " + std::to_string(cp.height_px) +
+                                  " px sensor; feature pixels" + where);
+      }
+      if (!f.facing_camera) {
+        return camera_problem(DemonstrationFault::kFaceTurnedAway, 0.0, 0.0,
+                              "the camera sees the back of the feature face");
+      }
     }
     for (int j = 0; j < kJoints; ++j) {
       const double v = m.theta_dot(j);

@@ -22,6 +22,51 @@ CameraParameters camera_at_distance(const CameraParameters& parameters, double d
   return moved;
 }
 
+namespace {
+
+[[noreturn]] void bad_view(const char* what, double value) {
+  char b[160];
+  std::snprintf(b, sizeof b, "camera_from_view: %s = %.10g %s", what, value,
+                std::isfinite(value) ? "is out of range" : "is not finite");
+  throw std::invalid_argument(b);
+}
+
+}  // namespace
+
+CameraParameters camera_from_view(const CameraParameters& first, double azimuth_deg, double elevation_deg,
+                                  double distance_m) {
+  if (!std::isfinite(azimuth_deg)) bad_view("azimuth_deg", azimuth_deg);
+  if (!std::isfinite(elevation_deg)) bad_view("elevation_deg", elevation_deg);
+  if (!(elevation_deg > -90.0 && elevation_deg < 90.0)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "camera_from_view: elevation_deg = %.10g must lie in (-90, 90) degrees", elevation_deg);
+    throw std::invalid_argument(b);
+  }
+  if (!std::isfinite(distance_m)) bad_view("distance_m", distance_m);
+  if (!(distance_m > kMinCameraDistance)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "camera_from_view: distance_m = %.10g must be > %g m", distance_m, kMinCameraDistance);
+    throw std::invalid_argument(b);
+  }
+  const Vector3 away = first.position - first.look_at;
+  if (!away.allFinite() || !first.look_at.allFinite()) {
+    throw std::invalid_argument("camera_from_view: the first camera's position and look_at must be finite");
+  }
+  const double horizontal = std::hypot(away.x(), away.y());
+  if (!(horizontal > 1e-9 * away.norm()) || !(horizontal > 0.0)) {
+    throw std::invalid_argument(
+        "camera_from_view: the first camera is straight above or below its look_at (no azimuth to turn from)");
+  }
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  const double azimuth = std::atan2(away.y(), away.x()) + azimuth_deg * kRadPerDeg;
+  const double elevation = elevation_deg * kRadPerDeg;
+  const Vector3 direction(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                          std::sin(elevation));
+  CameraParameters placed = first;
+  placed.position = first.look_at + distance_m * direction;
+  return placed;
+}
+
 PinholeCamera::PinholeCamera(const CameraParameters& parameters) : parameters_(parameters) {
   const CameraParameters& p = parameters_;
   if (!p.position.allFinite() || !p.look_at.allFinite() || !p.up.allFinite()) {

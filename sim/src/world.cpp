@@ -1,6 +1,8 @@
 #include "ilc/sim/world.hpp"
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace ilc::sim {
 
@@ -21,8 +23,53 @@ World::World(const WorldConfig& config)
       demonstration_(Demonstration::record(config_.demonstration, model_, config_.tau, config_.samples,
                                            config_.jacobian_bound_fraction, recording_latency_frames(config_))),
       drives_(config_.drives, config_.arm.limits),
-      camera_(config_.sampling, config_.camera.pixel_pitch) {
+      camera_(config_.sampling, config_.camera.pixel_pitch),
+      second_(make_second_camera(config_)) {
   reset_trial(0);
+}
+
+std::optional<World::SecondCamera> World::make_second_camera(const WorldConfig& config) {
+  if (!config.camera2) return std::nullopt;
+  ImageFeatureModel model(ArmKinematics(config.arm), HeldCube(config.cube), PinholeCamera(*config.camera2));
+  Demonstration demonstration = Demonstration::record(config.demonstration, model, config.tau, config.samples,
+                                                      config.jacobian_bound_fraction, recording_latency_frames(config));
+  return SecondCamera{std::move(model), std::move(demonstration),
+                      CameraSampler(config.sampling, config.camera2->pixel_pitch), FeatureFrame{}};
+}
+
+void World::check_camera(std::size_t c) const {
+  if (c >= camera_count()) {
+    throw std::out_of_range("world: camera index " + std::to_string(c) + " outside 0.." +
+                            std::to_string(camera_count() - 1) + " (0 is camera 1)");
+  }
+}
+
+const CameraSampler& World::sampler(std::size_t c) const {
+  check_camera(c);
+  return c == 0 ? camera_ : second_->sampler;
+}
+
+const Demonstration& World::demonstration(std::size_t c) const {
+  check_camera(c);
+  return c == 0 ? demonstration_ : second_->demonstration;
+}
+
+const ImageFeatureModel& World::model(std::size_t c) const {
+  check_camera(c);
+  return c == 0 ? model_ : second_->model;
+}
+
+const FeatureFrame& World::true_features(std::size_t c) const {
+  check_camera(c);
+  return c == 0 ? truth_ : second_->truth;
+}
+
+bool World::features_visible() const {
+  for (std::size_t c = 0; c < camera_count(); ++c) {
+    const CameraMeasurement& m = sampler(c).reported();
+    if (!(m.inside_sensor && m.facing_camera)) return false;
+  }
+  return true;
 }
 
 void World::reset_trial(std::uint64_t trial_index) {
@@ -36,6 +83,10 @@ void World::reset_trial(std::uint64_t trial_index) {
   time_ = 0.0;
   refresh_pose();
   camera_.reset(truth_, Xoshiro256StarStar::for_stream(config_.seed, trial_index, kNoiseStream));
+  if (second_) {
+    second_->sampler.reset(second_->truth,
+                           Xoshiro256StarStar::for_stream(config_.seed, trial_index, kCamera2NoiseStream));
+  }
 }
 
 void World::start_demonstration() {
@@ -46,6 +97,9 @@ void World::start_demonstration() {
   time_ = 0.0;
   refresh_pose();
   camera_.reset(truth_, Xoshiro256StarStar::for_stream(config_.seed, 0, kTeachStream));
+  if (second_) {
+    second_->sampler.reset(second_->truth, Xoshiro256StarStar::for_stream(config_.seed, 0, kCamera2TeachStream));
+  }
 }
 
 void World::advance_demonstration() {
@@ -56,7 +110,7 @@ void World::advance_demonstration() {
   ++sample_;
   time_ += config_.tau;
   refresh_pose();
-  camera_.capture(truth_);
+  capture_frames();
 }
 
 DriveStepReport World::apply_joint_velocity(const JointVector& u) { return apply_joint_velocity(u, config_.tau); }
@@ -76,13 +130,19 @@ DriveStepReport World::advance(const JointVector& u, double dt) {
   ++sample_;
   time_ += dt;
   refresh_pose();
-  camera_.capture(truth_);
+  capture_frames();
   return report;
 }
 
 void World::refresh_pose() {
   corners_ = model_.corners_in_world(drives_.positions());
   truth_ = model_.camera().project(corners_);
+  if (second_) second_->truth = second_->model.camera().project(corners_);
+}
+
+void World::capture_frames() {
+  camera_.capture(truth_);
+  if (second_) second_->sampler.capture(second_->truth);
 }
 
 Vector3 World::point1_cartesian_error(std::size_t k) const {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "ilc/sim/demonstration_check.hpp"
@@ -50,6 +51,10 @@ void validate_fields(const WorldConfig& c) {
   build_or_config_error("cube", [&] { return HeldCube(c.cube); });
   build_or_config_error("camera", [&] { return PinholeCamera(c.camera); });
   build_or_config_error("sampling", [&] { return CameraSampler(c.sampling, c.camera.pixel_pitch); });
+  if (c.camera2) {
+    build_or_config_error("camera2", [&] { return PinholeCamera(*c.camera2); });
+    build_or_config_error("sampling", [&] { return CameraSampler(c.sampling, c.camera2->pixel_pitch); });
+  }
   build_or_config_error("drives", [&] { return JointDrives(c.drives, c.arm.limits); });
   build_or_config_error("reset", [&] {
     check_trial_reset_parameters(c.reset);
@@ -65,12 +70,24 @@ void validate_fields(const WorldConfig& c) {
 void validate(const WorldConfig& c) {
   validate_fields(c);
   if (const std::optional<DemonstrationProblem> p = find_demonstration_problem(c)) throw ConfigError(p->message);
-  // Every pose passed; recording also computes the Jacobians and bounds (23).
+  // Every pose passed; recording also computes the Jacobians and bounds (23),
+  // per camera.
   const ImageFeatureModel model(ArmKinematics(c.arm), HeldCube(c.cube), PinholeCamera(c.camera));
   build_or_config_error("demonstration", [&] {
     return Demonstration::record(c.demonstration, model, c.tau, c.samples, c.jacobian_bound_fraction,
                                  recording_latency_frames(c));
   });
+  if (c.camera2) {
+    const ImageFeatureModel model2(ArmKinematics(c.arm), HeldCube(c.cube), PinholeCamera(*c.camera2));
+    build_or_config_error("demonstration", [&] {
+      try {
+        return Demonstration::record(c.demonstration, model2, c.tau, c.samples, c.jacobian_bound_fraction,
+                                     recording_latency_frames(c));
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(std::string("camera 2: ") + e.what());
+      }
+    });
+  }
 }
 
 }  // namespace ilc::sim

@@ -11,6 +11,7 @@ set(_ilc_sim_tests
   teacher_csv
   random_teacher
   world
+  two_cameras
   oracle_tracking
   scenario_figures
   simulated_cell)

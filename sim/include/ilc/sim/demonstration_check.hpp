@@ -12,6 +12,8 @@
 //   not in front of the camera             a corner no farther than the focal length along the optical axis
 //   off the sensor margin                  a feature closer than view_margin_px to the sensor edge (or beyond it)
 //   face turned away                       the camera sees the back of the feature face
+//     (these three for camera 1, then the same three for camera 2 when the
+//     world has one: a teacher either camera loses a point of is refused)
 //   too fast for the drives                a joint rate above drives.velocity_limit
 //   too fast for the drives: acceleration  a joint acceleration above a finite drives.acceleration_limit
 // Rates and accelerations are the exact minimum-jerk values at the samples;
@@ -57,7 +59,11 @@ struct DemonstrationProblem {
   int joint = -1;      // 0-based joint for the joint and drive faults, else -1
   double value = 0.0;  // the angle [rad], rate [rad/s] or acceleration [rad/s^2] of that joint
   double limit = 0.0;  // the limit it violates (for a joint limit: the bound it crossed)
-  std::string message; // "demonstration sample 37 (t = 0.74 s): too fast for the drives: joint 1 ..."
+  int camera = -1;     // 0-based camera (0: camera 1, 1: camera 2) for the camera faults, else -1
+  // "demonstration sample 37 (t = 0.74 s): too fast for the drives: joint 1 ...";
+  // with two cameras a camera fault names its camera after the time:
+  // "demonstration sample 57 (t = 1.14 s): camera 2: off the sensor margin: ..."
+  std::string message;
 };
 
 // The first problem of config's demonstration, or nothing if it is executable.

@@ -37,6 +37,25 @@ inline constexpr double kMinCameraDistance = 0.3;
 // function: a recomputed position could differ in the last bit.)
 CameraParameters camera_at_distance(const CameraParameters& parameters, double distance);
 
+// A second static camera placed around the scene of `first` (the world's
+// optional camera 2, WorldConfig::camera2): first's intrinsics, look_at and
+// up, at `distance_m` from look_at in the direction
+//   (cos e cos(a0 + a), cos e sin(a0 + a), sin e)   (world frame, z vertical)
+// where a0 = atan2(d_y, d_x) is the azimuth of first's viewing direction
+// d = first.position - first.look_at (from the target toward the camera),
+// a = azimuth_deg and e = elevation_deg. So: d is turned by azimuth_deg about
+// the world vertical (+z) through look_at, counter-clockwise seen from above
+// (right-handed about +z), and then set to elevation_deg above the horizontal
+// plane through look_at. The elevation is absolute, not added to first's: the
+// built-in camera 1 is at atan(0.3 / |d_xy|) = 10.26 degrees, so
+// camera_from_view(first, 0, that, |d|) is first (to rounding). Throws
+// std::invalid_argument naming the value for a non-finite argument, a distance
+// not > kMinCameraDistance, an elevation outside (-90, 90) degrees (the optical
+// axis would be vertical, parallel to up) or a first camera straight above or
+// below its look_at (no horizontal direction to turn).
+CameraParameters camera_from_view(const CameraParameters& first, double azimuth_deg, double elevation_deg,
+                                  double distance_m);
+
 // Features projected for one pose of the cube.
 struct FeatureFrame {
   FeatureVector image = FeatureVector::Zero();  // [u1 v1 ... u4 v4] in metres; NaN for a point not in front

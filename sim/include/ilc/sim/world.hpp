@@ -31,9 +31,19 @@
 //            stand still over [0, 1]). The CAN slaves (canopen/slave_cell.hpp) call
 //            the same World at each SYNC, so the in-process plant and the bus
 //            give the same trials (docs/can.md, "The control cycle").
+//
+// Cameras (WorldConfig::camera2): one camera by default, the paper's world bit
+// for bit. With camera2 set the world has a second static camera, same
+// sampling (noise_px, latency_frames) and the same checks (on the sensor with
+// the view margin, in front, facing); each camera c = 0 (camera 1) or 1
+// (camera 2) has its own model, measurement, ground truth, true Jacobian and
+// demonstration (x_d, J, J_min/J_max through that camera, the same teacher).
+// The accessors without a camera index are camera 1's.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "ilc/sim/camera_sampler.hpp"
 #include "ilc/sim/demonstration.hpp"
@@ -48,6 +58,11 @@ namespace ilc::sim {
 inline constexpr std::uint64_t kNoiseStream = 0x6e6f697365ULL;          // "noise"
 inline constexpr std::uint64_t kResetStream = 0x7265736574ULL;          // "reset"
 inline constexpr std::uint64_t kTeachStream = 0x7465616368ULL;          // "teach"
+// Camera 2's image noise in trials and in teaching: keys of their own, so its
+// noise is independent of camera 1's, and camera 1 draws exactly the numbers
+// it draws in a one-camera world.
+inline constexpr std::uint64_t kCamera2NoiseStream = 0x6e6f69736532ULL;  // "noise2"
+inline constexpr std::uint64_t kCamera2TeachStream = 0x746561636832ULL;  // "teach2"
 
 class World {
  public:
@@ -57,6 +72,20 @@ class World {
   const WorldConfig& config() const { return config_; }
   const Demonstration& demonstration() const { return demonstration_; }
   const ImageFeatureModel& model() const { return model_; }
+
+  // 1, or 2 with WorldConfig::camera2. The per-camera accessors below take
+  // c = 0 (camera 1, the same objects as the accessors without an index) or
+  // c = 1 (camera 2) and throw std::out_of_range for c >= camera_count().
+  std::size_t camera_count() const { return second_ ? 2 : 1; }
+  // Camera c's teacher recording: the same spec, tau, K, bound fraction and
+  // recording latency as demonstration(), recorded with model(c). Its ground
+  // truth (joints, corners) is camera 1's; x_d, J and the bounds are camera c's.
+  // A taught recording, bounds file or probe prior for camera c is installed as
+  // for camera 1: on a copy, with Demonstration::with_desired_features,
+  // with_jacobian_bounds and with_jacobian_prior (the world itself keeps the
+  // simulator's recording).
+  const Demonstration& demonstration(std::size_t c) const;
+  const ImageFeatureModel& model(std::size_t c) const;
 
   // Starts trial `trial_index`: arm at rest at the (perturbed) demonstration
   // start, sample index 0, camera frame 0 captured with the trial's noise stream.
@@ -69,15 +98,18 @@ class World {
   // The camera's report at the current sample (noise and latency included).
   const FeatureVector& camera_features() const { return camera_.reported().image; }
   const CameraMeasurement& camera_measurement() const { return camera_.reported(); }
-  // All four features are on the sensor and the face is turned toward the camera.
-  bool features_visible() const { return camera_.reported().inside_sensor && camera_.reported().facing_camera; }
+  const FeatureVector& camera_features(std::size_t c) const { return sampler(c).reported().image; }
+  const CameraMeasurement& camera_measurement(std::size_t c) const { return sampler(c).reported(); }
+  // Every camera reports all four features on its sensor and the face turned
+  // toward it.
+  bool features_visible() const;
 
   // Teaching: the world plays the teacher (the world node's PlayDemonstration,
   // docs/teach.md). start_demonstration() puts the arm at rest at the
   // demonstration's start, exactly (no reset perturbation), sample 0, and
   // captures camera frame 0 with the teaching noise stream (kTeachStream, so a
   // recording with image noise is reproducible and independent of the
-  // trials'). advance_demonstration() moves the arm to the teacher's pose and
+  // trials'; camera 2, if any, with kCamera2TeachStream). advance_demonstration() moves the arm to the teacher's pose and
   // rates of the next sample (the last sample's pose, at rest, after K - 1)
   // and captures that frame. The camera reports with its latency as in a
   // trial, so the recording at sample k is what Demonstration::record puts in
@@ -88,6 +120,7 @@ class World {
 
   // Noise-free, latency-free projection of the current pose (ground truth).
   const FeatureFrame& true_features() const { return truth_; }
+  const FeatureFrame& true_features(std::size_t c) const;
 
   // Hands the velocity set-point u [rad/s] to the drives for one sample (tau)
   // or for dt seconds, then captures the next camera frame. With the ideal
@@ -115,10 +148,24 @@ class World {
   // True image Jacobian at the current joint angles (for oracle controllers
   // and diagnostics; the learning controllers get only the demonstration bounds).
   ImageJacobian true_image_jacobian() const { return model_.jacobian(drives_.positions()); }
+  ImageJacobian true_image_jacobian(std::size_t c) const { return model(c).jacobian(drives_.positions()); }
 
  private:
+  // Everything camera 2 adds; camera 1's parts are the members below, as in a
+  // one-camera world, so that world's arithmetic is unchanged.
+  struct SecondCamera {
+    ImageFeatureModel model;
+    Demonstration demonstration;
+    CameraSampler sampler;
+    FeatureFrame truth{};
+  };
+  static std::optional<SecondCamera> make_second_camera(const WorldConfig& config);
+  const CameraSampler& sampler(std::size_t c) const;
+  void check_camera(std::size_t c) const;
+
   DriveStepReport advance(const JointVector& u, double dt);
   void refresh_pose();
+  void capture_frames();
 
   WorldConfig config_;
   ImageFeatureModel model_;
@@ -132,6 +179,7 @@ class World {
   double time_ = 0.0;
   CornerMatrix corners_ = CornerMatrix::Zero();
   FeatureFrame truth_{};
+  std::optional<SecondCamera> second_;
 };
 
 }  // namespace ilc::sim

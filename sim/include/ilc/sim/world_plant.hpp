@@ -2,9 +2,13 @@
 // joints and the camera's features in the arrays the CAN slaves speak, one
 // period of integration per step with the drives' commanded velocities, and
 // the trial reset and the teacher's demonstration the world node asks for.
+// features() and features_measured() are camera 1's; a two-camera world
+// (WorldConfig::camera2) also answers per camera, for a cell with a camera
+// node per camera.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "ilc/sim/world.hpp"
@@ -24,6 +28,21 @@ class WorldPlant {
   }
   // The camera measured the cube (in front of it).
   [[nodiscard]] bool features_measured() const noexcept { return world_.camera_measurement().in_front; }
+
+  // 1, or 2 for a world with camera 2.
+  [[nodiscard]] std::size_t camera_count() const noexcept { return world_.camera_count(); }
+  // Camera `camera`'s (0: camera 1, 1: camera 2) features and whether it
+  // measured the cube; camera 0 gives exactly features() and
+  // features_measured(). Throw std::out_of_range for camera >= camera_count().
+  [[nodiscard]] std::array<double, 8> features(std::size_t camera) const {
+    const FeatureVector& x = world_.camera_features(camera);
+    std::array<double, 8> f{};
+    for (int i = 0; i < 8; ++i) f[static_cast<std::size_t>(i)] = x(i);
+    return f;
+  }
+  [[nodiscard]] bool features_measured(std::size_t camera) const {
+    return world_.camera_measurement(camera).in_front;
+  }
 
   // One period with velocity set-points u (finite: they come from the drive
   // codec). Returns the joints whose set-point the drives clamped.

@@ -455,9 +455,10 @@ TEST(TwoCameras, RandomTeachersAreRefusedWhenCameraTwoLosesAPoint) {
   WorldConfig two = one;
   two.camera2 = recommended_camera2();
   // Seed 14's candidate 12 is the first both cameras keep (at seed 3 it is
-  // candidate 917: about 1 in 16 of the one-camera valid teachers survive
-  // camera 2 at the recommended pose, most of the others leave its sensor
-  // margin, since camera 1 sees their motion along its axis only as scale).
+  // candidate 917: 2 of the 33 one-camera valid teachers among its first 1500
+  // survive camera 2 at the recommended pose; the others mostly leave its
+  // sensor margin, moving sideways for camera 2 where camera 1 sees them
+  // approach, which its check allows).
   const std::uint64_t seed = 14;
   const std::uint64_t draws = 200;
   const ValidTeachers v1 = draw_valid_teachers(one, 1000, seed, {}, draws);

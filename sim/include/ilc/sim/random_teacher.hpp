@@ -33,7 +33,12 @@
 // draw_valid_teachers() simply keeps the valid ones and counts the others by
 // reason (demonstration_check.hpp). The valid ones are preset-like in the
 // image: their feature point 1 spans some 290 x 200 px on average (the
-// preset's 373 x 182 px).
+// preset's 373 x 182 px). With a second camera (WorldConfig::camera2) the check
+// covers it too, so a candidate either camera loses a point of is discarded
+// (counted by its first problem, camera 1's before camera 2's): at the
+// recommended camera 2 pose few of the one-camera valid teachers stay on its
+// sensor margin (seed 3: 2 of the 33 among the first 1500 candidates), so ask
+// for correspondingly more draws.
 #pragma once
 
 #include <array>

@@ -38,7 +38,8 @@
 // the view margin, in front, facing); each camera c = 0 (camera 1) or 1
 // (camera 2) has its own model, measurement, ground truth, true Jacobian and
 // demonstration (x_d, J, J_min/J_max through that camera, the same teacher).
-// The accessors without a camera index are camera 1's.
+// The accessors without a camera index are camera 1's, and so is the image
+// the reset perturbation's deadzone (reset.image_deadzone) is judged in.
 #pragma once
 
 #include <cstddef>

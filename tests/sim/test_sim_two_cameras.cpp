@@ -486,7 +486,8 @@ TEST(TwoCameras, RandomTeachersAreRefusedWhenCameraTwoLosesAPoint) {
               static_cast<unsigned long long>(seed), static_cast<unsigned long long>(draws), v1.teachers.size(),
               v2.teachers.size(), refused_by_camera2);
   for (DemonstrationFault f : kAllDemonstrationFaults) {
-    if (why[static_cast<std::size_t>(f)] > 0) std::printf("  refused by camera 2: %zu %s\n", why[static_cast<std::size_t>(f)], key(f));
+    const std::size_t n = why[static_cast<std::size_t>(f)];
+    if (n > 0) std::printf("  refused by camera 2: %zu %s\n", n, key(f));
   }
   EXPECT_GT(v2.teachers.size(), 0u);
   EXPECT_EQ(v2.teachers.size() + refused_by_camera2, v1.teachers.size());

@@ -89,7 +89,8 @@ class World {
   const ImageFeatureModel& model(std::size_t c) const;
 
   // Starts trial `trial_index`: arm at rest at the (perturbed) demonstration
-  // start, sample index 0, camera frame 0 captured with the trial's noise stream.
+  // start, sample index 0, camera frame 0 captured with the trial's noise
+  // stream (each camera its own).
   void reset_trial(std::uint64_t trial_index);
   std::uint64_t trial_index() const { return trial_; }
 
@@ -110,9 +111,10 @@ class World {
   // demonstration's start, exactly (no reset perturbation), sample 0, and
   // captures camera frame 0 with the teaching noise stream (kTeachStream, so a
   // recording with image noise is reproducible and independent of the
-  // trials'; camera 2, if any, with kCamera2TeachStream). advance_demonstration() moves the arm to the teacher's pose and
-  // rates of the next sample (the last sample's pose, at rest, after K - 1)
-  // and captures that frame. The camera reports with its latency as in a
+  // trials'; camera 2, if any, with kCamera2TeachStream).
+  // advance_demonstration() moves the arm to the teacher's pose and rates of
+  // the next sample (the last sample's pose, at rest, after K - 1) and
+  // captures that frame (each camera's). The camera reports with its latency as in a
   // trial, so the recording at sample k is what Demonstration::record puts in
   // x_d(k) (recorded through the camera: the image of sample k - latency).
   void start_demonstration();

@@ -525,6 +525,9 @@ TEST(TwoCameras, StackedJacobianIsBetterConditioned) {
   World w(two_camera_config());
   const Demonstration& d = w.demonstration();
   double c1_min = 1e300, c1_max = 0.0, c2_min = 1e300, c2_max = 0.0, gain_min = 1e300, gain_max = 0.0;
+  // The same with every column scaled to unit length, which takes out the
+  // joints' different lever arms and leaves what the views resolve.
+  double s1_max = 0.0, s2_max = 0.0;
   for (std::size_t k = 0; k < d.samples(); ++k) {
     const ImageJacobian j1 = w.model(0).jacobian(d.theta_d(k));
     Eigen::Matrix<double, 2 * kFeatures, kJoints> stacked;
@@ -537,10 +540,20 @@ TEST(TwoCameras, StackedJacobianIsBetterConditioned) {
     c2_max = std::max(c2_max, c2);
     gain_min = std::min(gain_min, c1 / c2);
     gain_max = std::max(gain_max, c1 / c2);
+    ImageJacobian j1s = j1;
+    Eigen::Matrix<double, 2 * kFeatures, kJoints> stacked_s = stacked;
+    for (int m = 0; m < kJoints; ++m) {
+      j1s.col(m).normalize();
+      stacked_s.col(m).normalize();
+    }
+    s1_max = std::max(s1_max, condition<kFeatures>(j1s));
+    s2_max = std::max(s2_max, condition<2 * kFeatures>(stacked_s));
   }
   std::printf("condition number along the preset: camera 1 (8 x 6) %.1f..%.1f, both cameras (16 x 6) %.1f..%.1f; "
               "per-sample improvement %.2f..%.2f x\n",
               c1_min, c1_max, c2_min, c2_max, gain_min, gain_max);
+  std::printf("with unit columns, at most: camera 1 %.1f, both cameras %.1f\n", s1_max, s2_max);
   EXPECT_GT(gain_min, 1.5);
+  EXPECT_LT(s2_max, 0.5 * s1_max);
   EXPECT_LT(c2_max, 0.5 * c1_max);
 }

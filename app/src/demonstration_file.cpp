@@ -9,10 +9,34 @@
 namespace ilc::experiment {
 namespace {
 
-const std::vector<std::string>& header() {
-  static const std::vector<std::string> h = {"t_s",   "u1_px", "v1_px", "u2_px", "v2_px",
-                                             "u3_px", "v3_px", "u4_px", "v4_px"};
+std::vector<std::string> split_header(const char* text) {
+  std::vector<std::string> h;
+  std::string cell;
+  for (const char* c = text;; ++c) {
+    if (*c == ',' || *c == '\0') {
+      h.push_back(cell);
+      cell.clear();
+      if (*c == '\0') break;
+    } else {
+      cell += *c;
+    }
+  }
   return h;
+}
+
+const std::vector<std::string>& header(int cameras) {
+  static const std::vector<std::string> h[2] = {split_header(kDemonstrationFileHeader),
+                                                split_header(kTwoCameraDemonstrationFileHeader)};
+  return h[cameras == 2 ? 1 : 0];
+}
+
+// Two cameras when the first line has the 17 columns of that header; else
+// one, against whose header the parser names any mismatch.
+int cameras_of(std::string_view text) {
+  const std::string_view first = text.substr(0, text.find('\n'));
+  std::size_t commas = 0;
+  for (char c : first) commas += c == ',' ? 1 : 0;
+  return commas + 1 == header(2).size() ? 2 : 1;
 }
 
 std::string num(double d) {
@@ -22,7 +46,8 @@ std::string num(double d) {
   return o.str();
 }
 
-RecordedDemonstration check(const NumericCsv& csv, const std::string& name, const TeachGeometry& g) {
+RecordedDemonstration check(const NumericCsv& csv, const std::string& name, const TeachGeometry& g, int cameras) {
+  const int n = cameras * kFeaturesPerCamera;
   const std::size_t rows = csv.rows.size();
   const std::size_t end_line = csv.lines.empty() ? 1 : csv.lines.back();
   if (rows < 2)
@@ -35,6 +60,7 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
   const double height = static_cast<double>(g.sensor.height_px);
   RecordedDemonstration d;
   d.file = name;
+  d.cameras = cameras;
   d.time.reserve(rows);
   d.features.reserve(rows);
   for (std::size_t k = 0; k < rows; ++k) {
@@ -47,17 +73,21 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
                              "the time advances by " + num(step) + " s from the row before, expected the sample period " +
                                  num(g.tau) + " s (within " + num(kTimeStepTolerance) + " s)");
     }
-    Features px;
-    for (int i = 0; i < kFeatures; ++i) {
+    AnyFeatures px(n);
+    for (int i = 0; i < n; ++i) {
       const double v = r[static_cast<std::size_t>(i) + 1];
       const double limit = i % 2 == 0 ? width : height;
       if (!(v >= 0.0 && v <= limit))
-        throw InputFileError(name, line, static_cast<std::size_t>(i) + 2, header()[static_cast<std::size_t>(i) + 1],
+        throw InputFileError(name, line, static_cast<std::size_t>(i) + 2, header(cameras)[static_cast<std::size_t>(i) + 1],
                              num(v) + " px is off the sensor (0 .. " + num(limit) + " px)");
       px(i) = v;
     }
     d.time.push_back(r[0]);
-    d.features.push_back(g.sensor.from_pixels(px));
+    AnyFeatures m(n);
+    for (int c = 0; c < cameras; ++c)  // each camera's eight (the same sensor)
+      m.segment<kFeaturesPerCamera>(c * kFeaturesPerCamera) =
+          g.sensor.from_pixels<kFeaturesPerCamera>(px.segment<kFeaturesPerCamera>(c * kFeaturesPerCamera));
+    d.features.push_back(m);
   }
   return d;
 }
@@ -66,21 +96,26 @@ RecordedDemonstration check(const NumericCsv& csv, const std::string& name, cons
 
 RecordedDemonstration parse_demonstration_file(std::string_view text, const std::string& name,
                                                const TeachGeometry& geometry) {
-  return check(parse_numeric_csv(text, name, header()), name, geometry);
+  const int cameras = cameras_of(text);
+  return check(parse_numeric_csv(text, name, header(cameras)), name, geometry, cameras);
 }
 
 RecordedDemonstration read_demonstration_file(const std::string& path, const TeachGeometry& geometry) {
-  return check(read_numeric_csv(path, header()), path, geometry);
+  const std::string text = read_numeric_csv_text(path);
+  const int cameras = cameras_of(text);
+  return check(parse_numeric_csv(text, path, header(cameras)), path, geometry, cameras);
 }
 
-std::string demonstration_file_text(const std::vector<Features>& features, double tau, const SensorGeometry& sensor) {
-  std::string out = std::string(kDemonstrationFileHeader) + "\n";
+template <int N>
+std::string demonstration_file_text(const std::vector<FeaturesOf<N>>& features, double tau, const SensorGeometry& sensor) {
+  static_assert(N == kFeatures || N == kTwoCameraFeatures, "one or two cameras");
+  std::string out = std::string(N == kFeatures ? kDemonstrationFileHeader : kTwoCameraDemonstrationFileHeader) + "\n";
   char buf[64];
   for (std::size_t k = 0; k < features.size(); ++k) {
     std::snprintf(buf, sizeof buf, "%.9f", static_cast<double>(k) * tau);
     out += buf;
-    const Features px = sensor.to_pixels(features[k]);
-    for (int i = 0; i < kFeatures; ++i) {
+    const FeaturesOf<N> px = sensor.to_pixels<N>(features[k]);
+    for (int i = 0; i < N; ++i) {
       std::snprintf(buf, sizeof buf, ",%.6f", px(i));
       out += buf;
     }
@@ -88,5 +123,10 @@ std::string demonstration_file_text(const std::vector<Features>& features, doubl
   }
   return out;
 }
+
+template std::string demonstration_file_text<kFeatures>(const std::vector<FeaturesOf<kFeatures>>&, double,
+                                                        const SensorGeometry&);
+template std::string demonstration_file_text<kTwoCameraFeatures>(const std::vector<FeaturesOf<kTwoCameraFeatures>>&,
+                                                                 double, const SensorGeometry&);
 
 }  // namespace ilc::experiment

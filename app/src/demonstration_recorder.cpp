@@ -6,9 +6,10 @@
 
 namespace ilc::experiment {
 
-void write_demonstration_file(const std::string& path, const std::vector<Features>& features, double tau,
+template <int N>
+void write_demonstration_file(const std::string& path, const std::vector<FeaturesOf<N>>& features, double tau,
                               const SensorGeometry& sensor) {
-  const std::string text = demonstration_file_text(features, tau, sensor);
+  const std::string text = demonstration_file_text<N>(features, tau, sensor);
   // What is written must read back (--demo): e.g. a point the camera reported
   // off the sensor is refused here, before anything is written.
   try {
@@ -18,5 +19,11 @@ void write_demonstration_file(const std::string& path, const std::vector<Feature
   }
   OutputDirectory::write_file_atomically(path, text);
 }
+
+template void write_demonstration_file<kFeatures>(const std::string&, const std::vector<FeaturesOf<kFeatures>>&, double,
+                                                 const SensorGeometry&);
+template void write_demonstration_file<kTwoCameraFeatures>(const std::string&,
+                                                          const std::vector<FeaturesOf<kTwoCameraFeatures>>&, double,
+                                                          const SensorGeometry&);
 
 }  // namespace ilc::experiment

@@ -75,22 +75,30 @@ std::string num(double d) {
   return o.str();
 }
 
-// Six comma-separated joint angles a,b,c,d,e,f [rad].
-std::string parse_joints(const std::string& v, Joints& out) {
+// `count` comma-separated numbers (each within +-1e3), into out (unchanged on an error).
+std::string parse_list(const std::string& v, std::size_t count, std::vector<double>& out, const char* item_name = "value") {
   std::vector<std::string> items;
   std::stringstream ss(v);
   std::string item;
   while (std::getline(ss, item, ',')) items.push_back(trim(item));
   if (!v.empty() && v.back() == ',') items.emplace_back();
-  if (items.size() != 6) return "expected six joint angles a,b,c,d,e,f [rad], got " + std::to_string(items.size());
-  Joints q;
-  for (int j = 0; j < 6; ++j) {
-    double d = 0;
-    const std::string e = parse_double(items[static_cast<std::size_t>(j)], -1e3, 1e3, d);
-    if (!e.empty()) return "joint " + std::to_string(j + 1) + ": " + e;
-    q(j) = d;
+  if (items.size() != count)
+    return "expected " + std::to_string(count) + " comma-separated numbers, got " + std::to_string(items.size());
+  std::vector<double> x(count);
+  for (std::size_t j = 0; j < count; ++j) {
+    const std::string e = parse_double(items[j], -1e3, 1e3, x[j]);
+    if (!e.empty()) return std::string(item_name) + " " + std::to_string(j + 1) + ": " + e;
   }
-  out = q;
+  out = x;
+  return {};
+}
+
+// Six comma-separated joint angles a,b,c,d,e,f [rad].
+std::string parse_joints(const std::string& v, Joints& out) {
+  std::vector<double> x;
+  const std::string e = parse_list(v, 6, x, "joint");
+  if (!e.empty()) return e.rfind("expected", 0) == 0 ? "expected six joint angles a,b,c,d,e,f [rad], got " + e.substr(e.rfind(' ') + 1) : e;
+  for (int j = 0; j < 6; ++j) out(j) = x[static_cast<std::size_t>(j)];
   return {};
 }
 
@@ -252,6 +260,33 @@ const std::map<std::string, Key>& keys() {
                                  return std::string{};
                                },
                                [](const ExperimentConfig& c) { return num(c.camera_distance); }}},
+      {"cell.cameras", {"cameras of the cell: 1, or 2 (a second static uncalibrated camera: 16 image features, camera 1's "
+                        "then camera 2's; the simulator puts it at sim.camera2)",
+                        [](ExperimentConfig& c, const std::string& v) {
+                          long n = 0;
+                          auto e = parse_int(v, 1, 2, n);
+                          if (!e.empty()) return e;
+                          c.cameras = static_cast<int>(n);
+                          return std::string{};
+                        },
+                        [](const ExperimentConfig& c) { return std::to_string(c.cameras); }}},
+      {"sim.camera2", {"with cell.cameras = 2, the simulated camera 2: azimuth_deg,elevation_deg,distance_m (camera 1's "
+                       "view turned by the azimuth about the vertical through its look-at point, at the elevation above "
+                       "the horizontal, the distance from that point [m], > 0.3)",
+                       [](ExperimentConfig& c, const std::string& v) {
+                         std::vector<double> x;
+                         auto e = parse_list(v, 3, x);
+                         if (!e.empty()) return e;
+                         if (!(x[0] >= -180.0 && x[0] <= 180.0)) return "'" + v + "': the azimuth must lie in -180 .. 180 deg";
+                         if (!(x[1] > -90.0 && x[1] < 90.0)) return "'" + v + "': the elevation must lie strictly between -90 and 90 deg";
+                         if (!(x[2] > kSimulatedMinCameraDistance && x[2] <= 1000.0))
+                           return "'" + v + "': the distance must be > " + num(kSimulatedMinCameraDistance) + " m";
+                         c.camera2 = SecondCameraView{x[0], x[1], x[2]};
+                         return std::string{};
+                       },
+                       [](const ExperimentConfig& c) {
+                         return num(c.camera2.azimuth_deg) + "," + num(c.camera2.elevation_deg) + "," + num(c.camera2.distance_m);
+                       }}},
       {"sim.drive_accel_limit", {"acceleration limit of every joint drive [rad/s^2] (0 = none, ideal)",
                                  [](ExperimentConfig& c, const std::string& v) { return parse_double(v, 0, 1e6, c.drive_accel_limit); },
                                  [](const ExperimentConfig& c) { return num(c.drive_accel_limit); }}},
@@ -447,8 +482,15 @@ std::string load_config_file(ExperimentConfig& cfg, const std::string& path) {
 
 std::string validate(const ExperimentConfig& c) {
   if (!(c.ilc.eps_d < c.ilc.eps_m)) return "ilc.eps_d must be smaller than ilc.eps_m";
-  if (!(c.ilc.eps_d > std::sqrt(8.0) * c.ilc.eps_f))
-    return "ilc.eps_d must exceed the deadzone's norm sqrt(8) * ilc.eps_f (paper section 4)";
+  const int n = 8 * c.cameras;  // image features
+  if (!(c.ilc.eps_d > std::sqrt(static_cast<double>(n)) * c.ilc.eps_f))
+    return "ilc.eps_d must exceed the deadzone's norm sqrt(" + std::to_string(n) + ") * ilc.eps_f (paper section 4)";
+  if (c.recorded_demonstration && c.recorded_demonstration->cameras != c.cameras)
+    return "demo.features " + c.demo_features_file + " holds " + std::to_string(c.recorded_demonstration->cameras) +
+           " camera(s), cell.cameras is " + std::to_string(c.cameras);
+  if (c.bounds_table && c.bounds_table->cameras != c.cameras)
+    return "bounds.file " + c.bounds_file + " holds the Jacobians of " + std::to_string(c.bounds_table->cameras) +
+           " camera(s), cell.cameras is " + std::to_string(c.cameras);
   if (c.methods.empty()) return "no method";
   for (int j = 0; j < 6; ++j)
     if (!(c.probe.joint_lower(j) < c.probe.joint_upper(j)))

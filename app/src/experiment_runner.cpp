@@ -17,8 +17,6 @@
 namespace ilc::experiment {
 namespace {
 
-constexpr int kN = ExperimentRunner::kN;
-constexpr int kM = ExperimentRunner::kM;
 constexpr int kMaxSamples = ExperimentRunner::kMaxSamples;
 
 void check(ilc::Status s, const char* what) {
@@ -27,7 +25,9 @@ void check(ilc::Status s, const char* what) {
 
 }  // namespace
 
-ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth)
+template <int N>
+BasicExperimentRunner<N>::BasicExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory,
+                                                const GroundTruth* truth)
     : config_(config), trajectory_(trajectory), truth_(truth), ring_(std::make_unique<Ring>()) {
   if (trajectory_.samples() < 2 || trajectory_.samples() > static_cast<std::size_t>(kMaxSamples))
     throw std::invalid_argument("the trajectory must have 2.." + std::to_string(kMaxSamples) + " samples");
@@ -36,7 +36,8 @@ ExperimentRunner::ExperimentRunner(const ExperimentConfig& config, const Traject
 
 // The image error of sample k, and the Cartesian error the ground truth gives
 // (NaN without one).
-SampleError ExperimentRunner::measure(int k, const std::vector<Joints>& joints, const Features& features) const {
+template <int N>
+SampleError BasicExperimentRunner<N>::measure(int k, const std::vector<Joints>& joints, const Features& features) const {
   SampleError e;
   const auto uk = static_cast<std::size_t>(k);
   e.t = trajectory_.time(uk);
@@ -46,7 +47,8 @@ SampleError ExperimentRunner::measure(int k, const std::vector<Joints>& joints, 
   return e;
 }
 
-void ExperimentRunner::finish(TrialResult& r) const {
+template <int N>
+void BasicExperimentRunner<N>::finish(TrialResult& r) const {
   r.samples_tracked = static_cast<int>(r.samples.size());
   r.has_cartesian = truth_ != nullptr;
   double sq = 0;
@@ -74,8 +76,8 @@ C& fresh(C& storage) {
   return *std::construct_at(&storage);
 }
 
-void configure_ilc(ExperimentRunner::Ilc& storage, const ExperimentConfig& config_, const Trajectory& trajectory) {
-  using C = ExperimentRunner::Ilc;
+template <typename C, typename Trajectory>
+void configure_ilc(C& storage, const ExperimentConfig& config_, const Trajectory& trajectory) {
   C* c = &fresh(storage);
   const int K = static_cast<int>(trajectory.samples());
   const IlcSettings& s = config_.ilc;
@@ -117,12 +119,12 @@ void configure_ilc(ExperimentRunner::Ilc& storage, const ExperimentConfig& confi
   }
 }
 
-void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings& settings,
-                       const ExperimentConfig& config_, const Trajectory& trajectory) {
-  using Broyden = ExperimentRunner::Broyden;
+template <typename Broyden, typename Trajectory>
+void configure_broyden(Broyden& storage, const BroydenSettings& settings, const ExperimentConfig& config_,
+                       const Trajectory& trajectory) {
   Broyden* b = &fresh(storage);
   const int K = static_cast<int>(trajectory.samples());
-  Broyden::Params p;
+  typename Broyden::Params p;
   p.s = settings.s;
   p.gain = settings.k;
   p.tau = trajectory.tau();
@@ -140,20 +142,24 @@ void configure_broyden(ExperimentRunner::Broyden& storage, const BroydenSettings
 
 }  // namespace
 
-ExperimentRunner::Ilc& ilc_storage() {
-  static ExperimentRunner::Ilc c;  // 3.1 MB: static, as on a controller board
+template <int N>
+typename BasicExperimentRunner<N>::Ilc& ilc_storage() {
+  static typename BasicExperimentRunner<N>::Ilc c;  // 3.1 MB (N = 8): static, as on a controller board
   return c;
 }
-ExperimentRunner::Broyden& broyden_storage() {
-  static ExperimentRunner::Broyden b;
+template <int N>
+typename BasicExperimentRunner<N>::Broyden& broyden_storage() {
+  static typename BasicExperimentRunner<N>::Broyden b;
   return b;
 }
-ExperimentRunner::Broyden& broyden_paper_storage() {
-  static ExperimentRunner::Broyden b;
+template <int N>
+typename BasicExperimentRunner<N>::Broyden& broyden_paper_storage() {
+  static typename BasicExperimentRunner<N>::Broyden b;
   return b;
 }
 
-void ExperimentRunner::set_state_file(std::string path) {
+template <int N>
+void BasicExperimentRunner<N>::set_state_file(std::string path) {
   check_state_path(path);
   state_file_ = std::move(path);
 }
@@ -162,8 +168,8 @@ namespace {
 
 // Configure the ILC-NN controller afresh, then resume it from the state file
 // if there is one; returns the trials the file held.
-int prepare_ilc(ExperimentRunner::Ilc& c, const ExperimentConfig& config, const Trajectory& trajectory,
-                const std::string& state_file) {
+template <typename C, typename Trajectory>
+int prepare_ilc(C& c, const ExperimentConfig& config, const Trajectory& trajectory, const std::string& state_file) {
   configure_ilc(c, config, trajectory);
   if (state_file.empty() || !load_learned_state_file(state_file, c)) return -1;
   return c.training().trials();
@@ -171,33 +177,36 @@ int prepare_ilc(ExperimentRunner::Ilc& c, const ExperimentConfig& config, const 
 
 }  // namespace
 
-void ExperimentRunner::prepare(const std::string& method) {
+template <int N>
+void BasicExperimentRunner<N>::prepare(const std::string& method) {
   if (method == "ilc") {
-    const int resumed = prepare_ilc(ilc_storage(), config_, trajectory_, state_file_);
-    state_table_hash_ = ilc_storage().table_hash();
+    const int resumed = prepare_ilc(ilc_storage<N>(), config_, trajectory_, state_file_);
+    state_table_hash_ = ilc_storage<N>().table_hash();
     ilc_resumed_trials_ = resumed < 0 ? 0 : resumed;
     state_trial_ = resumed;
     ilc_prepared_ = true;
     return;
   }
   if (method == "broyden") {
-    configure_broyden(broyden_storage(), config_.broyden, config_, trajectory_);
+    configure_broyden(broyden_storage<N>(), config_.broyden, config_, trajectory_);
     broyden_prepared_ = true;
     return;
   }
   if (method == "broyden-paper") {
-    configure_broyden(broyden_paper_storage(), BroydenSettings{}, config_, trajectory_);  // s = 0.01, K = 13
+    configure_broyden(broyden_paper_storage<N>(), BroydenSettings{}, config_, trajectory_);  // s = 0.01, K = 13
     broyden_paper_prepared_ = true;
     return;
   }
   throw std::invalid_argument("unknown method " + method);
 }
 
-void ExperimentRunner::prepare_all() {
+template <int N>
+void BasicExperimentRunner<N>::prepare_all() {
   for (const std::string& m : config_.methods) prepare(m);
 }
 
-bool ExperimentRunner::take_prepared(const std::string& method) {
+template <int N>
+bool BasicExperimentRunner<N>::take_prepared(const std::string& method) {
   bool* flag = method == "ilc"             ? &ilc_prepared_
               : method == "broyden"         ? &broyden_prepared_
               : method == "broyden-paper"   ? &broyden_paper_prepared_
@@ -208,7 +217,8 @@ bool ExperimentRunner::take_prepared(const std::string& method) {
   return was;
 }
 
-std::string ExperimentRunner::abort_reason(const loop::TrialOutcome& o, int sample, ilc::Status status,
+template <int N>
+std::string BasicExperimentRunner<N>::abort_reason(const loop::TrialOutcome& o, int sample, ilc::Status status,
                                            const RunSetup& setup) const {
   const std::string why = setup.fault_text ? setup.fault_text() : std::string();
   const std::string detail = why.empty() ? "" : ": " + why;
@@ -233,10 +243,11 @@ std::string ExperimentRunner::abort_reason(const loop::TrialOutcome& o, int samp
   }
 }
 
-void ExperimentRunner::save_state_after_trial(int trial) {
+template <int N>
+void BasicExperimentRunner<N>::save_state_after_trial(int trial) {
   try {
-    save_learned_state_file(state_file_, ilc_storage());
-    state_table_hash_ = ilc_storage().table_hash();
+    save_learned_state_file(state_file_, ilc_storage<N>());
+    state_table_hash_ = ilc_storage<N>().table_hash();
     state_trial_ = trial;
   } catch (const StateFileError& e) {
     state_error_ = std::string(e.what()) + " after ILC-NN trial " + std::to_string(trial) +
@@ -254,5 +265,14 @@ std::vector<int> trials_to_trace(const MethodRun& run) {
   }
   return t;
 }
+
+template class BasicExperimentRunner<kFeatures>;
+template class BasicExperimentRunner<kTwoCameraFeatures>;
+template BasicExperimentRunner<kFeatures>::Ilc& ilc_storage<kFeatures>();
+template BasicExperimentRunner<kTwoCameraFeatures>::Ilc& ilc_storage<kTwoCameraFeatures>();
+template BasicExperimentRunner<kFeatures>::Broyden& broyden_storage<kFeatures>();
+template BasicExperimentRunner<kTwoCameraFeatures>::Broyden& broyden_storage<kTwoCameraFeatures>();
+template BasicExperimentRunner<kFeatures>::Broyden& broyden_paper_storage<kFeatures>();
+template BasicExperimentRunner<kTwoCameraFeatures>::Broyden& broyden_paper_storage<kTwoCameraFeatures>();
 
 }  // namespace ilc::experiment

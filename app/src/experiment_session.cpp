@@ -8,15 +8,17 @@
 
 namespace ilc::experiment {
 
-void adopt_probe(ExperimentConfig& cfg, const ProbeRun& run, const std::string& file, int samples) {
-  auto table = std::make_shared<JacobianBoundsTable>(probe_bounds_table(*run.probe, cfg.probe, samples, file));
+template <int N>
+void adopt_probe(ExperimentConfig& cfg, const BasicProbeRun<N>& run, const std::string& file, int samples) {
+  auto table = std::make_shared<JacobianBoundsTable>(probe_bounds_table<N>(*run.probe, cfg.probe, samples, file));
   OutputDirectory::write_file_atomically(file, bounds_file_text(*table, builtin_teach_geometry().sensor.pixel_pitch));
   cfg.bounds_file = file;
   cfg.bounds_table = std::move(table);
 }
 
+template <int N>
 std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
-                          const Trajectory& trained) {
+                          const BasicTrajectory<N>& trained) {
   for (const NamedRun& nr : runs)
     for (int t : trials_to_trace(nr.run))  // trial numbers; a resumed run's start after 1
       out.add("errors_" + nr.method + "_" + std::to_string(t) + ".csv",
@@ -24,7 +26,7 @@ std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, con
   out.add("trials.csv", trials_csv(runs));
   out.add("training_inputs.txt", training_inputs_text(cfg));  // which desired trajectory and bounds (docs/teach.md)
   // The desired trajectory the run trained with (a recorded one with demo.features, docs/teach.md).
-  out.add("demonstration.csv", demonstration_csv(trained, builtin_teach_geometry().sensor.pixel_pitch));
+  out.add("demonstration.csv", demonstration_csv<N>(trained, builtin_teach_geometry().sensor.pixel_pitch));
   const std::string summary = summary_table(runs, cfg);
   out.add("summary.txt", summary);
   // What an earlier run left that this one does not replace: its other traced
@@ -38,5 +40,14 @@ std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, con
   });
   return summary;
 }
+
+template void adopt_probe<kFeatures>(ExperimentConfig&, const BasicProbeRun<kFeatures>&, const std::string&, int);
+template void adopt_probe<kTwoCameraFeatures>(ExperimentConfig&, const BasicProbeRun<kTwoCameraFeatures>&,
+                                              const std::string&, int);
+template std::string write_outputs<kFeatures>(OutputDirectory&, const ExperimentConfig&, const std::vector<NamedRun>&,
+                                              const BasicTrajectory<kFeatures>&);
+template std::string write_outputs<kTwoCameraFeatures>(OutputDirectory&, const ExperimentConfig&,
+                                                       const std::vector<NamedRun>&,
+                                                       const BasicTrajectory<kTwoCameraFeatures>&);
 
 }  // namespace ilc::experiment

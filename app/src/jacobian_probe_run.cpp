@@ -16,11 +16,13 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 const char* feature_name(int i) {
-  static const char* const n[] = {"u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"};
-  return i >= 0 && i < 8 ? n[i] : "?";
+  static const char* const n[] = {"u1",   "v1",   "u2",   "v2",   "u3",   "v3",   "u4",   "v4",
+                                  "c2u1", "c2v1", "c2u2", "c2v2", "c2u3", "c2v3", "c2u4", "c2v4"};
+  return i >= 0 && i < 16 ? n[i] : "?";
 }
 
-Eigen::Matrix<double, 6, 8> pseudo_inverse(const ImageJacobian& g) {
+template <int N>
+Eigen::Matrix<double, 6, N> pseudo_inverse(const ImageJacobianOf<N>& g) {
   const Eigen::Matrix<double, 6, 6> gram = g.transpose() * g;
   return gram.ldlt().solve(g.transpose());
 }
@@ -28,8 +30,9 @@ Eigen::Matrix<double, 6, 8> pseudo_inverse(const ImageJacobian& g) {
 }  // namespace
 
 // max |lambda - 1| over the eigenvalues of G^+ J.
-double max_eigen_deviation(const ImageJacobian& g, const ImageJacobian& j) {
-  const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(pseudo_inverse(g) * j, false);
+template <int N>
+double max_eigen_deviation(const ImageJacobianOf<N>& g, const ImageJacobianOf<N>& j) {
+  const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(pseudo_inverse<N>(g) * j, false);
   double d = 0;
   for (int i = 0; i < 6; ++i) d = std::max(d, std::abs(es.eigenvalues()(i) - 1.0));
   return d;
@@ -63,7 +66,8 @@ probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg) {
   return l;
 }
 
-std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Trajectory& trained) {
+template <int N>
+std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const BasicTrajectory<N>& trained) {
   const int samples = static_cast<int>(trained.samples());
   const int step = std::max(1, static_cast<int>(std::lround(cfg.probe.spacing_s / trained.tau())));
   std::vector<int> k;
@@ -76,9 +80,9 @@ std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Traje
   // excursion (50 px).
   const SensorGeometry cam = builtin_teach_geometry().sensor;
   auto edge_px = [&](int s) {
-    const Features& x = trained.x_d(static_cast<std::size_t>(s));
+    const FeaturesOf<N>& x = trained.x_d(static_cast<std::size_t>(s));
     double d = 1e300;
-    for (int i = 0; i < 8; ++i) {
+    for (int i = 0; i < N; ++i) {  // every camera's (the same sensor)
       const double half = 0.5 * (i % 2 == 0 ? cam.width_px : cam.height_px) * cam.pixel_pitch;
       d = std::min(d, (half - std::abs(x(i))) / cam.pixel_pitch);
     }
@@ -95,7 +99,8 @@ std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Traje
   return k;
 }
 
-std::string describe_probe_failure(const JacobianProbe& probe, double period_s) {
+template <int N>
+std::string describe_probe_failure(const JacobianProbeOf<N>& probe, double period_s) {
   const auto& f = probe.failure();
   std::string s = "the probe stopped";
   if (f.waypoint >= 0 && f.waypoint < probe.waypoint_count()) {
@@ -128,11 +133,14 @@ std::string describe_probe_failure(const JacobianProbe& probe, double period_s) 
   return s + "; the drives were halted, nothing was written";
 }
 
-JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSettings& settings, int samples,
+template <int N>
+JacobianBoundsTable probe_bounds_table(const JacobianProbeOf<N>& probe, const ProbeSettings& settings, int samples,
                                        const std::string& file) {
+  using Jacobian = ImageJacobianOf<N>;
   if (!probe.finished() || probe.waypoint_count() < 1) throw std::invalid_argument("the probe did not finish");
   JacobianBoundsTable t;
   t.file = file;
+  t.cameras = N / kFeaturesPerCamera;
   t.lower.resize(static_cast<std::size_t>(samples));
   t.upper.resize(static_cast<std::size_t>(samples));
   t.estimate.resize(static_cast<std::size_t>(samples));
@@ -147,10 +155,10 @@ JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSe
     const auto& b = probe.waypoint(measured[std::min(m + 1, measured.size() - 1)]);
     double alpha = 0.0;
     if (b.sample > a.sample) alpha = std::clamp(static_cast<double>(k - a.sample) / (b.sample - a.sample), 0.0, 1.0);
-    const ImageJacobian j = (1.0 - alpha) * a.fit.jacobian + alpha * b.fit.jacobian;
-    const ImageJacobian se = a.fit.standard_error.cwiseMax(b.fit.standard_error);
-    ImageJacobian h;
-    for (int l = 0; l < 8; ++l) {
+    const Jacobian j = (1.0 - alpha) * a.fit.jacobian + alpha * b.fit.jacobian;
+    const Jacobian se = a.fit.standard_error.cwiseMax(b.fit.standard_error);
+    Jacobian h;
+    for (int l = 0; l < N; ++l) {
       const double floor = settings.bound_floor * j.row(l).cwiseAbs().maxCoeff();
       for (int c = 0; c < 6; ++c) h(l, c) = std::max(settings.bound_sigmas * se(l, c), floor);
     }
@@ -162,7 +170,9 @@ JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSe
   return t;
 }
 
-ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& truth) {
+template <int N>
+ProbeQuality probe_quality(const JacobianBoundsTable& table, const BasicProbeTruth<N>& truth) {
+  using Jacobian = ImageJacobianOf<N>;
   ProbeQuality q;
   const std::size_t n = std::min(table.estimate.size(), truth.samples());
   q.rows.resize(n);
@@ -170,9 +180,9 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& t
   q.min_real = 1e300;
   q.max_real = -1e300;
   for (std::size_t k = 0; k < n; ++k) {
-    const ImageJacobian& g = table.estimate[k];
-    const ImageJacobian& j = truth.jacobian(k);
-    const Eigen::Matrix<double, 6, 6> a = pseudo_inverse(g) * j;
+    const Jacobian g = table.estimate[k];
+    const Jacobian& j = truth.jacobian(k);
+    const Eigen::Matrix<double, 6, 6> a = pseudo_inverse<N>(g) * j;
     const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(a, false);
     ProbeRowQuality& r = q.rows[k];
     r.min_real = 1e300;
@@ -184,10 +194,10 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& t
       r.max_deviation = std::max(r.max_deviation, std::abs(l - 1.0));
       r.max_phase_deg = std::max(r.max_phase_deg, std::abs(std::arg(l)) * 180.0 / kPi);
     }
-    const Eigen::JacobiSVD<ImageJacobian> svd(j, Eigen::ComputeFullU);
-    const Eigen::Matrix<double, 8, 1> u = svd.matrixU().col(5);  // the weakest of J's six image directions
-    const Eigen::Matrix<double, 6, 1> exact = pseudo_inverse(j) * u;
-    r.weakest_error = (pseudo_inverse(g) * u - exact).norm() / exact.norm();
+    const Eigen::JacobiSVD<Jacobian> svd(j, Eigen::ComputeFullU);
+    const Eigen::Matrix<double, N, 1> u = svd.matrixU().col(5);  // the weakest of J's six image directions
+    const Eigen::Matrix<double, 6, 1> exact = pseudo_inverse<N>(j) * u;
+    r.weakest_error = (pseudo_inverse<N>(g) * u - exact).norm() / exact.norm();
     weakest.push_back(r.weakest_error);
     if (r.min_real >= 0.7 && r.max_real <= 1.3) ++q.rows_real_in_range;
     if (r.max_deviation <= 0.2) ++q.rows_within_02;
@@ -204,9 +214,10 @@ ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& t
   return q;
 }
 
-std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
-                         const ProbeTruth* truth) {
-  const JacobianProbe& p = *run.probe;
+template <int N>
+std::string probe_report(const BasicProbeRun<N>& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
+                         const BasicProbeTruth<N>* truth) {
+  const JacobianProbeOf<N>& p = *run.probe;
   const double tau = run.period_s;
   const SensorGeometry cam = builtin_teach_geometry().sensor;
   std::string o;
@@ -235,7 +246,7 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
     if (wp.skipped || wp.guide) continue;
     poses += wp.poses;
     for (int i = 0; i < wp.poses; ++i)
-      for (int c = 0; c < 8; ++c) {
+      for (int c = 0; c < N; ++c) {
         const double half = 0.5 * (c % 2 == 0 ? cam.width_px : cam.height_px) * cam.pixel_pitch;
         min_measured_margin = std::min(min_measured_margin,
                                        (half - std::abs(wp.pose_features[static_cast<std::size_t>(i)](c))) / cam.pixel_pitch);
@@ -281,15 +292,15 @@ std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const
       const auto uk = static_cast<std::size_t>(wp.sample);
       const double off = (wp.fit.q_mean - truth->seen_pose(uk)).norm();
       std::snprintf(b, sizeof b, ",%.4f,%.3f,%.3f", off,
-                    max_eigen_deviation(wp.fit.jacobian, truth->jacobian_at(wp.fit.q_mean)),
-                    max_eigen_deviation(wp.fit.jacobian, truth->jacobian(uk)));
+                    max_eigen_deviation<N>(wp.fit.jacobian, truth->jacobian_at(wp.fit.q_mean)),
+                    max_eigen_deviation<N>(wp.fit.jacobian, truth->jacobian(uk)));
       o += b;
     }
     o += '\n';
   }
   if (table == nullptr) return o;
   if (truth == nullptr) return o + "quality against the truth: needs the simulator (not available on a real cell)\n";
-  const ProbeQuality q = probe_quality(*table, *truth);
+  const ProbeQuality q = probe_quality<N>(*table, *truth);
   const int n = static_cast<int>(q.rows.size());
   std::snprintf(b, sizeof b,
                 "quality against the truth (simulation), eigenvalues of G_hat^+ J per row: Re in [0.7, 1.3] on %d / %d "
@@ -318,5 +329,22 @@ std::string probe_option_conflict(const ExperimentConfig& cfg, const std::string
            " was not trained with: resume with --bounds " + probe_path + " (the earlier probe's file)";
   return {};
 }
+
+template double max_eigen_deviation<kFeatures>(const ImageJacobianOf<kFeatures>&, const ImageJacobianOf<kFeatures>&);
+template std::vector<int> probe_waypoint_samples<kFeatures>(const ExperimentConfig&, const BasicTrajectory<kFeatures>&);
+template std::string describe_probe_failure<kFeatures>(const JacobianProbeOf<kFeatures>&, double);
+template JacobianBoundsTable probe_bounds_table<kFeatures>(const JacobianProbeOf<kFeatures>&, const ProbeSettings&, int,
+                                                        const std::string&);
+template ProbeQuality probe_quality<kFeatures>(const JacobianBoundsTable&, const BasicProbeTruth<kFeatures>&);
+template std::string probe_report<kFeatures>(const BasicProbeRun<kFeatures>&, const ExperimentConfig&, const JacobianBoundsTable*,
+                                          const BasicProbeTruth<kFeatures>*);
+template double max_eigen_deviation<kTwoCameraFeatures>(const ImageJacobianOf<kTwoCameraFeatures>&, const ImageJacobianOf<kTwoCameraFeatures>&);
+template std::vector<int> probe_waypoint_samples<kTwoCameraFeatures>(const ExperimentConfig&, const BasicTrajectory<kTwoCameraFeatures>&);
+template std::string describe_probe_failure<kTwoCameraFeatures>(const JacobianProbeOf<kTwoCameraFeatures>&, double);
+template JacobianBoundsTable probe_bounds_table<kTwoCameraFeatures>(const JacobianProbeOf<kTwoCameraFeatures>&, const ProbeSettings&, int,
+                                                        const std::string&);
+template ProbeQuality probe_quality<kTwoCameraFeatures>(const JacobianBoundsTable&, const BasicProbeTruth<kTwoCameraFeatures>&);
+template std::string probe_report<kTwoCameraFeatures>(const BasicProbeRun<kTwoCameraFeatures>&, const ExperimentConfig&, const JacobianBoundsTable*,
+                                          const BasicProbeTruth<kTwoCameraFeatures>*);
 
 }  // namespace ilc::experiment

@@ -127,6 +127,8 @@ void save_learned_state_file(const std::string& path, const Controller& c) {
 
 template bool load_learned_state_file(const std::string&, ExperimentRunner::Ilc&);
 template void save_learned_state_file(const std::string&, const ExperimentRunner::Ilc&);
+template bool load_learned_state_file(const std::string&, TwoCameraExperimentRunner::Ilc&);
+template void save_learned_state_file(const std::string&, const TwoCameraExperimentRunner::Ilc&);
 
 const char* state_option_help() {
   return "  --state FILE      the ILC-NN controller's learned state (docs/persistence.md): if FILE\n"

@@ -57,18 +57,26 @@ std::string errors_csv(const TrialResult& trial) {
   return f;
 }
 
-std::string demonstration_csv(const Trajectory& demo, double pixel_pitch_m) {
-  std::string f = "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px\n";
+template <int N>
+std::string demonstration_csv(const BasicTrajectory<N>& demo, double pixel_pitch_m) {
+  std::string f = "time_s,u1_px,v1_px,u2_px,v2_px,u3_px,v3_px,u4_px,v4_px";
+  if (N == kTwoCameraFeatures) f += ",c2u1_px,c2v1_px,c2u2_px,c2v2_px,c2u3_px,c2v3_px,c2u4_px,c2v4_px";
+  f += "\n";
   for (std::size_t k = 0; k < demo.samples(); ++k) {
-    char line[256];
-    const auto& x = demo.x_d(k);
-    std::snprintf(line, sizeof line, "%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", demo.time(k),
-                  x(0) / pixel_pitch_m, x(1) / pixel_pitch_m, x(2) / pixel_pitch_m, x(3) / pixel_pitch_m,
-                  x(4) / pixel_pitch_m, x(5) / pixel_pitch_m, x(6) / pixel_pitch_m, x(7) / pixel_pitch_m);
+    char line[32];
+    std::snprintf(line, sizeof line, "%.2f", demo.time(k));
     f += line;
+    const auto& x = demo.x_d(k);
+    for (int i = 0; i < N; ++i) {
+      std::snprintf(line, sizeof line, ",%.3f", x(i) / pixel_pitch_m);
+      f += line;
+    }
+    f += '\n';
   }
   return f;
 }
+template std::string demonstration_csv<kFeatures>(const BasicTrajectory<kFeatures>&, double);
+template std::string demonstration_csv<kTwoCameraFeatures>(const BasicTrajectory<kTwoCameraFeatures>&, double);
 
 std::string progress_line(const TrialResult& r, int trials) {
   char b[256];

@@ -12,7 +12,8 @@ std::string element(std::size_t k, int l, int m) {
   return "sample " + std::to_string(k) + ", element (" + std::to_string(l + 1) + ", " + std::to_string(m + 1) + ")";
 }
 
-void check_count(const std::vector<ImageJacobian>& v, std::size_t n, const char* what) {
+template <typename Jacobian>
+void check_count(const std::vector<Jacobian>& v, std::size_t n, const char* what) {
   if (v.size() != n)
     throw std::invalid_argument(std::string("trajectory: ") + what + " of " + std::to_string(v.size()) +
                                 " samples, the trajectory has " + std::to_string(n));
@@ -20,7 +21,8 @@ void check_count(const std::vector<ImageJacobian>& v, std::size_t n, const char*
 
 }  // namespace
 
-Trajectory::Trajectory(double tau, std::vector<Features> x_d, const Joints& start, std::vector<ImageJacobian> lower,
+template <int N>
+BasicTrajectory<N>::BasicTrajectory(double tau, std::vector<Features> x_d, const Joints& start, std::vector<ImageJacobian> lower,
                        std::vector<ImageJacobian> upper, std::vector<ImageJacobian> estimate)
     : tau_(tau), x_d_(std::move(x_d)), start_(start), lower_(std::move(lower)), upper_(std::move(upper)),
       estimate_(std::move(estimate)) {
@@ -37,7 +39,7 @@ Trajectory::Trajectory(double tau, std::vector<Features> x_d, const Joints& star
   }
   if (!estimate_.empty()) check_count(estimate_, n, "an estimate");
   for (std::size_t k = 0; k < (bounds ? n : 0); ++k)
-    for (int l = 0; l < kFeatures; ++l)
+    for (int l = 0; l < N; ++l)
       for (int m = 0; m < kJoints; ++m) {
         const double lo = lower_[k](l, m), hi = upper_[k](l, m);
         if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi)
@@ -52,5 +54,41 @@ Trajectory::Trajectory(double tau, std::vector<Features> x_d, const Joints& star
   for (std::size_t k = 0; k + 1 < n; ++k) xdot_d_[k] = (x_d_[k + 1] - x_d_[k]) / tau_;
   xdot_d_[n - 1] = xdot_d_[n - 2];
 }
+
+namespace {
+
+template <typename Fixed, typename Any>
+std::vector<Fixed> fixed_copy(const std::vector<Any>& v, const char* what) {
+  std::vector<Fixed> out(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (v[k].rows() != Fixed::RowsAtCompileTime)
+      throw std::invalid_argument(std::string(what) + " of " + std::to_string(v[k].rows()) + " image features, " +
+                                  std::to_string(Fixed::RowsAtCompileTime) + " expected (" +
+                                  std::to_string(Fixed::RowsAtCompileTime / kFeaturesPerCamera) + " camera(s))");
+    out[k] = v[k];
+  }
+  return out;
+}
+
+}  // namespace
+
+template <int N>
+std::vector<FeaturesOf<N>> fixed_features(const std::vector<AnyFeatures>& v, const char* what) {
+  return fixed_copy<FeaturesOf<N>>(v, what);
+}
+template <int N>
+std::vector<ImageJacobianOf<N>> fixed_jacobians(const std::vector<AnyImageJacobian>& v, const char* what) {
+  return fixed_copy<ImageJacobianOf<N>>(v, what);
+}
+template std::vector<FeaturesOf<kFeatures>> fixed_features<kFeatures>(const std::vector<AnyFeatures>&, const char*);
+template std::vector<FeaturesOf<kTwoCameraFeatures>> fixed_features<kTwoCameraFeatures>(const std::vector<AnyFeatures>&,
+                                                                                        const char*);
+template std::vector<ImageJacobianOf<kFeatures>> fixed_jacobians<kFeatures>(const std::vector<AnyImageJacobian>&,
+                                                                            const char*);
+template std::vector<ImageJacobianOf<kTwoCameraFeatures>> fixed_jacobians<kTwoCameraFeatures>(
+    const std::vector<AnyImageJacobian>&, const char*);
+
+template class BasicTrajectory<kFeatures>;
+template class BasicTrajectory<kTwoCameraFeatures>;
 
 }  // namespace ilc::experiment

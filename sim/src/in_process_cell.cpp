@@ -20,27 +20,37 @@ hal::LoopbackBusOptions tap_options() {
   return o;
 }
 
-InProcessCellOptions agreed(InProcessCellOptions o) {
-  // The slave list follows world_node; the rest of the master's configuration
-  // (timeouts, the boot configuration) is the caller's.
-  const canopen::MasterConfig cell = canopen::MasterConfig::cell(o.world_node);
+InProcessCellOptions agreed(InProcessCellOptions o, std::size_t cameras) {
+  // The slave list follows world_node and the cameras; the rest of the
+  // master's configuration (timeouts, the boot configuration) is the caller's.
+  const canopen::MasterConfig cell = canopen::MasterConfig::cell(o.world_node, cameras);
   o.master.slaves = cell.slaves;
   o.master.slave_count = cell.slave_count;
+  o.master.cameras = cell.cameras;
   o.cell.world_node = o.world_node;
   o.slaves.world_node = o.world_node;
   return o;
 }
 
+const World& checked(const World& world, std::size_t cameras) {
+  if (world.camera_count() != cameras)
+    throw std::invalid_argument("in-process cell of " + std::to_string(cameras) + " camera(s) around a world of " +
+                                std::to_string(world.camera_count()));
+  return world;
+}
+
 }  // namespace
 
-std::uint64_t InProcessCell::Hooks::service(Slaves& s) noexcept {
+template <std::size_t Cameras>
+std::uint64_t BasicInProcessCell<Cameras>::Hooks::service(Slaves& s) noexcept {
   const std::uint64_t cycles = owner->cell_killed_ ? 0 : s.service();
   if (owner->disturbance_ != nullptr) owner->disturbance_->service(owner->medium_->now());
   owner->flush_log();
   return cycles;
 }
 
-Nanos InProcessCell::Hooks::next_timer(const Slaves& s) const noexcept {
+template <std::size_t Cameras>
+Nanos BasicInProcessCell<Cameras>::Hooks::next_timer(const Slaves& s) const noexcept {
   Nanos t = owner->cell_killed_ ? hal::kNever : s.next_timer();
   if (owner->disturbance_ != nullptr) {
     const Nanos d = owner->disturbance_->next_timer();
@@ -49,21 +59,23 @@ Nanos InProcessCell::Hooks::next_timer(const Slaves& s) const noexcept {
   return t;
 }
 
-void InProcessCell::fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) {
+template <std::size_t Cameras>
+void BasicInProcessCell<Cameras>::fault_drive(std::size_t joint, std::uint16_t emcy_code, std::uint8_t error_register) {
   if (joint >= hal::dict::kDriveCount) throw std::out_of_range("in-process cell: no drive " + std::to_string(joint));
   cell_.slaves().cell().fault_drive(joint, emcy_code, error_register);
 }
 
-InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptions options)
-    : options_(agreed(options)),
+template <std::size_t Cameras>
+BasicInProcessCell<Cameras>::BasicInProcessCell(const WorldConfig& world_config, InProcessCellOptions options)
+    : options_(agreed(options, Cameras)),
       medium_(manual_medium()),
       master_bus_(medium_, "master"),
       cell_bus_(medium_, "sim"),
       world_(world_config),
-      plant_(world_),
+      plant_((checked(world_, Cameras), world_)),
       cell_(*medium_, master_bus_, cell_bus_, plant_, options_.master, options_.cell, options_.slaves, Hooks{this}) {
-  const auto master = hal::consumed_filters(hal::NodeRole::Master);
-  const auto cell = hal::cell_filters(options_.world_node);
+  const auto master = hal::consumed_filters(hal::NodeRole::Master, 0, Cameras);
+  const auto cell = hal::cell_filters(options_.world_node, Cameras);
   if (!master || !cell || master_bus_.set_filters(master.value().view()) != hal::Status::kOk ||
       cell_bus_.set_filters(cell.value().view()) != hal::Status::kOk)
     throw std::logic_error("in-process cell: filters rejected");
@@ -73,9 +85,11 @@ InProcessCell::InProcessCell(const WorldConfig& world_config, InProcessCellOptio
   }
 }
 
-InProcessCell::~InProcessCell() { flush_log(); }
+template <std::size_t Cameras>
+BasicInProcessCell<Cameras>::~BasicInProcessCell() { flush_log(); }
 
-loop::ExecutorConfig InProcessCell::executor_config() const {
+template <std::size_t Cameras>
+loop::ExecutorConfig BasicInProcessCell<Cameras>::executor_config() const {
   loop::ExecutorConfig c;
   c.period = options_.period;
   c.start_delay = options_.period;
@@ -83,7 +97,8 @@ loop::ExecutorConfig InProcessCell::executor_config() const {
   return c;
 }
 
-void InProcessCell::flush_log() {
+template <std::size_t Cameras>
+void BasicInProcessCell<Cameras>::flush_log() {
   if (!tap_ || !writer_) return;
   hal::ReceivedFrame rx;
   for (;;) {
@@ -93,10 +108,14 @@ void InProcessCell::flush_log() {
   }
 }
 
-bool InProcessCell::finish_log() {
+template <std::size_t Cameras>
+bool BasicInProcessCell<Cameras>::finish_log() {
   if (!writer_) return true;
   flush_log();
   return writer_->flush() && writer_->lines_lost() == 0;
 }
+
+template class BasicInProcessCell<1>;
+template class BasicInProcessCell<2>;
 
 }  // namespace ilc::sim

@@ -4,7 +4,7 @@
 if(NOT TARGET ilc_app)
   return()
 endif()
-add_executable(test_app test_trajectory.cpp test_real_cell_run.cpp)
+add_executable(test_app test_trajectory.cpp test_real_cell_run.cpp test_two_camera_files.cpp)
 target_link_libraries(test_app PRIVATE ilc_app ilc_warnings GTest::gtest_main)
 target_compile_definitions(test_app PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_app TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
@@ -21,7 +21,7 @@ endif()
 find_program(ILC_NM nm)
 if(ILC_NM AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME app.test_app_has_no_simulator
-    COMMAND bash -c "! '${ILC_NM}' -C \"$1\" | grep -q 'ilc::sim::' && '${ILC_NM}' -C \"$1\" | grep -q 'ilc::experiment::ExperimentRunner::'"
+    COMMAND bash -c "! '${ILC_NM}' -C \"$1\" | grep -q 'ilc::sim::' && '${ILC_NM}' -C \"$1\" | grep -q 'ilc::experiment::BasicExperimentRunner<8>::'"
             check $<TARGET_FILE:test_app>)
   set_tests_properties(app.test_app_has_no_simulator PROPERTIES LABELS "app")
 endif()

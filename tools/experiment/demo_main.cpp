@@ -76,63 +76,42 @@ constexpr int kExitOutput = 4;
 
 constexpr ie::Program kProgram{"ilc-demo"};
 
-}  // namespace
 
-int main(int argc, char** argv) {
-  ie::ExperimentConfig cfg;
-  ie::ExperimentOptions options;
-  bool quiet = false, over_bus = true, world_node = true;
-  std::string log_path, record_path, state_path, probe_path;
-  ie::CommandLine cl;
-  cl.flag("--quiet", [&] { quiet = true; });
-  cl.option("--plant", [&](const std::string& p) {
-    if (p != "bus" && p != "direct") throw std::invalid_argument("--plant expects bus or direct, got '" + p + "'");
-    over_bus = p == "bus";
-  });
-  cl.option("--reset", [&](const std::string& r) {
-    if (r != "world" && r != "drives") throw std::invalid_argument("--reset expects world or drives, got '" + r + "'");
-    world_node = r == "world";
-  });
-  cl.option("--log", [&](const std::string& v) { log_path = v; });
-  cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
-  cl.option("--state", [&](const std::string& v) { state_path = v; });
-  cl.option("--probe", [&](const std::string& v) { probe_path = v; });
-  if (const int rc = cl.parse_for_main(argc, argv, &options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
-  if (const std::string e = options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
-  if (!log_path.empty() && !over_bus) return kProgram.fail("--log needs --plant bus");
-  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return kProgram.fail(e);
-  if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
-    if (!over_bus || !world_node)
-      return kProgram.fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
-    if (!log_path.empty()) return kProgram.fail("--record-demo does not take --log");
-    if (!state_path.empty()) return kProgram.fail("--state and --record-demo exclude each other: a recording trains nothing");
-    ie::install_stop_handlers();
-    try {
-      const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
-      ilc::sim::InProcessCell cell(wc);
-      if (!cell.bring_up()) return kProgram.fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
-      const auto features = ie::record_demonstration_in_process(cell, wc.samples, &ie::stop_flag());
-      cell.shut_down();
-      ie::write_demonstration_file(record_path, features, wc.tau, ie::builtin_teach_geometry().sensor);
-      if (!quiet) std::printf("ilc-demo: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
-    } catch (const ie::OutputError& e) {
-      return kProgram.fail(e.what(), kExitOutput);
-    } catch (const std::exception& e) {
-      return kProgram.fail(ie::stop_signal() != 0 ? std::string("stopped by ") + ie::stop_signal_name() + ": " + e.what() : e.what(),
-                  ie::stop_signal() != 0 ? 128 + ie::stop_signal() : 2);
-    }
-    return 0;
-  }
-
-  // Locked from here to the end: a second run on the same directory is refused now.
-  std::unique_ptr<ie::OutputDirectory> out;
+// --record-demo FILE: the teach through the cell's `Cameras` cameras.
+template <std::size_t Cameras>
+int record(const ie::ExperimentConfig& cfg, const std::string& record_path, bool quiet) {
   try {
-    out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
+    const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
+    ilc::sim::BasicInProcessCell<Cameras> cell(wc);
+    if (!cell.bring_up()) return kProgram.fail("in-process bus: " + ilc::canopen::describe(cell.master().fault()));
+    const auto features = ie::record_demonstration_in_process(cell, wc.samples, &ie::stop_flag());
+    cell.shut_down();
+    ie::write_demonstration_file<static_cast<int>(Cameras) * ie::kFeaturesPerCamera>(record_path, features, wc.tau,
+                                                                                   ie::builtin_teach_geometry().sensor);
+    if (!quiet) std::printf("ilc-demo: recorded %zu samples of the demonstration to %s\n", features.size(), record_path.c_str());
   } catch (const ie::OutputError& e) {
     return kProgram.fail(e.what(), kExitOutput);
+  } catch (const std::exception& e) {
+    return kProgram.fail(ie::stop_signal() != 0 ? std::string("stopped by ") + ie::stop_signal_name() + ": " + e.what() : e.what(),
+                         ie::stop_signal() != 0 ? 128 + ie::stop_signal() : 2);
   }
-  ie::install_stop_handlers();
+  return 0;
+}
 
+// What a training run was asked for besides the configuration.
+struct RunOptions {
+  bool quiet = false, over_bus = true, world_node = true;
+  std::string log_path, state_path, probe_path;
+};
+
+// The run with N image features: one camera (8) or two (16).
+template <int N>
+int train(ie::ExperimentConfig& cfg, const RunOptions& run, ie::OutputDirectory& out_dir) {
+  const bool quiet = run.quiet, over_bus = run.over_bus, world_node = run.world_node;
+  const std::string& log_path = run.log_path;
+  const std::string& state_path = run.state_path;
+  const std::string& probe_path = run.probe_path;
+  ie::OutputDirectory* out = &out_dir;
   try {
     const ilc::sim::WorldConfig wc = ie::world_config_for(cfg);
     ilc::sim::World world(wc);  // the reference: demonstration and kinematics; with --plant direct also the plant
@@ -147,7 +126,7 @@ int main(int argc, char** argv) {
       log = std::fopen(log_path.c_str(), "w");
       if (log == nullptr) return kProgram.fail("cannot write " + log_path + ": " + std::strerror(errno), kExitOutput);
     }
-    std::optional<ilc::sim::InProcessCell> cell;
+    std::optional<ilc::sim::BasicInProcessCell<static_cast<std::size_t>(N / ie::kFeaturesPerCamera)>> cell;
     if (over_bus) {
       ilc::sim::InProcessCellOptions co;
       co.world_node = world_node;
@@ -158,16 +137,16 @@ int main(int argc, char** argv) {
     // --probe: the robot measures the Jacobian first; the run trains from what it measured.
     std::string probe_text;
     if (!probe_path.empty()) {
-      const ie::Trajectory to_probe = ie::simulated_trajectory(cfg, ie::training_demonstration(cfg, world.demonstration()));
-      const ie::ProbeRun probe = over_bus ? ie::run_probe_in_process(cfg, to_probe, *cell)
-                                          : ie::run_probe_direct(cfg, to_probe, world);
+      const ie::BasicTrajectory<N> to_probe = ie::simulated_trajectory<N>(cfg, ie::training_demonstrations(cfg, world));
+      const ie::BasicProbeRun<N> probe = over_bus ? ie::run_probe_in_process(cfg, to_probe, *cell)
+                                                  : ie::run_probe_direct(cfg, to_probe, world);
       if (!probe.ok) {
         if (ie::stop_signal() != 0) return kProgram.fail(std::string("stopped by ") + ie::stop_signal_name() + " during the probe; nothing written", 128 + ie::stop_signal());
         return kProgram.fail(probe.failure);
       }
-      ie::adopt_probe(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
-      const ie::SimulatedProbeTruth truth(world.demonstration(), world.model());
-      probe_text = ie::probe_report(probe, cfg, cfg.bounds_table.get(), &truth);
+      ie::adopt_probe<N>(cfg, probe, probe_path, static_cast<int>(to_probe.samples()));
+      const auto truth = ie::simulated_probe_truth<N>(world);
+      probe_text = ie::probe_report<N>(probe, cfg, cfg.bounds_table.get(), truth.get());
       if (!quiet)
         std::printf("ilc-demo: the probe measured the Jacobian at %d waypoints (and passed %d guides) in %llu cycles (%.1f s of "
                     "robot time); wrote %s\n",
@@ -175,9 +154,10 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(probe.cycles), static_cast<double>(probe.cycles) * probe.period_s,
                     probe_path.c_str());
     }
-    const ilc::sim::Demonstration trained = ie::training_demonstration(cfg, world.demonstration());  // docs/teach.md
+    const std::vector<ilc::sim::Demonstration> trained = ie::training_demonstrations(cfg, world);  // docs/teach.md
     if (!quiet) std::printf("%s", ie::training_inputs_text(cfg).c_str());
-    ie::SimulatedRunner runner(cfg, trained, world.model());
+    const auto runner_storage = ie::make_simulated_runner<N>(cfg, trained, world);
+    ie::BasicExperimentRunner<N>& runner = *runner_storage;
     runner.set_stop_flag(&ie::stop_flag());
     if (!state_path.empty()) {
       if (std::find(cfg.methods.begin(), cfg.methods.end(), "ilc") == cfg.methods.end())
@@ -215,7 +195,7 @@ int main(int argc, char** argv) {
       return 128 + ie::stop_signal();
     }
     if (!probe_text.empty()) out->add("probe.txt", probe_text);
-    const std::string summary = ie::write_outputs(*out, cfg, runs, runner.trajectory());
+    const std::string summary = ie::write_outputs<N>(*out, cfg, runs, runner.trajectory());
     std::printf("\n%s\nresults: %s/trials.csv, %s/errors_*.csv, %s/summary.txt%s\n", summary.c_str(),
                 cfg.out_dir.c_str(), cfg.out_dir.c_str(), cfg.out_dir.c_str(),
                 probe_text.empty() ? "" : (", " + cfg.out_dir + "/probe.txt").c_str());
@@ -230,4 +210,51 @@ int main(int argc, char** argv) {
     return kProgram.fail(e.what());
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ie::ExperimentConfig cfg;
+  ie::ExperimentOptions options;
+  bool quiet = false, over_bus = true, world_node = true;
+  std::string log_path, record_path, state_path, probe_path;
+  ie::CommandLine cl;
+  cl.flag("--quiet", [&] { quiet = true; });
+  cl.option("--plant", [&](const std::string& p) {
+    if (p != "bus" && p != "direct") throw std::invalid_argument("--plant expects bus or direct, got '" + p + "'");
+    over_bus = p == "bus";
+  });
+  cl.option("--reset", [&](const std::string& r) {
+    if (r != "world" && r != "drives") throw std::invalid_argument("--reset expects world or drives, got '" + r + "'");
+    world_node = r == "world";
+  });
+  cl.option("--log", [&](const std::string& v) { log_path = v; });
+  cl.option("--record-demo", [&](const std::string& v) { record_path = v; });
+  cl.option("--state", [&](const std::string& v) { state_path = v; });
+  cl.option("--probe", [&](const std::string& v) { probe_path = v; });
+  if (const int rc = cl.parse_for_main(argc, argv, &options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (const std::string e = options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
+  if (!log_path.empty() && !over_bus) return kProgram.fail("--log needs --plant bus");
+  if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return kProgram.fail(e);
+  if (!record_path.empty()) {  // teach: record, write, done (no training, no output directory)
+    if (!over_bus || !world_node)
+      return kProgram.fail("--record-demo needs --plant bus --reset world: the simulated cell plays the teacher through its world node");
+    if (!log_path.empty()) return kProgram.fail("--record-demo does not take --log");
+    if (!state_path.empty()) return kProgram.fail("--state and --record-demo exclude each other: a recording trains nothing");
+    ie::install_stop_handlers();
+    return cfg.cameras == 2 ? record<2>(cfg, record_path, quiet) : record<1>(cfg, record_path, quiet);
+  }
+
+  // Locked from here to the end: a second run on the same directory is refused now.
+  std::unique_ptr<ie::OutputDirectory> out;
+  try {
+    out = std::make_unique<ie::OutputDirectory>(cfg.out_dir);
+  } catch (const ie::OutputError& e) {
+    return kProgram.fail(e.what(), kExitOutput);
+  }
+  ie::install_stop_handlers();
+
+  const RunOptions run{quiet, over_bus, world_node, log_path, state_path, probe_path};
+  return cfg.cameras == 2 ? train<ie::kTwoCameraFeatures>(cfg, run, *out) : train<ie::kFeatures>(cfg, run, *out);
 }

@@ -23,6 +23,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ilc/canopen/cell_hardware.hpp"
@@ -37,46 +38,51 @@ namespace ilc::experiment {
 
 // The recording's update step: sample k's features into a vector reserved
 // before the loop (no allocation in it), halt set-points.
+// Image: a loop::ServoImage of one camera's 8 features or two cameras' 16.
+template <typename Image>
 class DemonstrationRecording {
  public:
-  DemonstrationRecording(canopen::CellImage& image, std::vector<Features>& out, int samples)
+  static constexpr int kN = static_cast<int>(Image::kFeatures);
+  using Features = FeaturesOf<kN>;
+  DemonstrationRecording(Image& image, std::vector<Features>& out, int samples)
       : image_(image), out_(out), samples_(samples) {
     out_.clear();
     out_.reserve(static_cast<std::size_t>(samples));
   }
   loop::UpdateResult update(loop::Nanos, loop::Nanos) noexcept {
     Features x;
-    for (int e = 0; e < kFeatures; ++e) x(e) = image_.features[static_cast<std::size_t>(e)];
+    for (int e = 0; e < kN; ++e) x(e) = image_.features[static_cast<std::size_t>(e)];
     out_.push_back(x);  // capacity reserved: no allocation
     image_.halt = true;
     return static_cast<int>(out_.size()) >= samples_ ? loop::UpdateResult::kFinished : loop::UpdateResult::kContinue;
   }
 
  private:
-  canopen::CellImage& image_;
+  Image& image_;
   std::vector<Features>& out_;
   int samples_;
 };
 
-// Records `samples` samples on `hardware` (brought up) released by `trigger`.
+// Records `samples` samples on `hardware` (a canopen::CellHardware, brought
+// up) released by `trigger`: every camera's features, camera 1's first.
 // Throws std::runtime_error naming what failed (with fault_text() if given).
-template <typename Clock, typename Trigger>
-std::vector<Features> record_demonstration(canopen::CellHardware<Clock>& hardware, Trigger& trigger,
-                                                     const loop::ExecutorConfig& executor, int samples,
-                                                     const std::function<std::string()>& fault_text = {}) {
+template <typename Hardware, typename Trigger>
+auto record_demonstration(Hardware& hardware, Trigger& trigger, const loop::ExecutorConfig& executor, int samples,
+                          const std::function<std::string()>& fault_text = {}) {
+  using Image = std::remove_reference_t<decltype(hardware.image())>;
+  using Recording = DemonstrationRecording<Image>;
   auto why = [&](const std::string& what) {
     const std::string detail = fault_text ? fault_text() : std::string();
     return std::runtime_error("recording the demonstration: " + what + (detail.empty() ? "" : ": " + detail));
   };
   if (samples < 2) throw std::invalid_argument("recording the demonstration: needs at least 2 samples");
-  std::vector<Features> features;
-  canopen::CellImage& image = hardware.image();
+  std::vector<typename Recording::Features> features;
+  Image& image = hardware.image();
   image.halt = true;
   if (hardware.prepare_demonstration(0) != loop::HardwareStatus::kOk)
     throw why("the cell did not start playing the demonstration");
-  DemonstrationRecording recording(image, features, samples);
-  loop::CycleExecutor<canopen::CellHardware<Clock>, DemonstrationRecording, Trigger> loop(hardware, recording, trigger,
-                                                                                           executor);
+  Recording recording(image, features, samples);
+  loop::CycleExecutor<Hardware, Recording, Trigger> loop(hardware, recording, trigger, executor);
   const loop::RunResult r = loop.run(static_cast<std::uint64_t>(samples));
   if (r.exit != loop::LoopExit::kFinished || static_cast<int>(features.size()) != samples)
     throw why(std::string(loop::to_string(r.exit)) + " after " + std::to_string(features.size()) + " of " +
@@ -89,11 +95,9 @@ std::vector<Features> record_demonstration(canopen::CellHardware<Clock>& hardwar
 // The same paced by `clock`: period > 0, a SYNC every period (absolute
 // deadlines, loop::ClockTrigger); 0, lockstep (the next SYNC as soon as a
 // cycle is complete, loop::ImmediateTrigger), what ilc-train's --period selects.
-template <typename Clock>
-std::vector<Features> record_demonstration_paced(canopen::CellHardware<Clock>& hardware, Clock& clock,
-                                                           loop::Nanos period, int samples,
-                                                           const std::atomic<bool>* stop_flag,
-                                                           const std::function<std::string()>& fault_text = {}) {
+template <typename Hardware, typename Clock>
+auto record_demonstration_paced(Hardware& hardware, Clock& clock, loop::Nanos period, int samples,
+                                const std::atomic<bool>* stop_flag, const std::function<std::string()>& fault_text = {}) {
   loop::ExecutorConfig executor;
   executor.period = period > 0 ? period : hal::dict::kControlPeriod;  // lockstep: the nominal period
   executor.start_delay = period > 0 ? period : 0;
@@ -111,7 +115,9 @@ std::vector<Features> record_demonstration_paced(canopen::CellHardware<Clock>& h
 // std::runtime_error, before writing, if the text would not read back as a
 // demonstration file (e.g. a point off the sensor), and OutputError
 // (output_directory.hpp) if the write fails (the old file is kept).
-void write_demonstration_file(const std::string& path, const std::vector<Features>& features, double tau,
+// N = 8 (one camera) or 16 (two).
+template <int N>
+void write_demonstration_file(const std::string& path, const std::vector<FeaturesOf<N>>& features, double tau,
                               const SensorGeometry& sensor);
 
 }  // namespace ilc::experiment

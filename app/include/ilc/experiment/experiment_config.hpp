@@ -52,6 +52,19 @@ struct IlcSettings {
 
 // The probe that measures the Jacobian along the demonstration before
 // training (--probe FILE; jacobian_probe_run.hpp, docs/experiment.md).
+// Where the simulator puts camera 2 (sim.camera2, sim/pinhole_camera.hpp's
+// camera_from_view): the first camera's view turned by azimuth_deg about the
+// vertical through its look-at point, at elevation_deg above the horizontal,
+// distance_m from the look-at point; the same lens and sensor. The default
+// is sim/'s recommended pose (sim/README.md, "Two cameras"; tests/app checks
+// the two agree): every corner of the preset demonstration at least 32 px
+// inside its sensor.
+struct SecondCameraView {
+  double azimuth_deg = -65.0;
+  double elevation_deg = 10.26;  // camera 1's
+  double distance_m = 1.685;     // camera 1's
+};
+
 struct ProbeSettings {
   probe::DesignKind design = probe::DesignKind::kFractionalFactorial;
   double step_damping = 1e-9;        // relative damping of the Gauss-Newton steps between waypoints
@@ -97,6 +110,10 @@ struct ExperimentConfig {
   std::string demonstration_file;  // sim.demonstration: a teacher file (read by the simulator); empty = the preset
   Joints start_joints = simulated_start_joints();
   double camera_distance = 0.0;    // [m] from the look-at point; 0 = the built-in camera as it is
+  // cell.cameras: how many cameras the cell has (1, or 2: 16 features, camera
+  // 1's eight then camera 2's); the simulator places camera 2 at sim.camera2.
+  int cameras = 1;
+  SecondCameraView camera2{};
   double drive_accel_limit = 0.0;  // [rad/s^2], every joint; 0 = no limit
   bool canopen_transport = false;         // sim.transport = canopen (false: ideal, the paper's model)
   bool demonstration_through_camera = true;  // sim.demonstration_latency = camera (false: none)

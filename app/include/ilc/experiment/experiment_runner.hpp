@@ -83,7 +83,7 @@ struct TrialResult {
   std::string abort_reason;
   std::vector<SampleError> samples;
   bool has_first_sample = false;  // what the cell reported at sample 0
-  Features first_features = Features::Zero();
+  Eigen::VectorXd first_features;  // the N features (empty until has_first_sample)
   Joints first_joints = Joints::Zero();
   std::uint64_t return_cycles = 0;  // cycles of the return move before the trial (0: none)
 };
@@ -113,21 +113,27 @@ struct RunSetup {
   bool keep_cycles = false;                 // fill MethodRun::cycles
 };
 
-class ExperimentRunner {
+// N image features: 8 (one camera, canopen::CellImage) or 16 (two cameras);
+// the class is defined for those two (experiment_runner.cpp).
+template <int N>
+class BasicExperimentRunner {
  public:
-  static constexpr int kN = 8;
+  static constexpr int kN = N;
   static constexpr int kM = 6;
   static constexpr int kMaxSamples = 251;
+  using Trajectory = BasicTrajectory<N>;
+  using Features = FeaturesOf<N>;
   using Ilc = IlcController<double, kN, kM, kMaxSamples, TaylorBasis<double, kN>, ConstantKernel<double>>;
   using Broyden = BroydenController<double, kN, kM, kMaxSamples>;
-  using Image = canopen::CellImage;
-  using Record = loop::CycleRecord<canopen::CellSample>;
+  using Image = loop::ServoImage<N, kM>;  // canopen::CellImage for N = 8
+  using Sample = loop::ServoSample<N, kM>;
+  using Record = loop::CycleRecord<Sample>;
   using Ring = loop::SpscRing<Record, 512>;
 
   // Trains on `trajectory` (kept by reference, as `truth`). `truth` null: a
   // real cell, no Cartesian figures. Throws std::invalid_argument for a
   // trajectory of a length the controllers cannot hold.
-  ExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth = nullptr);
+  BasicExperimentRunner(const ExperimentConfig& config, const Trajectory& trajectory, const GroundTruth* truth = nullptr);
 
   // Configures the controller of `method` ("ilc", "broyden" or
   // "broyden-paper": Broyden with the paper's s and K whatever broyden.* says) afresh.
@@ -197,30 +203,41 @@ class ExperimentRunner {
   std::unique_ptr<Ring> ring_;
 };
 
+using ExperimentRunner = BasicExperimentRunner<kFeatures>;
+using TwoCameraExperimentRunner = BasicExperimentRunner<kTwoCameraFeatures>;
+extern template class BasicExperimentRunner<kFeatures>;
+extern template class BasicExperimentRunner<kTwoCameraFeatures>;
+
 // Trials whose per-sample errors are written out (paper Figs. 7-9): the first,
 // the first of each new segment, and the last.
 std::vector<int> trials_to_trace(const MethodRun& run);
 
-// The statically placed controllers (experiment_runner.cpp).
-ExperimentRunner::Ilc& ilc_storage();
-ExperimentRunner::Broyden& broyden_storage();
-ExperimentRunner::Broyden& broyden_paper_storage();  // "broyden-paper": the paper's s and K
+// The statically placed controllers of N features (experiment_runner.cpp):
+// each is placed once for the program, as on a controller board.
+template <int N = kFeatures>
+typename BasicExperimentRunner<N>::Ilc& ilc_storage();
+template <int N = kFeatures>
+typename BasicExperimentRunner<N>::Broyden& broyden_storage();
+template <int N = kFeatures>
+typename BasicExperimentRunner<N>::Broyden& broyden_paper_storage();  // "broyden-paper": the paper's s and K
 
 // ---------------------------------------------------------------- run()
 
+template <int N>
 template <typename Hardware, typename Trigger>
-MethodRun ExperimentRunner::run(const std::string& method, Hardware& hardware, Trigger& trigger, const RunSetup& setup,
+MethodRun BasicExperimentRunner<N>::run(const std::string& method, Hardware& hardware, Trigger& trigger, const RunSetup& setup,
                                 const ProgressFn& progress) {
   if (!take_prepared(method)) prepare(method);
   (void)take_prepared(method);
-  if (method == "broyden") return run_with(broyden_storage(), "broyden", hardware, trigger, setup, progress);
+  if (method == "broyden") return run_with(broyden_storage<N>(), "broyden", hardware, trigger, setup, progress);
   if (method == "broyden-paper")
-    return run_with(broyden_paper_storage(), "broyden-paper", hardware, trigger, setup, progress);
-  return run_with(ilc_storage(), "ilc", hardware, trigger, setup, progress);
+    return run_with(broyden_paper_storage<N>(), "broyden-paper", hardware, trigger, setup, progress);
+  return run_with(ilc_storage<N>(), "ilc", hardware, trigger, setup, progress);
 }
 
+template <int N>
 template <typename Controller, typename Hardware, typename Trigger>
-MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware& hw, Trigger& trigger,
+MethodRun BasicExperimentRunner<N>::run_with(Controller& c, const char* method, Hardware& hw, Trigger& trigger,
                                      const RunSetup& setup, const ProgressFn& progress) {
   constexpr bool kIsIlc = !std::is_same_v<Controller, Broyden>;
   const int K = static_cast<int>(trajectory_.samples());
@@ -257,7 +274,7 @@ MethodRun ExperimentRunner::run_with(Controller& c, const char* method, Hardware
     const auto report = loop::run_trial_loop(
         *sequencer, first + i, static_cast<std::uint64_t>(K) + 1, setup.max_return_cycles, *ring_,
         [&](const Record& rec) {
-          const canopen::CellSample& p = rec.payload;
+          const Sample& p = rec.payload;
           Features x;
           Joints q;
           for (int e = 0; e < kN; ++e) x(e) = p.features[static_cast<std::size_t>(e)];

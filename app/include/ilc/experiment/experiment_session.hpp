@@ -20,8 +20,8 @@ namespace ilc::experiment {
 
 // Runs every method of cfg.methods on the cell; `on_trial` sees each finished
 // trial. Stops starting methods once the runner's stop flag is set.
-template <typename Hardware, typename Trigger>
-std::vector<NamedRun> run_methods(ExperimentRunner& runner, Hardware& hardware, Trigger& trigger,
+template <int N, typename Hardware, typename Trigger>
+std::vector<NamedRun> run_methods(BasicExperimentRunner<N>& runner, Hardware& hardware, Trigger& trigger,
                                   const RunSetup& setup, const std::function<void(const TrialResult&)>& on_trial) {
   std::vector<NamedRun> runs;
   for (const auto& m : runner.config().methods) {
@@ -35,7 +35,8 @@ std::vector<NamedRun> run_methods(ExperimentRunner& runner, Hardware& hardware, 
 // (version-2 bounds file, docs/teach.md), and set as cfg's bounds.file so
 // that the trajectory made from cfg next starts the controllers from the estimate.
 // Throws OutputError when the file cannot be written (cfg unchanged then).
-void adopt_probe(ExperimentConfig& cfg, const ProbeRun& run, const std::string& file, int samples);
+template <int N>
+void adopt_probe(ExperimentConfig& cfg, const BasicProbeRun<N>& run, const std::string& file, int samples);
 
 // Writes every result file into `out` (cfg.out_dir, locked since the run
 // began) and returns the summary table. The files of an earlier run are
@@ -43,7 +44,8 @@ void adopt_probe(ExperimentConfig& cfg, const ProbeRun& run, const std::string& 
 // trials (errors_*.csv) and its plots (fig*.svg) are removed, so the directory
 // describes this run only. demonstration.csv is `trained`, the desired
 // trajectory the run trained with. Throws OutputError (output_directory.hpp).
+template <int N>
 std::string write_outputs(OutputDirectory& out, const ExperimentConfig& cfg, const std::vector<NamedRun>& runs,
-                          const Trajectory& trained);
+                          const BasicTrajectory<N>& trained);
 
 }  // namespace ilc::experiment

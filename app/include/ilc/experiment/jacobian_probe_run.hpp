@@ -39,16 +39,22 @@ inline constexpr int kMaxProbeWaypoints = 128;
 // The world node's trial index of the probe (its own noise stream; trials count from 0).
 inline constexpr int kProbeTrialIndex = 0xFFFF;
 
-using JacobianProbe = probe::JacobianProbe<double, 8, 6, kMaxProbeWaypoints, canopen::CellImage>;
+// The probe of N image features (8: one camera, 16: two); the functions
+// below are defined for those two (jacobian_probe_run.cpp).
+template <int N>
+using JacobianProbeOf = probe::JacobianProbe<double, N, 6, kMaxProbeWaypoints, loop::ServoImage<N, 6>>;
+using JacobianProbe = JacobianProbeOf<kFeatures>;
 
-struct ProbeRun {
+template <int N>
+struct BasicProbeRun {
   bool ok = false;
   std::string failure;  // why it stopped (the waypoint, its time and the reason), "" when ok
-  std::unique_ptr<JacobianProbe> probe;
+  std::unique_ptr<JacobianProbeOf<N>> probe;
   std::uint64_t cycles = 0;         // the probe's own cycles
   std::uint64_t return_cycles = 0;  // the return to the start before it
   double period_s = 0.02;
 };
+using ProbeRun = BasicProbeRun<kFeatures>;
 
 // The probe's settings and limits for `cfg` on the demonstration `trained`
 // (its start, its waypoints' desired features, the sensor of the built-in
@@ -58,25 +64,29 @@ probe::ProbeLimits<double, 6> probe_limits(const ExperimentConfig& cfg);
 // The waypoint samples: 0, s, 2s, ... and the last sample (s = spacing / tau),
 // each inner one moved by up to s / 3 away from the sensor edge when its
 // features lie near it.
-std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const Trajectory& trained);
+template <int N>
+std::vector<int> probe_waypoint_samples(const ExperimentConfig& cfg, const BasicTrajectory<N>& trained);
 // What stopped it, in words.
-std::string describe_probe_failure(const JacobianProbe& probe, double period_s);
+template <int N>
+std::string describe_probe_failure(const JacobianProbeOf<N>& probe, double period_s);
 // Why --probe FILE cannot go with the other options a program was given, or ""
 // when it can: not with --record-demo, not with given bounds (bounds.file),
 // not with an existing learned state (it was trained with other bounds).
 std::string probe_option_conflict(const ExperimentConfig& cfg, const std::string& probe_path,
                                   const std::string& record_path, const std::string& state_path);
 
-template <typename Hardware, typename Trigger>
-ProbeRun run_probe(const ExperimentConfig& cfg, const Trajectory& trained, Hardware& hw, Trigger& trigger,
-                   const RunSetup& setup) {
-  ProbeRun run;
+template <int N, typename Hardware, typename Trigger>
+BasicProbeRun<N> run_probe(const ExperimentConfig& cfg, const BasicTrajectory<N>& trained, Hardware& hw, Trigger& trigger,
+                           const RunSetup& setup) {
+  using Probe = JacobianProbeOf<N>;
+  using Image = loop::ServoImage<N, 6>;
+  BasicProbeRun<N> run;
   run.period_s = trained.tau();
   auto& image = hw.image();
-  run.probe = std::make_unique<JacobianProbe>(image, probe_settings(cfg, run.period_s), probe_limits(cfg));
+  run.probe = std::make_unique<Probe>(image, probe_settings(cfg, run.period_s), probe_limits(cfg));
   run.probe->set_start(trained.start_joints());
   // The measured waypoints, and cfg.probe.guides guide waypoints evenly between each two.
-  const std::vector<int> samples = probe_waypoint_samples(cfg, trained);
+  const std::vector<int> samples = probe_waypoint_samples<N>(cfg, trained);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (i > 0)
       for (int g = 1; g <= cfg.probe.guides; ++g) {
@@ -89,9 +99,9 @@ ProbeRun run_probe(const ExperimentConfig& cfg, const Trajectory& trained, Hardw
   canopen::ReturnMoveConfig move_config = setup.return_move;
   for (std::size_t j = 0; j < 6; ++j) move_config.target[j] = trained.start_joints()(static_cast<Eigen::Index>(j));
   move_config.period = setup.executor.period;
-  canopen::ReturnMove<canopen::CellImage> mover(image, move_config);
+  canopen::ReturnMove<Image> mover(image, move_config);
   loop::ExecutorConfig executor = setup.executor;
-  using Sequencer = loop::TrialSequencer<Hardware, JacobianProbe, canopen::ReturnMove<canopen::CellImage>, Trigger, 100>;
+  using Sequencer = loop::TrialSequencer<Hardware, Probe, canopen::ReturnMove<Image>, Trigger, 100>;
   auto sequencer = std::make_unique<Sequencer>(hw, *run.probe, mover, trigger, executor);
   if (setup.clear_fault) setup.clear_fault();
   loop::NoCycleLog log;
@@ -103,7 +113,7 @@ ProbeRun run_probe(const ExperimentConfig& cfg, const Trajectory& trained, Hardw
   if (run.ok) return run;
   const std::string why = setup.fault_text ? setup.fault_text() : std::string();
   if (run.probe->failure().reason != probe::ProbeFailure::kNone) {
-    run.failure = describe_probe_failure(*run.probe, run.period_s);
+    run.failure = describe_probe_failure<N>(*run.probe, run.period_s);
   } else if (o.stage == loop::TrialStage::kRunFailed && o.run.exit == loop::LoopExit::kCycleLimit) {
     run.failure = "the probe did not finish within probe.max_cycles = " + std::to_string(cfg.probe.max_cycles) +
                   " cycles (at waypoint " + std::to_string(run.probe->current_waypoint() + 1) + " of " +
@@ -119,7 +129,8 @@ ProbeRun run_probe(const ExperimentConfig& cfg, const Trajectory& trained, Hardw
 
 // The bounds table of a finished probe for K samples (throws std::invalid_argument
 // if the probe did not finish).
-JacobianBoundsTable probe_bounds_table(const JacobianProbe& probe, const ProbeSettings& settings, int samples,
+template <int N>
+JacobianBoundsTable probe_bounds_table(const JacobianProbeOf<N>& probe, const ProbeSettings& settings, int samples,
                                        const std::string& file);
 
 struct ProbeRowQuality {
@@ -146,25 +157,31 @@ struct ProbePoseTruth {
 
 // What a simulated cell knows that the probe measures (the simulator's side:
 // app/include/ilc/experiment/simulated/simulated_run.hpp). A real cell has none.
-class ProbeTruth {
+template <int N>
+class BasicProbeTruth {
  public:
-  virtual ~ProbeTruth() = default;
+  using ImageJacobian = ImageJacobianOf<N>;
+  virtual ~BasicProbeTruth() = default;
   [[nodiscard]] virtual std::size_t samples() const = 0;
   // The true J(k) at the pose the teacher showed at sample k (the seen pose), and that pose.
   [[nodiscard]] virtual const ImageJacobian& jacobian(std::size_t k) const = 0;
   [[nodiscard]] virtual Joints seen_pose(std::size_t k) const = 0;
   // The true J at any pose.
   [[nodiscard]] virtual ImageJacobian jacobian_at(const Joints& q) const = 0;
-  [[nodiscard]] virtual ProbePoseTruth pose_truth(const JacobianProbe& probe) const = 0;
+  [[nodiscard]] virtual ProbePoseTruth pose_truth(const JacobianProbeOf<N>& probe) const = 0;
 };
+using ProbeTruth = BasicProbeTruth<kFeatures>;
 
 // The estimate of `table` against the truth's J(k).
-ProbeQuality probe_quality(const JacobianBoundsTable& table, const ProbeTruth& truth);
+template <int N>
+ProbeQuality probe_quality(const JacobianBoundsTable& table, const BasicProbeTruth<N>& truth);
 // max |lambda - 1| over the eigenvalues of g^+ j (g a model of the Jacobian j).
-double max_eigen_deviation(const ImageJacobian& g, const ImageJacobian& j);
+template <int N>
+double max_eigen_deviation(const ImageJacobianOf<N>& g, const ImageJacobianOf<N>& j);
 
 // probe.txt. `truth` null on a real cell (the figures that need it are said to be missing).
-std::string probe_report(const ProbeRun& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
-                         const ProbeTruth* truth);
+template <int N>
+std::string probe_report(const BasicProbeRun<N>& run, const ExperimentConfig& cfg, const JacobianBoundsTable* table,
+                         const BasicProbeTruth<N>* truth);
 
 }  // namespace ilc::experiment

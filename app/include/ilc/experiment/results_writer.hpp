@@ -28,7 +28,8 @@ struct NamedRun {
 
 std::string trials_csv(const std::vector<NamedRun>& runs);
 std::string errors_csv(const TrialResult& trial);
-std::string demonstration_csv(const Trajectory& demo, double pixel_pitch_m);
+template <int N>
+std::string demonstration_csv(const BasicTrajectory<N>& demo, double pixel_pitch_m);
 std::string summary_table(const std::vector<NamedRun>& runs, const ExperimentConfig& config);
 std::string progress_line(const TrialResult& r, int trials);
 

@@ -20,8 +20,29 @@ struct SensorGeometry {
   int width_px = 640;
   int height_px = 480;
 
-  [[nodiscard]] Features to_pixels(const Features& image) const;
-  [[nodiscard]] Features from_pixels(const Features& pixels) const;
+  // Of one camera's 8 features or of two cameras' 16 (the same sensor).
+  template <int N>
+  [[nodiscard]] FeaturesOf<N> to_pixels(const FeaturesOf<N>& image) const {
+    FeaturesOf<N> px;
+    const double cx = 0.5 * static_cast<double>(width_px);
+    const double cy = 0.5 * static_cast<double>(height_px);
+    for (int i = 0; i < N / 2; ++i) {
+      px(2 * i) = cx + image(2 * i) / pixel_pitch;
+      px(2 * i + 1) = cy + image(2 * i + 1) / pixel_pitch;
+    }
+    return px;
+  }
+  template <int N>
+  [[nodiscard]] FeaturesOf<N> from_pixels(const FeaturesOf<N>& pixels) const {
+    FeaturesOf<N> m;
+    const double cx = 0.5 * static_cast<double>(width_px);
+    const double cy = 0.5 * static_cast<double>(height_px);
+    for (int i = 0; i < N / 2; ++i) {
+      m(2 * i) = (pixels(2 * i) - cx) * pixel_pitch;
+      m(2 * i + 1) = (pixels(2 * i + 1) - cy) * pixel_pitch;
+    }
+    return m;
+  }
   [[nodiscard]] double half_width() const { return 0.5 * width_px * pixel_pitch; }   // [m]
   [[nodiscard]] double half_height() const { return 0.5 * height_px * pixel_pitch; }  // [m]
 };

@@ -21,7 +21,8 @@ namespace ilc::experiment {
 // A zero-phase low-pass of each feature along the samples (demo.smoothing_hz:
 // the filter of core/zero_phase_lowpass.hpp, ends started from the mean of
 // half a cutoff period).
-std::vector<Features> smoothed_features(std::vector<Features> x, double cutoff_hz, double tau);
+template <int N>
+std::vector<FeaturesOf<N>> smoothed_features(std::vector<FeaturesOf<N>> x, double cutoff_hz, double tau);
 
 // The trajectory a real cell trains on, from the teach alone: the recorded
 // demonstration (demo.features, smoothed with demo.smoothing_hz), the start
@@ -30,8 +31,10 @@ std::vector<Features> smoothed_features(std::vector<Features> x, double cutoff_h
 // recording and truth exist only in simulation (simulated/simulated_run.hpp).
 // Throws std::invalid_argument naming what is missing: no demo.features, or
 // no bounds.file when `need_bounds` (without: the path a probe follows to
-// measure them, a trajectory without bounds).
-Trajectory trajectory_from_teach(const ExperimentConfig& cfg, bool need_bounds = true);
+// measure them, a trajectory without bounds), and for files of another
+// camera count than N / 8.
+template <int N = kFeatures>
+BasicTrajectory<N> trajectory_from_teach(const ExperimentConfig& cfg, bool need_bounds = true);
 
 // True when the bounds come from the simulator's truth (no bounds.file).
 bool bounds_from_simulator(const ExperimentConfig& cfg);

@@ -16,14 +16,37 @@
 
 namespace ilc::experiment {
 
-inline constexpr int kFeatures = 8;  // four image points (u, v) [m on the sensor]
+inline constexpr int kFeaturesPerCamera = 8;  // four image points (u, v) [m on the sensor]
+inline constexpr int kFeatures = kFeaturesPerCamera;  // one camera
+inline constexpr int kTwoCameraFeatures = 2 * kFeaturesPerCamera;  // camera 1's eight, then camera 2's
 inline constexpr int kJoints = 6;
-using Features = Eigen::Matrix<double, kFeatures, 1>;
+template <int N>
+using FeaturesOf = Eigen::Matrix<double, N, 1>;
+template <int N>
+using ImageJacobianOf = Eigen::Matrix<double, N, kJoints>;  // [m on the sensor / rad]
+// The features or the Jacobian of one or two cameras, as files hold them
+// (8 or 16 rows, stored in place: no heap).
+using AnyFeatures = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kTwoCameraFeatures, 1>;
+using AnyImageJacobian = Eigen::Matrix<double, Eigen::Dynamic, kJoints, 0, kTwoCameraFeatures, kJoints>;
+// Copies of `v` as N-row matrices; std::invalid_argument (naming `what`) when
+// an element does not have N rows.
+template <int N>
+std::vector<FeaturesOf<N>> fixed_features(const std::vector<AnyFeatures>& v, const char* what);
+template <int N>
+std::vector<ImageJacobianOf<N>> fixed_jacobians(const std::vector<AnyImageJacobian>& v, const char* what);
+using Features = FeaturesOf<kFeatures>;
 using Joints = Eigen::Matrix<double, kJoints, 1>;
-using ImageJacobian = Eigen::Matrix<double, kFeatures, kJoints>;  // [m on the sensor / rad]
+using ImageJacobian = ImageJacobianOf<kFeatures>;
 
-class Trajectory {
+// N image features: 8 for one camera, 16 for two (each camera's four points,
+// camera 1 first). The class is defined for those two (trajectory.cpp).
+template <int N>
+class BasicTrajectory {
  public:
+  static constexpr int kN = N;
+  using Features = FeaturesOf<N>;
+  using ImageJacobian = ImageJacobianOf<N>;
+
   // The desired velocity is computed from x_d as the simulator's recording
   // computes it: xdot_d(k) = (x_d(k+1) - x_d(k)) / tau, the last sample
   // repeating K-2. `estimate` empty: the controllers start from `lower`.
@@ -33,7 +56,7 @@ class Trajectory {
   // finite and > 0, fewer than 2 samples, a non-finite feature or joint,
   // bounds not of K samples, a bound not finite or a lower bound above its
   // upper one, an estimate not of K samples or outside its bounds.
-  Trajectory(double tau, std::vector<Features> x_d, const Joints& start, std::vector<ImageJacobian> lower,
+  BasicTrajectory(double tau, std::vector<Features> x_d, const Joints& start, std::vector<ImageJacobian> lower,
              std::vector<ImageJacobian> upper, std::vector<ImageJacobian> estimate = {});
 
   [[nodiscard]] std::size_t samples() const { return x_d_.size(); }  // K
@@ -59,5 +82,10 @@ class Trajectory {
   Joints start_ = Joints::Zero();
   std::vector<ImageJacobian> lower_, upper_, estimate_;
 };
+
+using Trajectory = BasicTrajectory<kFeatures>;
+using TwoCameraTrajectory = BasicTrajectory<kTwoCameraFeatures>;
+extern template class BasicTrajectory<kFeatures>;
+extern template class BasicTrajectory<kTwoCameraFeatures>;
 
 }  // namespace ilc::experiment

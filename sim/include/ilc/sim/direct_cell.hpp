@@ -5,7 +5,9 @@
 // start. With Quantisation::kDictionary it rounds exactly as the CAN codecs do
 // (features to 1e-9 m, positions to 1e-6 rad, set-points saturated at +-32
 // rad/s and rounded to 1e-6 rad/s): the bus run must equal that bit for bit,
-// which proves the bus cycle adds nothing else.
+// which proves the bus cycle adds nothing else. Image: canopen::CellImage
+// (one camera), or canopen::CellImageOf<2> for a world with two cameras
+// (camera 1's features, then camera 2's).
 #pragma once
 
 #include <algorithm>
@@ -22,15 +24,22 @@ namespace ilc::sim {
 
 enum class Quantisation : std::uint8_t { kNone, kDictionary };
 
-class DirectCell {
+template <typename Image = canopen::CellImage>
+class BasicDirectCell {
  public:
-  DirectCell(World& world, canopen::CellImage& image, Quantisation q = Quantisation::kNone) noexcept
+  static constexpr std::size_t kCameras = Image::kFeatures / kFeatures;
+  static_assert(kCameras * kFeatures == Image::kFeatures && (kCameras == 1 || kCameras == 2), "one or two cameras");
+
+  // The world must have kCameras cameras (checked by the caller: World::camera_count()).
+  BasicDirectCell(World& world, Image& image, Quantisation q = Quantisation::kNone) noexcept
       : world_(world), image_(image), quantisation_(q) {}
 
   loop::HardwareStatus read(loop::Nanos, loop::Nanos) noexcept {
-    for (int i = 0; i < 8; ++i)
-      image_.features[static_cast<std::size_t>(i)] =
-          round(world_.camera_features()(i), hal::dict::kImageCoordinateResolution);
+    if (world_.camera_count() != kCameras) return loop::HardwareStatus::kError;
+    for (std::size_t c = 0; c < kCameras; ++c)
+      for (int i = 0; i < kFeatures; ++i)
+        image_.features[c * kFeatures + static_cast<std::size_t>(i)] =
+            round(world_.camera_features(c)(i), hal::dict::kImageCoordinateResolution);
     for (int j = 0; j < 6; ++j)
       image_.joints[static_cast<std::size_t>(j)] = round(world_.joint_positions()(j), hal::dict::kPositionResolution);
     return loop::HardwareStatus::kOk;
@@ -70,7 +79,7 @@ class DirectCell {
   loop::HardwareStatus end_trial() noexcept { return loop::HardwareStatus::kOk; }
 
   World& world() noexcept { return world_; }
-  canopen::CellImage& image() noexcept { return image_; }
+  Image& image() noexcept { return image_; }
 
  private:
   [[nodiscard]] double round(double v, double resolution) const noexcept {
@@ -79,8 +88,10 @@ class DirectCell {
   }
 
   World& world_;
-  canopen::CellImage& image_;
+  Image& image_;
   Quantisation quantisation_;
 };
+
+using DirectCell = BasicDirectCell<>;
 
 }  // namespace ilc::sim

@@ -18,6 +18,10 @@
 // medium's: hal::LoopbackMedium, hal::LoopbackBus): kill_cell() (the cell's
 // process dies: every node falls silent at once), fault_drive() (a drive's
 // own fault), and a Disturbance (disturbance.hpp) serviced with the cell.
+//
+// Cameras: 1, or 2 for a world with a second camera (node 0x12 on the bus,
+// the image's features camera 1's then camera 2's). Defined for those two
+// (in_process_cell.cpp).
 #pragma once
 
 #include <cstdio>
@@ -49,43 +53,47 @@ struct InProcessCellOptions {
   const char* log_interface = "loopback";
 };
 
-class InProcessCell {
+template <std::size_t Cameras>
+class BasicInProcessCell {
  public:
+  static constexpr std::size_t kCameras = Cameras;
   // The cell side's clock: the medium's manual clock.
   using MediumClock = canopen::MediumClock<hal::LoopbackMedium>;
-  using Slaves = canopen::SlaveCellLoop<WorldPlant, MediumClock>;
+  using Slaves = canopen::SlaveCellLoop<WorldPlant, MediumClock, 1000, Cameras>;
 
   // The co-simulation's peer around the cell loop: the loop unless the cell
   // was killed, then the disturbance, then the log tap.
   struct Hooks {
-    InProcessCell* owner;
+    BasicInProcessCell* owner;
     std::uint64_t service(Slaves& s) noexcept;
     [[nodiscard]] Nanos next_timer(const Slaves& s) const noexcept;
   };
-  using Cell = canopen::CoSimulatedCell<hal::LoopbackMedium, WorldPlant, 1000, Hooks>;
-  static_assert(std::is_same_v<Cell::Slaves, Slaves>);
-  using Clock = Cell::Clock;
-  using Hardware = Cell::Hardware;
-  using Trigger = Cell::Trigger;
+  using Cell = canopen::CoSimulatedCell<hal::LoopbackMedium, WorldPlant, 1000, Hooks, Cameras>;
+  static_assert(std::is_same_v<typename Cell::Slaves, Slaves>);
+  using Clock = typename Cell::Clock;
+  using Hardware = typename Cell::Hardware;
+  using Trigger = typename Cell::Trigger;
+  using Image = typename Cell::Image;
 
-  // Throws sim::ConfigError for an invalid world configuration.
-  explicit InProcessCell(const WorldConfig& world_config, InProcessCellOptions options = {});
-  ~InProcessCell();
-  InProcessCell(const InProcessCell&) = delete;
-  InProcessCell& operator=(const InProcessCell&) = delete;
+  // Throws sim::ConfigError for an invalid world configuration, and
+  // std::invalid_argument for one with another number of cameras.
+  explicit BasicInProcessCell(const WorldConfig& world_config, InProcessCellOptions options = {});
+  ~BasicInProcessCell();
+  BasicInProcessCell(const BasicInProcessCell&) = delete;
+  BasicInProcessCell& operator=(const BasicInProcessCell&) = delete;
 
   // The master's side.
   Hardware& hardware() { return cell_.hardware(); }
   Trigger& trigger() { return cell_.trigger(); }
   Clock& clock() { return cell_.clock(); }
   canopen::Master& master() { return cell_.master(); }
-  canopen::CellImage& image() { return cell_.image(); }
+  Image& image() { return cell_.image(); }
   [[nodiscard]] loop::ExecutorConfig executor_config() const;
   bool bring_up() { return cell_.hardware().bring_up(); }
   void shut_down() { cell_.hardware().shut_down(); }
 
   // The cell's side.
-  [[nodiscard]] const Slaves::Cell& slaves() const { return cell_.slaves().cell(); }
+  [[nodiscard]] const typename Slaves::Cell& slaves() const { return cell_.slaves().cell(); }
   // The cell's process dies: from now on its nodes handle no frame, run no
   // timer and send nothing (the frames queued for them stay unread).
   void kill_cell() { cell_killed_ = true; }
@@ -125,5 +133,10 @@ class InProcessCell {
   bool cell_killed_ = false;
   Disturbance* disturbance_ = nullptr;
 };
+
+using InProcessCell = BasicInProcessCell<1>;
+using TwoCameraInProcessCell = BasicInProcessCell<2>;
+extern template class BasicInProcessCell<1>;
+extern template class BasicInProcessCell<2>;
 
 }  // namespace ilc::sim

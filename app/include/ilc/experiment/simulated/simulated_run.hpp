@@ -7,7 +7,9 @@
 #pragma once
 
 #include <atomic>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ilc/experiment/bounds_file.hpp"
@@ -18,6 +20,7 @@
 #include "ilc/experiment/trajectory.hpp"
 #include "ilc/sim/demonstration.hpp"
 #include "ilc/sim/image_feature_model.hpp"
+#include "ilc/sim/world.hpp"
 #include "ilc/sim/world_config.hpp"
 
 namespace ilc::experiment {
@@ -45,7 +48,10 @@ std::string check_world(const ExperimentConfig& cfg);
 // demo.smoothing_hz, the trajectory's smoothing (training_inputs.hpp). Throws
 // std::invalid_argument if a file does not fit (its checks normally ran when
 // the setting was read).
-sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim::Demonstration& simulator);
+// With cell.cameras = 2 each camera has its own: `camera` (0 or 1) picks the
+// camera whose recording `simulator` is, and its rows of the files.
+sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim::Demonstration& simulator,
+                                          int camera = 0);
 
 // `trained` as the application's trajectory: its desired features and start,
 // and its bounds (23) - the given ones (a bounds file or a probe, with the
@@ -53,6 +59,9 @@ sim::Demonstration training_demonstration(const ExperimentConfig& cfg, const sim
 // bounds.fraction |J(k)|. Throws std::invalid_argument when the recording's
 // fraction is not cfg's (it was not recorded with world_config_for(cfg)).
 Trajectory simulated_trajectory(const ExperimentConfig& cfg, const sim::Demonstration& trained);
+// Two cameras: camera 1's rows, then camera 2's (the same checks for each).
+TwoCameraTrajectory simulated_trajectory(const ExperimentConfig& cfg, const sim::Demonstration& camera1,
+                                         const sim::Demonstration& camera2);
 
 // The bounds (23) of `demonstration` (jacobian_min/max) as a table (version 1:
 // no estimate), for bounds_file_text.
@@ -94,12 +103,39 @@ class SimulatedProbeTruth final : public ProbeTruth {
   const sim::ImageFeatureModel& model_;
 };
 
+// The same for two cameras: J stacked, camera 1's rows first; the seen pose
+// is camera 1's recording's (both are recorded with the same latency).
+// Keeps references to the demonstration of camera 1 and to both models.
+class TwoCameraSimulatedProbeTruth final : public BasicProbeTruth<kTwoCameraFeatures> {
+ public:
+  TwoCameraSimulatedProbeTruth(const sim::Demonstration& camera1, const sim::Demonstration& camera2,
+                               const sim::ImageFeatureModel& model1, const sim::ImageFeatureModel& model2);
+  [[nodiscard]] std::size_t samples() const override { return jacobians_.size(); }
+  [[nodiscard]] const ImageJacobian& jacobian(std::size_t k) const override { return jacobians_[k]; }
+  [[nodiscard]] Joints seen_pose(std::size_t k) const override;
+  [[nodiscard]] ImageJacobian jacobian_at(const Joints& q) const override;
+  [[nodiscard]] ProbePoseTruth pose_truth(const JacobianProbeOf<kTwoCameraFeatures>& probe) const override;
+
+ private:
+  const sim::Demonstration& demo_;
+  const sim::ImageFeatureModel& model1_;
+  const sim::ImageFeatureModel& model2_;
+  std::vector<ImageJacobian> jacobians_;
+};
+
 namespace detail {
 // The trajectory and the truth of a SimulatedRunner, made before its runner.
 struct SimulatedInputs {
   SimulatedInputs(const ExperimentConfig& cfg, const sim::Demonstration& trained, const sim::ImageFeatureModel& model)
       : simulated_trajectory_(simulated_trajectory(cfg, trained)), simulated_truth_(trained, model) {}
   Trajectory simulated_trajectory_;
+  SimulatedGroundTruth simulated_truth_;
+};
+struct TwoCameraSimulatedInputs {
+  TwoCameraSimulatedInputs(const ExperimentConfig& cfg, const sim::Demonstration& camera1,
+                           const sim::Demonstration& camera2, const sim::ImageFeatureModel& model1)
+      : simulated_trajectory_(simulated_trajectory(cfg, camera1, camera2)), simulated_truth_(camera1, model1) {}
+  TwoCameraTrajectory simulated_trajectory_;
   SimulatedGroundTruth simulated_truth_;
 };
 }  // namespace detail
@@ -114,5 +150,36 @@ class SimulatedRunner : private detail::SimulatedInputs, public ExperimentRunner
   SimulatedRunner(const SimulatedRunner&) = delete;
   SimulatedRunner& operator=(const SimulatedRunner&) = delete;
 };
+
+// The same with two cameras: it trains on the stacked 16 features of both
+// demonstrations and reports point 1's Cartesian errors through camera 1's
+// (the same teacher: the ground truth does not depend on the camera).
+class TwoCameraSimulatedRunner : private detail::TwoCameraSimulatedInputs, public TwoCameraExperimentRunner {
+ public:
+  TwoCameraSimulatedRunner(const ExperimentConfig& cfg, const sim::Demonstration& camera1,
+                           const sim::Demonstration& camera2, const sim::ImageFeatureModel& model1)
+      : detail::TwoCameraSimulatedInputs(cfg, camera1, camera2, model1),
+        TwoCameraExperimentRunner(cfg, simulated_trajectory_, &simulated_truth_) {}
+  TwoCameraSimulatedRunner(const TwoCameraSimulatedRunner&) = delete;
+  TwoCameraSimulatedRunner& operator=(const TwoCameraSimulatedRunner&) = delete;
+};
+
+// Every camera's training demonstration of `world` (training_demonstration
+// for each of cfg.cameras), camera 1's first.
+std::vector<sim::Demonstration> training_demonstrations(const ExperimentConfig& cfg, const sim::World& world);
+
+// The trajectory the runner of N features trains on for those demonstrations
+// (simulated_trajectory of one or of both), the probe's truth of `world`, and
+// the runner, which keeps references to `trained` and `world`.
+template <int N>
+BasicTrajectory<N> simulated_trajectory(const ExperimentConfig& cfg, const std::vector<sim::Demonstration>& trained);
+template <int N>
+std::unique_ptr<BasicProbeTruth<N>> simulated_probe_truth(const sim::World& world);
+template <int N>
+using SimulatedRunnerOf = std::conditional_t<N == kFeatures, SimulatedRunner, TwoCameraSimulatedRunner>;
+template <int N>
+std::unique_ptr<SimulatedRunnerOf<N>> make_simulated_runner(const ExperimentConfig& cfg,
+                                                            const std::vector<sim::Demonstration>& trained,
+                                                            const sim::World& world);
 
 }  // namespace ilc::experiment

@@ -30,6 +30,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ilc/canopen/cell_hardware.hpp"
@@ -123,7 +124,13 @@ class BasicExperimentRunner {
   static constexpr int kMaxSamples = 251;
   using Trajectory = BasicTrajectory<N>;
   using Features = FeaturesOf<N>;
-  using Ilc = IlcController<double, kN, kM, kMaxSamples, TaylorBasis<double, kN>, ConstantKernel<double>>;
+  // One camera: the paper's first-order Taylor basis (L = 9). Two cameras:
+  // its constant term alone (L = 1, vs::two_camera::IlcNn): the first-order
+  // terms would make a row's weights grow with n^2, and the real cell's
+  // schedule (F_f = 0, F_J = 0) never moves their weights from zero, so they
+  // change nothing there (docs/experiment.md, "Two cameras").
+  using Basis = std::conditional_t<N == kFeatures, TaylorBasis<double, kN>, TaylorBasis<double, kN, 0>>;
+  using Ilc = IlcController<double, kN, kM, kMaxSamples, Basis, ConstantKernel<double>>;
   using Broyden = BroydenController<double, kN, kM, kMaxSamples>;
   using Image = loop::ServoImage<N, kM>;  // canopen::CellImage for N = 8
   using Sample = loop::ServoSample<N, kM>;

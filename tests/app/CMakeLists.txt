@@ -10,8 +10,9 @@ target_compile_definitions(test_app PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR
 gtest_discover_tests(test_app TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
 
 if(TARGET ilc_app_simulated)
-  add_executable(test_app_simulated test_simulated_run.cpp)
+  add_executable(test_app_simulated test_simulated_run.cpp test_two_camera_run.cpp)
   target_link_libraries(test_app_simulated PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
+  target_compile_definitions(test_app_simulated PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_app_simulated TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -26,6 +26,11 @@ TEST(SimulatedRun, TheApplicationsDefaultsAreTheSimulatedCells) {
   EXPECT_EQ(ie::simulated_arm_upper_limits(), arm.limits.upper);
   EXPECT_EQ(ie::simulated_start_joints(), sim::demonstration_preset(sim::DemonstrationPreset::kSweepAndLift).start_joints);
   EXPECT_EQ(ie::kSimulatedMinCameraDistance, sim::kMinCameraDistance);
+  // sim.camera2's default is sim/'s recommended second camera.
+  const ie::SecondCameraView camera2{};
+  EXPECT_EQ(camera2.azimuth_deg, sim::kCamera2AzimuthDeg);
+  EXPECT_EQ(camera2.elevation_deg, sim::kCamera2ElevationDeg);
+  EXPECT_EQ(camera2.distance_m, sim::kCamera2DistanceM);
   const sim::WorldConfig w{};
   const ie::TeachGeometry g = ie::builtin_teach_geometry();
   EXPECT_EQ(g.samples, w.samples);

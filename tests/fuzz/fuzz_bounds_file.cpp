@@ -23,6 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ILC_FUZZ_CHECK(t.lower.size() == 2 && t.upper.size() == 2);
     for (std::size_t k = 0; k < t.lower.size(); ++k) {
       ILC_FUZZ_CHECK(t.lower[k].allFinite() && t.upper[k].allFinite());
+      ILC_FUZZ_CHECK((t.cameras == 1 || t.cameras == 2) && t.lower[k].rows() == 8 * t.cameras &&
+                     t.upper[k].rows() == t.lower[k].rows());
       ILC_FUZZ_CHECK((t.lower[k].array() <= t.upper[k].array()).all());
     }
   } catch (const ie::InputFileError& e) {

@@ -30,7 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       ILC_FUZZ_CHECK(std::isfinite(d.time[k]));
       if (k > 0) ILC_FUZZ_CHECK(std::fabs(d.time[k] - d.time[k - 1] - g.tau) <= ie::kTimeStepTolerance);
       ILC_FUZZ_CHECK(d.features[k].allFinite());
-      for (int i = 0; i < 8; ++i) ILC_FUZZ_CHECK(std::fabs(d.features[k](i)) <= (i % 2 == 0 ? hw : hh) * (1 + 1e-12));
+      ILC_FUZZ_CHECK((d.cameras == 1 || d.cameras == 2) && d.features[k].rows() == 8 * d.cameras);
+      for (int i = 0; i < d.features[k].rows(); ++i) ILC_FUZZ_CHECK(std::fabs(d.features[k](i)) <= (i % 2 == 0 ? hw : hh) * (1 + 1e-12));
     }
   } catch (const ie::InputFileError& e) {
     const std::string what = e.what();

@@ -196,9 +196,12 @@ void check_learn_row(int rounds) {
 TEST(RowKernels, LearnRowEqualsTheElementwiseLaws) {
   check_learn_row<ilc::ConstantKernel<float>, 8, 6, 9, ilc::JacobianTermBounded<8, 6, 9>>(400);
   check_learn_row<ilc::ConstantKernel<double>, 8, 6, 9, ilc::JacobianTermBounded<8, 6, 9>>(400);
-  // The two-camera configuration (vs::two_camera): 96 bounded weights of 1920.
+  // The two-camera configurations: vs::two_camera::IlcNnTaylor, 96 bounded weights of 1920, and
+  // vs::two_camera::IlcNn (constant basis), 96 of 128.
   check_learn_row<ilc::ConstantKernel<float>, 16, 6, 17, ilc::JacobianTermBounded<16, 6, 17>>(100);
   check_learn_row<ilc::ConstantKernel<double>, 16, 6, 17, ilc::JacobianTermBounded<16, 6, 17>>(100);
+  check_learn_row<ilc::ConstantKernel<float>, 16, 6, 1, ilc::JacobianTermBounded<16, 6, 1>>(200);
+  check_learn_row<ilc::ConstantKernel<double>, 16, 6, 1, ilc::JacobianTermBounded<16, 6, 1>>(200);
   check_learn_row<ilc::ConstantKernel<double>, 8, 6, 9, ilc::AllElementsBounded<8, 6, 9>>(200);
   check_learn_row<ilc::FirstOrderKernel<double>, 2, 2, 3, ilc::AllElementsBounded<2, 2, 3>>(400);
   check_learn_row<ilc::FirstOrderKernel<float>, 3, 5, 4, ilc::JacobianTermBounded<3, 5, 4>>(400);
@@ -313,8 +316,11 @@ TEST(RowKernels, RowReadsEqualTheEigenExpressions) {
   check_row_reads<double, 8, 2, 8>(1000);   // the GEMV form at depth 8
   check_row_reads<double, 7, 3, 8>(1000);   // a coefficient product at depth 8
   check_row_reads<float, 9, 7, 16>(1000);   // depth 16, m = 7
-  check_row_reads<float, 16, 6, 17>(1000);  // depth 17: vs::two_camera (n = 16, L = 17)
+  check_row_reads<float, 16, 6, 17>(1000);  // depth 17: vs::two_camera::IlcNnTaylor (n = 16, L = 17)
   check_row_reads<double, 16, 6, 17>(1000);
+  check_row_reads<float, 16, 6, 1>(1000);   // depth 1: vs::two_camera::IlcNn (constant basis)
+  check_row_reads<double, 16, 6, 1>(1000);
+  check_row_reads<double, 8, 6, 1>(1000);   // depth 1: vs::IlcNnConstantBasis
   check_row_reads<double, 5, 3, 17>(1000);  // depth 17 with n < 8: v -= W_f phi as pairwise halves
   check_row_reads<double, 3, 17, 4>(1000);  // w = G u at depth m = 17 (G by Eigen itself, m >= 8)
   check_row_reads<double, 4, 9, 5>(1000);   // m >= 8: G by Eigen itself

@@ -103,9 +103,8 @@ TEST(Sizes, BroydenFormulaHolds) {
 
 namespace {
 
-template <int N, int M>
+template <int N, int M, int L = N + 1>
 void check_jacobian_pattern() {
-  constexpr int L = N + 1;
   using P = ilc::JacobianTermBounded<N, M, L>;
   using Layout = ilc::LocalNetworkLayout<N, M, L>;
   static_assert(ilc::valid_bound_pattern<P, Layout::kWeights>());
@@ -118,8 +117,12 @@ void check_jacobian_pattern() {
 
 TEST(Sizes, JacobianPatternListsTheConstantTermOfEveryInputMatrixRow) {
   check_jacobian_pattern<8, 6>();  // vs::JacobianBounds: 48 elements
-  check_jacobian_pattern<16, 6>();  // vs::two_camera::JacobianBounds: 96 elements
-  static_assert(ilc::vs::JacobianBounds::kCount == 48 && ilc::vs::two_camera::JacobianBounds::kCount == 96);
+  check_jacobian_pattern<16, 6>();  // vs::two_camera::TaylorJacobianBounds: 96 elements
+  check_jacobian_pattern<16, 6, 1>();  // vs::two_camera::JacobianBounds (L = 1): 96 elements
+  check_jacobian_pattern<8, 6, 1>();   // vs::ConstantBasisJacobianBounds: 48 elements
+  static_assert(ilc::vs::JacobianBounds::kCount == 48 && ilc::vs::ConstantBasisJacobianBounds::kCount == 48 &&
+                ilc::vs::two_camera::JacobianBounds::kCount == 96 &&
+                ilc::vs::two_camera::TaylorJacobianBounds::kCount == 96);
 }
 
 // The paper's sizes in float (n = 8, m = 6, L = 9) and the largest K whose
@@ -194,41 +197,82 @@ TEST(Sizes, PaperSizesAndTheLargestTableThatFits192KB) {
   EXPECT_EQ(ram_104 - ram_100, 4u * (2048u + 1u + 2u + 32u + 33u + 384u));
 }
 
-// The two-camera configuration (vs::two_camera: n = 16, m = 6, L = 17,
-// K = 251) by the same formulas: kWeights = 16 + 16 * 17 + 16 * 17 * 6 =
-// 1920 per row (3.75 times the one-camera 512: the n L m term grows with
-// n^2 through L = n + 1), 96 bounded. The figures are printed, and the parts
-// that are pure products are checked as numbers.
-TEST(Sizes, TwoCameraSizes) {
-  using Cd = ilc::vs::two_camera::IlcNn<double>;
-  using Cf = ilc::vs::two_camera::IlcNn<float>;
-  static_assert(Cd::kN == 16 && Cd::kM == 6 && Cd::kL == 17 && Cd::kK == 251);
-  static_assert(std::is_same_v<Cf::Model, ilc::vs::two_camera::IlcNnModel<float>> &&
-                std::is_same_v<Cf::Data, ilc::vs::two_camera::IlcNnData<float>>);
-  std::printf("two-camera sizes n=16 m=6 L=17 K=251, %d learned scalars per row, %d bounded\n", Cd::kWeights,
-              Cf::Model::kBounded);
+// The two-camera configuration (vs::two_camera: n = 16, m = 6, K = 251) by the
+// same formulas, kWeights = n + n L + n L m, for both bases:
+//   IlcNn (constant basis, L = 1, the application's): 16 + 16 + 96 = 128 per
+//     row, 2 times the one-camera constant basis' 8 + 8 + 48 = 64 and a
+//     quarter of the one-camera paper controller's 512;
+//   IlcNnTaylor (first-order basis, L = 17): 16 + 16 * 17 + 16 * 17 * 6 =
+//     1920 per row (3.75 times the one-camera 512: the n L m term grows with
+//     n^2 through L = n + 1).
+// Both bound the 96 W_l(0, c). The figures are printed, and the parts that
+// are pure products are checked as numbers.
+namespace {
+
+template <typename Cd, typename Cf>
+void print_sizes(const char* name) {
+  std::printf("%s n=%d m=%d L=%d K=%d, %d learned scalars per row, %d bounded\n", name, Cd::kN, Cd::kM, Cd::kL,
+              Cd::kK, Cd::kWeights, Cf::Model::kBounded);
   std::printf("  double: table %zu B (storage %zu B), bounds %zu B, trajectory %zu B; model %zu B, data %zu B, "
               "controller %zu B\n",
-              Cd::table_bytes(), sizeof(Cd::Table), Cd::bounds_bytes(), Cd::trajectory_bytes(), sizeof(Cd::Model),
-              sizeof(Cd::Data), sizeof(Cd));
+              Cd::table_bytes(), sizeof(typename Cd::Table), Cd::bounds_bytes(), Cd::trajectory_bytes(),
+              sizeof(typename Cd::Model), sizeof(typename Cd::Data), sizeof(Cd));
   std::printf("  float : table %zu B (storage %zu B), bounds %zu B, trajectory %zu B; model %zu B, data %zu B, "
               "controller %zu B\n",
-              Cf::table_bytes(), sizeof(Cf::Table), Cf::bounds_bytes(), Cf::trajectory_bytes(), sizeof(Cf::Model),
-              sizeof(Cf::Data), sizeof(Cf));
-  std::printf("  broyden double %zu B, float %zu B\n", sizeof(ilc::vs::two_camera::Broyden<double>),
-              sizeof(ilc::vs::two_camera::Broyden<float>));
-  EXPECT_EQ(Cd::kWeights, 1920);
+              Cf::table_bytes(), sizeof(typename Cf::Table), Cf::bounds_bytes(), Cf::trajectory_bytes(),
+              sizeof(typename Cf::Model), sizeof(typename Cf::Data), sizeof(Cf));
+}
+
+}  // namespace
+
+TEST(Sizes, TwoCameraSizes) {
+  namespace tc = ilc::vs::two_camera;
+  using Cd = tc::IlcNn<double>;
+  using Cf = tc::IlcNn<float>;
+  using Td = tc::IlcNnTaylor<double>;
+  using Tf = tc::IlcNnTaylor<float>;
+  static_assert(Cd::kN == 16 && Cd::kM == 6 && Cd::kL == 1 && Cd::kK == 251);
+  static_assert(Td::kN == 16 && Td::kM == 6 && Td::kL == 17 && Td::kK == 251);
+  static_assert(std::is_same_v<Cf::Model, tc::IlcNnModel<float>> && std::is_same_v<Cf::Data, tc::IlcNnData<float>>);
+  static_assert(std::is_same_v<Tf::Model, tc::IlcNnTaylorModel<float>> &&
+                std::is_same_v<Tf::Data, tc::IlcNnTaylorData<float>>);
+  print_sizes<Cd, Cf>("two-camera sizes, constant basis (IlcNn):");
+  print_sizes<Td, Tf>("two-camera sizes, first-order basis (IlcNnTaylor):");
+  print_sizes<ilc::vs::IlcNnConstantBasis<double>, ilc::vs::IlcNnConstantBasis<float>>(
+      "one-camera sizes, constant basis (IlcNnConstantBasis):");
+  std::printf("  broyden double %zu B, float %zu B\n", sizeof(tc::Broyden<double>), sizeof(tc::Broyden<float>));
+
+  // The constant basis: 128 weights a row.
+  EXPECT_EQ(Cd::kWeights, 128);
+  EXPECT_EQ(ilc::vs::IlcNnConstantBasis<double>::kWeights, 64);
   EXPECT_EQ(Cf::Model::kBounded, 96);
-  EXPECT_EQ(sizeof(Cd::Table), 252u * 1920u * 8u + 256u);  // 252 rows, 252 one-byte slots (already 8-aligned)
-  EXPECT_EQ(sizeof(Cf::Table), 252u * 1920u * 4u + 252u);
-  EXPECT_EQ(Cd::table_bytes(), 251u * 1920u * 8u);     // 3 855 360 B
-  EXPECT_EQ(Cf::table_bytes(), 251u * 1920u * 4u);     // 1 927 680 B
-  EXPECT_EQ(Cd::bounds_bytes(), 251u * 2u * 96u * 8u);  // 385 536 B
+  EXPECT_EQ(sizeof(Cd::Table), 252u * 128u * 8u + 256u);  // 252 rows, 252 one-byte slots (padded to 8)
+  EXPECT_EQ(sizeof(Cf::Table), 252u * 128u * 4u + 252u);
+  EXPECT_EQ(Cd::table_bytes(), 251u * 128u * 8u);       // 257 024 B
+  EXPECT_EQ(Cf::table_bytes(), 251u * 128u * 4u);       // 128 512 B
+  EXPECT_EQ(Cd::bounds_bytes(), 251u * 2u * 96u * 8u);  // 385 536 B: the same 96 bounded weights
   EXPECT_EQ(Cf::bounds_bytes(), 251u * 2u * 96u * 4u);  // 192 768 B
   EXPECT_EQ(Cf::trajectory_bytes(), 251u * 16u * 4u);   // x_d(k); the K flag bytes are storage only
   EXPECT_EQ(Cf::per_row_state_bytes(), 251u * (2u + 16u * 4u));
+
+  // The first-order basis: 1920 weights a row.
+  EXPECT_EQ(Td::kWeights, 1920);
+  EXPECT_EQ(Tf::Model::kBounded, 96);
+  EXPECT_EQ(sizeof(Td::Table), 252u * 1920u * 8u + 256u);
+  EXPECT_EQ(sizeof(Tf::Table), 252u * 1920u * 4u + 252u);
+  EXPECT_EQ(Td::table_bytes(), 251u * 1920u * 8u);      // 3 855 360 B
+  EXPECT_EQ(Tf::table_bytes(), 251u * 1920u * 4u);      // 1 927 680 B
+  EXPECT_EQ(Td::bounds_bytes(), 251u * 2u * 96u * 8u);
+  EXPECT_EQ(Tf::bounds_bytes(), 251u * 2u * 96u * 4u);
+  EXPECT_EQ(Tf::trajectory_bytes(), 251u * 16u * 4u);
+  EXPECT_EQ(Tf::per_row_state_bytes(), 251u * (2u + 16u * 4u));
+  // The model (bounds on the same 96 weights, x_d, parameters) is the same size for both bases;
+  // the data differ mostly by the table.
+  EXPECT_EQ(sizeof(Td::Model), sizeof(Cd::Model));
+  EXPECT_GE(sizeof(Td::Data) - sizeof(Cd::Data), sizeof(Td::Table) - sizeof(Cd::Table));
+
   // Broyden: 8 more feature rows in the estimate and the 2 K bounds, in x_d(k) and in x(k-1);
   // (2 K + 1) 8 m + K 8 + 8 floats = 96 576 + 8 032 + 32 B.
-  EXPECT_EQ(sizeof(ilc::vs::two_camera::Broyden<float>) - sizeof(ilc::vs::Broyden<float>),
+  EXPECT_EQ(sizeof(tc::Broyden<float>) - sizeof(ilc::vs::Broyden<float>),
             (2u * 251u + 1u) * 8u * 6u * 4u + 251u * 8u * 4u + 8u * 4u);
 }

@@ -1,8 +1,11 @@
 // ns per step() for the paper's sizes (n = 8, m = 6, L = 9, K = 251), float
 // and double, ILC-NN and Broyden in the same run, and the same for the
-// two-camera configuration (vs::two_camera: n = 16, L = 17; BM_IlcStep16,
-// BM_BroydenStep16), so that tools/bench gives their ratio from one run. Run
-// through tools/bench, which writes Google Benchmark JSON to out/bench/.
+// two-camera configuration (vs::two_camera, n = 16): BM_IlcStep16 the
+// application's constant-basis IlcNn (L = 1), BM_IlcStep16Taylor the
+// first-order IlcNnTaylor (L = 17), BM_BroydenStep16; and BM_IlcStepConstant,
+// the one-camera constant basis (vs::IlcNnConstantBasis, L = 1), the like-for-
+// like reference for BM_IlcStep16. tools/bench gives the ratios against the
+// one-camera BM_IlcStep from one run.
 //
 // The measurements fed to the controllers are the desired trajectory plus a
 // small fixed perturbation (inside Omega_M, so no trial is cut): step() does
@@ -150,6 +153,14 @@ void BM_IlcStep16(benchmark::State& state) {
   ilc_step<ilc::vs::two_camera::IlcNn<S>>(state);
 }
 template <typename S>
+void BM_IlcStep16Taylor(benchmark::State& state) {
+  ilc_step<ilc::vs::two_camera::IlcNnTaylor<S>>(state);
+}
+template <typename S>
+void BM_IlcStepConstant(benchmark::State& state) {
+  ilc_step<ilc::vs::IlcNnConstantBasis<S>>(state);
+}
+template <typename S>
 void BM_BroydenStep16(benchmark::State& state) {
   broyden_step<ilc::vs::two_camera::Broyden<S>>(state);
 }
@@ -160,8 +171,22 @@ BENCHMARK_TEMPLATE(BM_BroydenStep, float);
 BENCHMARK_TEMPLATE(BM_BroydenStep, double);
 BENCHMARK_TEMPLATE(BM_IlcStep16, float);
 BENCHMARK_TEMPLATE(BM_IlcStep16, double);
+BENCHMARK_TEMPLATE(BM_IlcStep16Taylor, float);
+BENCHMARK_TEMPLATE(BM_IlcStep16Taylor, double);
+BENCHMARK_TEMPLATE(BM_IlcStepConstant, float);
+BENCHMARK_TEMPLATE(BM_IlcStepConstant, double);
 BENCHMARK_TEMPLATE(BM_BroydenStep16, float);
 BENCHMARK_TEMPLATE(BM_BroydenStep16, double);
+
+template <typename Cf, typename Cd>
+void print_ilc_sizes(const char* name) {
+  std::printf("%s, n=%d m=%d L=%d K=%d (%d learned scalars per row, %d of them bounded):\n", name, Cd::kN, Cd::kM,
+              Cd::kL, Cd::kK, Cd::kWeights, Cd::Model::kBounded);
+  std::printf("  float : table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cf::table_bytes(),
+              sizeof(typename Cf::Model), sizeof(typename Cf::Data), sizeof(Cf));
+  std::printf("  double: table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cd::table_bytes(),
+              sizeof(typename Cd::Model), sizeof(typename Cd::Data), sizeof(Cd));
+}
 
 }  // namespace
 
@@ -171,7 +196,9 @@ int main(int argc, char** argv) {
       std::printf(
           "usage: ilc-bench-step [--benchmark_* flags]\n\n"
           "Google Benchmark of step() for the paper's sizes (ILC-NN and Broyden, float and double, n = 8)\n"
-          "and for two cameras (n = 16: BM_IlcStep16, BM_BroydenStep16), after the controllers' sizes;\n"
+          "and for two cameras (n = 16: BM_IlcStep16 constant basis L = 1, BM_IlcStep16Taylor L = 17,\n"
+          "BM_BroydenStep16) and one camera with the constant basis (BM_IlcStepConstant), after the\n"
+          "controllers' sizes;\n"
           "tools/bench runs it with repetitions and writes out/bench/. The flags are Google Benchmark's:\n\n");
       std::fflush(stdout);
       break;  // benchmark::Initialize prints them and exits
@@ -193,15 +220,13 @@ int main(int argc, char** argv) {
               sizeof(Cd));
   std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::Broyden<float>),
               sizeof(ilc::vs::Broyden<double>));
-  using Cf16 = ilc::vs::two_camera::IlcNn<float>;
-  using Cd16 = ilc::vs::two_camera::IlcNn<double>;
-  std::printf("two cameras, n=16 m=6 L=17 K=251 (%d learned scalars per row, %d of them bounded):\n", Cd16::kWeights,
-              Cd16::Model::kBounded);
-  std::printf("  float : table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cf16::table_bytes(),
-              sizeof(Cf16::Model), sizeof(Cf16::Data), sizeof(Cf16));
-  std::printf("  double: table %zu B, model %zu B, data %zu B, whole controller %zu B\n", Cd16::table_bytes(),
-              sizeof(Cd16::Model), sizeof(Cd16::Data), sizeof(Cd16));
-  std::printf("  Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::two_camera::Broyden<float>),
+  print_ilc_sizes<ilc::vs::IlcNnConstantBasis<float>, ilc::vs::IlcNnConstantBasis<double>>(
+      "one camera, constant basis (vs::IlcNnConstantBasis)");
+  print_ilc_sizes<ilc::vs::two_camera::IlcNn<float>, ilc::vs::two_camera::IlcNn<double>>(
+      "two cameras, constant basis (vs::two_camera::IlcNn, the application's)");
+  print_ilc_sizes<ilc::vs::two_camera::IlcNnTaylor<float>, ilc::vs::two_camera::IlcNnTaylor<double>>(
+      "two cameras, first-order basis (vs::two_camera::IlcNnTaylor)");
+  std::printf("  two-camera Broyden: float %zu B, double %zu B\n", sizeof(ilc::vs::two_camera::Broyden<float>),
               sizeof(ilc::vs::two_camera::Broyden<double>));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -70,8 +70,10 @@ def run_once(valgrind, program, work):
 
 
 def analyse(planned, counts, bound):
-    # ilc / broyden: one camera (n = 8); ilc16 / broyden16: two cameras (n = 16), the same checks.
-    pattern = re.compile(r"^(ilc|broyden)(16)?-(float|double) k=(\d+) kind=(\w+)$")
+    # ilc / broyden: one camera (n = 8); ilc8c: one camera, constant basis (L = 1); ilc16 /
+    # broyden16: two cameras (n = 16; ilc16 the constant basis, L = 1); ilc16t: two cameras,
+    # first-order basis (L = 17). The same checks for all.
+    pattern = re.compile(r"^(ilc|broyden)(16t|16|8c)?-(float|double) k=(\d+) kind=(\w+)$")
     groups = {}
     for label in planned:
         m = pattern.match(label)

@@ -1,7 +1,9 @@
 // ilc-step-cost: the instruction count of single step() calls of the
-// paper-sized controllers (one camera, n = 8) and of the two-camera ones
-// (vs::two_camera, n = 16, on SyntheticServoPlant<S, 16>), for samples spread
-// along a trial, measured exactly by valgrind's callgrind
+// paper-sized controllers (one camera, n = 8), of the one-camera constant
+// basis (vs::IlcNnConstantBasis, L = 1) and of the two-camera ones
+// (vs::two_camera, n = 16, on SyntheticServoPlant<S, 16>: IlcNn with the
+// constant basis, L = 1, the application's, and IlcNnTaylor, L = 17), for
+// samples spread along a trial, measured exactly by valgrind's callgrind
 // (tools/timing/step_cost_report.py runs it):
 //
 //   valgrind --tool=callgrind --collect-atstart=no ... ilc-step-cost
@@ -13,7 +15,9 @@
 // just runs the plan and checks every step returned kOk.
 //
 // The plan (labels "<controller> k=<k> kind=<kind>", controller ilc-<scalar>,
-// broyden-<scalar>, and ilc16-<scalar>, broyden16-<scalar> for two cameras):
+// broyden-<scalar>, ilc8c-<scalar> for the one-camera constant basis, and
+// ilc16-<scalar> (constant basis), ilc16t-<scalar> (first-order basis),
+// broyden16-<scalar> for two cameras):
 //   ILC-NN float and double, measurements x = x_d + delta, open loop:
 //     trial 0        a whole trial, not measured (warms the table, resolves
 //                    lazy bindings, fills caches: none of which callgrind
@@ -212,7 +216,8 @@ int main(int argc, char** argv) {
       std::printf(
           "usage: ilc-step-cost\n\n"
           "Runs step() of the paper-size controllers (ILC-NN and Broyden, float and double, n = 8) and\n"
-          "of the two-camera ones (n = 16) for the samples of docs/timing.md, \"3.\"; under valgrind\n"
+          "of the one-camera constant basis (L = 1) and the two-camera ones (n = 16, L = 1 and L = 17)\n"
+          "for the samples of docs/timing.md, \"3.\"; under valgrind\n"
           "--tool=callgrind each sample is one callgrind dump (tools/bench reads them). It takes no\n"
           "options but --help.\n");
       return 0;
@@ -226,8 +231,12 @@ int main(int argc, char** argv) {
   run_ilc<ilc::vs::IlcNn<double>>("ilc");
   run_broyden<ilc::vs::Broyden<float>>("broyden");
   run_broyden<ilc::vs::Broyden<double>>("broyden");
+  run_ilc<ilc::vs::IlcNnConstantBasis<float>>("ilc8c");
+  run_ilc<ilc::vs::IlcNnConstantBasis<double>>("ilc8c");
   run_ilc<ilc::vs::two_camera::IlcNn<float>>("ilc16");
   run_ilc<ilc::vs::two_camera::IlcNn<double>>("ilc16");
+  run_ilc<ilc::vs::two_camera::IlcNnTaylor<float>>("ilc16t");
+  run_ilc<ilc::vs::two_camera::IlcNnTaylor<double>>("ilc16t");
   run_broyden<ilc::vs::two_camera::Broyden<float>>("broyden16");
   run_broyden<ilc::vs::two_camera::Broyden<double>>("broyden16");
   if (failures) {

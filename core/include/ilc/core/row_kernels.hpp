@@ -286,7 +286,8 @@ inline S pairwise_sum(const S* t) noexcept {
 // vector operand) each coefficient is a reduction of its products, unrolled
 // into pairwise halves. The fast forms below follow these two rules for the
 // sizes where they were checked against Eigen (tests/core/test_row_kernels.cpp:
-// depths up to 17, the two-camera basis length L = n + 1 of vs::two_camera)
+// depths 1 to 17: 1, the constant basis of vs::two_camera::IlcNn, and 17,
+// the first-order basis length L = n + 1 of vs::two_camera::IlcNnTaylor)
 // and call the Eigen expression itself otherwise. (Eigen unrolls such a
 // reduction while its cost, 3 per product and 1 per addition, stays within
 // EIGEN_UNROLLING_LIMIT, 110: to depth 27; beyond, it sums left to right. The

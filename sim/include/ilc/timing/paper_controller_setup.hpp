@@ -1,10 +1,13 @@
 // Configuration of the paper-sized controllers (ilc::vs::IlcNn<S>,
-// ilc::vs::Broyden<S>, and the two-camera ilc::vs::two_camera::IlcNn<S>,
-// ilc::vs::two_camera::Broyden<S> on SyntheticServoPlant<S, 16>: the feature
-// count is the controller's) on the synthetic plant, as the paper initialises them
+// ilc::vs::Broyden<S>, the one-camera constant basis
+// ilc::vs::IlcNnConstantBasis<S>, and the two-camera ilc::vs::two_camera::IlcNn<S>
+// (constant basis), IlcNnTaylor<S>, Broyden<S> on SyntheticServoPlant<S, 16>:
+// the feature count and the basis are the controller's) on the synthetic
+// plant, as the paper initialises them
 // (section 5): bounds +-50 % around the true input matrix along the desired
 // trajectory (eq. (23)), the input-matrix weights at their lower bounds, the
-// first-order terms, W_f and the desired velocity at zero.
+// first-order terms (if the basis has them), W_f and the desired velocity at
+// zero.
 #pragma once
 
 #include <cmath>

@@ -26,10 +26,16 @@ template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4>, Con
 template class IlcController<float, 2, 3, 16, GaussianRbfBasis<float, 2, 4, false>, FirstOrderKernel<float>>;
 // The dynamic-Broyden baseline.
 template class BroydenController<float, 8, 6, 251>;
-// Two static cameras (vs::two_camera: n = 16, L = 17, 96 bounded Jacobian weights): not in the
-// firmware images (2.16 MB in float), but every member builds for the target too.
+// Two static cameras (vs::two_camera, 96 bounded Jacobian weights): not in the firmware images,
+// but every member builds for the target too: IlcNn, the constant basis (L = 1, 356 kB in
+// float), and IlcNnTaylor, the first-order basis (L = 17, 2.16 MB).
+template class IlcController<float, 16, 6, 251, TaylorBasis<float, 16, 0>, ConstantKernel<float>,
+                             JacobianTermBounded<16, 6, 1>>;
 template class IlcController<float, 16, 6, 251, TaylorBasis<float, 16>, ConstantKernel<float>,
                              JacobianTermBounded<16, 6, 17>>;
+// One camera with the constant basis (vs::IlcNnConstantBasis, L = 1).
+template class IlcController<float, 8, 6, 251, TaylorBasis<float, 8, 0>, ConstantKernel<float>,
+                             JacobianTermBounded<8, 6, 1>>;
 template class BroydenController<float, 16, 6, 251>;
 
 }  // namespace ilc

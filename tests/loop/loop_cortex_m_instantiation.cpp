@@ -104,9 +104,11 @@ template class ilc::loop::SpscRing<fw::Record, 64>;
 template class ilc::loop::OverwritingSpscRing<fw::Record, 32>;
 template class ilc::loop::LatencyHistogram<200>;
 template class ilc::loop::TrialStepUpdate<fw::Controller, fw::Image>;
-// The two-camera controller (vs::two_camera, 16 features) as the update of a 16-feature image:
-// instantiated only (no object: it is not in the firmware images).
+// The two-camera controllers (vs::two_camera, 16 features: IlcNn, the constant basis, and
+// IlcNnTaylor, the first-order one) as the update of a 16-feature image: instantiated only (no
+// object: they are not in the firmware images).
 template class ilc::loop::TrialStepUpdate<ilc::vs::two_camera::IlcNn<float>, ilc::loop::ServoImage<16, 6>>;
+template class ilc::loop::TrialStepUpdate<ilc::vs::two_camera::IlcNnTaylor<float>, ilc::loop::ServoImage<16, 6>>;
 
 extern "C" int fw_run_clock_trial(bool stop_on_overrun) {
   fw::ClockExec& exec = stop_on_overrun ? fw::clock_exec_stop : fw::clock_exec_count;

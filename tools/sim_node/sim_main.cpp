@@ -1,5 +1,6 @@
 // ilc-sim: the simulated cell of the experiment - six joint drives (nodes
-// 1..6), the camera (0x10) and, unless --no-world-node, the world's trial
+// 1..6), the camera (0x10; with cell.cameras = 2 also the second camera,
+// 0x12) and, unless --no-world-node, the world's trial
 // supervisor (0x11), the CANopen slaves of canopen::SlaveCell around one
 // sim::World - as ONE process on a SocketCAN interface, driven by the
 // master's SYNC through its cycle executor (canopen::SlaveCellLoop). It reads the same
@@ -46,7 +47,9 @@ void usage(const ie::ExperimentConfig& defaults) {
       "nodes (boot-up heartbeats), answers NMT, and once started: every SYNC is answered by each\n"
       "drive's feedback and the camera's image features; set-points take effect at the next SYNC;\n"
       "the world resets on the trial-control message. Drives stop with EMCY 0x8130 when the\n"
-      "master's heartbeat is lost and with 0x8250 on an RPDO timeout. Runs until SIGINT/SIGTERM.\n\n"
+      "master's heartbeat is lost and with 0x8250 on an RPDO timeout. Runs until SIGINT/SIGTERM.\n"
+      "With cell.cameras = 2 the world's second camera (sim.camera2) is node 0x12 and answers\n"
+      "every SYNC after 0x10 (ilc-train needs the same setting).\n\n"
       "options:\n"
       "  --can IFACE            SocketCAN interface (vcan0, can0, ...)\n"
       "  --no-world-node        no node 0x11: a cell of six drives and a camera, as a real one;\n"
@@ -72,33 +75,25 @@ hal::Nanos parse_ms(const std::string& option, const std::string& text) {
 }
 
 using Clock = ilc::timing::MonotonicClock;
-using Loop = canopen::SlaveCellLoop<ilc::sim::WorldPlant, Clock>;
-using Ring = ilc::loop::SpscRing<Loop::Record, 4096>;
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  ie::ExperimentConfig cfg;
-  ie::ExperimentOptions experiment_options;
-  canopen::SlaveCellConfig so;
+// What the cell is run with besides the configuration.
+struct SimOptions {
+  canopen::SlaveCellConfig slaves;
   std::string iface, log_path, timing_path;
   bool quiet = false;
-  ie::CommandLine cl;
-  cl.option("--can", [&](const std::string& v) { iface = v; });
-  cl.flag("--no-world-node", [&] { so.world_node = false; });
-  cl.flag("--camera-fd", [&] { so.camera_fd = true; });
-  cl.option("--heartbeat-ms", [&](const std::string& v) { so.heartbeat_period = parse_ms("--heartbeat-ms", v); });
-  cl.option("--master-timeout-ms", [&](const std::string& v) {
-    so.master_heartbeat_timeout = parse_ms("--master-timeout-ms", v);
-  });
-  cl.option("--rpdo-timeout-ms", [&](const std::string& v) { so.rpdo_timeout = parse_ms("--rpdo-timeout-ms", v); });
-  cl.option("--log", [&](const std::string& v) { log_path = v; });
-  cl.option("--timing", [&](const std::string& v) { timing_path = v; });
-  cl.flag("--quiet", [&] { quiet = true; });
-  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
-  if (iface.empty()) return kProgram.fail("--can IFACE is required (see --help)");
-  if (std::string e = experiment_options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
+};
 
+// The cell with `Cameras` cameras (cell.cameras): the slaves' loop and the
+// socket's filters take the second camera's node 0x12 only when there is one.
+template <std::size_t Cameras>
+int run(const ie::ExperimentConfig& cfg, const SimOptions& options) {
+  using Loop = canopen::SlaveCellLoop<ilc::sim::WorldPlant, Clock, 1000, Cameras>;
+  using Ring = ilc::loop::SpscRing<typename Loop::Record, 4096>;
+  const canopen::SlaveCellConfig& so = options.slaves;
+  const std::string& iface = options.iface;
+  const std::string& log_path = options.log_path;
+  const std::string& timing_path = options.timing_path;
+  const bool quiet = options.quiet;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(nullptr, &std::fclose);
   if (!log_path.empty()) {
     log.reset(std::fopen(log_path.c_str(), "w"));
@@ -109,7 +104,7 @@ int main(int argc, char** argv) {
     ilc::sim::WorldPlant plant(world);
     hal::SocketCanOptions bo;
     bo.interface = iface;
-    const auto cell_filters = hal::cell_filters(so.world_node);
+    const auto cell_filters = hal::cell_filters(so.world_node, Cameras);
     if (!cell_filters) return kProgram.fail("the cell's CAN filters: " + std::string(hal::to_string(cell_filters.status())), 3);
     const hal::FilterList& filters = cell_filters.value();
     bo.filters.assign(filters.view().begin(), filters.view().end());
@@ -135,12 +130,12 @@ int main(int argc, char** argv) {
     // The drives' view of every cycle, drained off the loop thread.
     auto ring = std::make_unique<Ring>();
     std::vector<canopen::SlaveCellSample> rows;
-    auto sink = [&rows](const Loop::Record& r) { rows.push_back(r.payload); };
+    auto sink = [&rows](const typename Loop::Record& r) { rows.push_back(r.payload); };
     ilc::timing::LogDrain<Ring, decltype(sink)> drain(*ring, sink);
     drain.start();
     if (!quiet) {
-      std::printf("ilc-sim: drives 1-6, camera 0x10%s on %s (seed %llu, noise %.3g px, latency %d)\n",
-                  so.world_node ? ", world 0x11" : " (no world node)", iface.c_str(),
+      std::printf("ilc-sim: drives 1-6, camera 0x10%s%s on %s (seed %llu, noise %.3g px, latency %d)\n",
+                  Cameras == 2 ? ", camera 0x12" : "", so.world_node ? ", world 0x11" : " (no world node)", iface.c_str(),
                   static_cast<unsigned long long>(cfg.seed), cfg.noise_px, cfg.latency_frames);
       std::fflush(stdout);
     }
@@ -189,4 +184,33 @@ int main(int argc, char** argv) {
     return kProgram.fail(e.what());
   }
   return 0;
+}
+
+}  // namespace
+
+
+int main(int argc, char** argv) {
+  ie::ExperimentConfig cfg;
+  ie::ExperimentOptions experiment_options;
+  canopen::SlaveCellConfig so;
+  std::string iface, log_path, timing_path;
+  bool quiet = false;
+  ie::CommandLine cl;
+  cl.option("--can", [&](const std::string& v) { iface = v; });
+  cl.flag("--no-world-node", [&] { so.world_node = false; });
+  cl.flag("--camera-fd", [&] { so.camera_fd = true; });
+  cl.option("--heartbeat-ms", [&](const std::string& v) { so.heartbeat_period = parse_ms("--heartbeat-ms", v); });
+  cl.option("--master-timeout-ms", [&](const std::string& v) {
+    so.master_heartbeat_timeout = parse_ms("--master-timeout-ms", v);
+  });
+  cl.option("--rpdo-timeout-ms", [&](const std::string& v) { so.rpdo_timeout = parse_ms("--rpdo-timeout-ms", v); });
+  cl.option("--log", [&](const std::string& v) { log_path = v; });
+  cl.option("--timing", [&](const std::string& v) { timing_path = v; });
+  cl.flag("--quiet", [&] { quiet = true; });
+  if (const int rc = cl.parse_for_main(argc, argv, &experiment_options, kProgram, [&] { usage(cfg); }); rc >= 0) return rc;
+  if (iface.empty()) return kProgram.fail("--can IFACE is required (see --help)");
+  if (std::string e = experiment_options.build(cfg, ie::check_world); !e.empty()) return kProgram.fail(e);
+
+  SimOptions options{so, iface, log_path, timing_path, quiet};
+  return cfg.cameras == 2 ? run<2>(cfg, options) : run<1>(cfg, options);
 }

@@ -24,6 +24,17 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
     set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
   endforeach()
 
+  # The same with two cameras (ILC_HIL_CAMERAS=2: --set cell.cameras=2 for every run):
+  # ilc-sim's second camera answers every SYNC as node 0x12, ilc-train trains on 16
+  # features; candump's capture passes ilc-log-check --cameras 2, trials.csv equals
+  # ilc-demo's, and a cell whose camera 2 alone is elsewhere is refused.
+  add_test(NAME hil.vcan.two_cameras
+    COMMAND ${CMAKE_COMMAND} -E env ILC_HIL_CAMERAS=2
+            bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_training.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+            ${CMAKE_CURRENT_BINARY_DIR}/vcan_two_cameras ${CMAKE_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf 3 world --timeout 400)
+  set_tests_properties(hil.vcan.two_cameras PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
+
   # The probe over the bus on a cell with no world node (tools/experiment/real-cell.conf):
   # ilc-train --can vcan0 --reset drives --probe FILE measures the Jacobian through the
   # drives and the camera only, then trains from it; equal to ilc-demo --reset drives --probe.

@@ -4,7 +4,9 @@
 # controller) run a short training as two processes on the interface.
 #
 # Usage: hil_inside.sh WORK ILC_SIM ILC_TRAIN CONFIG [ilc-train options...]
-# ILC_HIL_SIM_ARGS (environment): extra ilc-sim options (e.g. --no-world-node).
+# ILC_HIL_SIM_ARGS (environment): extra ilc-sim options (e.g. --no-world-node);
+# ILC_HIL_TRAIN_ARGS: extra ilc-train options of the mismatch run below;
+# ILC_HIL_MISMATCH_SET: the setting of that run's ilc-sim (default sim.camera_distance=2.25).
 # Writes WORK/vcan.log (candump -L), WORK/train.log (ilc-train's own view),
 # WORK/vcan/ (ilc-train's results), WORK/sim.out, WORK/train.out, WORK/where.
 set -euo pipefail
@@ -51,11 +53,12 @@ cp "$capture" "$work/vcan.log"
 rm -f "$capture"
 
 # A cell started with another configuration (the camera 2.25 m away instead of
-# 1.685 m: another image of the same start, whatever the configuration's noise)
+# 1.685 m: another image of the same start, whatever the configuration's noise;
+# ILC_HIL_MISMATCH_SET: another setting, e.g. the second camera elsewhere)
 # must be noticed.
 if [ "$rc" -eq 0 ]; then
   # shellcheck disable=SC2086
-  "$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --set sim.camera_distance=2.25 --quiet &
+  "$sim" --can "$iface" --config "$conf" ${ILC_HIL_SIM_ARGS:-} --set "${ILC_HIL_MISMATCH_SET:-sim.camera_distance=2.25}" --quiet &
   spid=$!
   pids=("$spid")
   mrc=0

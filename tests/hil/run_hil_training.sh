@@ -37,6 +37,15 @@
 # PDOs (6 bytes, no counter: ilc-log-check --standard-layout), and the results
 # must still equal ilc-demo --reset drives (the project layout, in-process).
 #
+# With ILC_HIL_CAMERAS=2 (environment) the cell has two cameras: every run
+# (the loopback reference, ilc-sim, ilc-train, the refused mismatch) gets
+# --set cell.cameras=2, so ilc-sim's second camera answers every SYNC as node
+# 0x12 and ilc-train trains on 16 features; both logs are checked with
+# ilc-log-check --cameras 2 (0x12's four TPDOs for every SYNC, its heartbeats).
+# The cell of another configuration then differs in camera 2 only (sim.camera2
+# turned by 5 degrees from the default, camera 1 as configured): ilc-train must
+# notice that from the second camera's eight features.
+#
 # Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -59,6 +68,22 @@ case "$reset" in
         export ILC_HIL_SIM_ARGS="--no-world-node" ILC_HIL_TRAIN_ARGS="--reset drives --cell $work/cell.cell" ;;
   *) echo "FAIL: RESET must be world, drives or cell, not '$reset'"; exit 2 ;;
 esac
+cameras=${ILC_HIL_CAMERAS:-1}
+cameras_set=()
+case "$cameras" in
+  1) ;;
+  2) cameras_set=(--set cell.cameras=2)
+     check_args+=(--cameras 2) ref_check_args+=(--cameras 2)
+     export ILC_HIL_SIM_ARGS="$ILC_HIL_SIM_ARGS --set cell.cameras=2"
+     export ILC_HIL_TRAIN_ARGS="${ILC_HIL_TRAIN_ARGS:-} --set cell.cameras=2"
+     # Another configuration in the second camera alone: the default pose (sim/'s recommended
+     # -65,10.26,1.685, which CONFIG must keep) turned by 5 degrees; all its points stay on the sensor.
+     if grep -Eq '^[[:space:]]*sim\.camera2[[:space:]]*=' "$conf"; then
+       echo "FAIL: $conf sets sim.camera2; the mismatch below assumes the default"; exit 2
+     fi
+     export ILC_HIL_MISMATCH_SET="sim.camera2=-60,10.26,1.685" ;;
+  *) echo "FAIL: ILC_HIL_CAMERAS must be 1 or 2, not '$cameras'"; exit 2 ;;
+esac
 demo=$bin/tools/experiment/ilc-demo
 sim=$bin/tools/sim_node/ilc-sim
 train=$bin/tools/train/ilc-train
@@ -69,7 +94,7 @@ rm -rf "$work"
 mkdir -p "$work"
 cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
-run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}")
+run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}" ${cameras_set[@]+"${cameras_set[@]}"})
 demo_probe=()
 if [ -n "${ILC_HIL_PROBE:-}" ]; then
   demo_probe=(--probe "$work/loopback_probe.csv")
@@ -104,7 +129,7 @@ fi
 echo "== loopback reference (in-process, ilc-demo)"
 t0=$(date +%s%N)
 "$demo" --config "$conf_copy" --trials "$trials" --methods ilc,broyden --quiet "${demo_reset[@]}" \
-  --out "$work/loopback" --log "$work/loopback.log" ${demo_probe[@]+"${demo_probe[@]}"} \
+  --out "$work/loopback" --log "$work/loopback.log" ${demo_probe[@]+"${demo_probe[@]}"} ${cameras_set[@]+"${cameras_set[@]}"} \
   ${teach_args[@]+"${teach_args[@]}"} > "$work/loopback.out"
 # (the in-process reference runs the project layout)
 "$check" --quiet --max-heartbeat-gap 150 "${ref_check_args[@]+"${ref_check_args[@]}"}" "$work/loopback.log"

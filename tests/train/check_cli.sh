@@ -35,6 +35,14 @@ expect 2 "needs --loopback" "$train" --can vcan0 --sim-timing x.csv
 printf '[drive 1]\nmode = 3\n' > "$work/bad.cell"
 expect 2 "bad.cell: line 2: mode: only csv" "$train" --can vcan0 --cell "$work/bad.cell"
 expect 2 "cannot read $work/none.cell" "$train" --can vcan0 --cell "$work/none.cell"
+# A cell file of the other camera count than cell.cameras is refused before the bus is touched:
+# [camera2] (a second camera, node 0x12) needs cell.cameras = 2, its absence cell.cameras = 1.
+cells=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../hal/cells" && pwd)
+expect 2 "ilc-sim-two-cameras.cell has \[camera2\], a cell of two cameras, but cell.cameras is 1" \
+  "$train" --can vcan0 --reset drives --cell "$cells/ilc-sim-two-cameras.cell" --out "$work/never"
+expect 2 "ilc-sim.cell has no \[camera2\], a cell of one camera, but cell.cameras is 2" \
+  "$train" --loopback --set cell.cameras=2 --cell "$cells/ilc-sim.cell" --out "$work/never"
+expect 2 "--cameras expects a whole number in 1..2" "$check" --cameras 3 x.log
 # A teacher file that does not parse, or a teacher the drives cannot follow, is refused before the bus is touched.
 printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,1.6,0.3,0.35\n' > "$work/short_row.csv"
 printf 'start_s,duration_s,d1,d2,d3,d4,d5,d6\n0,0.5,1.2,0,0,0,0,0\n' > "$work/too_fast.csv"

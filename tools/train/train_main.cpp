@@ -541,6 +541,15 @@ int main(int argc, char** argv) {
   // simulated world is built here, and the training comes from the teach.
   const bool simulated = world_node || loopback;
   if (std::string e = experiment_options.build(cfg, simulated ? ie::check_world : nullptr); !e.empty()) return kProgram.fail(e);
+  // The cell file names the cameras the master brings up ([camera2]: two); the
+  // runner's feature count comes from cell.cameras. A file of the other count
+  // would bring up a cell the controller cannot train with: refused here (exit 2).
+  if (cell_file && static_cast<int>(cell_file->master.cameras) != cfg.cameras)
+    return kProgram.fail(cell_path + (cell_file->master.cameras == 2 ? " has [camera2], a cell of two cameras"
+                                                                     : " has no [camera2], a cell of one camera") +
+                         ", but cell.cameras is " + std::to_string(cfg.cameras) +
+                         ": give the cell file of the cell this configuration describes, or --set cell.cameras=" +
+                         std::to_string(cell_file->master.cameras));
   if (!record_path.empty() && (!timing_path.empty() || !sim_timing_path.empty()))
     return kProgram.fail("--record-demo does not take --timing or --sim-timing");
   if (const std::string e = ie::probe_option_conflict(cfg, probe_path, record_path, state_path); !e.empty()) return kProgram.fail(e);
@@ -554,15 +563,6 @@ int main(int argc, char** argv) {
       return kProgram.fail("demo.features on a cell without a world node (--reset drives): give the bounds (23) with "
                   "bounds.file = FILE or measure them with --probe FILE; the simulator's truth exists only in simulation");
   }
-  // The cell file names the cameras the master brings up ([camera2]: two); the
-  // runner's feature count comes from cell.cameras. A file of the other count
-  // would bring up a cell the controller cannot train with: refused here (exit 2).
-  if (cell_file && static_cast<int>(cell_file->master.cameras) != cfg.cameras)
-    return kProgram.fail(cell_path + (cell_file->master.cameras == 2 ? " has [camera2], a cell of two cameras"
-                                                                     : " has no [camera2], a cell of one camera") +
-                         ", but cell.cameras is " + std::to_string(cfg.cameras) +
-                         ": give the cell file of the cell this configuration describes, or --set cell.cameras=" +
-                         std::to_string(cell_file->master.cameras));
   if (period > 0) (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // ns wake-ups
 
   // Locked from here to the end: a second run on the same directory is refused now.

@@ -28,12 +28,19 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
   # ilc-sim's second camera answers every SYNC as node 0x12, ilc-train trains on 16
   # features; candump's capture passes ilc-log-check --cameras 2, trials.csv equals
   # ilc-demo's, and a cell whose camera 2 alone is elsewhere is refused.
-  add_test(NAME hil.vcan.two_cameras
-    COMMAND ${CMAKE_COMMAND} -E env ILC_HIL_CAMERAS=2
-            bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_training.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
-            ${CMAKE_CURRENT_BINARY_DIR}/vcan_two_cameras ${CMAKE_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf 3 world --timeout 400)
-  set_tests_properties(hil.vcan.two_cameras PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
+  #   two_cameras                 the world node resets the world between trials
+  #   two_cameras_through_drives  no world node: ilc-train trains from the teach (16
+  #                               columns) and the probe's bounds, with no simulator
+  foreach(variant IN ITEMS "two_cameras;world" "two_cameras_through_drives;drives")
+    list(GET variant 0 name)
+    list(GET variant 1 reset)
+    add_test(NAME hil.vcan.${name}
+      COMMAND ${CMAKE_COMMAND} -E env ILC_HIL_CAMERAS=2
+              bash ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_training.sh ${PROJECT_SOURCE_DIR}/tools/with-vcan
+              ${CMAKE_CURRENT_BINARY_DIR}/vcan_${name} ${CMAKE_BINARY_DIR}
+              ${PROJECT_SOURCE_DIR}/tools/experiment/improved.conf 3 ${reset} --timeout 400)
+    set_tests_properties(hil.vcan.${name} PROPERTIES LABELS "hil;vm" TIMEOUT 480 RUN_SERIAL TRUE)
+  endforeach()
 
   # The probe over the bus on a cell with no world node (tools/experiment/real-cell.conf):
   # ilc-train --can vcan0 --reset drives --probe FILE measures the Jacobian through the

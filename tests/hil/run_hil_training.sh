@@ -43,8 +43,9 @@
 # 0x12 and ilc-train trains on 16 features; both logs are checked with
 # ilc-log-check --cameras 2 (0x12's four TPDOs for every SYNC, its heartbeats).
 # The cell of another configuration then differs in camera 2 only (sim.camera2
-# turned by 5 degrees from the default, camera 1 as configured): ilc-train must
-# notice that from the second camera's eight features.
+# turned by 5 degrees from the default, or through the drives 2.25 m away;
+# camera 1 as configured): ilc-train must notice that from the second camera's
+# eight features. With RESET = cell the cell file is hal/cells/ilc-sim-two-cameras.cell.
 #
 # Usage: run_hil_training.sh WITH_VCAN WORK BIN_DIR CONFIG TRIALS RESET [with-vcan options...]
 set -euo pipefail
@@ -69,19 +70,30 @@ case "$reset" in
   *) echo "FAIL: RESET must be world, drives or cell, not '$reset'"; exit 2 ;;
 esac
 cameras=${ILC_HIL_CAMERAS:-1}
-cameras_set=()
+cameras_set=() cameras_set_train=()
 case "$cameras" in
   1) ;;
   2) cameras_set=(--set cell.cameras=2)
      check_args+=(--cameras 2) ref_check_args+=(--cameras 2)
      export ILC_HIL_SIM_ARGS="$ILC_HIL_SIM_ARGS --set cell.cameras=2"
-     export ILC_HIL_TRAIN_ARGS="${ILC_HIL_TRAIN_ARGS:-} --set cell.cameras=2"
-     # Another configuration in the second camera alone: the default pose (sim/'s recommended
-     # -65,10.26,1.685, which CONFIG must keep) turned by 5 degrees; all its points stay on the sensor.
+     # ilc-sim builds its world (both cameras' demonstrations) before its nodes boot: 0.5 s on
+     # this host, under the VM's emulation more than ilc-train's default 10 s of waiting for
+     # them (seen: the mismatch run through the drives, whose ilc-train has nothing to build).
+     export ILC_HIL_TRAIN_ARGS="${ILC_HIL_TRAIN_ARGS:-} --set cell.cameras=2 --bringup-timeout 60"
+     cameras_set_train=(--bringup-timeout 60)
+     # Another configuration in the second camera alone, from the default pose (sim/'s recommended
+     # -65,10.26,1.685, which CONFIG must keep): with the world node (the start compared within the
+     # codec's rounding) turned by 5 degrees (its start image moves by up to 3.8 px); returned through
+     # the drives (compared with the teach within Omega_M, eps_m = 3e-4 m) 2.25 m away instead of
+     # 1.685 m, as camera 1 in the one-camera run (38 px, 3.8e-4 m). All its points stay on the sensor.
      if grep -Eq '^[[:space:]]*sim\.camera2[[:space:]]*=' "$conf"; then
        echo "FAIL: $conf sets sim.camera2; the mismatch below assumes the default"; exit 2
      fi
-     export ILC_HIL_MISMATCH_SET="sim.camera2=-60,10.26,1.685" ;;
+     if [ "$reset" = world ]; then
+       export ILC_HIL_MISMATCH_SET="sim.camera2=-60,10.26,1.685"
+     else
+       export ILC_HIL_MISMATCH_SET="sim.camera2=-65,10.26,2.25"
+     fi ;;
   *) echo "FAIL: ILC_HIL_CAMERAS must be 1 or 2, not '$cameras'"; exit 2 ;;
 esac
 demo=$bin/tools/experiment/ilc-demo
@@ -94,17 +106,20 @@ rm -rf "$work"
 mkdir -p "$work"
 cp "$here/hil_inside.sh" "$conf" "$work/"
 conf_copy=$work/$(basename "$conf")
-run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}" ${cameras_set[@]+"${cameras_set[@]}"})
+run_args=(--trials "$trials" --methods ilc,broyden --period 0 --quiet "${demo_reset[@]}" ${cameras_set[@]+"${cameras_set[@]}"}
+          ${cameras_set_train[@]+"${cameras_set_train[@]}"})
 demo_probe=()
 if [ -n "${ILC_HIL_PROBE:-}" ]; then
   demo_probe=(--probe "$work/loopback_probe.csv")
   run_args+=(--probe "$work/vcan_probe.csv")
 fi
 if [ "$reset" = cell ]; then
+  cell_source=ilc-sim.cell
+  [ "$cameras" = 1 ] || cell_source=ilc-sim-two-cameras.cell  # with [camera2]: ilc-train refuses the other
   # The cell file writes the drives' timeouts at boot: the VM's 1 s instead of 150 / 60 ms (see above),
   # and no synchronous window (a TCG stall beyond 10 ms would drop a TPDO; the window is tested in-process).
   sed -e 's/^master_timeout_ms = 150/master_timeout_ms = 1000/' -e 's/^rpdo_timeout_ms = 60/rpdo_timeout_ms = 1000/' \
-    -e 's/^sync_window_us = 10000/sync_window_us = 0/' "$here/../../hal/cells/ilc-sim.cell" > "$work/cell.cell"
+    -e 's/^sync_window_us = 10000/sync_window_us = 0/' "$here/../../hal/cells/$cell_source" > "$work/cell.cell"
   grep -q '^rpdo_timeout_ms = 1000' "$work/cell.cell" && grep -q '^sync_window_us = 0' "$work/cell.cell" \
     || { echo "FAIL: could not adapt the cell file"; exit 1; }
   run_args+=(--cell "$work/cell.cell")
@@ -113,10 +128,10 @@ fi
 teach_args=()
 if [ "$reset" != world ]; then
   echo "== the teach of the real cell (in-process: the simulated cell plays the teacher)"
-  "$demo" --config "$conf_copy" --record-demo "$work/teach.csv" --quiet
+  "$demo" --config "$conf_copy" ${cameras_set[@]+"${cameras_set[@]}"} --record-demo "$work/teach.csv" --quiet
   teach_args=(--demo "$work/teach.csv")
   if [ -z "${ILC_HIL_PROBE:-}" ]; then
-    "$demo" --config "$conf_copy" --trials 1 --methods broyden --quiet --reset drives "${teach_args[@]}" \
+    "$demo" --config "$conf_copy" ${cameras_set[@]+"${cameras_set[@]}"} --trials 1 --methods broyden --quiet --reset drives "${teach_args[@]}" \
       --probe "$work/bounds.csv" --out "$work/probe_only" > /dev/null
     teach_args+=(--bounds "$work/bounds.csv")
     ILC_HIL_TRAIN_ARGS+=" --demo $work/teach.csv --bounds $work/bounds.csv"

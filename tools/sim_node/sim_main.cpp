@@ -188,7 +188,6 @@ int run(const ie::ExperimentConfig& cfg, const SimOptions& options) {
 
 }  // namespace
 
-
 int main(int argc, char** argv) {
   ie::ExperimentConfig cfg;
   ie::ExperimentOptions experiment_options;

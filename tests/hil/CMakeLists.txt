@@ -31,7 +31,9 @@ if(NOT CMAKE_CROSSCOMPILING AND ILC_HAL_HAS_SOCKETCAN AND TARGET ilc-sim AND TAR
   #   two_cameras                 the world node resets the world between trials
   #   two_cameras_through_drives  no world node: ilc-train trains from the teach (16
   #                               columns) and the probe's bounds, with no simulator
-  foreach(variant IN ITEMS "two_cameras;world" "two_cameras_through_drives;drives")
+  #   two_cameras_from_cell_file  the same, configured over SDO by ilc-train --cell
+  #                               hal/cells/ilc-sim-two-cameras.cell ([camera2]: 0x12 too)
+  foreach(variant IN ITEMS "two_cameras;world" "two_cameras_through_drives;drives" "two_cameras_from_cell_file;cell")
     list(GET variant 0 name)
     list(GET variant 1 reset)
     add_test(NAME hil.vcan.${name}

@@ -17,7 +17,9 @@
 // controllers never see it). On a real cell there is none, and those figures
 // are NaN (TrialResult::has_cartesian false).
 //
-// The controllers are placed statically (one ILC-NN and two Broydens, the tuned and the paper's, sized for K = 251, in double): prepare() configures a
+// N image features: 8 (one camera) or 16 (two, camera 1's first). The
+// controllers are placed statically, once per N (one ILC-NN and two Broydens,
+// the tuned and the paper's, sized for K = 251, in double): prepare() configures a
 // method's controller afresh, O(K) work that must come before a real-time bus
 // is brought up (the loop would not serve the bus meanwhile); run() uses it,
 // and re-prepares when it was used already.

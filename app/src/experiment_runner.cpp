@@ -17,8 +17,6 @@
 namespace ilc::experiment {
 namespace {
 
-constexpr int kMaxSamples = ExperimentRunner::kMaxSamples;
-
 void check(ilc::Status s, const char* what) {
   if (s != ilc::Status::kOk) throw std::runtime_error(std::string(what) + ": " + ilc::to_string(s));
 }

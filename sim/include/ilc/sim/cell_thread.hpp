@@ -45,7 +45,7 @@ class BasicCellThread {
 
   void stop();
   // Valid after stop(): the cell, and the drives' view of every cycle.
-  [[nodiscard]] const Loop::Cell& cell() const { return loop_->cell(); }
+  [[nodiscard]] const typename Loop::Cell& cell() const { return loop_->cell(); }
   [[nodiscard]] const Loop& loop() const { return *loop_; }
   [[nodiscard]] const std::vector<canopen::SlaveCellSample>& records() const { return records_; }
 

@@ -181,10 +181,21 @@ class JacobianProbe {
     if (count_ >= MaxWaypoints || !all_finite(desired)) return false;
     if (count_ == 0 && guide) return false;  // the first waypoint is measured: it gives the model
     Waypoint& w = waypoints_[static_cast<std::size_t>(count_)];
-    w = Waypoint{};
+    // Field by field rather than from a Waypoint{}: Eigen leaves a
+    // default-constructed matrix unset, so copying a temporary would copy the
+    // pose arrays' indeterminate storage.
     w.sample = sample;
     w.desired = desired;
+    w.center.setZero();
+    w.delta.setZero();
+    w.design_fraction = S(1);
+    w.skipped = false;
     w.guide = guide;
+    w.poses = 0;
+    for (auto& q : w.pose_joints) q.setZero();
+    for (auto& x : w.pose_features) x.setZero();
+    w.fit = Fit{};
+    w.first_cycle = w.last_cycle = 0;
     ++count_;
     return true;
   }

@@ -75,19 +75,21 @@ std::string num(double d) {
   return o.str();
 }
 
-// `count` comma-separated numbers (each within +-1e3), into out (unchanged on an error).
-std::string parse_list(const std::string& v, std::size_t count, std::vector<double>& out, const char* item_name = "value") {
+// `count` comma-separated numbers (each within +-1e3), into out (unchanged on
+// an error); `expected` says what they are when their count is wrong, and
+// `item` names the one that is not a number.
+std::string parse_list(const std::string& v, std::size_t count, std::vector<double>& out, const std::string& expected,
+                       const char* item) {
   std::vector<std::string> items;
   std::stringstream ss(v);
-  std::string item;
-  while (std::getline(ss, item, ',')) items.push_back(trim(item));
+  std::string cell;
+  while (std::getline(ss, cell, ',')) items.push_back(trim(cell));
   if (!v.empty() && v.back() == ',') items.emplace_back();
-  if (items.size() != count)
-    return "expected " + std::to_string(count) + " comma-separated numbers, got " + std::to_string(items.size());
+  if (items.size() != count) return "expected " + expected + ", got " + std::to_string(items.size());
   std::vector<double> x(count);
   for (std::size_t j = 0; j < count; ++j) {
     const std::string e = parse_double(items[j], -1e3, 1e3, x[j]);
-    if (!e.empty()) return std::string(item_name) + " " + std::to_string(j + 1) + ": " + e;
+    if (!e.empty()) return std::string(item) + " " + std::to_string(j + 1) + ": " + e;
   }
   out = x;
   return {};
@@ -96,8 +98,8 @@ std::string parse_list(const std::string& v, std::size_t count, std::vector<doub
 // Six comma-separated joint angles a,b,c,d,e,f [rad].
 std::string parse_joints(const std::string& v, Joints& out) {
   std::vector<double> x;
-  const std::string e = parse_list(v, 6, x, "joint");
-  if (!e.empty()) return e.rfind("expected", 0) == 0 ? "expected six joint angles a,b,c,d,e,f [rad], got " + e.substr(e.rfind(' ') + 1) : e;
+  const std::string e = parse_list(v, 6, x, "six joint angles a,b,c,d,e,f [rad]", "joint");
+  if (!e.empty()) return e;
   for (int j = 0; j < 6; ++j) out(j) = x[static_cast<std::size_t>(j)];
   return {};
 }
@@ -275,7 +277,7 @@ const std::map<std::string, Key>& keys() {
                        "the horizontal, the distance from that point [m], > 0.3)",
                        [](ExperimentConfig& c, const std::string& v) {
                          std::vector<double> x;
-                         auto e = parse_list(v, 3, x);
+                         auto e = parse_list(v, 3, x, "azimuth_deg,elevation_deg,distance_m", "value");
                          if (!e.empty()) return e;
                          if (!(x[0] >= -180.0 && x[0] <= 180.0)) return "'" + v + "': the azimuth must lie in -180 .. 180 deg";
                          if (!(x[1] > -90.0 && x[1] < 90.0)) return "'" + v + "': the elevation must lie strictly between -90 and 90 deg";

@@ -11,6 +11,7 @@ gtest_discover_tests(test_app TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVE
 
 if(TARGET ilc_app_simulated)
   add_executable(test_app_simulated test_simulated_run.cpp test_two_camera_run.cpp)
+target_include_directories(test_app_simulated PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(test_app_simulated PRIVATE ilc_app_simulated ilc_warnings GTest::gtest_main)
   target_compile_definitions(test_app_simulated PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_app_simulated TEST_PREFIX "app." PROPERTIES LABELS "app" DISCOVERY_TIMEOUT 60)

@@ -5,6 +5,8 @@
 // recording, and the probe measures the 16 x 6 Jacobian.
 #include <gtest/gtest.h>
 
+#include "same_runs.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
@@ -38,21 +40,7 @@ ie::ExperimentConfig two_camera_config(const char* file, int trials) {
   return cfg;
 }
 
-void expect_same_runs(const ie::MethodRun& a, const ie::MethodRun& b) {
-  ASSERT_EQ(a.trials.size(), b.trials.size());
-  for (std::size_t i = 0; i < a.trials.size(); ++i) {
-    const ie::TrialResult& x = a.trials[i];
-    const ie::TrialResult& y = b.trials[i];
-    EXPECT_EQ(x.aborted, y.aborted) << x.abort_reason << " / " << y.abort_reason;
-    ASSERT_EQ(x.samples.size(), y.samples.size()) << "trial " << x.trial;
-    EXPECT_EQ(x.segment_end, y.segment_end);
-    EXPECT_EQ(x.events, y.events);
-    EXPECT_EQ(x.rms_mm, y.rms_mm) << "trial " << x.trial;  // bit-identical, not close
-    EXPECT_EQ(x.first_features, y.first_features);
-    for (std::size_t k = 0; k < x.samples.size(); ++k)
-      ASSERT_EQ(x.samples[k].image_norm, y.samples[k].image_norm) << "trial " << x.trial << " sample " << k;
-  }
-}
+using ilc::test::expect_same_runs;
 
 }  // namespace
 

@@ -39,6 +39,7 @@ target_compile_definitions(test_cell_file PRIVATE ILC_SOURCE_DIR="${PROJECT_SOUR
 gtest_discover_tests(test_cell_file TEST_PREFIX "canopen." PROPERTIES LABELS "canopen" DISCOVERY_TIMEOUT 60)
 
 add_executable(test_canopen_cell test_canopen_cell.cpp test_log_check.cpp)
+target_include_directories(test_canopen_cell PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(test_canopen_cell PRIVATE ilc_app_simulated ilc::timing GTest::gtest_main ilc_warnings)
 target_compile_definitions(test_canopen_cell PRIVATE ILC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_canopen_cell TEST_PREFIX "canopen." PROPERTIES LABELS cell DISCOVERY_TIMEOUT 60)

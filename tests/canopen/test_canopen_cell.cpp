@@ -8,6 +8,8 @@
 // and trials without a world node, the arm returned through the drives.
 #include <gtest/gtest.h>
 
+#include "same_runs.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -45,23 +47,7 @@ ie::ExperimentConfig config(const char* file, int trials) {
   return cfg;
 }
 
-void expect_same_runs(const ie::MethodRun& a, const ie::MethodRun& b) {
-  ASSERT_EQ(a.trials.size(), b.trials.size());
-  for (std::size_t i = 0; i < a.trials.size(); ++i) {
-    const ie::TrialResult& x = a.trials[i];
-    const ie::TrialResult& y = b.trials[i];
-    EXPECT_EQ(x.aborted, y.aborted) << x.abort_reason << " / " << y.abort_reason;
-    ASSERT_EQ(x.samples.size(), y.samples.size()) << "trial " << x.trial;
-    EXPECT_EQ(x.segment_end, y.segment_end);
-    EXPECT_EQ(x.cut_at, y.cut_at);
-    EXPECT_EQ(x.events, y.events);
-    EXPECT_EQ(x.rms_mm, y.rms_mm) << "trial " << x.trial;  // bit-identical, not close
-    for (std::size_t k = 0; k < x.samples.size(); ++k) {
-      ASSERT_EQ(x.samples[k].image_norm, y.samples[k].image_norm) << "trial " << x.trial << " sample " << k;
-      ASSERT_EQ(x.samples[k].cartesian, y.samples[k].cartesian) << "trial " << x.trial << " sample " << k;
-    }
-  }
-}
+using ilc::test::expect_same_runs;
 
 hal::LoopbackFaults drop_all(std::uint32_t id) {
   hal::LoopbackFaults f;
